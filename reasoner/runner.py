@@ -1,0 +1,210 @@
+"""One run of a scenario: the three levels composed, and what the user gets to see.
+
+:func:`run_scenario` loads the scenario's map afresh, starts the simulated
+navigation level, points the embedded Prolog engine's primitives at both, loads
+the strategy file, calls its entry point on the goal under the run's limits, and
+writes to the output folder:
+
+``result.json``     the outcome and the figures of the run (see :data:`RESULT_FIELDS`);
+``trace.txt``       the tactic trace tree, indented; ``trace.dot`` the same in DOT;
+``steps.txt``       the lines printed as the run went (one per step that acts or decides);
+``trajectory.png``  the map from above with the trajectory, plans, obstacles, crowds, failures;
+``run.gif``         with ``animate=True``, the run frame by frame.
+
+Outcomes: ``success`` (the strategy succeeded and the robot is in the goal's
+node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
+``timeout`` (a limit was exceeded: simulated time, inferences or wall clock),
+``error`` (a program error in the strategy, e.g. an unknown node).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from planning.errors import TacnavError
+from planning.interface import NavState
+
+from .scenario import Scenario, load_scenario
+
+__all__ = ["run_scenario", "RESULT_FIELDS", "SimTimeLimit", "Limits", "DEFAULT_LIMITS"]
+
+RESULT_FIELDS = (
+    "scenario", "strategy", "seed", "outcome", "reason", "goal", "goal_node", "final_node",
+    "sim_time", "wall_time", "distance", "replans", "navigations", "failures", "history",
+    "navlevel", "planned_paths",
+)
+
+
+class SimTimeLimit(TacnavError):
+    """The run used up the scenario's simulated-time limit."""
+
+    kind = "time_limit"
+
+
+class Limits:
+    """The limits of a run besides the scenario's simulated time."""
+
+    def __init__(self, inferences: int = 200_000_000, wall: float = 300.0):
+        self.inferences = inferences
+        self.wall = wall
+
+
+DEFAULT_LIMITS = Limits()
+
+
+class _Deadline:
+    """The navigation level seen through the scenario's simulated-time limit.
+
+    ``wait`` and ``wait_navigation`` never run past the limit; reaching it raises
+    :class:`SimTimeLimit`, which ends the run as ``timeout``.
+    """
+
+    def __init__(self, nav, limit: float):
+        self._nav = nav
+        self.limit = limit
+
+    def __getattr__(self, name):
+        return getattr(self._nav, name)
+
+    def _remaining(self) -> float:
+        left = self.limit - self._nav.sim_time
+        if left <= 1e-9:
+            raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached")
+        return left
+
+    def wait(self, seconds: float) -> None:
+        left = self._remaining()
+        self._nav.wait(min(float(seconds), left))
+        if float(seconds) > left:
+            raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while waiting")
+
+    def wait_navigation(self, timeout: float | None = None) -> NavState:
+        left = self._remaining()
+        budget = left if timeout is None else min(float(timeout), left)
+        state = self._nav.wait_navigation(timeout=budget)
+        if state is NavState.NAVIGATING and (timeout is None or float(timeout) > left):
+            raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while navigating")
+        return state
+
+
+def run_scenario(
+    scenario,
+    *,
+    strategy=None,
+    seed=None,
+    out_dir=None,
+    gui: bool = False,
+    animate: bool = False,
+    sandbox: bool = False,
+    echo=None,
+    limits: Limits = DEFAULT_LIMITS,
+    pictures: bool = True,
+) -> dict:
+    """Run one scenario; return the result dict (also written to ``out_dir/result.json``).
+
+    ``scenario`` is a :class:`~reasoner.scenario.Scenario` or a path to a scenario
+    file; ``strategy`` and ``seed`` override the file's. ``echo`` receives each
+    step line as it happens. Bad input raises :class:`~reasoner.scenario.ScenarioError`
+    (or :class:`~reasoner.strategy.StrategyError`) before the robot moves.
+    """
+    from navlevel import Simulation
+
+    from . import display
+    from .engine import Engine
+    from .strategy import load_strategy, run_entry
+
+    sc: Scenario = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    sc = sc.with_overrides(strategy=strategy, seed=seed)
+    out = Path(out_dir) if out_dir is not None else Path("runs") / f"{sc.name}-{sc.seed}"
+    steps: list[str] = []
+
+    def log(line: str) -> None:
+        stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
+        steps.append(stamp + line)
+        if echo is not None:
+            echo(stamp + line)
+
+    wall0 = time.perf_counter()
+    m = sc.fresh_map()
+    sim = None
+    engine = Engine.instance()
+    # Vet the strategy before anything moves (StrategyError propagates as bad input).
+    info = load_strategy(engine, sc.strategy, sandbox=sandbox)
+    entry_key = f"{sc.entry}/1"
+    if entry_key not in info.entries:
+        from .strategy import StrategyError
+
+        declared = ", ".join(sorted(info.entries)) or "none"
+        raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
+    sim = Simulation(m, sc.start, seed=sc.seed, navlevel=sc.navlevel, gui=gui, events=sc.events)
+    try:
+        nav = _Deadline(sim, sc.time_limit)
+        engine.set_context(map=m, nav=nav, log=log)
+        log(f"scenario {sc.name}: {sc.start} -> {sc.goal} ({sc.goal_node}), strategy {sc.strategy.name}, "
+            f"seed {sc.seed}, {sc.navlevel} navigation level")
+        goal_text = f"{sc.entry}({sc.goal})"
+        outcome = run_entry(
+            engine,
+            goal_text,
+            inference_limit=limits.inferences,
+            wall_limit=limits.wall,
+            sim_time_limit=sc.time_limit,
+            sim_clock=lambda: sim.sim_time,
+        )
+        final_node = sim.query_position()
+        result_outcome, reason = outcome.outcome, outcome.reason
+        if result_outcome == "error" and "time_limit" in (reason or ""):
+            result_outcome = "timeout"
+        if result_outcome == "success" and final_node != sc.goal_node:
+            result_outcome = "failure"
+            reason = f"the strategy succeeded but the robot is in {final_node}, not in {sc.goal_node}"
+        counters = engine.context.counters
+        record = sim.record()
+        result = {
+            "scenario": sc.name,
+            "strategy": sc.strategy.name,
+            "seed": sc.seed,
+            "outcome": result_outcome,
+            "reason": reason or "",
+            "goal": sc.goal,
+            "goal_node": sc.goal_node,
+            "final_node": final_node,
+            "sim_time": round(sim.sim_time, 3),
+            "wall_time": round(time.perf_counter() - wall0, 3),
+            "distance": round(sim.distance, 3),
+            "replans": max(0, counters.get("planner_calls", 0) - 1),
+            "navigations": counters.get("navigations", 0),
+            "failures": [
+                {"kind": f["kind"], "at": round(f["at"], 3), "arc": list(f.get("arc") or [])}
+                for f in record.get("failures", [])
+            ],
+            "history": list(sim.query_navigation_history()),
+            "navlevel": sc.navlevel,
+            "planned_paths": [list(p) for p in counters.get("planned_paths", [])],
+        }
+        log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
+            + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "
+            f"{result['navigations']} navigations, {result['replans']} replans")
+        trace_text = display.text_tree(outcome.trace)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "result.json").write_text(json.dumps(result, indent=2) + "\n")
+        (out / "trace.txt").write_text(trace_text + "\n")
+        (out / "trace.dot").write_text(display.dot(outcome.trace) + "\n")
+        (out / "steps.txt").write_text("\n".join(steps) + "\n")
+        if pictures:
+            from . import pictures as pics
+
+            pics.trajectory_png(
+                out / "trajectory.png", m, record, sim.trajectory, result["planned_paths"],
+                title=f"{sc.name}, {sc.strategy.name}, seed {sc.seed}: {result_outcome}",
+            )
+            if animate:
+                pics.run_gif(out / "run.gif", m, record, sim.frames(every=0.5))
+        result["trace_text"] = trace_text
+        result["out_dir"] = str(out)
+        return result
+    finally:
+        engine.set_context(map=None, nav=None, log=None)
+        sim.close()

@@ -1,0 +1,317 @@
+"""Scenario files: a map, a start, a goal, a strategy, a seed and the disturbances.
+
+A scenario is a YAML mapping (format in the README, section "Scenario files")::
+
+    name: irst_printer
+    map: maps/irst.yaml            # relative to the scenario file
+    start: reception
+    goal: printer_ux               # a node, or an object located in a node
+    strategy: reactive.pl          # no directory (or strategies/...): a shipped strategy
+    entry: navigate_to             # called as navigate_to(Goal)
+    seed: 7
+    time_limit: 600                # simulated seconds
+    navlevel: smart                # or dumb
+    events:
+      - {at: 0, fixed_obstacle: {arc: [x_wc, west_n1], where: 0.3}}
+      - {at: 40, crowd: {node: central, people: 6, duration: 90}}
+      - {at: 25, emergency_stop: {duration: 5}}
+      - {landmark_miss: {node: x_ec, probability: 1.0, times: 1}}
+
+Every mistake is a :class:`ScenarioError` whose one-line message names the file
+and the key (``scenarios/x.yaml: events[2].crowd.node: unknown node 'centrl'``).
+
+Strategy paths: a bare file name, or one under ``strategies/``, names a strategy
+shipped with tacnav (``strategies/reactive.pl``); any other path is relative to
+the scenario file (absolute paths are taken as they are).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from planning.errors import MapError, TacnavError
+from planning.map import TopoMap, load_map
+
+__all__ = [
+    "ScenarioError",
+    "Scenario",
+    "load_scenario",
+    "scenario_from_dict",
+    "resolve_strategy",
+    "SHIPPED_STRATEGIES",
+    "EVENT_KINDS",
+]
+
+SHIPPED_STRATEGIES = Path(__file__).resolve().parent.parent / "strategies"
+_IDENT = re.compile(r"^[a-z][a-zA-Z0-9_]*$")
+_KEYS = {
+    "name", "description", "map", "start", "goal", "strategy", "entry",
+    "seed", "time_limit", "navlevel", "events",
+}
+#: event kind -> (required keys, optional keys)
+EVENT_KINDS = {
+    "fixed_obstacle": (set(), {"arc", "where", "point", "size", "height"}),
+    "crowd": ({"node", "people", "duration"}, set()),
+    "emergency_stop": ({"duration"}, set()),
+    "landmark_miss": ({"node"}, {"probability", "times"}),
+}
+NAVLEVELS = ("smart", "dumb")
+
+
+class ScenarioError(TacnavError):
+    """A scenario file is malformed; the message names the file and the key."""
+
+    kind = "scenario"
+
+
+@dataclass
+class Scenario:
+    """A validated scenario. ``map`` is loaded afresh by :meth:`fresh_map` for every run."""
+
+    name: str
+    path: Path | None
+    map_path: Path
+    map: TopoMap
+    start: str
+    goal: str
+    goal_node: str
+    strategy: Path
+    entry: str
+    seed: int
+    time_limit: float
+    navlevel: str
+    events: list = field(default_factory=list)
+    description: str = ""
+    raw: dict = field(default_factory=dict)
+
+    def fresh_map(self) -> TopoMap:
+        """A new copy of the map, as loaded from its file (runs change their map)."""
+        return load_map(self.map_path)
+
+    def with_overrides(self, *, strategy=None, seed=None) -> "Scenario":
+        """The same scenario with another strategy file or seed."""
+        sc = self
+        if strategy is not None:
+            sc = replace(sc, strategy=resolve_strategy(strategy, Path.cwd(), source="--strategy"))
+        if seed is not None:
+            sc = replace(sc, seed=int(seed))
+        return sc
+
+
+def resolve_strategy(value: str, base_dir: Path, *, source: str) -> Path:
+    """Find a strategy file: shipped ones by bare name (or ``strategies/NAME``), others relative to ``base_dir``."""
+    p = Path(value)
+    candidates = []
+    if p.is_absolute():
+        candidates.append(p)
+    else:
+        if len(p.parts) == 1 or (len(p.parts) == 2 and p.parts[0] == "strategies"):
+            candidates.append(SHIPPED_STRATEGIES / p.name)
+        candidates.append(base_dir / p)
+    for c in candidates:
+        if c.is_file():
+            return c.resolve()
+    shipped = ", ".join(sorted(f.name for f in SHIPPED_STRATEGIES.glob("*.pl")))
+    raise ScenarioError(f"{source}: strategy file {value!r} not found (shipped strategies: {shipped})")
+
+
+def load_scenario(path) -> Scenario:
+    """Load and validate a scenario file (see the module docstring)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read scenario file ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f"{mark.line + 1}:" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ScenarioError(f"{path}:{line} YAML does not parse: {problem}") from None
+    return scenario_from_dict(data, source=str(path), base_dir=path.parent, path=path)
+
+
+def _num(src, key, value, *, positive=False, nonneg=False, integer=False):
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if integer:
+        ok = ok and float(value).is_integer()
+    if not ok:
+        what = "an integer" if integer else "a number"
+        raise ScenarioError(f"{src}: {key}: must be {what}, not {value!r}")
+    if positive and value <= 0:
+        raise ScenarioError(f"{src}: {key}: must be positive, not {value!r}")
+    if nonneg and value < 0:
+        raise ScenarioError(f"{src}: {key}: must not be negative, not {value!r}")
+    return int(value) if integer else float(value)
+
+
+def _node(src, key, m: TopoMap, value):
+    if not isinstance(value, str) or value not in m.graph:
+        known = ", ".join(sorted(m.graph.nodes)[:8])
+        raise ScenarioError(f"{src}: {key}: unknown node {value!r} (known: {known}, ...)")
+    return value
+
+
+def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", path=None) -> Scenario:
+    """Build and validate a scenario from its parsed YAML (families build variants with this)."""
+    src = source
+    base_dir = Path(base_dir)
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{src}: a scenario is a mapping (name, map, start, goal, strategy, ...)")
+    for key in data:
+        if key not in _KEYS:
+            raise ScenarioError(f"{src}: unknown key {key!r} (known: {', '.join(sorted(_KEYS))})")
+    for key in ("map", "start", "goal"):
+        if key not in data:
+            raise ScenarioError(f"{src}: missing key {key!r}")
+    name = data.get("name", Path(src).stem)
+    if not isinstance(name, str) or not _IDENT.match(name):
+        raise ScenarioError(f"{src}: name: {name!r} is not an identifier")
+    if not isinstance(data["map"], str):
+        raise ScenarioError(f"{src}: map: must be a file path, not {data['map']!r}")
+    map_path = (base_dir / data["map"]).resolve()
+    if not map_path.is_file():
+        raise ScenarioError(f"{src}: map: file {data['map']!r} not found (relative to {base_dir})")
+    try:
+        m = load_map(map_path)
+    except MapError as exc:
+        raise ScenarioError(f"{src}: map: {exc}") from None
+    start = _node(src, "start", m, data["start"])
+    goal = data["goal"]
+    if isinstance(goal, str) and goal in m.graph:
+        goal_node = goal
+    elif isinstance(goal, str) and goal in m.objects:
+        goal_node = m.objects[goal]
+    else:
+        raise ScenarioError(f"{src}: goal: {goal!r} is neither a node nor an object of map {m.name}")
+    strategy = resolve_strategy(str(data.get("strategy", "reactive.pl")), base_dir, source=f"{src}: strategy")
+    entry = data.get("entry", "navigate_to")
+    if not isinstance(entry, str) or not _IDENT.match(entry):
+        raise ScenarioError(f"{src}: entry: {entry!r} is not a predicate name")
+    seed = _num(src, "seed", data.get("seed", 0), nonneg=True, integer=True)
+    time_limit = _num(src, "time_limit", data.get("time_limit", 600), positive=True)
+    navlevel = data.get("navlevel", "smart")
+    if navlevel not in NAVLEVELS:
+        raise ScenarioError(f"{src}: navlevel: {navlevel!r} is not one of {', '.join(NAVLEVELS)}")
+    events = _events(src, m, data.get("events") or [], time_limit)
+    return Scenario(
+        name=name,
+        path=Path(path) if path else None,
+        map_path=map_path,
+        map=m,
+        start=start,
+        goal=goal,
+        goal_node=goal_node,
+        strategy=strategy,
+        entry=entry,
+        seed=seed,
+        time_limit=time_limit,
+        navlevel=navlevel,
+        events=events,
+        description=str(data.get("description", "")),
+        raw=data,
+    )
+
+
+def _events(src, m: TopoMap, items, time_limit):
+    from navlevel import events as ev  # the navigation level's event types
+
+    if not isinstance(items, list):
+        raise ScenarioError(f"{src}: events: must be a list")
+    out = []
+    for i, item in enumerate(items):
+        key = f"events[{i}]"
+        if not isinstance(item, dict):
+            raise ScenarioError(f"{src}: {key}: must be a mapping like {{at: 0, crowd: {{...}}}}")
+        kinds = [k for k in item if k != "at"]
+        if len(kinds) != 1 or kinds[0] not in EVENT_KINDS:
+            raise ScenarioError(
+                f"{src}: {key}: needs exactly one event kind (known: {', '.join(EVENT_KINDS)}), got {kinds}"
+            )
+        kind = kinds[0]
+        spec = item[kind]
+        key = f"{key}.{kind}"
+        if not isinstance(spec, dict):
+            raise ScenarioError(f"{src}: {key}: must be a mapping")
+        required, optional = EVENT_KINDS[kind]
+        for k in spec:
+            if k not in required | optional:
+                raise ScenarioError(f"{src}: {key}: unknown key {k!r} (known: {', '.join(sorted(required | optional))})")
+        for k in required:
+            if k not in spec:
+                raise ScenarioError(f"{src}: {key}: missing key {k!r}")
+        if kind == "landmark_miss":
+            if "at" in item:
+                raise ScenarioError(f"{src}: events[{i}].at: a landmark_miss holds for the whole run; it has no time")
+            at = 0.0
+        else:
+            at = _num(src, f"events[{i}].at", item.get("at", 0), nonneg=True)
+            if at >= time_limit:
+                raise ScenarioError(f"{src}: events[{i}].at: {at:g} s is outside the time limit ({time_limit:g} s)")
+        out.append(_event(src, key, m, kind, at, spec, ev))
+    return out
+
+
+def _event(src, key, m, kind, at, spec, ev):
+    if kind == "fixed_obstacle":
+        has_arc, has_point = "arc" in spec, "point" in spec
+        if has_arc == has_point:
+            raise ScenarioError(f"{src}: {key}: give either arc: [a, b] or point: [x, y]")
+        kw = {"at": at}
+        if has_arc:
+            arc = spec["arc"]
+            if not (isinstance(arc, list) and len(arc) == 2):
+                raise ScenarioError(f"{src}: {key}.arc: must be [a, b], not {arc!r}")
+            a = _node(src, f"{key}.arc", m, arc[0])
+            b = _node(src, f"{key}.arc", m, arc[1])
+            if not m.graph.has_edge(a, b):
+                raise ScenarioError(f"{src}: {key}.arc: no arc between {a!r} and {b!r}")
+            where = _num(src, f"{key}.where", spec.get("where", 0.5))
+            if not 0.0 <= where <= 1.0:
+                raise ScenarioError(f"{src}: {key}.where: must be between 0 and 1, not {where:g}")
+            kw.update(arc=(a, b), where=where)
+        else:
+            pt = spec["point"]
+            if not (isinstance(pt, list) and len(pt) == 2):
+                raise ScenarioError(f"{src}: {key}.point: must be [x, y], not {pt!r}")
+            kw["point"] = (_num(src, f"{key}.point", pt[0]), _num(src, f"{key}.point", pt[1]))
+        if "size" in spec:
+            size = spec["size"]
+            if not (isinstance(size, list) and len(size) == 2):
+                raise ScenarioError(f"{src}: {key}.size: must be [dx, dy], not {size!r}")
+            kw["size"] = tuple(_num(src, f"{key}.size", s, positive=True) for s in size)
+        if "height" in spec:
+            kw["height"] = _num(src, f"{key}.height", spec["height"], positive=True)
+        cls = ev.FixedObstacle
+    elif kind == "crowd":
+        kw = dict(
+            at=at,
+            node=_node(src, f"{key}.node", m, spec["node"]),
+            people=_num(src, f"{key}.people", spec["people"], positive=True, integer=True),
+            duration=_num(src, f"{key}.duration", spec["duration"], positive=True),
+        )
+        cls = ev.Crowd
+    elif kind == "emergency_stop":
+        kw = dict(at=at, duration=_num(src, f"{key}.duration", spec["duration"], positive=True))
+        cls = ev.EmergencyStop
+    else:  # landmark_miss
+        node = _node(src, f"{key}.node", m, spec["node"])
+        prob = _num(src, f"{key}.probability", spec.get("probability", 1.0))
+        if not 0.0 <= prob <= 1.0:
+            raise ScenarioError(f"{src}: {key}.probability: must be between 0 and 1, not {prob:g}")
+        times = spec.get("times")
+        if times is not None:
+            times = _num(src, f"{key}.times", times, positive=True, integer=True)
+        kw = dict(node=node, probability=prob, times=times)
+        cls = ev.LandmarkMiss
+    try:
+        return cls(**kw)
+    except (ValueError, TypeError) as exc:
+        raise ScenarioError(f"{src}: {key}: {exc}") from None

@@ -1,0 +1,693 @@
+"""Pictures of a run: the map from above, ``trajectory.png`` and the ``--animate`` ``run.gif``.
+
+Pure functions over the navigation level's record (see ``navlevel``'s
+``Simulation.record()`` and ``Simulation.frames()``); nothing here runs a
+simulation or changes the map. Drawing uses matplotlib's object API with the
+Agg canvas (no pyplot, no global figure state, no display needed); the GIF is
+written with Pillow.
+
+The record is a mapping with the keys (every one optional)::
+
+    walls          [(xmin, ymin, xmax, ymax), ...]   wall boxes seen from above
+    obstacles      [{"rect": (xmin, ymin, xmax, ymax), "at": t, "height": h}, ...]
+    people         {pid: [(t, x, y), ...]}           tracks of the crowds' people
+    person_radius  r (metres)
+    robot_radius   r (metres)
+    failures       [{"kind": k, "at": t, "x": x, "y": y, "arc": [a, b]}, ...]
+
+A trajectory is a list of ``(t, x, y, yaw)``; an animation frame is a mapping
+``{"t": t, "robot": (x, y, yaw), "people": [(x, y), ...], "obstacles": [rect, ...]}``.
+
+Examples
+--------
+>>> from planning import load_map
+>>> from matplotlib.figure import Figure
+>>> m = load_map("scenarios/maps/irst.yaml")
+>>> ax = Figure().add_subplot()
+>>> artists = draw_map(ax, m)
+>>> sorted(artists)
+['doors', 'labels', 'nodes', 'walls']
+>>> len(artists["nodes"]), len(artists["doors"])
+(18, 7)
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+from matplotlib import colormaps, patheffects
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection
+from matplotlib.colors import Normalize, to_rgb
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Rectangle
+
+from planning.map import TopoMap, rect
+
+__all__ = [
+    "NODE_COLOURS",
+    "WALL_COLOUR",
+    "DOOR_COLOUR",
+    "OBSTACLE_COLOUR",
+    "PEOPLE_COLOUR",
+    "ROBOT_COLOUR",
+    "TIME_CMAP",
+    "FAILURE_STYLES",
+    "PNG_SIZE",
+    "GIF_SIZE",
+    "draw_map",
+    "map_figure",
+    "map_png",
+    "plan_polyline",
+    "trajectory_figure",
+    "trajectory_png",
+    "frame_images",
+    "run_gif",
+]
+
+#: Light fills of the node rectangles, by node type.
+NODE_COLOURS = {
+    "corridor": "#dbe6f4",
+    "open_space": "#dff0da",
+    "room": "#f5ead3",
+    "cross": "#e9dcf2",
+}
+WALL_COLOUR = "#3c3c3c"
+DOOR_COLOUR = "#a0522d"
+OBSTACLE_COLOUR = "#111111"
+PEOPLE_COLOUR = "#e377c2"
+ROBOT_COLOUR = "#1f4fd6"
+#: The colour map of the trajectory's time; nothing else in the pictures uses it.
+TIME_CMAP = "viridis"
+#: Marker and colour of a failure, by kind; unknown kinds get ``"other"``.
+FAILURE_STYLES = {
+    "obstacle": ("X", "#e41a1c"),
+    "bumper": ("s", "#ff7f00"),
+    "emergency_stop": ("P", "#984ea3"),
+    "lost": ("D", "#a65628"),
+    "crowding": ("o", "#f781bf"),
+    "other": ("*", "#e41a1c"),
+}
+#: Size in pixels of ``trajectory.png`` and of one ``run.gif`` frame.
+PNG_SIZE = (1200, 900)
+GIF_SIZE = (320, 240)
+
+_PLAN_COLOURS = ("#d62728", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22")
+_PLAN_DASHES = ((0, (7, 3)), (0, (2, 2)), (0, (9, 3, 2, 3)), (0, (4, 4)), (0, (1, 3)), (0, (12, 4)))
+#: Diagonal shift (metres) of plan i, so that plans sharing arcs stay visible side by side.
+_PLAN_SHIFTS = (0.3, -0.3, 0.6, -0.6, 0.0, 0.9, -0.9)
+_DPI = 100
+#: The map axes' box (figure fraction) before it is fitted to the map's aspect.
+_MAP_BOX = (0.06, 0.06, 0.62, 0.88)
+
+# z-order of the layers, bottom to top
+_Z_NODES, _Z_WALLS, _Z_DOORS, _Z_PEOPLE, _Z_OBSTACLES, _Z_PLANS = 1, 2, 3, 4, 5, 6
+_Z_LABELS, _Z_TRAJ, _Z_MARKS, _Z_FAIL = 7, 8, 9, 10
+
+
+# -- input guards -----------------------------------------------------------------
+
+
+def _rect4(value, where: str) -> tuple[float, float, float, float]:
+    try:
+        x0, y0, x1, y1 = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: a box is (xmin, ymin, xmax, ymax), not {value!r}") from None
+    if not (x0 <= x1 and y0 <= y1) or not all(map(math.isfinite, (x0, y0, x1, y1))):
+        raise ValueError(f"{where}: box {value!r} needs finite xmin <= xmax and ymin <= ymax")
+    return x0, y0, x1, y1
+
+
+def _walls(record: Mapping, key: str = "walls") -> list[tuple[float, float, float, float]]:
+    return [_rect4(w, f"record[{key!r}][{i}]") for i, w in enumerate(record.get(key) or ())]
+
+
+def _obstacles(record: Mapping) -> list[dict]:
+    out = []
+    for i, ob in enumerate(record.get("obstacles") or ()):
+        if not isinstance(ob, Mapping) or "rect" not in ob:
+            raise ValueError(f"record['obstacles'][{i}]: an obstacle is a mapping with a 'rect', not {ob!r}")
+        out.append(
+            {
+                "rect": _rect4(ob["rect"], f"record['obstacles'][{i}]['rect']"),
+                "at": float(ob.get("at", 0.0)),
+                "height": None if ob.get("height") is None else float(ob["height"]),
+            }
+        )
+    return out
+
+
+def _people(record: Mapping) -> dict[Any, np.ndarray]:
+    tracks = record.get("people") or {}
+    if not isinstance(tracks, Mapping):
+        raise ValueError(f"record['people']: a mapping of person id to [(t, x, y), ...], not {type(tracks).__name__}")
+    out = {}
+    for pid, track in tracks.items():
+        arr = np.asarray(track, dtype=float) if len(track) else np.zeros((0, 3))
+        if arr.ndim != 2 or arr.shape[1] != 3:
+            raise ValueError(f"record['people'][{pid!r}]: a track is a list of (t, x, y)")
+        out[pid] = arr
+    return out
+
+
+def _failures(record: Mapping) -> list[dict]:
+    out = []
+    for i, f in enumerate(record.get("failures") or ()):
+        try:
+            out.append({"kind": str(f["kind"]), "at": float(f["at"]), "x": float(f["x"]), "y": float(f["y"])})
+        except (KeyError, TypeError, ValueError):
+            raise ValueError(
+                f"record['failures'][{i}]: a failure has kind, at, x and y, not {f!r}"
+            ) from None
+    return out
+
+
+def _trajectory(trajectory: Sequence) -> np.ndarray:
+    if trajectory is None or len(trajectory) == 0:
+        return np.zeros((0, 4))
+    arr = np.asarray(trajectory, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 4:
+        raise ValueError(f"trajectory: a list of (t, x, y, yaw), not an array of shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        bad = int(np.argwhere(~np.isfinite(arr))[0][0])
+        raise ValueError(f"trajectory[{bad}]: {tuple(arr[bad])} is not finite")
+    return arr
+
+
+def _frames(frames: Sequence[Mapping]) -> list[dict]:
+    out = []
+    for i, fr in enumerate(frames):
+        try:
+            t = float(fr["t"])
+            x, y, yaw = (float(v) for v in fr["robot"])
+        except (KeyError, TypeError, ValueError):
+            raise ValueError(f"frames[{i}]: a frame has 't' and 'robot': (x, y, yaw), not {fr!r}") from None
+        people = [(float(px), float(py)) for px, py in (fr.get("people") or ())]
+        obstacles = [_rect4(r, f"frames[{i}]['obstacles']") for r in (fr.get("obstacles") or ())]
+        out.append({"t": t, "robot": (x, y, yaw), "people": people, "obstacles": obstacles})
+    return out
+
+
+# -- the map ----------------------------------------------------------------------
+
+
+def _bounds(m: TopoMap, *extra: Iterable[tuple[float, float, float, float]]):
+    boxes = [rect(a) for _, a in m.graph.nodes(data=True)]
+    for group in extra:
+        boxes.extend(group)
+    arr = np.asarray(boxes, dtype=float)
+    return arr[:, 0].min(), arr[:, 1].min(), arr[:, 2].max(), arr[:, 3].max()
+
+
+def _set_view(ax, box, margin=1.0):
+    x0, y0, x1, y1 = box
+    ax.set_xlim(x0 - margin, x1 + margin)
+    ax.set_ylim(y0 - margin, y1 + margin)
+    ax.set_aspect("equal", adjustable="box")
+
+
+def _label_spot(attrs, fontsize):
+    """Where a node's label goes: off the centre lines the robot and the plans follow.
+
+    Returns (x, y, ha, va, rotation, fontsize). A cross is labelled in its
+    top-left corner; a tall narrow area upright in its left part; any other
+    area in its upper part.
+    """
+    x0, y0, x1, y1 = rect(attrs)
+    dx, dy = attrs["size"]
+    if attrs["type"] == "cross":
+        pad = 0.04 * min(dx, dy)
+        return x0 + pad, y1 - pad, "left", "top", 0, fontsize - 1
+    if dy > 1.5 * dx:
+        return attrs["x"] - 0.3 * dx, attrs["y"], "center", "center", 90, fontsize
+    return attrs["x"], attrs["y"] + 0.3 * dy, "center", "center", 0, fontsize
+
+
+def draw_map(
+    ax,
+    m: TopoMap,
+    walls: Sequence | None = None,
+    *,
+    labels: bool = True,
+    fontsize: float = 7.0,
+    door_width: float = 4.0,
+) -> dict[str, list]:
+    """Draw the map seen from above on a matplotlib axes.
+
+    Every node's rectangle, filled lightly by its type (:data:`NODE_COLOURS`)
+    and labelled with its id, off the area's centre lines (upright in tall
+    narrow areas, in the top-left corner of a cross); every door
+    as a thick mark of :data:`DOOR_COLOUR` on the boundary, its width the
+    door's; the wall boxes, when given, in :data:`WALL_COLOUR`. The view is
+    fitted to the map and the walls, with equal axes.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    m : TopoMap
+    walls : sequence of (xmin, ymin, xmax, ymax), optional
+        Wall boxes, as the navigation level's ``record()["walls"]``.
+    labels : bool
+        Write the node ids.
+    fontsize : float
+        Size of the node labels, in points.
+    door_width : float
+        Line width of the door marks, in points.
+
+    Returns
+    -------
+    dict
+        The artists drawn, by layer: ``nodes``, ``labels``, ``doors``, ``walls``.
+    """
+    wall_boxes = [_rect4(w, f"walls[{i}]") for i, w in enumerate(walls or ())]
+    out: dict[str, list] = {"nodes": [], "labels": [], "doors": [], "walls": []}
+    for nid in sorted(m.graph.nodes):
+        attrs = m.graph.nodes[nid]
+        x0, y0, x1, y1 = rect(attrs)
+        patch = Rectangle(
+            (x0, y0), x1 - x0, y1 - y0,
+            facecolor=NODE_COLOURS[attrs["type"]], edgecolor="#9a9a9a", linewidth=0.6, zorder=_Z_NODES,
+        )
+        ax.add_patch(patch)
+        out["nodes"].append(patch)
+        if labels:
+            x, y, ha, va, rotation, size = _label_spot(attrs, fontsize)
+            txt = ax.text(
+                x, y, nid, fontsize=size, ha=ha, va=va, rotation=rotation, color="#303030", zorder=_Z_LABELS,
+                path_effects=[patheffects.withStroke(linewidth=2, foreground="white", alpha=0.8)],
+            )
+            out["labels"].append(txt)
+    for a, b, e in sorted(m.graph.edges(data=True), key=lambda abe: tuple(sorted(abe[:2]))):
+        if e["type"] != "door":
+            continue
+        (px0, py0), (px1, py1) = e["passage"]
+        line = Line2D(
+            [px0, px1], [py0, py1], color=DOOR_COLOUR, linewidth=door_width,
+            solid_capstyle="butt", zorder=_Z_DOORS,
+        )
+        ax.add_line(line)
+        out["doors"].append(line)
+    for x0, y0, x1, y1 in wall_boxes:
+        patch = Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=WALL_COLOUR, edgecolor="none", zorder=_Z_WALLS)
+        ax.add_patch(patch)
+        out["walls"].append(patch)
+    _set_view(ax, _bounds(m, wall_boxes))
+    return out
+
+
+def _map_legend_handles() -> list:
+    handles = [Patch(facecolor=c, edgecolor="#9a9a9a", label=t.replace("_", " ")) for t, c in NODE_COLOURS.items()]
+    handles.append(Line2D([], [], color=DOOR_COLOUR, linewidth=4, solid_capstyle="butt", label="door"))
+    return handles
+
+
+def _new_figure(size_px: tuple[int, int]) -> Figure:
+    w, h = size_px
+    fig = Figure(figsize=(w / _DPI, h / _DPI), dpi=_DPI)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _fit_left(ax) -> float:
+    """Shrink the axes box to the map's aspect, against the left edge; return its right edge (figure fraction)."""
+    ax.apply_aspect()
+    pos = ax.get_position()
+    ax.set_position((_MAP_BOX[0], pos.y0, pos.width, pos.height))
+    return _MAP_BOX[0] + pos.width
+
+
+def _save_png(fig: Figure, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=_DPI, format="png")
+    return path
+
+
+def map_figure(m: TopoMap, walls: Sequence | None = None, *, title: str | None = None) -> Figure:
+    """A 1200x900 figure of the map alone (:func:`draw_map` plus a legend of the node types).
+
+    The map axes is ``fig.axes[0]``.
+    """
+    fig = _new_figure(PNG_SIZE)
+    ax = fig.add_axes(_MAP_BOX)
+    draw_map(ax, m, walls, fontsize=8)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title if title is not None else f"map {m.name}")
+    right = _fit_left(ax)
+    handles = _map_legend_handles()
+    if walls:
+        handles.append(Patch(facecolor=WALL_COLOUR, label="wall"))
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(right + 0.02, ax.get_position().y1), fontsize=9)
+    return fig
+
+
+def map_png(path, m: TopoMap, walls: Sequence | None = None, *, title: str | None = None) -> Path:
+    """Write :func:`map_figure` as a PNG file and return its path."""
+    return _save_png(map_figure(m, walls, title=title), path)
+
+
+# -- trajectory.png -----------------------------------------------------------------
+
+
+def plan_polyline(m: TopoMap, path: Sequence[str]) -> np.ndarray:
+    """The points a planned path is drawn through: baricenters joined by the passages' midpoints.
+
+    Raises :class:`planning.errors.UnknownNode` or :class:`planning.errors.UnknownArc`
+    for a node or a step the map does not have.
+
+    >>> from planning import load_map
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> plan_polyline(m, ["west_n2", "printer_room"]).tolist()
+    [[0.0, 21.0], [-1.0, 22.0], [-3.0, 22.0]]
+    """
+    pts = []
+    prev = None
+    for node in path:
+        attrs = m.check_node(node)
+        if prev is not None:
+            (x0, y0), (x1, y1) = m.check_arc(prev, node)["passage"]
+            pts.append(((x0 + x1) / 2, (y0 + y1) / 2))
+        pts.append((attrs["x"], attrs["y"]))
+        prev = node
+    return np.asarray(pts, dtype=float).reshape(-1, 2)
+
+
+def trajectory_figure(
+    m: TopoMap,
+    record: Mapping,
+    trajectory: Sequence,
+    planned_paths: Sequence[Sequence[str]] = (),
+    title: str | None = None,
+) -> Figure:
+    """The run seen from above, as a 1200x900 matplotlib figure (see :func:`trajectory_png`).
+
+    The map axes is ``fig.axes[0]``, the time colour bar ``fig.axes[1]``; draw
+    the figure (``fig.canvas.draw()``) before reading ``fig.axes[0].transData``.
+    """
+    walls = _walls(record)
+    obstacles = _obstacles(record)
+    people = _people(record)
+    failures = _failures(record)
+    traj = _trajectory(trajectory)
+    plans = [plan_polyline(m, p) for p in planned_paths or ()]
+
+    fig = _new_figure(PNG_SIZE)
+    ax = fig.add_axes(_MAP_BOX)
+    draw_map(ax, m, walls)
+    handles = _map_legend_handles()
+    if walls:
+        handles.append(Patch(facecolor=WALL_COLOUR, label="wall"))
+
+    # crowds: faint tracks of every person
+    for i, (pid, track) in enumerate(sorted(people.items(), key=lambda kv: str(kv[0]))):
+        if len(track):
+            ax.plot(track[:, 1], track[:, 2], color=PEOPLE_COLOUR, alpha=0.35, linewidth=1.0, zorder=_Z_PEOPLE)
+    if any(len(t) for t in people.values()):
+        handles.append(Line2D([], [], color=PEOPLE_COLOUR, alpha=0.6, linewidth=1.5, label="people (tracks)"))
+
+    # obstacles: filled boxes, hatched when below the sonar plane
+    for ob in obstacles:
+        x0, y0, x1, y1 = ob["rect"]
+        low = ob["height"] is not None and ob["height"] < 0.3
+        ax.add_patch(
+            Rectangle(
+                (x0, y0), x1 - x0, y1 - y0, facecolor="white" if low else OBSTACLE_COLOUR,
+                edgecolor=OBSTACLE_COLOUR, hatch="////" if low else None, linewidth=1.0, zorder=_Z_OBSTACLES,
+            )
+        )
+    if obstacles:
+        handles.append(Patch(facecolor=OBSTACLE_COLOUR, label="obstacle"))
+        if any(ob["height"] is not None and ob["height"] < 0.3 for ob in obstacles):
+            handles.append(Patch(facecolor="white", edgecolor=OBSTACLE_COLOUR, hatch="////", label="low obstacle"))
+
+    # planned paths, each shifted a little and dashed in its own way
+    for i, pts in enumerate(plans):
+        s = _PLAN_SHIFTS[i % len(_PLAN_SHIFTS)]
+        path = planned_paths[i]
+        (line,) = ax.plot(
+            pts[:, 0] + s, pts[:, 1] + s, color=_PLAN_COLOURS[i % len(_PLAN_COLOURS)],
+            linestyle=_PLAN_DASHES[i % len(_PLAN_DASHES)], linewidth=1.6, alpha=0.9, zorder=_Z_PLANS,
+            label=f"plan {i + 1}: {path[0]} \u2192 {path[-1]}",
+        )
+        ax.plot(pts[-1, 0] + s, pts[-1, 1] + s, marker=">", color=line.get_color(), markersize=5, zorder=_Z_PLANS)
+        handles.append(line)
+
+    # the actual trajectory, coloured by time
+    cmap = colormaps[TIME_CMAP]
+    if len(traj):
+        t0, t1 = float(traj[0, 0]), float(traj[-1, 0])
+    else:
+        t0, t1 = 0.0, 1.0
+    norm = Normalize(t0, t1 if t1 > t0 else t0 + 1.0)
+    lc = LineCollection([], cmap=cmap, norm=norm, linewidths=2.5, zorder=_Z_TRAJ, capstyle="round")
+    if len(traj) >= 2:
+        segs = np.stack([traj[:-1, 1:3], traj[1:, 1:3]], axis=1)
+        lc.set_segments(segs)
+        lc.set_array((traj[:-1, 0] + traj[1:, 0]) / 2)
+    else:
+        lc.set_array(np.zeros(0))
+    ax.add_collection(lc)
+    if len(traj):
+        ax.plot(traj[0, 1], traj[0, 2], marker="o", markersize=8, markerfacecolor="white",
+                markeredgecolor="black", zorder=_Z_MARKS, linestyle="none")
+        ax.plot(traj[-1, 1], traj[-1, 2], marker="s", markersize=8, markerfacecolor="black",
+                markeredgecolor="white", zorder=_Z_MARKS, linestyle="none")
+        handles.append(Line2D([], [], color=cmap(0.6), linewidth=2.5, label="trajectory (colour: time)"))
+        handles.append(Line2D([], [], marker="o", markerfacecolor="white", markeredgecolor="black",
+                              linestyle="none", markersize=8, label="start"))
+        handles.append(Line2D([], [], marker="s", markerfacecolor="black", markeredgecolor="white",
+                              linestyle="none", markersize=8, label="end"))
+
+    # failures
+    seen_kinds = []
+    for f in failures:
+        kind = f["kind"] if f["kind"] in FAILURE_STYLES else "other"
+        marker, colour = FAILURE_STYLES[kind]
+        ax.plot(f["x"], f["y"], marker=marker, markersize=12, markerfacecolor=colour,
+                markeredgecolor="black", markeredgewidth=0.8, linestyle="none", zorder=_Z_FAIL)
+        ax.annotate(
+            f"{f['kind']} t={f['at']:.0f}s", (f["x"], f["y"]), xytext=(8, 6), textcoords="offset points",
+            fontsize=8, color="black", zorder=_Z_FAIL,
+            bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "edgecolor": colour, "alpha": 0.85},
+        )
+        if f["kind"] not in seen_kinds:
+            seen_kinds.append(f["kind"])
+            handles.append(Line2D([], [], marker=marker, markerfacecolor=colour, markeredgecolor="black",
+                                  linestyle="none", markersize=10, label=f"failure: {f['kind']}"))
+
+    _set_view(ax, _bounds(m, walls, [(x, y, x, y) for x, y in traj[:, 1:3]]))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title if title is not None else f"run on map {m.name}")
+    right = _fit_left(ax)
+    cax = fig.add_axes((right + 0.015, ax.get_position().y0, 0.015, ax.get_position().height))
+    cb = fig.colorbar(lc, cax=cax)
+    cb.set_label("simulated time (s)")
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(right + 0.085, ax.get_position().y1),
+               fontsize=9, framealpha=0.95)
+    return fig
+
+
+def trajectory_png(
+    path,
+    m: TopoMap,
+    record: Mapping,
+    trajectory: Sequence,
+    planned_paths: Sequence[Sequence[str]] = (),
+    title: str | None = None,
+) -> Path:
+    """Write ``trajectory.png``: the run seen from above, 1200x900 pixels.
+
+    The map (:func:`draw_map`) with the record's walls; the robot's actual
+    trajectory coloured by time (:data:`TIME_CMAP`, with a colour bar) from a
+    white circle (start) to a black square (end); each planned path as a
+    dashed polyline through baricenters and passages, labelled ``plan 1``,
+    ``plan 2``, ... in the legend (shifted diagonally a little so that plans
+    sharing arcs stay apart); the obstacles (hatched when below the sonar
+    plane); the crowds' people as faint tracks; a marker and a label where each
+    failure happened (:data:`FAILURE_STYLES`).
+
+    Parameters
+    ----------
+    path : str or Path
+        The PNG file to write (its directory is created).
+    m : TopoMap
+    record : mapping
+        The navigation level's ``record()`` (module docstring).
+    trajectory : sequence of (t, x, y, yaw)
+    planned_paths : sequence of node-id lists
+        The paths the strategy planned, in order.
+    title : str, optional
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        A malformed record or trajectory, naming the offending entry.
+    planning.errors.MapError
+        A planned path through a node or an arc the map does not have.
+    """
+    return _save_png(trajectory_figure(m, record, trajectory, planned_paths, title), path)
+
+
+# -- run.gif ------------------------------------------------------------------------
+
+
+def frame_images(
+    m: TopoMap,
+    record: Mapping,
+    frames: Sequence[Mapping],
+    *,
+    size: tuple[int, int] = GIF_SIZE,
+) -> list:
+    """Render animation frames as Pillow RGB images (see :func:`run_gif`).
+
+    The map and the walls are drawn once; each frame restores that background
+    and draws the robot's trail, the robot (a disc with a heading line), the
+    people, the obstacles present, the failures that already happened and
+    the time.
+    """
+    from PIL import Image
+
+    walls = _walls(record)
+    failures = _failures(record)
+    frs = _frames(frames)
+    robot_r = float(record.get("robot_radius") or 0.25)
+    person_r = float(record.get("person_radius") or 0.2)
+
+    fig = _new_figure(size)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.set_axis_off()
+    draw_map(ax, m, walls, labels=False, door_width=1.5)
+    every_pt = [fr["robot"][:2] for fr in frs] + [p for fr in frs for p in fr["people"]]
+    _set_view(ax, _bounds(m, walls, [(x, y, x, y) for x, y in every_pt]), margin=0.5)
+    canvas = fig.canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    # a disc smaller than a few pixels would vanish: enforce a visible minimum
+    px_per_m = abs(ax.transData.transform((1.0, 0.0))[0] - ax.transData.transform((0.0, 0.0))[0])
+    robot_r = max(robot_r, 3.0 / px_per_m)
+    person_r = max(person_r, 2.0 / px_per_m)
+
+    trail = Line2D([], [], color=ROBOT_COLOUR, alpha=0.45, linewidth=1.0, animated=True)
+    robot = Circle((0, 0), robot_r, facecolor=ROBOT_COLOUR, edgecolor="black", linewidth=0.5, animated=True)
+    heading = Line2D([], [], color="black", linewidth=1.2, animated=True)
+    clock = ax.text(0.01, 0.99, "", transform=ax.transAxes, ha="left", va="top", fontsize=7,
+                    animated=True, bbox={"boxstyle": "square,pad=0.15", "facecolor": "white", "edgecolor": "none"})
+    for art in (trail, heading):
+        ax.add_line(art)
+    ax.add_patch(robot)
+    images = []
+    xs, ys = [], []
+    for fr in frs:
+        canvas.restore_region(background)
+        x, y, yaw = fr["robot"]
+        xs.append(x)
+        ys.append(y)
+        for ob in fr["obstacles"]:
+            x0, y0, x1, y1 = ob
+            patch = Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=OBSTACLE_COLOUR, animated=True)
+            ax.add_patch(patch)
+            ax.draw_artist(patch)
+            patch.remove()
+        for f in failures:
+            if f["at"] <= fr["t"]:
+                marker, colour = FAILURE_STYLES.get(f["kind"], FAILURE_STYLES["other"])
+                (mk,) = ax.plot(f["x"], f["y"], marker=marker, markersize=5, markerfacecolor=colour,
+                                markeredgecolor="black", markeredgewidth=0.4, animated=True)
+                ax.draw_artist(mk)
+                mk.remove()
+        trail.set_data(xs, ys)
+        ax.draw_artist(trail)
+        for px, py in fr["people"]:
+            disc = Circle((px, py), person_r, facecolor=PEOPLE_COLOUR, edgecolor="none", animated=True)
+            ax.add_patch(disc)
+            ax.draw_artist(disc)
+            disc.remove()
+        robot.center = (x, y)
+        ax.draw_artist(robot)
+        heading.set_data([x, x + 2.2 * robot_r * math.cos(yaw)], [y, y + 2.2 * robot_r * math.sin(yaw)])
+        ax.draw_artist(heading)
+        clock.set_text(f"t = {fr['t']:.1f} s")
+        ax.draw_artist(clock)
+        buf = np.asarray(canvas.buffer_rgba())
+        images.append(Image.fromarray(buf[:, :, :3].copy(), "RGB"))
+    return images
+
+
+def _palette_image(images):
+    """A palette for every frame: the first frame's colours and the animated artists' colours."""
+    from PIL import Image
+
+    swatch_colours = [ROBOT_COLOUR, PEOPLE_COLOUR, OBSTACLE_COLOUR, "black", "white"]
+    swatch_colours += [c for _, c in FAILURE_STYLES.values()]
+    w, h = images[0].size
+    strip = np.zeros((8, w, 3), dtype=np.uint8)
+    band = max(1, w // len(swatch_colours))
+    for i, c in enumerate(swatch_colours):
+        strip[:, i * band : (i + 1) * band] = (np.asarray(to_rgb(c)) * 255).round().astype(np.uint8)
+    sample = np.concatenate([np.asarray(images[0]), strip, np.asarray(images[-1])], axis=0)
+    return Image.fromarray(sample, "RGB").quantize(colors=255, method=Image.Quantize.MEDIANCUT)
+
+
+def run_gif(
+    path,
+    m: TopoMap,
+    record: Mapping,
+    frames: Sequence[Mapping],
+    fps: float = 10,
+    *,
+    size: tuple[int, int] = GIF_SIZE,
+) -> Path:
+    """Write ``run.gif``: the run seen from above, one GIF frame per animation frame.
+
+    Parameters
+    ----------
+    path : str or Path
+        The GIF file to write (its directory is created).
+    m : TopoMap
+    record : mapping
+        The navigation level's ``record()``: walls, radii, failures.
+    frames : sequence of mappings
+        The navigation level's ``frames()``: ``t``, ``robot`` (x, y, yaw),
+        ``people`` [(x, y)], ``obstacles`` [rect].
+    fps : float
+        Frames per second of the GIF.
+    size : (int, int)
+        Pixels per frame (width, height).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        No frames, a non-positive ``fps``, or a malformed frame (named).
+    """
+    if not frames:
+        raise ValueError("run_gif: no frames to animate")
+    if not fps or fps <= 0:
+        raise ValueError(f"run_gif: fps must be positive, not {fps!r}")
+    from PIL import Image
+
+    images = frame_images(m, record, frames, size=size)
+    palette = _palette_image(images)
+    indexed = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    indexed[0].save(
+        path, format="GIF", save_all=True, append_images=indexed[1:],
+        duration=max(20, int(round(1000 / fps))), loop=0, optimize=False,
+    )
+    return path

@@ -13,10 +13,12 @@ for an open arc), ``passage`` (the opening, a pair of end points), the costs
 ``geometric``, ``navigation``, ``prior_crowding``, ``learned_crowding`` and
 ``crowding`` (prior plus learned: the one planners use), ``accessible`` (the
 current belief), ``failures`` (time-stamped :class:`Failure` records) and
-``overrides`` (explicit ``set_arc_(in)accessible`` calls, also time-stamped).
+``overrides`` (explicit ``set_arc_(in)accessible`` calls, time-stamped
+:class:`Override` records).
 
-Belief revision (:func:`revise_arcs_accessibility`) folds each arc's records in
-time order with this rule table:
+Belief revision (:func:`revise_arcs_accessibility`) folds each arc's records
+(failures and overrides together, ordered by time, then by order of addition)
+up to ``now``, with this rule table:
 
 ==================================  ============================================
 record                              effect on the arc's accessibility
@@ -24,24 +26,33 @@ record                              effect on the arc's accessibility
 ``fixed_obstacle`` failure          inaccessible until a later ``cleared``
                                     failure or an explicit ``set_arc_accessible``
 ``crowding`` failure at time t      inaccessible while ``now < t + crowding_expiry``
-                                    (default 120 s of simulated time)
+                                    (default 120 s of simulated time), unless
+                                    a later record says otherwise
 ``set_arc_inaccessible`` at time t  inaccessible until a later ``cleared`` or
                                     ``set_arc_accessible``
 ``cleared`` failure, or             accessible again: forgets every earlier
 ``set_arc_accessible``              blocking record (fixed, crowding, manual)
 any other description               recorded, no effect on accessibility
+record later than ``now``           ignored (not yet happened)
 ==================================  ============================================
 
+An arc without records is accessible. ``set_arc_(in)accessible`` change the
+belief at once; :func:`arc_add_failure_description` only records, and the
+belief follows at the next revision.
+
 The kind of a description is its functor: ``fixed_obstacle``,
-``fixed_obstacle(box)`` and ``('fixed_obstacle', ...)`` all have kind
+``fixed_obstacle(box)`` and ``('fixed_obstacle', 'box')`` all have kind
 ``fixed_obstacle``.
 
-Cost learning: every ``crowding`` failure on an arc updates its learned
-crowding cost with an exponential moving average,
-``learned <- learned + alpha * (observed - learned)`` with ``alpha =
-m.learning_rate`` (default 0.5) and ``observed`` the description's first numeric
-argument (e.g. ``crowding(6)``, six people) or ``m.default_crowd_observation``
-(default 5.0). The arc's ``crowding`` cost is ``prior_crowding + learned_crowding``.
+Cost learning (the paper's "future developments"): every ``crowding`` failure
+on an arc updates its learned crowding cost with an exponential moving average
+(:func:`learn_crowding`), ``learned <- learned + alpha * (observed - learned)``
+with ``alpha = m.learning_rate`` (default 0.5, key ``learning_rate`` of the map
+file) and ``observed`` the description's first numeric argument (e.g.
+``crowding(6)``, six people) or ``m.default_crowd_observation`` (default 5.0).
+The arc's ``crowding`` cost is ``prior_crowding + learned_crowding``, so an
+area that keeps failing grows dearer for ``least_crowded_path``; the learned
+cost never expires (it persists through :mod:`planning.experience`).
 
 Examples
 --------
@@ -59,7 +70,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -75,9 +86,17 @@ __all__ = [
     "DEFAULT_DOOR_WIDTH",
     "MIN_OPEN_WIDTH",
     "Failure",
+    "Override",
+    "OVERRIDE_KINDS",
     "TopoMap",
     "load_map",
     "map_from_dict",
+    "parse_yaml",
+    "rect",
+    "shared_boundary",
+    "learn_crowding",
+    "crowding_observation",
+    "arc_records",
     "description_kind",
     "node_get_type",
     "node_get_objects",
@@ -112,7 +131,7 @@ _NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 
 _NODE_KEYS = {"type", "x", "y", "size", "objects", "landmarks"}
 _ARC_KEYS = {"from", "to", "type", "width", "costs"}
-_TOP_KEYS = {"name", "nodes", "arcs", "crowding_expiry"}
+_TOP_KEYS = {"name", "nodes", "arcs", "crowding_expiry", "learning_rate"}
 
 
 @dataclass(frozen=True)
@@ -120,13 +139,29 @@ class Failure:
     """A time-stamped failure description stored on an arc.
 
     ``term`` is the description as given (a Prolog term's text, e.g.
-    ``"fixed_obstacle"`` or ``"crowding(6)"``); ``kind`` is its functor.
+    ``"fixed_obstacle"`` or ``"crowding(6)"``); ``kind`` is its functor;
+    ``time`` is in the map's simulated clock (:attr:`TopoMap.now`); ``details``
+    holds the arguments when the description was given as a tuple. ``seq``
+    orders records added at the same time (it does not take part in equality).
     """
 
     kind: str
     time: float
     term: str
     details: tuple = ()
+    seq: int = field(default=-1, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class Override:
+    """An explicit belief set on an arc: ``kind`` is ``set_inaccessible`` or ``set_accessible``."""
+
+    kind: str
+    time: float
+    seq: int = field(default=-1, compare=False, repr=False)
+
+
+OVERRIDE_KINDS = ("set_inaccessible", "set_accessible")
 
 
 def description_kind(description: Any) -> str:
@@ -145,12 +180,6 @@ def description_kind(description: Any) -> str:
     return m.group(1)
 
 
-def _observed_crowding(term: str, default: float) -> float:
-    inner = term[term.find("(") + 1 :] if "(" in term else ""
-    m = _NUMBER.search(inner)
-    return float(m.group(0)) if m else default
-
-
 @dataclass
 class TopoMap:
     """The map database. Build it with :func:`load_map`; query it with the primitives."""
@@ -163,6 +192,15 @@ class TopoMap:
     learning_rate: float = 0.5
     default_crowd_observation: float = 5.0
     now: float = 0.0  # the simulated clock, advanced by whoever drives the map
+    #: the order in which records were added (ties between equal times)
+    record_count: int = field(default=0, repr=False, compare=False)
+    #: experience stores this map was loaded from or saved to: key -> (offset, record mark)
+    store_marks: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def next_seq(self) -> int:
+        """A fresh sequence number for a failure or override record."""
+        self.record_count += 1
+        return self.record_count
 
     def __repr__(self):
         return (
@@ -206,50 +244,158 @@ class TopoMap:
 # -- loading and validation ----------------------------------------------------
 
 
+class _Located(dict):
+    """A YAML mapping that remembers where it was written.
+
+    ``line`` is the 1-based line of the mapping, ``key_lines`` the line of each
+    key and ``duplicates`` the keys written twice, as (key, line, first_line):
+    YAML itself keeps the last of two equal keys without a word.
+    """
+
+    line: int | None = None
+
+    def __init__(self):
+        super().__init__()
+        self.key_lines: dict = {}
+        self.duplicates: list = []
+
+
+class _MapLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` whose mappings are :class:`_Located` (lines and duplicate keys)."""
+
+
+def _construct_located_map(loader, node):
+    data = _Located()
+    data.line = node.start_mark.line + 1
+    yield data
+    loader.flatten_mapping(node)
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            hash(key)
+        except TypeError:
+            raise yaml.constructor.ConstructorError(
+                "while constructing a mapping", node.start_mark, "found an unhashable key", key_node.start_mark
+            ) from None
+        value = loader.construct_object(value_node, deep=True)
+        line = key_node.start_mark.line + 1
+        if key in data:
+            data.duplicates.append((key, line, data.key_lines[key]))
+        else:
+            data.key_lines[key] = line
+        data[key] = value
+
+
+_MapLoader.add_constructor("tag:yaml.org,2002:map", _construct_located_map)
+
+
+def parse_yaml(text: str, source: str = "<string>"):
+    r"""Parse map YAML text with line tracking; raise :class:`MapFormatError` ``source:LINE: ...``.
+
+    >>> parse_yaml("a: 1\nb: [1, 2\n", "bad.yaml")
+    Traceback (most recent call last):
+    ...
+    planning.errors.MapFormatError: bad.yaml:3: YAML does not parse: expected ',' or ']', but got '<stream end>'
+    """
+    try:
+        return yaml.load(text, Loader=_MapLoader)  # noqa: S506 (a SafeLoader subclass)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        where = f"{source}:{mark.line + 1}" if mark is not None else source
+        raise MapFormatError(f"{where}: YAML does not parse: {problem}") from None
+
+
 def load_map(path) -> TopoMap:
-    """Load and validate a YAML map file; raise :class:`MapFormatError` naming the element."""
+    """Load and validate a YAML map file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The map file; its format is described in ``docs/map-format.md``.
+
+    Returns
+    -------
+    TopoMap
+        The map, every arc believed accessible, no failure recorded.
+
+    Raises
+    ------
+    MapFormatError
+        One line, ``FILE:LINE: element: problem``, for the first problem found;
+        nothing is returned half-built.
+
+    Examples
+    --------
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> m.name, node_get_type(m, "reception")
+    ('irst', 'open_space')
+    """
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
-        raise MapFormatError(f"{path}: cannot read map file ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" line {mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise MapFormatError(f"{path}:{where.strip() and mark.line + 1}: YAML does not parse: {problem}") from None
-    return map_from_dict(data, source=str(path))
+        raise MapFormatError(f"{path}: cannot read map file ({exc.strerror or exc})") from None
+    except UnicodeDecodeError as exc:
+        raise MapFormatError(f"{path}: map file is not UTF-8 text ({exc.reason})") from None
+    return map_from_dict(parse_yaml(text, str(path)), source=str(path))
 
 
-def _fail(source, msg):
-    raise MapFormatError(f"{source}: {msg}")
+class _Where:
+    """Builds ``source:line: element: problem`` messages."""
+
+    def __init__(self, source):
+        self.source = source
+
+    def fail(self, msg, line=None):
+        loc = f"{self.source}:{line}" if line else str(self.source)
+        raise MapFormatError(f"{loc}: {msg}")
 
 
-def _number(source, where, value, *, positive=False, nonneg=False):
+def _line(mapping, key=None):
+    """The line of ``mapping[key]`` (or of the mapping itself), when known."""
+    if key is not None:
+        line = getattr(mapping, "key_lines", {}).get(key)
+        if line:
+            return line
+    return getattr(mapping, "line", None)
+
+
+def _no_duplicates(w: _Where, mapping, what: str):
+    for key, line, first in getattr(mapping, "duplicates", ()):
+        w.fail(f"{what} {key!r} is written twice (first at line {first})", line)
+
+
+def _number(w, where, value, line, *, positive=False, nonneg=False):
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        _fail(source, f"{where} must be a number, not {value!r}")
+        w.fail(f"{where} must be a number, not {value!r}", line)
     if positive and value <= 0:
-        _fail(source, f"{where} must be positive, not {value!r}")
+        w.fail(f"{where} must be positive, not {value!r}", line)
     if nonneg and value < 0:
-        _fail(source, f"{where} must not be negative, not {value!r}")
+        w.fail(f"{where} must not be negative, not {value!r}", line)
     return float(value)
 
 
-def _ident_list(source, where, value):
+def _ident_list(w, where, value, line):
     if value is None:
         return ()
     if not isinstance(value, list):
-        _fail(source, f"{where} must be a list of identifiers, not {value!r}")
+        w.fail(f"{where} must be a list of identifiers, not {value!r}", line)
     for v in value:
         if not isinstance(v, str) or not _IDENT.match(v):
-            _fail(source, f"{where}: {v!r} is not an identifier (lowercase letter, then letters, digits, _)")
+            w.fail(f"{where}: {v!r} is not an identifier (lowercase letter, then letters, digits, _)", line)
+    if len(set(value)) != len(value):
+        dup = next(v for v in value if value.count(v) > 1)
+        w.fail(f"{where}: {dup!r} is listed twice", line)
     return tuple(value)
 
 
 def rect(attrs) -> tuple[float, float, float, float]:
-    """A node's rectangle as (xmin, ymin, xmax, ymax)."""
+    """A node's rectangle as (xmin, ymin, xmax, ymax).
+
+    >>> rect({"x": 0.0, "y": 6.5, "size": (2.0, 7.0)})
+    (-1.0, 3.0, 1.0, 10.0)
+    """
     dx, dy = attrs["size"]
     return (attrs["x"] - dx / 2, attrs["y"] - dy / 2, attrs["x"] + dx / 2, attrs["y"] + dy / 2)
 
@@ -258,6 +404,11 @@ def shared_boundary(ra, rb):
     """The segment two touching rectangles share, as ((x1, y1), (x2, y2)), or None.
 
     None when they are apart, touch at a corner only, or overlap.
+
+    >>> shared_boundary((0, 0, 2, 2), (2, 1, 4, 5))
+    ((2, 1), (2, 2))
+    >>> shared_boundary((0, 0, 2, 2), (2, 2, 4, 4)) is None  # a corner only
+    True
     """
     ax0, ay0, ax1, ay1 = ra
     bx0, by0, bx1, by1 = rb
@@ -288,99 +439,146 @@ def _centred(seg, width):
     return ((cx - ux * h, cy - uy * h), (cx + ux * h, cy + uy * h))
 
 
+def _known(names):
+    return ", ".join(sorted(names))
+
+
 def map_from_dict(data, source="<dict>") -> TopoMap:
-    """Build and validate a map from its parsed YAML structure (see :func:`load_map`)."""
+    """Build and validate a map from its parsed YAML structure.
+
+    ``data`` is what :func:`parse_yaml` (or ``yaml.safe_load``) returns for a
+    map file; ``source`` names it in error messages. Line numbers appear in the
+    messages when ``data`` came from :func:`parse_yaml`.
+
+    Raises
+    ------
+    MapFormatError
+        The first problem found, as one line naming ``source`` and the element.
+
+    Examples
+    --------
+    >>> m = map_from_dict({"name": "two", "nodes": {
+    ...     "a": {"type": "room", "x": 0, "y": 0, "size": [2, 2]},
+    ...     "b": {"type": "corridor", "x": 2, "y": 0, "size": [2, 2]}},
+    ...     "arcs": [{"from": "a", "to": "b", "type": "door"}]})
+    >>> arc_get_cost(m, "a", "b", "geometric"), m.graph.edges["a", "b"]["width"]
+    (2.0, 0.9)
+    >>> map_from_dict({"nodes": {"a": {"type": "hall", "x": 0, "y": 0, "size": [1, 1]}}}, "m.yaml")
+    Traceback (most recent call last):
+    ...
+    planning.errors.MapFormatError: m.yaml: node a: unknown node type 'hall' (known: corridor, open_space, room, cross)
+    """
+    w = _Where(source)
     if not isinstance(data, dict):
-        _fail(source, "a map file is a mapping with keys name, nodes, arcs")
+        w.fail("a map file is a mapping with keys name, nodes, arcs")
+    _no_duplicates(w, data, "top-level key")
     for key in data:
         if key not in _TOP_KEYS:
-            _fail(source, f"unknown key {key!r} (known: {', '.join(sorted(_TOP_KEYS))})")
-    name = data.get("name", Path(source).stem)
+            w.fail(f"unknown top-level key {key!r} (known: {_known(_TOP_KEYS)})", _line(data, key))
+    name = data.get("name", Path(str(source)).stem)
     if not isinstance(name, str) or not _IDENT.match(name):
-        _fail(source, f"map name {name!r} is not an identifier")
+        w.fail(f"map name {name!r} is not an identifier", _line(data, "name"))
     nodes = data.get("nodes")
     if not isinstance(nodes, dict) or not nodes:
-        _fail(source, "nodes: must be a non-empty mapping of node id to attributes")
+        w.fail("nodes: must be a non-empty mapping of node id to attributes", _line(data, "nodes"))
+    _no_duplicates(w, nodes, "node id")
     g = nx.Graph()
     objects: dict[str, str] = {}
     for nid, attrs in nodes.items():
+        line = _line(nodes, nid)
         if not isinstance(nid, str) or not _IDENT.match(nid):
-            _fail(source, f"node id {nid!r} is not an identifier (lowercase letter, then letters, digits, _)")
+            w.fail(f"node id {nid!r} is not an identifier (lowercase letter, then letters, digits, _)", line)
         if not isinstance(attrs, dict):
-            _fail(source, f"node {nid}: attributes must be a mapping")
+            w.fail(f"node {nid}: attributes must be a mapping with type, x, y, size", line)
+        _no_duplicates(w, attrs, f"node {nid}: key")
+
+        def at(key, attrs=attrs, line=line):
+            return attrs.key_lines.get(key, line) if isinstance(attrs, _Located) else line
+
         for key in attrs:
             if key not in _NODE_KEYS:
-                _fail(source, f"node {nid}: unknown key {key!r} (known: {', '.join(sorted(_NODE_KEYS))})")
+                w.fail(f"node {nid}: unknown key {key!r} (known: {_known(_NODE_KEYS)})", at(key))
         ntype = attrs.get("type")
         if ntype not in NODE_TYPES:
-            _fail(source, f"node {nid}: unknown node type {ntype!r} (known: {', '.join(NODE_TYPES)})")
-        x = _number(source, f"node {nid}: x", attrs.get("x"))
-        y = _number(source, f"node {nid}: y", attrs.get("y"))
+            w.fail(f"node {nid}: unknown node type {ntype!r} (known: {', '.join(NODE_TYPES)})", at("type"))
+        x = _number(w, f"node {nid}: x", attrs.get("x"), at("x"))
+        y = _number(w, f"node {nid}: y", attrs.get("y"), at("y"))
         size = attrs.get("size")
         if not isinstance(size, list) or len(size) != 2:
-            _fail(source, f"node {nid}: size must be [dx, dy], not {size!r}")
-        dx = _number(source, f"node {nid}: size dx", size[0], positive=True)
-        dy = _number(source, f"node {nid}: size dy", size[1], positive=True)
-        objs = _ident_list(source, f"node {nid}: objects", attrs.get("objects"))
-        lms = _ident_list(source, f"node {nid}: landmarks", attrs.get("landmarks"))
+            w.fail(f"node {nid}: size must be [dx, dy], not {size!r}", at("size"))
+        dx = _number(w, f"node {nid}: size dx", size[0], at("size"), positive=True)
+        dy = _number(w, f"node {nid}: size dy", size[1], at("size"), positive=True)
+        objs = _ident_list(w, f"node {nid}: objects", attrs.get("objects"), at("objects"))
+        lms = _ident_list(w, f"node {nid}: landmarks", attrs.get("landmarks"), at("landmarks"))
         for o in objs:
             if o in objects:
-                _fail(source, f"node {nid}: object {o!r} is already in node {objects[o]!r}")
+                w.fail(f"node {nid}: object {o!r} is already in node {objects[o]}", at("objects"))
             objects[o] = nid
         g.add_node(nid, type=ntype, x=x, y=y, size=(dx, dy), objects=objs, landmarks=lms)
-    # yaml.safe_load keeps the last of two equal keys: look for duplicates in the source.
-    _check_duplicate_nodes(source, nodes)
-    arcs = data.get("arcs") or []
+    arcs = data.get("arcs")
+    if arcs is None:
+        arcs = []
     if not isinstance(arcs, list):
-        _fail(source, "arcs: must be a list")
-    for i, arc in enumerate(arcs):
-        where = f"arc {i + 1}"
+        w.fail("arcs: must be a list of {from, to, type} mappings", _line(data, "arcs"))
+    arc_lines: dict[frozenset, int | None] = {}
+    for i, arc in enumerate(arcs, 1):
+        line = _line(arc) or _line(data, "arcs")
         if not isinstance(arc, dict):
-            _fail(source, f"{where}: must be a mapping with from, to, type")
-        a, b = arc.get("from"), arc.get("to")
+            w.fail(f"arc {i}: must be a mapping with from, to, type, not {arc!r}", line)
+        _no_duplicates(w, arc, f"arc {i}: key")
+        for end in ("from", "to"):
+            if end not in arc:
+                w.fail(f"arc {i}: missing key {end!r}", line)
+        a, b = arc["from"], arc["to"]
         where = f"arc {a}-{b}"
         for key in arc:
             if key not in _ARC_KEYS:
-                _fail(source, f"{where}: unknown key {key!r} (known: {', '.join(sorted(_ARC_KEYS))})")
+                w.fail(f"{where}: unknown key {key!r} (known: {_known(_ARC_KEYS)})", line)
         for end in (a, b):
-            if end not in g:
-                _fail(source, f"{where}: node {end!r} does not exist")
+            if not isinstance(end, str) or end not in g:
+                w.fail(f"{where}: node {end!r} does not exist", line)
         if a == b:
-            _fail(source, f"{where}: an arc must join two different nodes")
+            w.fail(f"{where}: an arc must join two different nodes", line)
         if g.has_edge(a, b):
-            _fail(source, f"{where}: duplicate arc (already declared)")
+            first = arc_lines.get(frozenset((a, b)))
+            w.fail(f"{where}: duplicate arc (already declared{f' at line {first}' if first else ''})", line)
         atype = arc.get("type")
         if atype not in ARC_TYPES:
-            _fail(source, f"{where}: unknown arc type {atype!r} (known: {', '.join(ARC_TYPES)})")
+            w.fail(f"{where}: unknown arc type {atype!r} (known: {', '.join(ARC_TYPES)})", line)
         seg = shared_boundary(rect(g.nodes[a]), rect(g.nodes[b]))
         if atype == "door":
-            width = _number(source, f"{where}: door width", arc.get("width", DEFAULT_DOOR_WIDTH))
-            if width <= 0:
-                _fail(source, f"{where}: a door needs a positive width, not {width!r}")
+            width = arc.get("width", DEFAULT_DOOR_WIDTH)
+            if isinstance(width, bool) or not isinstance(width, (int, float)) or not width > 0:
+                w.fail(f"{where}: a door needs a positive width, not {width!r}", line)
+            width = _number(w, f"{where}: door width", width, line)
             need = width
         else:
             if "width" in arc:
-                _fail(source, f"{where}: only a door has a width")
+                w.fail(f"{where}: only a door has a width (this arc is {atype})", line)
             need = MIN_OPEN_WIDTH
         if seg is None or _seg_len(seg) + EPS < need:
             got = "they do not touch" if seg is None else f"they share only {_seg_len(seg):.2f} m"
-            _fail(source, f"{where}: the areas of {a} and {b} must share a boundary of at least {need:g} m, but {got}")
+            w.fail(f"{where}: the areas of {a} and {b} must share a boundary of at least {need:g} m, but {got}", line)
         if atype == "door":
             passage = _centred(seg, width)
         else:
             width, passage = _seg_len(seg), seg
         na, nb = g.nodes[a], g.nodes[b]
         geometric = math.hypot(na["x"] - nb["x"], na["y"] - nb["y"])
-        costs = arc.get("costs") or {}
+        costs = arc.get("costs")
+        if costs is None:
+            costs = {}
         if not isinstance(costs, dict):
-            _fail(source, f"{where}: costs must be a mapping")
+            w.fail(f"{where}: costs must be a mapping of cost kind to number, not {costs!r}", line)
+        _no_duplicates(w, costs, f"{where}: cost")
         values = {"geometric": geometric, "navigation": None, "crowding": 0.0}
         for kind, value in costs.items():
             if kind not in COST_KINDS:
-                _fail(source, f"{where}: unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
-            values[kind] = _number(source, f"{where}: cost {kind}", value, nonneg=True)
+                w.fail(f"{where}: unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})", line)
+            values[kind] = _number(w, f"{where}: cost {kind}", value, line, nonneg=True)
         if values["navigation"] is None:
             values["navigation"] = values["geometric"]
+        arc_lines[frozenset((a, b))] = line
         g.add_edge(
             a,
             b,
@@ -396,61 +594,82 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
             failures=[],
             overrides=[],
         )
-    expiry = _number(source, "crowding_expiry", data.get("crowding_expiry", 120.0), positive=True)
-    return TopoMap(name=name, graph=g, source=source, objects=objects, crowding_expiry=expiry)
-
-
-def _check_duplicate_nodes(source, nodes):
-    """Detect a node id written twice, which YAML silently collapses."""
-    if not Path(str(source)).is_file():
-        return
-    seen = {}
-    for line_no, line in enumerate(Path(source).read_text().splitlines(), 1):
-        m = re.match(r"^\s{2,4}([a-z][a-zA-Z0-9_]*)\s*:\s*\{", line)
-        if m:
-            nid = m.group(1)
-            if nid in seen:
-                _fail(f"{source}:{line_no}", f"duplicate node id {nid!r} (first at line {seen[nid]})")
-            seen[nid] = line_no
+    expiry = _number(
+        w, "crowding_expiry", data.get("crowding_expiry", 120.0), _line(data, "crowding_expiry"), positive=True
+    )
+    rate = _number(w, "learning_rate", data.get("learning_rate", 0.5), _line(data, "learning_rate"), positive=True)
+    if rate > 1:
+        w.fail(f"learning_rate must be in (0, 1], not {rate!r}", _line(data, "learning_rate"))
+    return TopoMap(name=name, graph=g, source=str(source), objects=objects, crowding_expiry=expiry, learning_rate=rate)
 
 
 # -- primitives of the paper -----------------------------------------------------
 
 
 def node_get_type(m: TopoMap, node: str) -> str:
-    """The node's type: corridor, open_space, room or cross."""
+    """The node's type: ``corridor``, ``open_space``, ``room`` or ``cross``.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> node_get_type(m, "west_s"), node_get_type(m, "printer_room")
+    ('corridor', 'room')
+    """
     return m.check_node(node)["type"]
 
 
 def node_get_objects(m: TopoMap, node: str) -> list[str]:
-    """The objects the node holds."""
+    """The objects the node holds, in file order.
+
+    >>> node_get_objects(load_map("scenarios/maps/irst.yaml"), "printer_room")
+    ['printer_ux']
+    """
     return list(m.check_node(node)["objects"])
 
 
 def node_get_landmarks(m: TopoMap, node: str) -> list[str]:
-    """The landmarks of the node."""
+    """The landmarks of the node, in file order.
+
+    >>> node_get_landmarks(load_map("scenarios/maps/irst.yaml"), "reception")
+    ['desk']
+    """
     return list(m.check_node(node)["landmarks"])
 
 
 def node_get_geometry(m: TopoMap, node: str) -> tuple[tuple[float, float], tuple[float, float]]:
-    """((x, y), (dx, dy)): the baricenter and the size of the node's rectangle."""
+    """``((x, y), (dx, dy))``: the baricenter and the size of the node's rectangle, in metres.
+
+    >>> node_get_geometry(load_map("scenarios/maps/irst.yaml"), "west_s")
+    ((0.0, 6.5), (2.0, 7.0))
+    """
     n = m.check_node(node)
     return (n["x"], n["y"]), n["size"]
 
 
 def node_get_accessible_nodes(m: TopoMap, node: str) -> list[str]:
-    """The neighbours reached through arcs believed accessible, sorted by id."""
+    """The neighbours reached through arcs believed accessible, sorted by id.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> set_arc_inaccessible(m, "x_wc", "west_n1")
+    >>> node_get_accessible_nodes(m, "x_wc")
+    ['central', 'west_s']
+    """
     m.check_node(node)
     return sorted(v for v, e in m.graph.adj[node].items() if e["accessible"])
 
 
 def arc_get_type(m: TopoMap, a: str, b: str) -> str:
-    """The arc's type: open or door."""
+    """The arc's type, ``open`` or ``door`` (either direction)."""
     return m.check_arc(a, b)["type"]
 
 
 def arc_get_cost(m: TopoMap, a: str, b: str, kind: str) -> float:
-    """One of the arc's costs: geometric, navigation or crowding (learned included)."""
+    """One of the arc's costs: ``geometric``, ``navigation`` or ``crowding`` (learned included).
+
+    Raises ``ValueError`` for another kind.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> arc_get_cost(m, "reception", "west_s", "geometric"), arc_get_cost(m, "east_n", "x_ec", "crowding")
+    (6.5, 2.5)
+    """
     e = m.check_arc(a, b)
     if kind not in COST_KINDS:
         raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
@@ -463,46 +682,98 @@ def arc_get_crowding(m: TopoMap, a: str, b: str) -> float:
 
 
 def arc_get_passage(m: TopoMap, a: str, b: str):
-    """The opening between the two areas, ((x1, y1), (x2, y2))."""
+    """The opening between the two areas, ``((x1, y1), (x2, y2))``: a door's centred span or the shared boundary."""
     return m.check_arc(a, b)["passage"]
 
 
-def arc_add_failure_description(m: TopoMap, a: str, b: str, description, *, time: float | None = None) -> Failure:
-    """Store a time-stamped failure description on the arc (and learn from a crowding one)."""
+def crowding_observation(m: TopoMap, term: str) -> float:
+    """The crowding a ``crowding`` description reports: its first numeric argument, else the map's default.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> crowding_observation(m, "crowding(6)"), crowding_observation(m, "crowding")
+    (6.0, 5.0)
+    """
+    inner = term[term.find("(") + 1 :] if "(" in term else ""
+    found = _NUMBER.search(inner)
+    return float(found.group(0)) if found else m.default_crowd_observation
+
+
+def learn_crowding(m: TopoMap, a: str, b: str, observed: float) -> float:
+    """Fold one crowding observation into the arc's learned cost; return the new learned cost.
+
+    The update is the exponential moving average
+    ``learned <- learned + m.learning_rate * (observed - learned)``, and the
+    arc's ``crowding`` cost becomes ``prior_crowding + learned_crowding``.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> learn_crowding(m, "central", "x_wc", 4.0), learn_crowding(m, "central", "x_wc", 4.0)
+    (2.0, 3.0)
+    >>> arc_get_crowding(m, "central", "x_wc")  # prior 1.0 + learned 3.0
+    4.0
+    """
     e = m.check_arc(a, b)
-    t = m.now if time is None else float(time)
+    e["learned_crowding"] += m.learning_rate * (float(observed) - e["learned_crowding"])
+    e["crowding"] = e["prior_crowding"] + e["learned_crowding"]
+    return e["learned_crowding"]
+
+
+def arc_add_failure_description(m: TopoMap, a: str, b: str, description, *, time: float | None = None) -> Failure:
+    """Store a time-stamped failure description on the arc, and learn from a ``crowding`` one.
+
+    Parameters
+    ----------
+    description : str, tuple or Failure
+        A term's text (``"fixed_obstacle"``, ``"crowding(6)"``), a tuple whose
+        first item is the kind, or a ready :class:`Failure` (its time is kept).
+    time : float, optional
+        When it happened; default ``m.now``.
+
+    Returns
+    -------
+    Failure
+        The stored record. Accessibility does not change until
+        :func:`revise_arcs_accessibility` (or an explicit ``set_arc_*``).
+
+    Examples
+    --------
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> arc_add_failure_description(m, "x_wc", "west_n1", "fixed_obstacle(box)", time=12.0)
+    Failure(kind='fixed_obstacle', time=12.0, term='fixed_obstacle(box)', details=())
+    """
+    e = m.check_arc(a, b)
     if isinstance(description, Failure):
-        rec = description
+        rec = replace(description, seq=m.next_seq())
     else:
         kind = description_kind(description)
+        t = m.now if time is None else float(time)
         if isinstance(description, (tuple, list)):
-            rec = Failure(kind, t, str(description), tuple(description[1:]))
+            args = tuple(description[1:])
+            term = f"{kind}({','.join(map(str, args))})" if args else kind
+            rec = Failure(kind, t, term, args, seq=m.next_seq())
         else:
-            rec = Failure(kind, t, str(description).strip())
+            rec = Failure(kind, t, str(description).strip(), seq=m.next_seq())
     e["failures"].append(rec)
     if rec.kind == "crowding":
-        observed = _observed_crowding(rec.term, m.default_crowd_observation)
-        e["learned_crowding"] += m.learning_rate * (observed - e["learned_crowding"])
-        e["crowding"] = e["prior_crowding"] + e["learned_crowding"]
+        learn_crowding(m, a, b, crowding_observation(m, rec.term))
     return rec
 
 
 def arc_get_failure_descriptions(m: TopoMap, a: str, b: str) -> list[Failure]:
-    """The failure records stored on the arc, oldest first."""
+    """The failure records stored on the arc, in the order they were added."""
     return list(m.check_arc(a, b)["failures"])
 
 
 def set_arc_inaccessible(m: TopoMap, a: str, b: str, *, time: float | None = None) -> None:
-    """Believe the arc inaccessible (recorded, so belief revision keeps it)."""
+    """Believe the arc inaccessible now; the record keeps it so through belief revision."""
     e = m.check_arc(a, b)
-    e["overrides"].append(("set_inaccessible", m.now if time is None else float(time)))
+    e["overrides"].append(Override("set_inaccessible", m.now if time is None else float(time), m.next_seq()))
     e["accessible"] = False
 
 
 def set_arc_accessible(m: TopoMap, a: str, b: str, *, time: float | None = None) -> None:
-    """Believe the arc accessible again, forgetting earlier blocking records."""
+    """Believe the arc accessible now, forgetting every earlier blocking record."""
     e = m.check_arc(a, b)
-    e["overrides"].append(("set_accessible", m.now if time is None else float(time)))
+    e["overrides"].append(Override("set_accessible", m.now if time is None else float(time), m.next_seq()))
     e["accessible"] = True
 
 
@@ -512,33 +783,58 @@ def arc_accessible(m: TopoMap, a: str, b: str) -> bool:
 
 
 def object_location(m: TopoMap, obj: str) -> str:
-    """The node that holds the object."""
+    """The node that holds the object; :class:`UnknownObject` if none does.
+
+    >>> object_location(load_map("scenarios/maps/irst.yaml"), "printer_ux")
+    'printer_room'
+    """
     try:
         return m.objects[obj]
     except (KeyError, TypeError):
         raise UnknownObject(obj, m.objects) from None
 
 
+def arc_records(e: dict) -> list:
+    """An arc's failures and overrides merged in (time, order of addition) order."""
+    return sorted([*e["failures"], *e["overrides"]], key=lambda r: (r.time, r.seq))
+
+
 def _fold_accessibility(e: dict, now: float, expiry: float) -> bool:
-    events = [(f.time, f.kind) for f in e["failures"]] + [(t, k) for k, t in e["overrides"]]
-    events.sort(key=lambda ev: ev[0])  # stable: same-time records keep insertion order
     blocked_until = -math.inf  # fixed/manual blocks are +inf
-    for t, kind in events:
-        if t > now:
+    for rec in arc_records(e):
+        if rec.time > now:
             break
-        if kind in ("fixed_obstacle", "set_inaccessible"):
+        if rec.kind in ("fixed_obstacle", "set_inaccessible"):
             blocked_until = math.inf
-        elif kind == "crowding":
-            blocked_until = max(blocked_until, t + expiry)
-        elif kind in ("cleared", "set_accessible"):
+        elif rec.kind == "crowding":
+            blocked_until = max(blocked_until, rec.time + expiry)
+        elif rec.kind in ("cleared", "set_accessible"):
             blocked_until = -math.inf
     return now >= blocked_until
 
 
 def revise_arcs_accessibility(m: TopoMap, now: float | None = None) -> list[tuple[str, str]]:
-    """Recompute every arc's accessibility from its records (rule table in the module doc).
+    """Recompute every arc's accessibility from its records (rule table in the module docstring).
 
-    Returns the arcs whose belief changed, as sorted (a, b) pairs.
+    Parameters
+    ----------
+    now : float, optional
+        The simulated time to revise at; it becomes ``m.now``. Default ``m.now``.
+        Records later than ``now`` are ignored.
+
+    Returns
+    -------
+    list of (str, str)
+        The arcs whose belief changed, each as a sorted pair, sorted.
+
+    Examples
+    --------
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> _ = arc_add_failure_description(m, "central", "x_wc", "crowding", time=10.0)
+    >>> revise_arcs_accessibility(m, 20.0), arc_accessible(m, "central", "x_wc")
+    ([('central', 'x_wc')], False)
+    >>> revise_arcs_accessibility(m, 130.0), arc_accessible(m, "central", "x_wc")
+    ([('central', 'x_wc')], True)
     """
     if now is not None:
         m.now = float(now)
@@ -552,7 +848,12 @@ def revise_arcs_accessibility(m: TopoMap, now: float | None = None) -> list[tupl
 
 
 def node_at(m: TopoMap, x: float, y: float) -> str | None:
-    """The node whose rectangle contains the point (the smallest, on a shared boundary), or None."""
+    """The node whose rectangle contains the point (the smallest, on a shared boundary), or None.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> node_at(m, 0.0, 6.0), node_at(m, 0.0, 3.0), node_at(m, 100.0, 0.0)
+    ('west_s', 'west_s', None)
+    """
     best, best_area = None, math.inf
     for nid, attrs in m.graph.nodes(data=True):
         x0, y0, x1, y1 = rect(attrs)

@@ -575,7 +575,7 @@ def frame_images(
     background = canvas.copy_from_bbox(fig.bbox)
     # a disc smaller than a few pixels would vanish: enforce a visible minimum
     px_per_m = abs(ax.transData.transform((1.0, 0.0))[0] - ax.transData.transform((0.0, 0.0))[0])
-    robot_r = max(robot_r, 3.0 / px_per_m)
+    robot_r = max(robot_r, 3.5 / px_per_m)
     person_r = max(person_r, 2.0 / px_per_m)
 
     trail = Line2D([], [], color=ROBOT_COLOUR, alpha=0.45, linewidth=1.0, animated=True)

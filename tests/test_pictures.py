@@ -1,0 +1,315 @@
+"""The run pictures: trajectory.png, run.gif and the map, read back as pixels.
+
+World coordinates are mapped to pixels through the figure's own axes
+transform (the PNG is checked to be pixel-identical to that figure), so the
+assertions say "at the place where the robot was at time t, the picture has
+the time colour map's colour for t".
+"""
+
+from __future__ import annotations
+
+import doctest
+import math
+from pathlib import Path
+
+import networkx as nx
+import numpy as np
+import pytest
+from matplotlib import colormaps
+from matplotlib.colors import Normalize, to_rgb
+from PIL import Image
+
+from planning.errors import UnknownArc, UnknownNode
+from planning.map import load_map, rect
+from reasoner import pictures
+from reasoner.pictures import (
+    DOOR_COLOUR,
+    FAILURE_STYLES,
+    NODE_COLOURS,
+    OBSTACLE_COLOUR,
+    PEOPLE_COLOUR,
+    ROBOT_COLOUR,
+    TIME_CMAP,
+    WALL_COLOUR,
+    map_figure,
+    map_png,
+    plan_polyline,
+    run_gif,
+    trajectory_figure,
+    trajectory_png,
+)
+
+ROOT = Path(__file__).resolve().parent.parent
+MAP = ROOT / "scenarios" / "maps" / "irst.yaml"
+
+PLAN1 = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
+PLAN2 = ["x_wc", "central", "x_ec", "east_n", "x_ne", "north", "x_nw", "west_n2", "printer_room"]
+OBSTACLE = (-1.0, 13.8, 1.0, 14.2)
+FAILURE = {"kind": "obstacle", "at": 0.0, "x": 0.0, "y": 13.5, "arc": ["x_wc", "west_n1"]}
+
+
+def _rgb255(colour):
+    return np.asarray(to_rgb(colour)) * 255.0
+
+
+def _drive(waypoints, speed=0.5, dt=0.1):
+    """A trajectory (t, x, y, yaw) at constant speed through the waypoints."""
+    out, t = [], 0.0
+    for (x0, y0), (x1, y1) in zip(waypoints, waypoints[1:]):
+        n = max(1, int(round(math.hypot(x1 - x0, y1 - y0) / (speed * dt))))
+        yaw = math.atan2(y1 - y0, x1 - x0)
+        for i in range(n):
+            a = i / n
+            out.append((round(t, 6), x0 + a * (x1 - x0), y0 + a * (y1 - y0), yaw))
+            t += dt
+    out.append((round(t, 6), *waypoints[-1], out[-1][3]))
+    return out
+
+
+# The section 6 story, by hand: up the west corridor, stopped before the obstacle
+# past x_wc, back, then round by central, east, north and west to the printer.
+TRAJ = _drive([(0, 0), (0, 11), (0, 13.5), (0, 11), (20, 11), (20, 25), (0, 25), (0, 22), (-3, 22)])
+FAILURE["at"] = next(t for t, x, y, _ in TRAJ if y >= 13.5)
+LAB_TRACK = [(0.1 * k, 10 + 2 * math.cos(k / 20), 16 + 2 * math.sin(k / 20)) for k in range(130)]
+RECORD = {
+    "walls": [(-4.1, -3.1, 4.1, -2.9), (-1.1, 3.0, -1.0, 10.0)],
+    "obstacles": [{"rect": OBSTACLE, "at": 0.0, "height": 1.0}],
+    "people": {0: LAB_TRACK, 1: [(0.1 * k, 10 + 0.5 * math.sin(k / 9), 11.2) for k in range(80)]},
+    "person_radius": 0.2,
+    "robot_radius": 0.25,
+    "failures": [FAILURE],
+}
+
+
+@pytest.fixture(scope="module")
+def irst():
+    return load_map(MAP)
+
+
+@pytest.fixture(scope="module")
+def drawn(irst, tmp_path_factory):
+    """trajectory.png written by trajectory_png, and the figure behind it, drawn."""
+    png = tmp_path_factory.mktemp("pictures") / "out" / "trajectory.png"
+    written = trajectory_png(png, irst, RECORD, TRAJ, [PLAN1, PLAN2], title="section 6")
+    fig = trajectory_figure(irst, RECORD, TRAJ, [PLAN1, PLAN2], title="section 6")
+    fig.canvas.draw()
+    pixels = np.asarray(Image.open(written).convert("RGB"), dtype=float)
+    return written, fig, pixels
+
+
+def _to_px(fig, x, y):
+    """(row, column) of the pixel showing world point (x, y) on the figure's map axes."""
+    X, Y = fig.axes[0].transData.transform((x, y))
+    return int(fig.bbox.height - Y), int(X)
+
+
+def _nearest(pixels, row, col, colour, radius=2):
+    """The smallest RGB distance (0-255 units) to ``colour`` in the pixel's neighbourhood."""
+    patch = pixels[max(0, row - radius) : row + radius + 1, max(0, col - radius) : col + radius + 1]
+    return float(np.min(np.linalg.norm(patch - np.asarray(colour, dtype=float), axis=2)))
+
+
+def test_png_has_the_size_and_is_not_blank(drawn):
+    path, _, pixels = drawn
+    assert path.is_file() and path.name == "trajectory.png"
+    assert Image.open(path).size == pictures.PNG_SIZE == (1200, 900)
+    assert pixels.std() > 30
+    colours = np.unique(pixels.reshape(-1, 3).astype(np.uint8), axis=0)
+    assert len(colours) > 200
+    white = np.all(pixels > 250, axis=2).mean()
+    assert 0.2 < white < 0.9
+
+
+def test_png_is_the_figure(drawn):
+    _, fig, pixels = drawn
+    canvas = np.asarray(fig.canvas.buffer_rgba())[:, :, :3].astype(float)
+    assert canvas.shape == pixels.shape
+    assert np.array_equal(canvas, pixels)
+
+
+def test_trajectory_is_coloured_by_time_where_the_robot_was(drawn):
+    _, fig, pixels = drawn
+    cmap = colormaps[TIME_CMAP]
+    norm = Normalize(TRAJ[0][0], TRAJ[-1][0])
+    pts = np.asarray(TRAJ)
+    avoid = [(0.0, 0.0), (-3.0, 22.0), (FAILURE["x"], FAILURE["y"])]  # start, end, failure markers
+    checked = 0
+    for i in range(5, len(pts) - 5, 7):
+        t, x, y, _ = pts[i]
+        later = pts[i + 40 :, 1:3]  # from 2 m further along
+        if len(later) and np.min(np.hypot(later[:, 0] - x, later[:, 1] - y)) < 0.8:
+            continue  # drawn over by a later part of the run
+        if min(math.hypot(x - ax, y - ay) for ax, ay in avoid) < 1.5:
+            continue
+        row, col = _to_px(fig, x, y)
+        here = np.asarray(cmap(norm(t))[:3]) * 255
+        assert _nearest(pixels, row, col, here) < 12, f"no time colour for t={t:.1f} at ({x:.2f}, {y:.2f})"
+        # and the colour says *when*: the colour of a time far away is not there
+        other = np.asarray(cmap(norm((t + (TRAJ[-1][0] / 2)) % TRAJ[-1][0]))[:3]) * 255
+        assert _nearest(pixels, row, col, other, radius=1) > 40
+        checked += 1
+    assert checked > 40
+
+
+def test_obstacle_failure_walls_and_plans_are_drawn(drawn):
+    _, fig, pixels = drawn
+    row, col = _to_px(fig, -0.7, 14.0)  # the obstacle, beside the failure marker
+    assert _nearest(pixels, row, col, _rgb255(OBSTACLE_COLOUR), radius=1) < 10
+    row, col = _to_px(fig, FAILURE["x"], FAILURE["y"])
+    assert _nearest(pixels, row, col, _rgb255(FAILURE_STYLES["obstacle"][1]), radius=2) < 10
+    row, col = _to_px(fig, 0.0, -3.0)  # the wall box under the reception
+    assert _nearest(pixels, row, col, _rgb255(WALL_COLOUR), radius=0) < 10
+    # plan 1 is dashed, shifted diagonally by 0.3 m: along reception -> west_s, many of its pixels
+    colour = _rgb255(pictures._PLAN_COLOURS[0])
+    hits = sum(_nearest(pixels, *_to_px(fig, 0.3, y), colour, radius=1) < 30 for y in np.linspace(0.8, 2.8, 40))
+    assert 10 <= hits < 40  # there, but with gaps
+
+
+def test_legend_names_each_plan_the_failure_and_the_map(drawn):
+    _, fig, _ = drawn
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "plan 1: reception \u2192 printer_room" in texts
+    assert "plan 2: x_wc \u2192 printer_room" in texts
+    assert "failure: obstacle" in texts
+    assert {"corridor", "room", "cross", "open space", "door", "wall", "obstacle"} <= set(texts)
+    assert fig.axes[1].get_ylabel() == "simulated time (s)"
+    assert fig.axes[0].get_title() == "section 6"
+
+
+def test_crowd_tracks_are_faint(drawn, irst):
+    _, fig, pixels = drawn
+    fill = _rgb255(NODE_COLOURS["room"])
+    pink = _rgb255(PEOPLE_COLOUR)
+    t, x, y = LAB_TRACK[40]
+    row, col = _to_px(fig, x, y)
+    patch = pixels[row - 2 : row + 3, col - 2 : col + 3].reshape(-1, 3)
+    # the pixel on the track nearest to the people colour is a blend: between the fill and the pink
+    best = patch[np.argmin(np.linalg.norm(patch - pink, axis=1))]
+    assert np.linalg.norm(best - pink) > 15
+    assert np.linalg.norm(best - fill) > 15
+    assert np.linalg.norm(best - pink) < np.linalg.norm(fill - pink)
+
+
+def test_plan_polyline_runs_through_baricentres_and_passages(irst):
+    pts = plan_polyline(irst, PLAN1)
+    assert len(pts) == 2 * len(PLAN1) - 1
+    for i, node in enumerate(PLAN1):
+        assert tuple(pts[2 * i]) == (irst.graph.nodes[node]["x"], irst.graph.nodes[node]["y"])
+    for i, (a, b) in enumerate(zip(PLAN1, PLAN1[1:])):
+        (x0, y0), (x1, y1) = irst.graph.edges[a, b]["passage"]
+        assert tuple(pts[2 * i + 1]) == ((x0 + x1) / 2, (y0 + y1) / 2)
+    with pytest.raises(UnknownNode, match="west_n9"):
+        plan_polyline(irst, ["west_n1", "west_n9"])
+    with pytest.raises(UnknownArc, match="reception.*lab"):
+        plan_polyline(irst, ["reception", "lab"])
+
+
+def test_map_picture_shows_every_node_door_and_wall(irst, tmp_path):
+    walls = [(-1.1, 3.0, -1.0, 10.0)]
+    path = map_png(tmp_path / "map.png", irst, walls)
+    fig = map_figure(irst, walls)
+    fig.canvas.draw()
+    pixels = np.asarray(Image.open(path).convert("RGB"), dtype=float)
+    assert pixels.shape == (900, 1200, 3)
+    assert np.array_equal(pixels, np.asarray(fig.canvas.buffer_rgba())[:, :, :3])
+    ax = fig.axes[0]
+    assert sorted(t.get_text() for t in ax.texts) == sorted(irst.graph.nodes)
+    for nid, attrs in irst.graph.nodes(data=True):
+        row, col = _to_px(fig, attrs["x"], attrs["y"])
+        assert _nearest(pixels, row, col, _rgb255(NODE_COLOURS[attrs["type"]]), radius=0) < 3, nid
+        # the label sits inside the node's rectangle
+        label = next(t for t in ax.texts if t.get_text() == nid)
+        x0, y0, x1, y1 = rect(attrs)
+        lx, ly = label.get_position()
+        assert x0 <= lx <= x1 and y0 <= ly <= y1, nid
+    doors = [(a, b, e) for a, b, e in irst.graph.edges(data=True) if e["type"] == "door"]
+    assert len(doors) == sum(1 for *_, t in nx.to_edgelist(irst.graph) if t["type"] == "door") == 7
+    for a, b, e in doors:
+        (x0, y0), (x1, y1) = e["passage"]
+        row, col = _to_px(fig, (x0 + x1) / 2, (y0 + y1) / 2)
+        assert _nearest(pixels, row, col, _rgb255(DOOR_COLOUR), radius=0) < 3, (a, b)
+    row, col = _to_px(fig, -1.05, 6.5)
+    assert _nearest(pixels, row, col, _rgb255(WALL_COLOUR), radius=0) < 3
+
+
+def _frames(n=60):
+    """n animation frames along TRAJ, the obstacle appearing halfway, people in the lab."""
+    idx = np.linspace(0, len(TRAJ) - 1, n).round().astype(int)
+    out = []
+    for k, i in enumerate(idx):
+        t, x, y, yaw = TRAJ[i]
+        out.append(
+            {
+                "t": t,
+                "robot": (x, y, yaw),
+                "people": [(10 + 2 * math.cos(k / 5), 16 + 2 * math.sin(k / 5))],
+                "obstacles": [OBSTACLE] if k >= n // 2 else [],
+            }
+        )
+    return out
+
+
+def _colour_mask(frame, colour, tol=30):
+    return np.linalg.norm(frame - _rgb255(colour), axis=2) < tol
+
+
+def test_gif_has_one_frame_per_frame_and_shows_the_robot_moving(irst, tmp_path):
+    frames = _frames(60)
+    path = run_gif(tmp_path / "anim" / "run.gif", irst, RECORD, frames, fps=10)
+    gif = Image.open(path)
+    assert gif.format == "GIF" and gif.n_frames == 60
+    assert gif.size == pictures.GIF_SIZE == (320, 240)
+    assert gif.info["duration"] == 100
+    world, seen, obstacle_px = [], [], []
+    for k, fr in enumerate(frames):
+        gif.seek(k)
+        img = np.asarray(gif.convert("RGB"), dtype=float)
+        robot = np.argwhere(_colour_mask(img, ROBOT_COLOUR))
+        assert len(robot) >= 6, f"frame {k}: no robot"
+        assert _colour_mask(img, PEOPLE_COLOUR).sum() >= 4, f"frame {k}: no person"
+        world.append(fr["robot"][:2])
+        seen.append(robot.mean(axis=0))  # (row, col) centroid
+        obstacle_px.append(_colour_mask(img, OBSTACLE_COLOUR, tol=20).sum())
+    world, seen = np.asarray(world), np.asarray(seen)
+    # one scale for x and y (equal axes), rows grow downwards: col = s*x + c0, row = -s*y + r0
+    A = np.zeros((2 * len(world), 3))
+    A[0::2, 0], A[0::2, 1] = world[:, 0], 1.0
+    A[1::2, 0], A[1::2, 2] = -world[:, 1], 1.0
+    b = np.empty(2 * len(world))
+    b[0::2], b[1::2] = seen[:, 1], seen[:, 0]
+    (s, c0, r0), *_ = np.linalg.lstsq(A, b, rcond=None)
+    resid = np.abs(A @ np.array([s, c0, r0]) - b)
+    assert 3 < s < 20  # pixels per metre for a ~35 m map in 240 rows
+    assert resid.max() < 2.0
+    # the obstacle is there only from the frame it appears in
+    assert max(obstacle_px[: len(frames) // 2]) + 8 < min(obstacle_px[len(frames) // 2 :])
+
+
+def test_bad_input_is_named(irst, tmp_path):
+    with pytest.raises(ValueError, match="trajectory"):
+        trajectory_png(tmp_path / "a.png", irst, RECORD, [(0.0, 1.0, 2.0)], [])
+    with pytest.raises(ValueError, match=r"record\['obstacles'\]\[0\]"):
+        trajectory_png(tmp_path / "a.png", irst, {"obstacles": [{"rect": (1, 2, 0, 3)}]}, TRAJ, [])
+    with pytest.raises(ValueError, match=r"record\['failures'\]\[0\]"):
+        trajectory_png(tmp_path / "a.png", irst, {"failures": [{"kind": "bumper"}]}, TRAJ, [])
+    with pytest.raises(UnknownNode, match="west_n9"):
+        trajectory_png(tmp_path / "a.png", irst, RECORD, TRAJ, [["x_wc", "west_n9"]])
+    with pytest.raises(ValueError, match="no frames"):
+        run_gif(tmp_path / "a.gif", irst, RECORD, [])
+    with pytest.raises(ValueError, match=r"frames\[1\]"):
+        run_gif(tmp_path / "a.gif", irst, RECORD, [{"t": 0, "robot": (0, 0, 0)}, {"t": 1}])
+    with pytest.raises(ValueError, match="fps"):
+        run_gif(tmp_path / "a.gif", irst, RECORD, _frames(3), fps=0)
+    assert not list(tmp_path.iterdir())
+
+
+def test_an_empty_run_still_draws(irst, tmp_path):
+    path = trajectory_png(tmp_path / "t.png", irst, {}, [], [])
+    pixels = np.asarray(Image.open(path).convert("RGB"), dtype=float)
+    assert pixels.shape == (900, 1200, 3) and pixels.std() > 20
+
+
+def test_module_examples(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    result = doctest.testmod(pictures, optionflags=doctest.ELLIPSIS)
+    assert result.attempted >= 4 and result.failed == 0

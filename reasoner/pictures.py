@@ -328,21 +328,30 @@ def _save_png(fig: Figure, path) -> Path:
 
 
 def map_figure(m: TopoMap, walls: Sequence | None = None, *, title: str | None = None) -> Figure:
-    """A 1200x900 figure of the map alone (:func:`draw_map` plus a legend of the node types).
+    """A figure of the map alone: :func:`draw_map` and a legend of the node types, doors and walls.
 
-    The map axes is ``fig.axes[0]``.
+    The figure is 900 pixels high and as wide as the map's aspect needs
+    (plus the legend); the map axes is ``fig.axes[0]``.
     """
-    fig = _new_figure(PNG_SIZE)
-    ax = fig.add_axes(_MAP_BOX)
-    draw_map(ax, m, walls, fontsize=8)
+    wall_boxes = [_rect4(w, f"walls[{i}]") for i, w in enumerate(walls or ())]
+    x0, y0, x1, y1 = _bounds(m, wall_boxes)
+    ratio = (x1 - x0 + 2.0) / (y1 - y0 + 2.0)  # the view has a 1 m margin
+    left, bottom, top, legend = 70, 55, 45, 190
+    height = 900
+    map_w = min(2000, max(300, int(round((height - bottom - top) * ratio))))
+    width = left + map_w + 20 + legend
+    fig = _new_figure((width, height))
+    ax = fig.add_axes((left / width, bottom / height, map_w / width, (height - bottom - top) / height))
+    draw_map(ax, m, wall_boxes, fontsize=8)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title if title is not None else f"map {m.name}")
-    right = _fit_left(ax)
+    ax.apply_aspect()
     handles = _map_legend_handles()
-    if walls:
+    if wall_boxes:
         handles.append(Patch(facecolor=WALL_COLOUR, label="wall"))
-    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(right + 0.02, ax.get_position().y1), fontsize=9)
+    pos = ax.get_position()
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(pos.x1 + 10 / width, pos.y1), fontsize=9)
     return fig
 
 

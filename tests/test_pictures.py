@@ -210,8 +210,11 @@ def test_map_picture_shows_every_node_door_and_wall(irst, tmp_path):
     fig = map_figure(irst, walls)
     fig.canvas.draw()
     pixels = np.asarray(Image.open(path).convert("RGB"), dtype=float)
-    assert pixels.shape == (900, 1200, 3)
+    assert pixels.shape[0] == 900 and 700 < pixels.shape[1] < 1200  # as wide as the map needs
     assert np.array_equal(pixels, np.asarray(fig.canvas.buffer_rgba())[:, :, :3])
+    # the legend stays in the picture
+    legend_box = fig.legends[0].get_window_extent()
+    assert legend_box.x1 <= pixels.shape[1] and legend_box.x0 > fig.axes[0].get_window_extent().x1
     ax = fig.axes[0]
     assert sorted(t.get_text() for t in ax.texts) == sorted(irst.graph.nodes)
     for nid, attrs in irst.graph.nodes(data=True):

@@ -1,0 +1,351 @@
+"""Fast conversion between Prolog terms and Python values, through libswipl directly.
+
+pyswip's generic conversion (``getTerm``) costs about 30 µs to return a list of
+20 atoms and about 100 µs to receive one (FACTS.md). The foreign predicates of
+tacnav only ever exchange a few shapes (atoms, numbers, lists of atoms,
+``Kind-Weight`` pairs, arbitrary terms as text), so this module reads and
+builds exactly those with direct ``PL_get_*`` / ``PL_unify_*`` calls on its own
+ctypes handle of the library pyswip already loaded (so that argument types set
+here never clash with pyswip's).
+
+Every reader raises :class:`ConversionError` (a ``TypeError``) naming what it
+expected and what it got; the bridge turns it into ``type_error(Expected, Culprit)``.
+Every ``unify_*`` function returns the C truth value (0 means the unification
+failed, which makes the foreign predicate fail).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_int64, c_size_t, c_void_p
+
+import pyswip  # noqa: F401  (initialises the engine: must come first)
+from pyswip import core as _pcore
+
+__all__ = [
+    "LIB",
+    "ConversionError",
+    "term_t",
+    "atom_t",
+    "foreign_t",
+    "quote_atom",
+    "term_text",
+    "get_atom",
+    "get_number",
+    "get_int",
+    "get_atom_list",
+    "get_list",
+    "get_pairs",
+    "get_value",
+    "unify_atom",
+    "unify_atom_list",
+    "unify_number",
+    "unify_text_term",
+    "unify_value",
+    "new_atom",
+    "raise_term_text",
+]
+
+term_t = c_size_t
+atom_t = c_size_t
+functor_t = c_size_t
+foreign_t = c_size_t
+
+#: our own handle on libswipl (same library, same engine, independent function objects)
+LIB = ctypes.CDLL(_pcore._lib._name)
+
+
+def _fn(name, restype, *argtypes):
+    f = getattr(LIB, name)
+    f.restype = restype
+    f.argtypes = list(argtypes)
+    return f
+
+
+PL_VARIABLE, PL_ATOM, PL_INTEGER, PL_RATIONAL, PL_FLOAT, PL_STRING, PL_TERM = 1, 2, 3, 4, 5, 6, 7
+PL_NIL, PL_BLOB, PL_LIST_PAIR, PL_DICT = 8, 9, 10, 44
+CVT_ATOM, CVT_STRING, CVT_WRITEQ, CVT_WRITE = 0x1, 0x2, 0x200, 0x80
+CVT_ALL = 0x1 | 0x2 | 0x4 | 0x10 | 0x20 | 0x8
+BUF_STACK, REP_UTF8 = 0x10000, 0x100000
+_PL_ATOM_FLAG = 2  # PL_unify_chars type PL_ATOM
+_PL_STRING_FLAG = 6
+
+PL_new_term_ref = _fn("PL_new_term_ref", term_t)
+PL_new_term_refs = _fn("PL_new_term_refs", term_t, c_int)
+PL_copy_term_ref = _fn("PL_copy_term_ref", term_t, term_t)
+PL_term_type = _fn("PL_term_type", c_int, term_t)
+PL_get_nchars = _fn("PL_get_nchars", c_int, term_t, POINTER(c_size_t), POINTER(c_char_p), ctypes.c_uint)
+PL_get_float = _fn("PL_get_float", c_int, term_t, POINTER(c_double))
+PL_get_int64 = _fn("PL_get_int64", c_int, term_t, POINTER(c_int64))
+PL_get_list = _fn("PL_get_list", c_int, term_t, term_t, term_t)
+PL_get_nil = _fn("PL_get_nil", c_int, term_t)
+PL_get_name_arity = _fn("PL_get_name_arity_sz", c_int, term_t, POINTER(atom_t), POINTER(c_size_t))
+PL_get_arg = _fn("PL_get_arg_sz", c_int, c_size_t, term_t, term_t)
+PL_atom_nchars = _fn("PL_atom_nchars", c_char_p, atom_t, POINTER(c_size_t))
+PL_new_atom = _fn("PL_new_atom", atom_t, c_char_p)
+PL_new_atom_mbchars = _fn("PL_new_atom_mbchars", atom_t, c_int, c_size_t, c_char_p)
+PL_unify_atom = _fn("PL_unify_atom", c_int, term_t, atom_t)
+PL_unify_list = _fn("PL_unify_list", c_int, term_t, term_t, term_t)
+PL_unify_nil = _fn("PL_unify_nil", c_int, term_t)
+PL_unify_float = _fn("PL_unify_float", c_int, term_t, c_double)
+PL_unify_int64 = _fn("PL_unify_int64", c_int, term_t, c_int64)
+PL_unify_chars = _fn("PL_unify_chars", c_int, term_t, c_int, c_size_t, c_char_p)
+PL_unify = _fn("PL_unify", c_int, term_t, term_t)
+PL_chars_to_term = _fn("PL_chars_to_term", c_int, c_char_p, term_t)
+PL_put_atom = _fn("PL_put_atom", c_int, term_t, atom_t)
+PL_put_nil = _fn("PL_put_nil", c_int, term_t)
+PL_cons_list = _fn("PL_cons_list", c_int, term_t, term_t, term_t)
+PL_raise_exception = _fn("PL_raise_exception", c_int, term_t)
+PL_exception = _fn("PL_exception", term_t, c_void_p)
+PL_clear_exception = _fn("PL_clear_exception", None)
+
+_CVT_TEXT = CVT_ATOM | CVT_STRING | BUF_STACK | REP_UTF8
+_CVT_ANY = CVT_WRITEQ | CVT_ALL | BUF_STACK | REP_UTF8
+
+_atoms: dict[str, int] = {}
+
+
+class ConversionError(TypeError):
+    """A Prolog argument of the wrong type: ``expected`` names the type, ``culprit`` is the term's text."""
+
+    def __init__(self, expected: str, culprit: str):
+        self.expected = expected
+        self.culprit = culprit
+        super().__init__(f"expected {expected}, got {culprit}")
+
+
+def new_atom(text: str) -> int:
+    """A (cached, registered for life) atom handle for ``text``."""
+    a = _atoms.get(text)
+    if a is None:
+        raw = text.encode("utf-8")
+        a = PL_new_atom(raw) if text.isascii() else PL_new_atom_mbchars(REP_UTF8, len(raw), raw)
+        _atoms[text] = a
+    return a
+
+
+_PLAIN_START = set("abcdefghijklmnopqrstuvwxyz")
+_PLAIN = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
+
+
+def quote_atom(text: str) -> str:
+    """The text of ``text`` as a Prolog atom, quoted when it has to be.
+
+    >>> quote_atom("west_n1"), quote_atom("Hello world"), quote_atom("it's"), quote_atom("[]")
+    ('west_n1', "'Hello world'", "'it\\\\'s'", "'[]'")
+    """
+    if text and text[0] in _PLAIN_START and all(c in _PLAIN for c in text):
+        return text
+    body = text.replace("\\", "\\\\").replace("'", "\\'").replace("\n", "\\n").replace("\t", "\\t")
+    return f"'{body}'"
+
+
+def _chars(t: int, flags: int) -> str | None:
+    n = c_size_t()
+    s = c_char_p()
+    if not PL_get_nchars(t, byref(n), byref(s), flags):
+        return None
+    return ctypes.string_at(s, n.value).decode("utf-8")
+
+
+def term_text(t: int) -> str:
+    """Any term as its ``writeq`` text (variables as ``_G123``-style names)."""
+    s = _chars(t, _CVT_ANY)
+    if s is None:  # cyclic or otherwise unwritable: let Prolog say so
+        return "<term>"
+    return s
+
+
+def get_atom(t: int, expected: str = "atom") -> str:
+    """The text of an atom argument; ``ConversionError`` for anything else (strings included)."""
+    if PL_term_type(t) != PL_ATOM:
+        raise ConversionError(expected, term_text(t))
+    return _chars(t, CVT_ATOM | BUF_STACK | REP_UTF8)
+
+
+def get_number(t: int, expected: str = "number") -> float | int:
+    """An integer or float argument (integers stay ``int``)."""
+    tt = PL_term_type(t)
+    if tt == PL_INTEGER:
+        v = c_int64()
+        if PL_get_int64(t, byref(v)):
+            return v.value
+        raise ConversionError("integer in 64 bits", term_text(t))
+    if tt == PL_FLOAT:
+        d = c_double()
+        PL_get_float(t, byref(d))
+        return d.value
+    raise ConversionError(expected, term_text(t))
+
+
+def get_int(t: int, expected: str = "integer") -> int:
+    """An integer argument."""
+    if PL_term_type(t) != PL_INTEGER:
+        raise ConversionError(expected, term_text(t))
+    return get_number(t)
+
+
+def _walk_list(t: int, expected: str):
+    """Yield the term refs of a proper list's elements (fresh refs, valid during the call)."""
+    lst = PL_copy_term_ref(t)
+    head = PL_new_term_ref()
+    while True:
+        tt = PL_term_type(lst)
+        if tt == PL_LIST_PAIR:
+            PL_get_list(lst, head, lst)
+            yield head
+        elif tt == PL_NIL:
+            return
+        else:
+            raise ConversionError(expected, term_text(t))
+
+
+def get_atom_list(t: int, expected: str = "list(atom)") -> list[str]:
+    """A proper list of atoms (a path, a list of nodes)."""
+    out = []
+    for h in _walk_list(t, expected):
+        if PL_term_type(h) != PL_ATOM:
+            raise ConversionError(expected, term_text(t))
+        out.append(_chars(h, CVT_ATOM | BUF_STACK | REP_UTF8))
+    return out
+
+
+def get_list(t: int, expected: str = "list") -> list:
+    """A proper list, each element converted by :func:`get_value`."""
+    return [get_value(h) for h in _walk_list(t, expected)]
+
+
+def _compound(t: int):
+    name = atom_t()
+    arity = c_size_t()
+    if not PL_get_name_arity(t, byref(name), byref(arity)):
+        return None, 0
+    n = c_size_t()
+    s = PL_atom_nchars(name.value, byref(n))
+    return ctypes.string_at(s, n.value).decode("utf-8"), arity.value
+
+
+def get_pairs(t: int, expected: str = "list(Kind-Weight)") -> dict[str, float]:
+    """A list of ``Kind-Weight`` pairs as a dict ``{kind: weight}`` (a later kind adds to an earlier)."""
+    out: dict[str, float] = {}
+    arg = PL_new_term_ref()
+    for h in _walk_list(t, expected):
+        if PL_term_type(h) != PL_TERM or _compound(h) != ("-", 2):
+            raise ConversionError(expected, term_text(t))
+        PL_get_arg(1, h, arg)
+        if PL_term_type(arg) != PL_ATOM:
+            raise ConversionError(expected, term_text(t))
+        kind = _chars(arg, CVT_ATOM | BUF_STACK | REP_UTF8)
+        PL_get_arg(2, h, arg)
+        try:
+            w = get_number(arg)
+        except ConversionError:
+            raise ConversionError(expected, term_text(t)) from None
+        out[kind] = out.get(kind, 0.0) + float(w)
+    return out
+
+
+def get_value(t: int):
+    """A term as a Python value: atom and string -> ``str``, numbers, proper list -> ``list``,
+    unbound variable -> ``None``, anything else (compound, dict, partial list) -> its ``writeq`` text."""
+    tt = PL_term_type(t)
+    if tt == PL_ATOM or tt == PL_STRING:
+        return _chars(t, _CVT_TEXT)
+    if tt == PL_INTEGER or tt == PL_FLOAT:
+        try:
+            return get_number(t)
+        except ConversionError:  # big integer
+            return int(term_text(t))
+    if tt == PL_VARIABLE:
+        return None
+    if tt == PL_NIL:
+        return []
+    if tt == PL_LIST_PAIR:
+        try:
+            return get_list(t)
+        except ConversionError:  # partial list
+            return term_text(t)
+    return term_text(t)
+
+
+# -- building -----------------------------------------------------------------
+
+
+def unify_atom(t: int, text: str) -> int:
+    """Unify ``t`` with the atom ``text``."""
+    return PL_unify_atom(t, new_atom(text))
+
+
+def unify_atom_list(t: int, items) -> int:
+    """Unify ``t`` with a list of atoms, cell by cell (no intermediate Python term)."""
+    lst = PL_copy_term_ref(t)
+    head = PL_new_term_ref()
+    cache = _atoms
+    for item in items:
+        a = cache.get(item)
+        if a is None:
+            a = new_atom(item)
+        if not PL_unify_list(lst, head, lst) or not PL_unify_atom(head, a):
+            return 0
+    return PL_unify_nil(lst)
+
+
+def unify_number(t: int, value) -> int:
+    """Unify ``t`` with an int or a float."""
+    if isinstance(value, bool):
+        value = int(value)
+    if isinstance(value, int):
+        return PL_unify_int64(t, value)
+    value = float(value)
+    if math.isinf(value) or math.isnan(value):
+        return unify_text_term(t, "inf" if value > 0 else ("nan" if math.isnan(value) else "-inf"))
+    return PL_unify_float(t, value)
+
+
+def unify_text_term(t: int, text: str) -> int:
+    """Unify ``t`` with the term written as ``text`` (parsed by ``PL_chars_to_term``)."""
+    tmp = PL_new_term_ref()
+    if not PL_chars_to_term(text.encode("utf-8"), tmp):
+        raise ValueError(f"not a Prolog term: {text!r}")
+    return PL_unify(t, tmp)
+
+
+def value_text(value) -> str:
+    """The Prolog text of a Python value: str -> atom, numbers, lists/tuples -> lists, dict -> pairs."""
+    if isinstance(value, str):
+        return quote_atom(value)
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isinf(value) or math.isnan(value):
+            return "inf" if value > 0 else ("nan" if math.isnan(value) else "-inf")
+        return repr(value)
+    if isinstance(value, dict):
+        return "[" + ",".join(f"{value_text(k)}-{value_text(v)}" for k, v in value.items()) + "]"
+    if isinstance(value, (list, tuple)):
+        return "[" + ",".join(value_text(v) for v in value) + "]"
+    if value is None:
+        return "[]"
+    return quote_atom(str(value))
+
+
+def unify_value(t: int, value) -> int:
+    """Unify ``t`` with a Python value (see :func:`value_text`); fast paths for atoms, numbers, atom lists."""
+    if isinstance(value, str):
+        return unify_atom(t, value)
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return unify_number(t, value)
+    if isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value):
+        return unify_atom_list(t, value)
+    return unify_text_term(t, value_text(value))
+
+
+def raise_term_text(text: str) -> int:
+    """Raise the Prolog exception written as ``text``; returns 0 (what the foreign predicate must return)."""
+    tmp = PL_new_term_ref()
+    if not PL_chars_to_term(text.encode("utf-8"), tmp):
+        PL_chars_to_term(b"error(tacnav_error(internal,'unwritable error term'),_)", tmp)
+    return PL_raise_exception(tmp)

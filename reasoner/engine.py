@@ -1,0 +1,534 @@
+"""The embedded SWI-Prolog engine: one per process, with every tacnav primitive registered.
+
+>>> from reasoner.engine import Engine              # doctest: +SKIP
+>>> eng = Engine.instance()                          # doctest: +SKIP
+>>> eng.set_context(map=load_map("scenarios/maps/irst.yaml"))   # doctest: +SKIP
+>>> eng.query_once("shortest_path(reception, x_wc, P)")         # doctest: +SKIP
+{'P': ['reception', 'west_s', 'x_wc']}
+
+Design
+------
+* The engine is pyswip's (``pyswip.Prolog``): SWI-Prolog initialised once per
+  process. Queries do not go through pyswip's generic converter: the engine opens
+  them with ``PL_open_query`` on a helper predicate of ``reasoner/primitives.pl``
+  (``'$tacnav_query'/3``) that parses the goal text, runs it under ``catch/3`` and
+  renders any exception with ``print_message``'s own translation, so that
+  :class:`PrologError` carries the error term's text *and* the one line a user
+  would read. A query may be opened from inside a foreign predicate (nested
+  queries are legal in SWI-Prolog; pyswip's class-wide "query open" flag is
+  set while one of ours is open, so that pyswip refuses to interleave with it).
+* Every foreign predicate of :mod:`reasoner.foreign` is registered in module
+  ``user`` as a ``PL_FA_VARARGS`` callback. The callback reads its inputs with
+  direct ``PL_get_*`` calls (:mod:`reasoner.convert`), calls the Python function
+  with the current :class:`Context`, and unifies its outputs with direct
+  ``PL_unify_*`` calls. Any Python exception is caught there and raised in Prolog
+  with ``PL_raise_exception`` as a standard error term (see
+  :func:`error_term_text`): it never escapes as a traceback nor becomes a silent
+  failure.
+
+Error terms
+-----------
+Every error raised by a primitive has the ISO shape ``error(Formal, context(Name/Arity, Message))``
+with ``Message`` a string holding the readable explanation:
+
+=======================================  ==============================================
+Python exception                         ``Formal``
+=======================================  ==============================================
+``UnknownNode(n)``                       ``existence_error(node, n)``
+``UnknownArc(a, b)``                     ``existence_error(arc, a-b)``
+``UnknownObject(o)``                     ``existence_error(object, o)``
+``UnknownPlanner(p)``, bad option/kind   ``domain_error(planner, p)``, ``domain_error(cost_kind, k)``, ...
+argument of the wrong type               ``type_error(Type, Culprit)`` (e.g. ``type_error(atom, 3)``)
+no map / no navigation level             ``tacnav_error(no_map, Msg)``, ``tacnav_error(no_navigation, Msg)``
+any other tacnav error                   ``tacnav_error(Kind, Msg)`` (``Kind`` = the error class's ``kind``)
+``ValueError`` from the navigation       ``tacnav_error(navigation, Msg)``
+anything else                            ``tacnav_error(python, Msg)``
+=======================================  ==============================================
+
+``print_message/2`` shows each as one line: ``shortest_path/3: unknown node 'west_n9' (known: ...)``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import re
+import threading
+from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from . import convert as cv
+from . import foreign
+from .convert import LIB, ConversionError, quote_atom
+
+__all__ = ["Engine", "PrologError", "Context", "error_term_text", "PRIMITIVES_PL", "TACTICS_PL"]
+
+HERE = Path(__file__).resolve().parent
+PRIMITIVES_PL = HERE / "primitives.pl"
+TACTICS_PL = HERE / "tactics.pl"
+
+
+class PrologError(Exception):
+    """A Prolog exception that escaped a query.
+
+    ``term`` is the exception term's ``writeq`` text; ``message`` the line that
+    ``print_message(error, Term)`` would print (without the ``ERROR:`` prefix).
+    ``str(err)`` is the message.
+    """
+
+    def __init__(self, term: str, message: str):
+        self.term = term
+        self.message = message
+        super().__init__(message)
+
+    def __str__(self):
+        return self.message
+
+
+def _new_counters() -> dict:
+    return {"planner_calls": 0, "navigations": 0, "restarts": 0, "failures": [], "planned_paths": []}
+
+
+@dataclass
+class Context:
+    """The world the primitives act on.
+
+    ``map`` (a :class:`planning.map.TopoMap`), ``nav`` (a
+    :class:`planning.interface.NavigationInterface`), ``log`` (a callable that
+    receives one line per step that acts or decides: planner calls, navigation
+    starts and ends, map updates, failures) and ``counters``:
+    ``planner_calls`` (int), ``navigations`` (``start_navigation`` calls),
+    ``restarts``, ``failures`` (one dict per distinct failure the strategy
+    queried: ``kind``, ``at`` (sim s), ``arc`` [a, b] or ``node``/``expected``)
+    and ``planned_paths`` (each path a single-path planner returned).
+    """
+
+    map: object = None
+    nav: object = None
+    log: Callable[[str], None] | None = None
+    counters: dict = field(default_factory=_new_counters)
+    _last_failure: object = None
+
+    def emit(self, line: str) -> None:
+        """Send one step line to ``log`` (if any)."""
+        if self.log is not None:
+            self.log(line)
+
+
+# -- the error translation ----------------------------------------------------------
+
+
+def _pl_string(text: str) -> str:
+    body = text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
+    return f'"{body}"'
+
+
+def _formal(exc: BaseException) -> str:
+    """The formal part of the error term for a Python exception (Prolog text)."""
+    from planning.errors import TacnavError, UnknownArc, UnknownNode, UnknownObject, UnknownPlanner
+
+    if isinstance(exc, UnknownNode):
+        return f"existence_error(node,{cv.value_text(str(exc.node))})"
+    if isinstance(exc, UnknownArc):
+        a, b = exc.arc
+        return f"existence_error(arc,{cv.value_text(str(a))}-{cv.value_text(str(b))})"
+    if isinstance(exc, UnknownObject):
+        return f"existence_error(object,{cv.value_text(str(exc.object))})"
+    if isinstance(exc, UnknownPlanner):
+        return f"domain_error(planner,{cv.value_text(str(exc.name))})"
+    if isinstance(exc, foreign.DomainError):
+        culprit = exc.culprit if _parses(exc.culprit) else quote_atom(exc.culprit)
+        return f"domain_error({quote_atom(exc.domain)},{culprit})"
+    if isinstance(exc, ConversionError):
+        culprit = exc.culprit if _parses(exc.culprit) else quote_atom(exc.culprit)
+        return f"type_error({quote_atom(exc.expected)},{culprit})"
+    if isinstance(exc, TacnavError):
+        return f"tacnav_error({quote_atom(exc.kind)},{_pl_string(str(exc))})"
+    if isinstance(exc, ValueError):
+        return f"tacnav_error(navigation,{_pl_string(str(exc))})"
+    if isinstance(exc, KeyboardInterrupt):
+        return f"tacnav_error(interrupted,{_pl_string('interrupted by the user')})"
+    return f"tacnav_error(python,{_pl_string(f'{type(exc).__name__}: {exc}')})"
+
+
+def _parses(text: str) -> bool:
+    t = cv.PL_new_term_ref()
+    return bool(cv.PL_chars_to_term(text.encode("utf-8"), t))
+
+
+def error_term_text(exc: BaseException, key: str) -> str:
+    """The Prolog text of the error term a primitive ``key`` (``name/arity``) raises for ``exc``."""
+    name, arity = key.rsplit("/", 1)
+    msg = str(exc)
+    if isinstance(exc, KeyboardInterrupt):
+        msg = "interrupted by the user"
+    return f"error({_formal(exc)},context({quote_atom(name)}/{arity},{_pl_string(msg)}))"
+
+
+# -- argument readers and writers, by parameter type ------------------------------------
+
+
+def _read_kind_or_pairs(t):
+    if cv.PL_term_type(t) == cv.PL_ATOM:
+        return cv.get_atom(t)
+    return cv.get_pairs(t, "cost kind or list(Kind-Weight)")
+
+
+def _read_options(t):
+    return [cv.term_text(h) for h in cv._walk_list(t, "list(option)")]
+
+
+def _read_moves(t):
+    return [_move_term(h) for h in cv._walk_list(t, "list(move)")]
+
+
+def _move_term(t):
+    """A move term as a tuple ``("follow_to", 2, "corridor", "left")`` / ``("turn_to", "left")``."""
+    if cv.PL_term_type(t) != cv.PL_TERM:
+        raise ConversionError("move", cv.term_text(t))
+    name, arity = cv._compound(t)
+    arg = cv.PL_new_term_ref()
+    out = [name]
+    for i in range(1, arity + 1):
+        cv.PL_get_arg(i, t, arg)
+        out.append(cv.get_value(arg))
+    return _moves_convert_in(tuple(out))
+
+
+def _moves_convert_in(tup):
+    """Hand a move to planning.moves in its own representation when it has one."""
+    try:
+        mod = foreign.planning_module("moves")
+    except foreign.NoContext:
+        return tup
+    parse = getattr(mod, "move_from_tuple", None) or getattr(mod, "parse_move", None)
+    return parse(tup) if parse is not None else tup
+
+
+READERS = {
+    "node": cv.get_atom,
+    "atom": cv.get_atom,
+    "path": cv.get_atom_list,
+    "number": cv.get_number,
+    "pairs": cv.get_pairs,
+    "kind_or_pairs": _read_kind_or_pairs,
+    "options": _read_options,
+    "term": cv.term_text,
+    "moves": _read_moves,
+    "value": cv.get_value,
+}
+
+
+def _unify_paths(t, paths):
+    lst = cv.PL_copy_term_ref(t)
+    head = cv.PL_new_term_ref()
+    for p in paths:
+        if not cv.PL_unify_list(lst, head, lst) or not cv.unify_atom_list(head, p):
+            return 0
+    return cv.PL_unify_nil(lst)
+
+
+def _move_text(mv) -> str:
+    if isinstance(mv, (tuple, list)):
+        name, *args = mv
+        return f"{name}({','.join(cv.value_text(a) for a in args)})" if args else str(name)
+    return str(mv)
+
+
+def _unify_term(t, v):
+    return cv.unify_text_term(t, str(v))
+
+
+def _unify_generic(t, v):
+    if isinstance(v, foreign._Raw):
+        return cv.unify_text_term(t, v)
+    return cv.unify_value(t, v)
+
+
+WRITERS = {
+    "node": cv.unify_atom,
+    "atom": cv.unify_atom,
+    "path": cv.unify_atom_list,
+    "paths": _unify_paths,
+    "number": cv.unify_number,
+    "term": _unify_term,
+    "moves": lambda t, ms: cv.unify_text_term(t, "[" + ",".join(_move_text(m) for m in ms) + "]"),
+    "value": _unify_generic,
+}
+
+_VARARGS = CFUNCTYPE(cv.foreign_t, cv.term_t, c_int, c_void_p)
+PL_FA_VARARGS = 0x08
+_register = cv._fn("PL_register_foreign_in_module", c_int, c_char_p, c_char_p, c_int, c_void_p, c_int)
+
+
+def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
+    """The ctypes callback for ``prim``: read inputs, call, unify outputs, raise errors as Prolog terms."""
+    readers = [(i, READERS[prim.params[i].type]) for i in prim.inputs]
+    writers = [(i, WRITERS[prim.params[i].type]) for i in prim.outputs]
+    fn = prim.fn
+    key = prim.key
+    semidet = prim.det == "semidet"
+    n_out = len(writers)
+    FAIL = foreign.FAIL
+
+    def callback(t0, arity, control):
+        try:
+            args = [read(t0 + i) for i, read in readers]
+            result = fn(get_context(), *args)
+            if result is FAIL:
+                return 0
+            if n_out == 0:
+                return 0 if (semidet and result is False) else 1
+            if n_out == 1:
+                i, write = writers[0]
+                return write(t0 + i, result)
+            for (i, write), value in zip(writers, result):
+                if not write(t0 + i, value):
+                    return 0
+            return 1
+        except BaseException as exc:  # noqa: BLE001 - every error becomes a Prolog error term
+            try:
+                text = error_term_text(exc, key)
+            except BaseException:  # noqa: BLE001
+                text = f"error(tacnav_error(python,{_pl_string(repr(exc))}),_)"
+            return cv.raise_term_text(text)
+
+    return _VARARGS(callback)
+
+
+# -- the engine ---------------------------------------------------------------------------
+
+_PL_Q_NODEBUG, _PL_Q_CATCH_EXCEPTION = 0x04, 0x08
+_PL_open_foreign_frame = cv._fn("PL_open_foreign_frame", cv.term_t)
+_PL_discard_foreign_frame = cv._fn("PL_discard_foreign_frame", None, cv.term_t)
+_PL_predicate = cv._fn("PL_predicate", c_void_p, c_char_p, c_int, c_char_p)
+_PL_open_query = cv._fn("PL_open_query", c_void_p, c_void_p, c_int, c_void_p, cv.term_t)
+_PL_next_solution = cv._fn("PL_next_solution", c_int, c_void_p)
+_PL_cut_query = cv._fn("PL_cut_query", c_int, c_void_p)
+_PL_thread_self = cv._fn("PL_thread_self", c_int)
+
+
+class Engine:
+    """The process's SWI-Prolog engine with the tacnav primitives (see the module doc)."""
+
+    _instance: "Engine | None" = None
+    _lock = threading.Lock()
+
+    def __init__(self):
+        from pyswip import Prolog
+
+        self.prolog = Prolog()
+        self.context = Context()
+        self._callbacks = []  # keep the ctypes callbacks alive
+        self._depth = 0
+        self._thread = threading.get_ident()
+        for prim in foreign.PRIMITIVES:
+            cb = make_callback(prim, self._get_context)
+            self._callbacks.append(cb)
+            ok = _register(b"user", prim.name.encode(), prim.arity, ctypes.cast(cb, c_void_p), PL_FA_VARARGS)
+            if not ok:  # pragma: no cover
+                raise RuntimeError(f"could not register foreign predicate {prim.key}")
+        self._doc_cb = _VARARGS(_doc_callback)
+        _register(b"user", b"$tacnav_doc", 3, ctypes.cast(self._doc_cb, c_void_p), PL_FA_VARARGS)
+        self._query_pred = None
+        self._consult_raw(PRIMITIVES_PL)
+        self._query_pred = _PL_predicate(b"$tacnav_query", 3, b"user")
+        if TACTICS_PL.exists():
+            self.consult(TACTICS_PL)
+
+    @classmethod
+    def instance(cls) -> "Engine":
+        """The process's engine, created (primitives registered, files consulted) on first use."""
+        with cls._lock:
+            if cls._instance is None:
+                cls._instance = Engine()
+            return cls._instance
+
+    def _get_context(self) -> Context:
+        return self.context
+
+    def set_context(self, *, map=None, nav=None, log=None) -> Context:
+        """Point the primitives at a map, a navigation level and a log; counters start again from zero."""
+        if nav is not None and map is None:
+            map = getattr(nav, "map", None)
+        self.context = Context(map=map, nav=nav, log=log)
+        return self.context
+
+    # -- queries ----------------------------------------------------------------------
+    def _solutions(self, goal: str, limit: int | None):
+        from pyswip import Prolog
+
+        if threading.get_ident() != self._thread and _PL_thread_self() == -1:
+            raise PrologError("thread", "the tacnav engine can only be used from the thread that created it")
+        goal = goal.strip()
+        if goal.endswith("."):
+            goal = goal[:-1]
+        fid = _PL_open_foreign_frame()
+        args = cv.PL_new_term_refs(3)
+        raw = goal.encode("utf-8")
+        cv.PL_unify_chars(args, 6, len(raw), raw)  # PL_STRING
+        qid = _PL_open_query(None, _PL_Q_NODEBUG | _PL_Q_CATCH_EXCEPTION, self._query_pred, args)
+        self._depth += 1
+        was_open = Prolog._queryIsOpen
+        Prolog._queryIsOpen = True
+        out = []
+        error = None
+        try:
+            while (limit is None or len(out) < limit) and _PL_next_solution(qid):
+                status = args + 2
+                if cv.PL_term_type(status) == cv.PL_TERM:  # error(TermText, Message)
+                    arg = cv.PL_new_term_ref()
+                    cv.PL_get_arg(1, status, arg)
+                    term = cv.get_value(arg)
+                    cv.PL_get_arg(2, status, arg)
+                    error = PrologError(term, cv.get_value(arg))
+                    break
+                out.append(_bindings(args + 1))
+            else:
+                exc = cv.PL_exception(qid)
+                if exc:
+                    error = PrologError(cv.term_text(exc), cv.term_text(exc))
+        finally:
+            _PL_cut_query(qid)
+            _PL_discard_foreign_frame(fid)
+            self._depth -= 1
+            Prolog._queryIsOpen = was_open
+        if error is not None:
+            raise error
+        return out
+
+    def query_once(self, goal: str) -> dict | None:
+        """The bindings of the first solution of ``goal`` (text), or None if it fails.
+
+        Values: atoms and strings -> ``str``, numbers, proper lists -> ``list``,
+        unbound -> ``None``, compound terms -> their ``writeq`` text. Variables
+        whose name starts with ``_`` are left out. A Prolog exception raises
+        :class:`PrologError`.
+        """
+        sols = self._solutions(goal, 1)
+        return sols[0] if sols else None
+
+    def query_all(self, goal: str, limit: int | None = None) -> list[dict]:
+        """The bindings of every solution (at most ``limit``), as :meth:`query_once` gives them."""
+        return self._solutions(goal, limit)
+
+    def _consult_raw(self, path) -> None:
+        text = str(Path(path).resolve())
+        fid = _PL_open_foreign_frame()
+        t = cv.PL_new_term_ref()
+        cv.PL_chars_to_term(f"consult({quote_atom(text)})".encode(), t)
+        pred = _PL_predicate(b"call", 1, b"user")
+        qid = _PL_open_query(None, _PL_Q_NODEBUG | _PL_Q_CATCH_EXCEPTION, pred, t)
+        try:
+            ok = _PL_next_solution(qid)
+            exc = cv.PL_exception(qid)
+            msg = cv.term_text(exc) if exc else ""
+        finally:
+            _PL_cut_query(qid)
+            _PL_discard_foreign_frame(fid)
+        if not ok:
+            raise PrologError(msg or "consult", f"{text}: could not be loaded {msg}")
+
+    def consult(self, path) -> None:
+        """Load a Prolog file; raise :class:`PrologError` naming ``file:line`` for each error.
+
+        Errors found while loading (syntax errors, errors in directives) are
+        collected, not printed; warnings (singletons, ...) are printed as usual.
+        """
+        p = Path(path)
+        if not p.is_file():
+            raise PrologError(f"existence_error(source_sink,{quote_atom(str(p))})", f"{p}: no such file")
+        res = self.query_once(f"'$tacnav_consult'({quote_atom(str(p.resolve()))}, Errors)")
+        errors = res["Errors"] if res else []
+        if errors:
+            raise PrologError("load_errors", "\n".join(errors))
+
+
+_DOC_HEAD = re.compile(r"^%!\s+(?:[:+\-?@!]?)([a-z]\w*)(\(.*?\))?(?:\s+is\s+\w+)?\s*\.?\s*$")
+
+
+def _arity(args: str | None) -> int:
+    if not args:
+        return 0
+    depth, n = 0, 1
+    for c in args[1:-1]:
+        if c in "([{":
+            depth += 1
+        elif c in ")]}":
+            depth -= 1
+        elif c == "," and depth == 0:
+            n += 1
+    return n
+
+
+def doc_blocks(paths=None) -> dict[tuple[str, int], str]:
+    """The PlDoc ``%!`` blocks of the given files (default: primitives.pl and tactics.pl), by (name, arity).
+
+    A block is its ``%!`` head lines and the ``%`` lines that follow, without the ``%`` column.
+    """
+    blocks: dict[tuple[str, int], str] = {}
+    for path in paths or (PRIMITIVES_PL, TACTICS_PL):
+        try:
+            lines = Path(path).read_text().splitlines()
+        except OSError:
+            continue
+        i = 0
+        while i < len(lines):
+            m = _DOC_HEAD.match(lines[i])
+            if not m:
+                i += 1
+                continue
+            keys = []
+            body = []
+            while i < len(lines) and lines[i].startswith("%"):
+                hm = _DOC_HEAD.match(lines[i])
+                if hm and not body:
+                    keys.append((hm.group(1), _arity(hm.group(2))))
+                    body.append(lines[i][2:].strip())
+                elif hm:  # a new block right after
+                    break
+                else:
+                    body.append(lines[i][1:].rstrip()[3:] if lines[i].startswith("%   ") else lines[i][1:].strip())
+                i += 1
+            text = "\n".join(body).rstrip() + "\n"
+            for k in keys:
+                blocks.setdefault(k, text)
+    return blocks
+
+
+_DOCS: dict | None = None
+
+
+def _doc_callback(t0, arity, control):
+    """'$tacnav_doc'(+Name, ?Arity, -Text): the doc blocks of Name (of that arity, or all arities)."""
+    global _DOCS
+    try:
+        if _DOCS is None:
+            _DOCS = doc_blocks()
+        name = cv.get_atom(t0)
+        want = None if cv.PL_term_type(t0 + 1) == cv.PL_VARIABLE else cv.get_int(t0 + 1)
+        texts = [text for (n, a), text in sorted(_DOCS.items()) if n == name and (want is None or a == want)]
+        seen = []
+        for text in texts:
+            if text not in seen:
+                seen.append(text)
+        if not seen:
+            return 0
+        raw = "\n".join(seen).encode("utf-8")
+        return cv.PL_unify_chars(t0 + 2, 6, len(raw), raw)
+    except BaseException as exc:  # noqa: BLE001
+        return cv.raise_term_text(error_term_text(exc, "$tacnav_doc/3"))
+
+
+def _bindings(t) -> dict:
+    out = {}
+    arg = cv.PL_new_term_ref()
+    for item in cv._walk_list(t, "bindings"):
+        cv.PL_get_arg(1, item, arg)
+        name = cv.get_value(arg)
+        if name.startswith("_"):
+            continue
+        cv.PL_get_arg(2, item, arg)
+        out[name] = cv.get_value(arg)
+    return out

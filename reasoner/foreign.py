@@ -1,0 +1,715 @@
+"""The ONE registry of foreign predicates: every primitive a strategy can call.
+
+Each :class:`Primitive` names the Prolog predicate (the paper's vocabulary in
+snake_case), its parameters with their modes and types, the Python function that
+implements it, its determinism, a one-line doc and a category (``map``,
+``planner``, ``transform``, ``command``, ``query``). The engine
+(:mod:`reasoner.engine`) registers every entry of :data:`PRIMITIVES`;
+``tacnav primitives`` and the reference docs are generated from the same table;
+``reasoner/primitives.pl`` carries the PlDoc header of each (a test checks the
+two agree).
+
+Parameter types say how an argument is read from Prolog (mode ``+``) or built
+for it (mode ``-``):
+
+``node``, ``atom``   an atom (a node id, a cost kind, a planner name, ...)
+``path``             a proper list of atoms
+``paths``            a list of paths (output only)
+``number``           an integer or a float
+``pairs``            a list of ``Kind-Weight`` pairs (a cost combination)
+``kind_or_pairs``    an atom (a cost kind) or a list of pairs
+``options``          a list of ``max_cost_ratio(R)`` / ``max_paths(N)`` terms
+``term``             any term (read as its text; built from text)
+``moves``            a list of move terms ``follow_to(N,Kind,Side)`` / ``turn_to(Side)``
+``value``            an output built from any Python value
+
+Implementation functions take the :class:`~reasoner.engine.Context` first, then
+the input arguments in order, and return the output (a tuple when there are
+several); a ``semidet`` predicate without outputs returns a bool, and any
+``semidet`` predicate returns :data:`FAIL` to fail. Planners fail (semidet) when
+no accessible path exists, and log it; every other Python error becomes a Prolog
+error term (see :func:`reasoner.engine.error_term_text`).
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+from dataclasses import dataclass
+from typing import Callable
+
+from planning import map as pmap
+from planning.errors import NoPath, TacnavError
+
+__all__ = [
+    "CATEGORIES",
+    "PARAM_TYPES",
+    "FAIL",
+    "Param",
+    "Primitive",
+    "PRIMITIVES",
+    "BY_KEY",
+    "DomainError",
+    "NoContext",
+    "primitive",
+    "planning_module",
+]
+
+CATEGORIES = ("map", "planner", "transform", "command", "query")
+PARAM_TYPES = (
+    "node", "atom", "path", "paths", "number", "pairs", "kind_or_pairs", "options", "term", "moves", "value",
+)
+
+
+class _Fail:
+    def __repr__(self):
+        return "FAIL"
+
+
+#: returned by an implementation to make its (semidet) predicate fail
+FAIL = _Fail()
+
+
+class DomainError(ValueError):
+    """An argument of the right type but outside the accepted set: ``domain_error(Domain, Culprit)``."""
+
+    def __init__(self, domain: str, culprit: str, message: str):
+        self.domain = domain
+        self.culprit = culprit
+        super().__init__(message)
+
+
+class NoContext(TacnavError):
+    """A primitive needs a map (``no_map``) or a navigation level (``no_navigation``) that is not set."""
+
+    def __init__(self, kind: str, message: str):
+        self.kind = kind
+        super().__init__(message)
+
+
+@dataclass(frozen=True)
+class Param:
+    mode: str  # "+" or "-"
+    name: str
+    type: str
+
+    def __post_init__(self):
+        if self.mode not in "+-" or self.type not in PARAM_TYPES:
+            raise ValueError(f"bad parameter {self}")
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """One foreign predicate."""
+
+    name: str
+    params: tuple[Param, ...]
+    fn: Callable
+    det: str  # "det" or "semidet"
+    doc: str
+    category: str
+
+    @property
+    def arity(self) -> int:
+        return len(self.params)
+
+    @property
+    def key(self) -> str:
+        """``name/arity``."""
+        return f"{self.name}/{self.arity}"
+
+    @property
+    def head(self) -> str:
+        """The PlDoc head: ``shortest_path(+From, +To, -Path)``."""
+        if not self.params:
+            return self.name
+        return f"{self.name}({', '.join(p.mode + p.name for p in self.params)})"
+
+    @property
+    def modes(self) -> str:
+        return ", ".join(p.mode + p.name for p in self.params)
+
+    @property
+    def inputs(self) -> tuple[int, ...]:
+        return tuple(i for i, p in enumerate(self.params) if p.mode == "+")
+
+    @property
+    def outputs(self) -> tuple[int, ...]:
+        return tuple(i for i, p in enumerate(self.params) if p.mode == "-")
+
+
+def _params(spec: str) -> tuple[Param, ...]:
+    """``"+From:node, -Path:path"`` -> Params."""
+    out = []
+    for item in filter(None, (s.strip() for s in spec.split(","))):
+        m = re.fullmatch(r"([+-])([A-Z]\w*):(\w+)", item)
+        if not m:
+            raise ValueError(f"bad parameter spec {item!r}")
+        out.append(Param(m.group(1), m.group(2), m.group(3)))
+    return tuple(out)
+
+
+PRIMITIVES: list[Primitive] = []
+
+
+def primitive(name: str, spec: str, det: str, category: str, doc: str):
+    """Decorator: register the function as the primitive ``name`` with parameters ``spec``."""
+    if det not in ("det", "semidet") or category not in CATEGORIES:
+        raise ValueError(f"{name}: bad det {det!r} or category {category!r}")
+
+    def deco(fn):
+        PRIMITIVES.append(Primitive(name, _params(spec), fn, det, doc, category))
+        return fn
+
+    return deco
+
+
+def planning_module(name: str):
+    """Import ``planning.<name>`` lazily (the planners are written in parallel); a clear error if absent."""
+    try:
+        return importlib.import_module(f"planning.{name}")
+    except ModuleNotFoundError as exc:
+        if exc.name != f"planning.{name}":
+            raise
+        raise NoContext("not_available", f"planning.{name} is not available yet (module missing)") from None
+
+
+# -- context helpers -------------------------------------------------------------
+
+
+def _map(ctx):
+    m = ctx.map
+    if m is None:
+        raise NoContext("no_map", "no map loaded: set one with Engine.set_context(map=...) or tacnav shell --map")
+    if ctx.nav is not None:
+        try:
+            m.now = float(ctx.nav.sim_time)
+        except Exception:  # a nav without a clock keeps the map's own
+            pass
+    return m
+
+
+def _nav(ctx):
+    nav = ctx.nav
+    if nav is None:
+        raise NoContext(
+            "no_navigation",
+            "no navigation level: set one with Engine.set_context(nav=...) or tacnav shell --scenario",
+        )
+    return nav
+
+
+def _check_kind(kind):
+    if kind not in pmap.COST_KINDS:
+        raise DomainError("cost_kind", kind, f"unknown cost kind {kind!r} (known: {', '.join(pmap.COST_KINDS)})")
+    return kind
+
+
+def _check_weights(pairs):
+    for k in pairs:
+        _check_kind(k)
+    return pairs
+
+
+def _fmt_path(path) -> str:
+    return "[" + ", ".join(path) + "]"
+
+
+def _plan(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
+    """Run a single-path planner: count it, log it, remember the path; FAIL (logged) on NoPath."""
+    m = _map(ctx)
+    ctx.counters["planner_calls"] += 1
+    what = f"plan {planner}{detail} {a} -> {b}"
+    try:
+        path = list(call(m))
+    except NoPath as exc:
+        ctx.emit(f"{what}: no path ({exc})")
+        return FAIL
+    ctx.counters["planned_paths"].append(path)
+    ctx.emit(f"{what}: {_fmt_path(path)}")
+    return path
+
+
+def _plan_many(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
+    """Run a multi-path planner: count and log it; an empty list when nothing qualifies."""
+    m = _map(ctx)
+    ctx.counters["planner_calls"] += 1
+    try:
+        paths = [list(p) for p in call(m)]
+    except NoPath as exc:
+        paths = []
+        ctx.emit(f"plan {planner}{detail} {a} -> {b}: no path ({exc})")
+        return paths
+    first = f", first {_fmt_path(paths[0])}" if paths else ""
+    ctx.emit(f"plan {planner}{detail} {a} -> {b}: {len(paths)} path{'s' * (len(paths) != 1)}{first}")
+    return paths
+
+
+_OPTION = re.compile(r"^\s*(max_cost_ratio|max_paths)\(\s*([-+]?[0-9.eE+-]+)\s*\)\s*$")
+
+
+def _options(opts: list) -> dict:
+    """``[max_cost_ratio(1.3), max_paths(5)]`` (as texts) -> keyword arguments."""
+    out = {}
+    for o in opts:
+        m = _OPTION.match(str(o))
+        if not m:
+            raise DomainError(
+                "planner_option", str(o),
+                f"unknown planner option {o} (known: max_cost_ratio(R), max_paths(N))",
+            )
+        key, raw = m.group(1), m.group(2)
+        try:
+            value = float(raw) if key == "max_cost_ratio" else int(raw)
+        except ValueError:
+            raise DomainError("planner_option", str(o), f"bad value in planner option {o}") from None
+        if value <= 0 or (key == "max_cost_ratio" and value < 1):
+            raise DomainError("planner_option", str(o), f"planner option {o} out of range")
+        out[key] = value
+    return out
+
+
+# -- map -----------------------------------------------------------------------------
+
+
+@primitive("node_get_type", "+Node:node, -Type:atom", "det", "map",
+           "The node's type: corridor, open_space, room or cross.")
+def node_get_type(ctx, node):
+    return pmap.node_get_type(_map(ctx), node)
+
+
+@primitive("node_get_objects", "+Node:node, -Objects:path", "det", "map", "The objects the node holds.")
+def node_get_objects(ctx, node):
+    return pmap.node_get_objects(_map(ctx), node)
+
+
+@primitive("node_get_landmarks", "+Node:node, -Landmarks:path", "det", "map", "The landmarks of the node.")
+def node_get_landmarks(ctx, node):
+    return pmap.node_get_landmarks(_map(ctx), node)
+
+
+@primitive("node_get_accessible_nodes", "+Node:node, -Nodes:path", "det", "map",
+           "The neighbours reached through arcs believed accessible, sorted by id.")
+def node_get_accessible_nodes(ctx, node):
+    return pmap.node_get_accessible_nodes(_map(ctx), node)
+
+
+@primitive("arc_get_type", "+From:node, +To:node, -Type:atom", "det", "map", "The arc's type: open or door.")
+def arc_get_type(ctx, a, b):
+    return pmap.arc_get_type(_map(ctx), a, b)
+
+
+@primitive("arc_get_cost", "+From:node, +To:node, +Kind:atom, -Cost:number", "det", "map",
+           "One of the arc's costs: geometric, navigation or crowding (learned included).")
+def arc_get_cost(ctx, a, b, kind):
+    m = _map(ctx)
+    m.check_arc(a, b)
+    return pmap.arc_get_cost(m, a, b, _check_kind(kind))
+
+
+@primitive("arc_get_crowding", "+From:node, +To:node, -Cost:number", "det", "map",
+           "The arc's crowding cost: the map's prior plus what was learned.")
+def arc_get_crowding(ctx, a, b):
+    return pmap.arc_get_crowding(_map(ctx), a, b)
+
+
+@primitive("arc_add_failure_description", "+From:node, +To:node, +Description:term", "det", "map",
+           "Store a time-stamped failure description (any term) on the arc; crowding ones teach its cost.")
+def arc_add_failure_description(ctx, a, b, description):
+    m = _map(ctx)
+    rec = pmap.arc_add_failure_description(m, a, b, description)
+    ctx.emit(f"map: arc {a}-{b} failure {rec.term} recorded at {rec.time:.1f}s")
+
+
+@primitive("arc_get_failure_descriptions", "+From:node, +To:node, -Descriptions:value", "det", "map",
+           "The failure descriptions stored on the arc, oldest first, as Time-Description pairs.")
+def arc_get_failure_descriptions(ctx, a, b):
+    recs = pmap.arc_get_failure_descriptions(_map(ctx), a, b)
+    return _Raw("[" + ",".join(f"{float(r.time)!r}-({r.term})" for r in recs) + "]")
+
+
+@primitive("set_arc_inaccessible", "+From:node, +To:node", "det", "map",
+           "Believe the arc inaccessible (recorded, so belief revision keeps it).")
+def set_arc_inaccessible(ctx, a, b):
+    pmap.set_arc_inaccessible(_map(ctx), a, b)
+    ctx.emit(f"map: arc {a}-{b} set inaccessible")
+
+
+@primitive("set_arc_accessible", "+From:node, +To:node", "det", "map",
+           "Believe the arc accessible again, forgetting earlier blocking records.")
+def set_arc_accessible(ctx, a, b):
+    pmap.set_arc_accessible(_map(ctx), a, b)
+    ctx.emit(f"map: arc {a}-{b} set accessible")
+
+
+@primitive("arc_accessible", "+From:node, +To:node", "semidet", "map",
+           "Succeeds if the arc is currently believed accessible, fails otherwise.")
+def arc_accessible(ctx, a, b):
+    return pmap.arc_accessible(_map(ctx), a, b)
+
+
+@primitive("revise_arcs_accessibility", "", "det", "map",
+           "Recompute every arc's accessibility from its time-stamped records (belief revision).")
+def revise_arcs_accessibility(ctx):
+    changed = pmap.revise_arcs_accessibility(_map(ctx))
+    for a, b in changed:
+        state = "accessible" if ctx.map.graph.edges[a, b]["accessible"] else "inaccessible"
+        ctx.emit(f"map: revision made arc {a}-{b} {state}")
+
+
+@primitive("object_location", "+Object:atom, -Node:node", "det", "map", "The node that holds the object.")
+def object_location(ctx, obj):
+    return pmap.object_location(_map(ctx), obj)
+
+
+# -- planners ----------------------------------------------------------------------
+
+
+def _planners():
+    return planning_module("planners")
+
+
+@primitive("shortest_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
+           "The geometrically shortest accessible path; fails if there is none.")
+def shortest_path(ctx, a, b):
+    return _plan(ctx, "shortest_path", a, b, lambda m: _planners().shortest_path(m, a, b))
+
+
+@primitive("least_crowded_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
+           "The accessible path of least crowding cost (ties: geometric length); fails if there is none.")
+def least_crowded_path(ctx, a, b):
+    return _plan(ctx, "least_crowded_path", a, b, lambda m: _planners().least_crowded_path(m, a, b))
+
+
+@primitive("easiest_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
+           "The accessible path of least navigation cost, turns included; fails if there is none.")
+def easiest_path(ctx, a, b):
+    return _plan(ctx, "easiest_path", a, b, lambda m: _planners().easiest_path(m, a, b))
+
+
+@primitive("least_cost_path", "+From:node, +To:node, +Pairs:pairs, -Path:path", "semidet", "planner",
+           "The accessible path of least combined cost, Weights like [geometric-1.0, crowding-4.0].")
+def least_cost_path(ctx, a, b, weights):
+    _check_weights(weights)
+    return _plan(ctx, "least_cost_path", a, b, lambda m: _planners().least_cost_path(m, a, b, weights))
+
+
+@primitive("plan", "+Planner:atom, +From:node, +To:node, -Path:path", "semidet", "planner",
+           "Run the single-path planner named Planner (e.g. shortest_path); domain_error for an unknown name.")
+def plan(ctx, planner, a, b):
+    from planning.errors import UnknownPlanner
+
+    mod = _planners()
+    try:
+        fn = mod.get_planner(planner)
+    except UnknownPlanner as exc:
+        raise DomainError("planner", planner, str(exc)) from None
+    return _plan(ctx, planner, a, b, lambda m: fn(m, a, b))
+
+
+@primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
+           "Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.")
+def all_paths3(ctx, a, b):
+    return _plan_many(ctx, "all_paths", a, b, lambda m: _planners().all_paths(m, a, b))
+
+
+@primitive("all_paths", "+From:node, +To:node, +Options:options, -Paths:paths", "det", "planner",
+           "The simple accessible paths within the bounds [max_cost_ratio(R), max_paths(N)], cheapest first.")
+def all_paths4(ctx, a, b, opts):
+    kw = _options(opts)
+    return _plan_many(ctx, "all_paths", a, b, lambda m: _planners().all_paths(m, a, b, **kw), detail=_kw(kw))
+
+
+def _kw(kw):
+    return "" if not kw else "(" + ", ".join(f"{k}={v}" for k, v in kw.items()) + ")"
+
+
+@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:path, -Paths:paths", "det", "planner",
+           "The simple accessible paths through every node of Via in order, cheapest first.")
+def ord_constrained_paths4(ctx, a, b, via):
+    return _plan_many(ctx, "ord_constrained_paths", a, b,
+                      lambda m: _planners().ord_constrained_paths(m, a, b, via), detail=f" via {_fmt_path(via)}")
+
+
+@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:path, +Options:options, -Paths:paths", "det",
+           "planner", "ord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
+def ord_constrained_paths5(ctx, a, b, via, opts):
+    kw = _options(opts)
+    return _plan_many(ctx, "ord_constrained_paths", a, b,
+                      lambda m: _planners().ord_constrained_paths(m, a, b, via, **kw),
+                      detail=f" via {_fmt_path(via)}{_kw(kw)}")
+
+
+@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:path, -Paths:paths", "det", "planner",
+           "The accessible paths through every node of Via in any order, cheapest first.")
+def unord_constrained_paths4(ctx, a, b, via):
+    return _plan_many(ctx, "unord_constrained_paths", a, b,
+                      lambda m: _planners().unord_constrained_paths(m, a, b, via), detail=f" via {_fmt_path(via)}")
+
+
+@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:path, +Options:options, -Paths:paths", "det",
+           "planner", "unord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
+def unord_constrained_paths5(ctx, a, b, via, opts):
+    kw = _options(opts)
+    return _plan_many(ctx, "unord_constrained_paths", a, b,
+                      lambda m: _planners().unord_constrained_paths(m, a, b, via, **kw),
+                      detail=f" via {_fmt_path(via)}{_kw(kw)}")
+
+
+@primitive("shortest_ord_constrained_path", "+From:node, +To:node, +Via:path, -Path:path", "semidet", "planner",
+           "The shortest accessible path through every node of Via in order; fails if there is none.")
+def shortest_ord_constrained_path(ctx, a, b, via):
+    return _plan(ctx, "shortest_ord_constrained_path", a, b,
+                 lambda m: _planners().shortest_ord_constrained_path(m, a, b, via), detail=f" via {_fmt_path(via)}")
+
+
+@primitive("shortest_unord_constrained_path", "+From:node, +To:node, +Via:path, -Path:path", "semidet", "planner",
+           "The shortest accessible path through every node of Via in any order; fails if there is none.")
+def shortest_unord_constrained_path(ctx, a, b, via):
+    return _plan(ctx, "shortest_unord_constrained_path", a, b,
+                 lambda m: _planners().shortest_unord_constrained_path(m, a, b, via),
+                 detail=f" via {_fmt_path(via)}")
+
+
+@primitive("path_cost", "+Path:path, +KindOrPairs:kind_or_pairs, -Cost:number", "det", "planner",
+           "The cost of the path for a cost kind (geometric, ...) or a list of Kind-Weight pairs.")
+def path_cost(ctx, path, kind):
+    if isinstance(kind, dict):
+        _check_weights(kind)
+    else:
+        _check_kind(kind)
+    return _planners().path_cost(_map(ctx), path, kind)
+
+
+# -- transforms and moves ---------------------------------------------------------
+
+
+def _transforms():
+    return planning_module("transforms")
+
+
+def _moves():
+    return planning_module("moves")
+
+
+@primitive("common_subpath", "+Paths:value, -Subpath:path", "det", "transform",
+           "The longest initial subpath common to all the paths given.")
+def common_subpath(ctx, paths):
+    return list(_transforms().common_subpath(paths))
+
+
+@primitive("rectify_path", "+Path:path, -Subpaths:paths", "det", "transform",
+           "Split the path into straight subpaths (no turns); consecutive ones share their end/start node.")
+def rectify_path(ctx, path):
+    return [list(p) for p in _transforms().rectify_path(_map(ctx), path)]
+
+
+@primitive("path_to_end", "+Path:path, +Node:node, -Rest:path", "det", "transform",
+           "The part of the path from Node (which must be on it) to its end.")
+def path_to_end(ctx, path, node):
+    return list(_transforms().path_to_end(path, node))
+
+
+@primitive("path_to_moves", "+Path:path, -Moves:moves", "det", "transform",
+           "The shortest list of move operations (follow_to/3, turn_to/1) that describes the path.")
+def path_to_moves(ctx, path):
+    return _moves().path_to_moves(_map(ctx), path)
+
+
+@primitive("moves_to_path", "+Start:node, +Facing:atom, +Moves:moves, -Path:path", "det", "transform",
+           "Carry out the move operations from Start facing Facing (a neighbour or north/east/south/west).")
+def moves_to_path(ctx, start, facing, moves):
+    return list(_moves().moves_to_path(_map(ctx), start, facing, moves))
+
+
+# -- interface: commands ---------------------------------------------------------------
+
+
+@primitive("start_navigation", "+Path:path", "det", "command",
+           "Start navigating along Path (its first node is where the robot is); returns at once.")
+def start_navigation(ctx, path):
+    nav = _nav(ctx)
+    nav.start_navigation(path)
+    ctx.counters["navigations"] += 1
+    ctx.emit(f"navigation started along {_fmt_path(path)}")
+
+
+@primitive("suspend_navigation", "", "det", "command", "Stop the robot where it is; the navigation can be restarted.")
+def suspend_navigation(ctx):
+    _nav(ctx).suspend_navigation()
+    ctx.emit("navigation suspended")
+
+
+@primitive("restart_navigation", "", "det", "command",
+           "Go on with a suspended navigation, or retry a failed one along its remaining path.")
+def restart_navigation(ctx):
+    _nav(ctx).restart_navigation()
+    ctx.counters["restarts"] += 1
+    ctx.emit("navigation restarted")
+
+
+@primitive("kill_navigation", "", "det", "command", "End the current navigation; the state becomes idle.")
+def kill_navigation(ctx):
+    _nav(ctx).kill_navigation()
+    ctx.emit("navigation killed")
+
+
+@primitive("signal_robot_presence", "", "det", "command",
+           "Beep: people near the robot step out of its way for a while.")
+def signal_robot_presence(ctx):
+    _nav(ctx).signal_robot_presence()
+    ctx.emit("robot presence signalled")
+
+
+@primitive("perceive_fixed_obstacle", "", "semidet", "command",
+           "Succeeds if the sonar shows, ahead, an obstacle that is not a wall and does not move.")
+def perceive_fixed_obstacle(ctx):
+    seen = bool(_nav(ctx).perceive_fixed_obstacle())
+    ctx.emit(f"perceive fixed obstacle: {'yes' if seen else 'no'}")
+    return seen
+
+
+@primitive("perceive_crowding", "", "semidet", "command",
+           "Succeeds if the sonar shows several distinct moving obstacles near the robot.")
+def perceive_crowding(ctx):
+    seen = bool(_nav(ctx).perceive_crowding())
+    ctx.emit(f"perceive crowding: {'yes' if seen else 'no'}")
+    return seen
+
+
+@primitive("wait", "+Seconds:number", "det", "command", "Let Seconds of simulated time pass.")
+def wait(ctx, seconds):
+    if seconds < 0:
+        raise DomainError("not_less_than_zero", repr(seconds), f"wait/1: cannot wait {seconds} s (negative)")
+    _nav(ctx).wait(float(seconds))
+
+
+@primitive("wait_navigation", "-State:atom", "det", "command",
+           "Block (in simulated time) until the navigation is no longer navigating; State is its final state.")
+def wait_navigation(ctx):
+    state = str(_nav(ctx).wait_navigation())
+    ctx.emit(f"navigation ended: {state}")
+    return state
+
+
+# -- interface: queries -----------------------------------------------------------------
+
+
+@primitive("query_position", "-Node:node", "det", "query", "The node whose area contains the robot.")
+def query_position(ctx):
+    return _nav(ctx).query_position()
+
+
+@primitive("query_state", "-State:atom", "det", "query",
+           "The navigation's state: idle, navigating, suspended, success or failure.")
+def query_state(ctx):
+    return str(_nav(ctx).query_state())
+
+
+@primitive("query_failure_description", "-Description:term", "semidet", "query",
+           "Why the last navigation failed: obstacle(A,B), bumper(A,B), emergency_stop(A,B) or lost(Expected,Actual);"
+           " fails if it did not.")
+def query_failure_description(ctx):
+    nav = _nav(ctx)
+    fd = nav.query_failure_description()
+    if fd is None:
+        return FAIL
+    key = (ctx.counters["navigations"], ctx.counters["restarts"], str(fd))
+    if ctx._last_failure != key:
+        ctx._last_failure = key
+        rec = {"kind": fd.kind, "at": float(nav.sim_time)}
+        if fd.kind == "lost":
+            rec.update(node=fd.b, expected=fd.a)
+        else:
+            rec["arc"] = [fd.a, fd.b]
+        ctx.counters["failures"].append(rec)
+        ctx.emit(f"failure: {fd}")
+    return _Raw(f"{fd.kind}({_q(fd.a)},{_q(fd.b)})")
+
+
+@primitive("query_navigation_history", "-Nodes:path", "det", "query",
+           "The nodes the robot actually passed through, in order, since the start.")
+def query_navigation_history(ctx):
+    return list(_nav(ctx).query_navigation_history())
+
+
+# -- helpers used by the engine ------------------------------------------------------------------
+
+
+class _Raw(str):
+    """An output already written as Prolog text (parsed, not quoted as an atom)."""
+
+
+def _q(s):
+    from .convert import quote_atom
+
+    return quote_atom(str(s))
+
+
+BY_KEY: dict[str, Primitive] = {p.key: p for p in PRIMITIVES}
+if len(BY_KEY) != len(PRIMITIVES):  # pragma: no cover - a registry mistake
+    raise RuntimeError("two primitives share a name/arity")
+
+
+# -- generated documentation -------------------------------------------------------------
+
+_ERRORS = {
+    "map": "@error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes "
+           "no arc joins; tacnav_error(no_map, _) when no map is loaded.",
+    "planner": "@error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map "
+               "is loaded.",
+    "transform": "@error existence_error(node, N) for an unknown node; tacnav_error(move, _) for an "
+                 "impossible move; tacnav_error(no_map, _) when no map is loaded.",
+    "command": "@error tacnav_error(no_navigation, _) without a navigation level; "
+               "tacnav_error(navigation, _) when the command makes no sense in the current state.",
+    "query": "@error tacnav_error(no_navigation, _) without a navigation level.",
+}
+
+
+def pldoc(prim: Primitive) -> str:
+    """The PlDoc header of a primitive, as reasoner/primitives.pl holds it."""
+    return (
+        f"%!  {prim.head} is {prim.det}.\n%\n%   {prim.doc}\n%   Category: {prim.category}.\n"
+        f"%   {_ERRORS[prim.category]}\n"
+    )
+
+
+def pldoc_section() -> str:
+    """Every primitive's header, then the sandbox declarations, between the generated markers."""
+    out = ["% -- generated by `python -m reasoner.foreign --pldoc`: do not edit by hand --\n"]
+    for prim in PRIMITIVES:
+        out.append(pldoc(prim))
+        out.append("\n")
+    for prim in PRIMITIVES:
+        args = ",".join("_" * prim.arity)
+        head = f"{prim.name}({args})" if prim.arity else prim.name
+        out.append(f"sandbox:safe_primitive(user:{head}).\n")
+    out.append("% -- end of generated section --\n")
+    return "".join(out)
+
+
+def listing(rich: bool = False) -> str:
+    """The table ``tacnav primitives`` prints: category, head, determinism, one-line doc."""
+    lines = []
+    for cat in CATEGORIES:
+        prims = [p for p in PRIMITIVES if p.category == cat]
+        lines.append(f"{cat}:")
+        width = max(len(p.head) for p in prims)
+        for p in prims:
+            lines.append(f"  {p.head:<{width}}  {p.det:<7}  {p.doc}")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # pragma: no cover - maintenance entry point
+    import sys
+    from pathlib import Path
+
+    if sys.argv[1:] == ["--pldoc"]:
+        pl = Path(__file__).with_name("primitives.pl")
+        text = pl.read_text()
+        start = text.index("% -- generated by")
+        end = text.index("% -- end of generated section --\n") + len("% -- end of generated section --\n")
+        pl.write_text(text[:start] + pldoc_section() + text[end:])
+        print(f"rewrote the generated section of {pl}")
+    else:
+        print(listing())

@@ -1,0 +1,400 @@
+"""The batch scenario runner: every scenario x strategy x seed, in parallel, resumable.
+
+:func:`plan_runs` turns scenario files, scenario families, strategies and seeds
+into :class:`RunSpec` objects (validated up front: a mistake is a one-line
+:class:`~reasoner.scenario.ScenarioError` before anything runs).
+:func:`run_batch` makes the runs that the results store of the batch directory
+does not hold yet, each in its own process (:mod:`reasoner.batch_pool`), and
+records each one as it ends (:mod:`reasoner.batch_store`); at the end it
+writes ``results.csv``, ``summary.md`` and ``summary.png``
+(:mod:`reasoner.batch_summary`).
+
+Run ids are deterministic: ``<scenario>-<strategy>-<seed>``, e.g.
+``irst_printer-reactive-7`` (a family's scenarios are named
+``<family>_<seed>``: ``irst_disturbed_3-reactive-3``). A stored row is skipped
+when a later batch asks for the same run id with the same inputs (the
+fingerprint: the scenario mapping, the seed, the options, and the contents of
+the strategy and map files); a run whose inputs changed is made again.
+
+Examples
+--------
+>>> specs = plan_runs(["scenarios/irst_printer.yaml"], strategies=["plan_execute.pl", "reactive.pl"],
+...                   seeds=[1, 2])
+>>> [s.run_id for s in specs]
+['irst_printer-plan_execute-1', 'irst_printer-plan_execute-2', 'irst_printer-reactive-1', 'irst_printer-reactive-2']
+>>> parse_seeds("1-3,7")
+[1, 2, 3, 7]
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import signal
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable, Iterable, Sequence
+
+from .batch_family import Family, FamilyError, load_family
+from .batch_pool import run_dask, run_local
+from .batch_store import ResultStore, StoreError, row_from_result
+from .batch_summary import summary_markdown, write_summary
+from .scenario import ScenarioError, load_scenario, resolve_strategy
+
+__all__ = [
+    "BatchError",
+    "RunSpec",
+    "BatchReport",
+    "parse_seeds",
+    "plan_runs",
+    "run_batch",
+    "load_spec",
+    "DEFAULT_FAMILY_SEEDS",
+    "DEFAULT_WALL_LIMIT",
+    "HARD_TIMEOUT_GRACE",
+]
+
+#: Seeds drawn from a family when none are given.
+DEFAULT_FAMILY_SEEDS = tuple(range(1, 11))
+#: A run's own wall-clock limit (seconds): past it the run ends as ``timeout`` with its trace.
+DEFAULT_WALL_LIMIT = 300.0
+#: Extra seconds past the wall limit before the run's process is killed (a run stuck
+#: inside Python, where the engine's limits cannot reach it).
+HARD_TIMEOUT_GRACE = 30.0
+
+
+class BatchError(ScenarioError):
+    """A batch cannot be made as asked (bad seeds, clashing run ids, no runs)."""
+
+    kind = "batch"
+
+
+@dataclass
+class RunSpec:
+    """Everything a worker needs to make one run, as plain data (it travels as JSON).
+
+    ``data`` is the scenario mapping (as read from the scenario file, or drawn from
+    a family), ``source`` and ``base_dir`` what its paths and messages refer to,
+    ``strategy`` the absolute path of the strategy file.
+    """
+
+    run_id: str
+    scenario: str
+    family: str | None
+    data: dict
+    source: str
+    base_dir: str
+    path: str | None
+    strategy: str
+    seed: int
+    sandbox: bool = False
+    wall_limit: float = DEFAULT_WALL_LIMIT
+    pictures: bool = False
+    out_dir: str | None = None
+    fingerprint: str = field(default="", compare=False)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "RunSpec":
+        names = cls.__dataclass_fields__
+        return cls(**{k: v for k, v in d.items() if k in names})
+
+    def compute_fingerprint(self) -> str:
+        """A hash of the run's inputs: the scenario mapping, seed, options, strategy and map files."""
+        h = hashlib.sha256()
+        h.update(json.dumps([self.data, self.seed, self.sandbox, self.wall_limit], sort_keys=True,
+                            default=str).encode())
+        for p in (Path(self.strategy), Path(self.base_dir) / str(self.data.get("map", ""))):
+            try:
+                h.update(p.read_bytes())
+            except OSError:
+                h.update(b"<missing>")
+        return h.hexdigest()[:16]
+
+
+def parse_seeds(text: str) -> list[int]:
+    """Seeds from ``"1-50"``, ``"3"``, ``"1,4,9"`` or ``"1-10,20-25"`` (sorted, without repeats)."""
+    seeds: set[int] = set()
+    for part in str(text).split(","):
+        part = part.strip()
+        try:
+            if "-" in part:
+                lo, hi = (int(x) for x in part.split("-", 1))
+                if lo > hi or lo < 0:
+                    raise ValueError
+                seeds.update(range(lo, hi + 1))
+            else:
+                s = int(part)
+                if s < 0:
+                    raise ValueError
+                seeds.add(s)
+        except ValueError:
+            raise BatchError(f"--seeds: {part!r} is not a seed or a range like 1-50 (in {text!r})") from None
+    return sorted(seeds)
+
+
+def _strategy_path(value, base_dir: Path, source: str) -> Path:
+    return resolve_strategy(str(value), base_dir, source=source)
+
+
+def plan_runs(
+    scenarios: Sequence = (),
+    *,
+    families: Sequence = (),
+    strategies: Sequence | None = None,
+    seeds: Sequence[int] | None = None,
+    sandbox: bool = False,
+    wall_limit: float = DEFAULT_WALL_LIMIT,
+    pictures: bool = False,
+) -> list[RunSpec]:
+    """The runs of a batch: each scenario (file or family draw) x strategy x seed.
+
+    Without ``strategies``, each scenario's own strategy; without ``seeds``, a
+    scenario file's own seed and a family's :data:`DEFAULT_FAMILY_SEEDS`.
+    Everything is validated here; a mistake raises a ScenarioError naming the
+    file and key, a clash of run ids a :class:`BatchError`.
+    """
+    cwd = Path.cwd()
+    strat_paths = None
+    if strategies:
+        strat_paths = [_strategy_path(s, cwd, "--strategies") for s in strategies]
+    specs: list[RunSpec] = []
+
+    def add(name, family, data, source, base_dir, path, seed):
+        if strat_paths is None:
+            strats = [_strategy_path(data.get("strategy", "reactive.pl"), Path(base_dir), f"{source}: strategy")]
+        else:
+            strats = strat_paths
+        for st in strats:
+            spec = RunSpec(
+                run_id=f"{name}-{st.stem}-{seed}", scenario=name, family=family, data=data, source=source,
+                base_dir=str(base_dir), path=path, strategy=str(st), seed=int(seed), sandbox=sandbox,
+                wall_limit=float(wall_limit), pictures=pictures,
+            )
+            spec.fingerprint = spec.compute_fingerprint()
+            specs.append(spec)
+
+    for file in scenarios:
+        sc = load_scenario(file)
+        base = Path(file).resolve().parent
+        for seed in (seeds if seeds else [sc.seed]):
+            add(sc.name, None, dict(sc.raw), str(file), base, str(Path(file).resolve()), seed)
+    for file in families:
+        fam: Family = load_family(file)
+        for seed in (seeds if seeds else DEFAULT_FAMILY_SEEDS):
+            fam.scenario(seed)  # validate every draw before anything runs
+            add(f"{fam.name}_{seed}", fam.name, fam.draw(seed), f"{file} (seed {seed})",
+                fam.base_dir.resolve(), None, seed)
+    if not specs:
+        raise BatchError("no runs: give scenario files and/or --family files")
+    seen: dict[str, RunSpec] = {}
+    for s in specs:
+        other = seen.get(s.run_id)
+        if other is not None:
+            raise BatchError(
+                f"two runs would share the run id {s.run_id!r}: {other.source} with {other.strategy} and "
+                f"{s.source} with {s.strategy} (give scenarios and strategies distinct names)"
+            )
+        seen[s.run_id] = s
+    specs.sort(key=lambda s: s.run_id)
+    return specs
+
+
+@dataclass
+class BatchReport:
+    """What :func:`run_batch` did."""
+
+    directory: Path
+    total: int
+    skipped: int
+    made: int
+    stale: int
+    interrupted: bool
+    outcomes: dict
+    summary: str
+    elapsed: float
+
+    @property
+    def complete(self) -> bool:
+        return not self.interrupted and self.made + self.skipped == self.total
+
+
+class _Stop(Exception):
+    """SIGTERM during a batch (handled like Ctrl-C)."""
+
+
+class _Progress:
+    """The progress display: a rich bar on a terminal, one line per run otherwise."""
+
+    def __init__(self, total: int, *, enabled: bool, echo: Callable[[str], None]):
+        self.total, self.done, self.bad, self.echo = total, 0, 0, echo
+        self.bar = None
+        if enabled:
+            from rich.console import Console
+
+            console = Console(stderr=True)
+            if console.is_terminal:
+                from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                                           TimeElapsedColumn, TimeRemainingColumn)
+
+                self.bar = Progress(
+                    TextColumn("[bold]batch"), BarColumn(), MofNCompleteColumn(),
+                    TextColumn("runs, [red]{task.fields[bad]} not success[/red]"),
+                    TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
+                    console=console, transient=False,
+                )
+                self.task = self.bar.add_task("batch", total=total, bad=0)
+                self.bar.start()
+        self.enabled = enabled
+
+    def update(self, run_id: str, result: dict) -> None:
+        self.done += 1
+        outcome = result.get("outcome")
+        if outcome != "success":
+            self.bad += 1
+        if self.bar is not None:
+            self.bar.update(self.task, advance=1, bad=self.bad)
+            if outcome in ("error", "timeout"):
+                self.bar.console.print(f"  {run_id}: {outcome}: {result.get('reason', '')}"[:200])
+        elif self.enabled:
+            sim = result.get("sim_time")
+            wall = result.get("wall_time")
+            extra = f", {sim:.1f} s simulated, {wall:.1f} s wall" if sim is not None and wall is not None else ""
+            why = f" ({result.get('reason')})" if outcome != "success" and result.get("reason") else ""
+            self.echo(f"[{self.done}/{self.total}] {run_id}: {outcome}{extra}{why}"[:300])
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def run_batch(
+    specs: Iterable[RunSpec],
+    out_dir,
+    *,
+    workers: int | None = None,
+    scheduler=None,
+    hard_timeout: float | None = None,
+    retry_errors: bool = False,
+    progress: bool = True,
+    echo: Callable[[str], None] = print,
+) -> BatchReport:
+    """Make the runs not yet in ``out_dir``'s store, record each as it ends, write the summary.
+
+    Parameters
+    ----------
+    specs : iterable of RunSpec
+        From :func:`plan_runs`.
+    out_dir : path
+        The batch directory (created): ``results.sqlite``, ``results.csv``,
+        ``summary.md``, ``summary.png``, and ``runs/<run_id>/`` with each local run's files.
+    workers : int, optional
+        Processes at once on this machine (default: the number of cores).
+    scheduler : str or cluster, optional
+        A Dask scheduler address (``tcp://HOST:PORT``) or cluster object: the runs go there.
+    hard_timeout : float, optional
+        Wall seconds after which a run's process is killed (outcome ``timeout``);
+        default: the spec's wall limit plus :data:`HARD_TIMEOUT_GRACE`.
+    retry_errors : bool
+        Make again the stored runs whose outcome is ``error``.
+    progress : bool
+        Show progress (a bar on a terminal, else a line per run through ``echo``).
+
+    Ctrl-C or SIGTERM stops the batch: the running runs are killed, every finished
+    run is already committed, and the same call later makes only the rest.
+    """
+    t0 = time.monotonic()
+    specs = list(specs)
+    out_dir = Path(out_dir)
+    store = ResultStore(out_dir)
+    try:
+        stored = store.fingerprints()
+        todo, skipped, stale = [], 0, 0
+        for s in specs:
+            have = stored.get(s.run_id)
+            if have is not None and have[0] == s.fingerprint and not (retry_errors and have[1] == "error"):
+                skipped += 1
+                continue
+            stale += have is not None and have[0] != s.fingerprint
+            todo.append(s)
+        store.write_csv()
+        if skipped:
+            echo(f"{out_dir}: {skipped} of {len(specs)} runs already done, {len(todo)} to make"
+                 + (f" ({stale} with changed inputs)" if stale else ""))
+        by_id = {s.run_id: s for s in todo}
+        wall = max((s.wall_limit for s in todo), default=DEFAULT_WALL_LIMIT)
+        hard = float(hard_timeout) if hard_timeout is not None else wall + HARD_TIMEOUT_GRACE
+        dicts = []
+        for s in todo:
+            d = s.to_dict()
+            d["out_dir"] = str((out_dir / "runs" / s.run_id).resolve())
+            dicts.append(d)
+        if scheduler is not None:
+            stream = run_dask(dicts, address=scheduler, hard_timeout=hard)
+        else:
+            stream = run_local(dicts, workers=int(workers or os.cpu_count() or 1), hard_timeout=hard)
+        prog = _Progress(len(todo), enabled=progress and bool(todo), echo=echo)
+        made, interrupted = 0, False
+        old_term = signal.getsignal(signal.SIGTERM)
+
+        def on_term(signum, frame):
+            raise _Stop()
+
+        in_main = _in_main_thread()
+        if in_main:
+            signal.signal(signal.SIGTERM, on_term)
+        try:
+            for d, result in stream:
+                s = by_id[d["run_id"]]
+                row = row_from_result(result, run_id=s.run_id, family=s.family,
+                                      spec=_public_spec(d), fingerprint=s.fingerprint)
+                store.put(row)
+                store.append_csv([row])
+                made += 1
+                prog.update(s.run_id, result)
+        except (KeyboardInterrupt, _Stop):
+            interrupted = True
+        finally:
+            stream.close()
+            prog.close()
+            if in_main:
+                signal.signal(signal.SIGTERM, old_term)
+        store.write_csv()
+        rows = store.rows()
+        outcomes: dict[str, int] = {}
+        for r in rows:
+            outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
+        summary = ""
+        if rows:
+            write_summary(out_dir, rows)
+            summary = summary_markdown(rows)
+        if interrupted:
+            echo(f"interrupted: {made} runs made and recorded, {len(todo) - made} not made; "
+                 "run the same command again to make the rest")
+        return BatchReport(out_dir, len(specs), skipped, made, stale, interrupted, outcomes, summary,
+                           time.monotonic() - t0)
+    finally:
+        store.close()
+
+
+def _in_main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _public_spec(d: dict) -> dict:
+    """The spec as stored: what replay needs, without this batch's process details."""
+    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid")}
+
+
+def load_spec(row: dict) -> RunSpec:
+    """The :class:`RunSpec` a stored row was made from (for replay)."""
+    if not row.get("spec"):
+        raise StoreError(f"run {row.get('run_id')!r} has no stored specification")
+    return RunSpec.from_dict(row["spec"])
+

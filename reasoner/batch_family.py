@@ -1,0 +1,425 @@
+"""Scenario families: one YAML file, one concrete scenario per seed, drawn reproducibly.
+
+A family names a map and says how to draw the start, the goal and the
+disturbances; :meth:`Family.draw` turns a seed into a scenario mapping (the
+format of a scenario file) using ``numpy.random.default_rng(seed)``, always in
+the same order, so one family file and one seed always give the same scenario,
+on any machine. :meth:`Family.scenario` validates it with
+:func:`reasoner.scenario.scenario_from_dict`. The drawn scenario is named
+``<family>_<seed>`` and carries the seed, which the run uses too.
+
+Format (paths relative to the family file)::
+
+    name: irst_disturbed
+    map: ../maps/irst.yaml
+    strategy: reactive.pl          # the default; tacnav batch --strategies overrides it
+    entry: navigate_to
+    time_limit: 400                # simulated seconds
+    navlevel: smart                # every value below may be a constant or a distribution
+    start: {choice: [reception, lab]}
+    goal: {choice: [printer_ux, coffee_machine]}
+    reachable: true                # default: redraw obstacles that would cut start from goal
+    disturbances:
+      fixed_obstacle:
+        count: {integers: [0, 2]}            # how many (inclusive bounds)
+        arcs: {between: [corridor, cross]}   # where: a list of [a, b], or arcs joining these node types
+        where: {uniform: [0.3, 0.7]}
+        at: {uniform: [0, 20]}
+      crowd:
+        count: {integers: [0, 1]}
+        nodes: [central, north]              # a list of nodes, or {types: [corridor, ...]}
+        people: {integers: [3, 7]}
+        at: {uniform: [0, 60]}
+        duration: {uniform: [20, 90]}
+      emergency_stop:
+        count: {integers: [0, 1]}
+        at: {uniform: [5, 60]}
+        duration: {uniform: [2, 8]}
+      landmark_miss:
+        count: {integers: [0, 1]}
+        nodes: {types: [cross]}
+        probability: {uniform: [0.5, 1.0]}
+        times: 1
+
+Distributions: a constant, ``{choice: [a, b, ...]}`` (uniform over the list),
+``{uniform: [low, high]}`` (real numbers) or ``{integers: [low, high]}``
+(inclusive). The places of one kind (arcs, nodes) are drawn without
+replacement; a count larger than the pool is cut to the pool's size. Fixed
+obstacles never stand on an arc that touches the start or the goal node (the
+robot would start inside one, or the goal could not be entered), and with
+``reachable: true`` a draw whose blocking obstacles (those without a ``size``)
+cut every path from start to goal is drawn again, up to 100 times. The goal
+node always differs from the start.
+
+Drawing order (the reproducibility contract): navlevel, start, goal, then for
+fixed_obstacle, crowd, emergency_stop, landmark_miss in that order: the count,
+the places, then each event's values in the order written above.
+
+Examples
+--------
+>>> fam = load_family("scenarios/families/irst_disturbed.yaml")
+>>> fam.draw(3) == fam.draw(3)
+True
+>>> sc = fam.scenario(3)
+>>> sc.name, sc.seed, sc.start != sc.goal_node
+('irst_disturbed_3', 3, True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+import numpy as np
+import yaml
+
+from planning.errors import MapError
+from planning.map import NODE_TYPES, TopoMap, load_map
+
+from .scenario import ScenarioError, scenario_from_dict
+
+__all__ = ["FamilyError", "Family", "load_family", "DISTRIBUTIONS", "DISTURBANCES"]
+
+#: The distribution forms a value may take besides a constant.
+DISTRIBUTIONS = ("choice", "uniform", "integers")
+#: disturbance kind -> (place key or None, value keys in drawing order)
+DISTURBANCES = {
+    "fixed_obstacle": ("arcs", ("where", "at", "size")),
+    "crowd": ("nodes", ("people", "at", "duration")),
+    "emergency_stop": (None, ("at", "duration")),
+    "landmark_miss": ("nodes", ("probability", "times")),
+}
+_TOP = {"name", "description", "map", "strategy", "entry", "time_limit", "navlevel", "start", "goal",
+        "reachable", "disturbances"}
+_PASS = ("strategy", "entry")
+_MAX_TRIES = 100
+
+
+class FamilyError(ScenarioError):
+    """A family file is malformed, or a seed cannot be drawn; the message names the file and key."""
+
+    kind = "family"
+
+
+def _is_dist(v) -> bool:
+    return isinstance(v, dict) and len(v) == 1 and next(iter(v)) in DISTRIBUTIONS
+
+
+@dataclass
+class Family:
+    """A validated scenario family (see the module docstring). Build it with :func:`load_family`."""
+
+    name: str
+    path: Path
+    data: dict
+    map: TopoMap
+
+    @property
+    def base_dir(self) -> Path:
+        return self.path.parent
+
+    # -- drawing ----------------------------------------------------------------
+    def _value(self, rng, key: str, spec):
+        if not _is_dist(spec):
+            return spec
+        form, args = next(iter(spec.items()))
+        if form == "choice":
+            return args[int(rng.integers(len(args)))]
+        lo, hi = args
+        if form == "uniform":
+            return round(float(rng.uniform(lo, hi)), 3)
+        return int(rng.integers(lo, hi + 1))
+
+    def _nodes(self, spec) -> list[str]:
+        if isinstance(spec, list):
+            return list(spec)
+        types = spec["types"]
+        return sorted(n for n, t in self.map.graph.nodes(data="type") if t in types)
+
+    def _arcs(self, spec, exclude: set) -> list[tuple[str, str]]:
+        g = self.map.graph
+        if isinstance(spec, list):
+            arcs = [tuple(a) for a in spec]
+        else:
+            types = spec["between"]
+            arcs = sorted(
+                tuple(sorted((a, b))) for a, b in g.edges
+                if g.nodes[a]["type"] in types and g.nodes[b]["type"] in types
+            )
+        return [a for a in arcs if not (set(a) & exclude)]
+
+    def _draw_kind(self, rng, kind: str, spec: dict, pool: list) -> list[dict]:
+        _, keys = DISTURBANCES[kind]
+        count = int(self._value(rng, f"{kind}.count", spec.get("count", 1)))
+        if pool is not None:
+            count = min(count, len(pool))
+            picks = [pool[int(i)] for i in rng.permutation(len(pool))[:count]] if count else []
+        else:
+            picks = [None] * count
+        events = []
+        for place in picks:
+            body: dict[str, Any] = {}
+            at = None
+            if kind == "fixed_obstacle":
+                body["arc"] = list(place)
+            elif place is not None:
+                body["node"] = place
+            for k in keys:
+                if k not in spec:
+                    continue
+                v = self._value(rng, f"{kind}.{k}", spec[k])
+                if k == "at":
+                    at = v
+                else:
+                    body[k] = v
+            ev = {kind: body}
+            if kind != "landmark_miss":
+                ev = {"at": at if at is not None else 0, **ev}
+            events.append(ev)
+        return events
+
+    def draw(self, seed: int) -> dict:
+        """The concrete scenario mapping for ``seed`` (not yet validated; see :meth:`scenario`)."""
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise FamilyError(f"{self.path}: a seed is a non-negative integer, not {seed!r}")
+        seed = int(seed)
+        d = self.data
+        rng = np.random.default_rng(seed)
+        navlevel = self._value(rng, "navlevel", d.get("navlevel", "smart"))
+        start = self._value(rng, "start", d["start"])
+        for _ in range(_MAX_TRIES):
+            goal = self._value(rng, "goal", d["goal"])
+            if self._goal_node(goal) != start:
+                break
+        else:
+            raise FamilyError(f"{self.path}: seed {seed}: cannot draw a goal away from the start {start!r}")
+        goal_node = self._goal_node(goal)
+        dist = d.get("disturbances") or {}
+        ends = {start, goal_node}
+        events: list[dict] = []
+        for kind in DISTURBANCES:
+            if kind not in dist:
+                continue
+            spec = dist[kind]
+            place_key = DISTURBANCES[kind][0]
+            if place_key == "arcs":
+                pool = self._arcs(spec["arcs"], ends)
+            elif place_key == "nodes":
+                pool = self._nodes(spec["nodes"])
+            else:
+                pool = None
+            if kind == "fixed_obstacle" and d.get("reachable", True):
+                for _ in range(_MAX_TRIES):
+                    drawn = self._draw_kind(rng, kind, spec, pool)
+                    if self._reachable(start, goal_node, drawn):
+                        break
+                else:
+                    raise FamilyError(
+                        f"{self.path}: seed {seed}: no draw of disturbances.fixed_obstacle in {_MAX_TRIES} "
+                        f"tries leaves {goal_node} reachable from {start}"
+                    )
+            else:
+                drawn = self._draw_kind(rng, kind, spec, pool)
+            events += drawn
+        out = {
+            "name": f"{self.name}_{seed}",
+            "description": f"family {self.name}, seed {seed}",
+            "map": d["map"],
+            "start": start,
+            "goal": goal,
+            "seed": seed,
+            "time_limit": d.get("time_limit", 600),
+            "navlevel": navlevel,
+            "events": events,
+        }
+        for k in _PASS:
+            if k in d:
+                out[k] = d[k]
+        return out
+
+    def _goal_node(self, goal) -> str:
+        return goal if goal in self.map.graph else self.map.objects.get(goal, goal)
+
+    def _reachable(self, start, goal_node, events) -> bool:
+        blocked = {
+            tuple(e["fixed_obstacle"]["arc"]) for e in events
+            if "fixed_obstacle" in e and "size" not in e["fixed_obstacle"]
+        }
+        if not blocked:
+            return True
+        g = nx.restricted_view(self.map.graph, [], [tuple(a) for a in blocked])
+        return nx.has_path(g, start, goal_node)
+
+    def scenario(self, seed: int):
+        """The validated :class:`~reasoner.scenario.Scenario` drawn for ``seed``."""
+        return scenario_from_dict(self.draw(seed), source=f"{self.path} (seed {seed})", base_dir=self.base_dir)
+
+    def __repr__(self):
+        return f"Family({self.name!r}, {str(self.path)!r})"
+
+
+# -- loading and validation ------------------------------------------------------
+
+
+def _fail(path, msg):
+    raise FamilyError(f"{path}: {msg}")
+
+
+def _check_value(path, key, v, *, numeric=False, integer=False, choices=None, nonneg=False):
+    if _is_dist(v):
+        form, args = next(iter(v.items()))
+        if form == "choice":
+            if not isinstance(args, list) or not args:
+                _fail(path, f"{key}.choice: must be a non-empty list, not {args!r}")
+            for a in args:
+                _check_value(path, f"{key}.choice", a, numeric=numeric, integer=integer, choices=choices,
+                             nonneg=nonneg)
+            return
+        if not (isinstance(args, list) and len(args) == 2 and all(_isnum(a) for a in args)):
+            _fail(path, f"{key}.{form}: must be [low, high] (two numbers), not {args!r}")
+        if args[0] > args[1]:
+            _fail(path, f"{key}.{form}: low {args[0]} is above high {args[1]}")
+        if form == "integers" and not all(float(a).is_integer() for a in args):
+            _fail(path, f"{key}.integers: bounds must be integers, not {args!r}")
+        if integer and form == "uniform":
+            _fail(path, f"{key}: must be an integer: use integers, not uniform")
+        if not numeric:
+            _fail(path, f"{key}: {form} gives a number, but {key} is not a number")
+        if nonneg and args[0] < 0:
+            _fail(path, f"{key}.{form}: must not go below 0, not {args[0]}")
+        return
+    if isinstance(v, dict):
+        _fail(path, f"{key}: a distribution has exactly one key among {', '.join(DISTRIBUTIONS)}, not {sorted(v)}")
+    if numeric and not _isnum(v) and not (key.endswith(".size") and isinstance(v, list)):
+        _fail(path, f"{key}: must be a number or a distribution, not {v!r}")
+    if integer and _isnum(v) and not float(v).is_integer():
+        _fail(path, f"{key}: must be an integer, not {v!r}")
+    if nonneg and _isnum(v) and v < 0:
+        _fail(path, f"{key}: must not be negative, not {v!r}")
+    if choices is not None and v not in choices:
+        _fail(path, f"{key}: {v!r} is not one of {', '.join(map(str, choices))}")
+
+
+def _isnum(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _check_nodes(path, key, m: TopoMap, spec):
+    if isinstance(spec, list):
+        for n in spec:
+            if n not in m.graph:
+                _fail(path, f"{key}: unknown node {n!r}")
+        if not spec:
+            _fail(path, f"{key}: an empty list")
+    elif isinstance(spec, dict) and set(spec) == {"types"} and isinstance(spec["types"], list):
+        for t in spec["types"]:
+            if t not in NODE_TYPES:
+                _fail(path, f"{key}.types: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
+    else:
+        _fail(path, f"{key}: must be a list of nodes or {{types: [...]}}, not {spec!r}")
+
+
+def _check_arcs(path, key, m: TopoMap, spec):
+    if isinstance(spec, list):
+        for a in spec:
+            if not (isinstance(a, list) and len(a) == 2 and m.graph.has_edge(*a)):
+                _fail(path, f"{key}: {a!r} is not an arc [a, b] of map {m.name}")
+        if not spec:
+            _fail(path, f"{key}: an empty list")
+    elif isinstance(spec, dict) and set(spec) == {"between"} and isinstance(spec["between"], list):
+        for t in spec["between"]:
+            if t not in NODE_TYPES:
+                _fail(path, f"{key}.between: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
+    else:
+        _fail(path, f"{key}: must be a list of arcs [a, b] or {{between: [types]}}, not {spec!r}")
+
+
+def _check_place(path, key, m: TopoMap, v, *, goal=False):
+    values = next(iter(v.values())) if _is_dist(v) else [v]
+    if _is_dist(v) and next(iter(v)) != "choice":
+        _fail(path, f"{key}: a node is drawn with choice, not {next(iter(v))}")
+    for n in values:
+        if n in m.graph or (goal and n in m.objects):
+            continue
+        what = "neither a node nor an object" if goal else "not a node"
+        _fail(path, f"{key}: {n!r} is {what} of map {m.name}")
+
+
+def load_family(path) -> Family:
+    """Load and validate a family file; raise :class:`FamilyError` naming the file and key."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise FamilyError(f"{path}: cannot read family file ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f"{mark.line + 1}:" if mark is not None else ""
+        raise FamilyError(f"{path}:{line} YAML does not parse: {getattr(exc, 'problem', exc)}") from None
+    if not isinstance(data, dict):
+        _fail(path, "a family is a mapping (name, map, start, goal, disturbances, ...)")
+    for k in data:
+        if k not in _TOP:
+            _fail(path, f"unknown key {k!r} (known: {', '.join(sorted(_TOP))})")
+    for k in ("map", "start", "goal"):
+        if k not in data:
+            _fail(path, f"missing key {k!r}")
+    name = data.get("name", path.stem)
+    if not isinstance(name, str) or not name.replace("_", "a").isalnum() or not name[:1].islower():
+        _fail(path, f"name: {name!r} is not an identifier")
+    if not isinstance(data["map"], str):
+        _fail(path, f"map: must be a file path, not {data['map']!r}")
+    try:
+        m = load_map(path.parent / data["map"])
+    except MapError as exc:
+        _fail(path, f"map: {exc}")
+    _check_place(path, "start", m, data["start"])
+    _check_place(path, "goal", m, data["goal"], goal=True)
+    _check_value(path, "navlevel", data.get("navlevel", "smart"), choices=("smart", "dumb"))
+    if not isinstance(data.get("reachable", True), bool):
+        _fail(path, f"reachable: must be true or false, not {data['reachable']!r}")
+    tl = data.get("time_limit", 600)
+    if not _isnum(tl) or tl <= 0:
+        _fail(path, f"time_limit: must be a positive number of seconds, not {tl!r}")
+    dist = data.get("disturbances") or {}
+    if not isinstance(dist, dict):
+        _fail(path, "disturbances: must be a mapping of disturbance kind to its distributions")
+    for kind, spec in dist.items():
+        key = f"disturbances.{kind}"
+        if kind not in DISTURBANCES:
+            _fail(path, f"{key}: unknown disturbance (known: {', '.join(DISTURBANCES)})")
+        if not isinstance(spec, dict):
+            _fail(path, f"{key}: must be a mapping")
+        place, keys = DISTURBANCES[kind]
+        allowed = {"count", *keys} | ({place} if place else set())
+        for k in spec:
+            if k not in allowed:
+                _fail(path, f"{key}: unknown key {k!r} (known: {', '.join(sorted(allowed))})")
+        if place and place not in spec:
+            _fail(path, f"{key}: missing key {place!r}")
+        _check_value(path, f"{key}.count", spec.get("count", 1), numeric=True, integer=True, nonneg=True)
+        if place == "arcs":
+            _check_arcs(path, f"{key}.arcs", m, spec["arcs"])
+        elif place == "nodes":
+            _check_nodes(path, f"{key}.nodes", m, spec["nodes"])
+        for k in keys:
+            if k in spec:
+                _check_value(path, f"{key}.{k}", spec[k], numeric=True,
+                             integer=k in ("people", "times"), nonneg=True)
+        if "at" in spec:
+            at = spec["at"]
+            hi = next(iter(at.values()))[1] if _is_dist(at) and "choice" not in at else (
+                max(at["choice"]) if _is_dist(at) else at)
+            if hi >= tl:
+                _fail(path, f"{key}.at: can reach {hi} s, outside the time limit ({tl} s)")
+    fam = Family(name=name, path=path, data=data, map=m)
+    try:
+        fam.scenario(0)  # one draw through the scenario validator catches what the checks above do not
+    except FamilyError:
+        raise
+    except ScenarioError as exc:
+        raise FamilyError(f"{exc} (in the scenario drawn for seed 0)") from None
+    return fam

@@ -1,0 +1,204 @@
+"""Running the runs of a batch, each in a fresh process, locally or on a Dask cluster.
+
+:class:`RunProcess` starts one run as ``python -m reasoner.batch_worker`` (its
+own process and process group, stdout and stderr in ``worker.log`` next to the
+run's files) and watches it: :meth:`RunProcess.poll` returns the result once the
+process has ended, and kills it once it passes its hard timeout, which is then
+the run's result (outcome ``timeout``). A process that ends without a result
+file (a crash, ``halt/0``) gives outcome ``error`` with its exit status and the
+end of its log.
+
+:func:`run_local` keeps up to ``workers`` such processes going and yields each
+result as it comes; :func:`run_isolated` is one run from start to end, which is
+what a Dask task does on a cluster worker (:func:`run_dask`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Iterable, Iterator
+
+from .batch_worker import error_result
+
+__all__ = ["RunProcess", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL", "LOG_TAIL"]
+
+#: How often the local pool looks at its processes (seconds).
+POLL_INTERVAL = 0.05
+#: How many characters of a dead worker's log go into its trace.
+LOG_TAIL = 4000
+
+
+class RunProcess:
+    """One run in its own process (see the module docstring).
+
+    Parameters
+    ----------
+    spec : dict
+        The run specification (:meth:`reasoner.batch.RunSpec.to_dict`), with ``out_dir`` set.
+    hard_timeout : float
+        Wall seconds after which the process is killed and the run recorded as ``timeout``.
+    """
+
+    def __init__(self, spec: dict, hard_timeout: float):
+        self.spec = dict(spec)
+        self.hard_timeout = float(hard_timeout)
+        out = Path(self.spec["out_dir"])
+        out.mkdir(parents=True, exist_ok=True)
+        self.result_path = out / "batch_result.json"
+        self.spec["result_path"] = str(self.result_path)
+        self.spec["parent_pid"] = os.getpid()
+        self.log_path = out / "worker.log"
+        self.proc: subprocess.Popen | None = None
+        self.started = None
+
+    @property
+    def run_id(self) -> str:
+        return self.spec["run_id"]
+
+    def start(self) -> "RunProcess":
+        """Start the worker process."""
+        for stale in (self.result_path, self.result_path.with_name(self.result_path.name + ".tmp")):
+            stale.unlink(missing_ok=True)  # a run killed before must not lend its result
+        env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
+        with self.log_path.open("wb") as log:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-m", "reasoner.batch_worker"],
+                stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT,
+                start_new_session=True, env=env, cwd=os.getcwd(),
+            )
+        self.started = time.monotonic()
+        try:
+            self.proc.stdin.write(json.dumps(self.spec).encode())
+            self.proc.stdin.close()
+        except BrokenPipeError:
+            pass  # died at once: poll() reports it
+        return self
+
+    def kill(self) -> None:
+        """Kill the process and its process group (no-op when it has ended)."""
+        if self.proc is None or self.proc.poll() is not None:
+            return
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            self.proc.kill()
+        self.proc.wait()
+
+    def _tail(self) -> str:
+        try:
+            text = self.log_path.read_text(errors="replace")
+        except OSError:
+            return ""
+        return text[-LOG_TAIL:]
+
+    def poll(self) -> dict | None:
+        """The run's result once it has ended (or been killed), else None."""
+        code = self.proc.poll()
+        if code is None:
+            elapsed = time.monotonic() - self.started
+            if elapsed <= self.hard_timeout:
+                return None
+            self.kill()
+            return error_result(
+                self.spec, "timeout",
+                f"killed after {self.hard_timeout:g} s of wall time without a result (hard timeout)",
+                self._tail(),
+            )
+        try:
+            result = json.loads(self.result_path.read_text())
+        except (OSError, ValueError):
+            how = f"killed by signal {-code}" if code < 0 else f"exited with code {code}"
+            return error_result(self.spec, "error", f"worker process {how} without a result", self._tail())
+        return result
+
+
+def run_isolated(spec: dict, hard_timeout: float) -> dict:
+    """Make one run in a fresh process, wait for it, and return its result.
+
+    With ``spec["out_dir"]`` None the run's files go to a temporary folder that is
+    removed afterwards (a Dask worker on another machine keeps no files).
+    """
+    spec = dict(spec)
+    tmp = None
+    if not spec.get("out_dir"):
+        tmp = tempfile.mkdtemp(prefix=f"tacnav-{spec['run_id']}-")
+        spec["out_dir"] = tmp
+    rp = RunProcess(spec, hard_timeout).start()
+    try:
+        while True:
+            result = rp.poll()
+            if result is not None:
+                return result
+            time.sleep(POLL_INTERVAL * 4)
+    finally:
+        rp.kill()
+        if tmp:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float) -> Iterator[tuple[dict, dict]]:
+    """Run the specs with up to ``workers`` processes at once; yield (spec, result) as each ends.
+
+    Closing the generator (or an exception in the consumer, e.g. KeyboardInterrupt)
+    kills the processes still running.
+    """
+    if workers < 1:
+        raise ValueError(f"workers must be at least 1, not {workers}")
+    queue = list(specs)
+    queue.reverse()
+    running: list[RunProcess] = []
+    try:
+        while queue or running:
+            while queue and len(running) < workers:
+                running.append(RunProcess(queue.pop(), hard_timeout).start())
+            for rp in list(running):
+                result = rp.poll()
+                if result is not None:
+                    running.remove(rp)
+                    yield rp.spec, result
+            time.sleep(POLL_INTERVAL)
+    finally:
+        for rp in running:
+            rp.kill()
+
+
+def run_dask(specs: Iterable[dict], *, address, hard_timeout: float) -> Iterator[tuple[dict, dict]]:
+    """Run the specs as tasks of a Dask distributed cluster; yield (spec, result) as each ends.
+
+    ``address`` is a scheduler address (``tcp://HOST:PORT``) or a ``distributed``
+    cluster object. Every task runs :func:`run_isolated`, so each run still gets its
+    own process on the worker, with the same hard timeout. Closing the generator
+    cancels the tasks not yet done.
+    """
+    import uuid
+
+    from distributed import Client, as_completed
+
+    client = Client(address, set_as_default=False)
+    futures = {}
+    try:
+        for spec in specs:
+            remote = dict(spec, out_dir=None)
+            key = f"tacnav-run-{spec['run_id']}-{uuid.uuid4().hex[:8]}"
+            fut = client.submit(run_isolated, remote, hard_timeout, key=key, pure=False, retries=0)
+            futures[fut.key] = (fut, spec)
+        for fut in as_completed([f for f, _ in futures.values()]):
+            spec = futures[fut.key][1]
+            try:
+                result = fut.result()
+            except Exception as exc:  # noqa: BLE001 - a lost worker or task is that run's error
+                result = error_result(spec, "error", f"dask task failed: {type(exc).__name__}: {exc}")
+            yield spec, result
+    finally:
+        pending = [f for f, _ in futures.values() if not f.done()]
+        if pending:
+            client.cancel(pending, force=True)
+        client.close()

@@ -1,0 +1,315 @@
+"""Summary statistics of a batch, as a table (``summary.md``) and plots (``summary.png``).
+
+Runs are grouped per strategy, and per scenario family and strategy (a run made
+from a plain scenario file counts as its own family, named after the scenario).
+For each group:
+
+- the success rate with its 95% Wilson score interval (:func:`wilson_interval`),
+  which stays inside [0, 1] and is sensible for small samples and for rates of
+  0 or 1, where the normal approximation is not;
+- the median and mean simulated time, distance driven, replans and
+  navigations, **over the successful runs** (a run that failed early would
+  otherwise look fast);
+- the outcome counts (success, failure, timeout, error) and the navigation
+  failures by kind, over every run (a run's ``failures`` list).
+
+Examples
+--------
+>>> lo, hi = wilson_interval(8, 10)
+>>> round(lo, 4), round(hi, 4)
+(0.4902, 0.9433)
+>>> rows = [{"strategy": "strategies/a.pl", "scenario": "s", "outcome": "success", "sim_time": 10.0,
+...          "distance": 5.0, "replans": 0, "navigations": 1, "failures": []},
+...         {"strategy": "strategies/a.pl", "scenario": "s", "outcome": "failure", "sim_time": 3.0,
+...          "distance": 1.0, "replans": 1, "navigations": 2, "failures": [{"kind": "obstacle"}]}]
+>>> g = summarize(rows)[0]
+>>> g.label, g.runs, g.successes, g.sim_time.median, dict(g.failure_kinds)
+('a', 2, 1, 10.0, {'obstacle': 1})
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable, Sequence
+
+__all__ = [
+    "OUTCOMES",
+    "Z95",
+    "wilson_interval",
+    "Stat",
+    "GroupStats",
+    "strategy_label",
+    "family_of",
+    "summarize",
+    "summary_markdown",
+    "summary_png",
+    "write_summary",
+]
+
+#: The outcomes of a run, in display order.
+OUTCOMES = ("success", "failure", "timeout", "error")
+#: The standard normal quantile for a two-sided 95% interval.
+Z95 = 1.959963984540054
+
+
+def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval for a binomial proportion.
+
+    Parameters
+    ----------
+    successes, n : int
+        ``0 <= successes <= n``; for ``n == 0`` the interval is ``(0.0, 1.0)``.
+    z : float
+        The normal quantile (default: 95% two-sided).
+
+    Returns
+    -------
+    (low, high) : tuple of float
+
+    Examples
+    --------
+    >>> [round(v, 4) for v in wilson_interval(0, 10)]
+    [0.0, 0.2775]
+    >>> [round(v, 4) for v in wilson_interval(5, 10)]
+    [0.2366, 0.7634]
+    """
+    if n < 0 or successes < 0 or successes > n:
+        raise ValueError(f"wilson_interval needs 0 <= successes <= n, not successes={successes}, n={n}")
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    z2 = z * z
+    denom = 1.0 + z2 / n
+    centre = (p + z2 / (2 * n)) / denom
+    half = (z / denom) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+@dataclass(frozen=True)
+class Stat:
+    """Median, mean, quartiles and count of one quantity (None when there is no value)."""
+
+    n: int
+    median: float | None
+    mean: float | None
+    q1: float | None
+    q3: float | None
+
+    @classmethod
+    def of(cls, values: Iterable) -> "Stat":
+        vals = sorted(float(v) for v in values if v is not None)
+        if not vals:
+            return cls(0, None, None, None, None)
+        if len(vals) == 1:
+            q1 = q3 = vals[0]
+        else:
+            q1, _, q3 = statistics.quantiles(vals, n=4, method="inclusive")
+        return cls(len(vals), statistics.median(vals), statistics.fmean(vals), q1, q3)
+
+    def text(self, digits: int = 1) -> str:
+        """``median / mean``, or ``-`` when there is no value."""
+        if self.n == 0:
+            return "-"
+        return f"{self.median:.{digits}f} / {self.mean:.{digits}f}"
+
+
+@dataclass
+class GroupStats:
+    """The statistics of one group of runs (see the module docstring)."""
+
+    strategy: str
+    family: str | None
+    runs: int
+    outcomes: Counter
+    sim_time: Stat
+    distance: Stat
+    replans: Stat
+    navigations: Stat
+    failure_kinds: Counter = field(default_factory=Counter)
+
+    @property
+    def label(self) -> str:
+        return strategy_label(self.strategy)
+
+    @property
+    def successes(self) -> int:
+        return self.outcomes.get("success", 0)
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.runs if self.runs else 0.0
+
+    @property
+    def ci(self) -> tuple[float, float]:
+        return wilson_interval(self.successes, self.runs)
+
+
+def strategy_label(strategy) -> str:
+    """The name a strategy is shown under: its file's stem (``strategies/reactive.pl`` -> ``reactive``)."""
+    return Path(str(strategy or "?")).stem
+
+
+def family_of(row: dict) -> str:
+    """The family a run belongs to: its ``family`` column, or its scenario's name."""
+    return row.get("family") or row.get("scenario") or "?"
+
+
+def _group(rows: Sequence[dict], strategy: str, family: str | None) -> GroupStats:
+    ok = [r for r in rows if r.get("outcome") == "success"]
+    kinds = Counter()
+    for r in rows:
+        for f in r.get("failures") or []:
+            kinds[f.get("kind", "?") if isinstance(f, dict) else str(f)] += 1
+    return GroupStats(
+        strategy=strategy,
+        family=family,
+        runs=len(rows),
+        outcomes=Counter(r.get("outcome") or "error" for r in rows),
+        sim_time=Stat.of(r.get("sim_time") for r in ok),
+        distance=Stat.of(r.get("distance") for r in ok),
+        replans=Stat.of(r.get("replans") for r in ok),
+        navigations=Stat.of(r.get("navigations") for r in ok),
+        failure_kinds=kinds,
+    )
+
+
+def summarize(rows: Iterable[dict], *, by_family: bool = False) -> list[GroupStats]:
+    """Group the runs per strategy (or per family and strategy) and compute their statistics.
+
+    Groups come sorted by (family, strategy label).
+    """
+    groups: dict[tuple, list] = {}
+    for r in rows:
+        key = (family_of(r) if by_family else None, strategy_label(r.get("strategy")), str(r.get("strategy")))
+        groups.setdefault(key, []).append(r)
+    return [_group(rs, strategy=key[2], family=key[0]) for key, rs in sorted(groups.items())]
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.0f}%"
+
+
+def _kinds(c: Counter) -> str:
+    return ", ".join(f"{k} {n}" for k, n in sorted(c.items())) or "-"
+
+
+def _table(groups: list[GroupStats], with_family: bool) -> list[str]:
+    head = (["family"] if with_family else []) + [
+        "strategy", "runs", "success", "95% CI", "sim time s", "distance m", "replans",
+        "navigations", "failure / timeout / error", "navigation failures by kind",
+    ]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+    for g in groups:
+        lo, hi = g.ci
+        o = g.outcomes
+        cells = ([g.family] if with_family else []) + [
+            g.label, str(g.runs), f"{g.successes} ({_pct(g.success_rate)})", f"{_pct(lo)}-{_pct(hi)}",
+            g.sim_time.text(), g.distance.text(), g.replans.text(), g.navigations.text(),
+            f"{o.get('failure', 0)} / {o.get('timeout', 0)} / {o.get('error', 0)}", _kinds(g.failure_kinds),
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def _seed_text(seeds: list[int]) -> str:
+    if not seeds:
+        return "-"
+    parts, start, prev = [], seeds[0], seeds[0]
+    for s in seeds[1:] + [None]:
+        if s is not None and s == prev + 1:
+            prev = s
+            continue
+        parts.append(f"{start}" if start == prev else f"{start}-{prev}")
+        if s is not None:
+            start = prev = s
+    return ", ".join(parts)
+
+
+def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> str:
+    """The summary of ``rows`` as Markdown: the per-strategy table, then per family and strategy."""
+    rows = list(rows)
+    outcomes = Counter(r.get("outcome") for r in rows)
+    families = sorted({family_of(r) for r in rows})
+    strategies = sorted({strategy_label(r.get("strategy")) for r in rows})
+    seeds = sorted({int(r["seed"]) for r in rows if r.get("seed") is not None})
+    lines = [
+        f"# {title}",
+        "",
+        f"{len(rows)} runs: {len(families)} scenario families ({', '.join(families) or '-'}) x "
+        f"{len(strategies)} strategies ({', '.join(strategies) or '-'}), seeds {_seed_text(seeds)}. "
+        "Outcomes: " + ", ".join(f"{o} {outcomes.get(o, 0)}" for o in OUTCOMES) + ".",
+        "",
+        "Success rate with its 95% Wilson score interval. Simulated time, distance, replans and "
+        "navigations are median / mean over the successful runs; navigation failures by kind are "
+        "counted over every run.",
+        "",
+        "## Per strategy",
+        "",
+        *_table(summarize(rows), with_family=False),
+    ]
+    if len(families) > 1:
+        lines += ["", "## Per scenario family and strategy", "", *_table(summarize(rows, by_family=True), True)]
+    return "\n".join(lines) + "\n"
+
+
+def summary_png(rows: Sequence[dict], path) -> Path:
+    """Plot the strategies side by side: success rate (Wilson 95% CI bars) and the median
+    simulated time of the successful runs (bars: interquartile range), one colour per family."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = list(rows)
+    groups = summarize(rows, by_family=True)
+    families = sorted({g.family for g in groups})
+    labels = sorted({g.label for g in groups})
+    width = 0.8 / max(1, len(families))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(max(8.0, 1.6 * len(labels) * 2), 4.2), constrained_layout=True)
+    for i, fam in enumerate(families):
+        xs, rate, err, tx, tmed, terr = [], [], [[], []], [], [], [[], []]
+        for j, lab in enumerate(labels):
+            g = next((g for g in groups if g.family == fam and g.label == lab), None)
+            if g is None:
+                continue
+            x = j + (i - (len(families) - 1) / 2) * width
+            lo, hi = g.ci
+            xs.append(x)
+            rate.append(g.success_rate)
+            err[0].append(g.success_rate - lo)
+            err[1].append(hi - g.success_rate)
+            if g.sim_time.n:
+                tx.append(x)
+                tmed.append(g.sim_time.median)
+                terr[0].append(g.sim_time.median - g.sim_time.q1)
+                terr[1].append(g.sim_time.q3 - g.sim_time.median)
+        ax1.bar(xs, rate, width, yerr=err, capsize=3, label=fam)
+        if tx:
+            ax2.bar(tx, tmed, width, yerr=terr, capsize=3, label=fam)
+    for ax in (ax1, ax2):
+        ax.set_xticks(range(len(labels)), labels, rotation=20, ha="right")
+        ax.grid(axis="y", alpha=0.3)
+    ax1.set_ylim(0, 1.05)
+    ax1.set_ylabel("success rate (bars: 95% Wilson CI)")
+    ax1.set_title("Success rate")
+    ax2.set_ylabel("simulated time, s (bars: interquartile range)")
+    ax2.set_title("Median time of successful runs")
+    if len(families) > 1:
+        ax1.legend(fontsize="small", title="family")
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def write_summary(directory, rows: Sequence[dict]) -> tuple[Path, Path]:
+    """Write ``directory/summary.md`` and ``directory/summary.png``; return their paths."""
+    directory = Path(directory)
+    md = directory / "summary.md"
+    md.write_text(summary_markdown(rows))
+    png = summary_png(rows, directory / "summary.png")
+    return md, png

@@ -1,0 +1,118 @@
+"""The process that makes one run of a batch: ``python -m reasoner.batch_worker``.
+
+It reads a run specification (JSON, see :class:`reasoner.batch.RunSpec`) on
+standard input, builds the scenario with
+:func:`reasoner.scenario.scenario_from_dict`, calls
+:func:`reasoner.runner.run_scenario` and writes the result dict, trace text
+included, to ``spec["result_path"]`` (atomically: a reader sees the whole file
+or none). Any exception becomes a result with outcome ``error`` and the
+exception as its reason. A process that dies without writing its result (a
+crash, ``halt/0`` in a strategy, a kill) is recorded as such by the parent
+(:mod:`reasoner.batch_pool`).
+
+One process per run: pyswip holds one Prolog engine per process, and nothing a
+run does (asserted clauses, flags, pybullet clients) can reach the next run.
+The process asks Linux to kill it when its parent dies, so killing a batch does
+not leave runs going on behind it.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import signal
+import sys
+import traceback
+from pathlib import Path
+
+__all__ = ["main", "error_result", "write_result"]
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent_pid: int | None) -> None:
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):  # not Linux: no parent-death signal
+        return
+    if parent_pid is not None and os.getppid() != parent_pid:
+        os._exit(3)  # the parent died before prctl took effect
+
+
+def error_result(spec: dict, outcome: str, reason: str, trace: str = "") -> dict:
+    """A result dict for a run that produced none of its own (error or killed)."""
+    data = spec.get("data") or {}
+    return {
+        "scenario": spec.get("scenario"),
+        "strategy": Path(spec["strategy"]).name if spec.get("strategy") else data.get("strategy"),
+        "seed": spec.get("seed"),
+        "outcome": outcome,
+        "reason": reason,
+        "goal": data.get("goal"),
+        "goal_node": None,
+        "final_node": None,
+        "sim_time": None,
+        "wall_time": None,
+        "distance": None,
+        "replans": None,
+        "navigations": None,
+        "failures": [],
+        "history": [],
+        "navlevel": data.get("navlevel"),
+        "planned_paths": [],
+        "trace_text": trace,
+    }
+
+
+def write_result(path, result: dict) -> None:
+    """Write ``result`` as JSON to ``path`` atomically."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(result, default=str))
+    os.replace(tmp, path)
+
+
+def _run(spec: dict) -> dict:
+    from .runner import DEFAULT_LIMITS, Limits, run_scenario
+    from .scenario import scenario_from_dict
+
+    sc = scenario_from_dict(
+        spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
+    )
+    limits = Limits(
+        inferences=int(spec.get("inference_limit") or DEFAULT_LIMITS.inferences),
+        wall=float(spec.get("wall_limit") or DEFAULT_LIMITS.wall),
+    )
+    result = run_scenario(
+        sc,
+        strategy=spec.get("strategy"),
+        seed=spec.get("seed"),
+        out_dir=spec["out_dir"],
+        sandbox=bool(spec.get("sandbox")),
+        limits=limits,
+        pictures=bool(spec.get("pictures")),
+    )
+    result.pop("out_dir", None)
+    return result
+
+
+def main() -> int:
+    """Run the spec read on stdin; always write a result file unless the process dies."""
+    spec = json.loads(sys.stdin.read())
+    _die_with_parent(spec.get("parent_pid"))
+    try:
+        result = _run(spec)
+    except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
+        kind = type(exc).__name__
+        reason = f"{kind}: {exc}" if str(exc) else kind
+        result = error_result(spec, "error", reason, traceback.format_exc())
+    write_result(spec["result_path"], result)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,84 @@
+"""``tacnav replay``: make one stored run of a batch again and show its trace."""
+
+from __future__ import annotations
+
+import difflib
+import sys
+from pathlib import Path
+
+HELP = "re-run one run of a batch (same scenario, strategy, seed) and show its steps and trace"
+DESCRIPTION = (
+    "Look RUN_ID up in DIR/results.sqlite, make the same run again in this process (same scenario, "
+    "strategy, seed and limits), printing one line per tactic step, then the trace tree, and say "
+    "whether the new result matches the stored one (it should: runs are deterministic). Writes the "
+    "run's files, trajectory.png included, to --out (default DIR/replay/RUN_ID/). Exit code 0 for "
+    "success, 1 for another outcome, 2 for bad input."
+)
+
+#: Fields that may differ between two makings of the same run.
+VOLATILE = ("wall_time",)
+
+
+def add_arguments(p):
+    p.add_argument("directory", metavar="DIR", help="a batch directory")
+    p.add_argument("run_id", metavar="RUN_ID", help="a run id, as in DIR/results.csv, e.g. irst_printer-reactive-7")
+    p.add_argument("--out", metavar="DIR", help="where to write the run's files (default DIR/replay/RUN_ID/)")
+    p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
+    p.add_argument("--animate", action="store_true", help="also write run.gif")
+    p.add_argument("--quiet", action="store_true", help="do not print the steps as they happen")
+
+
+def differences(stored: dict, new: dict) -> list[str]:
+    """The result fields whose values differ (ignoring :data:`VOLATILE` ones)."""
+    keys = sorted((set(stored) | set(new)) - set(VOLATILE) - {"trace_text", "out_dir"})
+    return [k for k in keys if stored.get(k) != new.get(k)]
+
+
+def main(args) -> int:
+    from planning.errors import TacnavError
+
+    from ..batch import load_spec
+    from ..batch_store import ResultStore, StoreError
+    from ..runner import DEFAULT_LIMITS, Limits, run_scenario
+    from ..scenario import scenario_from_dict
+
+    d = Path(args.directory)
+    if not (d / "results.sqlite").is_file():
+        print(f"tacnav replay: {d}: no results.sqlite here (not a batch directory)", file=sys.stderr)
+        return 2
+    try:
+        with ResultStore(d) as store:
+            row = store.get(args.run_id)
+            ids = store.run_ids()
+        if row is None:
+            near = difflib.get_close_matches(args.run_id, ids, n=3, cutoff=0.5)
+            hint = f" (did you mean {', '.join(near)}?)" if near else f" ({len(ids)} runs recorded, see {d}/results.csv)"
+            print(f"tacnav replay: no run {args.run_id!r} in {d}{hint}", file=sys.stderr)
+            return 2
+        spec = load_spec(row)
+        sc = scenario_from_dict(spec.data, source=spec.source, base_dir=spec.base_dir, path=spec.path)
+        out = Path(args.out) if args.out else d / "replay" / spec.run_id
+        print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})")
+        result = run_scenario(
+            sc, strategy=spec.strategy, seed=spec.seed, out_dir=out, gui=args.gui, animate=args.animate,
+            sandbox=spec.sandbox, echo=None if args.quiet else print,
+            limits=Limits(inferences=DEFAULT_LIMITS.inferences, wall=spec.wall_limit),
+        )
+    except (TacnavError, StoreError) as exc:
+        print(f"tacnav replay: {exc}", file=sys.stderr)
+        return 2
+    print()
+    print("trace:")
+    print(result.get("trace_text", ""))
+    diff = differences(row["result"], result)
+    if row["outcome"] in ("error", "timeout") and not row["result"].get("sim_time"):
+        print(f"\nstored run ended as {row['outcome']} ({row['reason']}); this time: {result['outcome']}")
+    elif diff:
+        print(f"\nthis run differs from the stored one in: {', '.join(diff)}")
+        for k in diff:
+            print(f"  {k}: stored {row['result'].get(k)!r}, now {result.get(k)!r}")
+    else:
+        print(f"\nsame result as the stored run ({result['outcome']}; only wall_time may differ)")
+    print(f"outcome {result['outcome']}" + (f": {result['reason']}" if result.get("reason") else "")
+          + f"; wrote {out}/")
+    return 0 if result["outcome"] == "success" else 1

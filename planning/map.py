@@ -475,9 +475,14 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
     for key in data:
         if key not in _TOP_KEYS:
             w.fail(f"unknown top-level key {key!r} (known: {_known(_TOP_KEYS)})", _line(data, key))
-    name = data.get("name", Path(str(source)).stem)
-    if not isinstance(name, str) or not _IDENT.match(name):
-        w.fail(f"map name {name!r} is not an identifier", _line(data, "name"))
+    if "name" in data:
+        name = data["name"]
+        if not isinstance(name, str) or not _IDENT.match(name):
+            w.fail(f"map name {name!r} is not an identifier", _line(data, "name"))
+    else:
+        name = Path(str(source)).stem
+        if not _IDENT.match(name):
+            w.fail(f"map name missing, and the file's stem {name!r} is not an identifier to default to")
     nodes = data.get("nodes")
     if not isinstance(nodes, dict) or not nodes:
         w.fail("nodes: must be a non-empty mapping of node id to attributes", _line(data, "nodes"))

@@ -1,0 +1,872 @@
+:- module(tactics,
+          [ then/2,                     % :T1, :T2
+            orelse/2,                   % :T1, :T2
+            try/1,                      % :T
+            repeat/2,                   % +N, :T
+            until/2,                    % :T, :Cond
+            until/3,                    % :T, :Cond, +MaxIterations
+            if_then_else/3,             % :Cond, :Then, :Else
+            on_failure/3,               % :T, ?Reason, :Handler
+            tactic_fail/1,              % +Reason
+            tactic/1,                   % :T
+            strategy/2,                 % +Name/Arity, +Doc
+            op(940, xfy, then),
+            op(950, xfy, orelse),
+            % execution trace
+            trace_reset/0,
+            trace_node/10,              % ?Id, ?Parent, ?Name, ?Args, ?Outcome, ?Reason,
+                                        % ?SimStart, ?SimEnd, ?WallStart, ?WallEnd
+            trace_record/10,            % same, with Args and Reason as text
+            last_failure/1,             % -Reason
+            sim_now/1,                  % -Seconds
+            check_sim_limit/0,
+            % running and vetting strategies
+            run_entry/4,                % :Goal, +Options, -Outcome, -ReasonText
+            run_entry_text/5,           % +GoalText, +Module, +Options, -Outcome, -ReasonText
+            strategy_entry/5,           % ?File, ?Line, ?Module, ?Name/Arity, ?Doc
+            load_strategy/4,            % +File, +Options, -Entries, -Problems
+            message_line/2              % +MessageTerm, -Text
+          ]).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(option)).
+:- use_module(library(error)).
+:- use_module(library(time)).
+:- use_module(library(sandbox)).
+:- use_module(library(prolog_codewalk)).
+:- use_module(library(readutil)).
+
+/** <module> The tactic language of tacnav strategies (GETFOL-style, committed choice)
+
+A *tactic* is any callable goal.  Applying a tactic either *succeeds once*,
+keeping its bindings, or *fails with a reason*.  Strategies act on the world
+(a navigation command cannot be undone by backtracking), so a tactic that has
+succeeded is never re-entered: backtracking into it fails at once and never
+re-runs its side effects.
+
+The tacticals, a small closed set:
+
+  | then(T1, T2), `T1 then T2`     | T1, then T2; fails with the reason of the one that failed |
+  | orelse(T1, T2), `T1 orelse T2` | T1; only if T1 failed, T2                                 |
+  | try(T)                         | T, or succeed without effect if T fails                   |
+  | repeat(N, T)                   | T up to N times while it succeeds; always succeeds        |
+  | until(T, Cond)                 | T, then Cond, again until Cond holds (bounded)            |
+  | if_then_else(C, T, E)          | T if tactic C succeeds, E if it fails                     |
+  | on_failure(T, Reason, H)       | T; if T fails, unify its reason with Reason and run H     |
+  | tactic_fail(Reason)            | fail with Reason                                          |
+  | tactic(T)                      | T as one traced, committed tactic application             |
+
+Operators: `then` is xfy 940 and `orelse` xfy 950, both below 999 so that a
+chain can be written as an argument without extra parentheses, and `then`
+binds tighter: `A then B orelse C` is `orelse(then(A,B), C)`, like
+`(A, B ; C)`.  A comma (1000) binds looser than both.
+
+*Failure reasons.*  A goal that simply fails has the reason `failed(Goal)`
+(Goal as it was called).  tactic_fail/1 gives its own reason; a tactical
+that fails passes on the reason of the tactic that made it fail; until/3
+that runs out of iterations fails with `until_bound(Max, Cond)`.  The reason
+travels through a non-backtrackable global variable (`tacnav_failure`, set
+with nb_setval/2, holding `failure(NodeId, Reason)` where NodeId is the trace
+node the failure is addressed to), not through exceptions: a failing tactic
+is a normal Prolog failure.  A reason is only passed on to the node it is
+addressed to, so a stale reason never leaks into an unrelated failure.
+
+*Errors are not failures.*  An exception (e.g. `existence_error(node,
+west_n9)` from a primitive given an unknown node) is never turned into a
+tactic failure: it is recorded on every open trace node (outcome `error`)
+and propagates, so a run ends as `error` with the exception's message.
+on_failure/3 and orelse/2 do not catch errors.
+
+*Trace.*  Every tactic application (a tactical, or a goal given as an
+argument of a tactical, or the entry goal of a run) is recorded as a
+trace_node/10 fact: id, parent id (0 for a root), tactic name, arguments
+(text, shortened), outcome (`running`, `success`, `failure`, `error`),
+reason, simulated start/end time (from the hook `tacnav:sim_time/1`, 0.0
+when it is not defined) and wall start/end time (get_time/1).  Plain Prolog
+goals inside a clause body are not traced; chains of then/2 (and of
+orelse/2) are flattened into one node with one child per step.
+
+*Limits.*  run_entry/4 runs a goal under an inference limit, a wall-clock
+limit and a simulated-time limit.  The first two use
+call_with_inference_limit/3 and call_with_time_limit/2; the simulated-time
+limit is checked by check_sim_limit/0 at the start of every tactic
+application, which throws `tacnav_timeout(sim_time(Limit, Now))`.
+*/
+
+:- meta_predicate
+    then(0, 0),
+    orelse(0, 0),
+    try(0),
+    repeat(+, 0),
+    until(0, 0),
+    until(0, 0, +),
+    if_then_else(0, 0, 0),
+    on_failure(0, ?, 0),
+    tactic(0),
+    run_entry(0, +, -, -).
+
+:- dynamic
+    trace_open/6,
+    trace_close/6,
+    strategy_entry/5,
+    collecting/1,
+    collected/4.
+
+%!  sim_time(-Seconds) is semidet.
+%
+%   Hook: the simulated clock.  The engine or the runner defines it from
+%   the navigation level; the first solution counts.
+
+:- multifile tacnav:sim_time/1.
+:- dynamic tacnav:sim_time/1.
+
+%!  until_default_bound(-N) is det.
+%
+%   The iteration bound of until/2.
+
+until_default_bound(100).
+
+                 /*******************************
+                 *          TACTICALS           *
+                 *******************************/
+
+%!  then(:T1, :T2) is semidet.
+%
+%   Apply T1, then T2 (bindings of T1 are seen by T2).  Fails, with the
+%   reason of the failing step, if either fails.  A chain `A then B then C`
+%   is one trace node with three children.
+
+then(T1, T2) :-
+    flatten_tactic(then, tactics:then(T1, T2), Steps),
+    run_node(then, '', then_steps(Steps), no_reason).
+
+then_steps([]).
+then_steps([T|Ts]) :-
+    apply_tactic(T),
+    then_steps(Ts).
+
+%!  orelse(:T1, :T2) is semidet.
+%
+%   Apply T1; if and only if it fails, apply T2.  Fails with the reason of
+%   the last alternative.
+
+orelse(T1, T2) :-
+    flatten_tactic(orelse, tactics:orelse(T1, T2), Alts),
+    run_node(orelse, '', orelse_alts(Alts), no_reason).
+
+orelse_alts([T]) :-
+    !,
+    apply_tactic(T).
+orelse_alts([T|Ts]) :-
+    (   apply_tactic(T)
+    ->  true
+    ;   orelse_alts(Ts)
+    ).
+
+%!  try(:T) is det.
+%
+%   Apply T; if it fails, succeed without effect.
+
+try(T) :-
+    run_node(try, '', try_body(T), no_reason).
+
+try_body(T) :-
+    (   apply_tactic(T)
+    ->  true
+    ;   true
+    ).
+
+%!  repeat(+N, :T) is det.
+%
+%   Apply T up to N times, stopping at its first failure; always succeeds.
+%   Each iteration applies a fresh copy of T: bindings made by T are not
+%   kept (neither between iterations nor after repeat/2).
+
+repeat(N, T) :-
+    must_be(nonneg, N),
+    run_node(repeat, repeat(N), repeat_loop(1, N, T), no_reason).
+
+repeat_loop(I, N, _) :-
+    I > N,
+    !.
+repeat_loop(I, N, T) :-
+    copy_term(T, T1),
+    (   apply_tactic(T1)
+    ->  I1 is I + 1,
+        repeat_loop(I1, N, T)
+    ;   true
+    ).
+
+%!  until(:T, :Cond) is semidet.
+%!  until(:T, :Cond, +MaxIterations) is semidet.
+%
+%   Apply T, then test Cond (itself applied as a tactic); repeat until Cond
+%   holds.  T runs at least once.  Fails with T's reason if T fails, and
+%   with `until_bound(Max, Cond)` after MaxIterations applications of T
+%   without Cond holding.  until/2 uses a bound of 100.  Each iteration
+%   applies a fresh copy of T and Cond together (Cond may test what T
+%   bound); no bindings are kept.
+
+until(T, Cond) :-
+    until_default_bound(Max),
+    until(T, Cond, Max).
+
+until(T, Cond, Max) :-
+    must_be(positive_integer, Max),
+    run_node(until, until(Max), until_loop(1, Max, T, Cond), no_reason).
+
+until_loop(I, Max, _, Cond) :-
+    I > Max,
+    !,
+    strip_module(Cond, _, C),
+    fail_with(until_bound(Max, C)).
+until_loop(I, Max, T, Cond) :-
+    copy_term(T-Cond, T1-Cond1),
+    apply_tactic(T1),
+    (   apply_tactic(Cond1)
+    ->  true
+    ;   I1 is I + 1,
+        until_loop(I1, Max, T, Cond)
+    ).
+
+%!  if_then_else(:Cond, :Then, :Else) is semidet.
+%
+%   If tactic Cond succeeds, apply Then (seeing Cond's bindings), else
+%   apply Else.  The outcome is that of the branch taken.
+
+if_then_else(C, T, E) :-
+    run_node(if_then_else, '', ite_body(C, T, E), no_reason).
+
+ite_body(C, T, E) :-
+    (   apply_tactic(C)
+    ->  apply_tactic(T)
+    ;   apply_tactic(E)
+    ).
+
+%!  on_failure(:T, ?Reason, :Handler) is semidet.
+%
+%   Apply T.  If it fails with reason R, and R unifies with Reason, apply
+%   Handler (which sees the bindings of Reason): the outcome is Handler's.
+%   If R does not unify with Reason, on_failure/3 fails with R and Handler
+%   does not run, so handlers for different kinds of failure nest:
+%
+%       on_failure(on_failure(Nav, obstacle(A,B), H1), lost(E,P), H2)
+%
+%   Errors (exceptions) are not failures: they pass through.
+
+on_failure(T, Reason, Handler) :-
+    run_node(on_failure, '', on_failure_body(T, Reason, Handler), no_reason).
+
+on_failure_body(T, Reason, Handler) :-
+    (   apply_tactic(T)
+    ->  true
+    ;   current_node(Id),
+        nb_getval(tacnav_failure, failure(Id, R)),
+        Reason = R,
+        apply_tactic(Handler)
+    ).
+
+%!  tactic_fail(+Reason) is failure.
+%
+%   Fail with Reason, a term the enclosing on_failure/3 can dispatch on.
+
+tactic_fail(Reason) :-
+    run_node(tactic_fail, tactic_fail(Reason), fail_with(Reason), no_reason).
+
+%!  tactic(:T) is semidet.
+%
+%   Apply T as one committed, traced tactic application.  This is what
+%   every tactical does with its arguments.
+
+tactic(T) :-
+    apply_tactic(T).
+
+%!  last_failure(-Reason) is semidet.
+%
+%   The reason of the most recent tactic failure, if the most recent
+%   tactic application failed.
+
+last_failure(Reason) :-
+    nb_current(tacnav_failure, failure(_, Reason)).
+
+                 /*******************************
+                 *          THE WRAPPER         *
+                 *******************************/
+
+%   apply_tactic(:Goal)
+%
+%   A tactical's argument: tacticals make their own node; any other goal
+%   becomes a leaf node whose plain failure reason is failed(Goal).
+
+apply_tactic(MG) :-
+    strip_module(MG, _, G),
+    (   var(G)
+    ->  instantiation_error(G)
+    ;   self_traced(G)
+    ->  call(MG)
+    ;   functor(G, Name, _),
+        run_node(Name, G, MG, failed(G))
+    ).
+
+self_traced(then(_,_)).
+self_traced(orelse(_,_)).
+self_traced(try(_)).
+self_traced(repeat(_,_)).
+self_traced(until(_,_)).
+self_traced(until(_,_,_)).
+self_traced(if_then_else(_,_,_)).
+self_traced(on_failure(_,_,_)).
+self_traced(tactic_fail(_)).
+self_traced(tactic(_)).
+
+%   flatten_tactic(+Op, :Tactic, -Steps)
+%
+%   The steps of a right- or left-nested chain of Op (then or orelse).
+
+flatten_tactic(Op, MG, Steps) :-
+    strip_module(MG, M, G),
+    (   nonvar(G),
+        G =.. [Op, A, B]
+    ->  flatten_tactic(Op, M:A, S1),
+        flatten_tactic(Op, M:B, S2),
+        append(S1, S2, Steps)
+    ;   Steps = [MG]
+    ).
+
+%   run_node(+Name, +Shown, :Body, +DefaultReason)
+%
+%   Record a trace node, run Body once, close the node with its outcome.
+
+run_node(Name, Shown, Body, Default) :-
+    check_sim_limit,
+    current_node(Parent),
+    open_node(Parent, Name, Shown, Id),
+    nb_setval(tacnav_current, Id),
+    (   catch(Body, E, true)
+    ->  nb_setval(tacnav_current, Parent),
+        (   var(E)
+        ->  nb_setval(tacnav_failure, none),
+            close_node(Id, success, Shown, none)
+        ;   close_node(Id, error, Shown, E),
+            throw(E)
+        )
+    ;   nb_setval(tacnav_current, Parent),
+        (   nb_current(tacnav_failure, failure(Id, R))
+        ->  Reason = R
+        ;   Default == no_reason
+        ->  Reason = failed(Name)
+        ;   Reason = Default
+        ),
+        close_node(Id, failure, Shown, Reason),
+        nb_setval(tacnav_failure, failure(Parent, Reason)),
+        fail
+    ).
+
+fail_with(Reason) :-
+    current_node(Id),
+    nb_setval(tacnav_failure, failure(Id, Reason)),
+    fail.
+
+current_node(Id) :-
+    (   nb_current(tacnav_current, Id0)
+    ->  Id = Id0
+    ;   Id = 0
+    ).
+
+open_node(Parent, Name, Shown, Id) :-
+    flag(tacnav_trace_id, Id0, Id0 + 1),
+    Id is Id0 + 1,
+    sim_now(S),
+    get_time(W),
+    args_text(Shown, Args),
+    assertz(trace_open(Id, Parent, Name, Args, S, W)).
+
+close_node(Id, Outcome, Shown, Reason) :-
+    sim_now(S1),
+    get_time(W1),
+    (   Outcome == success
+    ->  args_text(Shown, Args)
+    ;   Args = ''
+    ),
+    assertz(trace_close(Id, Outcome, Reason, Args, S1, W1)).
+
+%!  trace_node(?Id, ?Parent, ?Name, ?Args, ?Outcome, ?Reason,
+%!             ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
+%
+%   The nodes of the execution trace, in the order they started.  Args is
+%   the text of the goal's arguments (with the bindings of a success);
+%   Outcome is `running` (not finished: a run interrupted by a limit
+%   closes its nodes as `error`), `success`, `failure` or `error`; Reason
+%   is `none` for a success, the failure reason term or the error term.
+
+trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1) :-
+    trace_open(Id, Parent, Name, Args0, S0, W0),
+    (   trace_close(Id, Outcome0, Reason0, Args1, S10, W10)
+    ->  Outcome = Outcome0, Reason = Reason0, S1 = S10, W1 = W10,
+        (   Args1 == ''
+        ->  Args = Args0
+        ;   Args = Args1
+        )
+    ;   Outcome = running, Reason = none, S1 = S0, W1 = W0, Args = Args0
+    ).
+
+%!  trace_reset is det.
+%
+%   Forget the execution trace; the next node gets id 1.
+
+trace_reset :-
+    retractall(trace_open(_,_,_,_,_,_)),
+    retractall(trace_close(_,_,_,_,_,_)),
+    flag(tacnav_trace_id, _, 0),
+    nb_setval(tacnav_current, 0),
+    nb_setval(tacnav_failure, none).
+
+%!  trace_record(?Id, ?Parent, ?Name, -Args, ?Outcome, -Reason,
+%!               ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
+%
+%   A trace node with its reason as text (empty for none), in id order.
+
+trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
+    trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1),
+    (   Reason == none
+    ->  ReasonText = ""
+    ;   term_short_text(Reason, ReasonText)
+    ).
+
+%   args_text(+Shown, -Text)
+%
+%   The arguments of a traced goal as shortened text ('' for none).
+
+args_text(Shown, Text) :-
+    (   compound(Shown)
+    ->  compound_name_arguments(Shown, _, Args),
+        (   Args == []
+        ->  Text = ""
+        ;   Plain =.. [f|Args],
+            term_full_text(Plain, T0),
+            sub_string(T0, 2, _, 1, T1),        % drop "f(" and ")"
+            shorten(T1, Text)
+        )
+    ;   Text = ""
+    ).
+
+%   term_short_text(+Term, -Text)
+%
+%   Term as quoted text, variables shown as _ or A, B, ..., at most 120
+%   characters (cut with "...").
+
+term_short_text(Term, Text) :-
+    term_full_text(Term, Full),
+    shorten(Full, Text).
+
+term_full_text(Term, Full) :-
+    copy_term(Term, T),
+    numbervars(T, 0, _, [singletons(true)]),
+    format(string(Full), "~W", [T, [quoted(true), numbervars(true), max_depth(25), spacing(next_argument)]]).
+
+shorten(Full, Text) :-
+    string_length(Full, Len),
+    (   Len =< 120
+    ->  Text = Full
+    ;   sub_string(Full, 0, 117, _, Head),
+        string_concat(Head, "...", Text)
+    ).
+
+                 /*******************************
+                 *     CLOCK AND SIM LIMIT      *
+                 *******************************/
+
+%!  sim_now(-Seconds) is det.
+%
+%   The simulated time: the first answer of the hook tacnav:sim_time/1,
+%   or 0.0.
+
+sim_now(T) :-
+    (   tacnav:sim_time(T0)
+    ->  T is float(T0)
+    ;   T = 0.0
+    ).
+
+%!  check_sim_limit is det.
+%
+%   Throw `tacnav_timeout(sim_time(Limit, Now))` if a run's simulated-time
+%   deadline has passed.  Called at the start of every tactic application.
+
+check_sim_limit :-
+    (   nb_current(tacnav_sim_deadline, deadline(Start, Limit)),
+        number(Limit)
+    ->  sim_now(Now),
+        (   Now - Start > Limit
+        ->  throw(tacnav_timeout(sim_time(Limit, Now)))
+        ;   true
+        )
+    ;   true
+    ).
+
+                 /*******************************
+                 *            RUNS              *
+                 *******************************/
+
+%!  run_entry(:Goal, +Options, -Outcome, -Reason) is det.
+%
+%   Run Goal as the root tactic of a fresh trace, under limits, and never
+%   throw.  Options: inference_limit(N), wall_limit(Seconds),
+%   sim_time_limit(Seconds) (each `infinite` by default).  Outcome is one
+%   of:
+%
+%     - `success`: Goal succeeded (Reason is "");
+%     - `failure`: Goal failed; Reason is its failure reason, as text;
+%     - `timeout`: a limit was exceeded (Reason says which); the trace
+%       holds what ran so far;
+%     - `error`: a Prolog error (e.g. an unknown node); Reason is its
+%       one-line message.
+
+run_entry(Goal, Options, Outcome, Reason) :-
+    trace_reset,
+    option(inference_limit(IL), Options, infinite),
+    option(wall_limit(WL), Options, infinite),
+    option(sim_time_limit(SL), Options, infinite),
+    sim_now(Start),
+    nb_setval(tacnav_sim_deadline, deadline(Start, SL)),
+    catch(limited(tactics:tactic(Goal), IL, WL, R0), E, R0 = exception(E)),
+    nb_setval(tacnav_sim_deadline, none),
+    nb_setval(tacnav_current, 0),
+    outcome(R0, Goal, IL, WL, Outcome, Reason).
+
+limited(G, IL, WL, R) :-
+    (   WL == infinite
+    ->  G1 = G
+    ;   G1 = call_with_time_limit(WL, G)
+    ),
+    (   IL == infinite
+    ->  (   call(G1)
+        ->  R = success
+        ;   R = failure
+        )
+    ;   (   call_with_inference_limit(G1, IL, IR)
+        ->  (   IR == inference_limit_exceeded
+            ->  R = exception(inference_limit_exceeded)
+            ;   R = success
+            )
+        ;   R = failure
+        )
+    ).
+
+outcome(success, _, _, _, success, "").
+outcome(failure, _, _, _, failure, Text) :-
+    (   trace_node(_, 0, _, _, failure, Reason, _, _, _, _)
+    ->  true
+    ;   Reason = failed
+    ),
+    term_short_text(Reason, Text).
+outcome(exception(E), _, IL, WL, Outcome, Text) :-
+    (   timeout_text(E, IL, WL, Text0)
+    ->  Outcome = timeout,
+        Text = Text0
+    ;   Outcome = error,
+        message_line(E, Text)
+    ).
+
+timeout_text(time_limit_exceeded, _, WL, Text) :-
+    format(string(Text), "wall-clock limit of ~w s exceeded", [WL]).
+timeout_text(inference_limit_exceeded, IL, _, Text) :-
+    format(string(Text), "inference limit of ~D exceeded", [IL]).
+timeout_text(tacnav_timeout(What), _, _, Text) :-
+    message_line(tacnav_timeout(What), Text).
+timeout_text(error(tacnav_error(time_limit, Msg), _), _, _, Text) :-
+    format(string(Text), "~w", [Msg]).
+timeout_text(tacnav_error(time_limit, Msg), _, _, Text) :-
+    format(string(Text), "~w", [Msg]).
+
+%!  run_entry_text(+GoalText, +Module, +Options, -Outcome, -Reason) is det.
+%
+%   run_entry/4 for a goal given as text, read and run in Module.  A goal
+%   that does not parse ends as `error`.
+
+run_entry_text(GoalText, Module, Options, Outcome, Reason) :-
+    (   catch(term_string(Goal, GoalText, [module(Module)]), E, true)
+    ->  (   var(E)
+        ->  run_entry(Module:Goal, Options, Outcome, Reason)
+        ;   trace_reset,
+            Outcome = error,
+            message_line(E, Reason)
+        )
+    ;   trace_reset,
+        Outcome = error,
+        format(string(Reason), "cannot read goal ~q", [GoalText])
+    ).
+
+%!  message_line(+Term, -Text) is det.
+%
+%   The message print_message/2 shows for Term, as one line.
+
+message_line(Term, Text) :-
+    (   catch('$messages':translate_message(Term, Lines, []), _, fail)
+    ->  true
+    ;   Lines = ['~q'-[Term]]
+    ),
+    with_output_to(string(S0), print_message_lines(current_output, '', Lines)),
+    split_string(S0, "\n", " \t", Parts0),
+    exclude(==(""), Parts0, Parts),
+    atomic_list_concat(Parts, ' ', A),
+    atom_string(A, Text).
+
+:- multifile prolog:message//1.
+
+prolog:message(tacnav_timeout(sim_time(Limit, Now))) -->
+    [ 'simulated-time limit of ~w s exceeded (at ~3f s)'-[Limit, Now] ].
+
+                 /*******************************
+                 *      STRATEGY FILES          *
+                 *******************************/
+
+%!  strategy(+NameArity, +Doc) is det.
+%
+%   Directive: declare an entry point of the strategy file being loaded,
+%   e.g. `:- strategy(navigate_to/1, "Plan, execute, react to failures.").`
+
+strategy(PI, Doc) :-
+    must_be(ground, PI),
+    (   PI = Name/Arity,
+        atom(Name),
+        integer(Arity),
+        Arity >= 0
+    ->  true
+    ;   type_error(predicate_indicator, PI)
+    ),
+    (   string(Doc)
+    ->  DocS = Doc
+    ;   atom(Doc)
+    ->  atom_string(Doc, DocS)
+    ;   type_error(string, Doc)
+    ),
+    (   source_location(File, Line)
+    ->  true
+    ;   File = user, Line = 0
+    ),
+    (   prolog_load_context(module, M)
+    ->  true
+    ;   M = user
+    ),
+    retractall(strategy_entry(File, _, _, PI, _)),
+    assertz(strategy_entry(File, Line, M, PI, DocS)).
+
+:- multifile sandbox:safe_primitive/1, sandbox:safe_meta_predicate/1.
+
+sandbox:safe_primitive(tactics:strategy(_, _)).
+sandbox:safe_primitive(tactics:tactic_fail(_)).
+sandbox:safe_primitive(tactics:last_failure(_)).
+sandbox:safe_primitive(tactics:sim_now(_)).
+sandbox:safe_meta_predicate(tactics:then/2).
+sandbox:safe_meta_predicate(tactics:orelse/2).
+sandbox:safe_meta_predicate(tactics:try/1).
+sandbox:safe_meta_predicate(tactics:repeat/2).
+sandbox:safe_meta_predicate(tactics:until/2).
+sandbox:safe_meta_predicate(tactics:until/3).
+sandbox:safe_meta_predicate(tactics:if_then_else/3).
+sandbox:safe_meta_predicate(tactics:on_failure/3).
+sandbox:safe_meta_predicate(tactics:tactic/1).
+
+%!  load_strategy(+File, +Options, -Entries, -Problems) is det.
+%
+%   Load and vet a strategy file without running anything.  Options:
+%   sandbox(Bool) (load with library(sandbox) and vet each entry point with
+%   safe_goal/1), module(M) (the module a module-less file is loaded into;
+%   default `user`).  Entries is a list of `entry(Name/Arity, Doc, Line)`;
+%   Problems a list of `problem(Kind, File, Line, Text)`, Kind `error` or
+%   `warning`, in file order: messages printed while loading (syntax
+%   errors, refused directives, ...), declared entry points that are not
+%   defined, calls to undefined predicates, sandbox refusals.  The file is
+%   fine if Problems holds no error.
+
+load_strategy(File0, Options, Entries, Problems) :-
+    absolute_file_name(File0, File, [file_type(prolog), access(read), file_errors(fail)]),
+    !,
+    option(sandbox(SB), Options, false),
+    option(module(M), Options, user),
+    retractall(strategy_entry(File, _, _, _, _)),
+    retractall(collected(_, _, _, _)),
+    setup_call_cleanup(
+        asserta(collecting(File)),
+        catch(load_files(M:File, [sandboxed(SB), if(true)]), E,
+              collect_exception(File, E)),
+        retractall(collecting(File))),
+    findall(P, collected(P), LoadProblems0),
+    exclude(silent_problem, LoadProblems0, LoadProblems),
+    findall(entry(PI, Doc, Line), strategy_entry(File, Line, _, PI, Doc), Entries),
+    entry_problems(File, M, EntryProblems),
+    (   memberchk(problem(error, _, _, _), LoadProblems)
+    ->  Undefined = []
+    ;   undefined_problems(File, Undefined)
+    ),
+    (   SB == true,
+        \+ memberchk(problem(error, _, _, _), LoadProblems)
+    ->  sandbox_problems(File, M, Refused)
+    ;   Refused = []
+    ),
+    append([LoadProblems, EntryProblems, Undefined, Refused], All),
+    sort(0, @<, All, Sorted0),
+    sort_problems(Sorted0, Problems).
+load_strategy(File0, _, [], [problem(error, File0, 0, Text)]) :-
+    format(string(Text), "no such strategy file: ~w", [File0]).
+
+collected(problem(Kind, F, L, T)) :-
+    collected(Kind, F, L, T).
+
+silent_problem(problem(_, _, _, "")).
+
+sort_problems(Ps, Sorted) :-
+    map_list_to_pairs(problem_key, Ps, Keyed),
+    keysort(Keyed, SortedKeyed),
+    pairs_values(SortedKeyed, Sorted).
+
+problem_key(problem(_, F, L, T), k(F, L, T)).
+
+collect_exception(File, E) :-
+    (   E = error(_, file(F, L, _, _))
+    ->  true
+    ;   F = File, L = 0
+    ),
+    message_line(E, T),
+    assertz(collected(error, F, L, T)).
+
+:- multifile user:message_hook/3.
+
+user:message_hook(Term, Kind, _Lines) :-
+    memberchk(Kind, [error, warning]),
+    collecting(_),
+    !,
+    message_location(Term, F, L),
+    plain_message(Term, Text),
+    assertz(collected(Kind, F, L, Text)).
+
+message_location(error(_, file(F, L, _, _)), F, L) :- !.
+message_location(error(_, stream(_, L, _, _)), F, L) :-
+    source_location(F, _),
+    !.
+message_location(_, F, L) :-
+    source_location(F, L),
+    !.
+message_location(_, F, 0) :-
+    collecting(F).
+
+plain_message(error(Formal, file(_, _, _, _)), Text) :-
+    !,
+    message_line(error(Formal, _), Text).
+plain_message(Term, Text) :-
+    message_line(Term, Text).
+
+entry_problems(File, M, Problems) :-
+    findall(problem(error, File, Line, Text),
+            ( strategy_entry(File, Line, EM, Name/Arity, _),
+              functor(Head, Name, Arity),
+              \+ entry_defined(EM, M, Head),
+              format(string(Text), "entry point ~w is declared but not defined", [Name/Arity])
+            ),
+            Problems).
+
+entry_defined(EM, M, Head) :-
+    (   predicate_property(EM:Head, defined)
+    ;   predicate_property(M:Head, defined)
+    ),
+    !.
+
+%   undefined_problems(+File, -Problems)
+%
+%   Calls in the clauses of File to predicates that are not defined (the
+%   primitives, tacticals and library predicates count as defined).
+
+undefined_problems(File, Problems) :-
+    findall(Ref, file_clause(File, Ref), Refs),
+    retractall(collected(_, _, _, _)),
+    (   Refs == []
+    ->  true
+    ;   prolog_walk_code([ clauses(Refs),
+                           undefined(trace),
+                           on_trace(tactics:walk_undefined(File)),
+                           trace_reference(-),
+                           source(true),
+                           autoload(true)
+                         ])
+    ),
+    findall(P, collected(P), Problems0),
+    sort(Problems0, Problems),
+    retractall(collected(_, _, _, _)).
+
+file_clause(File, Ref) :-
+    source_file(M:H, File),
+    \+ predicate_property(M:H, imported_from(_)),
+    nth_clause(M:H, _, Ref),
+    clause_property(Ref, file(File)).
+
+:- public walk_undefined/4.
+
+walk_undefined(File, Callee, _Caller, Location) :-
+    strip_module(Callee, _, G),
+    functor(G, Name, Arity),
+    location_line(File, Location, Line),
+    format(string(Text), "call to undefined procedure ~w", [Name/Arity]),
+    assertz(collected(error, File, Line, Text)).
+
+location_line(File, clause_term_position(Ref, Pos), Line) :-
+    nonvar(Pos),
+    arg(1, Pos, Char),
+    integer(Char),
+    !,
+    char_line(File, Char, Line0),
+    (   Line0 > 0
+    ->  Line = Line0
+    ;   clause_property(Ref, line_count(Line))
+    ).
+location_line(_, clause_term_position(Ref, _), Line) :-
+    clause_property(Ref, line_count(Line)),
+    !.
+location_line(_, clause(Ref), Line) :-
+    clause_property(Ref, line_count(Line)),
+    !.
+location_line(_, file_term_position(F, Pos), Line) :-
+    nonvar(Pos),
+    arg(1, Pos, Char),
+    integer(Char),
+    char_line(F, Char, Line),
+    !.
+location_line(_, _, 0).
+
+char_line(File, Char, Line) :-
+    catch(read_file_to_codes(File, Codes, []), _, fail),
+    length(Before, Char),
+    append(Before, _, Codes),
+    !,
+    aggregate_all(count, member(0'\n, Before), NL),
+    Line is NL + 1.
+char_line(_, _, 0).
+
+%   sandbox_problems(+File, +Module, -Problems)
+%
+%   safe_goal/1 for every declared entry point, with its arguments unbound.
+
+sandbox_problems(File, M, Problems) :-
+    findall(problem(error, File, Line, Text),
+            ( strategy_entry(File, Line0, EM, Name/Arity, _),
+              functor(Head, Name, Arity),
+              entry_defined(EM, M, Head),
+              ( predicate_property(EM:Head, defined) -> QM = EM ; QM = M ),
+              catch(safe_goal(QM:Head), E, true),
+              nonvar(E),
+              sandbox_text(Name/Arity, E, Text),
+              entry_line(QM:Head, Line0, Line)
+            ),
+            Problems).
+
+entry_line(MHead, _, Line) :-
+    nth_clause(MHead, 1, Ref),
+    clause_property(Ref, line_count(Line)),
+    !.
+entry_line(_, Line, Line).
+
+sandbox_text(PI, E, Text) :-
+    (   E = error(Formal, sandbox(_, _))
+    ->  message_line(error(Formal, _), Msg)
+    ;   message_line(E, Msg)
+    ),
+    format(string(Text), "sandbox refuses entry point ~w: ~w", [PI, Msg]).

@@ -1,0 +1,119 @@
+/*  branch_perceive.pl -- plan all paths, go as far as they agree, look, choose (paper, section 4).
+
+    Rather than committing to one path, plan the paths to the target that are
+    at most max_cost_ratio/1 times longer than the shortest (all_paths/4),
+    extract their common initial subpath (common_subpath/2) and navigate to
+    its end.  There, perceive: a fixed obstacle ahead rules out the paths
+    that go on through the arc the robot faces; a crowd makes the strategy
+    prefer the least crowded of the remaining paths.  Then take the best
+    remaining path (they come cheapest first).
+*/
+
+:- strategy(navigate_to/1, "Navigate the subpath common to all paths, perceive, choose the best remaining path.").
+
+%!  max_cost_ratio(-R) is det.
+%   How much longer than the shortest a path may be to be considered.
+max_cost_ratio(2.0).
+
+%!  navigate_to(+Goal) is semidet.
+navigate_to(Goal) :-
+    goal_node(Goal, Target),
+    branch(Target, 0).
+
+goal_node(Goal, Node) :-
+    (   catch(object_location(Goal, Node), error(existence_error(_, _), _), fail)
+    ->  true
+    ;   node_get_type(Goal, _),
+        Node = Goal
+    ).
+
+%!  branch(+Target, +Round) is semidet.
+branch(Target, _) :-
+    query_position(Target), !.
+branch(_, Round) :-
+    Round >= 6, !,
+    tactic_fail(gave_up(Round)).
+branch(Target, Round) :-
+    query_position(Here),
+    max_cost_ratio(R),
+    all_paths(Here, Target, [max_cost_ratio(R), max_paths(20)], Paths),
+    (   Paths == []
+    ->  tactic_fail(no_path(Here, Target))
+    ;   true
+    ),
+    common_subpath(Paths, Common),
+    last(Common, Branching),
+    go_along(Common)
+    then if_then_else(query_position(Branching),
+                      ( choose(Paths, Best) then go_along(Best) ),
+                      true)
+    then next_round(Target, Round).
+
+next_round(Target, Round) :-
+    Round1 is Round + 1,
+    branch(Target, Round1).
+
+%!  go_along(+Path) is semidet.
+%   Navigate from where the robot is to the end of Path (nothing to do when
+%   it is already there).  When the navigation fails, cut the arc of a fixed
+%   obstacle and succeed all the same: the next round replans from where the
+%   robot is.
+go_along(Path) :-
+    query_position(Here),
+    last(Path, End),
+    (   Here == End
+    ->  true
+    ;   path_to_end(Path, Here, Rest)
+    ->  start_navigation(Rest)
+        then wait_navigation(State)
+        then arrived(State, End)
+    ;   true                            % not on this path: the next round replans
+    ).
+
+arrived(_, End) :-
+    query_position(End), !.
+arrived(_, _) :-
+    (   query_failure_description(D),
+        D =.. [Kind, A, B],
+        memberchk(Kind, [obstacle, bumper]),
+        perceive_fixed_obstacle
+    ->  arc_add_failure_description(A, B, fixed_obstacle(Kind)),
+        set_arc_inaccessible(A, B)
+    ;   true
+    ).
+
+%!  choose(+Paths, -Best) is semidet.
+%   At the branching point: the cheapest path that avoids what is perceived.
+choose(Paths, Best) :-
+    query_position(Here),
+    include(passes_through(Here), Paths, Here1),
+    (   perceive_fixed_obstacle
+    ->  ahead_arc(Here1, Here, Ahead),
+        arc_add_failure_description(Here, Ahead, fixed_obstacle(perceived)),
+        set_arc_inaccessible(Here, Ahead),
+        exclude(uses_arc(Here, Ahead), Here1, Open)
+    ;   Open = Here1
+    ),
+    (   Open == []
+    ->  tactic_fail(no_open_path(Here))
+    ;   perceive_crowding
+    ->  least_crowded_of(Open, Best)
+    ;   Open = [Best|_]
+    ).
+
+passes_through(Here, Path) :-
+    memberchk(Here, Path).
+
+%   The arc the robot faces at the branching point: the one the cheapest
+%   path takes next.
+ahead_arc([Path|_], Here, Next) :-
+    nextto(Here, Next, Path).
+
+uses_arc(A, B, Path) :-
+    (   nextto(A, B, Path)
+    ;   nextto(B, A, Path)
+    ), !.
+
+least_crowded_of(Paths, Best) :-
+    findall(C-P, (member(P, Paths), path_cost(P, crowding, C)), Pairs),
+    keysort(Pairs, [_-Best|_]).

@@ -1,0 +1,77 @@
+/*  monitored.pl -- monitoring navigation (paper, section 4).
+
+    The navigation level may be unable to guarantee that the robot follows the
+    path, or to notice that it has lost its track (a "dumb" level).  Rather
+    than giving it the whole path at once, this strategy splits the path into
+    straight pieces (rectify_path/2), navigates piece by piece and queries the
+    position after each: when the robot is not where the piece ends, it
+    replans from where it is.  Each piece starts at a turn, so the robot is
+    told where to turn instead of having to recognise the crossing itself.
+*/
+
+:- strategy(navigate_to/1, "Navigate the shortest path in straight pieces, checking the position after each.").
+
+%!  max_pieces(-N) is det.
+%   Navigations allowed before the strategy gives up.
+max_pieces(20).
+
+%!  navigate_to(+Goal) is semidet.
+navigate_to(Goal) :-
+    goal_node(Goal, Target),
+    monitor(Target, 0).
+
+goal_node(Goal, Node) :-
+    (   catch(object_location(Goal, Node), error(existence_error(_, _), _), fail)
+    ->  true
+    ;   node_get_type(Goal, _),
+        Node = Goal
+    ).
+
+%!  monitor(+Target, +Done) is semidet.
+%   Done is the number of pieces navigated so far.
+monitor(Target, _) :-
+    query_position(Target), !.
+monitor(_, Done) :-
+    max_pieces(Max),
+    Done >= Max, !,
+    tactic_fail(gave_up(Done)).
+monitor(Target, Done) :-
+    query_position(Here)
+    then plan_path(Here, Target, Path)
+    then rectify_path(Path, Pieces)
+    then pieces(Pieces, Done, Done1)
+    then monitor(Target, Done1).
+
+plan_path(Here, Target, Path) :-
+    (   shortest_path(Here, Target, Path)
+    ->  true
+    ;   tactic_fail(no_path(Here, Target))
+    ).
+
+%!  pieces(+Pieces, +Done0, -Done) is semidet.
+%   Navigate the pieces in order; stop at the first one that does not end
+%   where it should (the caller replans from there).
+pieces([], Done, Done).
+pieces([Piece|Pieces], Done0, Done) :-
+    last(Piece, End),
+    Done1 is Done0 + 1,
+    start_navigation(Piece)
+    then wait_navigation(_)
+    then query_position(Where),
+    (   Where == End
+    ->  pieces(Pieces, Done1, Done)
+    ;   recover_piece(Where, End),
+        Done = Done1
+    ).
+
+%!  recover_piece(+Where, +End) is det.
+%   Off track (or stopped short): note why, when the navigation level says.
+recover_piece(_Where, _End) :-
+    (   query_failure_description(D),
+        D =.. [Kind, A, B],
+        memberchk(Kind, [obstacle, bumper]),
+        perceive_fixed_obstacle
+    ->  arc_add_failure_description(A, B, fixed_obstacle(Kind)),
+        set_arc_inaccessible(A, B)
+    ;   true
+    ).

@@ -101,7 +101,7 @@ PL_exception = _fn("PL_exception", term_t, c_void_p)
 PL_clear_exception = _fn("PL_clear_exception", None)
 
 _CVT_TEXT = CVT_ATOM | CVT_STRING | BUF_STACK | REP_UTF8
-_CVT_ANY = CVT_WRITEQ | CVT_ALL | BUF_STACK | REP_UTF8
+_CVT_ANY = CVT_WRITEQ | BUF_STACK | REP_UTF8
 
 _atoms: dict[str, int] = {}
 

@@ -163,6 +163,8 @@ def error_term_text(exc: BaseException, key: str) -> str:
     msg = str(exc)
     if isinstance(exc, KeyboardInterrupt):
         msg = "interrupted by the user"
+    elif _formal(exc).startswith("tacnav_error(python,"):
+        msg = f"{type(exc).__name__}: {exc}"
     return f"error({_formal(exc)},context({quote_atom(name)}/{arity},{_pl_string(msg)}))"
 
 

@@ -627,6 +627,14 @@ def query_failure_description(ctx):
     return _Raw(f"{fd.kind}({_q(fd.a)},{_q(fd.b)})")
 
 
+@primitive("query_time", "-Seconds:number", "semidet", "query",
+           "The simulated time in seconds since the start; fails when no navigation level is set.")
+def query_time(ctx):
+    if ctx.nav is None:
+        return FAIL
+    return float(ctx.nav.sim_time)
+
+
 @primitive("query_navigation_history", "-Nodes:path", "det", "query",
            "The nodes the robot actually passed through, in order, since the start.")
 def query_navigation_history(ctx):

@@ -1,0 +1,39 @@
+"""``tacnav primitives``: the primitives a strategy can call, with their one-line docs.
+
+Generated from the registry (:mod:`reasoner.foreign`), the same table the engine
+registers and ``reasoner/primitives.pl`` documents.
+"""
+
+from __future__ import annotations
+
+__all__ = ["HELP", "DESCRIPTION", "add_arguments", "main"]
+
+HELP = "list the primitives (foreign predicates) a strategy can call, with their docs"
+DESCRIPTION = (
+    "List every primitive a strategy can call: its modes, determinism and one-line doc, grouped by "
+    "category (map, planner, transform, command, query). In `tacnav shell`, help(Name) shows the full doc."
+)
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--category", choices=["map", "planner", "transform", "command", "query"],
+                        help="only the primitives of this category")
+    parser.add_argument("--names", action="store_true", help="only name/arity, one per line")
+
+
+def main(args) -> int:
+    from .. import foreign
+
+    prims = [p for p in foreign.PRIMITIVES if args.category in (None, p.category)]
+    if args.names:
+        print("\n".join(p.key for p in prims))
+        return 0
+    for cat in foreign.CATEGORIES:
+        group = [p for p in prims if p.category == cat]
+        if not group:
+            continue
+        print(f"{cat}:")
+        width = max(len(p.head) for p in group)
+        for p in group:
+            print(f"  {p.head:<{width}}  {p.det:<7}  {p.doc}")
+    return 0

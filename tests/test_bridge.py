@@ -1,0 +1,563 @@
+"""The bridge: every primitive callable from Prolog with its documented modes, every error case.
+
+The navigation level is a scripted NavigationInterface (below): commands are
+recorded, ``wait_navigation`` plays back a queue of outcomes. The map is the
+real IRST map; planners are checked against networkx on the same graph.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import networkx as nx
+import pytest
+
+from planning import load_map
+from planning.interface import FailureDescription, NavState
+from reasoner import foreign
+from reasoner.engine import Engine, PrologError, doc_blocks
+
+ROOT = Path(__file__).resolve().parent.parent
+IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
+
+
+class ScriptedNav:
+    """A NavigationInterface whose navigations end as scripted: ``outcomes`` is a queue of
+    ``("success", None)`` or ``("failure", FailureDescription)``; each ``wait_navigation``
+    takes 10 simulated seconds and moves the robot to the path's end (success) or to the
+    failing arc's first node."""
+
+    def __init__(self, m, start="reception", outcomes=(), *, fixed=False, crowd=False, raise_on=None):
+        self.map = m
+        self.position = start
+        self.state = NavState.IDLE
+        self.failure = None
+        self.outcomes = list(outcomes)
+        self.commands = []
+        self.history = [start]
+        self.time = 0.0
+        self.path = None
+        self.fixed, self.crowd = fixed, crowd
+        self.raise_on = raise_on or {}
+
+    @property
+    def sim_time(self):
+        return self.time
+
+    def _cmd(self, name, *args):
+        self.commands.append((name, *args))
+        if name in self.raise_on:
+            raise self.raise_on[name]
+
+    def start_navigation(self, path):
+        self._cmd("start_navigation", list(path))
+        if path[0] != self.position:
+            raise ValueError(f"the path starts in {path[0]}, but the robot is in {self.position}")
+        self.path, self.state, self.failure = list(path), NavState.NAVIGATING, None
+
+    def suspend_navigation(self):
+        self._cmd("suspend_navigation")
+        if self.state is not NavState.NAVIGATING:
+            raise ValueError(f"nothing to suspend: the navigation is {self.state}")
+        self.state = NavState.SUSPENDED
+
+    def restart_navigation(self):
+        self._cmd("restart_navigation")
+        if self.state not in (NavState.SUSPENDED, NavState.FAILURE):
+            raise ValueError(f"nothing to restart: the navigation is {self.state}")
+        self.state, self.failure = NavState.NAVIGATING, None
+
+    def kill_navigation(self):
+        self._cmd("kill_navigation")
+        self.state, self.failure = NavState.IDLE, None
+
+    def signal_robot_presence(self):
+        self._cmd("signal_robot_presence")
+
+    def perceive_fixed_obstacle(self):
+        self._cmd("perceive_fixed_obstacle")
+        return self.fixed
+
+    def perceive_crowding(self):
+        self._cmd("perceive_crowding")
+        return self.crowd
+
+    def query_position(self):
+        return self.position
+
+    def query_state(self):
+        return self.state
+
+    def query_failure_description(self):
+        return self.failure if self.state is NavState.FAILURE else None
+
+    def query_navigation_history(self):
+        return list(self.history)
+
+    def wait_navigation(self, timeout=None):
+        self._cmd("wait_navigation")
+        if self.state is NavState.NAVIGATING:
+            self.time += 10.0
+            kind, fd = self.outcomes.pop(0) if self.outcomes else ("success", None)
+            if kind == "success":
+                end = self.path.index(self.path[-1])
+                self.history += self.path[1 : end + 1]
+                self.position, self.state = self.path[-1], NavState.SUCCESS
+            else:
+                i = self.path.index(fd.a) if fd.a in self.path else 0
+                self.history += self.path[1 : i + 1]
+                self.position, self.state, self.failure = self.path[i], NavState.FAILURE, fd
+        return self.state
+
+    def wait(self, seconds):
+        self._cmd("wait", seconds)
+        self.time += seconds
+
+    def close(self):
+        pass
+
+
+@pytest.fixture(scope="module")
+def eng():
+    return Engine.instance()
+
+
+@pytest.fixture
+def world(eng):
+    m = load_map(IRST)
+    lines = []
+    nav = ScriptedNav(m)
+    eng.set_context(map=m, nav=nav, log=lines.append)
+    yield eng, m, nav, lines
+    eng.set_context()
+
+
+def _graph(m):
+    g = nx.Graph()
+    for a, b, e in m.graph.edges(data=True):
+        if e["accessible"]:
+            g.add_edge(a, b, weight=e["geometric"])
+    return g
+
+
+def err(eng, goal):
+    with pytest.raises(PrologError) as info:
+        eng.query_once(goal)
+    return info.value
+
+
+# -- the engine itself ---------------------------------------------------------------
+
+
+def test_engine_is_one_per_process(eng):
+    assert Engine.instance() is eng
+
+
+def test_query_conversion(eng):
+    got = eng.query_once("X = 1, Y = 2.5, A = foo, L = [a, 'B c'], T = f(x, 'A b'), S = \"str\", _Hidden = 1")
+    assert got == {"X": 1, "Y": 2.5, "A": "foo", "L": ["a", "B c"], "T": "f(x,'A b')", "S": "str"}
+    assert eng.query_once("fail") is None
+    assert eng.query_once("true") == {}
+    assert eng.query_all("member(X, [c, b, a])") == [{"X": "c"}, {"X": "b"}, {"X": "a"}]
+    assert eng.query_all("between(1, 100, X)", limit=3) == [{"X": 1}, {"X": 2}, {"X": 3}]
+    assert eng.query_once("length(L, 2)") == {"L": [None, None]}
+
+
+def test_query_errors_carry_term_and_message(eng):
+    e = err(eng, "X is 1/0")
+    assert "evaluation_error(zero_divisor)" in e.term
+    assert "zero_divisor" in e.message
+    e = err(eng, "this is not prolog(")
+    assert "syntax_error" in e.term
+    e = err(eng, "no_such_predicate_anywhere(1)")
+    assert "no_such_predicate_anywhere/1" in e.message
+
+
+def test_consult_reports_file_and_line(eng, tmp_path):
+    good = tmp_path / "good.pl"
+    good.write_text("bridge_test_fact(42).\n")
+    eng.consult(good)
+    assert eng.query_once("bridge_test_fact(X)") == {"X": 42}
+    bad = tmp_path / "bad.pl"
+    bad.write_text("ok(1).\n\nbroken(X :- .\n")
+    with pytest.raises(PrologError) as info:
+        eng.consult(bad)
+    assert f"{bad}:3" in str(info.value)
+    with pytest.raises(PrologError, match="no such file"):
+        eng.consult(tmp_path / "missing.pl")
+
+
+# -- every primitive with its documented modes ------------------------------------------------
+
+REF_PATH = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
+
+# name/arity -> (goal, check(bindings, m, nav)) ; every registered primitive must appear here
+CALLS = {
+    "node_get_type/2": ("node_get_type(x_wc, T)", lambda b, m, n: b["T"] == "cross"),
+    "node_get_objects/2": ("node_get_objects(printer_room, O)", lambda b, m, n: "printer_ux" in b["O"]),
+    "node_get_landmarks/2": (
+        "node_get_landmarks(x_wc, L)", lambda b, m, n: b["L"] == list(m.graph.nodes["x_wc"]["landmarks"])),
+    "node_get_accessible_nodes/2": (
+        "node_get_accessible_nodes(x_wc, N)", lambda b, m, n: b["N"] == sorted(m.graph.adj["x_wc"])),
+    "arc_get_type/3": ("arc_get_type(west_n2, printer_room, T)", lambda b, m, n: b["T"] == "door"),
+    "arc_get_cost/4": (
+        "arc_get_cost(x_wc, west_n1, geometric, C)",
+        lambda b, m, n: b["C"] == pytest.approx(m.graph.edges["x_wc", "west_n1"]["geometric"])),
+    "arc_get_crowding/3": (
+        "arc_get_crowding(x_wc, central, C)",
+        lambda b, m, n: b["C"] == pytest.approx(m.graph.edges["x_wc", "central"]["crowding"])),
+    "arc_add_failure_description/3": (
+        "arc_add_failure_description(x_wc, west_n1, crowding(6))",
+        lambda b, m, n: m.graph.edges["x_wc", "west_n1"]["failures"][-1].term == "crowding(6)"),
+    "arc_get_failure_descriptions/3": (
+        "arc_add_failure_description(x_wc, west_n1, fixed_obstacle(box)),"
+        " arc_get_failure_descriptions(x_wc, west_n1, [T-D])",
+        lambda b, m, n: b["T"] == 0.0 and b["D"] == "fixed_obstacle(box)"),
+    "set_arc_inaccessible/2": (
+        "set_arc_inaccessible(x_wc, west_n1)", lambda b, m, n: not m.graph.edges["x_wc", "west_n1"]["accessible"]),
+    "set_arc_accessible/2": (
+        "set_arc_inaccessible(x_wc, west_n1), set_arc_accessible(west_n1, x_wc)",
+        lambda b, m, n: m.graph.edges["x_wc", "west_n1"]["accessible"]),
+    "arc_accessible/2": (
+        "arc_accessible(x_wc, west_n1), set_arc_inaccessible(x_wc, west_n1),"
+        " ( arc_accessible(x_wc, west_n1) -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
+    "revise_arcs_accessibility/0": (
+        "arc_add_failure_description(x_wc, west_n1, fixed_obstacle), revise_arcs_accessibility,"
+        " node_get_accessible_nodes(x_wc, N)", lambda b, m, n: b["N"] == ["central", "west_s"]),
+    "object_location/2": ("object_location(printer_ux, N)", lambda b, m, n: b["N"] == "printer_room"),
+    "start_navigation/1": (
+        "start_navigation([reception, west_s])",
+        lambda b, m, n: n.commands[-1] == ("start_navigation", ["reception", "west_s"])),
+    "suspend_navigation/0": (
+        "start_navigation([reception, west_s]), suspend_navigation, query_state(S)",
+        lambda b, m, n: b["S"] == "suspended"),
+    "restart_navigation/0": (
+        "start_navigation([reception, west_s]), suspend_navigation, restart_navigation, query_state(S)",
+        lambda b, m, n: b["S"] == "navigating"),
+    "kill_navigation/0": (
+        "start_navigation([reception, west_s]), kill_navigation, query_state(S)", lambda b, m, n: b["S"] == "idle"),
+    "signal_robot_presence/0": (
+        "signal_robot_presence", lambda b, m, n: n.commands[-1] == ("signal_robot_presence",)),
+    "perceive_fixed_obstacle/0": (
+        "( perceive_fixed_obstacle -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
+    "perceive_crowding/0": ("( perceive_crowding -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
+    "wait/1": ("wait(2.5), wait(1)", lambda b, m, n: n.time == 3.5),
+    "wait_navigation/1": (
+        "start_navigation([reception, west_s]), wait_navigation(S), query_position(P)",
+        lambda b, m, n: b == {"S": "success", "P": "west_s"}),
+    "query_position/1": ("query_position(P)", lambda b, m, n: b["P"] == "reception"),
+    "query_state/1": ("query_state(S)", lambda b, m, n: b["S"] == "idle"),
+    "query_failure_description/1": (
+        "( query_failure_description(F) -> true ; F = none )", lambda b, m, n: b["F"] == "none"),
+    "query_time/1": ("wait(4), query_time(T)", lambda b, m, n: b["T"] == 4.0),
+    "query_navigation_history/1": (
+        "start_navigation([reception, west_s, x_wc]), wait_navigation(_), query_navigation_history(H)",
+        lambda b, m, n: b["H"] == ["reception", "west_s", "x_wc"]),
+}
+
+PLANNER_CALLS = {
+    "shortest_path/3": ("shortest_path(reception, printer_room, P)", lambda b, m, n: b["P"] == REF_PATH),
+    "least_crowded_path/3": (
+        "least_crowded_path(reception, printer_room, P)", lambda b, m, n: b["P"][0] == "reception"),
+    "easiest_path/3": ("easiest_path(reception, printer_room, P)", lambda b, m, n: b["P"][-1] == "printer_room"),
+    "least_cost_path/4": (
+        "least_cost_path(reception, printer_room, [geometric-1.0], P)", lambda b, m, n: b["P"] == REF_PATH),
+    "plan/4": ("plan(shortest_path, reception, printer_room, P)", lambda b, m, n: b["P"] == REF_PATH),
+    "all_paths/3": ("all_paths(reception, west_s, Ps)", lambda b, m, n: b["Ps"][0] == ["reception", "west_s"]),
+    "all_paths/4": (
+        "all_paths(reception, printer_room, [max_cost_ratio(1.5), max_paths(3)], Ps)",
+        lambda b, m, n: b["Ps"][0] == REF_PATH and len(b["Ps"]) <= 3),
+    "ord_constrained_paths/4": (
+        "ord_constrained_paths(reception, printer_room, [west_n1], Ps)", lambda b, m, n: b["Ps"][0] == REF_PATH),
+    "ord_constrained_paths/5": (
+        "ord_constrained_paths(reception, printer_room, [west_n1], [max_paths(1)], Ps)",
+        lambda b, m, n: b["Ps"] == [REF_PATH]),
+    "unord_constrained_paths/4": (
+        "unord_constrained_paths(reception, printer_room, [west_n1, west_s], Ps)",
+        lambda b, m, n: b["Ps"][0] == REF_PATH),
+    "unord_constrained_paths/5": (
+        "unord_constrained_paths(reception, printer_room, [west_n1, west_s], [max_paths(1)], Ps)",
+        lambda b, m, n: b["Ps"] == [REF_PATH]),
+    "shortest_ord_constrained_path/4": (
+        "shortest_ord_constrained_path(reception, printer_room, [west_n1], P)", lambda b, m, n: b["P"] == REF_PATH),
+    "shortest_unord_constrained_path/4": (
+        "shortest_unord_constrained_path(reception, printer_room, [west_n2, west_s], P)",
+        lambda b, m, n: b["P"] == REF_PATH),
+    "path_cost/3": (
+        "shortest_path(reception, printer_room, P), path_cost(P, geometric, C), path_cost(P, [geometric-2], C2)",
+        lambda b, m, n: b["C"] == pytest.approx(nx.path_weight(_graph(m), REF_PATH, "weight"))
+        and b["C2"] == pytest.approx(2 * b["C"])),
+    "common_subpath/2": (
+        "common_subpath([[a, b, c], [a, b, d]], S)", lambda b, m, n: b["S"] == ["a", "b"]),
+    "rectify_path/2": (
+        "shortest_path(reception, printer_room, P), rectify_path(P, Ss)",
+        lambda b, m, n: Ss_ok(b["Ss"], b["P"])),
+    "path_to_end/3": (
+        "path_to_end([reception, west_s, x_wc, west_n1], x_wc, R)", lambda b, m, n: b["R"] == ["x_wc", "west_n1"]),
+    "path_to_moves/2": (
+        "shortest_path(reception, printer_room, P), path_to_moves(P, Ms), Ms = [_|_]",
+        lambda b, m, n: isinstance(b["Ms"], list)),
+    "moves_to_path/4": (
+        "shortest_path(reception, printer_room, P), P = [S, F|_], path_to_moves(P, Ms), moves_to_path(S, F, Ms, P2)",
+        lambda b, m, n: b["P2"] == b["P"]),
+}
+
+
+def Ss_ok(subpaths, path):
+    joined = subpaths[0] + [x for s in subpaths[1:] for x in s[1:]]
+    return joined == path and all(a[-1] == b[0] for a, b in zip(subpaths, subpaths[1:]))
+
+
+def _planners_ready(module="planners"):
+    return (ROOT / "planning" / f"{module}.py").exists()
+
+
+def _module_of(key):
+    name = key.split("/")[0]
+    if name in ("common_subpath", "rectify_path", "path_to_end"):
+        return "transforms"
+    if name in ("path_to_moves", "moves_to_path"):
+        return "moves"
+    return "planners"
+
+
+def test_every_primitive_has_a_call_here():
+    assert set(CALLS) | set(PLANNER_CALLS) == set(foreign.BY_KEY)
+
+
+@pytest.mark.parametrize("key", sorted(CALLS))
+def test_primitive_callable_with_documented_modes(world, key):
+    eng, m, nav, _ = world
+    goal, check = CALLS[key]
+    got = eng.query_once(goal)
+    assert got is not None, goal
+    assert check(got, m, nav), (goal, got)
+
+
+@pytest.mark.parametrize("key", sorted(PLANNER_CALLS))
+def test_planner_primitive_callable(world, key):
+    eng, m, nav, _ = world
+    goal, check = PLANNER_CALLS[key]
+    for module in {"planners", _module_of(key)}:
+        if not _planners_ready(module):
+            pytest.fail(f"planning.{module} is not there yet")
+    got = eng.query_once(goal)
+    assert got is not None, goal
+    assert check(got, m, nav), (goal, got)
+
+
+# -- failure descriptions, counters, log, clock ---------------------------------------------------
+
+
+def test_failure_description_is_a_compound_term(world):
+    eng, m, nav, lines = world
+    nav.outcomes = [("failure", FailureDescription("obstacle", "x_wc", "west_n1"))]
+    got = eng.query_once(
+        "start_navigation([reception, west_s, x_wc, west_n1]), wait_navigation(S),"
+        " query_failure_description(F), F = obstacle(A, B), functor(F, Name, Arity)")
+    assert got["S"] == "failure"
+    assert (got["A"], got["B"], got["Name"], got["Arity"]) == ("x_wc", "west_n1", "obstacle", 2)
+    assert got["F"] == "obstacle(x_wc,west_n1)"
+    # the runner's record: one entry per distinct failure, however often it is queried
+    eng.query_once("query_failure_description(_), query_failure_description(_)")
+    assert eng.context.counters["failures"] == [{"kind": "obstacle", "at": 10.0, "arc": ["x_wc", "west_n1"]}]
+    assert "failure: obstacle(x_wc,west_n1)" in lines
+
+
+def test_lost_failure_names_expected_and_actual(world):
+    eng, m, nav, _ = world
+    nav.outcomes = [("failure", FailureDescription("lost", "west_s", "reception"))]
+    got = eng.query_once("start_navigation([reception, west_s]), wait_navigation(_),"
+                         " query_failure_description(lost(E, A))")
+    assert got == {"E": "west_s", "A": "reception"}
+    assert eng.context.counters["failures"][0]["node"] == "reception"
+
+
+def test_semidet_primitives_fail_cleanly(world, capfd):
+    eng, m, nav, _ = world
+    assert eng.query_once("perceive_fixed_obstacle") is None
+    assert eng.query_once("perceive_crowding") is None
+    assert eng.query_once("query_failure_description(_)") is None
+    eng.query_once("set_arc_inaccessible(x_wc, west_n1)")
+    assert eng.query_once("arc_accessible(x_wc, west_n1)") is None
+    nav.fixed = nav.crowd = True
+    assert eng.query_once("perceive_fixed_obstacle, perceive_crowding") == {}
+    out = capfd.readouterr()
+    assert "Traceback" not in out.err + out.out
+
+
+def test_map_clock_follows_the_simulation(world):
+    eng, m, nav, _ = world
+    nav.time = 42.0
+    eng.query_once("arc_add_failure_description(x_wc, west_n1, crowding(6))")
+    assert m.graph.edges["x_wc", "west_n1"]["failures"][-1].time == 42.0
+    assert m.now == 42.0
+
+
+def test_log_lines_and_counters(world):
+    eng, m, nav, lines = world
+    eng.query_once("set_arc_inaccessible(x_wc, west_n1), start_navigation([reception, west_s]), wait_navigation(_)")
+    assert lines == [
+        "map: arc x_wc-west_n1 set inaccessible",
+        "navigation started along [reception, west_s]",
+        "navigation ended: success",
+    ]
+    assert eng.context.counters["navigations"] == 1
+    eng.set_context(map=m, nav=nav, log=lines.append)
+    assert eng.context.counters["navigations"] == 0
+
+
+def test_planner_log_and_counters(world):
+    eng, m, nav, lines = world
+    if not _planners_ready():
+        pytest.fail("planning.planners not there yet")
+    eng.query_once("shortest_path(reception, printer_room, _), set_arc_inaccessible(x_wc, west_n1),"
+                   " shortest_path(x_wc, printer_room, _)")
+    assert lines[0] == "plan shortest_path reception -> printer_room: [" + ", ".join(REF_PATH) + "]"
+    assert lines[1] == "map: arc x_wc-west_n1 set inaccessible"
+    replan = nx.dijkstra_path(_graph(m), "x_wc", "printer_room")
+    assert lines[2] == "plan shortest_path x_wc -> printer_room: [" + ", ".join(replan) + "]"
+    assert eng.context.counters["planner_calls"] == 2
+    assert eng.context.counters["planned_paths"] == [REF_PATH, replan]
+
+
+def test_planner_fails_when_no_path_and_says_so(world):
+    eng, m, nav, lines = world
+    if not _planners_ready():
+        pytest.fail("planning.planners not there yet")
+    for nb in list(m.graph.adj["printer_room"]):
+        m.graph.edges["printer_room", nb]["accessible"] = False
+    assert eng.query_once("shortest_path(reception, printer_room, _)") is None
+    assert lines[-1].startswith("plan shortest_path reception -> printer_room: no path")
+    assert eng.query_once("all_paths(reception, printer_room, [max_paths(3)], Ps)") == {"Ps": []}
+
+
+# -- errors -------------------------------------------------------------------------------------
+
+ERRORS = [
+    ("node_get_type(west_n9, _)", r"error\(existence_error\(node,west_n9\),context\(node_get_type/2,",
+     r"^node_get_type/2: unknown node 'west_n9' \(known: central, .*\)$"),
+    ("arc_get_type(x_wc, printer_room, _)", r"error\(existence_error\(arc,x_wc-printer_room\),",
+     r"^arc_get_type/3: no arc between 'x_wc' and 'printer_room'$"),
+    ("object_location(espresso, _)", r"error\(existence_error\(object,espresso\),",
+     r"^object_location/2: unknown object 'espresso' \(known: .*printer_ux.*\)$"),
+    ("arc_get_cost(x_wc, west_n1, fastness, _)", r"error\(domain_error\(cost_kind,fastness\),",
+     r"^arc_get_cost/4: unknown cost kind 'fastness' \(known: geometric, navigation, crowding\)$"),
+    ("node_get_type(3, _)", r"error\(type_error\(atom,3\),context\(node_get_type/2,",
+     r"^node_get_type/2: expected atom, got 3$"),
+    ("node_get_type(\"x_wc\", _)", r"error\(type_error\(atom,\"x_wc\"\),", r"expected atom, got \"x_wc\""),
+    ("start_navigation([reception|_])", r"error\(type_error\('list\(atom\)',\[reception\|_",
+     r"^start_navigation/1: expected list\(atom\), got \[reception\|_"),
+    ("start_navigation([x_wc, central])", r"error\(tacnav_error\(navigation,\"the path starts in x_wc",
+     r"^start_navigation/1: the path starts in x_wc, but the robot is in reception$"),
+    ("restart_navigation", r"error\(tacnav_error\(navigation,", r"^restart_navigation/0: nothing to restart"),
+    ("wait(-1)", r"error\(domain_error\(not_less_than_zero,-1\),", r"cannot wait -1 s"),
+    ("wait(soon)", r"error\(type_error\(number,soon\),", r"^wait/1: expected number, got soon$"),
+]
+
+
+@pytest.mark.parametrize("goal,term,message", ERRORS, ids=[e[0] for e in ERRORS])
+def test_errors_are_standard_terms_with_one_line_messages(world, capfd, goal, term, message):
+    eng, *_ = world
+    e = err(eng, goal)
+    assert re.match(term, e.term), e.term
+    assert re.search(message, e.message), e.message
+    assert "\n" not in e.message
+    out = capfd.readouterr()
+    assert "Traceback" not in out.err and "Exception ignored" not in out.err
+
+
+def test_unknown_planner_is_a_domain_error(world):
+    eng, *_ = world
+    if not _planners_ready():
+        pytest.fail("planning.planners not there yet")
+    e = err(eng, "plan(fastest, reception, printer_room, _)")
+    assert e.term.startswith("error(domain_error(planner,fastest),context(plan/4,")
+    assert e.message.startswith("plan/4: unknown planner 'fastest' (known: ")
+    e = err(eng, "all_paths(reception, printer_room, [max_speed(3)], _)")
+    assert e.term.startswith("error(domain_error(planner_option,max_speed(3)),")
+
+
+def test_errors_without_map_or_navigation(eng):
+    eng.set_context()
+    e = err(eng, "shortest_path(reception, x_wc, _)")
+    assert e.term.startswith("error(tacnav_error(no_map,")
+    assert e.message.startswith("shortest_path/3: no map loaded")
+    e = err(eng, "query_position(_)")
+    assert e.term.startswith("error(tacnav_error(no_navigation,")
+    assert eng.query_once("query_time(_)") is None
+
+
+def test_any_python_exception_becomes_a_tacnav_error(world, capfd):
+    eng, m, nav, _ = world
+    nav.raise_on = {"signal_robot_presence": RuntimeError("speaker broken"), "kill_navigation": KeyError("k")}
+    e = err(eng, "signal_robot_presence")
+    assert e.term.startswith('error(tacnav_error(python,"RuntimeError: speaker broken"),'
+                             "context(signal_robot_presence/0,")
+    assert e.message == "signal_robot_presence/0: RuntimeError: speaker broken"
+    e = err(eng, "kill_navigation")
+    assert "tacnav_error(python" in e.term
+    out = capfd.readouterr()
+    assert "Traceback" not in out.err and "Exception ignored" not in out.err
+
+
+def test_prolog_catches_the_error_term_and_print_message_shows_one_line(world, capfd):
+    eng, *_ = world
+    got = eng.query_once("catch(node_get_type(west_n9, _), error(existence_error(node, N), _), true)")
+    assert got == {"N": "west_n9"}
+    capfd.readouterr()
+    eng.query_once("catch(node_get_type(west_n9, _), E, (print_message(error, E)))")
+    err_lines = capfd.readouterr().err.strip().splitlines()
+    assert len(err_lines) == 1
+    assert err_lines[0].startswith("ERROR: node_get_type/2: unknown node 'west_n9' (known: ")
+    # the same terms thrown by hand render readably too
+    capfd.readouterr()
+    eng.query_once("print_message(error, error(existence_error(node, foo), _)),"
+                   " print_message(error, tacnav_error(custom, 'it broke'))")
+    assert capfd.readouterr().err.splitlines() == ["ERROR: unknown node foo", "ERROR: it broke"]
+
+
+def test_quoting_of_odd_atoms_in_error_terms(world):
+    eng, *_ = world
+    e = err(eng, "node_get_type('it''s \"odd\"\\\\', _)")
+    got = eng.query_once(f"catch(node_get_type('it''s \"odd\"\\\\', _), error(existence_error(node, N), _), true)")
+    assert got == {"N": "it's \"odd\"\\"}
+    assert "existence_error(node," in e.term
+
+
+# -- documentation ------------------------------------------------------------------------------
+
+
+def test_primitives_pl_documents_every_registered_primitive():
+    blocks = doc_blocks([ROOT / "reasoner" / "primitives.pl"])
+    text = (ROOT / "reasoner" / "primitives.pl").read_text()
+    for p in foreign.PRIMITIVES:
+        assert (p.name, p.arity) in blocks, p.key
+        assert blocks[(p.name, p.arity)].startswith(f"{p.head} is {p.det}."), p.key
+        assert p.doc in blocks[(p.name, p.arity)]
+        args = ",".join("_" * p.arity)
+        assert f"sandbox:safe_primitive(user:{p.name}({args}))." in text or (
+            p.arity == 0 and f"sandbox:safe_primitive(user:{p.name})." in text), p.key
+
+
+def test_help_shows_the_primitive_doc(eng, capfd):
+    capfd.readouterr()
+    eng.query_once("help(shortest_path)")
+    out = capfd.readouterr().out
+    assert out.startswith("shortest_path(+From, +To, -Path) is semidet.")
+    assert "geometrically shortest" in out
+    eng.query_once("help(all_paths/4)")
+    out = capfd.readouterr().out
+    assert "all_paths(+From, +To, +Options, -Paths) is det." in out and "all_paths(+From, +To, -Paths)" not in out
+    assert eng.query_once("tacnav_help(no_such_thing)") is None
+
+
+def test_tacnav_primitives_command_lists_every_primitive():
+    out = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], capture_output=True, text=True,
+                         cwd=ROOT, timeout=60)
+    assert out.returncode == 0, out.stderr
+    for p in foreign.PRIMITIVES:
+        assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key

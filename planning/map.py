@@ -268,7 +268,9 @@ def _construct_located_map(loader, node):
     data = _Located()
     data.line = node.start_mark.line + 1
     yield data
-    loader.flatten_mapping(node)
+    own = {id(k) for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge"}
+    loader.flatten_mapping(node)  # merge keys (<<: *anchor) first, then the mapping's own keys
+    own_keys = set()
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=True)
         try:
@@ -279,10 +281,12 @@ def _construct_located_map(loader, node):
             ) from None
         value = loader.construct_object(value_node, deep=True)
         line = key_node.start_mark.line + 1
-        if key in data:
+        if key in own_keys:
             data.duplicates.append((key, line, data.key_lines[key]))
         else:
             data.key_lines[key] = line
+        if id(key_node) in own:
+            own_keys.add(key)
         data[key] = value
 
 

@@ -535,3 +535,16 @@ arcs:
     (tmp_path / "block.yaml").write_text(bad)
     with pytest.raises(MapFormatError, match=r"block\.yaml:7: node a: size dx must be positive"):
         load_map(tmp_path / "block.yaml")
+
+
+def test_yaml_merge_keys_are_not_duplicates(tmp_path):
+    path = tmp_path / "merge.yaml"
+    path.write_text(
+        "name: t\nnodes:\n  a: &room {type: room, x: 0, y: 0, size: [2, 2]}\n  b: {<<: *room, x: 2}\n"
+        "arcs:\n  - {from: a, to: b, type: door}\n"
+    )
+    m = load_map(path)
+    assert node_get_geometry(m, "b") == ((2.0, 0.0), (2.0, 2.0)) and node_get_type(m, "b") == "room"
+    path.write_text(path.read_text().replace("x: 2}", "x: 2, x: 3}"))
+    with pytest.raises(MapFormatError, match=r"merge\.yaml:4: node b: key 'x' is written twice"):
+        load_map(path)

@@ -41,6 +41,12 @@ Format (paths relative to the family file)::
         probability: {uniform: [0.5, 1.0]}
         times: 1
 
+Places: an explicit list; ``{types: [...]}`` (every node of these types) or
+``{between: [...]}`` (every arc whose two ends have these types); or
+``{on_route: [...]}``: the nodes, or arcs, of these types on the geometrically
+shortest path from the drawn start to the drawn goal, where a disturbance is
+sure to matter.
+
 Distributions: a constant, ``{choice: [a, b, ...]}`` (uniform over the list),
 ``{uniform: [low, high]}`` (real numbers) or ``{integers: [low, high]}``
 (inclusive). The places of one kind (arcs, nodes) are drawn without
@@ -133,22 +139,25 @@ class Family:
             return round(float(rng.uniform(lo, hi)), 3)
         return int(rng.integers(lo, hi + 1))
 
-    def _nodes(self, spec) -> list[str]:
+    def _route(self, start, goal_node) -> list[str]:
+        return nx.dijkstra_path(self.map.graph, start, goal_node, weight="geometric")
+
+    def _nodes(self, spec, route) -> list[str]:
         if isinstance(spec, list):
             return list(spec)
-        types = spec["types"]
-        return sorted(n for n, t in self.map.graph.nodes(data="type") if t in types)
+        g = self.map.graph
+        if "on_route" in spec:
+            return [n for n in route if g.nodes[n]["type"] in spec["on_route"]]
+        return sorted(n for n, t in g.nodes(data="type") if t in spec["types"])
 
-    def _arcs(self, spec, exclude: set) -> list[tuple[str, str]]:
+    def _arcs(self, spec, exclude: set, route) -> list[tuple[str, str]]:
         g = self.map.graph
         if isinstance(spec, list):
             arcs = [tuple(a) for a in spec]
         else:
-            types = spec["between"]
-            arcs = sorted(
-                tuple(sorted((a, b))) for a, b in g.edges
-                if g.nodes[a]["type"] in types and g.nodes[b]["type"] in types
-            )
+            types = spec.get("between") or spec.get("on_route")
+            pairs = zip(route, route[1:]) if "on_route" in spec else sorted(tuple(sorted(e)) for e in g.edges)
+            arcs = [(a, b) for a, b in pairs if g.nodes[a]["type"] in types and g.nodes[b]["type"] in types]
         return [a for a in arcs if not (set(a) & exclude)]
 
     def _draw_kind(self, rng, kind: str, spec: dict, pool: list) -> list[dict]:
@@ -200,15 +209,16 @@ class Family:
         dist = d.get("disturbances") or {}
         ends = {start, goal_node}
         events: list[dict] = []
+        route = self._route(start, goal_node)
         for kind in DISTURBANCES:
             if kind not in dist:
                 continue
             spec = dist[kind]
             place_key = DISTURBANCES[kind][0]
             if place_key == "arcs":
-                pool = self._arcs(spec["arcs"], ends)
+                pool = self._arcs(spec["arcs"], ends, route)
             elif place_key == "nodes":
-                pool = self._nodes(spec["nodes"])
+                pool = self._nodes(spec["nodes"], route)
             else:
                 pool = None
             if kind == "fixed_obstacle" and d.get("reachable", True):
@@ -314,12 +324,14 @@ def _check_nodes(path, key, m: TopoMap, spec):
                 _fail(path, f"{key}: unknown node {n!r}")
         if not spec:
             _fail(path, f"{key}: an empty list")
-    elif isinstance(spec, dict) and set(spec) == {"types"} and isinstance(spec["types"], list):
-        for t in spec["types"]:
+    elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"types", "on_route"} \
+            and isinstance(next(iter(spec.values())), list):
+        (form, types), = spec.items()
+        for t in types:
             if t not in NODE_TYPES:
-                _fail(path, f"{key}.types: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
+                _fail(path, f"{key}.{form}: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
     else:
-        _fail(path, f"{key}: must be a list of nodes or {{types: [...]}}, not {spec!r}")
+        _fail(path, f"{key}: must be a list of nodes, {{types: [...]}} or {{on_route: [...]}}, not {spec!r}")
 
 
 def _check_arcs(path, key, m: TopoMap, spec):
@@ -329,12 +341,15 @@ def _check_arcs(path, key, m: TopoMap, spec):
                 _fail(path, f"{key}: {a!r} is not an arc [a, b] of map {m.name}")
         if not spec:
             _fail(path, f"{key}: an empty list")
-    elif isinstance(spec, dict) and set(spec) == {"between"} and isinstance(spec["between"], list):
-        for t in spec["between"]:
+    elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"between", "on_route"} \
+            and isinstance(next(iter(spec.values())), list):
+        (form, types), = spec.items()
+        for t in types:
             if t not in NODE_TYPES:
-                _fail(path, f"{key}.between: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
+                _fail(path, f"{key}.{form}: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
     else:
-        _fail(path, f"{key}: must be a list of arcs [a, b] or {{between: [types]}}, not {spec!r}")
+        _fail(path, f"{key}: must be a list of arcs [a, b], {{between: [types]}} or {{on_route: [types]}}, "
+              f"not {spec!r}")
 
 
 def _check_place(path, key, m: TopoMap, v, *, goal=False):

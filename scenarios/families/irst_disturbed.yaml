@@ -17,7 +17,7 @@ disturbances:
     count: {integers: [0, 2]}
     arcs: {between: [corridor, cross]}
     where: {uniform: [0.3, 0.7]}
-    at: {uniform: [0, 20]}
+    at: 0                             # there from the start, as in the paper
   crowd:                              # people milling about in an area for a while
     count: {integers: [0, 1]}
     nodes: [central, north, east_n, west_n1, west_n2]

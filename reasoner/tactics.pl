@@ -110,7 +110,8 @@ application, which throws `tacnav_timeout(sim_time(Limit, Now))`.
     trace_close/6,
     strategy_entry/5,
     collecting/1,
-    collected/4.
+    collected/4,
+    loaded_strategy/2.
 
 %!  sim_time(-Seconds) is semidet.
 %
@@ -672,7 +673,9 @@ sandbox:safe_meta_predicate(tactics:tactic/1).
 %   Load and vet a strategy file without running anything.  Options:
 %   sandbox(Bool) (load with library(sandbox) and vet each entry point with
 %   safe_goal/1), module(M) (the module a module-less file is loaded into;
-%   default `user`).  Entries is a list of `entry(Name/Arity, Doc, Line)`;
+%   default `user`), exclusive(Bool) (default `true`: first unload the
+%   strategy files loaded before into the same module, so that no
+%   predicate of an earlier strategy lingers).  Entries is a list of `entry(Name/Arity, Doc, Line)`;
 %   Problems a list of `problem(Kind, File, Line, Text)`, Kind `error` or
 %   `warning`, in file order: messages printed while loading (syntax
 %   errors, refused directives, ...), declared entry points that are not
@@ -684,6 +687,12 @@ load_strategy(File0, Options, Entries, Problems) :-
     !,
     option(sandbox(SB), Options, false),
     option(module(M), Options, user),
+    (   option(exclusive(true), Options, true)
+    ->  unload_other_strategies(File, M)
+    ;   true
+    ),
+    retractall(loaded_strategy(File, _)),
+    assertz(loaded_strategy(File, M)),
     retractall(strategy_entry(File, _, _, _, _)),
     retractall(collected(_, _, _, _)),
     setup_call_cleanup(
@@ -694,10 +703,11 @@ load_strategy(File0, Options, Entries, Problems) :-
     findall(P, collected(P), LoadProblems0),
     exclude(silent_problem, LoadProblems0, LoadProblems),
     findall(entry(PI, Doc, Line), strategy_entry(File, Line, _, PI, Doc), Entries),
-    entry_problems(File, M, EntryProblems),
     (   memberchk(problem(error, _, _, _), LoadProblems)
-    ->  Undefined = []
-    ;   undefined_problems(File, Undefined)
+    ->  EntryProblems = [],             % consequences of the load errors
+        Undefined = []
+    ;   entry_problems(File, M, EntryProblems),
+        undefined_problems(File, Undefined)
     ),
     (   SB == true,
         \+ memberchk(problem(error, _, _, _), LoadProblems)
@@ -709,6 +719,15 @@ load_strategy(File0, Options, Entries, Problems) :-
     sort_problems(Sorted0, Problems).
 load_strategy(File0, _, [], [problem(error, File0, 0, Text)]) :-
     format(string(Text), "no such strategy file: ~w", [File0]).
+
+unload_other_strategies(File, M) :-
+    forall(( loaded_strategy(Other, M),
+             Other \== File
+           ),
+           ( retractall(loaded_strategy(Other, M)),
+             retractall(strategy_entry(Other, _, _, _, _)),
+             unload_file(Other)
+           )).
 
 collected(problem(Kind, F, L, T)) :-
     collected(Kind, F, L, T).

@@ -1,0 +1,172 @@
+"""The reactive controller: it drives through a sequence of areas, avoiding what the sonar sees.
+
+Path following (from the area specifications of :func:`planning.interface.path_to_areas`)
+---------------------------------------------------------------------------------------
+While the robot is in area ``k`` it heads for the passage into area ``k + 1``:
+
+- an ``open`` passage (a shared boundary) is crossed at the robot's own
+  position along it, clamped to keep :data:`PASSAGE_MARGIN` from its ends; the
+  aim is a point :data:`THROUGH` (0.8 m) beyond the passage, into the next area;
+- a ``door`` is taken in two stages: first the point :data:`APPROACH` (0.6 m)
+  in front of the door's centre, then (once the robot is within 0.1 m of the
+  door's centre line, or already in the doorway) the point 0.8 m beyond it;
+  the second stage is kept until the robot changes area.
+
+In the last area the aim is the goal point (the area's baricenter, or the
+point where a straight run ends, see :mod:`navlevel.sim`).
+
+Obstacle avoidance: VFH+ style free-direction selection
+-------------------------------------------------------
+A binary polar histogram of :data:`N_DIRECTIONS` (120) directions is built from
+the sonar echoes, each echo enlarged by the robot's radius plus
+:data:`SAFETY` (0.06 m): a direction is blocked when an echo lies within that
+enlarged radius of the segment the robot would sweep along it over the
+look-ahead distance (between 0.4 and 1.0 m, never beyond the aim). Among the
+free directions within 90 degrees of the aim's direction, the controller
+takes the one that minimises ``|angle to aim| + 0.3 |angle to previous choice|``
+(the second term damps oscillation). With no free direction it stops and turns
+towards the aim.
+
+Speed: the turn rate is ``2 * heading error`` clipped to 1.5 rad/s; the forward
+speed is :data:`MAX_SPEED` (0.7 m/s) times ``cos(error)**2`` (zero beyond 60
+degrees of error), times a slow-down factor near obstacles
+``clip((d - 0.15) / 0.8, 0.15, 1)`` where ``d`` is the distance to the nearest
+echo in the robot's swept path ahead, and never more than ``1.2 * distance``
+to the final goal.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from planning.interface import AreaSpec
+
+__all__ = [
+    "MAX_SPEED",
+    "MAX_TURN",
+    "SAFETY",
+    "N_DIRECTIONS",
+    "PASSAGE_MARGIN",
+    "APPROACH",
+    "THROUGH",
+    "passage_frame",
+    "Controller",
+]
+
+MAX_SPEED = 0.7
+MAX_TURN = 1.5
+SAFETY = 0.06
+N_DIRECTIONS = 120
+PASSAGE_MARGIN = 0.45
+APPROACH = 0.6
+THROUGH = 0.8
+_TWO_PI = 2 * math.pi
+
+
+def _wrap(a):
+    return (a + math.pi) % _TWO_PI - math.pi
+
+
+def passage_frame(spec: AreaSpec):
+    """(mid, u, n, half) of the passage into ``spec``: its midpoint, unit vector along it,
+    unit normal pointing into the area, and half its length."""
+    (x1, y1), (x2, y2) = spec.entry
+    mx, my = (x1 + x2) / 2, (y1 + y2) / 2
+    length = math.hypot(x2 - x1, y2 - y1)
+    ux, uy = (x2 - x1) / length, (y2 - y1) / length
+    nx, ny = -uy, ux
+    if (spec.centre[0] - mx) * nx + (spec.centre[1] - my) * ny < 0:
+        nx, ny = -nx, -ny
+    return (mx, my), (ux, uy), (nx, ny), length / 2
+
+
+class Controller:
+    """Turns a pose, an aim and the sonar echoes into wheel commands (v, w).
+
+    Parameters
+    ----------
+    radius : float
+        The robot's radius.
+    """
+
+    def __init__(self, radius: float):
+        self.radius = radius
+        self.rr = radius + SAFETY
+        a = np.arange(N_DIRECTIONS) * (_TWO_PI / N_DIRECTIONS)
+        self.dir_angles = a
+        self.dirs = np.stack([np.cos(a), np.sin(a)], axis=1)  # (K, 2)
+        self.prev_choice: float | None = None
+        self.blocked = False
+        self.through = False  # door stage latch for the current target area
+
+    def reset(self):
+        self.prev_choice = None
+        self.blocked = False
+        self.through = False
+
+    # -- path following -------------------------------------------------------
+    def aim(self, x: float, y: float, target: AreaSpec | None, goal: tuple[float, float]):
+        """The point to head for: through ``target``'s entry passage, or ``goal`` when ``target`` is None."""
+        if target is None or target.entry is None:
+            return goal
+        (mx, my), (ux, uy), (nx, ny), half = passage_frame(target)
+        rx, ry = x - mx, y - my
+        s = rx * ux + ry * uy
+        dn = rx * nx + ry * ny
+        lim = max(0.0, half - PASSAGE_MARGIN)
+        sc = min(max(s, -lim), lim)
+        cx, cy = mx + ux * sc, my + uy * sc
+        if target.arc_type == "door" and not self.through:
+            if abs(s - sc) < 0.1 or dn > -0.15:
+                self.through = True
+            else:
+                return (cx - nx * APPROACH, cy - ny * APPROACH)
+        return (cx + nx * THROUGH, cy + ny * THROUGH)
+
+    # -- avoidance ------------------------------------------------------------
+    def command(self, x, y, yaw, aim, rel_points, *, final: bool = False):
+        """Wheel command (v, w) towards ``aim`` given echoes ``rel_points`` (relative to the robot, world axes)."""
+        ax, ay = aim[0] - x, aim[1] - y
+        dist = math.hypot(ax, ay)
+        goal_angle = math.atan2(ay, ax)
+        look = min(1.0, max(0.4, dist))
+        rr = self.rr
+        if len(rel_points):
+            t = rel_points @ self.dirs.T  # (k, K) along each direction
+            d2 = (rel_points * rel_points).sum(axis=1)[:, None]
+            lat2 = d2 - t * t
+            blocked = ((t > 0.0) & (t < look + rr) & (lat2 < rr * rr)).any(axis=0)
+        else:
+            blocked = np.zeros(N_DIRECTIONS, dtype=bool)
+        delta = np.abs((self.dir_angles - goal_angle + math.pi) % _TWO_PI - math.pi)
+        cost = delta.copy()
+        if self.prev_choice is not None:
+            cost += 0.3 * np.abs((self.dir_angles - self.prev_choice + math.pi) % _TWO_PI - math.pi)
+        cost[blocked | (delta > math.pi / 2)] = np.inf
+        best = int(np.argmin(cost))
+        if not math.isfinite(cost[best]):
+            self.blocked = True
+            self.prev_choice = None
+            err = _wrap(goal_angle - yaw)
+            return 0.0, max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
+        self.blocked = False
+        choice = float(self.dir_angles[best])
+        self.prev_choice = choice
+        err = _wrap(choice - yaw)
+        w = max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
+        if abs(err) > math.pi / 3:
+            return 0.0, w
+        v = MAX_SPEED * math.cos(err) ** 2
+        if len(rel_points):
+            c, s = math.cos(yaw), math.sin(yaw)
+            ta = rel_points[:, 0] * c + rel_points[:, 1] * s
+            la = np.abs(rel_points[:, 1] * c - rel_points[:, 0] * s)
+            ahead = ta[(ta > 0) & (la < rr + 0.1)]
+            if ahead.size:
+                front = float(ahead.min()) - self.radius
+                v *= min(1.0, max(0.15, (front - 0.15) / 0.8))
+        if final:
+            v = min(v, 1.2 * dist)
+        return v, w

@@ -1,0 +1,126 @@
+"""The robot's ultrasound ring, simulated with one pybullet ``rayTestBatch`` per reading.
+
+Geometry: :data:`N_SONARS` = 16 sensors evenly spaced on the robot's rim
+(sensor ``i`` looks at ``i * 22.5`` degrees from the heading, counter-clockwise),
+:data:`SONAR_HEIGHT` = 0.3 m above the floor. Each sensor is a cone of
+:data:`CONE` = 25 degrees simulated by :data:`RAYS_PER_SONAR` = 5 rays spread
+evenly across it; all 80 rays go in one batch. A ray starts on the robot's rim
+and reaches :data:`MAX_RANGE` = 5 m.
+
+Readings (10 Hz, taken by the simulation): a ray's echo is its hit distance
+plus Gaussian noise of standard deviation ``0.01 + 0.01 * range`` metres
+(1 cm plus 1 %), clipped to [:data:`MIN_RANGE`, :data:`MAX_RANGE`]; a ray with
+no hit has no echo (it reads ``MAX_RANGE``). A sensor reads the nearest echo
+of its cone (a sonar hears the first echo). Perception uses the individual
+echoes as points in the plane (:meth:`Sonar.points`); the controller uses
+them too, for its free-direction test.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .world import pybullet
+
+__all__ = [
+    "N_SONARS",
+    "RAYS_PER_SONAR",
+    "CONE",
+    "SONAR_HEIGHT",
+    "MIN_RANGE",
+    "MAX_RANGE",
+    "noise_sigma",
+    "Sonar",
+]
+
+N_SONARS = 16
+RAYS_PER_SONAR = 5
+CONE = math.radians(25.0)
+SONAR_HEIGHT = 0.3
+MIN_RANGE = 0.05
+MAX_RANGE = 5.0
+
+
+def noise_sigma(r):
+    """Standard deviation (metres) of the range noise at range ``r``."""
+    return 0.01 + 0.01 * r
+
+
+class Sonar:
+    """The ring of sensors of one robot in one pybullet client.
+
+    Parameters
+    ----------
+    client_id : int
+        The pybullet physics client id.
+    rim : float
+        The robot's radius: rays start on the rim.
+    rng : numpy.random.Generator
+        The source of the range noise.
+    """
+
+    def __init__(self, client_id: int, rim: float, rng: np.random.Generator):
+        self.cid = client_id
+        self.rim = rim
+        self.rng = rng
+        sensor = np.arange(N_SONARS) * (2 * math.pi / N_SONARS)
+        spread = np.linspace(-CONE / 2, CONE / 2, RAYS_PER_SONAR)
+        #: ray angles relative to the heading, shape (80,), sensor-major
+        self.angles = (sensor[:, None] + spread[None, :]).ravel()
+        #: which sensor each ray belongs to
+        self.sensor_of_ray = np.repeat(np.arange(N_SONARS), RAYS_PER_SONAR)
+        #: sensor axis angles relative to the heading
+        self.sensor_angles = sensor
+        n = self.angles.size
+        self._from = np.empty((n, 3))
+        self._to = np.empty((n, 3))
+        self._from[:, 2] = SONAR_HEIGHT
+        self._to[:, 2] = SONAR_HEIGHT
+        self.ranges = np.full(n, MAX_RANGE)  # per ray, last reading
+        self.hit = np.zeros(n, dtype=bool)
+        self.dirs = np.zeros((n, 2))  # world-frame unit vectors of the last reading
+        self.origin = (0.0, 0.0)
+        self.readings = np.full(N_SONARS, MAX_RANGE)  # per sensor
+        self.casts = 0
+
+    def rays(self, x: float, y: float, yaw: float):
+        """The ray start and end points (two (80, 3) arrays) for a robot pose."""
+        a = self.angles + yaw
+        c, s = np.cos(a), np.sin(a)
+        self.dirs[:, 0] = c
+        self.dirs[:, 1] = s
+        self._from[:, 0] = x + self.rim * c
+        self._from[:, 1] = y + self.rim * s
+        self._to[:, 0] = self._from[:, 0] + MAX_RANGE * c
+        self._to[:, 1] = self._from[:, 1] + MAX_RANGE * s
+        return self._from, self._to
+
+    def read(self, x: float, y: float, yaw: float) -> np.ndarray:
+        """Cast the rays from a pose; update and return the per-sensor readings."""
+        fr, to = self.rays(x, y, yaw)
+        res = pybullet.rayTestBatch(fr, to, physicsClientId=self.cid)
+        self.casts += 1
+        frac = np.fromiter((r[2] for r in res), float, len(res))
+        self.hit = frac < 1.0
+        r = frac * MAX_RANGE
+        r += self.rng.standard_normal(r.size) * (0.01 + 0.01 * r)
+        np.clip(r, MIN_RANGE, MAX_RANGE, out=r)
+        r[~self.hit] = MAX_RANGE
+        self.ranges = r
+        self.origin = (x, y)
+        self.readings = r.reshape(N_SONARS, RAYS_PER_SONAR).min(axis=1)
+        return self.readings
+
+    def relative_points(self) -> np.ndarray:
+        """The echoes of the last reading as points relative to the robot's centre, world axes, (k, 2)."""
+        d = (self.ranges[self.hit] + self.rim)[:, None]
+        return self.dirs[self.hit] * d
+
+    def points(self) -> np.ndarray:
+        """The echoes of the last reading as world-frame points, (k, 2)."""
+        p = self.relative_points()
+        p[:, 0] += self.origin[0]
+        p[:, 1] += self.origin[1]
+        return p

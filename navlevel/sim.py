@@ -1,0 +1,734 @@
+"""The simulation: world, robot, sonar, people and the navigation shell behind the interface.
+
+The loop
+--------
+Time advances in control ticks of 0.1 s (10 Hz). A tick: fire the events that
+are due; move the people; take a sonar reading (one ``rayTestBatch`` of 80
+rays); let the controller choose wheel speeds (if navigating); move the robot
+along the 24 physics steps of the tick, stopping before the first step that
+would make it touch a wall, obstacle or person (the bumper); call
+``stepSimulation`` 24 times (1/240 s each); update the shell; sample the
+trajectory. ``sim_time`` is the number of ticks / 10, so it is exact.
+
+The robot model
+---------------
+A kinematic differential-drive base: a cylinder of radius 0.25 m whose pose is
+integrated exactly (unicycle arcs) from the wheel speeds the controller sets,
+then written to pybullet with ``resetBasePositionAndOrientation``. Contacts
+(the bumper) are computed on the swept poses analytically, disc against the
+wall and obstacle boxes and the people's discs, which are exactly the shapes
+pybullet holds (tests check the trajectory against pybullet's own
+``getClosestPoints``). Odometry integrates the wheel speeds with 1 % Gaussian
+noise (``Simulation.odometry``); the controller itself uses the true pose
+(localisation is assumed to come from the landmarks).
+
+The shell
+---------
+States and failure descriptions are those of :mod:`planning.interface`.
+
+- Position: the node whose area holds the robot's centre, with 0.1 m of
+  hysteresis at area boundaries (the robot is still in an area until its centre
+  is 0.1 m beyond it), so the position does not flicker on a boundary.
+- History: the nodes the robot has been in since the simulation started, in
+  order, without consecutive repeats.
+- Success: the robot is in the last area of the path, within
+  :data:`GOAL_TOLERANCE` (0.5 m) of the goal point (the area's baricenter).
+- ``obstacle(From, To)``: no progress for :data:`NO_PROGRESS_TIME` (6 s), where
+  progress is reaching a later area of the path or getting 0.1 m closer to the
+  next passage's midpoint (or to the goal) than ever before.
+- ``bumper(From, To)``: the robot touched something.
+- ``emergency_stop(From, To)``: the button was pressed (see
+  :class:`navlevel.events.EmergencyStop`).
+- ``lost(Expected, Actual)`` (smart level only): the robot entered an area that is
+  not on the path; ``Expected`` is the path's next node.
+- ``From, To`` is the arc being driven: the area the robot is in (on the
+  path) and the next one; in the last area, the path's last arc.
+
+Smart and dumb levels (:data:`NAVLEVELS`): the dumb level does no
+self-monitoring. After a missed landmark it drives straight on, through every
+passage that lies on its line, until it runs out of way (a wall ahead), and
+there reports ``success``; if it is stuck before that, ``obstacle`` on the arc
+it is really driving.
+
+Restart: after ``suspended``, the navigation goes on where it was. After a
+failure, it is retried along the remaining path from the robot's area: if the
+robot is on the path, from there; after ``lost``, back through the arc it came
+by to the last path node it passed, then on along the path; otherwise
+``restart_navigation`` raises ``ValueError``.
+
+Perception: :meth:`Simulation.perceive_fixed_obstacle` and
+:meth:`Simulation.perceive_crowding` observe for :data:`OBSERVATION_WINDOW`
+(1 s of simulated time, during which everything goes on as usual) and then
+decide from the sonar echoes alone (see :mod:`navlevel.perception`).
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from planning.interface import AreaSpec, FailureDescription, NavState, path_to_areas
+from planning.map import TopoMap, node_at, rect
+
+from . import perception
+from .controller import Controller
+from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
+from .people import PERSON_RADIUS, People
+from .sensors import Sonar
+from .world import TIME_STEP, World, pybullet
+
+__all__ = [
+    "NAVLEVELS",
+    "ROBOT_RADIUS",
+    "ROBOT_HEIGHT",
+    "TICK",
+    "STEPS_PER_TICK",
+    "GOAL_TOLERANCE",
+    "NO_PROGRESS_TIME",
+    "OBSERVATION_WINDOW",
+    "Simulation",
+]
+
+#: The kinds of navigation level: whether the shell monitors that the robot stays on its path.
+NAVLEVELS = {"smart": {"monitors": True}, "dumb": {"monitors": False}}
+ROBOT_RADIUS = 0.25
+ROBOT_HEIGHT = 0.5
+TICK = 0.1
+STEPS_PER_TICK = round(TICK / TIME_STEP)
+GOAL_TOLERANCE = 0.5
+NO_PROGRESS_TIME = 6.0
+PROGRESS_STEP = 0.1
+OBSERVATION_WINDOW = 1.0
+HYSTERESIS = 0.1
+_SIDES = ("S", "N", "W", "E")
+_OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
+
+
+@dataclass
+class _Nav:
+    path: list  # the commanded path (node ids), from the node the robot was in
+    areas: list  # the AreaSpecs the controller drives through (the path's, or a detour's)
+    goal: tuple
+    idx: int = 1  # index into areas of the area to reach next (len(areas): in the last one)
+    mode: str = "path"  # path | detour (smart, after a missed landmark) | straight (dumb, after one)
+    expected: str = ""  # the path's next node when the robot left it (for lost)
+    best: tuple = (0, math.inf)
+    progress_at: float = 0.0
+    visited_crosses: set = field(default_factory=set)
+
+
+def _side_of(r, seg):
+    (x1, y1), (x2, y2) = seg
+    x0, y0, x1r, y1r = r
+    if abs(y1 - y2) < 1e-6:
+        return "S" if abs(y1 - y0) < 1e-6 else "N"
+    return "W" if abs(x1 - x0) < 1e-6 else "E"
+
+
+class Simulation:
+    """A pybullet simulation of the robot in a building, behind :class:`planning.interface.NavigationInterface`.
+
+    Parameters
+    ----------
+    m : TopoMap
+        The map; the world's walls are built from it.
+    start : str or tuple
+        The node whose baricenter the robot starts at, or a pose (x, y) or (x, y, yaw).
+    seed : int
+        Seeds every random choice (sonar noise, odometry, people, landmark misses).
+    navlevel : str
+        ``smart`` (self-monitoring, the default) or ``dumb``.
+    gui : bool
+        Open a pybullet window (and run in real time) instead of DIRECT mode.
+    events : sequence of events
+        :mod:`navlevel.events` instances, validated against the map.
+
+    Examples
+    --------
+    >>> from planning import load_map
+    >>> sim = Simulation(load_map("scenarios/maps/irst.yaml"), "reception", seed=1)
+    >>> sim.start_navigation(["reception", "west_s"])
+    >>> str(sim.wait_navigation()), sim.query_position(), sim.query_navigation_history()
+    ('success', 'west_s', ['reception', 'west_s'])
+    >>> sim.close()
+    """
+
+    def __init__(
+        self,
+        m: TopoMap,
+        start="reception",
+        *,
+        seed: int = 0,
+        navlevel: str = "smart",
+        gui: bool = False,
+        events: Sequence = (),
+        realtime: bool | None = None,
+    ):
+        if navlevel not in NAVLEVELS:
+            raise ValueError(f"unknown navigation level {navlevel!r} (known: {', '.join(NAVLEVELS)})")
+        self.map = m
+        self.navlevel = navlevel
+        self._monitors = NAVLEVELS[navlevel]["monitors"]
+        self.seed = seed
+        events = validate_events(m, list(events))
+        if isinstance(start, str):
+            attrs = m.check_node(start)
+            x, y, yaw = attrs["x"], attrs["y"], math.pi / 2
+        else:
+            if len(start) not in (2, 3):
+                raise ValueError(f"start must be a node id or (x, y[, yaw]), not {start!r}")
+            x, y = float(start[0]), float(start[1])
+            yaw = float(start[2]) if len(start) == 3 else math.pi / 2
+            if node_at(m, x, y) is None:
+                raise ValueError(f"start point ({x:g}, {y:g}) is in no area of map {m.name}")
+        streams = np.random.SeedSequence(seed).spawn(4)
+        self._rng_sonar, self._rng_people, self._rng_landmark, self._rng_odo = (
+            np.random.default_rng(s) for s in streams
+        )
+        self.world = World(m, gui=gui)
+        self.gui = gui
+        self.realtime = gui if realtime is None else realtime
+        self._cid = self.world.client._client
+        self._walls = self.world.wall_array
+        self._obstacles: list[dict] = []
+        self._obstacle_array = np.zeros((0, 4))
+        self._boxes = self._walls.copy()  # walls + obstacles, for the robot's contacts
+        self.robot_id = self.world.add_cylinder(x, y, radius=ROBOT_RADIUS, height=ROBOT_HEIGHT, color=(0.9, 0.6, 0.1, 1))
+        if self._clearance(x, y) < ROBOT_RADIUS:
+            raise ValueError(f"start pose ({x:g}, {y:g}) is inside a wall")
+        self.sonar = Sonar(self._cid, ROBOT_RADIUS, self._rng_sonar)
+        self.controller = Controller(ROBOT_RADIUS)
+        self.people = People(self.world, self._rng_people)
+        self._x, self._y, self._yaw = x, y, yaw
+        self.odometry = (x, y, yaw)
+        self.distance = 0.0
+        self._ticks = 0
+        self._steps = 0
+        self._k = np.arange(1, STEPS_PER_TICK + 1) * TIME_STEP
+        self._timed = sorted(
+            (e for e in events if not isinstance(e, LandmarkMiss)), key=lambda e: e.at
+        )
+        self._pending_obstacles: list[FixedObstacle] = []
+        self._misses = {e.node: [e, 0] for e in events if isinstance(e, LandmarkMiss)}
+        self._estops: list[tuple[float, float]] = []
+        self._state = NavState.IDLE
+        self._failure: FailureDescription | None = None
+        self._nav: _Nav | None = None
+        self._failures: list[dict] = []
+        self._node = node_at(m, x, y)
+        self._history = [self._node]
+        self._aim = (x, y + 1.0)
+        self.trajectory: list[tuple[float, float, float, float]] = [(0.0, x, y, yaw)]
+        self._place_robot()
+        self._fire_events(0.0)
+
+    # -- geometry -----------------------------------------------------------------
+    def _clearance(self, x, y, boxes=None):
+        b = self._boxes if boxes is None else boxes
+        dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
+        dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
+        d = float(np.sqrt((dx * dx + dy * dy).min())) if len(b) else math.inf
+        pp = self.people.positions() if hasattr(self, "people") else ()
+        if len(pp):
+            d = min(d, float(np.hypot(pp[:, 0] - x, pp[:, 1] - y).min()) - PERSON_RADIUS)
+        return d
+
+    def _place_robot(self):
+        q = pybullet.getQuaternionFromEuler((0, 0, self._yaw))
+        pybullet.resetBasePositionAndOrientation(
+            self.robot_id, (self._x, self._y, ROBOT_HEIGHT / 2), q, physicsClientId=self._cid
+        )
+
+    # -- events -----------------------------------------------------------------
+    def _estop_pressed(self, t=None) -> bool:
+        t = self.sim_time if t is None else t
+        return any(a <= t + 1e-9 < a + d for a, d in self._estops)
+
+    def _fire_events(self, t):
+        while self._timed and self._timed[0].at <= t + 1e-9:
+            ev = self._timed.pop(0)
+            if isinstance(ev, FixedObstacle):
+                self._pending_obstacles.append(ev)
+            elif isinstance(ev, Crowd):
+                self.people.spawn(self.map, ev, t, (self._x, self._y, ROBOT_RADIUS), list(map(tuple, self._obstacle_array)))
+            elif isinstance(ev, EmergencyStop):
+                self._estops.append((ev.at, ev.duration))
+                if self._state is NavState.NAVIGATING:
+                    self._fail("emergency_stop", *self._arc())
+        if self._pending_obstacles:
+            still = []
+            for ev in self._pending_obstacles:
+                box = self.obstacle_box(ev)
+                if self._box_free(box):
+                    self._add_obstacle(box, ev, t)
+                else:
+                    still.append(ev)
+            self._pending_obstacles = still
+
+    def obstacle_box(self, ev: FixedObstacle) -> tuple[float, float, float, float]:
+        """Where a :class:`FixedObstacle` stands: (xmin, ymin, xmax, ymax)."""
+        m = self.map
+        if ev.point is not None:
+            px, py = ev.point
+            axis = None
+        else:
+            a, b = ev.arc
+            na, nb = m.graph.nodes[a], m.graph.nodes[b]
+            px = na["x"] + ev.where * (nb["x"] - na["x"])
+            py = na["y"] + ev.where * (nb["y"] - na["y"])
+            (x1, y1), (x2, y2) = m.graph.edges[a, b]["passage"]
+            axis = "y" if abs(y1 - y2) < 1e-6 else "x"  # the arc's direction: the passage's normal
+        node = node_at(m, px, py)
+        r = rect(m.graph.nodes[node])
+        if ev.size is not None:
+            dx, dy = ev.size
+            box = (px - dx / 2, py - dy / 2, px + dx / 2, py + dy / 2)
+        elif axis == "y" or (axis is None and (r[2] - r[0]) <= (r[3] - r[1])):
+            box = (r[0], max(r[1], py - 0.2), r[2], min(r[3], py + 0.2))
+        else:
+            box = (max(r[0], px - 0.2), r[1], min(r[2], px + 0.2), r[3])
+        return tuple(float(v) for v in box)
+
+    def _box_free(self, box):
+        x0, y0, x1, y1 = box
+        dx = max(x0 - self._x, 0.0, self._x - x1)
+        dy = max(y0 - self._y, 0.0, self._y - y1)
+        if math.hypot(dx, dy) < ROBOT_RADIUS + 0.02:
+            return False
+        for px, py in self.people.positions():
+            dx = max(x0 - px, 0.0, px - x1)
+            dy = max(y0 - py, 0.0, py - y1)
+            if math.hypot(dx, dy) < PERSON_RADIUS + 0.02:
+                return False
+        return True
+
+    def _add_obstacle(self, box, ev, t):
+        bid = self.world.add_box(box, height=ev.height)
+        self._obstacles.append({"rect": box, "at": t, "height": ev.height, "id": bid})
+        self._obstacle_array = np.array([o["rect"] for o in self._obstacles], dtype=float)
+        self._boxes = np.vstack([self._walls, self._obstacle_array])
+
+    # -- the loop ---------------------------------------------------------------
+    @property
+    def sim_time(self) -> float:
+        """Simulated seconds since the start."""
+        return self._ticks / 10
+
+    def _tick(self, observe: list | None = None):
+        t0 = _time.perf_counter() if self.realtime else 0.0
+        t = self._ticks / 10
+        if self._timed or self._pending_obstacles:
+            self._fire_events(t)
+        self.people.update(t, (self._x, self._y, ROBOT_RADIUS), self._obstacle_array)
+        self.sonar.read(self._x, self._y, self._yaw)
+        if observe is not None:
+            observe.append((self.sonar.points(), (self._x, self._y, self._yaw)))
+        v = w = 0.0
+        nav = self._nav
+        if self._state is NavState.NAVIGATING:
+            final = nav.idx >= len(nav.areas)
+            target = None if final else nav.areas[nav.idx]
+            self._aim = aim = self.controller.aim(self._x, self._y, target, nav.goal)
+            v, w = self.controller.command(
+                self._x, self._y, self._yaw, aim, self.sonar.relative_points(), final=final
+            )
+        bumped = self._move(v, w) if (v or w) else False
+        cid = self._cid
+        step = pybullet.stepSimulation
+        for _ in range(STEPS_PER_TICK):
+            step(physicsClientId=cid)
+        self._steps += STEPS_PER_TICK
+        self._ticks += 1
+        self.trajectory.append((self._ticks / 10, self._x, self._y, self._yaw))
+        self._update_node()
+        if self._state is NavState.NAVIGATING:
+            if bumped:
+                self._fail("bumper", *self._arc())
+            else:
+                self._shell()
+        if self.realtime:
+            left = TICK - (_time.perf_counter() - t0)
+            if left > 0:
+                _time.sleep(left)
+
+    def _move(self, v, w) -> bool:
+        """Move the robot along this tick's 24 steps; True if it had to stop on a contact."""
+        x0, y0, th0 = self._x, self._y, self._yaw
+        k = self._k
+        if abs(w) > 1e-9:
+            th = th0 + w * k
+            xs = x0 + (v / w) * (np.sin(th) - math.sin(th0))
+            ys = y0 - (v / w) * (np.cos(th) - math.cos(th0))
+        else:
+            th = np.full(k.size, th0)
+            xs = x0 + v * math.cos(th0) * k
+            ys = y0 + v * math.sin(th0) * k
+        travel = abs(v) * TICK
+        last = k.size - 1
+        bumped = False
+        if v and self._clearance(x0, y0) <= ROBOT_RADIUS + travel + 1e-6:
+            b = self._boxes
+            dx = np.maximum(np.maximum(b[None, :, 0] - xs[:, None], xs[:, None] - b[None, :, 2]), 0.0)
+            dy = np.maximum(np.maximum(b[None, :, 1] - ys[:, None], ys[:, None] - b[None, :, 3]), 0.0)
+            d2 = (dx * dx + dy * dy).min(axis=1)
+            hit = d2 < ROBOT_RADIUS * ROBOT_RADIUS
+            pp = self.people.positions()
+            if len(pp):
+                dp = np.hypot(xs[:, None] - pp[None, :, 0], ys[:, None] - pp[None, :, 1]).min(axis=1)
+                hit |= dp < ROBOT_RADIUS + PERSON_RADIUS
+            if hit.any():
+                bumped = True
+                last = int(np.argmax(hit)) - 1
+        if last >= 0:
+            x, y, yaw = float(xs[last]), float(ys[last]), float(th[last])
+        elif bumped:
+            # not even the first step is free: turn on the spot only
+            x, y, yaw = x0, y0, float(th[0]) if not v else th0
+        self.distance += math.hypot(x - x0, y - y0)
+        dt = (last + 1) * TIME_STEP
+        if dt > 0:
+            n1, n2 = self._rng_odo.standard_normal(2)
+            ox, oy, oth = self.odometry
+            vv, ww = v * (1 + 0.01 * n1), w * (1 + 0.01 * n2)
+            oth2 = oth + ww * dt
+            mid = oth + ww * dt / 2
+            self.odometry = (ox + vv * dt * math.cos(mid), oy + vv * dt * math.sin(mid), oth2)
+        self._x, self._y = x, y
+        self._yaw = (yaw + math.pi) % (2 * math.pi) - math.pi
+        self._place_robot()
+        return bumped
+
+    # -- the shell --------------------------------------------------------------
+    def _update_node(self):
+        cur = self._node
+        x0, y0, x1, y1 = rect(self.map.graph.nodes[cur])
+        h = HYSTERESIS
+        if x0 - h <= self._x <= x1 + h and y0 - h <= self._y <= y1 + h:
+            return cur
+        new = node_at(self.map, self._x, self._y)
+        if new is not None and new != cur:
+            self._node = new
+            self._history.append(new)
+        return self._node
+
+    def _arc(self) -> tuple[str, str]:
+        nav = self._nav
+        if nav is None:
+            return (self._node, self._node)
+        areas = nav.areas
+        if len(areas) == 1:
+            return (areas[0].node, areas[0].node)
+        i = min(max(nav.idx, 1), len(areas) - 1)
+        return (areas[i - 1].node, areas[i].node)
+
+    def _fail(self, kind, a, b):
+        self._state = NavState.FAILURE
+        self._failure = FailureDescription(kind, a, b)
+        self._failures.append(
+            {"kind": kind, "at": self.sim_time, "x": self._x, "y": self._y, "arc": [a, b]}
+        )
+        self.controller.reset()
+
+    def _shell(self):
+        nav = self._nav
+        cur = self._node
+        nodes = [a.node for a in nav.areas]
+        if cur in nodes[nav.idx - 1 :] or (cur in nodes and nav.mode == "path"):
+            k = max(i for i, n in enumerate(nodes) if n == cur)
+            if k + 1 > nav.idx:
+                nav.idx = k + 1
+                self.controller.through = False
+                if nav.mode == "path":
+                    self._landmark(k)
+                    nodes = [a.node for a in nav.areas]
+        elif self._monitors:
+            expected = nav.path[min(nav.idx, len(nav.path) - 1)] if nav.mode == "path" else nav.expected
+            self._fail("lost", expected, cur)
+            return
+        # success
+        if nav.idx >= len(nav.areas):
+            if math.hypot(self._x - nav.goal[0], self._y - nav.goal[1]) <= GOAL_TOLERANCE:
+                self._state = NavState.SUCCESS
+                self.controller.reset()
+                return
+        # progress
+        if nav.idx >= len(nav.areas):
+            ref = nav.goal
+        else:
+            ref = nav.areas[nav.idx].entry_midpoint
+        d = math.hypot(self._x - ref[0], self._y - ref[1])
+        bi, bd = nav.best
+        t = self.sim_time
+        if nav.idx > bi or (nav.idx == bi and d < bd - PROGRESS_STEP):
+            nav.best = (nav.idx, d)
+            nav.progress_at = t
+        elif t - nav.progress_at >= NO_PROGRESS_TIME:
+            self._fail("obstacle", *self._arc())
+
+    def _landmark(self, k):
+        """The robot has just entered areas[k]: at a turning cross, maybe miss its landmark."""
+        nav = self._nav
+        areas = nav.areas
+        spec = areas[k]
+        if spec.node_type != "cross" or k == 0 or k + 1 >= len(areas):
+            return
+        rule = self._misses.get(spec.node)
+        if rule is None:
+            return
+        ev, count = rule
+        if ev.times is not None and count >= ev.times:
+            return
+        m = self.map
+        r = spec.rect
+        entry_side = _side_of(r, areas[k].entry)
+        exit_side = _side_of(r, areas[k + 1].entry)
+        if exit_side == _OPPOSITE[entry_side]:
+            return  # going straight: nothing to recognise
+        if not (self._rng_landmark.random() < ev.probability):
+            return
+        wrong = None
+        for side in (_OPPOSITE[entry_side], _OPPOSITE[exit_side]):
+            cands = sorted(
+                n for n in m.graph.adj[spec.node]
+                if n != areas[k - 1].node and _side_of(r, m.graph.edges[spec.node, n]["passage"]) == side
+            )
+            if cands:
+                wrong = cands[0]
+                wrong_side = side
+                break
+        if wrong is None:
+            return
+        rule[1] += 1
+        expected = areas[k + 1].node
+        if self._monitors:
+            nav.areas = areas[: k + 1] + path_to_areas(m, [spec.node, wrong])[1:]
+            nav.goal = nav.areas[-1].centre
+            nav.mode = "detour"
+        else:
+            run, goal = self._straight_run(spec, wrong, wrong_side)
+            nav.areas = areas[: k + 1] + path_to_areas(m, [spec.node] + run)[1:]
+            nav.goal = goal
+            nav.mode = "straight"
+        nav.expected = expected
+        nav.best = (nav.idx, math.inf)
+        nav.progress_at = self.sim_time
+
+    def _straight_run(self, cross: AreaSpec, first: str, side: str):
+        """The areas a robot passes going straight on from ``cross`` through ``first``, and where it stops."""
+        m = self.map
+        vertical = side in ("N", "S")
+        lateral = cross.centre[0] if vertical else cross.centre[1]
+        run = [first]
+        seen = {cross.node, first}
+        cur = first
+        while True:
+            nxt = None
+            r = rect(m.graph.nodes[cur])
+            for n in sorted(m.graph.adj[cur]):
+                if n in seen:
+                    continue
+                seg = m.graph.edges[cur, n]["passage"]
+                if _side_of(r, seg) != side:
+                    continue
+                (x1, y1), (x2, y2) = seg
+                lo, hi = (min(x1, x2), max(x1, x2)) if vertical else (min(y1, y2), max(y1, y2))
+                if lo + ROBOT_RADIUS + 0.1 <= lateral <= hi - ROBOT_RADIUS - 0.1:
+                    nxt = n
+                    break
+            if nxt is None:
+                break
+            run.append(nxt)
+            seen.add(nxt)
+            cur = nxt
+        x0, y0, x1, y1 = rect(m.graph.nodes[cur])
+        cx, cy = m.graph.nodes[cur]["x"], m.graph.nodes[cur]["y"]
+        stop = 0.6
+        if side == "N":
+            goal = (lateral, max(cy, y1 - stop))
+        elif side == "S":
+            goal = (lateral, min(cy, y0 + stop))
+        elif side == "E":
+            goal = (max(cx, x1 - stop), lateral)
+        else:
+            goal = (min(cx, x0 + stop), lateral)
+        return run, goal
+
+    # -- commands ---------------------------------------------------------------
+    def start_navigation(self, path: Sequence[str]) -> None:
+        """Start navigating along ``path``; the robot must be in one of its nodes (normally the first)."""
+        path = list(path)
+        areas = path_to_areas(self.map, path)
+        cur = self._node
+        if cur not in path:
+            raise ValueError(f"path starts at {path[0]!r} but the robot is in {cur!r}")
+        k = path.index(cur)
+        self._begin(path[k:], areas[k:])
+
+    def _begin(self, path, areas):
+        self._nav = _Nav(path=path, areas=areas, goal=areas[-1].centre, best=(1, math.inf), progress_at=self.sim_time)
+        self._nav.expected = path[min(1, len(path) - 1)]
+        self._failure = None
+        self.controller.reset()
+        self._state = NavState.NAVIGATING
+        if self._estop_pressed():
+            self._fail("emergency_stop", *self._arc())
+
+    def suspend_navigation(self) -> None:
+        """Stop the robot where it is; :meth:`restart_navigation` goes on."""
+        if self._state is not NavState.NAVIGATING:
+            raise ValueError(f"cannot suspend: the navigation is {self._state}, not navigating")
+        self._state = NavState.SUSPENDED
+
+    def restart_navigation(self) -> None:
+        """Go on with a suspended navigation, or retry a failed one along its remaining path (see the module doc)."""
+        st = self._state
+        if st is NavState.SUSPENDED:
+            nav = self._nav
+            nav.progress_at = self.sim_time
+            nav.best = (nav.idx, math.inf)
+            self._state = NavState.NAVIGATING
+            if self._estop_pressed():
+                self._fail("emergency_stop", *self._arc())
+            return
+        if st is not NavState.FAILURE:
+            raise ValueError(f"cannot restart: the navigation is {st}, neither suspended nor failed")
+        nav = self._nav
+        path = nav.path
+        cur = self._node
+        if cur in path:
+            k = path.index(cur)
+            self._begin(path[k:], path_to_areas(self.map, path[k:]))
+            return
+        passed = [n for n in self._history if n in path]
+        back = passed[-1] if passed else None
+        if back is not None and self.map.graph.has_edge(cur, back):
+            k = path.index(back)
+            new = [cur] + path[k:]
+            self._begin(new, path_to_areas(self.map, new))
+            return
+        raise ValueError(f"cannot restart: the robot is in {cur!r}, off the path {path}")
+
+    def kill_navigation(self) -> None:
+        """End the current navigation (if any); the state becomes ``idle``."""
+        self._nav = None
+        self._failure = None
+        self._state = NavState.IDLE
+        self.controller.reset()
+
+    def signal_robot_presence(self) -> None:
+        """Beep: people within 5 m step out of the robot's way for 20 s (see :mod:`navlevel.people`)."""
+        ax, ay = self._aim[0] - self._x, self._aim[1] - self._y
+        n = math.hypot(ax, ay)
+        if n < 1e-6:
+            ax, ay, n = math.cos(self._yaw), math.sin(self._yaw), 1.0
+        self.people.step_aside(self.sim_time, (self._x, self._y), (ax / n, ay / n))
+
+    def _observe(self, window: float):
+        scans: list = []
+        for _ in range(max(1, round(window / TICK))):
+            self._tick(scans)
+        return scans
+
+    def _ahead(self) -> float:
+        if self._nav is not None:
+            return math.atan2(self._aim[1] - self._y, self._aim[0] - self._x)
+        return self._yaw
+
+    def perceive_fixed_obstacle(self) -> bool:
+        """Observe for 1 s; whether the echoes ahead show something that is not a wall and does not move."""
+        scans = self._observe(OBSERVATION_WINDOW)
+        return perception.fixed_obstacle(scans, self._walls, self._ahead())
+
+    def perceive_crowding(self) -> bool:
+        """Observe for 1 s; whether the echoes show several distinct moving obstacles near the robot."""
+        scans = self._observe(OBSERVATION_WINDOW)
+        return perception.crowding(scans, self._walls)
+
+    # -- queries ----------------------------------------------------------------
+    def query_position(self) -> str:
+        """The node whose area holds the robot's centre (0.1 m hysteresis on boundaries)."""
+        return self._node
+
+    def query_state(self) -> NavState:
+        return self._state
+
+    def query_failure_description(self) -> FailureDescription | None:
+        return self._failure if self._state is NavState.FAILURE else None
+
+    def query_navigation_history(self) -> list[str]:
+        return list(self._history)
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """The robot's true pose (x, y, yaw)."""
+        return (self._x, self._y, self._yaw)
+
+    # -- time -------------------------------------------------------------------
+    def wait_navigation(self, timeout: float | None = None) -> NavState:
+        """Advance time until the navigation is no longer ``navigating`` (or ``timeout`` s have passed)."""
+        end = None if timeout is None else self._ticks + max(0, math.ceil(timeout * 10 - 1e-9))
+        while self._state is NavState.NAVIGATING and (end is None or self._ticks < end):
+            self._tick()
+        return self._state
+
+    def wait(self, seconds: float) -> None:
+        """Let ``seconds`` of simulated time pass (in 0.1 s ticks)."""
+        if seconds < 0:
+            raise ValueError(f"cannot wait a negative time ({seconds:g} s)")
+        for _ in range(math.ceil(seconds * 10 - 1e-9)):
+            self._tick()
+
+    # -- records ----------------------------------------------------------------
+    def record(self) -> dict:
+        """What happened, for pictures (see the contract in the navlevel package doc)."""
+        return {
+            "walls": [tuple(b) for b in self.world.walls],
+            "obstacles": [{"rect": o["rect"], "at": o["at"], "height": o["height"]} for o in self._obstacles],
+            "people": {pid: list(tr) for pid, tr in self.people.tracks.items()},
+            "person_radius": PERSON_RADIUS,
+            "robot_radius": ROBOT_RADIUS,
+            "failures": [dict(f) for f in self._failures],
+        }
+
+    def frames(self, every: float = 0.5) -> list[dict]:
+        """Snapshots every ``every`` s: robot pose, people positions, obstacles standing."""
+        if every <= 0:
+            raise ValueError(f"frames: every must be > 0, not {every!r}")
+        by_tick = {}
+        for pid, tr in self.people.tracks.items():
+            ends = self.people.ends[pid]
+            for t, x, y in tr:
+                if t < ends - 1e-9:
+                    by_tick.setdefault(round(t * 10), []).append((x, y))
+        out = []
+        step = max(1, round(every * 10))
+        for tick in range(0, self._ticks + 1, step):
+            _, x, y, yaw = self.trajectory[tick]
+            t = tick / 10
+            out.append({
+                "t": t,
+                "robot": (x, y, yaw),
+                "people": by_tick.get(tick, []),
+                "obstacles": [o["rect"] for o in self._obstacles if o["at"] <= t + 1e-9],
+            })
+        return out
+
+    def close(self) -> None:
+        """Release the pybullet client (idempotent)."""
+        self.world.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __repr__(self):
+        return (
+            f"Simulation({self.map.name!r}, {self.navlevel}, t={self.sim_time:.1f}s, "
+            f"in {self._node}, {self._state})"
+        )

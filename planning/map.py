@@ -260,8 +260,8 @@ class _Located(dict):
         self.duplicates: list = []
 
 
-class _MapLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` whose mappings are :class:`_Located` (lines and duplicate keys)."""
+class _MapLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """A safe YAML loader (libyaml's when available) whose mappings are :class:`_Located`."""
 
 
 def _construct_located_map(loader, node):
@@ -296,10 +296,13 @@ _MapLoader.add_constructor("tag:yaml.org,2002:map", _construct_located_map)
 def parse_yaml(text: str, source: str = "<string>"):
     r"""Parse map YAML text with line tracking; raise :class:`MapFormatError` ``source:LINE: ...``.
 
-    >>> parse_yaml("a: 1\nb: [1, 2\n", "bad.yaml")
+    The parser is libyaml's when PyYAML has it (about 7 times faster), else
+    PyYAML's own; the wording of parse errors differs slightly between them.
+
+    >>> parse_yaml("a: 1\nb: [1, 2\n", "bad.yaml")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    planning.errors.MapFormatError: bad.yaml:3: YAML does not parse: expected ',' or ']', but got '<stream end>'
+    planning.errors.MapFormatError: bad.yaml:3: YAML does not parse: ...expected ',' or ']'...
     """
     try:
         return yaml.load(text, Loader=_MapLoader)  # noqa: S506 (a SafeLoader subclass)

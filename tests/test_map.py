@@ -432,7 +432,7 @@ BAD = {
     "non-identifier landmark": (HEAD.replace("size: [2, 2]}\n  b", "size: [2, 2], landmarks: [2sign]}\n  b"), 3,
                                 "node a: landmarks: '2sign' is not an identifier"),
     "non-identifier map name": ("name: My Map\n" + HEAD[len("name: t\n"):], 1, "map name 'My Map' is not an identifier"),
-    "YAML does not parse": (HEAD + "arcs:\n  - {from: a, to: b, type: open\n", 8, "YAML does not parse: expected ',' or '}'"),
+    "YAML does not parse": (HEAD + "arcs:\n  - {from: a, to: b, type: open\n", 8, ("YAML does not parse: ", "expected ',' or '}'")),
     "YAML bad indentation": ("name: t\nnodes:\n  a: {type: room}\n b: 1\n", 4, "YAML does not parse"),
     "unknown top-level key": (HEAD + "colour: red\n", 6, "unknown top-level key 'colour'"),
     "unknown node key": (HEAD.replace("size: [2, 2]}\n  b", "size: [2, 2], colour: red}\n  b"), 3,
@@ -471,7 +471,8 @@ def test_validation_error_is_one_line_naming_file_line_and_element(tmp_path, tex
     assert "\n" not in msg
     prefix = f"{path}:{line}: " if line else f"{path}: "
     assert msg.startswith(prefix), msg
-    assert message in msg, msg
+    for part in (message,) if isinstance(message, str) else message:
+        assert part in msg, msg
 
 
 def test_the_bad_maps_are_good_without_their_defect(tmp_path):

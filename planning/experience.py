@@ -39,7 +39,8 @@ same gap.
 Schema (version :data:`SCHEMA_VERSION`)
 ---------------------------------------
 ``meta(key, value)``
-    ``schema_version``, ``map_name``, ``clock``.
+    ``schema_version``, ``store_id`` (a random id given at creation),
+    ``map_name``, ``clock``.
 ``sessions(id, start, path, outcome, details, recorded_at)``
     ``path`` and ``details`` are JSON; ``recorded_at`` is the UTC wall-clock
     time of the save.
@@ -64,9 +65,9 @@ from __future__ import annotations
 import json
 import math
 import sqlite3
+import uuid
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
-from pathlib import Path
 from typing import Any, Mapping
 
 from .errors import MapError
@@ -173,7 +174,6 @@ class ExperienceStore:
 
     def __init__(self, path=":memory:"):
         self.path = str(path)
-        self.key = f":memory:{id(self)}" if self.path == ":memory:" else str(Path(self.path).resolve())
         try:
             self._conn = sqlite3.connect(self.path)
             tables = {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
@@ -183,6 +183,8 @@ class ExperienceStore:
             with self._conn:
                 self._conn.executescript(_SCHEMA)
                 self._set_meta("schema_version", str(SCHEMA_VERSION))
+                self._set_meta("store_id", uuid.uuid4().hex)
+            self.key = self._meta("store_id")
             return
         if "meta" not in tables:
             self._conn.close()
@@ -193,6 +195,8 @@ class ExperienceStore:
             raise ExperienceError(
                 f"{self.path}: experience store has schema version {version}, this tacnav reads version {SCHEMA_VERSION}"
             )
+        #: identifies this store in the maps it was loaded into or saved from (``TopoMap.store_marks``)
+        self.key = self._meta("store_id")
 
     def __repr__(self):
         return f"ExperienceStore({self.path!r}, map={self.map_name!r})"

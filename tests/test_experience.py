@@ -245,3 +245,15 @@ def test_another_schema_version_is_refused(tmp_path):
         conn.execute("UPDATE meta SET value = '99' WHERE key = 'schema_version'")
     with pytest.raises(ExperienceError, match=rf"schema version 99, this tacnav reads version {SCHEMA_VERSION}"):
         ExperienceStore(db)
+
+
+def test_one_map_saved_into_two_stores_fills_both(tmp_path):
+    m = load_map(IRST)
+    arc_add_failure_description(m, "x_wc", "west_n1", "fixed_obstacle", time=1.0)
+    first, second = ExperienceStore(tmp_path / "a.sqlite"), ExperienceStore(tmp_path / "b.sqlite")
+    first.save(m)
+    arc_add_failure_description(m, "x_wc", "central", "crowding", time=2.0)
+    first.save(m)
+    second.save(m)
+    assert first.key != second.key
+    assert [f.kind for *_, f in first.failures()] == [f.kind for *_, f in second.failures()] == ["fixed_obstacle", "crowding"]

@@ -182,7 +182,32 @@ def description_kind(description: Any) -> str:
 
 @dataclass
 class TopoMap:
-    """The map database. Build it with :func:`load_map`; query it with the primitives."""
+    """The map database. Build it with :func:`load_map`; query it with the primitives.
+
+    Attributes
+    ----------
+    name : str
+        The map's name (an identifier; experience stores check it).
+    graph : networkx.Graph
+        Nodes and arcs with the attributes listed in the module docstring.
+    source : str
+        Where the map came from (a file path), for messages.
+    objects : dict
+        Object name -> the node that holds it.
+    crowding_expiry : float
+        Simulated seconds a ``crowding`` failure keeps its arc inaccessible.
+    learning_rate : float
+        The weight of a new crowding observation (see :func:`learn_crowding`).
+    default_crowd_observation : float
+        The crowding a ``crowding`` description without a number reports.
+    now : float
+        The simulated clock: the default time of new records and of revision.
+    record_count : int
+        How many failure and override records were ever added (their ``seq``).
+    store_marks : dict
+        For each experience store this map was loaded from or saved to: the
+        time offset and the records the store already holds.
+    """
 
     name: str
     graph: nx.Graph
@@ -724,7 +749,10 @@ def learn_crowding(m: TopoMap, a: str, b: str, observed: float) -> float:
     4.0
     """
     e = m.check_arc(a, b)
-    e["learned_crowding"] += m.learning_rate * (float(observed) - e["learned_crowding"])
+    observed = float(observed)
+    if not observed >= 0 or math.isinf(observed):
+        raise ValueError(f"arc {a}-{b}: a crowding observation is a finite number >= 0, not {observed!r}")
+    e["learned_crowding"] += m.learning_rate * (observed - e["learned_crowding"])
     e["crowding"] = e["prior_crowding"] + e["learned_crowding"]
     return e["learned_crowding"]
 
@@ -755,6 +783,8 @@ def arc_add_failure_description(m: TopoMap, a: str, b: str, description, *, time
     e = m.check_arc(a, b)
     if isinstance(description, Failure):
         rec = replace(description, seq=m.next_seq())
+    elif time is not None and (isinstance(time, bool) or not math.isfinite(float(time))):
+        raise ValueError(f"arc {a}-{b}: a failure's time is a finite number of seconds, not {time!r}")
     else:
         kind = description_kind(description)
         t = m.now if time is None else float(time)
@@ -764,9 +794,9 @@ def arc_add_failure_description(m: TopoMap, a: str, b: str, description, *, time
             rec = Failure(kind, t, term, args, seq=m.next_seq())
         else:
             rec = Failure(kind, t, str(description).strip(), seq=m.next_seq())
-    e["failures"].append(rec)
     if rec.kind == "crowding":
-        learn_crowding(m, a, b, crowding_observation(m, rec.term))
+        learn_crowding(m, a, b, crowding_observation(m, rec.term))  # raises before anything is stored
+    e["failures"].append(rec)
     return rec
 
 

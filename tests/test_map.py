@@ -549,3 +549,12 @@ def test_yaml_merge_keys_are_not_duplicates(tmp_path):
     path.write_text(path.read_text().replace("x: 2}", "x: 2, x: 3}"))
     with pytest.raises(MapFormatError, match=r"merge\.yaml:4: node b: key 'x' is written twice"):
         load_map(path)
+
+
+def test_a_negative_crowding_observation_is_refused_and_not_stored(m):
+    with pytest.raises(ValueError, match=r"arc central-x_wc: a crowding observation is a finite number >= 0, not -3"):
+        arc_add_failure_description(m, "central", "x_wc", "crowding(-3)")
+    assert arc_get_failure_descriptions(m, "central", "x_wc") == []
+    assert arc_get_crowding(m, "central", "x_wc") == 1.0
+    with pytest.raises(ValueError, match="a failure's time is a finite number"):
+        arc_add_failure_description(m, "central", "x_wc", "crowding", time=float("nan"))

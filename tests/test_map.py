@@ -36,6 +36,7 @@ from planning.map import (
     revise_arcs_accessibility,
     set_arc_accessible,
     set_arc_inaccessible,
+    shared_boundary,
 )
 
 IRST = Path(__file__).resolve().parent.parent / "scenarios" / "maps" / "irst.yaml"
@@ -558,3 +559,28 @@ def test_a_negative_crowding_observation_is_refused_and_not_stored(m):
     assert arc_get_crowding(m, "central", "x_wc") == 1.0
     with pytest.raises(ValueError, match="a failure's time is a finite number"):
         arc_add_failure_description(m, "central", "x_wc", "crowding", time=float("nan"))
+
+
+def _unit_boundary(x0, y0, x1, y1):
+    """The unit segments on the boundary of an integer rectangle."""
+    edges = {((x, y0), (x + 1, y0)) for x in range(x0, x1)} | {((x, y1), (x + 1, y1)) for x in range(x0, x1)}
+    return edges | {((x0, y), (x0, y + 1)) for y in range(y0, y1)} | {((x1, y), (x1, y + 1)) for y in range(y0, y1)}
+
+
+_rects = st.tuples(st.integers(0, 6), st.integers(0, 6), st.integers(1, 4), st.integers(1, 4)).map(
+    lambda r: (r[0], r[1], r[0] + r[2], r[1] + r[3])
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(ra=_rects, rb=_rects)
+def test_shared_boundary_agrees_with_counting_unit_segments(ra, rb):
+    seg = shared_boundary(ra, rb)
+    overlap = min(ra[2], rb[2]) > max(ra[0], rb[0]) and min(ra[3], rb[3]) > max(ra[1], rb[1])
+    common = _unit_boundary(*ra) & _unit_boundary(*rb)
+    if overlap or not common:
+        assert seg is None
+    else:
+        (x1, y1), (x2, y2) = seg
+        assert math.hypot(x2 - x1, y2 - y1) == len(common)
+        assert {p for e in common for p in e} >= {(x1, y1), (x2, y2)}

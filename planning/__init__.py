@@ -9,3 +9,7 @@ from .map import *  # noqa: F401,F403
 from .map import __all__ as _map_all
 
 __all__ = list(_errors_all) + list(_map_all)
+
+from .experience import ExperienceError, ExperienceStore, Session  # noqa: E402
+
+__all__ += ["ExperienceError", "ExperienceStore", "Session"]

@@ -163,7 +163,7 @@ class Controller:
             c, s = math.cos(yaw), math.sin(yaw)
             ta = rel_points[:, 0] * c + rel_points[:, 1] * s
             la = np.abs(rel_points[:, 1] * c - rel_points[:, 0] * s)
-            ahead = ta[(ta > 0) & (la < rr + 0.1)]
+            ahead = ta[(ta > 0) & (la < rr + 0.02)]
             if ahead.size:
                 front = float(ahead.min()) - self.radius
                 v *= min(1.0, max(0.15, (front - 0.15) / 0.8))

@@ -6,15 +6,17 @@ Behaviour (all randomness from the simulation's seeded generator):
   its node's area (kept :data:`MARGIN` from the area's sides, so nobody ever
   touches a wall) at its start time, and takes them away at its end.
 - *Milling*: each person walks at a speed drawn in [0.3, 0.6] m/s towards a
-  random point of the area; on arrival, or when the next step would bring
-  them within 0.02 m of another person or an obstacle, or within 0.05 m of the
-  robot, they stay put for that tick and draw a new point. People never walk
-  into the robot, each other, walls or obstacles.
+  random point of the area, and draws a new point on arrival. When the next
+  step would bring them within 0.02 m of another person or an obstacle, or
+  within 0.05 m of the robot, they try up to three new random points at once
+  (moving towards the first that is free) and otherwise stay put for that
+  tick. People never walk into the robot, each other, walls or obstacles.
 - *Stepping aside* (:meth:`People.step_aside`, the robot's beeper): everyone
   within :data:`SIGNAL_RADIUS` (5 m) of the robot walks at 0.8 m/s to the side
   of their area away from the robot's line of travel (the same side for all
   the people of an area: the one farther from the robot), spaced at least
-  0.65 m apart along it, and stands there for :data:`ASIDE_TIME` (20 s)
+  0.65 m apart along it (when the straight way there is blocked, they try
+  moving sideways only, then along the side only), and stands there for :data:`ASIDE_TIME` (20 s)
   before milling again.
 - People are moved at the 10 Hz control rate (one ``resetBasePositionAndOrientation``
   per moving person per tick), not at the 240 Hz physics rate: at 0.6 m/s a
@@ -57,6 +59,7 @@ class People:
         self.active = np.zeros(0, dtype=bool)
         self.area = np.zeros((0, 4))  # rect the person mills in (already shrunk by MARGIN)
         self.aside_until = np.zeros(0)
+        self.aside_axis = np.zeros(0, dtype=int)
         self.ends = np.zeros(0)
         self.tracks: dict[int, list] = {}
         self.crowd_of: list[int] = []
@@ -108,6 +111,7 @@ class People:
             self.active = np.concatenate([self.active, np.ones(n, dtype=bool)])
             self.area = np.vstack([self.area, np.tile(area, (n, 1))])
             self.aside_until = np.concatenate([self.aside_until, np.full(n, -1.0)])
+            self.aside_axis = np.concatenate([self.aside_axis, np.zeros(n, dtype=int)])
             self.ends = np.concatenate([self.ends, np.full(n, t + crowd.duration)])
         return n
 
@@ -157,15 +161,38 @@ class People:
             dx = np.maximum(np.maximum(b[None, :, 0] - prop[:, None, 0], prop[:, None, 0] - b[None, :, 2]), 0.0)
             dy = np.maximum(np.maximum(b[None, :, 1] - prop[:, None, 1], prop[:, None, 1] - b[None, :, 3]), 0.0)
             ok &= np.hypot(dx, dy).min(axis=1) >= PERSON_RADIUS + 0.02
-        moved = ok & (step > 1e-9)
         new = np.where(ok[:, None], prop, pos)
-        self.pos[act] = new
-        # new targets for the millers who arrived or were blocked
-        retarget = (~aside) & ((dist <= step + 1e-9) | ~ok)
-        for j in np.flatnonzero(retarget):
+        # new targets for the millers who arrived; the blocked ones try up to two other
+        # directions at once (so that a crowd keeps milling instead of jamming)
+        for j in np.flatnonzero((~aside) & ((dist <= step + 1e-9) | ~ok)):
             i = act[j]
             a = self.area[i]
-            self.target[i] = (self.rng.uniform(a[0], a[2]), self.rng.uniform(a[1], a[3]))
+            for _try in range(3 if not ok[j] else 1):
+                tgt = (self.rng.uniform(a[0], a[2]), self.rng.uniform(a[1], a[3]))
+                self.target[i] = tgt
+                if ok[j]:
+                    break
+                q = self._step_towards(pos[j], tgt, self.speed[i] * _TICK)
+                if self._free_move(j, q, new, robot, obstacle_array):
+                    new[j] = q
+                    ok[j] = True
+                    break
+        # the blocked ones stepping aside try moving along one axis only (sideways, then along)
+        for j in np.flatnonzero(aside & ~ok):
+            i = act[j]
+            length = ASIDE_SPEED * _TICK
+            for axis in (self.aside_axis[i], 1 - self.aside_axis[i]):
+                q = pos[j].copy()
+                delta = self.target[i, axis] - q[axis]
+                if abs(delta) < 1e-9:
+                    continue
+                q[axis] += max(-length, min(length, delta))
+                if self._free_move(j, q, new, robot, obstacle_array):
+                    new[j] = q
+                    ok[j] = True
+                    break
+        moved = ok & (np.abs(new - pos).sum(axis=1) > 1e-12)
+        self.pos[act] = new
         for j in np.flatnonzero(moved):
             i = act[j]
             pybullet.resetBasePositionAndOrientation(
@@ -174,6 +201,30 @@ class People:
         tt = round(t + _TICK, 6)
         for j, i in enumerate(act):
             self.tracks[int(i)].append((tt, float(new[j, 0]), float(new[j, 1])))
+
+    @staticmethod
+    def _step_towards(p, tgt, length):
+        dx, dy = tgt[0] - p[0], tgt[1] - p[1]
+        d = math.hypot(dx, dy)
+        if d <= length or d < 1e-9:
+            return np.array(tgt, dtype=float)
+        return np.array((p[0] + dx * length / d, p[1] + dy * length / d))
+
+    @staticmethod
+    def _free_move(j, q, placed, robot, obstacle_array):
+        """Whether person ``j`` may stand at ``q`` given the others' places ``placed``."""
+        d = np.hypot(placed[:, 0] - q[0], placed[:, 1] - q[1])
+        d[j] = np.inf
+        if len(d) and d.min() < 2 * PERSON_RADIUS + 0.02:
+            return False
+        if math.hypot(q[0] - robot[0], q[1] - robot[1]) < PERSON_RADIUS + robot[2] + 0.05:
+            return False
+        for b in obstacle_array:
+            dx = max(b[0] - q[0], 0.0, q[0] - b[2])
+            dy = max(b[1] - q[1], 0.0, q[1] - b[3])
+            if math.hypot(dx, dy) < PERSON_RADIUS + 0.02:
+                return False
+        return True
 
     def step_aside(self, t: float, robot_xy, direction) -> int:
         """The beeper: people within SIGNAL_RADIUS go to the side of their area away from the robot's line.
@@ -211,4 +262,5 @@ class People:
                 tgt[along_axis] = al
                 self.target[i] = tgt
                 self.aside_until[i] = t + ASIDE_TIME
+                self.aside_axis[i] = side_axis
         return len(near)

@@ -7,20 +7,25 @@ one reading per 0.1 s tick for 1 s): a list of ``(points, pose)`` where
 
 - An echo is *explained* by the map when it lies within :data:`WALL_TOLERANCE`
   (0.12 m) of a known wall box; the others are *unexplained*.
+- *Moving* echoes: an unexplained echo of scan ``k`` that no unexplained
+  echo of scan ``k - 5`` (0.5 s earlier, :data:`MOTION_LAG`) lies within
+  :data:`STATIC_TOLERANCE` (0.1 m) of (a person walking at 0.3 m/s has moved
+  0.15 m). An echo of the last scan is *stirred* when a moving echo of the
+  window lies within :data:`MOTION_NEIGHBOURHOOD` (0.3 m) of it.
 - An unexplained echo of the last scan is *static* when an unexplained echo of
-  the first scan lies within :data:`STATIC_TOLERANCE` (0.1 m) of it (something
-  moving at 0.3 m/s or more has moved 0.3 m in the window); otherwise it is
-  *moving*.
+  the first scan lies within 0.1 m of it.
 - Echoes are grouped into clusters by single linkage at :data:`CLUSTER_GAP`
   (0.4 m).
 
-:func:`fixed_obstacle`: some cluster of at least 3 static echoes lies ahead:
-within :data:`AHEAD_RANGE` (2.5 m) of the robot and 60 degrees of the
-direction ahead, and at least 70 % of that cluster's echoes are static.
+:func:`fixed_obstacle`: some cluster of at least 3 unexplained echoes of the
+last scan lies ahead (within :data:`AHEAD_RANGE`, 2.5 m, of the robot and 60
+degrees of the direction ahead), at least 70 % (and 3) of its echoes are static
+and fewer than 30 % are stirred.
 
 :func:`crowding`: at least :data:`CROWD_CLUSTERS` (2) distinct clusters of
-moving echoes, each of at least 2 echoes, lie within :data:`CROWD_RANGE`
-(4 m) of the robot.
+unexplained echoes of the last scan (each of at least 2 echoes) within
+:data:`CROWD_RANGE` (4 m) of the robot are stirred (something in them moved
+during the window).
 
 A person standing still looks exactly like a fixed obstacle to these tests (as
 it would to a real sonar): people who have stepped aside stand still.
@@ -40,6 +45,8 @@ __all__ = [
     "AHEAD_ANGLE",
     "CROWD_RANGE",
     "CROWD_CLUSTERS",
+    "MOTION_LAG",
+    "MOTION_NEIGHBOURHOOD",
     "wall_distance",
     "unexplained",
     "clusters",
@@ -54,6 +61,8 @@ AHEAD_RANGE = 2.5
 AHEAD_ANGLE = math.radians(60)
 CROWD_RANGE = 4.0
 CROWD_CLUSTERS = 2
+MOTION_LAG = 5
+MOTION_NEIGHBOURHOOD = 0.3
 
 
 def wall_distance(points: np.ndarray, walls: np.ndarray) -> np.ndarray:
@@ -116,40 +125,52 @@ def clusters(points: np.ndarray, gap: float = CLUSTER_GAP) -> list[np.ndarray]:
     return out
 
 
-def _split(scans, walls):
-    first_pts, _ = scans[0]
-    last_pts, pose = scans[-1]
-    u0 = unexplained(first_pts, walls)
-    u1 = unexplained(last_pts, walls)
-    return u0, u1, pose
+def _window(scans, walls, radius):
+    """Unexplained echoes within ``radius`` of the robot, per scan; and the moving echoes of the
+    window (each scan's echoes that the scan MOTION_LAG readings earlier does not explain), stacked."""
+    un = []
+    for pts, (x, y, _) in scans:
+        u = unexplained(pts, walls)
+        if len(u):
+            rel = u - (x, y)
+            u = u[rel[:, 0] ** 2 + rel[:, 1] ** 2 <= radius * radius]
+        un.append(u)
+    lag = min(MOTION_LAG, len(scans) - 1)
+    moving = [u[~_near(u, un[k - lag], STATIC_TOLERANCE)] for k, u in enumerate(un) if lag > 0 and k >= lag]
+    return un, moving
 
 
 def fixed_obstacle(scans, walls: np.ndarray, ahead: float) -> bool:
     """Whether an unexplained, static cluster of echoes lies ahead (see the module doc)."""
-    u0, u1, (x, y, _) = _split(scans, walls)
-    if len(u1) == 0:
+    un, moving = _window(scans, walls, AHEAD_RANGE)
+    u0, u1 = un[0], un[-1]
+    x, y, _ = scans[-1][1]
+    if len(u1) < 3:
         return False
     rel = u1 - (x, y)
-    dist = np.hypot(rel[:, 0], rel[:, 1])
     ang = np.abs((np.arctan2(rel[:, 1], rel[:, 0]) - ahead + math.pi) % (2 * math.pi) - math.pi)
-    front = (dist <= AHEAD_RANGE) & (ang <= AHEAD_ANGLE)
-    pts = u1[front]
+    pts = u1[ang <= AHEAD_ANGLE]
     if len(pts) < 3:
         return False
     static = _near(pts, u0, STATIC_TOLERANCE)
+    mv = np.vstack(moving) if moving else np.zeros((0, 2))
+    stirred = _near(pts, mv, MOTION_NEIGHBOURHOOD)
     for c in clusters(pts):
-        if len(c) >= 3 and static[c].sum() >= 3 and static[c].mean() >= 0.7:
+        if len(c) >= 3 and static[c].sum() >= 3 and static[c].mean() >= 0.7 and stirred[c].mean() < 0.3:
             return True
     return False
 
 
 def crowding(scans, walls: np.ndarray) -> bool:
     """Whether several distinct moving clusters of echoes are near the robot (see the module doc)."""
-    u0, u1, (x, y, _) = _split(scans, walls)
-    if len(u1) == 0:
+    un, moving = _window(scans, walls, CROWD_RANGE)
+    u1 = un[-1]
+    if len(u1) == 0 or not moving:
         return False
-    rel = u1 - (x, y)
-    pts = u1[np.hypot(rel[:, 0], rel[:, 1]) <= CROWD_RANGE]
-    moving = pts[~_near(pts, u0, STATIC_TOLERANCE)]
-    n = sum(1 for c in clusters(moving) if len(c) >= 2)
+    mv = np.vstack(moving)
+    stirred = _near(u1, mv, MOTION_NEIGHBOURHOOD)
+    n = 0
+    for c in clusters(u1):
+        if len(c) >= 2 and stirred[c].any():
+            n += 1
     return n >= CROWD_CLUSTERS

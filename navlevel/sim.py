@@ -436,19 +436,18 @@ class Simulation:
     def _shell(self):
         nav = self._nav
         cur = self._node
+        if self._monitors and cur not in nav.path:
+            expected = nav.path[min(nav.idx, len(nav.path) - 1)] if nav.mode == "path" else nav.expected
+            self._fail("lost", expected, cur)
+            return
         nodes = [a.node for a in nav.areas]
-        if cur in nodes[nav.idx - 1 :] or (cur in nodes and nav.mode == "path"):
+        if cur in nodes:
             k = max(i for i, n in enumerate(nodes) if n == cur)
             if k + 1 > nav.idx:
                 nav.idx = k + 1
                 self.controller.through = False
                 if nav.mode == "path":
                     self._landmark(k)
-                    nodes = [a.node for a in nav.areas]
-        elif self._monitors:
-            expected = nav.path[min(nav.idx, len(nav.path) - 1)] if nav.mode == "path" else nav.expected
-            self._fail("lost", expected, cur)
-            return
         # success
         if nav.idx >= len(nav.areas):
             if math.hypot(self._x - nav.goal[0], self._y - nav.goal[1]) <= GOAL_TOLERANCE:

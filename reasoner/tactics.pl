@@ -601,7 +601,9 @@ run_entry_text(GoalText, Module, Options, Outcome, Reason) :-
 %
 %   The message print_message/2 shows for Term, as one line.
 
-message_line(Term, Text) :-
+message_line(Term0, Text) :-
+    copy_term(Term0, Term),
+    numbervars(Term, 0, _, [singletons(true)]),
     (   catch('$messages':translate_message(Term, Lines, []), _, fail)
     ->  true
     ;   Lines = ['~q'-[Term]]
@@ -701,7 +703,7 @@ load_strategy(File0, Options, Entries, Problems) :-
               collect_exception(File, E)),
         retractall(collecting(File))),
     findall(P, collected(P), LoadProblems0),
-    exclude(silent_problem, LoadProblems0, LoadProblems),
+    exclude(silent_problem(LoadProblems0), LoadProblems0, LoadProblems),
     findall(entry(PI, Doc, Line), strategy_entry(File, Line, _, PI, Doc), Entries),
     (   memberchk(problem(error, _, _, _), LoadProblems)
     ->  EntryProblems = [],             % consequences of the load errors
@@ -732,7 +734,9 @@ unload_other_strategies(File, M) :-
 collected(problem(Kind, F, L, T)) :-
     collected(Kind, F, L, T).
 
-silent_problem(problem(_, _, _, "")).
+silent_problem(_, problem(_, _, _, "")) :- !.
+silent_problem(All, problem(warning, F, L, _)) :-       % "directive failed" after its error
+    memberchk(problem(error, F, L, _), All).
 
 sort_problems(Ps, Sorted) :-
     map_list_to_pairs(problem_key, Ps, Keyed),
@@ -759,19 +763,36 @@ user:message_hook(Term, Kind, _Lines) :-
     plain_message(Term, Text),
     assertz(collected(Kind, F, L, Text)).
 
-message_location(error(_, file(F, L, _, _)), F, L) :- !.
-message_location(error(_, stream(_, L, _, _)), F, L) :-
-    source_location(F, _),
-    !.
-message_location(_, F, L) :-
-    source_location(F, L),
-    !.
+message_location(Term, F, L) :-
+    message_location_(Term, F, L0),
+    !,
+    (   integer(L0)
+    ->  L = L0
+    ;   L = 0
+    ).
 message_location(_, F, 0) :-
     collecting(F).
 
-plain_message(error(Formal, file(_, _, _, _)), Text) :-
+message_location_(error(_, Ctx), F, L) :-
+    nonvar(Ctx),
+    Ctx = file(F, L, _, _),
+    !.
+message_location_(initialization_error(_, _, Loc), F, L) :-
+    nonvar(Loc),
+    Loc = F:L,
+    !.
+message_location_(_, F, L) :-
+    source_location(F, L).
+
+plain_message(error(Formal, Ctx), Text) :-
+    nonvar(Ctx),
+    Ctx = file(_, _, _, _),
     !,
     message_line(error(Formal, _), Text).
+plain_message(initialization_error(_, E, _), Text) :-
+    !,
+    message_line(E, Msg),
+    format(string(Text), "initialization goal raised: ~w", [Msg]).
 plain_message(Term, Text) :-
     message_line(Term, Text).
 
@@ -883,9 +904,54 @@ entry_line(MHead, _, Line) :-
     !.
 entry_line(_, Line, Line).
 
-sandbox_text(PI, E, Text) :-
-    (   E = error(Formal, sandbox(_, _))
-    ->  message_line(error(Formal, _), Msg)
-    ;   message_line(E, Msg)
+sandbox_text(PI, error(Formal, sandbox(_, Parents)), Text) :-
+    is_list(Parents),
+    !,
+    sandbox_formal_text(Formal, What),
+    reverse(Parents, FromEntry),
+    maplist(goal_pi, FromEntry, PIs0),
+    (   length(PIs0, N), N > 6
+    ->  length(PIs, 6), append(PIs, _, PIs0), Tail = " -> ..."
+    ;   PIs = PIs0, Tail = ""
     ),
+    maplist(term_to_atom, PIs, Atoms),
+    atomic_list_concat(Atoms, ' -> ', Chain),
+    format(string(Text), "sandbox refuses entry point ~w: ~w (reached by ~w~w)",
+           [PI, What, Chain, Tail]).
+sandbox_text(PI, E, Text) :-
+    message_line(E, Msg),
     format(string(Text), "sandbox refuses entry point ~w: ~w", [PI, Msg]).
+
+sandbox_formal_text(permission_error(call, sandboxed, Goal), Text) :-
+    !,
+    (   Goal = M:G, memberchk(M, [user, system])
+    ->  true
+    ;   G = Goal
+    ),
+    term_short_text(G, GT),
+    format(string(Text), "it can call ~w, which is not safe", [GT]).
+sandbox_formal_text(instantiation_error, Text) :-
+    !,
+    Text = "it makes a meta-call whose goal cannot be known before it runs".
+sandbox_formal_text(existence_error(procedure, G), Text) :-
+    !,
+    goal_pi(G, GPI),
+    format(string(Text), "it calls ~w, which is not defined", [GPI]).
+sandbox_formal_text(Formal, Text) :-
+    message_line(error(Formal, _), Text).
+
+goal_pi(G, PI) :-
+    (   nonvar(G), G = M:P
+    ->  true
+    ;   M = user, P = G
+    ),
+    (   var(P)
+    ->  PI = '_'
+    ;   P = Name/Arity
+    ->  PI = Name/Arity
+    ;   functor(P, Name, Arity),
+        (   var(M) ; memberchk(M, [user, system]) ; sub_atom(M, 0, _, _, '$') )
+    ->  PI = Name/Arity
+    ;   functor(P, Name, Arity),
+        PI = M:Name/Arity
+    ).

@@ -1,0 +1,309 @@
+"""Strategy files: loading errors with file:line before anything runs, entry points, and runs under limits.
+
+The engine is the real embedded SWI-Prolog with every primitive; the map is the
+IRST map; the navigation level is a small scripted one (navigations succeed
+after 10 simulated seconds; ``wait`` advances the clock).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from planning import load_map
+from planning.interface import NavState
+from reasoner.engine import Engine
+from reasoner.strategy import Outcome, StrategyError, load_strategy, run_entry, vet_strategy
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "tests" / "data" / "strategies"
+IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
+
+
+class ClockNav:
+    """A navigation level that reaches the end of every path after 10 simulated seconds."""
+
+    def __init__(self, m, start="reception"):
+        self.map = m
+        self.position = start
+        self.state = NavState.IDLE
+        self.sim_time = 0.0
+        self.started = []
+
+    def start_navigation(self, path):
+        self.started.append(list(path))
+        self.path = list(path)
+        self.state = NavState.NAVIGATING
+
+    def wait_navigation(self, timeout=None):
+        if self.state is NavState.NAVIGATING:
+            self.sim_time += 10.0
+            self.position = self.path[-1]
+            self.state = NavState.SUCCESS
+        return self.state
+
+    def wait(self, seconds):
+        self.sim_time += float(seconds)
+
+    def query_position(self):
+        return self.position
+
+    def query_state(self):
+        return self.state
+
+    def query_failure_description(self):
+        return None
+
+    def query_navigation_history(self):
+        return [self.position]
+
+
+@pytest.fixture(scope="module")
+def engine():
+    return Engine.instance()
+
+
+@pytest.fixture
+def world(engine):
+    m = load_map(IRST)
+    nav = ClockNav(m)
+    engine.set_context(map=m, nav=nav)
+    yield nav
+    engine.set_context()
+
+
+def write(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+# -- loading ------------------------------------------------------------------------------
+
+
+def test_good_file_lists_its_entries(engine):
+    info = load_strategy(engine, DATA / "good.pl")
+    assert info.entries == {
+        "navigate_to/1": "Plan the shortest path and follow it once.",
+        "plan_only/2": "Plan the shortest path from where the robot is.",
+    }
+    assert info.lines == {"navigate_to/1": 2, "plan_only/2": 3}
+    assert info.warnings == ()
+
+
+def test_syntax_error_names_file_and_line(engine):
+    with pytest.raises(StrategyError) as exc:
+        load_strategy(engine, DATA / "syntax_error.pl")
+    [problem] = exc.value.problems
+    assert (Path(problem.file).name, problem.line, problem.kind) == ("syntax_error.pl", 6, "error")
+    assert "Syntax error" in problem.message
+    assert "syntax_error.pl:6: error: Syntax error" in str(exc.value)
+
+
+def test_undefined_predicate_names_file_and_line(engine):
+    with pytest.raises(StrategyError) as exc:
+        load_strategy(engine, DATA / "undefined.pl")
+    [problem] = exc.value.problems
+    assert (Path(problem.file).name, problem.line) == ("undefined.pl", 7)
+    assert problem.message == "call to undefined procedure plan_route/3"
+
+
+def test_undefined_calls_found_inside_tacticals_and_helpers(engine, tmp_path):
+    p = write(tmp_path, "deep.pl", """\
+:- strategy(go/1, "Doc.").
+
+go(T) :-
+    on_failure(query_position(P) then shortest_path(P, T, _),
+               _,
+               recover(T)).
+
+recover(T) :-
+    try(replan_from(T))
+    orelse shortest_path(T, T).
+""")
+    _, problems = vet_strategy(engine, p)
+    found = [(pr.line, pr.message) for pr in problems]
+    assert found == [
+        (9, "call to undefined procedure replan_from/1"),
+        (10, "call to undefined procedure shortest_path/2"),   # the primitive is shortest_path/3
+    ]
+
+
+def test_primitives_tacticals_and_library_count_as_defined(engine, tmp_path):
+    p = write(tmp_path, "fine.pl", """\
+:- strategy(go/1, "Doc.").
+go(T) :-
+    query_position(P),
+    shortest_path(P, T, Path),
+    last(Path, T),
+    repeat(2, try(wait(1.0))),
+    if_then_else(P == T, true, tactic_fail(far)).
+""")
+    info, problems = vet_strategy(engine, p)
+    assert problems == []
+    assert list(info.entries) == ["go/1"]
+
+
+def test_entry_declared_but_not_defined(engine, tmp_path):
+    p = write(tmp_path, "nodef.pl", ':- strategy(go/1, "Doc.").\n:- strategy(stay/0, "Doc.").\nstay.\n')
+    with pytest.raises(StrategyError) as exc:
+        load_strategy(engine, p)
+    assert [(pr.line, pr.message) for pr in exc.value.problems] == [
+        (1, "entry point go/1 is declared but not defined")]
+
+
+def test_no_entry_point_is_an_error(engine, tmp_path):
+    p = write(tmp_path, "noentry.pl", "go(_).\n")
+    with pytest.raises(StrategyError, match="no entry point declared"):
+        load_strategy(engine, p)
+
+
+def test_error_in_directive_names_the_line(engine, tmp_path):
+    p = write(tmp_path, "directive.pl", ':- strategy(go/0, "Doc.").\ngo.\n:- atom_length(X, X).\n')
+    with pytest.raises(StrategyError) as exc:
+        load_strategy(engine, p)
+    [problem] = exc.value.problems
+    assert problem.line == 3
+    assert "atom_length" in problem.message or "instantiated" in problem.message
+
+
+def test_bad_declaration(engine, tmp_path):
+    p = write(tmp_path, "baddecl.pl", ':- strategy(go, "Doc.").\ngo.\n')
+    with pytest.raises(StrategyError) as exc:
+        load_strategy(engine, p)
+    assert exc.value.problems[0].line == 1
+    assert "predicate_indicator" in exc.value.problems[0].message
+
+
+def test_warnings_do_not_stop_loading(engine, tmp_path):
+    p = write(tmp_path, "singleton.pl", ':- strategy(go/1, "Doc.").\ngo(X) :- true.\n')
+    info = load_strategy(engine, p)
+    [w] = info.warnings
+    assert (w.kind, w.line) == ("warning", 2)
+    assert "Singleton" in w.message
+
+
+def test_an_earlier_strategy_does_not_linger(engine, tmp_path):
+    a = write(tmp_path, "a.pl", ':- strategy(go/0, "A.").\ngo :- helper.\nhelper.\n')
+    b = write(tmp_path, "b.pl", ':- strategy(go/0, "B.").\ngo :- helper.\n')
+    load_strategy(engine, a)
+    with pytest.raises(StrategyError, match=r"b\.pl:2: error: call to undefined procedure helper/0"):
+        load_strategy(engine, b)
+
+
+def test_missing_file(engine, tmp_path):
+    with pytest.raises(StrategyError, match="no such strategy file"):
+        load_strategy(engine, tmp_path / "nope.pl")
+
+
+def test_reload_after_fix(engine, tmp_path):
+    p = write(tmp_path, "fixme.pl", ':- strategy(go/0, "Doc.").\ngo :- nothing_here.\n')
+    with pytest.raises(StrategyError):
+        load_strategy(engine, p)
+    p.write_text(':- strategy(go/0, "Doc.").\ngo :- true.\n')
+    assert list(load_strategy(engine, p).entries) == ["go/0"]
+
+
+# -- running ------------------------------------------------------------------------------
+
+
+def test_run_success_with_trace(engine, world):
+    load_strategy(engine, DATA / "good.pl")
+    out = run_entry(engine, "navigate_to(printer_room)")
+    assert (out.outcome, out.reason) == ("success", "")
+    assert world.started == [["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]]
+    root = out.trace[0]
+    assert (root.name, root.parent, root.outcome) == ("navigate_to", 0, "success")
+    assert (root.sim_start, root.sim_end) == (0.0, 10.0)
+    steps = [n.name for n in out.trace if n.parent == 2]
+    assert steps == ["query_position", "shortest_path", "start_navigation", "wait_navigation", "arrived"]
+
+
+def test_run_failure_reason(engine, world):
+    load_strategy(engine, DATA / "good.pl")
+    world.position = "printer_room"
+    out = run_entry(engine, "navigate_to(printer_room)")
+    # shortest_path(printer_room, printer_room, [printer_room]) then the navigation succeeds at once
+    assert out.outcome == "success"
+    out = run_entry(engine, "plan_only(printer_room, [a])")
+    assert out.outcome == "failure"
+    assert out.reason.startswith("failed(shortest_path(printer_room, printer_room, [a]))")
+
+
+def test_unknown_node_ends_as_error_with_message(engine, world):
+    load_strategy(engine, DATA / "good.pl")
+    out = run_entry(engine, "navigate_to(west_n9)")
+    assert out.outcome == "error"
+    assert "unknown node 'west_n9'" in out.reason
+    assert {n.outcome for n in out.trace if n.name in ("navigate_to", "then", "shortest_path")} == {"error"}
+    assert world.started == []
+
+
+def test_goal_that_does_not_parse(engine):
+    out = run_entry(engine, "navigate_to(")
+    assert out.outcome == "error"
+    assert out.trace == []
+
+
+def test_infinite_loop_times_out_on_the_wall_limit(engine, tmp_path):
+    p = write(tmp_path, "spin.pl", ':- strategy(spin/0, "Never ends.").\nspin :- spin.\n')
+    load_strategy(engine, p)
+    out = run_entry(engine, "spin", wall_limit=0.5)
+    assert out.outcome == "timeout"
+    assert out.reason == "wall-clock limit of 0.5 s exceeded"
+    assert [(n.name, n.outcome) for n in out.trace] == [("spin", "error")]
+
+
+def test_inference_limit(engine, tmp_path):
+    p = write(tmp_path, "count.pl", ':- strategy(count/0, "Counts.").\ncount :- between(1, inf, _), fail.\n')
+    load_strategy(engine, p)
+    out = run_entry(engine, "count", inference_limit=50_000)
+    assert (out.outcome, out.reason) == ("timeout", "inference limit of 50,000 exceeded")
+
+
+def test_sim_time_overrun_times_out_with_the_trace_so_far(engine, world, tmp_path):
+    p = write(tmp_path, "dawdle.pl", ':- strategy(dawdle/0, "Waits forever.").\n'
+                                     'dawdle :- until(wait(5), fail, 1000).\n')
+    load_strategy(engine, p)
+    out = run_entry(engine, "dawdle", sim_time_limit=22.0)
+    assert out.outcome == "timeout"
+    assert out.reason.startswith("simulated-time limit of 22.0 s exceeded")
+    waits = [n for n in out.trace if n.name == "wait"]
+    assert [n.outcome for n in waits] == ["success"] * 5
+    assert world.sim_time == 25.0
+    assert out.trace[0].outcome == "error"
+
+
+def test_sim_clock_callable_drives_the_trace_times(engine, tmp_path):
+    p = write(tmp_path, "ticks.pl", ':- strategy(ticks/0, "Three steps.").\nticks :- true then true then true.\n')
+    load_strategy(engine, p)
+    clock = iter(range(100))
+    out = run_entry(engine, "ticks", sim_clock=lambda: float(next(clock)))
+    assert out.outcome == "success"
+    starts = [n.sim_start for n in out.trace]
+    assert starts == sorted(starts) and starts[0] > 0
+    # without a clock (and no navigation level) the trace is at 0.0
+    out = run_entry(engine, "ticks")
+    assert {n.sim_start for n in out.trace} == {0.0}
+
+
+def test_sim_clock_limit_without_navigation(engine, tmp_path):
+    p = write(tmp_path, "steps.pl", ':- strategy(steps/0, "Many steps.").\nsteps :- repeat(1000, true).\n')
+    load_strategy(engine, p)
+    t = iter(range(10_000))
+    out = run_entry(engine, "steps", sim_time_limit=50, sim_clock=lambda: float(next(t)))
+    assert out.outcome == "timeout"
+    assert "simulated-time limit of 50.0 s" in out.reason
+
+
+@pytest.mark.parametrize("kwargs", [{"inference_limit": 0}, {"wall_limit": -1}, {"sim_time_limit": "x"}],
+                         ids=["inferences", "wall", "sim"])
+def test_bad_limits(engine, kwargs):
+    with pytest.raises(ValueError, match="must be a positive"):
+        run_entry(engine, "true", **kwargs)
+
+
+def test_outcome_names():
+    with pytest.raises(ValueError, match="unknown outcome 'ok'"):
+        Outcome("ok", "", [])

@@ -78,9 +78,11 @@ check(_, Target, _) :-
     query_position(Target),
     !.
 check(success, Target, _) :-            % a navigation level that stopped elsewhere
+    !,
     query_position(Here),
     tactic_fail(off_path(Here, Target)).
 check(failure, _, _) :-
+    !,
     (   query_failure_description(D)
     ->  tactic_fail(D)
     ;   tactic_fail(unexplained_failure)

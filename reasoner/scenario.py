@@ -312,6 +312,9 @@ def _event(src, key, m, kind, at, spec, ev):
         kw = dict(node=node, probability=prob, times=times)
         cls = ev.LandmarkMiss
     try:
-        return cls(**kw)
+        event = cls(**kw)
+        ev.validate_events(m, [event])  # what only the map can tell (e.g. a crowd too big for its area)
     except (ValueError, TypeError) as exc:
-        raise ScenarioError(f"{src}: {key}: {exc}") from None
+        detail = re.sub(r"^events\[0\]: ", "", str(exc))
+        raise ScenarioError(f"{src}: {key}: {detail}") from None
+    return event

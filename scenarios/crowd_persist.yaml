@@ -11,4 +11,4 @@ strategy: reactive.pl
 seed: 5
 time_limit: 600
 events:
-  - {at: 0, crowd: {node: west_n1, people: 14, duration: 550}}
+  - {at: 0, crowd: {node: west_n1, people: 7, duration: 550}}

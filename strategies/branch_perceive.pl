@@ -13,7 +13,7 @@
 
 %!  max_cost_ratio(-R) is det.
 %   How much longer than the shortest a path may be to be considered.
-max_cost_ratio(2.0).
+max_cost_ratio(3.0).
 
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
@@ -44,7 +44,7 @@ branch(Target, Round) :-
     common_subpath(Paths, Common),
     last(Common, Branching),
     go_along(Common)
-    then if_then_else(query_position(Branching),
+    then if_then_else(( Branching \== Target, query_position(Branching) ),
                       ( choose(Paths, Best) then go_along(Best) ),
                       true)
     then next_round(Target, Round).

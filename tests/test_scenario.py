@@ -77,6 +77,10 @@ BAD = [
      "events[0].fixed_obstacle: unknown key 'colour'"),
     ({"events": [{"at": 1, "flood": {}}]}, "events[0]: needs exactly one event kind"),
     ({"events": [{"at": 1, "landmark_miss": {"node": "x_wc"}}]}, "events[0].at: a landmark_miss holds for the whole run"),
+    ({"events": [{"at": 1, "crowd": {"node": "x_wc", "people": 30, "duration": 9}}]},
+     "events[0].crowd: Crowd.people: 30 people do not fit in 'x_wc'"),
+    ({"events": [{"landmark_miss": {"node": "central"}}]},
+     "events[0].landmark_miss: LandmarkMiss.node: 'central' is a corridor, not a cross"),
     ({"events": [{"landmark_miss": {"node": "x_wc", "probability": 2}}]},
      "events[0].landmark_miss.probability: must be between 0 and 1"),
 ]

@@ -190,7 +190,7 @@ def run_dask(specs: Iterable[dict], *, address, hard_timeout: float) -> Iterator
             key = f"tacnav-run-{spec['run_id']}-{uuid.uuid4().hex[:8]}"
             fut = client.submit(run_isolated, remote, hard_timeout, key=key, pure=False, retries=0)
             futures[fut.key] = (fut, spec)
-        for fut in as_completed([f for f, _ in futures.values()]):
+        for fut in as_completed([f for f, _ in futures.values()], loop=client.loop):
             spec = futures[fut.key][1]
             try:
                 result = fut.result()

@@ -9,10 +9,10 @@ each run in its own process, with short scenarios and small limits.
 from __future__ import annotations
 
 import csv
+import doctest
+import importlib
 import json
-import math
-import os
-import signal
+import re
 import sqlite3
 import statistics
 import subprocess
@@ -35,6 +35,17 @@ ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data" / "batch"
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
 PY = sys.executable
+
+
+# -- the modules' own examples (reasoner/ is not collected by --doctest-modules) ------
+
+
+@pytest.mark.parametrize("module", ["batch", "batch_family", "batch_store", "batch_summary"])
+def test_module_examples(module, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    mod = importlib.import_module(f"reasoner.{module}")
+    failed, attempted = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
+    assert attempted > 0 and failed == 0
 
 
 # -- seeds ------------------------------------------------------------------------
@@ -203,3 +214,220 @@ def test_family_errors_name_file_and_key(tmp_path, change, message):
     path = _family(tmp_path, **change)
     with pytest.raises(FamilyError, match=f"^{path}: .*{message}"):
         load_family(path)
+
+
+# -- real batches: every run a real simulation in its own process -----------------------
+
+SHORT = [DATA / "short_west.yaml", DATA / "short_blocked.yaml"]
+STRATEGIES = ["plan_execute.pl", "reactive.pl"]
+#: Fields that legitimately differ between two makings of one run.
+VOLATILE = {"wall_time", "finished_at"}
+
+
+def _comparable(row):
+    """A row without what depends on the wall clock or the batch directory."""
+    out = {k: v for k, v in row.items() if k not in VOLATILE | {"spec", "result"}}
+    out["trace"] = re.sub(r", wall [0-9.]+ ?[a-z]+\]", "]", row["trace"])  # wall times in the trace tree
+    out["result"] = {k: v for k, v in row["result"].items() if k not in VOLATILE}
+    out["spec"] = {k: v for k, v in row["spec"].items() if k != "out_dir"}
+    return out
+
+
+@pytest.fixture(scope="module")
+def small_batch(tmp_path_factory):
+    """2 strategies x 2 seeds x 2 scenarios, 2 worker processes."""
+    out = tmp_path_factory.mktemp("small")
+    specs = plan_runs(SHORT, strategies=STRATEGIES, seeds=[1, 2], wall_limit=60)
+    lines = []
+    report = run_batch(specs, out, workers=2, echo=lines.append)
+    return out, specs, report, lines
+
+
+def test_small_batch_records_every_run_as_its_result_json(small_batch):
+    out, specs, report, lines = small_batch
+    assert report.complete and report.made == 8 and report.skipped == 0
+    assert len(lines) == 8 and all("/8] " in line for line in lines)  # one progress line per run
+    with ResultStore(out) as store:
+        rows = store.rows()
+    assert [r["run_id"] for r in rows] == sorted(s.run_id for s in specs)
+    assert {(r["scenario"], r["strategy"], r["seed"]) for r in rows} == {
+        (sc, st, seed) for sc in ("short_west", "short_blocked") for st in STRATEGIES for seed in (1, 2)}
+    for r in rows:
+        on_disk = json.loads((out / "runs" / r["run_id"] / "result.json").read_text())
+        assert r["result"] == on_disk  # every field of result.json, as the run wrote it
+        for k in ("outcome", "sim_time", "distance", "replans", "navigations", "final_node"):
+            assert r[k] == on_disk[k]
+        assert r["failures"] == on_disk["failures"] and r["history"] == on_disk["history"]
+        assert r["trace"].strip() == (out / "runs" / r["run_id"] / "trace.txt").read_text().strip()
+        assert r["trace"].strip()
+    # the scenarios give the summary something to tell: the plain drive succeeds, and
+    # plan_execute, which never replans, fails at the obstacle of the blocked one
+    by = {(r["scenario"], Path(r["strategy"]).stem, r["seed"]): r for r in rows}
+    assert all(r["outcome"] in ("success", "failure") for r in rows)
+    for seed in (1, 2):
+        assert by["short_west", "plan_execute", seed]["outcome"] == "success"
+        assert by["short_blocked", "plan_execute", seed]["outcome"] == "failure"
+        assert "obstacle" in {f["kind"] for f in by["short_blocked", "plan_execute", seed]["failures"]}
+    with (out / "results.csv").open() as f:
+        assert sorted(r["run_id"] for r in csv.DictReader(f)) == [r["run_id"] for r in rows]
+
+
+def test_small_batch_summary_matches_the_runs(small_batch):
+    out = small_batch[0]
+    results = [json.loads(p.read_text()) for p in sorted((out / "runs").glob("*/result.json"))]
+    assert len(results) == 8
+    md = (out / "summary.md").read_text()
+    for strategy in STRATEGIES:
+        mine = [r for r in results if r["strategy"] == strategy]
+        ok = [r for r in mine if r["outcome"] == "success"]
+        lo, hi = wilson_interval(len(ok), len(mine))
+        kinds = Counter(f["kind"] for r in mine for f in r["failures"])
+        line = next(ln for ln in md.splitlines() if ln.startswith(f"| {Path(strategy).stem} |"))
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        assert cells[1] == str(len(mine))
+        assert cells[2] == f"{len(ok)} ({100 * len(ok) / len(mine):.0f}%)"
+        assert cells[3] == f"{100 * lo:.0f}%-{100 * hi:.0f}%"
+        for cell, key in zip(cells[4:8], ("sim_time", "distance", "replans", "navigations")):
+            vals = [r[key] for r in ok]
+            assert cell == f"{statistics.median(vals):.1f} / {statistics.fmean(vals):.1f}"
+        o = Counter(r["outcome"] for r in mine)
+        assert cells[8] == f"{o['failure']} / {o['timeout']} / {o['error']}"
+        assert cells[9] == (", ".join(f"{k} {n}" for k, n in sorted(kinds.items())) or "-")
+    assert "## Per scenario family and strategy" in md  # two scenarios: per-family table too
+    import matplotlib.image
+
+    img = matplotlib.image.imread(out / "summary.png")
+    assert img.shape[0] > 200 and img.shape[1] > 400
+
+
+def test_rerun_skips_every_recorded_run(small_batch):
+    out, specs, _, _ = small_batch
+    with ResultStore(out) as store:
+        before = {r["run_id"]: r["finished_at"] for r in store.rows()}
+    lines = []
+    report = run_batch(specs, out, workers=2, echo=lines.append)
+    assert (report.made, report.skipped) == (0, 8)
+    assert lines == [f"{out}: 8 of 8 runs already done, 0 to make"]
+    with ResultStore(out) as store:
+        assert {r["run_id"]: r["finished_at"] for r in store.rows()} == before
+
+
+def test_report_rebuilds_the_summary(small_batch, capsys):
+    out = small_batch[0]
+    expected = (out / "summary.md").read_text()
+    (out / "summary.md").unlink()
+    (out / "summary.png").unlink()
+    assert cli_main(["report", str(out)]) == 0
+    assert (out / "summary.md").read_text() == expected
+    assert (out / "summary.png").stat().st_size > 0
+    assert expected in capsys.readouterr().out
+    assert cli_main(["report", str(out / "nothing")]) == 2
+
+
+def test_replay_makes_the_same_run_again(small_batch):
+    out = small_batch[0]
+    run_id = "short_west-reactive-2"
+    proc = subprocess.run([PY, "-m", "reasoner.cli", "replay", str(out), run_id, "--quiet"],
+                          capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    assert f"replaying {run_id} (stored outcome: success)" in proc.stdout
+    assert "same result as the stored run (success" in proc.stdout
+    assert "navigation started along [west_s, x_wc, west_n1]" not in proc.stdout  # --quiet
+    assert "trace:" in proc.stdout
+    assert (out / "replay" / run_id / "trajectory.png").is_file()
+    bad = subprocess.run([PY, "-m", "reasoner.cli", "replay", str(out), "short_west-reactiv-2"],
+                         capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert bad.returncode == 2 and "did you mean short_west-reactive-2" in bad.stderr
+
+
+def _children(pid):
+    try:
+        return [int(c) for t in Path(f"/proc/{pid}/task").iterdir()
+                for c in (t / "children").read_text().split()]
+    except OSError:
+        return []
+
+
+def _alive(pid):
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split(") ")[1][0] != "Z"
+    except OSError:
+        return False
+
+
+def test_killed_batch_loses_no_run_and_rerun_makes_each_run_once(tmp_path):
+    out = tmp_path / "killed"
+    cmd = [PY, "-m", "reasoner.cli", "batch", str(SHORT[0]), "--strategies", *STRATEGIES,
+           "--seeds", "1-3", "--workers", "2", "--out", str(out), "--quiet"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    db = out / "results.sqlite"
+    deadline = time.monotonic() + 120
+    done, workers = 0, set()
+    while done < 2 and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.2)
+        workers |= set(_children(proc.pid))
+        if db.exists():
+            with sqlite3.connect(db) as con:
+                try:
+                    done = con.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+                except sqlite3.OperationalError:
+                    pass
+    workers |= set(_children(proc.pid))
+    assert proc.poll() is None, "the batch ended before it could be killed"
+    proc.kill()  # SIGKILL: no chance to clean up
+    proc.wait()
+    time.sleep(0.5)
+    assert workers and not [w for w in workers if _alive(w)]  # the worker processes died with it
+    with ResultStore(out) as store:
+        first = {r["run_id"]: r["finished_at"] for r in store.rows()}
+    assert 2 <= len(first) < 6
+    rerun = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=240)
+    assert rerun.returncode == 0, rerun.stderr
+    assert f"{len(first)} of 6 runs already done, {6 - len(first)} to make" in rerun.stderr
+    with ResultStore(out) as store:
+        rows = store.rows()
+    assert len(rows) == 6 and len({r["run_id"] for r in rows}) == 6
+    assert {r["run_id"]: r["finished_at"] for r in rows if r["run_id"] in first} == first  # not made again
+    with (out / "results.csv").open() as f:
+        ids = [r["run_id"] for r in csv.DictReader(f)]
+    assert sorted(ids) == sorted(r["run_id"] for r in rows)  # each run exactly once in the CSV too
+    assert all(r["outcome"] == "success" for r in rows)
+
+
+def test_error_crash_and_hangs_are_recorded_and_the_batch_goes_on(tmp_path):
+    strategies = ["plan_execute.pl"] + [str(DATA / f) for f in ("raises.pl", "halts.pl", "spins.pl")]
+    specs = plan_runs([SHORT[0]], strategies=strategies, seeds=[1], wall_limit=3)
+    specs += plan_runs([DATA / "stall.yaml"], wall_limit=3)  # its own strategy: stalls.pl
+    t0 = time.monotonic()
+    report = run_batch(specs, tmp_path, workers=2, hard_timeout=8, progress=False)
+    assert time.monotonic() - t0 < 60
+    assert report.complete and report.made == 5
+    with ResultStore(tmp_path) as store:
+        by = {Path(r["strategy"]).stem: r for r in store.rows()}
+    assert by["plan_execute"]["outcome"] == "success"
+    assert by["raises"]["outcome"] == "error" and "no_such_node" in by["raises"]["reason"]
+    assert by["halts"]["outcome"] == "error"
+    assert by["halts"]["reason"] == "worker process exited with code 3 without a result"
+    assert by["stalls"]["outcome"] == "timeout" and "hard timeout" in by["stalls"]["reason"]
+    assert by["spins"]["outcome"] == "timeout" and by["spins"]["reason"]
+    assert by["spins"]["sim_time"] is not None  # ended by the run's own limit, with its figures
+    md = (tmp_path / "summary.md").read_text()
+    assert "Outcomes: success 1, failure 0, timeout 2, error 2." in md
+    # --retry-errors makes the two error runs again, and only them
+    again = run_batch(specs, tmp_path, workers=2, hard_timeout=8, progress=False, retry_errors=True)
+    assert (again.made, again.skipped) == (2, 3)
+
+
+def test_dask_cluster_gives_the_same_rows_as_local_processes(small_batch, tmp_path):
+    from distributed import LocalCluster
+
+    out = small_batch[0]
+    specs = [s for s in small_batch[1] if s.scenario == "short_blocked"]
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        report = run_batch(specs, tmp_path, scheduler=cluster.scheduler_address, progress=False)
+    assert report.complete and report.made == 4
+    with ResultStore(tmp_path) as remote, ResultStore(out) as local:
+        got = {r["run_id"]: _comparable(r) for r in remote.rows()}
+        want = {r["run_id"]: _comparable(r) for r in local.rows() if r["run_id"] in got}
+    assert sorted(got) == sorted(s.run_id for s in specs)
+    assert got == want

@@ -452,6 +452,28 @@ tacnav_help_lines(What, Text) :-
 
 
                  /*******************************
+                 *          THE SHELL           *
+                 *******************************/
+
+%   `tacnav shell` runs '$toplevel':'$toplevel' inside the engine.  While
+%   '$tacnav_shell_active' holds, halt. (or halt(N).) typed at the prompt
+%   is read as end of input: the toplevel returns to Python, which closes
+%   the simulation and exits with status N.
+
+:- dynamic '$tacnav_shell_active'/0.
+:- multifile user:expand_query/4.
+:- dynamic user:expand_query/4.
+
+user:expand_query(halt, end_of_file, Bindings, Bindings) :-
+    '$tacnav_shell_active',
+    nb_setval('$tacnav_shell_status', 0).
+user:expand_query(halt(Status), end_of_file, Bindings, Bindings) :-
+    '$tacnav_shell_active',
+    integer(Status),
+    nb_setval('$tacnav_shell_status', Status).
+
+
+                 /*******************************
                  *        ENGINE HELPERS        *
                  *******************************/
 

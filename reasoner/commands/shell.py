@@ -1,0 +1,202 @@
+"""``tacnav shell``: the real SWI-Prolog toplevel, inside the embedded engine, with every primitive.
+
+What it gives, and how:
+
+* **The toplevel** is SWI-Prolog's own (``'$toplevel':'$toplevel'`` run as a
+  query of :class:`reasoner.engine.Engine`): line editing and history when the
+  terminal is a tty, ``;`` for more answers, ``help(Name)`` for a primitive's
+  documentation (``reasoner/primitives.pl`` defines ``help/1`` for primitives
+  and tacticals and falls back to SWI-Prolog's own help for the rest).
+* **Leaving**: ``halt.`` (or ``halt(N).``) typed at the prompt is rewritten by a
+  ``user:expand_query/4`` hook into end-of-file, so it ends the toplevel like
+  Ctrl-D does and control returns to Python, which closes the simulation and
+  exits with status N (0). A ``halt`` reached inside a goal ends the process
+  the Prolog way; an ``at_halt/1`` hook closes the simulation first.
+* **Ctrl-C**: pyswip starts SWI-Prolog with ``--nosignals``, so by default
+  SIGINT would reach Python's handler, which only runs when Python gets
+  control again: a pure-Prolog loop (``repeat, fail``) could not be
+  interrupted. The shell installs Prolog's own handler for the session,
+  ``on_signal(int, _, debug)``: Ctrl-C stops the running goal at the next
+  inference and shows SWI-Prolog's ``Action (h for help) ?`` menu (``a``
+  aborts back to the prompt, ``c`` continues, ``t`` traces). Inside a long
+  Python primitive (``wait_navigation/1`` driving the simulator) the
+  interrupt takes effect when the primitive returns. An abort unwinds out of
+  the embedded toplevel (it is not the process's main toplevel), so the shell
+  restarts the toplevel after printing ``% Execution Aborted``. Python's
+  SIGINT handler is put back when the session ends.
+* **The world**: ``--map`` loads a map (planners and map primitives work;
+  interface primitives raise ``tacnav_error(no_navigation, ...)``);
+  ``--scenario`` loads a scenario and starts its pybullet simulation (DIRECT
+  mode unless ``--gui``) behind the interface, so that
+  ``query_position(P), shortest_path(P, printer_room, Path),
+  start_navigation(Path), wait_navigation(S).`` drives the robot. Every step
+  that acts or decides is echoed as a ``%`` comment line with the simulated
+  time. ``--strategy FILE`` loads (and vets) strategy files first.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import signal
+import sys
+from pathlib import Path
+
+__all__ = ["HELP", "DESCRIPTION", "add_arguments", "main", "run_shell"]
+
+HELP = "interactive Prolog session with every primitive (and a simulated robot with --scenario)"
+DESCRIPTION = (
+    "Open SWI-Prolog's own toplevel inside the tacnav engine: every primitive is available, "
+    "help(Name) shows a primitive's documentation, halt. or Ctrl-D leaves, Ctrl-C interrupts a "
+    "running goal (SWI-Prolog's Action menu: a = abort). With --scenario, the scenario's pybullet "
+    "simulation runs behind the navigation interface, e.g. "
+    "?- query_position(P), shortest_path(P, printer_room, Path), start_navigation(Path), wait_navigation(S)."
+)
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--map", metavar="MAP", help="a map file (YAML), e.g. scenarios/maps/irst.yaml")
+    parser.add_argument("--scenario", metavar="SCENARIO",
+                        help="a scenario file: its map, and its simulation behind the interface")
+    parser.add_argument("--strategy", metavar="FILE", nargs="+", default=[],
+                        help="strategy files to load (and vet) before the prompt")
+    parser.add_argument("--seed", type=int, default=None, help="the simulation's seed (default: the scenario's)")
+    parser.add_argument("--gui", action="store_true", help="show the pybullet GUI (needs a display)")
+    parser.add_argument("--quiet", action="store_true", help="do not echo the steps as %% lines")
+
+
+def _error(msg: str) -> int:
+    print(f"tacnav shell: {msg}", file=sys.stderr)
+    return 2
+
+
+def main(args) -> int:
+    from planning.errors import TacnavError
+
+    from ..engine import Engine, PrologError
+
+    if args.map and args.scenario:
+        return _error("give --map or --scenario, not both (a scenario names its map)")
+    engine = Engine.instance()
+    sim = None
+    m = None
+    banner = []
+    try:
+        if args.scenario:
+            from ..scenario import load_scenario
+
+            sc = load_scenario(args.scenario)
+            if args.seed is not None:
+                sc = sc.with_overrides(seed=args.seed)
+            from navlevel import Simulation
+
+            m = sc.fresh_map()
+            sim = Simulation(m, sc.start, seed=sc.seed, navlevel=sc.navlevel, gui=args.gui, events=sc.events)
+            banner.append(f"scenario {sc.name}: robot in {sc.start}, goal {sc.goal} ({sc.goal_node}), "
+                          f"seed {sc.seed}, {sc.navlevel} navigation level; "
+                          f"its strategy: {sc.strategy.name} (entry {sc.entry}/1)")
+        elif args.map:
+            from planning.map import load_map
+
+            m = load_map(args.map)
+        if m is not None:
+            banner.insert(0, m.summary().splitlines()[0])
+    except (TacnavError, OSError, ValueError) as exc:
+        if sim is not None:
+            sim.close()
+        return _error(str(exc))
+
+    def log(line: str) -> None:
+        if not args.quiet:
+            stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
+            print(f"% {stamp}{line}", flush=True)
+
+    engine.set_context(map=m, nav=sim, log=log)
+    try:
+        for f in args.strategy:
+            try:
+                entries = _load_strategy(engine, f)
+            except (TacnavError, PrologError, OSError) as exc:
+                return _error(str(exc))
+            banner.append(f"strategy {Path(f).name}: entries {', '.join(entries) or 'none'}")
+        return run_shell(engine, banner)
+    finally:
+        engine.set_context()
+        if sim is not None:
+            sim.close()
+
+
+def _load_strategy(engine, path) -> list[str]:
+    try:
+        from ..strategy import load_strategy
+    except ImportError:  # the strategy loader not there: plain consult
+        engine.consult(path)
+        return []
+    info = load_strategy(engine, path)
+    return sorted(info.entries)
+
+
+_HOOKS = (
+    "retractall(user:'$tacnav_shell_active'), assertz(user:'$tacnav_shell_active'),"
+    " nb_setval('$tacnav_shell_status', 0), on_signal(int, Old, debug),"
+    # paths are long lists: show answers whole (the default cuts lists after 10 elements)
+    " set_prolog_flag(answer_write_options, [quoted(true), portray(true), max_depth(0), spacing(next_argument)])"
+)
+
+
+def run_shell(engine, banner=()) -> int:
+    """Run the toplevel until ``halt.`` or end of input; return the exit status ``halt(N)`` asked for."""
+    from ..engine import PrologError
+
+    print("% tacnav shell: SWI-Prolog with every tacnav primitive. help(Name) documents one; "
+          "`tacnav primitives` lists them.")
+    for line in banner:
+        print(f"% {line}")
+    print("% halt. or Ctrl-D to leave; Ctrl-C interrupts a running goal (then a = abort).", flush=True)
+    old = engine.query_once(_HOOKS)["Old"]
+    _install_at_halt(engine)
+    try:
+        _PL_toplevel()
+        status = engine.query_once("nb_getval('$tacnav_shell_status', S)")["S"]
+    finally:
+        engine.query_once(f"retractall(user:'$tacnav_shell_active'), on_signal(int, _, {old})")
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    print()
+    return int(status)
+
+
+def _PL_toplevel() -> int:
+    """SWI-Prolog's C entry of the toplevel: '$toplevel' under the C query loop, which prints
+    uncaught exceptions and restarts after an abort, as the real ``swipl`` does."""
+    from ..convert import _fn
+
+    f = _fn("PL_toplevel", ctypes.c_int)
+    return f()
+
+
+_AT_HALT = {"done": False}
+
+
+def _install_at_halt(engine) -> None:
+    """Close the simulation if a goal calls halt/0,1 (the process then ends the Prolog way)."""
+    if _AT_HALT["done"]:
+        return
+    import atexit  # noqa: F401  (atexit does not run on a Prolog halt: this hook does the cleanup)
+    import ctypes
+
+    from ..engine import PL_FA_VARARGS, _VARARGS, _register
+
+    def cleanup(t0, arity, control):
+        try:
+            nav = engine.context.nav
+            if nav is not None:
+                nav.close()
+            sys.stdout.flush()
+        except BaseException:  # noqa: BLE001
+            pass
+        return 1
+
+    cb = _VARARGS(cleanup)
+    _AT_HALT["cb"] = cb
+    _register(b"user", b"$tacnav_shell_cleanup", 0, ctypes.cast(cb, ctypes.c_void_p), PL_FA_VARARGS)
+    engine.query_once("at_halt(user:'$tacnav_shell_cleanup')")
+    _AT_HALT["done"] = True

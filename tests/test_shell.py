@@ -1,0 +1,110 @@
+"""`tacnav shell`, driven as a person would through a pseudo-terminal (pexpect)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pexpect
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+TACNAV = [sys.executable, "-m", "reasoner.cli"]
+PROMPT = r"\?- "
+
+
+def spawn(*args, timeout=20):
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    child = pexpect.spawn(TACNAV[0], TACNAV[1:] + ["shell", *args], cwd=str(ROOT), encoding="utf-8",
+                          timeout=timeout, env=env, dimensions=(40, 200))
+    child.expect(PROMPT)
+    return child
+
+
+def ask(child, line):
+    """Type a query; return everything printed up to the next prompt."""
+    child.sendline(line)
+    child.expect(PROMPT)
+    return child.before
+
+
+def finish(child):
+    child.expect(pexpect.EOF)
+    child.close()
+    return child.exitstatus
+
+
+@pytest.fixture
+def strategy(tmp_path):
+    f = tmp_path / "go.pl"
+    f.write_text(':- strategy(go/1, "Plan from the reception.").\n'
+                 "go(To) :- shortest_path(reception, To, P), length(P, N), format('~w nodes~n', [N]).\n")
+    return f
+
+
+def test_map_session_planner_answers_help_and_halt(strategy):
+    child = spawn("--map", "scenarios/maps/irst.yaml", "--strategy", str(strategy))
+    banner = child.before
+    assert "map irst: 18 nodes" in banner and "strategy go.pl: entries go/1" in banner
+    out = ask(child, "shortest_path(reception, printer_room, P).")
+    assert "P = [reception, west_s, x_wc, west_n1, west_n2, printer_room]." in out
+    assert "% plan shortest_path reception -> printer_room:" in out
+    # ';' asks for more answers
+    child.sendline("all_paths(reception, west_n2, [max_paths(2)], Ps), member(P, Ps).")
+    child.expect(r"P = \[reception, west_s, x_wc, west_n1, west_n2\]")
+    child.send(";")
+    child.expect(r"P = \[reception, west_s, x_wc, central, [a-z_, ]+, west_n2\]\.")
+    child.expect(PROMPT)
+    out = ask(child, "help(shortest_path).")
+    assert "shortest_path(+From, +To, -Path) is semidet." in out and "geometrically shortest" in out
+    assert "4 nodes" in ask(child, "go(west_n1).")
+    # interface primitives say clearly that there is no simulation
+    assert "no navigation level" in ask(child, "query_position(P).")
+    child.sendline("halt.")
+    assert finish(child) == 0
+
+
+def test_errors_print_one_readable_line():
+    child = spawn("--map", "scenarios/maps/irst.yaml", "--quiet")
+    out = ask(child, "node_get_type(west_n9, T).")
+    errors = [ln for ln in out.splitlines() if "ERROR" in ln]
+    assert len(errors) == 1 and "unknown node 'west_n9' (known: central" in errors[0]
+    assert "Traceback" not in out
+    child.sendeof()
+    assert finish(child) == 0
+
+
+def test_ctrl_c_interrupts_a_running_goal():
+    child = spawn("--map", "scenarios/maps/irst.yaml")
+    child.sendline("repeat, fail.")
+    time.sleep(0.5)
+    child.sendintr()
+    child.expect("Action")
+    child.send("a")  # abort back to the prompt
+    child.expect(PROMPT)
+    out = ask(child, "X = still_alive.")
+    assert "X = still_alive." in out
+    child.sendeof()  # Ctrl-D leaves too
+    assert finish(child) == 0
+
+
+def test_scenario_session_drives_the_simulated_robot():
+    child = spawn("--scenario", "scenarios/plain.yaml", timeout=60)
+    assert "scenario plain: robot in reception" in child.before
+    out = ask(child, "query_position(P), shortest_path(P, printer_room, Path), start_navigation(Path),"
+                     " wait_navigation(S), query_position(Q).")
+    assert "% [    0.0s] navigation started along [reception, west_s, x_wc, west_n1, west_n2, printer_room]" in out
+    assert "S = success" in out and "Q = printer_room." in out
+    child.sendline("halt(3).")
+    assert finish(child) == 3
+
+
+def test_bad_input_exits_2_with_one_line():
+    out = subprocess.run(TACNAV + ["shell", "--map", "no/such/map.yaml"], cwd=ROOT, capture_output=True,
+                         text=True, timeout=60, stdin=subprocess.DEVNULL)
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines() == [out.stderr.strip()]
+    assert "no/such/map.yaml" in out.stderr

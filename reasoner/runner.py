@@ -33,7 +33,7 @@ __all__ = ["run_scenario", "RESULT_FIELDS", "SimTimeLimit", "Limits", "DEFAULT_L
 RESULT_FIELDS = (
     "scenario", "strategy", "seed", "outcome", "reason", "goal", "goal_node", "final_node",
     "sim_time", "wall_time", "distance", "replans", "navigations", "failures", "history",
-    "navlevel", "planned_paths",
+    "navlevel", "planned_paths", "inaccessible_arcs",
 )
 
 
@@ -183,6 +183,9 @@ def run_scenario(
             "history": list(sim.query_navigation_history()),
             "navlevel": sc.navlevel,
             "planned_paths": [list(p) for p in counters.get("planned_paths", [])],
+            "inaccessible_arcs": sorted(
+                sorted((a, b)) for a, b, acc in m.graph.edges(data="accessible") if not acc
+            ),
         }
         log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
             + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "

@@ -1,0 +1,159 @@
+"""End to end: every shipped scenario, run in the real simulator by its strategy, checked on result.json.
+
+Each run is a real pybullet DIRECT simulation driven by the embedded SWI-Prolog
+engine; a run takes one to three seconds of wall time.
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from reasoner.runner import run_scenario
+
+ROOT = Path(__file__).resolve().parent.parent
+SC = ROOT / "scenarios"
+WEST = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
+ROUND = ["central", "x_ec", "east_n", "x_ne", "north", "x_nw", "west_n2", "printer_room"]
+
+
+def run(name, tmp_path, **kw):
+    out = tmp_path / name
+    result = run_scenario(SC / f"{name}.yaml", out_dir=out, **kw)
+    on_disk = json.loads((out / "result.json").read_text())
+    assert on_disk == {k: v for k, v in result.items() if k not in ("trace_text", "out_dir")}
+    steps = (out / "steps.txt").read_text()
+    return on_disk, steps
+
+
+def kinds(result):
+    return [(f["kind"], tuple(f["arc"])) for f in result["failures"]]
+
+
+def test_irst_printer_is_the_papers_section_6_session(tmp_path):
+    r, steps = run("irst_printer", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "printer_room"
+    # planned along the west corridor, failed at the obstacle just past x_wc ...
+    assert r["planned_paths"][0] == WEST
+    assert kinds(r) == [("obstacle", ("x_wc", "west_n1"))]
+    assert r["history"][:3] == ["reception", "west_s", "x_wc"]
+    assert "perceive fixed obstacle: yes" in steps
+    # ... cut the arc, replanned from x_wc along the central, east, north and west corridors
+    assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
+    assert r["planned_paths"][1] == ["x_wc"] + ROUND
+    assert r["history"][3:] == ROUND
+    assert (r["navigations"], r["replans"]) == (2, 1)
+    trace = (tmp_path / "irst_printer" / "trace.txt").read_text()
+    assert "set_arc_inaccessible(x_wc, west_n1): success" in trace
+    assert (tmp_path / "irst_printer" / "trajectory.png").stat().st_size > 20_000
+    assert (tmp_path / "irst_printer" / "trace.dot").read_text().startswith("digraph")
+
+
+def test_same_scenario_and_seed_give_the_same_result(tmp_path):
+    a = run_scenario(SC / "emergency_stop.yaml", out_dir=tmp_path / "a", pictures=False)
+    b = run_scenario(SC / "emergency_stop.yaml", out_dir=tmp_path / "b", pictures=False)
+    strip = lambda r: {k: v for k, v in r.items() if k not in ("wall_time", "out_dir", "trace_text")}  # noqa: E731
+    assert strip(a) == strip(b)
+
+
+def test_plain_plan_execute(tmp_path):
+    r, _ = run("plain", tmp_path)
+    assert r["outcome"] == "success" and r["history"] == WEST
+    assert (r["navigations"], r["replans"], r["failures"]) == (1, 0, [])
+    assert 20 < r["distance"] < 30
+
+
+def test_crowd_cleared_by_signalling(tmp_path):
+    r, steps = run("crowd_signal", tmp_path)
+    assert r["outcome"] == "success"
+    assert "perceive crowding: yes" in steps and "robot presence signalled" in steps
+    assert r["history"] == WEST  # the way was cleared: no detour
+    assert r["inaccessible_arcs"] == []
+
+
+def test_crowd_persisting_until_least_crowded(tmp_path):
+    r, steps = run("crowd_persist", tmp_path)
+    assert r["outcome"] == "success"
+    assert steps.count("perceive crowding: yes") >= 2
+    assert "plan least_crowded_path" in steps
+    assert "central" in r["history"] and "west_n2" in r["history"]
+
+
+def test_emergency_stop_then_restart(tmp_path):
+    r, _ = run("emergency_stop", tmp_path)
+    assert r["outcome"] == "success" and r["history"] == WEST
+    assert [k for k, _ in kinds(r)] == ["emergency_stop"]
+    assert r["failures"][0]["at"] == pytest.approx(12.0, abs=0.2)
+    assert r["inaccessible_arcs"] == []
+
+
+def test_bumper_handled_like_an_obstacle(tmp_path):
+    r, steps = run("bumper", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "printer_room"
+    assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
+    assert "perceive fixed obstacle: no" in steps  # the sonar cannot see a low box
+    assert r["inaccessible_arcs"] == [["west_n1", "west_n2"]]
+    assert r["history"][-len(ROUND):] == ROUND
+
+
+def test_missed_landmark_replans_from_the_actual_position(tmp_path):
+    r, _ = run("landmark_miss", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "office_c1"
+    assert r["failures"][0]["kind"] == "lost"
+    assert r["history"][:4] == ["reception", "west_s", "x_wc", "west_n1"]  # went straight on
+    assert r["planned_paths"][1][0] == "west_n1"  # replanned from where it was
+    assert r["history"][-3:] == ["x_wc", "central", "office_c1"]
+
+
+def test_unreachable_goal_is_a_failure_with_its_reason(tmp_path):
+    r, _ = run("unreachable", tmp_path)
+    assert r["outcome"] == "failure"
+    assert "no_path" in r["reason"]
+    # the west corridor's arc, then the arc the robot was on in the central corridor
+    assert r["inaccessible_arcs"] == [["central", "x_ec"], ["west_n1", "x_wc"]]
+    assert r["sim_time"] < 200
+
+
+def test_monitoring_a_dumb_navigation_level(tmp_path):
+    r, _ = run("dumb_monitored", tmp_path)
+    assert r["outcome"] == "success" and r["navlevel"] == "dumb"
+    assert r["navigations"] >= 2  # piece by piece
+    plain, _ = run("dumb_monitored", tmp_path / "pe", strategy="plan_execute.pl")
+    assert plain["outcome"] == "failure"
+    assert "the strategy succeeded but the robot is in" in plain["reason"]
+    assert plain["final_node"] != "office_c1"
+
+
+def test_branch_and_perceive(tmp_path):
+    r, steps = run("branch_perceive", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "printer_room"
+    assert "plan all_paths" in steps
+    assert r["history"][:3] == ["reception", "west_s", "x_wc"]
+    assert r["history"][3:] == ROUND
+    assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
+
+
+def test_moves(tmp_path):
+    r, steps = run("moves", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "office_n2"
+    assert "moves_to_path" in (tmp_path / "moves" / "trace.txt").read_text()
+
+
+def test_tacnav_run_exit_codes(tmp_path):
+    tacnav = [sys.executable, "-m", "reasoner.cli", "run"]
+    ok = subprocess.run(tacnav + [str(SC / "plain.yaml"), "--out", str(tmp_path / "ok"), "--quiet"],
+                        capture_output=True, text=True, cwd=ROOT)
+    assert ok.returncode == 0, ok.stderr
+    assert "plain with plan_execute.pl (seed 1): SUCCESS" in ok.stdout
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((SC / "plain.yaml").read_text().replace("start: reception", "start: lobby")
+                   .replace("maps/irst.yaml", str(SC / "maps/irst.yaml")))
+    res = subprocess.run(tacnav + [str(bad)], capture_output=True, text=True, cwd=ROOT)
+    assert res.returncode == 2
+    assert res.stderr.strip().splitlines() == [f"tacnav run: {bad}: start: unknown node 'lobby' (known: "
+                                               + res.stderr.split("(known: ", 1)[1].strip()]
+    fail = subprocess.run(tacnav + [str(SC / "dumb_monitored.yaml"), "--strategy", "plan_execute.pl",
+                                    "--out", str(tmp_path / "f"), "--quiet"], capture_output=True, text=True, cwd=ROOT)
+    assert fail.returncode == 1

@@ -307,3 +307,99 @@ def test_bad_limits(engine, kwargs):
 def test_outcome_names():
     with pytest.raises(ValueError, match="unknown outcome 'ok'"):
         Outcome("ok", "", [])
+
+
+# -- the reference page -------------------------------------------------------------------
+
+
+def test_reference_page_lists_every_registered_primitive():
+    from reasoner import foreign
+    from reasoner.strategy import DOCS_PAGE, primitives_markdown
+
+    text = DOCS_PAGE.read_text()
+    assert primitives_markdown() in text, "regenerate with: python -m reasoner.strategy --docs"
+    for prim in foreign.PRIMITIVES:
+        assert f"| `{prim.head}` | {prim.det} |" in text, prim.key
+    for tactical in ["then(T1, T2)", "orelse(T1, T2)", "try(T)", "repeat(N, T)", "until(T, Cond)",
+                     "if_then_else(C, T, E)", "on_failure(T, Reason, H)", "tactic_fail(Reason)"]:
+        assert f"`{tactical}`" in text, tactical
+    for term in ["obstacle(From, To)", "bumper(From, To)", "emergency_stop(From, To)", "lost(Expected, Actual)"]:
+        assert f"`{term}`" in text, term
+
+
+def worked_example(tmp_path) -> Path:
+    from reasoner.strategy import DOCS_PAGE
+
+    text = DOCS_PAGE.read_text()
+    section = text[text.index("## A worked strategy"):]
+    code = section[section.index("```prolog\n") + len("```prolog\n"):]
+    p = tmp_path / "worked.pl"
+    p.write_text(code[:code.index("```")])
+    return p
+
+
+def test_worked_example_is_valid_and_safe(engine, tmp_path):
+    info = load_strategy(engine, worked_example(tmp_path), sandbox=True)
+    assert list(info.entries) == ["navigate_to/1"]
+
+
+def test_worked_example_runs(engine, world, tmp_path):
+    load_strategy(engine, worked_example(tmp_path))
+    out = run_entry(engine, "navigate_to(printer_room)")
+    assert (out.outcome, world.position) == ("success", "printer_room")
+    out = run_entry(engine, "navigate_to(west_n9)")
+    assert out.outcome == "error" and "west_n9" in out.reason
+
+
+class ObstacleOnceNav(ClockNav):
+    """The first navigation stops on its second arc with an obstacle (fixed or not); later ones succeed."""
+
+    def __init__(self, m, fixed):
+        super().__init__(m)
+        self.fixed = fixed
+        self.failed = False
+        self.beeps = 0
+
+    def wait_navigation(self, timeout=None):
+        if self.state is NavState.NAVIGATING and not self.failed:
+            self.failed = True
+            self.sim_time += 3.0
+            self.position = self.path[1]
+            self.state = NavState.FAILURE
+            return self.state
+        return super().wait_navigation(timeout)
+
+    def query_failure_description(self):
+        from planning.interface import FailureDescription
+
+        if self.state is NavState.FAILURE:
+            return FailureDescription("obstacle", self.path[1], self.path[2])
+        return None
+
+    def perceive_fixed_obstacle(self):
+        return self.fixed
+
+    def signal_robot_presence(self):
+        self.beeps += 1
+
+
+@pytest.mark.parametrize("fixed", [False, True], ids=["crowd", "fixed"])
+def test_worked_example_reacts_to_an_obstacle(engine, tmp_path, fixed):
+    m = load_map(IRST)
+    nav = ObstacleOnceNav(m, fixed)
+    engine.set_context(map=m, nav=nav)
+    try:
+        load_strategy(engine, worked_example(tmp_path))
+        out = run_entry(engine, "navigate_to(printer_room)")
+        cut = engine.query_once("arc_accessible(west_s, x_wc)") is None
+    finally:
+        engine.set_context()
+    assert cut == fixed
+    if fixed:   # the only way on is cut: no path is left
+        assert (out.outcome, out.reason) == ("failure", "failed(shortest_path(west_s, printer_room, _))")
+        assert len(nav.started) == 1
+    else:       # a crowd: beep, wait 5 s, and go on along a new plan from west_s
+        assert out.outcome == "success"
+        assert nav.beeps == 1
+        assert nav.started[1][0] == "west_s" and nav.started[1][-1] == "printer_room"
+        assert nav.sim_time == 3.0 + 5.0 + 10.0

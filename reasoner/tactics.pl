@@ -570,6 +570,8 @@ outcome(exception(E), _, IL, WL, Outcome, Text) :-
 
 timeout_text(time_limit_exceeded, _, WL, Text) :-
     format(string(Text), "wall-clock limit of ~w s exceeded", [WL]).
+timeout_text(time_limit_exceeded(_), _, WL, Text) :-     % newer SWI-Prolog versions
+    format(string(Text), "wall-clock limit of ~w s exceeded", [WL]).
 timeout_text(inference_limit_exceeded, IL, _, Text) :-
     format(string(Text), "inference limit of ~D exceeded", [IL]).
 timeout_text(tacnav_timeout(What), _, _, Text) :-

@@ -403,3 +403,35 @@ def test_worked_example_reacts_to_an_obstacle(engine, tmp_path, fixed):
         assert nav.beeps == 1
         assert nav.started[1][0] == "west_s" and nav.started[1][-1] == "printer_room"
         assert nav.sim_time == 3.0 + 5.0 + 10.0
+
+
+def test_a_module_strategy_file(engine, world, tmp_path):
+    p = write(tmp_path, "modnav.pl", """\
+:- module(modnav, [navigate_to/1]).
+:- strategy(navigate_to/1, "A module strategy.").
+navigate_to(T) :- query_position(P) then shortest_path(P, T, Path) then start_navigation(Path)
+    then wait_navigation(success).
+""")
+    info = load_strategy(engine, p)
+    assert list(info.entries) == ["navigate_to/1"]
+    assert run_entry(engine, "navigate_to(x_wc)").outcome == "success"
+    p.write_text(p.read_text().replace("start_navigation(Path)", "start_navigaton(Path)"))
+    with pytest.raises(StrategyError, match=r"modnav\.pl:3: error: call to undefined procedure start_navigaton/1"):
+        load_strategy(engine, p)
+
+
+def test_the_navigation_levels_time_limit_is_a_timeout(engine, world, tmp_path):
+    """A primitive raising a TacnavError of kind time_limit (the runner's deadline) ends the run as timeout."""
+    from planning.errors import TacnavError
+
+    class Deadline(TacnavError):
+        kind = "time_limit"
+
+    def wait(seconds):
+        raise Deadline("simulated time limit of 30 s reached while waiting")
+
+    world.wait = wait
+    p = write(tmp_path, "waits.pl", ':- strategy(waits/0, "Waits.").\nwaits :- wait(100).\n')
+    load_strategy(engine, p)
+    out = run_entry(engine, "waits")
+    assert (out.outcome, out.reason) == ("timeout", "simulated time limit of 30 s reached while waiting")

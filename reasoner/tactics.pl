@@ -757,6 +757,9 @@ collect_exception(File, E) :-
 
 :- multifile user:message_hook/3.
 
+user:message_hook(ignored_weak_import(_, _), warning, _) :-
+    collecting(_),                      % a predicate of an unloaded strategy module
+    !.
 user:message_hook(Term, Kind, _Lines) :-
     memberchk(Kind, [error, warning]),
     collecting(_),

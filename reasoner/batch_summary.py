@@ -217,6 +217,11 @@ def _table(groups: list[GroupStats], with_family: bool) -> list[str]:
     return lines
 
 
+def _n(k: int, one: str, many: str, *, count: bool = True) -> str:
+    word = one if k == 1 else many
+    return f"{k} {word}" if count else word
+
+
 def _seed_text(seeds: list[int]) -> str:
     if not seeds:
         return "-"
@@ -241,8 +246,9 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> s
     lines = [
         f"# {title}",
         "",
-        f"{len(rows)} runs: {len(families)} scenario families ({', '.join(families) or '-'}) x "
-        f"{len(strategies)} strategies ({', '.join(strategies) or '-'}), seeds {_seed_text(seeds)}. "
+        f"{len(rows)} runs: {_n(len(families), 'scenario family', 'scenario families')} "
+        f"({', '.join(families) or '-'}) x {_n(len(strategies), 'strategy', 'strategies')} "
+        f"({', '.join(strategies) or '-'}), {_n(len(seeds), 'seed', 'seeds', count=False)} {_seed_text(seeds)}. "
         "Outcomes: " + ", ".join(f"{o} {outcomes.get(o, 0)}" for o in OUTCOMES) + ".",
         "",
         "Success rate with its 95% Wilson score interval. Simulated time, distance, replans and "
@@ -289,7 +295,10 @@ def summary_png(rows: Sequence[dict], path) -> Path:
                 tmed.append(g.sim_time.median)
                 terr[0].append(g.sim_time.median - g.sim_time.q1)
                 terr[1].append(g.sim_time.q3 - g.sim_time.median)
-        ax1.bar(xs, rate, width, yerr=err, capsize=3, label=fam)
+        bars = ax1.bar(xs, rate, width, yerr=err, capsize=3, label=fam)
+        counts = [f"{g.successes}/{g.runs}" for lab in labels
+                  for g in groups if g.family == fam and g.label == lab]
+        ax1.bar_label(bars, counts, label_type="center", fontsize="small", color="white")
         if tx:
             ax2.bar(tx, tmed, width, yerr=terr, capsize=3, label=fam)
     for ax in (ax1, ax2):

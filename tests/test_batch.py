@@ -176,6 +176,8 @@ def test_family_draws_are_reproducible_valid_and_within_bounds(tmp_path):
         assert sc.name == f"irst_disturbed_{seed}" and sc.seed == seed
         assert sc.start in ("reception", "office_w1", "lab", "office_c1") and sc.goal_node != sc.start
         blocked = []
+        route = nx.dijkstra_path(g, sc.start, sc.goal_node, weight="geometric")
+        route_arcs = {frozenset(a) for a in zip(route, route[1:])}
         for ev in d["events"]:
             (kind,) = [k for k in ev if k != "at"]
             kinds[kind] += 1
@@ -183,13 +185,15 @@ def test_family_draws_are_reproducible_valid_and_within_bounds(tmp_path):
                 a, b = ev[kind]["arc"]
                 assert {g.nodes[a]["type"], g.nodes[b]["type"]} <= {"corridor", "cross"}
                 assert not {a, b} & {sc.start, sc.goal_node}
+                assert frozenset((a, b)) in route_arcs  # on_route: where it matters
                 assert 0.3 <= ev[kind]["where"] <= 0.7 and 0 <= ev["at"] <= 20
                 blocked.append((a, b))
             elif kind == "crowd":
                 assert 3 <= ev[kind]["people"] <= 6 and 20 <= ev[kind]["duration"] <= 90
+                assert ev[kind]["node"] in route and g.nodes[ev[kind]["node"]]["type"] == "corridor"
             elif kind == "landmark_miss":
-                assert g.nodes[ev[kind]["node"]]["type"] == "cross"
-        assert sum(1 for ev in d["events"] if "fixed_obstacle" in ev) <= 2
+                assert ev[kind]["node"] in route and g.nodes[ev[kind]["node"]]["type"] == "cross"
+        assert sum(1 for ev in d["events"] if "fixed_obstacle" in ev) <= 1
         h = g.copy()
         h.remove_edges_from(blocked)
         assert nx.has_path(h, sc.start, sc.goal_node)  # reachable: true

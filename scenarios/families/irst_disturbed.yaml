@@ -3,7 +3,7 @@
 # Run it with:  tacnav batch --family scenarios/families/irst_disturbed.yaml --seeds 1-20
 # Format: reasoner/batch_family.py (docs/batch.md).
 name: irst_disturbed
-description: IRST map, random start and goal, up to two fixed obstacles on the corridor ring, a crowd, an emergency stop, a missed landmark
+description: IRST map, random start and goal; on the shortest route, maybe a fixed obstacle, a crowd, a missed landmark; maybe an emergency stop
 map: ../maps/irst.yaml
 strategy: reactive.pl
 entry: navigate_to
@@ -14,13 +14,13 @@ goal: {choice: [printer_ux, coffee_machine, desk_e1, desk_n1, robot_bench]}
 reachable: true
 disturbances:
   fixed_obstacle:                     # blocks its passage: the strategy must find another way
-    count: {integers: [0, 2]}
-    arcs: {between: [corridor, cross]}
+    count: {integers: [0, 1]}
+    arcs: {on_route: [corridor, cross]} # on the shortest route from start to goal, so that it matters
     where: {uniform: [0.3, 0.7]}
     at: 0                             # there from the start, as in the paper
   crowd:                              # people milling about in an area for a while
     count: {integers: [0, 1]}
-    nodes: [central, north, east_n, west_n1, west_n2]
+    nodes: {on_route: [corridor]}
     people: {integers: [3, 6]}
     at: {uniform: [0, 60]}
     duration: {uniform: [20, 90]}
@@ -30,6 +30,6 @@ disturbances:
     duration: {uniform: [2, 8]}
   landmark_miss:                      # the robot goes straight on at a cross instead of turning
     count: {integers: [0, 1]}
-    nodes: {types: [cross]}
+    nodes: {on_route: [cross]}
     probability: {uniform: [0.5, 1.0]}
     times: 1

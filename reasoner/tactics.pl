@@ -256,7 +256,7 @@ ite_body(C, T, E) :-
 %   Errors (exceptions) are not failures: they pass through.
 
 on_failure(T, Reason, Handler) :-
-    run_node(on_failure, '', on_failure_body(T, Reason, Handler), no_reason).
+    run_node(on_failure, on_failure(Reason), on_failure_body(T, Reason, Handler), no_reason).
 
 on_failure_body(T, Reason, Handler) :-
     (   apply_tactic(T)

@@ -368,6 +368,11 @@ test(error_outcome, [true(Outs == [error, success, error])]) :-
     contains(Msg, "not sufficiently instantiated"),
     findall(Out, trace_node(_, _, _, _, Out, _, _, _, _, _), Outs).
 
+test(on_failure_shows_the_reason, [true(A == "obstacle(a, b)")]) :-
+    script([]),
+    run_entry(on_failure(tactic_fail(obstacle(a, b)), _, true), [], success, _),
+    trace_node(1, 0, on_failure, A, success, _, _, _, _, _).
+
 test(reset, [true(Ns == [])]) :-
     script([ok]),
     act(a) then true,

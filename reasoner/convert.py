@@ -40,6 +40,7 @@ __all__ = [
     "get_value",
     "unify_atom",
     "unify_atom_list",
+    "unify_atom_list_cells",
     "unify_number",
     "unify_text_term",
     "unify_value",
@@ -96,6 +97,7 @@ PL_chars_to_term = _fn("PL_chars_to_term", c_int, c_char_p, term_t)
 PL_put_atom = _fn("PL_put_atom", c_int, term_t, atom_t)
 PL_put_nil = _fn("PL_put_nil", c_int, term_t)
 PL_cons_list = _fn("PL_cons_list", c_int, term_t, term_t, term_t)
+PL_put_term_from_chars = _fn("PL_put_term_from_chars", c_int, term_t, c_int, c_size_t, c_char_p)
 PL_raise_exception = _fn("PL_raise_exception", c_int, term_t)
 PL_exception = _fn("PL_exception", term_t, c_void_p)
 PL_clear_exception = _fn("PL_clear_exception", None)
@@ -157,11 +159,33 @@ def term_text(t: int) -> str:
     return s
 
 
+PL_get_atom = _fn("PL_get_atom", c_int, term_t, POINTER(atom_t))
+PL_register_atom = _fn("PL_register_atom", None, atom_t)
+_atom_box = atom_t()
+_atom_ref = byref(_atom_box)
+#: atom handle -> text, for atoms read from Prolog; each is registered (pinned) so its handle stays its own
+_texts: dict[int, str] = {}
+
+
 def get_atom(t: int, expected: str = "atom") -> str:
-    """The text of an atom argument; ``ConversionError`` for anything else (strings included)."""
-    if PL_term_type(t) != PL_ATOM:
+    """The text of an atom argument; ``ConversionError`` for anything else (strings included).
+
+    One ctypes call for an atom seen before: the handle's text is cached (the
+    atom is registered, so that atom garbage collection never reuses the handle).
+    """
+    if not PL_get_atom(t, _atom_ref):
         raise ConversionError(expected, term_text(t))
-    return _chars(t, CVT_ATOM | BUF_STACK | REP_UTF8)
+    a = _atom_box.value
+    text = _texts.get(a)
+    if text is None:
+        n = c_size_t()
+        s = PL_atom_nchars(a, byref(n))
+        if s is None:  # a blob, not a text atom
+            raise ConversionError(expected, term_text(t))
+        text = _chars(t, CVT_ATOM | BUF_STACK | REP_UTF8)
+        PL_register_atom(a)
+        _texts[a] = text
+    return text
 
 
 def get_number(t: int, expected: str = "number") -> float | int:
@@ -277,8 +301,35 @@ def unify_atom(t: int, text: str) -> int:
     return PL_unify_atom(t, new_atom(text))
 
 
+_quoted: dict[str, str] = {}
+
+
+def _q(text: str) -> str:
+    q = _quoted.get(text)
+    if q is None:
+        q = _quoted[text] = quote_atom(text)
+    return q
+
+
 def unify_atom_list(t: int, items) -> int:
-    """Unify ``t`` with a list of atoms, cell by cell (no intermediate Python term)."""
+    """Unify ``t`` with a list of atoms.
+
+    Measured (bench/bridge.py): building the list from its text in one
+    ``PL_put_term_from_chars`` call is about 4x faster than 41 ctypes calls to
+    ``PL_unify_list``/``PL_unify_atom`` for 20 atoms, because each ctypes call
+    costs far more than parsing a short atom. Short lists go cell by cell.
+    """
+    if len(items) >= 3:
+        raw = ("[" + ",".join([_q(x) for x in items]) + "]").encode("utf-8")
+        tmp = PL_new_term_ref()
+        if not PL_put_term_from_chars(tmp, REP_UTF8, len(raw), raw):
+            raise ValueError(f"not a list of atoms: {items!r}")
+        return PL_unify(t, tmp)
+    return unify_atom_list_cells(t, items)
+
+
+def unify_atom_list_cells(t: int, items) -> int:
+    """Unify ``t`` with a list of atoms, cell by cell (``PL_unify_list``/``PL_unify_atom``)."""
     lst = PL_copy_term_ref(t)
     head = PL_new_term_ref()
     cache = _atoms
@@ -304,9 +355,10 @@ def unify_number(t: int, value) -> int:
 
 
 def unify_text_term(t: int, text: str) -> int:
-    """Unify ``t`` with the term written as ``text`` (parsed by ``PL_chars_to_term``)."""
+    """Unify ``t`` with the term written as ``text`` (UTF-8, parsed by ``PL_put_term_from_chars``)."""
     tmp = PL_new_term_ref()
-    if not PL_chars_to_term(text.encode("utf-8"), tmp):
+    raw = text.encode("utf-8")
+    if not PL_put_term_from_chars(tmp, REP_UTF8, len(raw), raw):
         raise ValueError(f"not a Prolog term: {text!r}")
     return PL_unify(t, tmp)
 
@@ -346,6 +398,7 @@ def unify_value(t: int, value) -> int:
 def raise_term_text(text: str) -> int:
     """Raise the Prolog exception written as ``text``; returns 0 (what the foreign predicate must return)."""
     tmp = PL_new_term_ref()
-    if not PL_chars_to_term(text.encode("utf-8"), tmp):
+    raw = text.encode("utf-8")
+    if not PL_put_term_from_chars(tmp, REP_UTF8, len(raw), raw):
         PL_chars_to_term(b"error(tacnav_error(internal,'unwritable error term'),_)", tmp)
     return PL_raise_exception(tmp)

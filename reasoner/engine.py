@@ -223,12 +223,8 @@ READERS = {
 
 
 def _unify_paths(t, paths):
-    lst = cv.PL_copy_term_ref(t)
-    head = cv.PL_new_term_ref()
-    for p in paths:
-        if not cv.PL_unify_list(lst, head, lst) or not cv.unify_atom_list(head, p):
-            return 0
-    return cv.PL_unify_nil(lst)
+    q = cv._q
+    return cv.unify_text_term(t, "[" + ",".join("[" + ",".join([q(x) for x in p]) + "]" for p in paths) + "]")
 
 
 def _move_text(mv) -> str:

@@ -164,10 +164,17 @@ def primitive(name: str, spec: str, det: str, category: str, doc: str):
     return deco
 
 
+_MODULES: dict = {}
+
+
 def planning_module(name: str):
     """Import ``planning.<name>`` lazily (the planners are written in parallel); a clear error if absent."""
+    mod = _MODULES.get(name)
+    if mod is not None:
+        return mod
     try:
-        return importlib.import_module(f"planning.{name}")
+        mod = _MODULES[name] = importlib.import_module(f"planning.{name}")
+        return mod
     except ModuleNotFoundError as exc:
         if exc.name != f"planning.{name}":
             raise

@@ -416,6 +416,9 @@ def all_paths(
 ) -> list[list[str]]:
     """The simple paths from ``a`` to ``b``, cheapest first (ties: lexicographic on node ids).
 
+    (With ``max_paths`` alone, equal-cost paths come in the deterministic order in
+    which Yen's algorithm finds them.)
+
     Parameters
     ----------
     max_cost_ratio
@@ -425,8 +428,8 @@ def all_paths(
         as its cost so far plus the distance left exceeds the bound.
     max_paths
         At most this many paths (the cheapest). Without ``max_cost_ratio`` the
-        search is best-first (A* on partial simple paths with the same exact
-        heuristic), so it stops after the ``max_paths``-th path.
+        search is Yen's k-shortest simple paths (over the same Dijkstra), which
+        stops after the ``max_paths``-th path.
     cost
         The cost specification (default geometric), see the module doc.
 
@@ -476,31 +479,95 @@ def all_paths(
     return paths[:max_paths] if max_paths is not None else paths
 
 
-def _best_first(wadj, a, b, h, k):
-    """The k cheapest simple paths by A* over partial paths (exact, admissible heuristic)."""
-    heap = [(h[a], (a,), 0.0)]
-    out = []
-    while heap and len(out) < k:
-        f, path, g = heappop(heap)
-        v = path[-1]
-        if v == b:
-            out.append(list(path))
+def _dijkstra_avoiding(wadj, source, target, blocked_nodes, blocked_arcs):
+    """(cost, path) of the cheapest path avoiding some nodes and directed arcs, or None."""
+    dist, seen, pred = {}, {source: 0.0}, {source: None}
+    heap = [(0.0, source)]
+    while heap:
+        d, v = heappop(heap)
+        if v in dist:
             continue
+        dist[v] = d
+        if v == target:
+            return d, _walk_back(pred, target)
         for u, w in wadj[v]:
-            if u in path or u not in h:
+            if u in dist or u in blocked_nodes or (v, u) in blocked_arcs:
                 continue
-            gu = g + w
-            heappush(heap, (gu + h[u], path + (u,), gu))
-    return out
+            nd = d + w
+            if u not in seen or nd < seen[u]:
+                seen[u] = nd
+                pred[u] = v
+                heappush(heap, (nd, u))
+    return None
 
 
-def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, done_fn, bound, max_paths):
+def _best_first(wadj, a, b, h, k):
+    """The k cheapest simple paths, cheapest first: Yen's algorithm over our Dijkstra.
+
+    Output-sensitive (at most k * len(path) Dijkstras), unlike a best-first search
+    over partial paths, which explores every dead end when fewer than k paths exist.
+    Candidates are ranked by (cost, node ids).
+    """
+    weight = {(v, u): w for v, nbrs in wadj.items() for u, w in nbrs}
+
+    def cost(p):
+        return sum(weight[e] for e in zip(p, p[1:]))
+
+    first = _dijkstra_avoiding(wadj, a, b, (), ())
+    found = [first[1]]
+    known = {tuple(first[1])}
+    heap = []
+    while len(found) < k:
+        prev = found[-1]
+        for i in range(len(prev) - 1):
+            root = prev[: i + 1]
+            blocked_arcs = {(p[i], p[i + 1]) for p in found if len(p) > i + 1 and p[: i + 1] == root}
+            spur = _dijkstra_avoiding(wadj, prev[i], b, set(root[:-1]), blocked_arcs)
+            if spur is None:
+                continue
+            cand = root[:-1] + spur[1]
+            t = tuple(cand)
+            if t not in known:
+                known.add(t)
+                heappush(heap, (cost(cand), cand))
+        if not heap:
+            break
+        found.append(heappop(heap)[1])
+    return found
+
+
+def _can_finish(wadj, u, on_path, targets):
+    """Whether every node of ``targets`` is reachable from ``u`` without touching ``on_path``."""
+    need = set(targets)
+    need.discard(u)
+    if not need:
+        return True
+    seen = {u}
+    stack = [u]
+    while stack:
+        v = stack.pop()
+        for x, _ in wadj[v]:
+            if x in seen or x in on_path:
+                continue
+            seen.add(x)
+            if x in need:
+                need.discard(x)
+                if not need:
+                    return True
+            stack.append(x)
+    return False
+
+
+def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_paths):
     """Bounded enumeration of simple paths with a stage (progress through the waypoints).
 
     ``step(stage, u)`` returns the new stage after entering ``u`` or None when
     entering ``u`` breaks the constraint; ``h_fn(u, stage)`` is an admissible
     estimate of the cost left (None: the target cannot be reached);
-    ``done_fn(stage)`` says whether all waypoints were met.
+    ``left_fn(stage)`` lists the waypoints still to meet, and ``b``. Without a cost
+    bound, the best-first search also drops a partial path as soon as one of those
+    can no longer be reached without passing through the path again (so that
+    dead ends do not make it explore every partial path of the building).
     """
     found = []
     if bound == math.inf and max_paths is not None:
@@ -518,7 +585,7 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, done_fn, bound, max_p
                 if su is None:
                     continue
                 hu = h_fn(u, su)
-                if hu is None:
+                if hu is None or (u != b and not _can_finish(wadj, u, path, left_fn(su))):
                     continue
                 gu = g + w
                 heappush(heap, (gu + hu, path + (u,), gu, su))
@@ -622,7 +689,9 @@ def ord_constrained_paths(
     if h0 is None:
         raise NoPath(a, b, f"through {', '.join(via)} in order")
     bound = math.inf if max_cost_ratio is None else _limit(max_cost_ratio * h0)
-    paths = _enumerate_constrained(_weighted_adjacency(m, cost), a, b, h_fn, step, 0, None, bound, max_paths)
+    paths = _enumerate_constrained(
+        _weighted_adjacency(m, cost), a, b, h_fn, step, 0, lambda st: targets[st:], bound, max_paths
+    )
     if not paths:
         raise NoPath(a, b, f"no simple path through {', '.join(via)} in order within the bounds")
     return paths
@@ -689,7 +758,10 @@ def unord_constrained_paths(
     else:
         walk = shortest_unord_constrained_path(m, a, b, via, cost=cost)
         bound = _limit(max_cost_ratio * path_cost(m, walk, cost))
-    paths = _enumerate_constrained(_weighted_adjacency(m, cost), a, b, h_fn, step, 0, None, bound, max_paths)
+    def left_fn(mask):
+        return [w for i, w in enumerate(via) if not mask >> i & 1] + [b]
+
+    paths = _enumerate_constrained(_weighted_adjacency(m, cost), a, b, h_fn, step, 0, left_fn, bound, max_paths)
     if not paths:
         raise NoPath(a, b, f"no simple path through {', '.join(via)} within the bounds")
     return paths

@@ -1,0 +1,371 @@
+"""The library of planners against independent references: networkx on the same graph, brute force."""
+
+import itertools
+import math
+import random
+
+import networkx as nx
+import pytest
+
+from planning.errors import NoPath, UnknownNode, UnknownPlanner
+from planning.generate import generate_building
+from planning.map import arc_add_failure_description, load_map, map_from_dict, set_arc_inaccessible
+from planning.planners import (
+    EXACT_WAYPOINT_LIMIT,
+    PLANNERS,
+    HeuristicWarning,
+    all_paths,
+    easiest_path,
+    get_planner,
+    least_cost_path,
+    least_crowded_path,
+    ord_constrained_paths,
+    path_cost,
+    shortest_ord_constrained_path,
+    shortest_path,
+    shortest_unord_constrained_path,
+    turn_cost,
+    unord_constrained_paths,
+)
+
+IRST = "scenarios/maps/irst.yaml"
+
+
+@pytest.fixture
+def irst():
+    return load_map(IRST)
+
+
+@pytest.fixture(scope="module")
+def b300():
+    return generate_building(300, seed=11)
+
+
+@pytest.fixture(scope="module")
+def b40():
+    return generate_building(40, seed=4)
+
+
+def accessible_graph(m):
+    g = m.graph
+    return g.edge_subgraph([(u, v) for u, v, a in g.edges(data="accessible") if a]).copy()
+
+
+def is_path(m, p):
+    return all(m.graph.has_edge(u, v) and m.graph.edges[u, v]["accessible"] for u, v in zip(p, p[1:]))
+
+
+def pairs(m, n, seed=0):
+    rng = random.Random(seed)
+    nodes = sorted(m.graph)
+    return [tuple(rng.sample(nodes, 2)) for _ in range(n)]
+
+
+def simple_paths(m, a, b):
+    return [list(p) for p in nx.all_simple_paths(accessible_graph(m), a, b)]
+
+
+def easiest_cost(m, p):
+    return path_cost(m, p, "navigation") + turn_cost(m, p)
+
+
+# -- the IRST map: the paper's example --------------------------------------------------
+
+
+def test_shortest_path_irst_and_replanning(irst):
+    assert shortest_path(irst, "reception", "printer_room") == [
+        "reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"
+    ]
+    set_arc_inaccessible(irst, "x_wc", "west_n1")
+    assert shortest_path(irst, "reception", "printer_room") == [
+        "reception", "west_s", "x_wc", "central", "x_ec", "east_n", "x_ne", "north", "x_nw", "west_n2",
+        "printer_room",
+    ]
+
+
+def test_errors_name_the_nodes(irst):
+    with pytest.raises(UnknownNode, match="'west_n9'"):
+        shortest_path(irst, "west_n9", "x_wc")
+    set_arc_inaccessible(irst, "west_n2", "printer_room")
+    for planner in (shortest_path, least_crowded_path, easiest_path, all_paths):
+        with pytest.raises(NoPath, match="'reception'.*'printer_room'"):
+            planner(irst, "reception", "printer_room")
+    with pytest.raises(NoPath, match="'reception'.*'printer_room'"):
+        least_cost_path(irst, "reception", "printer_room", {"geometric": 1.0})
+
+
+def test_registry(irst):
+    assert set(PLANNERS) == {
+        "shortest_path", "least_crowded_path", "easiest_path", "least_cost_path", "all_paths",
+        "ord_constrained_paths", "unord_constrained_paths", "shortest_ord_constrained_path",
+        "shortest_unord_constrained_path",
+    }
+    for name, fn in PLANNERS.items():
+        assert get_planner(name) is fn and fn.__name__ == name
+    with pytest.raises(UnknownPlanner, match=r"unknown planner 'fastest_path' \(known: all_paths, easiest_path"):
+        get_planner("fastest_path")
+
+
+def test_one_node_paths(irst):
+    assert shortest_path(irst, "lab", "lab") == ["lab"]
+    assert easiest_path(irst, "lab", "lab") == ["lab"]
+    assert all_paths(irst, "lab", "lab") == [["lab"]]
+    assert path_cost(irst, ["lab"]) == 0.0
+
+
+# -- against networkx on generated maps --------------------------------------------------
+
+
+def test_shortest_path_matches_networkx(b300):
+    g = b300.graph
+    for a, b in pairs(b300, 40):
+        p = shortest_path(b300, a, b)
+        assert p[0] == a and p[-1] == b and is_path(b300, p)
+        assert path_cost(b300, p) == pytest.approx(nx.dijkstra_path_length(g, a, b, weight="geometric"))
+
+
+def test_inaccessible_arcs_are_ignored():
+    m = generate_building(300, seed=12)
+    rng = random.Random(3)
+    for u, v in rng.sample(sorted(m.graph.edges), 60):
+        set_arc_inaccessible(m, u, v)
+    ref = accessible_graph(m)
+    ref.add_nodes_from(m.graph)
+    reached = unreached = 0
+    for a, b in pairs(m, 60, seed=5):
+        if nx.has_path(ref, a, b):
+            p = shortest_path(m, a, b)
+            assert is_path(m, p)
+            assert path_cost(m, p) == pytest.approx(nx.dijkstra_path_length(ref, a, b, weight="geometric"))
+            reached += 1
+        else:
+            with pytest.raises(NoPath, match=f"'{a}'.*'{b}'"):
+                shortest_path(m, a, b)
+            unreached += 1
+    assert reached and unreached
+
+
+def test_tie_breaking_is_documented_rule_and_independent_of_file_order():
+    # A square: a-b-d and a-c-d are equally long; d's predecessor is the settled neighbour
+    # with the least cost so far, then the smaller id: b.
+    nodes = {
+        "a": {"type": "cross", "x": 0.0, "y": 0.0, "size": [2.0, 2.0]},
+        "b": {"type": "corridor", "x": 2.0, "y": 0.0, "size": [2.0, 2.0]},
+        "c": {"type": "corridor", "x": 0.0, "y": 2.0, "size": [2.0, 2.0]},
+        "d": {"type": "cross", "x": 2.0, "y": 2.0, "size": [2.0, 2.0]},
+    }
+    arcs = [("a", "b"), ("a", "c"), ("b", "d"), ("c", "d")]
+    for order in (arcs, arcs[::-1]):
+        m = map_from_dict({"name": "sq", "nodes": dict(reversed(list(nodes.items()))),
+                           "arcs": [{"from": u, "to": v, "type": "open"} for u, v in order]})
+        assert shortest_path(m, "a", "d") == ["a", "b", "d"]
+        assert shortest_path(m, "d", "a") == ["d", "b", "a"]
+        assert all_paths(m, "a", "d") == [["a", "b", "d"], ["a", "c", "d"]]
+
+
+def test_least_cost_path_matches_networkx(b300):
+    cost = {"geometric": 1.0, "crowding": 4.0, "navigation": 0.5}
+    g = b300.graph
+
+    def w(u, v, e):
+        return e["geometric"] + 4.0 * e["crowding"] + 0.5 * e["navigation"]
+
+    for a, b in pairs(b300, 25, seed=1):
+        p = least_cost_path(b300, a, b, cost)
+        assert is_path(b300, p)
+        assert path_cost(b300, p, cost) == pytest.approx(nx.dijkstra_path_length(g, a, b, weight=w))
+        # the Prolog form, as the reasoner passes it
+        assert least_cost_path(b300, a, b, [("geometric", 1.0), ("crowding", 4.0), ("navigation", 0.5)]) == p
+
+
+def test_cost_specifications(irst):
+    p = ["x_wc", "central", "x_ec", "east_n"]
+    assert path_cost(irst, p, "crowding") == pytest.approx(3.5)
+    assert path_cost(irst, p, [("geometric", 2.0), ("crowding", 1.0)]) == pytest.approx(2 * 27.0 + 3.5)
+    with pytest.raises(ValueError, match="unknown cost kind 'speed'"):
+        path_cost(irst, p, {"speed": 1.0})
+    with pytest.raises(ValueError, match="non-negative"):
+        least_cost_path(irst, "x_wc", "lab", {"geometric": -1.0})
+
+
+def test_least_crowded_path_brute_force(irst, b40):
+    arc_add_failure_description(irst, "west_n1", "west_n2", "crowding(6)")  # learned: 3.0 on that arc
+    for m in (irst, b40):
+        for a, b in pairs(m, 12, seed=2):
+            p = least_crowded_path(m, a, b)
+            ref = min((path_cost(m, q, "crowding"), path_cost(m, q, "geometric")) for q in simple_paths(m, a, b))
+            got = (path_cost(m, p, "crowding"), path_cost(m, p, "geometric"))
+            assert got == pytest.approx(ref)
+
+
+def test_least_crowded_path_learns(irst):
+    before = least_crowded_path(irst, "reception", "printer_room")
+    assert "west_n1" in before
+    for _ in range(3):
+        arc_add_failure_description(irst, "west_n1", "west_n2", "crowding(6)")
+    after = least_crowded_path(irst, "reception", "printer_room")
+    assert "west_n1" not in after and after[-3:] == ["x_nw", "west_n2", "printer_room"]
+
+
+def test_easiest_path_brute_force(irst, b40):
+    for m in (irst, b40):
+        for a, b in pairs(m, 12, seed=3):
+            p = easiest_path(m, a, b)
+            assert is_path(m, p) and len(set(p)) == len(p)
+            ref = min(easiest_cost(m, q) for q in simple_paths(m, a, b))
+            assert easiest_cost(m, p) == pytest.approx(ref)
+
+
+def test_easiest_path_prefers_fewer_turns():
+    # A staircase (many turns) is as short as the L (one turn); the easiest path takes the L.
+    nodes, arcs = {}, []
+    for i in range(4):
+        for j in range(4):
+            nodes[f"n{i}{j}"] = {"type": "cross", "x": 2.0 * i, "y": 2.0 * j, "size": [2.0, 2.0]}
+            if i:
+                arcs.append({"from": f"n{i - 1}{j}", "to": f"n{i}{j}", "type": "open"})
+            if j:
+                arcs.append({"from": f"n{i}{j - 1}", "to": f"n{i}{j}", "type": "open"})
+    m = map_from_dict({"name": "grid", "nodes": nodes, "arcs": arcs})
+    p = easiest_path(m, "n00", "n33")
+    assert turn_cost(m, p) == pytest.approx(5.0)  # one right-angle turn
+    assert p in (["n00", "n10", "n20", "n30", "n31", "n32", "n33"], ["n00", "n01", "n02", "n03", "n13", "n23", "n33"])
+
+
+# -- enumeration -----------------------------------------------------------------------------
+
+
+def test_all_paths_unbounded_is_every_simple_path(irst):
+    for a, b in [("reception", "printer_room"), ("lab", "office_e1"), ("office_n1", "x_wc")]:
+        got = all_paths(irst, a, b)
+        ref = simple_paths(irst, a, b)
+        assert sorted(map(tuple, got)) == sorted(map(tuple, ref))
+        costs = [path_cost(irst, p) for p in got]
+        assert costs == sorted(costs)
+
+
+def test_all_paths_ratio_matches_shortest_simple_paths():
+    m = generate_building(100, seed=21)
+    g = m.graph
+    for a, b in pairs(m, 6, seed=4):
+        best = nx.dijkstra_path_length(g, a, b, weight="geometric")
+        ref = []
+        for p in nx.shortest_simple_paths(g, a, b, weight="geometric"):
+            if path_cost(m, p) > 1.3 * best + 1e-9:
+                break
+            ref.append(tuple(p))
+        got = all_paths(m, a, b, max_cost_ratio=1.3)
+        assert set(map(tuple, got)) == set(ref)
+        assert len(got) == len(ref)
+        assert all_paths(m, a, b, max_cost_ratio=1.3, max_paths=3) == got[:3]
+        # best-first with max_paths alone: the cheapest paths, in order
+        top = all_paths(m, a, b, max_paths=5)
+        ref_top = list(itertools.islice(nx.shortest_simple_paths(g, a, b, weight="geometric"), 5))
+        assert [path_cost(m, p) for p in top] == pytest.approx([path_cost(m, p) for p in ref_top])
+
+
+def test_all_paths_bounds_are_checked(irst):
+    with pytest.raises(ValueError, match="max_cost_ratio"):
+        all_paths(irst, "reception", "lab", max_cost_ratio=0.5)
+    with pytest.raises(ValueError, match="max_paths"):
+        all_paths(irst, "reception", "lab", max_paths=0)
+
+
+def _in_order(p, via):
+    idx = [p.index(v) for v in via]
+    return idx == sorted(idx)
+
+
+def test_ord_constrained_paths_brute_force(irst):
+    a, b, via = "reception", "printer_room", ["central", "north"]
+    ref = [p for p in simple_paths(irst, a, b) if all(v in p for v in via) and _in_order(p, via)]
+    got = ord_constrained_paths(irst, a, b, via)
+    assert sorted(map(tuple, got)) == sorted(map(tuple, ref)) and got
+    assert [path_cost(irst, p) for p in got] == sorted(path_cost(irst, p) for p in got)
+    assert ord_constrained_paths(irst, a, b, via, max_paths=1) == got[:1]
+    walk = path_cost(irst, shortest_ord_constrained_path(irst, a, b, via))
+    bounded = ord_constrained_paths(irst, a, b, via, max_cost_ratio=1.2)
+    assert bounded == [p for p in got if path_cost(irst, p) <= 1.2 * walk + 1e-9]
+    with pytest.raises(NoPath, match="'reception'.*'printer_room'"):
+        ord_constrained_paths(irst, a, b, ["north", "central"][::-1] + ["lab"])
+
+
+def test_unord_constrained_paths_brute_force(irst):
+    a, b, via = "office_w1", "office_e1", ["north", "west_n1"]
+    ref = [p for p in simple_paths(irst, a, b) if all(v in p for v in via)]
+    got = unord_constrained_paths(irst, a, b, via)
+    assert sorted(map(tuple, got)) == sorted(map(tuple, ref)) and got
+    assert [path_cost(irst, p) for p in got] == sorted(path_cost(irst, p) for p in got)
+    # the lab is a dead end: no simple path goes through it, with or without bounds
+    for bounds in ({}, {"max_paths": 3}, {"max_cost_ratio": 2.0}):
+        with pytest.raises(NoPath, match="'office_w1'.*'office_e1'.*lab"):
+            unord_constrained_paths(irst, a, b, ["lab", "north"], **bounds)
+
+
+def test_unord_constrained_paths_orders(irst):
+    a, b, via = "reception", "x_ec", ["west_n2", "east_n"]
+    got = unord_constrained_paths(irst, a, b, via, max_paths=10)
+    ref = sorted(
+        (path_cost(irst, p), p) for p in simple_paths(irst, a, b) if all(v in p for v in via)
+    )
+    assert [path_cost(irst, p) for p in got] == pytest.approx([c for c, _ in ref][:10])
+
+
+def test_shortest_ord_constrained_path(b300):
+    g = b300.graph
+    rng = random.Random(9)
+    for _ in range(10):
+        a, b, *via = rng.sample(sorted(g), 5)
+        p = shortest_ord_constrained_path(b300, a, b, via)
+        stops = [a, *via, b]
+        ref = sum(nx.dijkstra_path_length(g, u, v, weight="geometric") for u, v in zip(stops, stops[1:]))
+        assert path_cost(b300, p) == pytest.approx(ref)
+        assert p[0] == a and p[-1] == b and is_path(b300, p) and _walk_in_order(p, via)
+
+
+def _walk_in_order(p, via):
+    i = 0
+    for v in via:
+        try:
+            i = p.index(v, i)
+        except ValueError:
+            return False
+    return True
+
+
+def _brute_unord(m, a, b, via):
+    d = {(u, v): nx.dijkstra_path_length(m.graph, u, v, weight="geometric") for u in [a, *via] for v in [*via, b]}
+    return min(
+        d[a, o[0]] + sum(d[u, v] for u, v in zip(o, o[1:])) + d[o[-1], b] for o in itertools.permutations(via)
+    )
+
+
+def test_shortest_unord_constrained_path_brute_force(b300):
+    rng = random.Random(10)
+    for k in (1, 2, 4, 6):
+        a, b, *via = rng.sample(sorted(b300.graph), k + 2)
+        p = shortest_unord_constrained_path(b300, a, b, via)
+        assert p[0] == a and p[-1] == b and is_path(b300, p) and all(v in p for v in via)
+        assert path_cost(b300, p) == pytest.approx(_brute_unord(b300, a, b, via))
+
+
+def test_shortest_unord_constrained_path_exact_limit_and_fallback(b300):
+    rng = random.Random(12)
+    nodes = rng.sample(sorted(b300.graph), EXACT_WAYPOINT_LIMIT + 4)
+    a, b = nodes[:2]
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # exact: no warning up to the limit
+        p = shortest_unord_constrained_path(b300, a, b, nodes[2 : 2 + 12])
+    assert all(v in p for v in nodes[2:14])
+    with pytest.warns(HeuristicWarning, match=f"exceed the exact limit of {EXACT_WAYPOINT_LIMIT}"):
+        q = shortest_unord_constrained_path(b300, a, b, nodes[2:])
+    assert q[0] == a and q[-1] == b and is_path(b300, q) and all(v in q for v in nodes[2:])
+
+
+def test_shortest_unord_is_order_independent_and_ignores_ends(irst):
+    p1 = shortest_unord_constrained_path(irst, "reception", "lab", ["office_n2", "printer_room", "office_e1"])
+    p2 = shortest_unord_constrained_path(irst, "reception", "lab", ["office_e1", "office_n2", "printer_room", "lab"])
+    assert p1 == p2
+    assert math.isfinite(path_cost(irst, p1))

@@ -51,6 +51,7 @@ __all__ = [
     "PASSAGE_MARGIN",
     "APPROACH",
     "THROUGH",
+    "SHORT_LOOK",
     "passage_frame",
     "Controller",
 ]
@@ -62,6 +63,7 @@ N_DIRECTIONS = 120
 PASSAGE_MARGIN = 0.45
 APPROACH = 0.6
 THROUGH = 0.8
+SHORT_LOOK = 0.45
 _TWO_PI = 2 * math.pi
 
 
@@ -97,6 +99,9 @@ class Controller:
         a = np.arange(N_DIRECTIONS) * (_TWO_PI / N_DIRECTIONS)
         self.dir_angles = a
         self.dirs = np.stack([np.cos(a), np.sin(a)], axis=1)  # (K, 2)
+        half = N_DIRECTIONS // 4 + 1
+        self._window = np.arange(-half, half + 1)
+        self._offsets = self._window * (_TWO_PI / N_DIRECTIONS)
         self.prev_choice: float | None = None
         self.blocked = False
         self.through = False  # door stage latch for the current target area
@@ -133,26 +138,45 @@ class Controller:
         goal_angle = math.atan2(ay, ax)
         look = min(1.0, max(0.4, dist))
         rr = self.rr
-        if len(rel_points):
-            t = rel_points @ self.dirs.T  # (k, K) along each direction
-            d2 = (rel_points * rel_points).sum(axis=1)[:, None]
-            lat2 = d2 - t * t
-            blocked = ((t > 0.0) & (t < look + rr) & (lat2 < rr * rr)).any(axis=0)
-        else:
-            blocked = np.zeros(N_DIRECTIONS, dtype=bool)
-        delta = np.abs((self.dir_angles - goal_angle + math.pi) % _TWO_PI - math.pi)
-        cost = delta.copy()
+        # the candidate directions: within 90 degrees of the aim (a contiguous, wrapped index range)
+        K = N_DIRECTIONS
+        g = int(round(goal_angle / _TWO_PI * K)) % K
+        idx = self._window + g
+        idx %= K
+        delta = np.abs(self._offsets - _wrap(goal_angle - g * _TWO_PI / K))
+        d2 = (rel_points * rel_points).sum(axis=1) if len(rel_points) else np.zeros(0)
+        near = rel_points[d2 < (look + rr) ** 2] if len(rel_points) else rel_points
+        cost = delta
         if self.prev_choice is not None:
-            cost += 0.3 * np.abs((self.dir_angles - self.prev_choice + math.pi) % _TWO_PI - math.pi)
-        cost[blocked | (delta > math.pi / 2)] = np.inf
-        best = int(np.argmin(cost))
+            cost = cost + 0.3 * np.abs((self.dir_angles[idx] - self.prev_choice + math.pi) % _TWO_PI - math.pi)
+        out = delta > math.pi / 2
+        if len(near):
+            dirs = self.dirs[idx]
+            t = near @ dirs.T  # (k, n) along each candidate direction
+            nd2 = (near * near).sum(axis=1)
+            lat2 = nd2[:, None] - t * t
+            # already closer than rr to an echo (sonar rays are sparse at grazing angles): allow
+            # the directions that come no closer than now, so that the robot can slide along it
+            r = min(rr, math.sqrt(float(nd2.min())) - 0.005)
+            hit = (t > 0.0) & (lat2 < r * r)
+            blocked = hit.any(axis=0)  # within the look-ahead (near holds nothing farther)
+            c = np.where(blocked | out, np.inf, cost)
+            best = int(np.argmin(c))
+            if not math.isfinite(c[best]):  # second chance: a shorter look-ahead, to get round things
+                blocked = (hit & (t < SHORT_LOOK)).any(axis=0)
+                c = np.where(blocked | out, np.inf, cost)
+                best = int(np.argmin(c))
+            cost = c
+        else:
+            cost = np.where(out, np.inf, cost)
+            best = int(np.argmin(cost))
         if not math.isfinite(cost[best]):
             self.blocked = True
             self.prev_choice = None
             err = _wrap(goal_angle - yaw)
             return 0.0, max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
         self.blocked = False
-        choice = float(self.dir_angles[best])
+        choice = float(self.dir_angles[idx[best]])
         self.prev_choice = choice
         err = _wrap(choice - yaw)
         w = max(-MAX_TURN, min(MAX_TURN, 2.0 * err))

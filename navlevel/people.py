@@ -46,31 +46,56 @@ _TICK = 0.1
 
 
 class People:
-    """Every person of a simulation, as arrays; bodies are created when a crowd starts."""
+    """Every person of a simulation, as arrays; bodies are created when a crowd starts.
+
+    Positions are held as complex numbers ``x + 1j * y`` (one array operation per
+    distance instead of three): the update loop runs at 10 Hz for every person.
+    """
 
     def __init__(self, world, rng: np.random.Generator):
         self.world = world
         self.cid = world.client._client
         self.rng = rng
         self.ids: list[int] = []  # body ids
-        self.pos = np.zeros((0, 2))
-        self.target = np.zeros((0, 2))
+        self.z = np.zeros(0, dtype=complex)
+        self.target = np.zeros(0, dtype=complex)
         self.speed = np.zeros(0)
         self.active = np.zeros(0, dtype=bool)
         self.area = np.zeros((0, 4))  # rect the person mills in (already shrunk by MARGIN)
         self.aside_until = np.zeros(0)
         self.aside_axis = np.zeros(0, dtype=int)
         self.ends = np.zeros(0)
-        self.tracks: dict[int, list] = {}
-        self.crowd_of: list[int] = []
+        self.starts = np.zeros(0)
+        self._act = np.zeros(0, dtype=int)
+        self._next_end = math.inf
+        self._pos = np.zeros((0, 2))
+        self._log: list = []  # (t, active indices, positions) per tick, for the tracks
 
     @property
     def count(self) -> int:
-        return int(self.active.sum())
+        return int(self._act.size)
 
     def positions(self) -> np.ndarray:
-        """The active people's positions, (n, 2)."""
-        return self.pos[self.active]
+        """The active people's positions, (n, 2) (do not modify)."""
+        return self._pos
+
+    @property
+    def tracks(self) -> dict[int, list]:
+        """Person id -> [(t, x, y), ...] at 10 Hz while the person is about."""
+        out: dict[int, list] = {}
+        for t, act, z in self._log:
+            for i, p in zip(act.tolist(), z.tolist()):
+                out.setdefault(i, []).append((t, p.real, p.imag))
+        return out
+
+    def _refresh(self):
+        self._act = np.flatnonzero(self.active)
+        self._next_end = float(self.ends[self._act].min()) if self._act.size else math.inf
+        self._cache_pos()
+
+    def _cache_pos(self):
+        z = self.z[self._act]
+        self._pos = np.column_stack((z.real, z.imag)) if z.size else np.zeros((0, 2))
 
     def _free(self, p, robot, obstacles, others):
         x, y = p
@@ -87,7 +112,7 @@ class People:
         return True
 
     def spawn(self, m, crowd, t: float, robot, obstacles) -> int:
-        """Start a crowd; returns how many people could be placed."""
+        """Start a crowd; returns how many people could be placed (at most 200 tries each)."""
         x0, y0, x1, y1 = rect(m.graph.nodes[crowd.node])
         area = (x0 + MARGIN, y0 + MARGIN, x1 - MARGIN, y1 - MARGIN)
         placed = []
@@ -99,129 +124,136 @@ class People:
                     placed.append(p)
                     break
         for p in placed:
-            pid = len(self.ids)
             self.ids.append(self.world.add_cylinder(p[0], p[1], radius=PERSON_RADIUS, height=PERSON_HEIGHT))
-            self.tracks[pid] = [(t, p[0], p[1])]
         n = len(placed)
         if n:
-            pts = np.array(placed)
-            self.pos = np.vstack([self.pos, pts])
-            self.target = np.vstack([self.target, self._random_points(area, n)])
+            self.z = np.concatenate([self.z, [complex(x, y) for x, y in placed]])
+            tg = [self._random_point(area) for _ in range(n)]
+            self.target = np.concatenate([self.target, tg])
             self.speed = np.concatenate([self.speed, self.rng.uniform(0.3, 0.6, n)])
             self.active = np.concatenate([self.active, np.ones(n, dtype=bool)])
             self.area = np.vstack([self.area, np.tile(area, (n, 1))])
             self.aside_until = np.concatenate([self.aside_until, np.full(n, -1.0)])
             self.aside_axis = np.concatenate([self.aside_axis, np.zeros(n, dtype=int)])
             self.ends = np.concatenate([self.ends, np.full(n, t + crowd.duration)])
+            self.starts = np.concatenate([self.starts, np.full(n, t)])
+            self._refresh()
+            first = len(self.ids) - n
+            self._log.append((round(t, 6), np.arange(first, first + n), self.z[first:].copy()))
         return n
 
-    def _random_points(self, area, n):
-        return np.stack(
-            [self.rng.uniform(area[0], area[2], n), self.rng.uniform(area[1], area[3], n)], axis=1
-        )
+    def _random_point(self, a) -> complex:
+        return complex(self.rng.uniform(a[0], a[2]), self.rng.uniform(a[1], a[3]))
 
     def update(self, t: float, robot, obstacle_array: np.ndarray) -> None:
         """Move everyone by one 10 Hz tick. ``robot`` is (x, y, radius)."""
-        if not self.active.any():
+        if self._act.size == 0:
             return
-        gone = self.active & (self.ends <= t + 1e-9)
-        if gone.any():
-            for i in np.flatnonzero(gone):
+        if t + 1e-9 >= self._next_end:
+            for i in np.flatnonzero(self.active & (self.ends <= t + 1e-9)):
                 self.active[i] = False
-                self.pos[i] = (_PARK - 10 * i, _PARK)
                 pybullet.resetBasePositionAndOrientation(
-                    self.ids[i], (self.pos[i, 0], self.pos[i, 1], -5.0), (0, 0, 0, 1), physicsClientId=self.cid
+                    self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
                 )
-        act = np.flatnonzero(self.active)
-        if act.size == 0:
-            return
-        pos = self.pos[act]
+            self._refresh()
+            if self._act.size == 0:
+                return
+        act = self._act
+        pos = self.z[act]
         tgt = self.target[act]
         aside = self.aside_until[act] > t
-        speed = np.where(aside, ASIDE_SPEED, self.speed[act])
+        any_aside = bool(aside.any())
+        speed = np.where(aside, ASIDE_SPEED, self.speed[act]) if any_aside else self.speed[act]
         d = tgt - pos
-        dist = np.hypot(d[:, 0], d[:, 1])
+        dist = np.abs(d)
         step = np.minimum(speed * _TICK, dist)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            prop = pos + d * np.where(dist > 1e-9, step / dist, 0.0)[:, None]
+        far = dist > 1e-9
+        prop = pos.copy()
+        prop[far] += d[far] * (step[far] / dist[far])
         # collisions: others (current and proposed places), robot, obstacles
-        ok = np.ones(act.size, dtype=bool)
+        lim = 2 * PERSON_RADIUS + 0.02
         n = act.size
         if n > 1:
-            lim = 2 * PERSON_RADIUS + 0.02
-            dd = np.hypot(prop[:, None, 0] - pos[None, :, 0], prop[:, None, 1] - pos[None, :, 1])
-            de = np.hypot(prop[:, None, 0] - prop[None, :, 0], prop[:, None, 1] - prop[None, :, 1])
-            np.fill_diagonal(dd, np.inf)
-            np.fill_diagonal(de, np.inf)
-            ok &= (dd.min(axis=1) >= lim) & (de.min(axis=1) >= lim)
+            dd = np.abs(prop[:, None] - pos[None, :])
+            de = np.abs(prop[:, None] - prop[None, :])
+            dd.flat[:: n + 1] = np.inf
+            de.flat[:: n + 1] = np.inf
+            ok = (dd.min(axis=1) >= lim) & (de.min(axis=1) >= lim)
+        else:
+            ok = np.ones(1, dtype=bool)
         rx, ry, rr = robot
-        ok &= np.hypot(prop[:, 0] - rx, prop[:, 1] - ry) >= PERSON_RADIUS + rr + 0.05
+        ok &= np.abs(prop - complex(rx, ry)) >= PERSON_RADIUS + rr + 0.05
         if len(obstacle_array):
             b = obstacle_array
-            dx = np.maximum(np.maximum(b[None, :, 0] - prop[:, None, 0], prop[:, None, 0] - b[None, :, 2]), 0.0)
-            dy = np.maximum(np.maximum(b[None, :, 1] - prop[:, None, 1], prop[:, None, 1] - b[None, :, 3]), 0.0)
-            ok &= np.hypot(dx, dy).min(axis=1) >= PERSON_RADIUS + 0.02
-        new = np.where(ok[:, None], prop, pos)
-        # new targets for the millers who arrived; the blocked ones try up to two other
+            px, py = prop.real[:, None], prop.imag[:, None]
+            dx = np.maximum(np.maximum(b[None, :, 0] - px, px - b[None, :, 2]), 0.0)
+            dy = np.maximum(np.maximum(b[None, :, 1] - py, py - b[None, :, 3]), 0.0)
+            ok &= (dx * dx + dy * dy).min(axis=1) >= (PERSON_RADIUS + 0.02) ** 2
+        new = np.where(ok, prop, pos)
+        # new targets for the millers who arrived; the blocked ones try up to three other
         # directions at once (so that a crowd keeps milling instead of jamming)
-        for j in np.flatnonzero((~aside) & ((dist <= step + 1e-9) | ~ok)):
+        redo = ~ok | (dist <= step + 1e-9)
+        if any_aside:
+            redo &= ~aside
+        for j in np.flatnonzero(redo).tolist():
             i = act[j]
             a = self.area[i]
             for _try in range(3 if not ok[j] else 1):
-                tgt = (self.rng.uniform(a[0], a[2]), self.rng.uniform(a[1], a[3]))
-                self.target[i] = tgt
+                tz = self._random_point(a)
+                self.target[i] = tz
                 if ok[j]:
                     break
-                q = self._step_towards(pos[j], tgt, self.speed[i] * _TICK)
+                q = self._step_towards(pos[j], tz, self.speed[i] * _TICK)
                 if self._free_move(j, q, new, robot, obstacle_array):
                     new[j] = q
                     ok[j] = True
                     break
-        # the blocked ones stepping aside try moving along one axis only (sideways, then along)
-        for j in np.flatnonzero(aside & ~ok):
-            i = act[j]
+        if any_aside:
+            # the blocked ones stepping aside try moving along one axis only (sideways, then along)
             length = ASIDE_SPEED * _TICK
-            for axis in (self.aside_axis[i], 1 - self.aside_axis[i]):
-                q = pos[j].copy()
-                delta = self.target[i, axis] - q[axis]
-                if abs(delta) < 1e-9:
-                    continue
-                q[axis] += max(-length, min(length, delta))
-                if self._free_move(j, q, new, robot, obstacle_array):
-                    new[j] = q
-                    ok[j] = True
-                    break
-        moved = ok & (np.abs(new - pos).sum(axis=1) > 1e-12)
-        self.pos[act] = new
-        for j in np.flatnonzero(moved):
-            i = act[j]
-            pybullet.resetBasePositionAndOrientation(
-                self.ids[i], (new[j, 0], new[j, 1], PERSON_HEIGHT / 2), (0, 0, 0, 1), physicsClientId=self.cid
-            )
-        tt = round(t + _TICK, 6)
-        for j, i in enumerate(act):
-            self.tracks[int(i)].append((tt, float(new[j, 0]), float(new[j, 1])))
+            for j in np.flatnonzero(aside & ~ok).tolist():
+                i = act[j]
+                for axis in (self.aside_axis[i], 1 - self.aside_axis[i]):
+                    cur, tg = pos[j], self.target[i]
+                    delta = (tg.real - cur.real) if axis == 0 else (tg.imag - cur.imag)
+                    if abs(delta) < 1e-9:
+                        continue
+                    delta = max(-length, min(length, delta))
+                    q = cur + (delta if axis == 0 else 1j * delta)
+                    if self._free_move(j, q, new, robot, obstacle_array):
+                        new[j] = q
+                        ok[j] = True
+                        break
+        self.z[act] = new
+        reset = pybullet.resetBasePositionAndOrientation
+        cid = self.cid
+        h = PERSON_HEIGHT / 2
+        for j in np.flatnonzero(new != pos).tolist():
+            q = new[j]
+            reset(self.ids[act[j]], (q.real, q.imag, h), (0, 0, 0, 1), physicsClientId=cid)
+        self._pos = np.column_stack((new.real, new.imag))
+        self._log.append((round(t + _TICK, 6), act, new))
 
     @staticmethod
-    def _step_towards(p, tgt, length):
-        dx, dy = tgt[0] - p[0], tgt[1] - p[1]
-        d = math.hypot(dx, dy)
-        if d <= length or d < 1e-9:
-            return np.array(tgt, dtype=float)
-        return np.array((p[0] + dx * length / d, p[1] + dy * length / d))
+    def _step_towards(p: complex, tgt: complex, length: float) -> complex:
+        d = tgt - p
+        a = abs(d)
+        if a <= length or a < 1e-9:
+            return tgt
+        return p + d * (length / a)
 
     @staticmethod
-    def _free_move(j, q, placed, robot, obstacle_array):
+    def _free_move(j, q: complex, placed: np.ndarray, robot, obstacle_array) -> bool:
         """Whether person ``j`` may stand at ``q`` given the others' places ``placed``."""
-        d = np.hypot(placed[:, 0] - q[0], placed[:, 1] - q[1])
+        d = np.abs(placed - q)
         d[j] = np.inf
-        if len(d) and d.min() < 2 * PERSON_RADIUS + 0.02:
+        if d.min() < 2 * PERSON_RADIUS + 0.02:
             return False
-        if math.hypot(q[0] - robot[0], q[1] - robot[1]) < PERSON_RADIUS + robot[2] + 0.05:
+        if abs(q - complex(robot[0], robot[1])) < PERSON_RADIUS + robot[2] + 0.05:
             return False
         for b in obstacle_array:
-            dx = max(b[0] - q[0], 0.0, q[0] - b[2])
-            dy = max(b[1] - q[1], 0.0, q[1] - b[3])
+            dx = max(b[0] - q.real, 0.0, q.real - b[2])
+            dy = max(b[1] - q.imag, 0.0, q.imag - b[3])
             if math.hypot(dx, dy) < PERSON_RADIUS + 0.02:
                 return False
         return True
@@ -231,11 +263,12 @@ class People:
 
         ``direction`` is the robot's direction of travel (unit vector). Returns how many people react.
         """
-        act = np.flatnonzero(self.active)
+        act = self._act
         if act.size == 0:
             return 0
         rx, ry = robot_xy
-        near = [i for i in act if math.hypot(self.pos[i, 0] - rx, self.pos[i, 1] - ry) <= SIGNAL_RADIUS]
+        rz = complex(rx, ry)
+        near = [int(i) for i in act if abs(self.z[i] - rz) <= SIGNAL_RADIUS]
         by_area: dict[tuple, list] = {}
         for i in near:
             by_area.setdefault(tuple(self.area[i]), []).append(i)
@@ -243,24 +276,21 @@ class People:
         for a, members in by_area.items():
             x0, y0, x1, y1 = a
             if abs(uy) >= abs(ux):  # travelling north/south: step to the west or east side
-                side_axis, along_axis = 0, 1
+                side_axis = 0
                 lo, hi, robot_c = x0, x1, rx
                 along_lo, along_hi = y0, y1
             else:
-                side_axis, along_axis = 1, 0
+                side_axis = 1
                 lo, hi, robot_c = y0, y1, ry
                 along_lo, along_hi = x0, x1
             side = lo if abs(robot_c - lo) > abs(robot_c - hi) else hi
-            members.sort(key=lambda i: self.pos[i, along_axis])
+            along = (lambda i: self.z[i].imag) if side_axis == 0 else (lambda i: self.z[i].real)
+            members.sort(key=along)
             last = -math.inf
             for i in members:
-                al = max(self.pos[i, along_axis], last + 2 * PERSON_RADIUS + 0.05, along_lo)
-                al = min(al, along_hi)
+                al = min(max(along(i), last + 2 * PERSON_RADIUS + 0.05, along_lo), along_hi)
                 last = al
-                tgt = [0.0, 0.0]
-                tgt[side_axis] = side
-                tgt[along_axis] = al
-                self.target[i] = tgt
+                self.target[i] = complex(side, al) if side_axis == 0 else complex(al, side)
                 self.aside_until[i] = t + ASIDE_TIME
                 self.aside_axis[i] = side_axis
         return len(near)

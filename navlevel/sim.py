@@ -77,7 +77,7 @@ from planning.map import TopoMap, node_at, rect
 from . import perception
 from .controller import Controller
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
-from .people import PERSON_RADIUS, People
+from .people import ASIDE_SPEED, PERSON_RADIUS, People
 from .sensors import Sonar
 from .world import TIME_STEP, World, pybullet
 
@@ -104,6 +104,7 @@ NO_PROGRESS_TIME = 6.0
 PROGRESS_STEP = 0.1
 OBSERVATION_WINDOW = 1.0
 HYSTERESIS = 0.1
+_PEOPLE_REACH = ASIDE_SPEED * TICK + 1e-6  # how far a person may come closer in one tick
 _SIDES = ("S", "N", "W", "E")
 _OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
 
@@ -198,12 +199,16 @@ class Simulation:
         self._obstacle_array = np.zeros((0, 4))
         self._boxes = self._walls.copy()  # walls + obstacles, for the robot's contacts
         self.robot_id = self.world.add_cylinder(x, y, radius=ROBOT_RADIUS, height=ROBOT_HEIGHT, color=(0.9, 0.6, 0.1, 1))
+        # Collision group 0: neither the physics nor the sonar rays see the robot's own body (a ray
+        # test starting on the robot's surface costs 4x more); getClosestPoints still works on it.
+        pybullet.setCollisionFilterGroupMask(self.robot_id, -1, 0, 0, physicsClientId=self._cid)
         if self._clearance(x, y) < ROBOT_RADIUS:
             raise ValueError(f"start pose ({x:g}, {y:g}) is inside a wall")
         self.sonar = Sonar(self._cid, ROBOT_RADIUS, self._rng_sonar)
         self.controller = Controller(ROBOT_RADIUS)
         self.people = People(self.world, self._rng_people)
         self._x, self._y, self._yaw = x, y, yaw
+        self._free = 0.0
         self.odometry = (x, y, yaw)
         self.distance = 0.0
         self._ticks = 0
@@ -255,6 +260,7 @@ class Simulation:
                 self._pending_obstacles.append(ev)
             elif isinstance(ev, Crowd):
                 self.people.spawn(self.map, ev, t, (self._x, self._y, ROBOT_RADIUS), list(map(tuple, self._obstacle_array)))
+                self._free = 0.0
             elif isinstance(ev, EmergencyStop):
                 self._estops.append((ev.at, ev.duration))
                 if self._state is NavState.NAVIGATING:
@@ -311,6 +317,7 @@ class Simulation:
         self._obstacles.append({"rect": box, "at": t, "height": ev.height, "id": bid})
         self._obstacle_array = np.array([o["rect"] for o in self._obstacles], dtype=float)
         self._boxes = np.vstack([self._walls, self._obstacle_array])
+        self._free = 0.0
 
     # -- the loop ---------------------------------------------------------------
     @property
@@ -324,6 +331,7 @@ class Simulation:
         if self._timed or self._pending_obstacles:
             self._fire_events(t)
         self.people.update(t, (self._x, self._y, ROBOT_RADIUS), self._obstacle_array)
+        self._free -= _PEOPLE_REACH
         self.sonar.read(self._x, self._y, self._yaw)
         if observe is not None:
             observe.append((self.sonar.points(), (self._x, self._y, self._yaw)))
@@ -370,7 +378,12 @@ class Simulation:
         travel = abs(v) * TICK
         last = k.size - 1
         bumped = False
-        if v and self._clearance(x0, y0) <= ROBOT_RADIUS + travel + 1e-6:
+        # _free is a distance the robot can surely travel without contact (it shrinks by what the
+        # robot moves and by how far a person may come closer each tick): the exact check is only
+        # needed when it runs out
+        if v and self._free < travel:
+            self._free = self._clearance(x0, y0) - ROBOT_RADIUS
+        if v and self._free < travel:
             b = self._boxes
             dx = np.maximum(np.maximum(b[None, :, 0] - xs[:, None], xs[:, None] - b[None, :, 2]), 0.0)
             dy = np.maximum(np.maximum(b[None, :, 1] - ys[:, None], ys[:, None] - b[None, :, 3]), 0.0)
@@ -388,7 +401,9 @@ class Simulation:
         elif bumped:
             # not even the first step is free: turn on the spot only
             x, y, yaw = x0, y0, float(th[0]) if not v else th0
-        self.distance += math.hypot(x - x0, y - y0)
+        moved = math.hypot(x - x0, y - y0)
+        self.distance += moved
+        self._free -= moved
         dt = (last + 1) * TIME_STEP
         if dt > 0:
             n1, n2 = self._rng_odo.standard_normal(2)
@@ -698,11 +713,8 @@ class Simulation:
         if every <= 0:
             raise ValueError(f"frames: every must be > 0, not {every!r}")
         by_tick = {}
-        for pid, tr in self.people.tracks.items():
-            ends = self.people.ends[pid]
-            for t, x, y in tr:
-                if t < ends - 1e-9:
-                    by_tick.setdefault(round(t * 10), []).append((x, y))
+        for t, _, z in self.people._log:
+            by_tick[round(t * 10)] = [(p.real, p.imag) for p in z.tolist()]
         out = []
         step = max(1, round(every * 10))
         for tick in range(0, self._ticks + 1, step):

@@ -127,28 +127,38 @@ def test_png_is_the_figure(drawn):
     assert np.array_equal(canvas, pixels)
 
 
-def test_trajectory_is_coloured_by_time_where_the_robot_was(drawn):
-    _, fig, pixels = drawn
+def _time_colours_checked(fig, pixels, trajectory, avoid, every=7):
+    """Check the time colour at sampled trajectory points; return how many were checked.
+
+    A point is skipped when a later part of the run passes within 0.8 m (drawn
+    over it) or when it is within 1.5 m of a marker in ``avoid``.
+    """
+    pts = np.asarray(trajectory)
+    t_end = pts[-1, 0]
     cmap = colormaps[TIME_CMAP]
-    norm = Normalize(TRAJ[0][0], TRAJ[-1][0])
-    pts = np.asarray(TRAJ)
-    avoid = [(0.0, 0.0), (-3.0, 22.0), (FAILURE["x"], FAILURE["y"])]  # start, end, failure markers
+    norm = Normalize(pts[0, 0], t_end)
     checked = 0
-    for i in range(5, len(pts) - 5, 7):
+    for i in range(5, len(pts) - 5, every):
         t, x, y, _ = pts[i]
-        later = pts[i + 40 :, 1:3]  # from 2 m further along
+        later = pts[(pts[:, 0] > t + 4.0), 1:3]  # from 4 s later on
         if len(later) and np.min(np.hypot(later[:, 0] - x, later[:, 1] - y)) < 0.8:
-            continue  # drawn over by a later part of the run
+            continue
         if min(math.hypot(x - ax, y - ay) for ax, ay in avoid) < 1.5:
             continue
         row, col = _to_px(fig, x, y)
         here = np.asarray(cmap(norm(t))[:3]) * 255
         assert _nearest(pixels, row, col, here) < 12, f"no time colour for t={t:.1f} at ({x:.2f}, {y:.2f})"
         # and the colour says *when*: the colour of a time far away is not there
-        other = np.asarray(cmap(norm((t + (TRAJ[-1][0] / 2)) % TRAJ[-1][0]))[:3]) * 255
+        other = np.asarray(cmap(norm((t + t_end / 2) % t_end))[:3]) * 255
         assert _nearest(pixels, row, col, other, radius=1) > 40
         checked += 1
-    assert checked > 40
+    return checked
+
+
+def test_trajectory_is_coloured_by_time_where_the_robot_was(drawn):
+    _, fig, pixels = drawn
+    avoid = [(0.0, 0.0), (-3.0, 22.0), (FAILURE["x"], FAILURE["y"])]  # start, end, failure markers
+    assert _time_colours_checked(fig, pixels, TRAJ, avoid) > 40
 
 
 def test_obstacle_failure_walls_and_plans_are_drawn(drawn):
@@ -256,25 +266,24 @@ def _colour_mask(frame, colour, tol=30):
     return np.linalg.norm(frame - _rgb255(colour), axis=2) < tol
 
 
-def test_gif_has_one_frame_per_frame_and_shows_the_robot_moving(irst, tmp_path):
-    frames = _frames(60)
-    path = run_gif(tmp_path / "anim" / "run.gif", irst, RECORD, frames, fps=10)
-    gif = Image.open(path)
-    assert gif.format == "GIF" and gif.n_frames == 60
-    assert gif.size == pictures.GIF_SIZE == (320, 240)
-    assert gif.info["duration"] == 100
-    world, seen, obstacle_px = [], [], []
+def _robot_track_in_gif(gif, frames):
+    """Per frame: the robot's pixel centroid fitted to its world position; returns per-frame colour counts.
+
+    One scale for x and y (equal axes), rows grow downwards:
+    col = s*x + c0, row = -s*y + r0; every frame must fit within 2 pixels.
+    """
+    assert gif.format == "GIF" and gif.n_frames == len(frames)
+    world, seen, people_px, obstacle_px = [], [], [], []
     for k, fr in enumerate(frames):
         gif.seek(k)
         img = np.asarray(gif.convert("RGB"), dtype=float)
         robot = np.argwhere(_colour_mask(img, ROBOT_COLOUR))
         assert len(robot) >= 6, f"frame {k}: no robot"
-        assert _colour_mask(img, PEOPLE_COLOUR).sum() >= 4, f"frame {k}: no person"
         world.append(fr["robot"][:2])
         seen.append(robot.mean(axis=0))  # (row, col) centroid
+        people_px.append(_colour_mask(img, PEOPLE_COLOUR).sum())
         obstacle_px.append(_colour_mask(img, OBSTACLE_COLOUR, tol=20).sum())
     world, seen = np.asarray(world), np.asarray(seen)
-    # one scale for x and y (equal axes), rows grow downwards: col = s*x + c0, row = -s*y + r0
     A = np.zeros((2 * len(world), 3))
     A[0::2, 0], A[0::2, 1] = world[:, 0], 1.0
     A[1::2, 0], A[1::2, 2] = -world[:, 1], 1.0
@@ -284,8 +293,59 @@ def test_gif_has_one_frame_per_frame_and_shows_the_robot_moving(irst, tmp_path):
     resid = np.abs(A @ np.array([s, c0, r0]) - b)
     assert 3 < s < 20  # pixels per metre for a ~35 m map in 240 rows
     assert resid.max() < 2.0
+    assert np.ptp(seen, axis=0).max() > 10  # and it did move
+    return np.asarray(people_px), np.asarray(obstacle_px)
+
+
+def test_gif_has_one_frame_per_frame_and_shows_the_robot_moving(irst, tmp_path):
+    frames = _frames(60)
+    path = run_gif(tmp_path / "anim" / "run.gif", irst, RECORD, frames, fps=10)
+    gif = Image.open(path)
+    assert gif.size == pictures.GIF_SIZE == (320, 240)
+    assert gif.info["duration"] == 100
+    people_px, obstacle_px = _robot_track_in_gif(gif, frames)
+    assert people_px.min() >= 4  # one person in every frame
     # the obstacle is there only from the frame it appears in
-    assert max(obstacle_px[: len(frames) // 2]) + 8 < min(obstacle_px[len(frames) // 2 :])
+    half = len(frames) // 2
+    assert obstacle_px[:half].max() + 8 < obstacle_px[half:].min()
+
+
+def test_pictures_of_a_real_simulation(irst, tmp_path):
+    """A short DIRECT run: stopped by an obstacle on west_n1-west_n2, then back to central, among people."""
+    from navlevel import Crowd, FixedObstacle, Simulation
+
+    events = [
+        FixedObstacle(at=0.0, arc=("west_n1", "west_n2"), where=0.5),
+        Crowd(at=0.0, node="central", people=3, duration=60.0),
+    ]
+    plans = [["x_wc", "west_n1", "west_n2", "printer_room"], ["west_n1", "x_wc", "central"]]
+    with Simulation(irst, "x_wc", seed=7, events=events) as sim:
+        sim.start_navigation(plans[0])
+        assert str(sim.wait_navigation(timeout=60)) == "failure"
+        assert sim.query_failure_description().kind == "obstacle"
+        sim.kill_navigation()
+        sim.start_navigation(plans[1])
+        assert str(sim.wait_navigation(timeout=60)) == "success"
+        record, trajectory, frames = sim.record(), list(sim.trajectory), sim.frames(every=0.5)
+    png = trajectory_png(tmp_path / "trajectory.png", irst, record, trajectory, plans)
+    fig = trajectory_figure(irst, record, trajectory, plans)
+    fig.canvas.draw()
+    pixels = np.asarray(Image.open(png).convert("RGB"), dtype=float)
+    assert pixels.shape == (900, 1200, 3)
+    assert np.array_equal(pixels, np.asarray(fig.canvas.buffer_rgba())[:, :, :3])
+    (failure,) = record["failures"]
+    assert failure["kind"] == "obstacle"
+    row, col = _to_px(fig, failure["x"], failure["y"])
+    assert _nearest(pixels, row, col, _rgb255(FAILURE_STYLES["obstacle"][1])) < 10
+    (ob,) = record["obstacles"]
+    x0, y0, x1, y1 = ob["rect"]
+    row, col = _to_px(fig, x0 + 0.1, (y0 + y1) / 2)
+    assert _nearest(pixels, row, col, _rgb255(OBSTACLE_COLOUR), radius=0) < 10
+    avoid = [trajectory[0][1:3], trajectory[-1][1:3], (failure["x"], failure["y"])]
+    assert _time_colours_checked(fig, pixels, trajectory, avoid, every=3) > 10
+    gif = Image.open(run_gif(tmp_path / "run.gif", irst, record, frames))
+    people_px, _ = _robot_track_in_gif(gif, frames)
+    assert people_px.min() >= 3 * 4  # three people in every frame
 
 
 def test_bad_input_is_named(irst, tmp_path):

@@ -98,6 +98,13 @@ def test_scenario_session_drives_the_simulated_robot():
                      " wait_navigation(S), query_position(Q).")
     assert "% [    0.0s] navigation started along [reception, west_s, x_wc, west_n1, west_n2, printer_room]" in out
     assert "S = success" in out and "Q = printer_room." in out
+    # Ctrl-C inside a long simulator call stops it at once, and the session goes on
+    child.sendline("wait(100000).")
+    time.sleep(1.0)
+    child.sendintr()
+    child.expect(PROMPT)
+    assert "interrupted by the user" in child.before
+    assert "T = " in ask(child, "query_time(T).")
     child.sendline("halt(3).")
     assert finish(child) == 3
 

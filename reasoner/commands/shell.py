@@ -18,12 +18,15 @@ What it gives, and how:
   interrupted. The shell installs Prolog's own handler for the session,
   ``on_signal(int, _, debug)``: Ctrl-C stops the running goal at the next
   inference and shows SWI-Prolog's ``Action (h for help) ?`` menu (``a``
-  aborts back to the prompt, ``c`` continues, ``t`` traces). Inside a long
-  Python primitive (``wait_navigation/1`` driving the simulator) the
-  interrupt takes effect when the primitive returns. An abort unwinds out of
-  the embedded toplevel (it is not the process's main toplevel), so the shell
-  restarts the toplevel after printing ``% Execution Aborted``. Python's
-  SIGINT handler is put back when the session ends.
+  aborts back to the prompt, ``c`` continues, ``t`` traces). The toplevel is
+  run through ``PL_toplevel()``, SWI-Prolog's C query loop, which prints
+  uncaught errors and restarts after an abort, as ``swipl`` does. Inside the
+  two long primitives that run the simulator in Python (``wait_navigation/1``,
+  ``wait/1``) SIGINT is handed to Python for the duration of the call: Ctrl-C
+  stops the call at once with ``tacnav_error(interrupted, ...)`` (the robot
+  stays where it is; ``query_state/1`` tells what the navigation is doing).
+  Any other primitive is short; an interrupt arriving during one acts when it
+  returns. Python's SIGINT handler is put back when the session ends.
 * **The world**: ``--map`` loads a map (planners and map primitives work;
   interface primitives raise ``tacnav_error(no_navigation, ...)``);
   ``--scenario`` loads a scenario and starts its pybullet simulation (DIRECT
@@ -110,7 +113,7 @@ def main(args) -> int:
             stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
             print(f"% {stamp}{line}", flush=True)
 
-    engine.set_context(map=m, nav=sim, log=log)
+    engine.set_context(map=m, nav=_InterruptibleNav(sim) if sim is not None else None, log=log)
     try:
         for f in args.strategy:
             try:
@@ -123,6 +126,55 @@ def main(args) -> int:
         engine.set_context()
         if sim is not None:
             sim.close()
+
+
+class _PythonSigint:
+    """While active, SIGINT goes to Python's handler (KeyboardInterrupt), then back to Prolog's.
+
+    The handler in force (Prolog's, from ``on_signal(int, _, debug)``) is saved and
+    restored as an opaque ``struct sigaction`` through libc, since Python's
+    ``signal`` module only knows about its own handlers.
+    """
+
+    _libc = None
+
+    def __enter__(self):
+        if _PythonSigint._libc is None:
+            _PythonSigint._libc = ctypes.CDLL(None, use_errno=True)
+        self._saved = ctypes.create_string_buffer(512)  # larger than any struct sigaction
+        self._ok = self._libc.sigaction(signal.SIGINT, None, self._saved) == 0
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self._ok:
+            self._libc.sigaction(signal.SIGINT, self._saved, None)
+        return False
+
+
+class _InterruptibleNav:
+    """The simulation, with Ctrl-C raising KeyboardInterrupt inside the long calls.
+
+    ``wait_navigation`` and ``wait`` run the simulator in Python for as long as
+    simulated time needs; there Prolog's signal handler could only act once they
+    return. Inside them SIGINT goes to Python instead: the call stops, and the
+    bridge turns the KeyboardInterrupt into ``tacnav_error(interrupted, ...)``,
+    which the toplevel prints before the next prompt.
+    """
+
+    def __init__(self, nav):
+        self._nav = nav
+
+    def __getattr__(self, name):
+        return getattr(self._nav, name)
+
+    def wait_navigation(self, timeout=None):
+        with _PythonSigint():
+            return self._nav.wait_navigation(timeout)
+
+    def wait(self, seconds):
+        with _PythonSigint():
+            return self._nav.wait(seconds)
 
 
 def _load_strategy(engine, path) -> list[str]:

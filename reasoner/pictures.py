@@ -101,6 +101,8 @@ _PLAN_DASHES = ((0, (7, 3)), (0, (2, 2)), (0, (9, 3, 2, 3)), (0, (4, 4)), (0, (1
 #: Diagonal shift (metres) of plan i, so that plans sharing arcs stay visible side by side.
 _PLAN_SHIFTS = (0.3, -0.3, 0.6, -0.6, 0.0, 0.9, -0.9)
 _DPI = 100
+#: Obstacles lower than the sonar plane (metres) are invisible to the sonar: drawn hatched.
+_SONAR_PLANE = 0.3
 #: The map axes' box (figure fraction) before it is fitted to the map's aspect.
 _MAP_BOX = (0.06, 0.06, 0.62, 0.88)
 
@@ -422,17 +424,19 @@ def trajectory_figure(
     # obstacles: filled boxes, hatched when below the sonar plane
     for ob in obstacles:
         x0, y0, x1, y1 = ob["rect"]
-        low = ob["height"] is not None and ob["height"] < 0.3
+        low = ob["height"] is not None and ob["height"] < _SONAR_PLANE
         ax.add_patch(
             Rectangle(
                 (x0, y0), x1 - x0, y1 - y0, facecolor="white" if low else OBSTACLE_COLOUR,
                 edgecolor=OBSTACLE_COLOUR, hatch="////" if low else None, linewidth=1.0, zorder=_Z_OBSTACLES,
             )
         )
-    if obstacles:
+    low = [ob["height"] is not None and ob["height"] < _SONAR_PLANE for ob in obstacles]
+    if not all(low):
         handles.append(Patch(facecolor=OBSTACLE_COLOUR, label="obstacle"))
-        if any(ob["height"] is not None and ob["height"] < 0.3 for ob in obstacles):
-            handles.append(Patch(facecolor="white", edgecolor=OBSTACLE_COLOUR, hatch="////", label="low obstacle"))
+    if any(low):
+        handles.append(Patch(facecolor="white", edgecolor=OBSTACLE_COLOUR, hatch="////",
+                             label="low obstacle (under the sonar)"))
 
     # planned paths, each shifted a little and dashed in its own way
     for i, pts in enumerate(plans):

@@ -366,6 +366,20 @@ def test_bad_input_is_named(irst, tmp_path):
     assert not list(tmp_path.iterdir())
 
 
+def test_a_low_obstacle_is_hatched_and_named(irst):
+    record = {"obstacles": [{"rect": (-1.0, 17.2, 1.0, 17.6), "at": 0.0, "height": 0.2}]}
+    fig = trajectory_figure(irst, record, TRAJ[:50], [])
+    fig.canvas.draw()
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "low obstacle (under the sonar)" in texts and "obstacle" not in texts
+    pixels = np.asarray(fig.canvas.buffer_rgba())[:, :, :3].astype(float)
+    row0, col0 = _to_px(fig, -0.9, 17.55)
+    row1, col1 = _to_px(fig, -0.1, 17.25)
+    box = pixels[row0:row1, col0:col1].reshape(-1, 3)
+    dark = np.linalg.norm(box - _rgb255(OBSTACLE_COLOUR), axis=1) < 60
+    assert 0.05 < dark.mean() < 0.6  # hatched: thin dark lines on white, not a solid box
+
+
 def test_an_empty_run_still_draws(irst, tmp_path):
     path = trajectory_png(tmp_path / "t.png", irst, {}, [], [])
     pixels = np.asarray(Image.open(path).convert("RGB"), dtype=float)

@@ -154,7 +154,8 @@ def _formal(exc: BaseException) -> str:
 
 def _parses(text: str) -> bool:
     t = cv.PL_new_term_ref()
-    return bool(cv.PL_chars_to_term(text.encode("utf-8"), t))
+    raw = text.encode("utf-8")
+    return bool(cv.PL_put_term_from_chars(t, cv.REP_UTF8, len(raw), raw))
 
 
 def error_term_text(exc: BaseException, key: str) -> str:
@@ -365,7 +366,7 @@ class Engine:
         fid = _PL_open_foreign_frame()
         args = cv.PL_new_term_refs(3)
         raw = goal.encode("utf-8")
-        cv.PL_unify_chars(args, 6, len(raw), raw)  # PL_STRING
+        cv.PL_unify_chars(args, 6 | cv.REP_UTF8, len(raw), raw)  # PL_STRING, UTF-8
         qid = _PL_open_query(None, _PL_Q_NODEBUG | _PL_Q_CATCH_EXCEPTION, self._query_pred, args)
         self._depth += 1
         was_open = Prolog._queryIsOpen
@@ -415,7 +416,8 @@ class Engine:
         text = str(Path(path).resolve())
         fid = _PL_open_foreign_frame()
         t = cv.PL_new_term_ref()
-        cv.PL_chars_to_term(f"consult({quote_atom(text)})".encode(), t)
+        raw = f"consult({quote_atom(text)})".encode("utf-8")
+        cv.PL_put_term_from_chars(t, cv.REP_UTF8, len(raw), raw)
         pred = _PL_predicate(b"call", 1, b"user")
         qid = _PL_open_query(None, _PL_Q_NODEBUG | _PL_Q_CATCH_EXCEPTION, pred, t)
         try:
@@ -514,7 +516,7 @@ def _doc_callback(t0, arity, control):
         if not seen:
             return 0
         raw = "\n".join(seen).encode("utf-8")
-        return cv.PL_unify_chars(t0 + 2, 6, len(raw), raw)
+        return cv.PL_unify_chars(t0 + 2, 6 | cv.REP_UTF8, len(raw), raw)
     except BaseException as exc:  # noqa: BLE001
         return cv.raise_term_text(error_term_text(exc, "$tacnav_doc/3"))
 

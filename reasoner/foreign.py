@@ -331,8 +331,11 @@ def arc_add_failure_description(ctx, a, b, description):
 @primitive("arc_get_failure_descriptions", "+From:node, +To:node, -Descriptions:value", "det", "map",
            "The failure descriptions stored on the arc, oldest first, as Time-Description pairs.")
 def arc_get_failure_descriptions(ctx, a, b):
+    from .engine import _parses
+
     recs = pmap.arc_get_failure_descriptions(_map(ctx), a, b)
-    return _Raw("[" + ",".join(f"{float(r.time)!r}-({r.term})" for r in recs) + "]")
+    terms = [r.term if _parses(r.term) else _q(r.term) for r in recs]
+    return _Raw("[" + ",".join(f"{float(r.time)!r}-({t})" for r, t in zip(recs, terms)) + "]")
 
 
 @primitive("set_arc_inaccessible", "+From:node, +To:node", "det", "map",

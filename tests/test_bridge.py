@@ -561,3 +561,45 @@ def test_tacnav_primitives_command_lists_every_primitive():
     assert out.returncode == 0, out.stderr
     for p in foreign.PRIMITIVES:
         assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key
+
+
+def test_text_round_trips_unicode_and_odd_atoms(world):
+    eng, *_ = world
+    got = eng.query_once("common_subpath([['é', 'A b', c, '[]x'], ['é', 'A b', c, d]], S)")
+    assert got == {"S": ["é", "A b", "c"]}
+    assert eng.query_once("X = 'ünïcödé'") == {"X": "ünïcödé"}
+
+
+def test_failure_descriptions_stored_from_python_come_back_as_terms(world):
+    eng, m, *_ = world
+    from planning.map import arc_add_failure_description
+
+    arc_add_failure_description(m, "x_wc", "west_n1", "crowding(6)", time=3.0)
+    arc_add_failure_description(m, "x_wc", "west_n1", "not a term (", time=4.0)
+    got = eng.query_once("arc_get_failure_descriptions(x_wc, west_n1, [3.0-crowding(N), 4.0-Odd])")
+    assert got == {"N": 6, "Odd": "not a term ("}
+
+
+def test_move_errors_name_the_move(world):
+    eng, *_ = world
+    e = err(eng, "moves_to_path(x_wc, west_s, [follow_to(9, corridor, left)], _)")
+    assert e.term.startswith('error(tacnav_error(move,"move 1 follow_to(9,corridor,left): no 9th corridor')
+    assert e.message.startswith("moves_to_path/4: move 1 follow_to(9,corridor,left): no 9th corridor on the left")
+    e = err(eng, "moves_to_path(x_wc, west_s, [jump], _)")
+    assert e.term.startswith("error(type_error(move,jump),")
+
+
+def test_primitives_are_declared_safe_for_the_sandbox(world):
+    eng, *_ = world
+    assert eng.query_once("use_module(library(sandbox)), safe_goal(shortest_path(a, b, _)),"
+                          " safe_goal((query_position(P), start_navigation([P]), wait_navigation(_)))") == {"P": None}
+    with pytest.raises(PrologError, match="shell"):
+        eng.query_once("safe_goal((shortest_path(a, b, _), shell(ls)))")
+
+
+def test_help_reaches_the_tacticals_docs(eng, capfd):
+    if not (ROOT / "reasoner" / "tactics.pl").exists():
+        pytest.fail("reasoner/tactics.pl is not there yet")
+    capfd.readouterr()
+    eng.query_once("help(on_failure/3)")
+    assert capfd.readouterr().out.startswith("on_failure(:T, ?Reason, :Handler) is")

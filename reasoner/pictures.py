@@ -415,7 +415,7 @@ def trajectory_figure(
         handles.append(Patch(facecolor=WALL_COLOUR, label="wall"))
 
     # crowds: faint tracks of every person
-    for i, (pid, track) in enumerate(sorted(people.items(), key=lambda kv: str(kv[0]))):
+    for _, track in sorted(people.items(), key=lambda kv: str(kv[0])):
         if len(track):
             ax.plot(track[:, 1], track[:, 2], color=PEOPLE_COLOUR, alpha=0.35, linewidth=1.0, zorder=_Z_PEOPLE)
     if any(len(t) for t in people.values()):

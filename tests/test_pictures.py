@@ -12,7 +12,6 @@ import doctest
 import math
 from pathlib import Path
 
-import networkx as nx
 import numpy as np
 import pytest
 from matplotlib import colormaps
@@ -236,7 +235,8 @@ def test_map_picture_shows_every_node_door_and_wall(irst, tmp_path):
         lx, ly = label.get_position()
         assert x0 <= lx <= x1 and y0 <= ly <= y1, nid
     doors = [(a, b, e) for a, b, e in irst.graph.edges(data=True) if e["type"] == "door"]
-    assert len(doors) == sum(1 for *_, t in nx.to_edgelist(irst.graph) if t["type"] == "door") == 7
+    assert len(doors) == 7  # the doors of scenarios/maps/irst.yaml
+    assert len([ln for ln in ax.lines if ln.get_color() == DOOR_COLOUR]) == len(doors)
     for a, b, e in doors:
         (x0, y0), (x1, y1) = e["passage"]
         row, col = _to_px(fig, (x0 + x1) / 2, (y0 + y1) / 2)

@@ -23,9 +23,13 @@ an :class:`Outcome`. Outcomes:
 ``timeout``  a limit was exceeded; the trace holds what ran until then;
 ``error``    a Prolog error (e.g. an unknown node); ``reason`` is its one-line message.
 
-Loading into module ``user`` (the default) is *exclusive*: the strategy files
-loaded before into the same module are unloaded first, so that no predicate of
-an earlier strategy lingers and hides an undefined call.
+Module-less files are loaded into module ``user``, or into ``tacnav_sandbox``
+when sandboxed (a sandboxed file must not define hooks of ``user`` such as
+``message_hook/3``); :func:`run_entry` runs a declared entry point in the
+module that declared it. Loading is additive, like ``consult/1``; with
+``exclusive=True`` the strategy files loaded before into the same module are
+unloaded first, so that no predicate of an earlier strategy lingers and hides
+an undefined call (``tacnav check`` vets each file that way).
 """
 
 from __future__ import annotations
@@ -118,8 +122,8 @@ def _pl_string(text: str) -> str:
     return f'"{body}"'
 
 
-def vet_strategy(engine, path, *, sandbox: bool = False, module: str = "user",
-                 exclusive: bool = True) -> tuple[StrategyInfo, list[Problem]]:
+def vet_strategy(engine, path, *, sandbox: bool = False, module: str | None = None,
+                 exclusive: bool = False) -> tuple[StrategyInfo, list[Problem]]:
     """Load and vet a strategy file; return its info and every problem found (never raises for the file's faults).
 
     Parameters
@@ -129,10 +133,14 @@ def vet_strategy(engine, path, *, sandbox: bool = False, module: str = "user",
         The strategy file.
     sandbox : bool
         Load with ``library(sandbox)`` and vet every entry point with ``safe_goal/1``.
-    module : str
-        The module a module-less file is loaded into.
+    module : str, optional
+        The module a module-less file is loaded into: by default ``user``, or
+        ``tacnav_sandbox`` with ``sandbox=True`` (so that a sandboxed file
+        cannot define hooks of ``user`` such as ``message_hook/3``, which the
+        system would call). :func:`run_entry` finds a declared entry point
+        in its module.
     exclusive : bool
-        Unload the strategy files loaded before into ``module``.
+        First unload the strategy files loaded before into the same module.
 
     Returns
     -------
@@ -141,16 +149,20 @@ def vet_strategy(engine, path, *, sandbox: bool = False, module: str = "user",
     """
     p = Path(path)
     if not p.is_file():
-        return (StrategyInfo(p, {}, (), module),
+        return (StrategyInfo(p, {}, (), module or "user"),
                 [Problem("error", str(p), 0, f"no such strategy file: {p}")])
-    opts = f"[sandbox({'true' if sandbox else 'false'}), module({_pl_atom(module)}), " \
-           f"exclusive({'true' if exclusive else 'false'})]"
+    opts = [f"sandbox({'true' if sandbox else 'false'})", f"exclusive({'true' if exclusive else 'false'})"]
+    if module is not None:
+        opts.append(f"module({_pl_atom(module)})")
+    file = _pl_atom(p.resolve())
     goal = (
-        f"tactics:load_strategy({_pl_atom(p.resolve())}, {opts}, Es, Ps), "
+        f"tactics:load_strategy({file}, [{', '.join(opts)}], Es, Ps), "
         "findall([N, A, D, L], member(entry(N/A, D, L), Es), Entries), "
-        "findall([K, F, L2, T], member(problem(K, F, L2, T), Ps), Problems)"
+        "findall([K, F, L2, T], member(problem(K, F, L2, T), Ps), Problems), "
+        f"tactics:loaded_strategy({file}, Module)"
     )
     res = engine.query_once(goal)
+    module = str(res["Module"])
     entries, lines = {}, {}
     for name, arity, doc, line in res["Entries"]:
         key = f"{name}/{arity}"
@@ -164,9 +176,11 @@ def vet_strategy(engine, path, *, sandbox: bool = False, module: str = "user",
     return StrategyInfo(p, entries, warnings, module, lines), problems
 
 
-def load_strategy(engine, path, sandbox: bool = False, *, module: str = "user",
-                  exclusive: bool = True) -> StrategyInfo:
+def load_strategy(engine, path, sandbox: bool = False, *, module: str | None = None,
+                  exclusive: bool = False) -> StrategyInfo:
     """Load and vet a strategy file; raise :class:`StrategyError` listing every error with file:line.
+
+    The parameters are :func:`vet_strategy`'s.
 
     Examples
     --------
@@ -240,7 +254,8 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
         The simulated clock (seconds); without it the engine's hook
         (``tacnav:sim_time/1``, the navigation level's clock) is used.
     module : str
-        The module the goal runs in.
+        The module the goal is read and run in; a goal for ``user`` that is an
+        entry point declared by a loaded strategy runs in that strategy's module.
 
     Returns
     -------

@@ -583,13 +583,16 @@ timeout_text(tacnav_error(time_limit, Msg), _, _, Text) :-
 
 %!  run_entry_text(+GoalText, +Module, +Options, -Outcome, -Reason) is det.
 %
-%   run_entry/4 for a goal given as text, read and run in Module.  A goal
-%   that does not parse ends as `error`.
+%   run_entry/4 for a goal given as text, read and run in Module; a goal
+%   for module user that is an entry point declared by a loaded strategy
+%   runs in the strategy's module.  A goal that does not parse ends as
+%   `error`.
 
 run_entry_text(GoalText, Module, Options, Outcome, Reason) :-
     (   catch(term_string(Goal, GoalText, [module(Module)]), E, true)
     ->  (   var(E)
-        ->  run_entry(Module:Goal, Options, Outcome, Reason)
+        ->  entry_module(Module, Goal, RunM),
+            run_entry(RunM:Goal, Options, Outcome, Reason)
         ;   trace_reset,
             Outcome = error,
             message_line(E, Reason)
@@ -598,6 +601,23 @@ run_entry_text(GoalText, Module, Options, Outcome, Reason) :-
         Outcome = error,
         format(string(Reason), "cannot read goal ~q", [GoalText])
     ).
+
+%   entry_module(+Module, +Goal, -RunModule)
+%
+%   Goals given for module user that are declared entry points of a loaded
+%   strategy run in the module that declared them (a sandboxed strategy
+%   lives in its own module).
+
+entry_module(user, Goal, RunM) :-
+    callable(Goal),
+    functor(Goal, Name, Arity),
+    findall(EM, ( strategy_entry(File, _, EM, Name/Arity, _),
+                  loaded_strategy(File, _)
+                ), EMs),
+    last(EMs, EM),
+    !,
+    RunM = EM.
+entry_module(Module, _, Module).
 
 %!  message_line(+Term, -Text) is det.
 %
@@ -677,9 +697,13 @@ sandbox:safe_meta_predicate(tactics:tactic/1).
 %   Load and vet a strategy file without running anything.  Options:
 %   sandbox(Bool) (load with library(sandbox) and vet each entry point with
 %   safe_goal/1), module(M) (the module a module-less file is loaded into;
-%   default `user`), exclusive(Bool) (default `true`: first unload the
-%   strategy files loaded before into the same module, so that no
-%   predicate of an earlier strategy lingers).  Entries is a list of `entry(Name/Arity, Doc, Line)`;
+%   default `user`, or `tacnav_sandbox` with sandbox(true): a sandboxed
+%   file must not be able to define hooks of module user such as
+%   message_hook/3 or portray/1, which the system would call),
+%   exclusive(Bool) (default `false`; `true` first unloads the strategy
+%   files loaded before into the same module, so that no predicate of an
+%   earlier strategy lingers).  Entries is a list of
+%   `entry(Name/Arity, Doc, Line)`;
 %   Problems a list of `problem(Kind, File, Line, Text)`, Kind `error` or
 %   `warning`, in file order: messages printed while loading (syntax
 %   errors, refused directives, ...), declared entry points that are not
@@ -690,9 +714,17 @@ load_strategy(File0, Options, Entries, Problems) :-
     absolute_file_name(File0, File, [file_type(prolog), access(read), file_errors(fail)]),
     !,
     option(sandbox(SB), Options, false),
-    option(module(M), Options, user),
-    (   option(exclusive(true), Options, true)
+    (   SB == true
+    ->  option(module(M), Options, tacnav_sandbox)
+    ;   option(module(M), Options, user)
+    ),
+    (   option(exclusive(true), Options, false)
     ->  unload_other_strategies(File, M)
+    ;   true
+    ),
+    (   source_file_property(File, load_context(OldM, _, _)),
+        OldM \== M
+    ->  forget_file(File)               % loaded before into another module
     ;   true
     ),
     retractall(loaded_strategy(File, _)),
@@ -730,8 +762,19 @@ unload_other_strategies(File, M) :-
            ),
            ( retractall(loaded_strategy(Other, M)),
              retractall(strategy_entry(Other, _, _, _, _)),
-             unload_file(Other)
+             forget_file(Other)
            )).
+
+%   forget_file(+File)
+%
+%   Unload File so that it can be loaded into another module: SWI-Prolog
+%   refuses to load a module-less file into a second module, and
+%   unload_file/1 keeps the file's load context, so it is cleared too
+%   (an internal of boot/init.pl; harmless where it does not exist).
+
+forget_file(File) :-
+    unload_file(File),
+    catch(retractall(system:'$load_context_module'(File, _, _)), _, true).
 
 collected(problem(Kind, F, L, T)) :-
     collected(Kind, F, L, T).
@@ -898,7 +941,7 @@ sandbox_problems(File, M, Problems) :-
               ( predicate_property(EM:Head, defined) -> QM = EM ; QM = M ),
               catch(safe_goal(QM:Head), E, true),
               nonvar(E),
-              sandbox_text(Name/Arity, E, Text),
+              sandbox_text(QM, Name/Arity, E, Text),
               entry_line(QM:Head, Line0, Line)
             ),
             Problems).
@@ -909,12 +952,12 @@ entry_line(MHead, _, Line) :-
     !.
 entry_line(_, Line, Line).
 
-sandbox_text(PI, error(Formal, sandbox(_, Parents)), Text) :-
+sandbox_text(Home, PI, error(Formal, sandbox(_, Parents)), Text) :-
     is_list(Parents),
     !,
-    sandbox_formal_text(Formal, What),
+    sandbox_formal_text(Home, Formal, What),
     reverse(Parents, FromEntry),
-    maplist(goal_pi, FromEntry, PIs0),
+    maplist(goal_pi(Home), FromEntry, PIs0),
     (   length(PIs0, N), N > 6
     ->  length(PIs, 6), append(PIs, _, PIs0), Tail = " -> ..."
     ;   PIs = PIs0, Tail = ""
@@ -923,29 +966,29 @@ sandbox_text(PI, error(Formal, sandbox(_, Parents)), Text) :-
     atomic_list_concat(Atoms, ' -> ', Chain),
     format(string(Text), "sandbox refuses entry point ~w: ~w (reached by ~w~w)",
            [PI, What, Chain, Tail]).
-sandbox_text(PI, E, Text) :-
+sandbox_text(_, PI, E, Text) :-
     message_line(E, Msg),
     format(string(Text), "sandbox refuses entry point ~w: ~w", [PI, Msg]).
 
-sandbox_formal_text(permission_error(call, sandboxed, Goal), Text) :-
+sandbox_formal_text(Home, permission_error(call, sandboxed, Goal), Text) :-
     !,
-    (   Goal = M:G, memberchk(M, [user, system])
+    (   Goal = M:G, memberchk(M, [Home, user, system])
     ->  true
     ;   G = Goal
     ),
     term_short_text(G, GT),
     format(string(Text), "it can call ~w, which is not safe", [GT]).
-sandbox_formal_text(instantiation_error, Text) :-
+sandbox_formal_text(_, instantiation_error, Text) :-
     !,
     Text = "it makes a meta-call whose goal cannot be known before it runs".
-sandbox_formal_text(existence_error(procedure, G), Text) :-
+sandbox_formal_text(Home, existence_error(procedure, G), Text) :-
     !,
-    goal_pi(G, GPI),
+    goal_pi(Home, G, GPI),
     format(string(Text), "it calls ~w, which is not defined", [GPI]).
-sandbox_formal_text(Formal, Text) :-
+sandbox_formal_text(_, Formal, Text) :-
     message_line(error(Formal, _), Text).
 
-goal_pi(G, PI) :-
+goal_pi(Home, G, PI) :-
     (   nonvar(G), G = M:P
     ->  true
     ;   M = user, P = G
@@ -955,7 +998,7 @@ goal_pi(G, PI) :-
     ;   P = Name/Arity
     ->  PI = Name/Arity
     ;   functor(P, Name, Arity),
-        (   var(M) ; memberchk(M, [user, system]) ; sub_atom(M, 0, _, _, '$') )
+        (   var(M) ; memberchk(M, [Home, user, system]) ; sub_atom(M, 0, _, _, '$') )
     ->  PI = Name/Arity
     ;   functor(P, Name, Arity),
         PI = M:Name/Arity

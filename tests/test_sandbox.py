@@ -23,6 +23,7 @@ REFUSALS = {
     "sb_meta_call.pl": (3, ["meta-call whose goal cannot be known", "navigate_to/1 -> call/1"]),
     "sb_shell_directive.pl": (2, ["No permission to call sandboxed `shell("]),
     "sb_initialization.pl": (2, ["initialization goal raised", "No permission to call sandboxed `shell("]),
+    "sb_term_expansion.pl": (5, ["No permission to call sandboxed `shell(", "term_expansion"]),
 }
 
 
@@ -42,7 +43,7 @@ def in_tmp(tmp_path, monkeypatch):
 def test_refused_with_the_offending_goal(engine, in_tmp, name):
     line, words = REFUSALS[name]
     with pytest.raises(StrategyError) as exc:
-        load_strategy(engine, DATA / name, sandbox=True)
+        load_strategy(engine, DATA / name, sandbox=True, exclusive=True)
     errors = exc.value.problems
     assert errors, "no problem reported"
     first = errors[0]
@@ -56,13 +57,13 @@ def test_refused_with_the_offending_goal(engine, in_tmp, name):
                          ids=lambda n: n[3:-3])
 def test_the_same_files_load_without_the_sandbox(engine, name):
     """The refusals are the sandbox's doing: unsandboxed, these files are valid Prolog."""
-    info, problems = vet_strategy(engine, DATA / name)
+    info, problems = vet_strategy(engine, DATA / name, exclusive=True)
     assert [p for p in problems if p.kind == "error"] == []
     assert list(info.entries) == ["navigate_to/1"]
 
 
 def test_a_safe_strategy_passes(engine):
-    info = load_strategy(engine, DATA / "good.pl", sandbox=True)
+    info = load_strategy(engine, DATA / "good.pl", sandbox=True, exclusive=True)
     assert sorted(info.entries) == ["navigate_to/1", "plan_only/2"]
 
 
@@ -82,12 +83,21 @@ go(T) :-
 bump :- retract(tries(N)), N1 is N + 1, assertz(tries(N1)).
 done :- tries(N), N >= 3.
 """)
-    info = load_strategy(engine, p, sandbox=True)
+    info = load_strategy(engine, p, sandbox=True, exclusive=True)
     assert list(info.entries) == ["go/1"]
 
 
 def test_sandboxed_strategy_runs(engine, tmp_path):
     p = tmp_path / "count.pl"
     p.write_text(':- strategy(count/1, "Count.").\ncount(N) :- numlist(1, N, L), sum_list(L, S), S > 0.\n')
-    load_strategy(engine, p, sandbox=True)
+    load_strategy(engine, p, sandbox=True, exclusive=True)
     assert run_entry(engine, "count(10)").outcome == "success"
+
+
+def test_hooks_of_a_sandboxed_file_stay_inert(engine, in_tmp):
+    """A sandboxed file lives in its own module: a message_hook/3 or portray/1 there is not a hook of user."""
+    info = load_strategy(engine, DATA / "sb_hooks.pl", sandbox=True, exclusive=True)
+    assert info.module == "tacnav_sandbox"
+    engine.query_once("print_message(warning, format(\"a message\", [])), with_output_to(string(_), print(x))")
+    assert run_entry(engine, "navigate_to(x_wc)").outcome == "success"   # the entry runs in its module
+    assert list(in_tmp.iterdir()) == []

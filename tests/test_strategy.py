@@ -83,7 +83,7 @@ def write(tmp_path, name, text):
 
 
 def test_good_file_lists_its_entries(engine):
-    info = load_strategy(engine, DATA / "good.pl")
+    info = load_strategy(engine, DATA / "good.pl", exclusive=True)
     assert info.entries == {
         "navigate_to/1": "Plan the shortest path and follow it once.",
         "plan_only/2": "Plan the shortest path from where the robot is.",
@@ -94,7 +94,7 @@ def test_good_file_lists_its_entries(engine):
 
 def test_syntax_error_names_file_and_line(engine):
     with pytest.raises(StrategyError) as exc:
-        load_strategy(engine, DATA / "syntax_error.pl")
+        load_strategy(engine, DATA / "syntax_error.pl", exclusive=True)
     [problem] = exc.value.problems
     assert (Path(problem.file).name, problem.line, problem.kind) == ("syntax_error.pl", 6, "error")
     assert "Syntax error" in problem.message
@@ -103,7 +103,7 @@ def test_syntax_error_names_file_and_line(engine):
 
 def test_undefined_predicate_names_file_and_line(engine):
     with pytest.raises(StrategyError) as exc:
-        load_strategy(engine, DATA / "undefined.pl")
+        load_strategy(engine, DATA / "undefined.pl", exclusive=True)
     [problem] = exc.value.problems
     assert (Path(problem.file).name, problem.line) == ("undefined.pl", 7)
     assert problem.message == "call to undefined procedure plan_route/3"
@@ -122,7 +122,7 @@ recover(T) :-
     try(replan_from(T))
     orelse shortest_path(T, T).
 """)
-    _, problems = vet_strategy(engine, p)
+    _, problems = vet_strategy(engine, p, exclusive=True)
     found = [(pr.line, pr.message) for pr in problems]
     assert found == [
         (9, "call to undefined procedure replan_from/1"),
@@ -140,7 +140,7 @@ go(T) :-
     repeat(2, try(wait(1.0))),
     if_then_else(P == T, true, tactic_fail(far)).
 """)
-    info, problems = vet_strategy(engine, p)
+    info, problems = vet_strategy(engine, p, exclusive=True)
     assert problems == []
     assert list(info.entries) == ["go/1"]
 
@@ -148,7 +148,7 @@ go(T) :-
 def test_entry_declared_but_not_defined(engine, tmp_path):
     p = write(tmp_path, "nodef.pl", ':- strategy(go/1, "Doc.").\n:- strategy(stay/0, "Doc.").\nstay.\n')
     with pytest.raises(StrategyError) as exc:
-        load_strategy(engine, p)
+        load_strategy(engine, p, exclusive=True)
     assert [(pr.line, pr.message) for pr in exc.value.problems] == [
         (1, "entry point go/1 is declared but not defined")]
 
@@ -156,13 +156,13 @@ def test_entry_declared_but_not_defined(engine, tmp_path):
 def test_no_entry_point_is_an_error(engine, tmp_path):
     p = write(tmp_path, "noentry.pl", "go(_).\n")
     with pytest.raises(StrategyError, match="no entry point declared"):
-        load_strategy(engine, p)
+        load_strategy(engine, p, exclusive=True)
 
 
 def test_error_in_directive_names_the_line(engine, tmp_path):
     p = write(tmp_path, "directive.pl", ':- strategy(go/0, "Doc.").\ngo.\n:- atom_length(X, X).\n')
     with pytest.raises(StrategyError) as exc:
-        load_strategy(engine, p)
+        load_strategy(engine, p, exclusive=True)
     [problem] = exc.value.problems
     assert problem.line == 3
     assert "atom_length" in problem.message or "instantiated" in problem.message
@@ -171,14 +171,14 @@ def test_error_in_directive_names_the_line(engine, tmp_path):
 def test_bad_declaration(engine, tmp_path):
     p = write(tmp_path, "baddecl.pl", ':- strategy(go, "Doc.").\ngo.\n')
     with pytest.raises(StrategyError) as exc:
-        load_strategy(engine, p)
+        load_strategy(engine, p, exclusive=True)
     assert exc.value.problems[0].line == 1
     assert "predicate_indicator" in exc.value.problems[0].message
 
 
 def test_warnings_do_not_stop_loading(engine, tmp_path):
     p = write(tmp_path, "singleton.pl", ':- strategy(go/1, "Doc.").\ngo(X) :- true.\n')
-    info = load_strategy(engine, p)
+    info = load_strategy(engine, p, exclusive=True)
     [w] = info.warnings
     assert (w.kind, w.line) == ("warning", 2)
     assert "Singleton" in w.message
@@ -187,29 +187,29 @@ def test_warnings_do_not_stop_loading(engine, tmp_path):
 def test_an_earlier_strategy_does_not_linger(engine, tmp_path):
     a = write(tmp_path, "a.pl", ':- strategy(go/0, "A.").\ngo :- helper.\nhelper.\n')
     b = write(tmp_path, "b.pl", ':- strategy(go/0, "B.").\ngo :- helper.\n')
-    load_strategy(engine, a)
+    load_strategy(engine, a, exclusive=True)
     with pytest.raises(StrategyError, match=r"b\.pl:2: error: call to undefined procedure helper/0"):
-        load_strategy(engine, b)
+        load_strategy(engine, b, exclusive=True)
 
 
 def test_missing_file(engine, tmp_path):
     with pytest.raises(StrategyError, match="no such strategy file"):
-        load_strategy(engine, tmp_path / "nope.pl")
+        load_strategy(engine, tmp_path / "nope.pl", exclusive=True)
 
 
 def test_reload_after_fix(engine, tmp_path):
     p = write(tmp_path, "fixme.pl", ':- strategy(go/0, "Doc.").\ngo :- nothing_here.\n')
     with pytest.raises(StrategyError):
-        load_strategy(engine, p)
+        load_strategy(engine, p, exclusive=True)
     p.write_text(':- strategy(go/0, "Doc.").\ngo :- true.\n')
-    assert list(load_strategy(engine, p).entries) == ["go/0"]
+    assert list(load_strategy(engine, p, exclusive=True).entries) == ["go/0"]
 
 
 # -- running ------------------------------------------------------------------------------
 
 
 def test_run_success_with_trace(engine, world):
-    load_strategy(engine, DATA / "good.pl")
+    load_strategy(engine, DATA / "good.pl", exclusive=True)
     out = run_entry(engine, "navigate_to(printer_room)")
     assert (out.outcome, out.reason) == ("success", "")
     assert world.started == [["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]]
@@ -221,7 +221,7 @@ def test_run_success_with_trace(engine, world):
 
 
 def test_run_failure_reason(engine, world):
-    load_strategy(engine, DATA / "good.pl")
+    load_strategy(engine, DATA / "good.pl", exclusive=True)
     world.position = "printer_room"
     out = run_entry(engine, "navigate_to(printer_room)")
     # shortest_path(printer_room, printer_room, [printer_room]) then the navigation succeeds at once
@@ -232,7 +232,7 @@ def test_run_failure_reason(engine, world):
 
 
 def test_unknown_node_ends_as_error_with_message(engine, world):
-    load_strategy(engine, DATA / "good.pl")
+    load_strategy(engine, DATA / "good.pl", exclusive=True)
     out = run_entry(engine, "navigate_to(west_n9)")
     assert out.outcome == "error"
     assert "unknown node 'west_n9'" in out.reason
@@ -248,7 +248,7 @@ def test_goal_that_does_not_parse(engine):
 
 def test_infinite_loop_times_out_on_the_wall_limit(engine, tmp_path):
     p = write(tmp_path, "spin.pl", ':- strategy(spin/0, "Never ends.").\nspin :- spin.\n')
-    load_strategy(engine, p)
+    load_strategy(engine, p, exclusive=True)
     out = run_entry(engine, "spin", wall_limit=0.5)
     assert out.outcome == "timeout"
     assert out.reason == "wall-clock limit of 0.5 s exceeded"
@@ -257,7 +257,7 @@ def test_infinite_loop_times_out_on_the_wall_limit(engine, tmp_path):
 
 def test_inference_limit(engine, tmp_path):
     p = write(tmp_path, "count.pl", ':- strategy(count/0, "Counts.").\ncount :- between(1, inf, _), fail.\n')
-    load_strategy(engine, p)
+    load_strategy(engine, p, exclusive=True)
     out = run_entry(engine, "count", inference_limit=50_000)
     assert (out.outcome, out.reason) == ("timeout", "inference limit of 50,000 exceeded")
 
@@ -265,7 +265,7 @@ def test_inference_limit(engine, tmp_path):
 def test_sim_time_overrun_times_out_with_the_trace_so_far(engine, world, tmp_path):
     p = write(tmp_path, "dawdle.pl", ':- strategy(dawdle/0, "Waits forever.").\n'
                                      'dawdle :- until(wait(5), fail, 1000).\n')
-    load_strategy(engine, p)
+    load_strategy(engine, p, exclusive=True)
     out = run_entry(engine, "dawdle", sim_time_limit=22.0)
     assert out.outcome == "timeout"
     assert out.reason.startswith("simulated-time limit of 22.0 s exceeded")
@@ -277,7 +277,7 @@ def test_sim_time_overrun_times_out_with_the_trace_so_far(engine, world, tmp_pat
 
 def test_sim_clock_callable_drives_the_trace_times(engine, tmp_path):
     p = write(tmp_path, "ticks.pl", ':- strategy(ticks/0, "Three steps.").\nticks :- true then true then true.\n')
-    load_strategy(engine, p)
+    load_strategy(engine, p, exclusive=True)
     clock = iter(range(100))
     out = run_entry(engine, "ticks", sim_clock=lambda: float(next(clock)))
     assert out.outcome == "success"
@@ -290,7 +290,7 @@ def test_sim_clock_callable_drives_the_trace_times(engine, tmp_path):
 
 def test_sim_clock_limit_without_navigation(engine, tmp_path):
     p = write(tmp_path, "steps.pl", ':- strategy(steps/0, "Many steps.").\nsteps :- repeat(1000, true).\n')
-    load_strategy(engine, p)
+    load_strategy(engine, p, exclusive=True)
     t = iter(range(10_000))
     out = run_entry(engine, "steps", sim_time_limit=50, sim_clock=lambda: float(next(t)))
     assert out.outcome == "timeout"
@@ -339,12 +339,12 @@ def worked_example(tmp_path) -> Path:
 
 
 def test_worked_example_is_valid_and_safe(engine, tmp_path):
-    info = load_strategy(engine, worked_example(tmp_path), sandbox=True)
+    info = load_strategy(engine, worked_example(tmp_path), sandbox=True, exclusive=True)
     assert list(info.entries) == ["navigate_to/1"]
 
 
 def test_worked_example_runs(engine, world, tmp_path):
-    load_strategy(engine, worked_example(tmp_path))
+    load_strategy(engine, worked_example(tmp_path), exclusive=True)
     out = run_entry(engine, "navigate_to(printer_room)")
     assert (out.outcome, world.position) == ("success", "printer_room")
     out = run_entry(engine, "navigate_to(west_n9)")
@@ -389,7 +389,7 @@ def test_worked_example_reacts_to_an_obstacle(engine, tmp_path, fixed):
     nav = ObstacleOnceNav(m, fixed)
     engine.set_context(map=m, nav=nav)
     try:
-        load_strategy(engine, worked_example(tmp_path))
+        load_strategy(engine, worked_example(tmp_path), exclusive=True)
         out = run_entry(engine, "navigate_to(printer_room)")
         cut = engine.query_once("arc_accessible(west_s, x_wc)") is None
     finally:
@@ -412,12 +412,12 @@ def test_a_module_strategy_file(engine, world, tmp_path):
 navigate_to(T) :- query_position(P) then shortest_path(P, T, Path) then start_navigation(Path)
     then wait_navigation(success).
 """)
-    info = load_strategy(engine, p)
+    info = load_strategy(engine, p, exclusive=True)
     assert list(info.entries) == ["navigate_to/1"]
     assert run_entry(engine, "navigate_to(x_wc)").outcome == "success"
     p.write_text(p.read_text().replace("start_navigation(Path)", "start_navigaton(Path)"))
     with pytest.raises(StrategyError, match=r"modnav\.pl:3: error: call to undefined procedure start_navigaton/1"):
-        load_strategy(engine, p)
+        load_strategy(engine, p, exclusive=True)
 
 
 def test_the_navigation_levels_time_limit_is_a_timeout(engine, world, tmp_path):
@@ -432,6 +432,18 @@ def test_the_navigation_levels_time_limit_is_a_timeout(engine, world, tmp_path):
 
     world.wait = wait
     p = write(tmp_path, "waits.pl", ':- strategy(waits/0, "Waits.").\nwaits :- wait(100).\n')
-    load_strategy(engine, p)
+    load_strategy(engine, p, exclusive=True)
     out = run_entry(engine, "waits")
     assert (out.outcome, out.reason) == ("timeout", "simulated time limit of 30 s reached while waiting")
+
+
+def test_loading_is_additive_by_default(engine, tmp_path):
+    """Like consult/1 (the shell loads several files): a redefinition is a warning naming the earlier file."""
+    a = write(tmp_path, "first.pl", ':- strategy(go/0, "A.").\ngo.\nhelper.\n')
+    b = write(tmp_path, "second.pl", ':- strategy(go/0, "B.").\n:- strategy(other/0, "B.").\ngo :- helper.\n'
+                                     'other.\n')
+    load_strategy(engine, a, exclusive=True)
+    info = load_strategy(engine, b)
+    assert [w.line for w in info.warnings] == [3]
+    assert "first.pl" in info.warnings[0].message
+    assert run_entry(engine, "go").outcome == "success"       # helper/0 of first.pl is still there

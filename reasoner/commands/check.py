@@ -52,7 +52,7 @@ def main(args) -> int:
     status = 0
     for p in paths:
         # Each file on its own: a file is vetted as `tacnav run` would load it.
-        info, problems = vet_strategy(engine, p, sandbox=args.sandbox)
+        info, problems = vet_strategy(engine, p, sandbox=args.sandbox, exclusive=True)
         shown = str(p.resolve())
         for pr in problems:
             where = str(p) if pr.file == shown else pr.file   # the path as the user wrote it

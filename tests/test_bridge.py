@@ -603,3 +603,18 @@ def test_help_reaches_the_tacticals_docs(eng, capfd):
     capfd.readouterr()
     eng.query_once("help(on_failure/3)")
     assert capfd.readouterr().out.startswith("on_failure(:T, ?Reason, :Handler) is")
+
+
+def test_a_primitive_may_query_prolog_itself(eng):
+    import ctypes
+
+    from reasoner.engine import PL_FA_VARARGS, _register, make_callback
+
+    prim = foreign.Primitive("bridge_test_nested", foreign._params("+L:path, -N:number"),
+                             lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
+                             "det", "A primitive that runs a nested query.", "map")
+    cb = make_callback(prim, lambda: eng.context)
+    _register(b"user", b"bridge_test_nested", 2, ctypes.cast(cb, ctypes.c_void_p), PL_FA_VARARGS)
+    test_a_primitive_may_query_prolog_itself.keep = cb  # the callback must outlive the test
+    assert eng.query_all("member(X, [1, 2]), bridge_test_nested([a, b, c], N)") == [
+        {"X": 1, "N": 3}, {"X": 2, "N": 3}]

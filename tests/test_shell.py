@@ -94,6 +94,7 @@ def test_ctrl_c_interrupts_a_running_goal():
 def test_scenario_session_drives_the_simulated_robot():
     child = spawn("--scenario", "scenarios/plain.yaml", timeout=60)
     assert "scenario plain: robot in reception" in child.before
+    assert "strategy plan_execute.pl: entries navigate_to/1" in child.before  # the scenario's own strategy
     out = ask(child, "query_position(P), shortest_path(P, printer_room, Path), start_navigation(Path),"
                      " wait_navigation(S), query_position(Q).")
     assert "% [    0.0s] navigation started along [reception, west_s, x_wc, west_n1, west_n2, printer_room]" in out

@@ -34,7 +34,9 @@ What it gives, and how:
   ``query_position(P), shortest_path(P, printer_room, Path),
   start_navigation(Path), wait_navigation(S).`` drives the robot. Every step
   that acts or decides is echoed as a ``%`` comment line with the simulated
-  time. ``--strategy FILE`` loads (and vets) strategy files first.
+  time. The scenario's strategy file is loaded (and vetted), so its entry
+  point can be called at the prompt (``navigate_to(printer_ux).``);
+  ``--strategy FILE`` loads more.
 """
 
 from __future__ import annotations
@@ -80,6 +82,7 @@ def main(args) -> int:
     if args.map and args.scenario:
         return _error("give --map or --scenario, not both (a scenario names its map)")
     engine = Engine.instance()
+    strategies = list(args.strategy)
     sim = None
     m = None
     banner = []
@@ -95,8 +98,8 @@ def main(args) -> int:
             m = sc.fresh_map()
             sim = Simulation(m, sc.start, seed=sc.seed, navlevel=sc.navlevel, gui=args.gui, events=sc.events)
             banner.append(f"scenario {sc.name}: robot in {sc.start}, goal {sc.goal} ({sc.goal_node}), "
-                          f"seed {sc.seed}, {sc.navlevel} navigation level; "
-                          f"its strategy: {sc.strategy.name} (entry {sc.entry}/1)")
+                          f"seed {sc.seed}, {sc.navlevel} navigation level; try {sc.entry}({sc.goal}).")
+            strategies.insert(0, str(sc.strategy))
         elif args.map:
             from planning.map import load_map
 
@@ -115,7 +118,7 @@ def main(args) -> int:
 
     engine.set_context(map=m, nav=_InterruptibleNav(sim) if sim is not None else None, log=log)
     try:
-        for f in args.strategy:
+        for f in dict.fromkeys(strategies):
             try:
                 entries = _load_strategy(engine, f)
             except (TacnavError, PrologError, OSError) as exc:
@@ -183,7 +186,7 @@ def _load_strategy(engine, path) -> list[str]:
     except ImportError:  # the strategy loader not there: plain consult
         engine.consult(path)
         return []
-    info = load_strategy(engine, path)
+    info = load_strategy(engine, path, exclusive=False)
     return sorted(info.entries)
 
 

@@ -184,9 +184,9 @@ def load_strategy(engine, path, sandbox: bool = False, *, module: str | None = N
 
     Examples
     --------
-    >>> from reasoner.engine import Engine                        # doctest: +SKIP
-    >>> info = load_strategy(Engine.instance(), "strategies/reactive.pl")   # doctest: +SKIP
-    >>> sorted(info.entries)                                      # doctest: +SKIP
+    >>> from reasoner.engine import Engine
+    >>> info = load_strategy(Engine.instance(), "strategies/reactive.pl")
+    >>> sorted(info.entries)
     ['navigate_to/1']
     """
     info, problems = vet_strategy(engine, path, sandbox=sandbox, module=module, exclusive=exclusive)

@@ -61,6 +61,18 @@ def test_map_session_planner_answers_help_and_halt(strategy):
     out = ask(child, "help(shortest_path).")
     assert "shortest_path(+From, +To, -Path) is semidet." in out and "geometrically shortest" in out
     assert "4 nodes" in ask(child, "go(west_n1).")
+    # line editing and history: Ctrl-A goes to the start of the line, the up arrow recalls the last query
+    child.send("X = 2.")
+    child.send("\x01")
+    child.send("Y = 1, ")
+    child.sendline("")
+    child.expect(r"Y = 1,\s+X = 2\.")
+    child.expect(PROMPT)
+    child.send("\x1b[A")
+    time.sleep(0.2)
+    child.sendline("")
+    child.expect(r"Y = 1,\s+X = 2\.")
+    child.expect(PROMPT)
     # interface primitives say clearly that there is no simulation
     assert "no navigation level" in ask(child, "query_position(P).")
     child.sendline("halt.")

@@ -89,13 +89,19 @@ class TraceNode:
         return (self.wall_end - self.wall_start) * 1000.0
 
 
-def nodes_from_rows(rows: Iterable[Mapping]) -> list[TraceNode]:
-    """TraceNodes from the engine's bindings of ``tactics:trace_record(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1)``."""
+_ROW_KEYS = ("Id", "Parent", "Name", "Args", "Outcome", "Reason", "S0", "S1", "W0", "W1")
+
+
+def nodes_from_rows(rows: Iterable[Mapping | Sequence]) -> list[TraceNode]:
+    """TraceNodes from the engine's answers for ``tactics:trace_record(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1)``.
+
+    Each row is a mapping of those variable names, or a sequence of the ten values in that order.
+    """
     out = []
     for r in rows:
-        out.append(TraceNode(int(r["Id"]), int(r["Parent"]), str(r["Name"]), str(r["Args"] or ""),
-                             str(r["Outcome"]), str(r["Reason"] or ""), float(r["S0"]), float(r["S1"]),
-                             float(r["W0"]), float(r["W1"])))
+        v = [r[k] for k in _ROW_KEYS] if isinstance(r, Mapping) else list(r)
+        out.append(TraceNode(int(v[0]), int(v[1]), str(v[2]), str(v[3] or ""), str(v[4]), str(v[5] or ""),
+                             float(v[6]), float(v[7]), float(v[8]), float(v[9])))
     return out
 
 

@@ -281,8 +281,9 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
 
 def read_trace(engine) -> list[TraceNode]:
     """The execution trace of the last run (or of the tactics applied since :func:`trace_reset`), in start order."""
-    rows = engine.query_all("tactics:trace_record(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1)")
-    return nodes_from_rows(rows)
+    fields = "Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1"
+    res = engine.query_once(f"findall([{fields}], tactics:trace_record({fields}), Rows)")   # one round trip
+    return nodes_from_rows(res["Rows"])
 
 
 # -- the reference page ---------------------------------------------------------------------

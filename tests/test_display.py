@@ -114,3 +114,11 @@ def test_real_run_trace():
         "└── 2 = 2: success",
     ]
     assert dot(out.trace).count("->") == len(out.trace) - 1
+
+
+def test_nodes_from_rows_mapping_or_sequence():
+    row = {"Id": 3, "Parent": 1, "Name": "wait", "Args": "5", "Outcome": "success", "Reason": "",
+           "S0": 1, "S1": 6, "W0": 0, "W1": 0}
+    seq = [3, 1, "wait", "5", "success", "", 1, 6, 0, 0]
+    assert display.nodes_from_rows([row]) == display.nodes_from_rows([seq]) == [
+        TraceNode(3, 1, "wait", "5", "success", "", 1.0, 6.0, 0.0, 0.0)]

@@ -676,6 +676,12 @@ strategy(PI, Doc) :-
     retractall(strategy_entry(File, _, _, PI, _)),
     assertz(strategy_entry(File, Line, M, PI, DocS)).
 
+%!  strategy_entry(?File, ?Line, ?Module, ?NameArity, ?Doc) is nondet.
+%
+%   The entry points declared with strategy/2: the file and line of the
+%   declaration, the module it was loaded into, and its documentation
+%   (a string).  Dynamic: loading a file again replaces its entries.
+
 :- multifile sandbox:safe_primitive/1, sandbox:safe_meta_predicate/1.
 
 sandbox:safe_primitive(tactics:strategy(_, _)).

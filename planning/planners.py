@@ -424,8 +424,9 @@ def all_paths(
     max_cost_ratio
         Keep only paths whose cost is at most this many times the least cost
         (>= 1). The search is a depth-first enumeration pruned by the exact
-        remaining distance to ``b`` (one reverse Dijkstra): a branch is cut as soon
-        as its cost so far plus the distance left exceeds the bound.
+        remaining distance to ``b`` (one reverse Dijkstra from ``b``, which stops
+        past the bound): a branch is cut as soon as its cost so far plus the
+        distance left exceeds the bound.
     max_paths
         At most this many paths (the cheapest). Without ``max_cost_ratio`` the
         search is Yen's k-shortest simple paths (over the same Dijkstra), which
@@ -440,36 +441,45 @@ def all_paths(
     """
     _check_bounds(max_cost_ratio, max_paths)
     _check_ends(m, a, b)
+    terms = _cost_terms(cost)
     if a == b:
         return [[a]]
-    h, _ = _distances_from(m, b, cost)
+    adj = m.graph._adj
+    attr = terms[0][0] if len(terms) == 1 and terms[0][1] == 1.0 else None
+    fn = None if attr else _edge_cost_fn(terms)
+    if max_cost_ratio is None and max_paths is not None:
+        h, _ = _distances_from(m, b, terms)
+        if a not in h:
+            raise NoPath(a, b)
+        return _best_first(_weighted_adjacency(m, terms), a, b, h, max_paths)
+    h = _reverse_within(adj, b, a, attr, fn, max_cost_ratio)
     if a not in h:
         raise NoPath(a, b)
-    wadj = _weighted_adjacency(m, cost)
-    if max_cost_ratio is None and max_paths is not None:
-        return _best_first(wadj, a, b, h, max_paths)
     bound = math.inf if max_cost_ratio is None else _limit(max_cost_ratio * h[a])
     found = []
     path = [a]
     on_path = {a}
 
-    # Iterative DFS over (node, cost so far, neighbour iterator).
-    stack = [(a, 0.0, iter(wadj[a]))]
+    # Iterative DFS over (node, cost so far, neighbour iterator). The exploration
+    # order does not matter: the result is sorted at the end.
+    stack = [(a, 0.0, iter(adj[a].items()))]
     while stack:
         v, g, it = stack[-1]
-        for u, w in it:
-            if u in on_path:
+        for u, e in it:
+            if u in on_path or not e["accessible"]:
                 continue
-            gu = g + w
             hu = h.get(u)
-            if hu is None or gu + hu > bound:
+            if hu is None:
+                continue
+            gu = g + (e[attr] if attr else fn(e))
+            if gu + hu > bound:
                 continue
             if u == b:
                 found.append((gu, path + [b]))
                 continue
             path.append(u)
             on_path.add(u)
-            stack.append((u, gu, iter(wadj[u])))
+            stack.append((u, gu, iter(adj[u].items())))
             break
         else:
             stack.pop()
@@ -477,6 +487,34 @@ def all_paths(
     found.sort(key=lambda t: (t[0], t[1]))
     paths = [p for _, p in found]
     return paths[:max_paths] if max_paths is not None else paths
+
+
+def _reverse_within(adj, b, a, attr, fn, ratio):
+    """Least costs to ``b`` (undirected: from ``b``), for the nodes that can lie on a path within the bound.
+
+    Dijkstra from ``b``; once ``a`` is settled the bound ``ratio * d(a, b)`` is
+    known and the search stops past it (a node farther than the bound from ``b``
+    cannot be on a path within it). Without a ratio, every reachable node.
+    """
+    dist, seen = {}, {b: 0.0}
+    heap = [(0.0, b)]
+    cutoff = math.inf
+    while heap:
+        d, v = heappop(heap)
+        if v in dist:
+            continue
+        if d > cutoff:
+            break
+        dist[v] = d
+        if v == a and ratio is not None:
+            cutoff = _limit(ratio * d)
+        for u, e in adj[v].items():
+            if e["accessible"] and u not in dist:
+                nd = d + (e[attr] if attr else fn(e))
+                if u not in seen or nd < seen[u]:
+                    seen[u] = nd
+                    heappush(heap, (nd, u))
+    return dist
 
 
 def _dijkstra_avoiding(wadj, source, target, blocked_nodes, blocked_arcs):

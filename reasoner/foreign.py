@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import importlib
 import re
+import warnings
 from dataclasses import dataclass
 from typing import Callable
 
@@ -228,10 +229,14 @@ def _plan(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
     ctx.counters["planner_calls"] += 1
     what = f"plan {planner}{detail} {a} -> {b}"
     try:
-        path = list(call(m))
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            path = list(call(m))
     except NoPath as exc:
         ctx.emit(f"{what}: no path ({exc})")
         return FAIL
+    for w in caught:
+        ctx.emit(f"{what}: warning: {w.message}")
     ctx.counters["planned_paths"].append(path)
     ctx.emit(f"{what}: {_fmt_path(path)}")
     return path
@@ -414,7 +419,34 @@ def plan(ctx, planner, a, b):
         fn = mod.get_planner(planner)
     except UnknownPlanner as exc:
         raise DomainError("planner", planner, str(exc)) from None
+    usable = _from_to_planners(mod)
+    if planner not in usable:
+        raise DomainError(
+            "planner", planner,
+            f"planner {planner!r} does not take just (From, To) to return one path; call {planner}/"
+            f"{_arity_hint(planner)} instead (plan/4 takes: {', '.join(usable)})",
+        )
     return _plan(ctx, planner, a, b, lambda m: fn(m, a, b))
+
+
+def _from_to_planners(mod) -> list[str]:
+    """The registered planners that take (map, From, To) and return one path."""
+    import inspect
+
+    out = []
+    for name, fn in mod.PLANNERS.items():
+        if name.startswith("all_") or name.endswith("_paths"):
+            continue  # these return lists of paths
+        params = [p for p in inspect.signature(fn).parameters.values()
+                  if p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+        if len(params) == 3:
+            out.append(name)
+    return sorted(out)
+
+
+def _arity_hint(name: str) -> str:
+    arities = sorted(p.arity for p in PRIMITIVES if p.name == name)
+    return "/".join(str(a) for a in arities) or "?"
 
 
 @primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
@@ -706,11 +738,14 @@ def pldoc_section() -> str:
     return "".join(out)
 
 
-def listing(rich: bool = False) -> str:
-    """The table ``tacnav primitives`` prints: category, head, determinism, one-line doc."""
+def listing(prims=None) -> str:
+    """The table ``tacnav primitives`` prints: by category, each head, determinism and one-line doc."""
+    prims_all = PRIMITIVES if prims is None else list(prims)
     lines = []
     for cat in CATEGORIES:
-        prims = [p for p in PRIMITIVES if p.category == cat]
+        prims = [p for p in prims_all if p.category == cat]
+        if not prims:
+            continue
         lines.append(f"{cat}:")
         width = max(len(p.head) for p in prims)
         for p in prims:

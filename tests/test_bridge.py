@@ -477,6 +477,9 @@ def test_unknown_planner_is_a_domain_error(world):
     e = err(eng, "plan(fastest, reception, printer_room, _)")
     assert e.term.startswith("error(domain_error(planner,fastest),context(plan/4,")
     assert e.message.startswith("plan/4: unknown planner 'fastest' (known: ")
+    e = err(eng, "plan(all_paths, reception, printer_room, _)")
+    assert e.term.startswith("error(domain_error(planner,all_paths),")
+    assert "call all_paths/3/4 instead (plan/4 takes: easiest_path, least_crowded_path, shortest_path" in e.message
     e = err(eng, "all_paths(reception, printer_room, [max_speed(3)], _)")
     assert e.term.startswith("error(domain_error(planner_option,max_speed(3)),")
 

@@ -28,12 +28,5 @@ def main(args) -> int:
     if args.names:
         print("\n".join(p.key for p in prims))
         return 0
-    for cat in foreign.CATEGORIES:
-        group = [p for p in prims if p.category == cat]
-        if not group:
-            continue
-        print(f"{cat}:")
-        width = max(len(p.head) for p in group)
-        for p in group:
-            print(f"  {p.head:<{width}}  {p.det:<7}  {p.doc}")
+    print(foreign.listing(prims))
     return 0

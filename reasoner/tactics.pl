@@ -78,13 +78,22 @@ and propagates, so a run ends as `error` with the exception's message.
 on_failure/3 and orelse/2 do not catch errors.
 
 *Trace.*  Every tactic application (a tactical, or a goal given as an
-argument of a tactical, or the entry goal of a run) is recorded as a
-trace_node/10 fact: id, parent id (0 for a root), tactic name, arguments
+argument of a tactical, or the entry goal of a run) is recorded in two
+dynamic facts, trace_open/6 when it starts and trace_close/6 when it ends
+(so that the order of the facts is the order of the starts, and an
+interrupted run keeps what ran), read through trace_node/10: id, parent id
+(0 for a root), tactic name, arguments
 (text, shortened), outcome (`running`, `success`, `failure`, `error`),
 reason, simulated start/end time (from the hook `tacnav:sim_time/1`, 0.0
 when it is not defined) and wall start/end time (get_time/1).  Plain Prolog
 goals inside a clause body are not traced; chains of then/2 (and of
 orelse/2) are flattened into one node with one child per step.
+
+*Committed choice* is implemented by running each application under
+`( catch(Body, E, true) -> ... ; ... )`: the if-then-else cuts the body's
+choice points, so backtracking into a finished tactic fails at once.  The
+wrapper keeps the current node in the global variable `tacnav_current`,
+restored on exit, failure and exception.
 
 *Limits.*  run_entry/4 runs a goal under an inference limit, a wall-clock
 limit and a simulated-time limit.  The first two use

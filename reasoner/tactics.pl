@@ -956,6 +956,7 @@ sandbox_problems(File, M, Problems) :-
               ( predicate_property(EM:Head, defined) -> QM = EM ; QM = M ),
               catch(safe_goal(QM:Head), E, true),
               nonvar(E),
+              E \= error(existence_error(procedure, _), _),   % reported with its line by the walk
               sandbox_text(QM, Name/Arity, E, Text),
               entry_line(QM:Head, Line0, Line)
             ),

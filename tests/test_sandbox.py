@@ -101,3 +101,8 @@ def test_hooks_of_a_sandboxed_file_stay_inert(engine, in_tmp):
     engine.query_once("print_message(warning, format(\"a message\", [])), with_output_to(string(_), print(x))")
     assert run_entry(engine, "navigate_to(x_wc)").outcome == "success"   # the entry runs in its module
     assert list(in_tmp.iterdir()) == []
+
+
+def test_undefined_call_reported_once_under_the_sandbox(engine):
+    _, problems = vet_strategy(engine, DATA / "undefined.pl", sandbox=True, exclusive=True)
+    assert [(p.line, p.message) for p in problems] == [(7, "call to undefined procedure plan_route/3")]

@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from reasoner.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -81,3 +83,16 @@ def test_the_installed_command(tmp_path):
     assert res.returncode == 1
     assert "undefined.pl:7: error: call to undefined procedure plan_route/3" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+SHIPPED = sorted((ROOT / "strategies").glob("*.pl"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
+def test_every_shipped_strategy_is_valid_and_sandbox_safe(path):
+    from reasoner.engine import Engine
+    from reasoner.strategy import vet_strategy
+
+    info, problems = vet_strategy(Engine.instance(), path, sandbox=True, exclusive=True)
+    assert [str(p) for p in problems if p.kind == "error"] == []
+    assert info.entries, f"{path.name} declares no entry point"

@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import ctypes
 import re
+import sys
 import threading
 from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p
 from dataclasses import dataclass, field
@@ -109,11 +110,24 @@ class Context:
     log: Callable[[str], None] | None = None
     counters: dict = field(default_factory=_new_counters)
     _last_failure: object = None
+    _log_broken: bool = False
 
     def emit(self, line: str) -> None:
-        """Send one step line to ``log`` (if any)."""
-        if self.log is not None:
+        """Send one step line to ``log`` (if any).
+
+        A failing ``log`` must not turn a command that already acted (the robot
+        moves) into an error: its exception is reported on stderr, once per
+        context, and the step goes on.
+        """
+        if self.log is None:
+            return
+        try:
             self.log(line)
+        except Exception as exc:  # noqa: BLE001
+            if not self._log_broken:
+                self._log_broken = True
+                print(f"tacnav: the step log failed ({type(exc).__name__}: {exc}); "
+                      "further failures are not reported", file=sys.stderr)
 
 
 # -- the error translation ----------------------------------------------------------

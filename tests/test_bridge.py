@@ -410,6 +410,18 @@ def test_log_lines_and_counters(world):
     assert eng.context.counters["navigations"] == 0
 
 
+def test_a_broken_log_does_not_undo_a_command(world, capfd):
+    eng, m, nav, _ = world
+
+    def broken(line):
+        raise OSError("disk full")
+
+    eng.set_context(map=m, nav=nav, log=broken)
+    assert eng.query_once("start_navigation([reception, west_s]), start_navigation([reception, west_s])") == {}
+    assert eng.context.counters["navigations"] == 2
+    assert capfd.readouterr().err.count("the step log failed (OSError: disk full)") == 1
+
+
 def test_planner_log_and_counters(world):
     eng, m, nav, lines = world
     if not _planners_ready():

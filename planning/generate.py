@@ -19,6 +19,10 @@ Node ids: crosses ``x{row}_{col}``; corridors ``h{row}_{col}`` (from cross
 q = 0 (south-west), 1 (south-east), 2 (north-west), 3 (north-east) in the block
 north-east of cross (row, col).
 
+A map file of a generated building (for a scenario)::
+
+    python -m planning.generate 300 --seed 1 -o scenarios/maps/building300.yaml
+
 Examples
 --------
 >>> m = generate_building(100, seed=1)
@@ -31,12 +35,17 @@ True
 
 from __future__ import annotations
 
+import argparse
 import math
 import random
+import sys
+from pathlib import Path
+
+import yaml
 
 from .map import TopoMap, map_from_dict
 
-__all__ = ["MIN_NODES", "SPACING", "generate_building", "building_dict"]
+__all__ = ["MIN_NODES", "SPACING", "generate_building", "building_dict", "building_yaml", "main"]
 
 #: The smallest building: a ring of four crosses and four corridors, with four rooms.
 MIN_NODES = 12
@@ -258,3 +267,41 @@ def generate_building(n_nodes: int, *, seed: int = 0, name: str | None = None, *
     """
     data = building_dict(n_nodes, seed=seed, name=name, **options)
     return map_from_dict(data, source=f"<generated {data['name']}>")
+
+
+def building_yaml(n_nodes: int, *, seed: int = 0, **options) -> str:
+    """The map file (YAML, one line per node and per arc) of a generated building."""
+    data = building_dict(n_nodes, seed=seed, **options)
+    flow = lambda v: yaml.safe_dump(v, default_flow_style=True, width=10**6, sort_keys=False).strip()  # noqa: E731
+    lines = [
+        f"# A generated building: python -m planning.generate {n_nodes} --seed {seed}",
+        f"name: {data['name']}",
+        "nodes:",
+    ]
+    lines += [f"  {nid}: {flow(attrs)}" for nid, attrs in data["nodes"].items()]
+    lines.append("arcs:")
+    lines += [f"  - {flow(arc)}" for arc in data["arcs"]]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    """``python -m planning.generate N [--seed S] [-o FILE]``: write a generated building's map file."""
+    ap = argparse.ArgumentParser(prog="python -m planning.generate", description="Write the map file of a generated building.")
+    ap.add_argument("n_nodes", type=int, help=f"number of nodes (at least {MIN_NODES})")
+    ap.add_argument("--seed", type=int, default=0, help="random seed (default 0); the same seed gives the same map")
+    ap.add_argument("-o", "--output", help="file to write (default: standard output)")
+    args = ap.parse_args(argv)
+    try:
+        text = building_yaml(args.n_nodes, seed=args.seed)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.output:
+        Path(args.output).write_text(text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

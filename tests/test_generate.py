@@ -62,3 +62,17 @@ def test_bad_requests():
         generate_building(5)
     with pytest.raises(ValueError, match="halls must be a probability"):
         generate_building(100, halls=1.5)
+
+
+def test_map_file_round_trip(tmp_path, capsys):
+    from planning.generate import building_yaml, main
+    from planning.map import load_map
+
+    path = tmp_path / "b.yaml"
+    assert main(["120", "--seed", "3", "-o", str(path)]) == 0
+    assert path.read_text() == building_yaml(120, seed=3)
+    loaded, made = load_map(path), generate_building(120, seed=3)
+    assert dict(loaded.graph.nodes(data=True)) == dict(made.graph.nodes(data=True))
+    assert sorted(loaded.graph.edges(data="crowding")) == sorted(made.graph.edges(data="crowding"))
+    assert main(["3"]) == 2
+    assert "at least 12" in capsys.readouterr().err

@@ -25,6 +25,7 @@ MAPS = {
     "figure4": figure4_map(),
     "building100": generate_building(100, seed=2),
     "building300": generate_building(300, seed=8),
+    "building1000": generate_building(1000, seed=5),
 }
 TO_PRINTER = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
 
@@ -126,7 +127,7 @@ def simple_paths(draw, name):
     g = MAPS[name].graph
     nodes = sorted(g)
     path = [draw(st.sampled_from(nodes))]
-    length = draw(st.integers(min_value=2, max_value=18))
+    length = draw(st.integers(min_value=2, max_value=25))
     while len(path) < length:
         nbrs = [u for u in sorted(g[path[-1]]) if u not in path]
         if not nbrs:
@@ -136,7 +137,7 @@ def simple_paths(draw, name):
 
 
 @pytest.mark.parametrize("name", sorted(MAPS))
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_round_trip(name, data):
     m = MAPS[name]

@@ -68,7 +68,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from .errors import NoPath, PlanningError, UnknownPlanner
+from .errors import NoPath, UnknownPlanner
 from .map import COST_KINDS, TopoMap
 from .transforms import turn_angle
 
@@ -657,7 +657,7 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_p
     return paths[:max_paths] if max_paths is not None else paths
 
 
-def _check_via(m, a, b, via):
+def _check_via(m, via):
     via = list(via)
     for n in via:
         m.check_node(n)
@@ -692,7 +692,7 @@ def ord_constrained_paths(
     """
     _check_bounds(max_cost_ratio, max_paths)
     _check_ends(m, a, b)
-    via = _check_via(m, a, b, via)
+    via = _check_via(m, via)
     if via and via[0] == a:
         via = via[1:]
     if via and via[-1] == b:
@@ -759,7 +759,7 @@ def unord_constrained_paths(
     """
     _check_bounds(max_cost_ratio, max_paths)
     _check_ends(m, a, b)
-    via = [n for n in _check_via(m, a, b, via) if n not in (a, b)]
+    via = [n for n in _check_via(m, via) if n not in (a, b)]
     if a == b:
         if via:
             raise NoPath(a, b, "a simple path from a node to itself has no waypoints")

@@ -147,3 +147,13 @@ def test_round_trip(name, data):
     moves = path_to_moves(m, p)
     assert moves_to_path(m, p[0], p[1], moves) == p
     assert describe_moves(moves).endswith(".")
+
+
+def test_round_trip_on_a_walk_through_a_room_and_back():
+    from planning.planners import shortest_ord_constrained_path
+
+    walk = shortest_ord_constrained_path(IRST, "reception", "lab", ["printer_room"])
+    assert walk.count("west_n2") == 2  # into the printer room and back out
+    moves = path_to_moves(IRST, walk)
+    assert moves_to_path(IRST, walk[0], walk[1], moves) == walk
+    assert "turn left, turn left" in describe_moves(moves)  # the U-turn out of the room

@@ -69,30 +69,44 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=40, help="runs per batch (default 40)")
     ap.add_argument("--irst-repeat", type=int, default=3, help="IRST runs for the median (default 3)")
+    ap.add_argument("--rounds", type=int, choices=(1, 2), default=2,
+                    help="1: one batch each; 2 (default): 1, 2, 2, 1 workers, mean times")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="tacnav-bench-batch-") as tmp:
         tmp = Path(tmp)
+        load0 = os.getloadavg()[0]
         irst = [irst_run(tmp / f"irst{i}") for i in range(args.irst_repeat)]
-        t1, c1 = one_batch(tmp / "w1", 1, args.runs)
-        t2, c2 = one_batch(tmp / "w2", 2, args.runs)
+        # A B B A: the machine is shared, so its load drifts; this order cancels a linear drift.
+        times = {1: [], 2: []}
+        for i, w in enumerate((1, 2, 2, 1)[: 4 if args.rounds == 2 else 2]):
+            t, c = one_batch(tmp / f"w{w}-{i}", w, args.runs)
+            times[w].append(t)
+            if w == 1:
+                c1 = c
+            else:
+                c2 = c
+        load1 = os.getloadavg()[0]
+    t1, t2 = statistics.fmean(times[1]), statistics.fmean(times[2])
     rpm1, rpm2 = args.runs / t1 * 60, args.runs / t2 * 60
     ratio = rpm2 / rpm1
+    rounds = ", ".join(f"{a / b:.2f}x" for a, b in zip(times[1][::-1], times[2]))
     verdict = "met" if ratio >= GOAL else "NOT met"
     outcomes = ", ".join(f"{k} {v}" for k, v in sorted(c1.items()) if not k.startswith("_"))
     same = {k: v for k, v in c1.items() if not k.startswith("_")} == {
         k: v for k, v in c2.items() if not k.startswith("_")}
     body = f"""
 The same {args.runs}-run batch (`--family scenarios/families/irst_disturbed.yaml --seeds 1-{args.runs}
---strategies reactive.pl`, each run in its own process) with 1 and then 2 worker processes, one after
-the other in this run; {os.cpu_count()} cores.
+--strategies reactive.pl`, each run in its own process) with 1 and with 2 worker processes, in this
+run, in the order {"1, 2, 2, 1 workers (times: means)" if args.rounds == 2 else "1, 2 workers"};
+{os.cpu_count()} cores, load average {load0:.1f} before and {load1:.1f} after (the machine is shared).
 
 | workers | wall time | runs per minute | median wall time of a run (inside its process) |
 |---|---|---|---|
-| 1 | {t1:.1f} s | {rpm1:.1f} | {c1['_median_run_wall']:.2f} s |
-| 2 | {t2:.1f} s | {rpm2:.1f} | {c2['_median_run_wall']:.2f} s |
+| 1 | {t1:.1f} s ({", ".join(f"{t:.1f}" for t in times[1])}) | {rpm1:.1f} | {c1['_median_run_wall']:.2f} s |
+| 2 | {t2:.1f} s ({", ".join(f"{t:.1f}" for t in times[2])}) | {rpm2:.1f} | {c2['_median_run_wall']:.2f} s |
 
-Speed-up with 2 workers: **{ratio:.2f}x** (goal: at least {GOAL}x: {verdict}).
-Outcomes: {outcomes} (the {'same' if same else 'NOT the same'} with 2 workers).
+Speed-up with 2 workers: **{ratio:.2f}x** (goal: at least {GOAL}x: {verdict}; per round: {rounds}).
+Outcomes: {outcomes} ({'the same' if same else 'NOT the same'} with 2 workers).
 
 One IRST run (`tacnav run scenarios/irst_printer.yaml`, outcome {irst[0][2]}), median of {len(irst)}:
 **{statistics.median(t for t, _, _ in irst):.2f} s** as a fresh process (start-up, engine and world

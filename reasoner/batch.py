@@ -51,6 +51,7 @@ __all__ = [
     "plan_runs",
     "run_batch",
     "load_spec",
+    "code_version",
     "DEFAULT_FAMILY_SEEDS",
     "DEFAULT_WALL_LIMIT",
     "HARD_TIMEOUT_GRACE",
@@ -114,6 +115,22 @@ class RunSpec:
             except OSError:
                 h.update(b"<missing>")
         return h.hexdigest()[:16]
+
+
+def code_version() -> str:
+    """A hash of tacnav's own sources (the .py and .pl files of its packages).
+
+    Stored with every run, so that a summary can warn when a directory mixes runs
+    made by different versions of the code (a resumed batch after an edit).
+    """
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for pkg in ("planning", "navlevel", "reasoner", "strategies"):
+        for f in sorted((root / pkg).rglob("*")):
+            if f.suffix in (".py", ".pl") and f.is_file():
+                h.update(str(f.relative_to(root)).encode())
+                h.update(f.read_bytes())
+    return h.hexdigest()[:12]
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -326,6 +343,7 @@ def run_batch(
             echo(f"{out_dir}: {skipped} of {len(specs)} runs already done, {len(todo)} to make"
                  + (f" ({stale} with changed inputs)" if stale else ""))
         by_id = {s.run_id: s for s in todo}
+        version = code_version()
         wall = max((s.wall_limit for s in todo), default=DEFAULT_WALL_LIMIT)
         hard = float(hard_timeout) if hard_timeout is not None else wall + HARD_TIMEOUT_GRACE
         dicts = []
@@ -351,7 +369,7 @@ def run_batch(
             for d, result in stream:
                 s = by_id[d["run_id"]]
                 row = row_from_result(result, run_id=s.run_id, family=s.family,
-                                      spec=_public_spec(d), fingerprint=s.fingerprint)
+                                      spec=_public_spec(d), fingerprint=s.fingerprint, code_version=version)
                 store.put(row)
                 store.append_csv([row])
                 made += 1

@@ -68,6 +68,7 @@ _OTHER = [
     ("result", "TEXT"),  # JSON: the complete result.json, every field
     ("spec", "TEXT"),  # JSON: what the run was made from (see reasoner.batch.RunSpec)
     ("fingerprint", "TEXT"),  # hash of the run's inputs
+    ("code_version", "TEXT"),  # hash of the tacnav sources that made the run
     ("trace", "TEXT"),  # the tactic trace (trace.txt)
     ("finished_at", "REAL"),  # Unix time the row was written
 ]
@@ -81,7 +82,7 @@ class StoreError(Exception):
 
 
 def row_from_result(result: dict, *, run_id: str, family: str | None = None, spec: dict | None = None,
-                    fingerprint: str | None = None) -> dict:
+                    fingerprint: str | None = None, code_version: str | None = None) -> dict:
     """The store row for one run's result dict (as ``run_scenario`` returns it).
 
     ``trace_text`` goes to the ``trace`` column; the other fields of ``result``
@@ -95,6 +96,7 @@ def row_from_result(result: dict, *, run_id: str, family: str | None = None, spe
     row["result"] = full
     row["spec"] = spec or {}
     row["fingerprint"] = fingerprint
+    row["code_version"] = code_version
     row["trace"] = result.get("trace_text") or ""
     return row
 

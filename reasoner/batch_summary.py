@@ -251,6 +251,7 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> s
         f"({', '.join(strategies) or '-'}), {_n(len(seeds), 'seed', 'seeds', count=False)} {_seed_text(seeds)}. "
         "Outcomes: " + ", ".join(f"{o} {outcomes.get(o, 0)}" for o in OUTCOMES) + ".",
         "",
+        *_versions_note(rows),
         "Success rate with its 95% Wilson score interval. Simulated time, distance, replans and "
         "navigations are median / mean over the successful runs; navigation failures by kind are "
         "counted over every run.",
@@ -262,6 +263,15 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> s
     if len(families) > 1:
         lines += ["", "## Per scenario family and strategy", "", *_table(summarize(rows, by_family=True), True)]
     return "\n".join(lines) + "\n"
+
+
+def _versions_note(rows) -> list[str]:
+    versions = {r.get("code_version") for r in rows if r.get("code_version")}
+    if len(versions) < 2:
+        return []
+    return [f"**Note:** these runs were made by {len(versions)} different versions of the tacnav code "
+            "(column `code_version` of results.sqlite); make them again in a fresh directory to compare "
+            "like with like.", ""]
 
 
 def summary_png(rows: Sequence[dict], path) -> Path:

@@ -148,6 +148,9 @@ def test_summary_groups_and_counts():
     assert "| a | 5 | 3 (60%) |" in md and "## Per scenario family and strategy" in md
     lo, hi = wilson_interval(3, 5)
     assert f"{100 * lo:.0f}%-{100 * hi:.0f}%" in md
+    assert "different versions" not in md
+    rows[0]["code_version"], rows[1]["code_version"] = "aaa", "bbb"
+    assert "made by 2 different versions of the tacnav code" in summary_markdown(rows)
 
 
 # -- families --------------------------------------------------------------------------
@@ -225,7 +228,7 @@ def test_family_errors_name_file_and_key(tmp_path, change, message):
 SHORT = [DATA / "short_west.yaml", DATA / "short_blocked.yaml"]
 STRATEGIES = ["plan_execute.pl", "reactive.pl"]
 #: Fields that legitimately differ between two makings of one run.
-VOLATILE = {"wall_time", "finished_at"}
+VOLATILE = {"wall_time", "finished_at", "code_version"}
 
 
 def _comparable(row):

@@ -131,7 +131,7 @@ def run_scenario(
     sim = None
     engine = Engine.instance()
     # Vet the strategy before anything moves (StrategyError propagates as bad input).
-    info = load_strategy(engine, sc.strategy, sandbox=sandbox)
+    info = load_strategy(engine, sc.strategy, sandbox=sandbox, exclusive=True)
     entry_key = f"{sc.entry}/1"
     if entry_key not in info.entries:
         from .strategy import StrategyError

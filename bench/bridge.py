@@ -55,7 +55,7 @@ def _pair_with_path(m, length):
 
 
 def main() -> None:
-    from pyswip import Atom, Prolog, Variable
+    from pyswip import Atom, Prolog
 
     from planning.generate import generate_building
     from planning.planners import shortest_path
@@ -100,7 +100,6 @@ def main() -> None:
     fixed = list(path)
     prim = foreign.Primitive("bench_bridge", foreign._params("+From:node, +To:node, -Path:path"),
                              lambda ctx, x, y: fixed, "det", "bench", "map")
-    bridge_cb_keep = prim
     bridge_cb = make_callback(prim, lambda: eng.context)
     _register(b"user", b"bench_bridge", 3, ctypes.cast(bridge_cb, ctypes.c_void_p), PL_FA_VARARGS)
 

@@ -61,7 +61,7 @@ from typing import Callable
 
 from . import convert as cv
 from . import foreign
-from .convert import LIB, ConversionError, quote_atom
+from .convert import ConversionError, quote_atom
 
 __all__ = ["Engine", "PrologError", "Context", "error_term_text", "PRIMITIVES_PL", "TACTICS_PL"]
 

@@ -235,7 +235,6 @@ def _install_at_halt(engine) -> None:
     """Close the simulation if a goal calls halt/0,1 (the process then ends the Prolog way)."""
     if _AT_HALT["done"]:
         return
-    import atexit  # noqa: F401  (atexit does not run on a Prolog halt: this hook does the cleanup)
     import ctypes
 
     from ..engine import PL_FA_VARARGS, _VARARGS, _register

@@ -45,7 +45,7 @@ import yaml
 
 from .map import TopoMap, map_from_dict
 
-__all__ = ["MIN_NODES", "SPACING", "generate_building", "building_dict", "building_yaml", "main"]
+__all__ = ["MIN_NODES", "SPACING", "generate_building", "building_dict", "building_yaml"]
 
 #: The smallest building: a ring of four crosses and four corridors, with four rooms.
 MIN_NODES = 12

@@ -427,7 +427,9 @@ help(What) :-
     !,
     format('~s', [Text]).
 help(What) :-
-    catch(prolog_help:help(What), _, fail),
+    catch(( use_module(library(help), []),  % loaded on first need: it is big
+            prolog_help:help(What)
+          ), _, fail),
     !.
 help(What) :-
     format('No help for ~q~n', [What]).
@@ -448,7 +450,6 @@ tacnav_help_lines(What, Text) :-
     '$tacnav_doc'(Name, Arity, Text),
     Text \== "".
 
-:- use_module(library(help), []).   % so that prolog_help:help/1 is there to fall back to
 
 
                  /*******************************

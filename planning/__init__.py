@@ -4,12 +4,20 @@ Everything is re-exported flat: ``from planning import load_map, shortest_path``
 """
 
 from .errors import *  # noqa: F401,F403
-from .errors import __all__ as _errors_all
+from .experience import ExperienceError, ExperienceStore, Session
+from .generate import *  # noqa: F401,F403
 from .map import *  # noqa: F401,F403
-from .map import __all__ as _map_all
+from .moves import *  # noqa: F401,F403
+from .planners import *  # noqa: F401,F403
+from .transforms import *  # noqa: F401,F403
+from . import errors, generate, map, moves, planners, transforms  # noqa: E402  (for __all__ below)
 
-__all__ = list(_errors_all) + list(_map_all)
-
-from .experience import ExperienceError, ExperienceStore, Session  # noqa: E402
-
-__all__ += ["ExperienceError", "ExperienceStore", "Session"]
+__all__ = (
+    list(errors.__all__)
+    + list(map.__all__)
+    + ["ExperienceError", "ExperienceStore", "Session"]
+    + list(planners.__all__)
+    + list(transforms.__all__)
+    + list(moves.__all__)
+    + list(generate.__all__)
+)

@@ -26,6 +26,7 @@ from pyswip import core as _pcore
 __all__ = [
     "LIB",
     "ConversionError",
+    "Uninstantiated",
     "term_t",
     "atom_t",
     "foreign_t",
@@ -109,12 +110,34 @@ _atoms: dict[str, int] = {}
 
 
 class ConversionError(TypeError):
-    """A Prolog argument of the wrong type: ``expected`` names the type, ``culprit`` is the term's text."""
+    """A Prolog argument of the wrong type: ``expected`` names the type, ``culprit`` is the term's text.
+
+    ``where`` (set by the bridge) names the argument, e.g. ``"argument 1 (Node)"``.
+    """
 
     def __init__(self, expected: str, culprit: str):
         self.expected = expected
         self.culprit = culprit
-        super().__init__(f"expected {expected}, got {culprit}")
+        self.where = ""
+        super().__init__(expected, culprit)
+
+    def __str__(self):
+        where = f"{self.where}: " if self.where else ""
+        return f"{where}expected {self.expected}, got {self.culprit}"
+
+
+class Uninstantiated(ConversionError):
+    """An input argument (or part of it) that is an unbound variable: ``instantiation_error``."""
+
+    def __str__(self):
+        where = f"{self.where} " if self.where else "an input argument "
+        return f"{where}is not sufficiently instantiated (expected {self.expected}, got {self.culprit})"
+
+
+def _bad(expected: str, whole: int, part: int):
+    """The error for ``whole`` not being ``expected`` because of its sub-term ``part``."""
+    cls = Uninstantiated if PL_term_type(part) == PL_VARIABLE else ConversionError
+    return cls(expected, term_text(whole))
 
 
 def new_atom(text: str) -> int:
@@ -174,7 +197,7 @@ def get_atom(t: int, expected: str = "atom") -> str:
     atom is registered, so that atom garbage collection never reuses the handle).
     """
     if not PL_get_atom(t, _atom_ref):
-        raise ConversionError(expected, term_text(t))
+        raise _bad(expected, t, t)
     a = _atom_box.value
     text = _texts.get(a)
     if text is None:
@@ -200,13 +223,13 @@ def get_number(t: int, expected: str = "number") -> float | int:
         d = c_double()
         PL_get_float(t, byref(d))
         return d.value
-    raise ConversionError(expected, term_text(t))
+    raise _bad(expected, t, t)
 
 
 def get_int(t: int, expected: str = "integer") -> int:
     """An integer argument."""
     if PL_term_type(t) != PL_INTEGER:
-        raise ConversionError(expected, term_text(t))
+        raise _bad(expected, t, t)
     return get_number(t)
 
 
@@ -222,7 +245,7 @@ def _walk_list(t: int, expected: str):
         elif tt == PL_NIL:
             return
         else:
-            raise ConversionError(expected, term_text(t))
+            raise _bad(expected, t, lst)
 
 
 def get_atom_list(t: int, expected: str = "list(atom)") -> list[str]:
@@ -230,7 +253,7 @@ def get_atom_list(t: int, expected: str = "list(atom)") -> list[str]:
     out = []
     for h in _walk_list(t, expected):
         if PL_term_type(h) != PL_ATOM:
-            raise ConversionError(expected, term_text(t))
+            raise _bad(expected, t, h)
         out.append(_chars(h, CVT_ATOM | BUF_STACK | REP_UTF8))
     return out
 
@@ -256,16 +279,16 @@ def get_pairs(t: int, expected: str = "list(Kind-Weight)") -> dict[str, float]:
     arg = PL_new_term_ref()
     for h in _walk_list(t, expected):
         if PL_term_type(h) != PL_TERM or _compound(h) != ("-", 2):
-            raise ConversionError(expected, term_text(t))
+            raise _bad(expected, t, h)
         PL_get_arg(1, h, arg)
         if PL_term_type(arg) != PL_ATOM:
-            raise ConversionError(expected, term_text(t))
+            raise _bad(expected, t, arg)
         kind = _chars(arg, CVT_ATOM | BUF_STACK | REP_UTF8)
         PL_get_arg(2, h, arg)
         try:
             w = get_number(arg)
         except ConversionError:
-            raise ConversionError(expected, term_text(t)) from None
+            raise _bad(expected, t, arg) from None
         out[kind] = out.get(kind, 0.0) + float(w)
     return out
 

@@ -39,6 +39,7 @@ Python exception                         ``Formal``
 ``UnknownObject(o)``                     ``existence_error(object, o)``
 ``UnknownPlanner(p)``, bad option/kind   ``domain_error(planner, p)``, ``domain_error(cost_kind, k)``, ...
 argument of the wrong type               ``type_error(Type, Culprit)`` (e.g. ``type_error(atom, 3)``)
+unbound input argument (or part of it)   ``instantiation_error``
 no map / no navigation level             ``tacnav_error(no_map, Msg)``, ``tacnav_error(no_navigation, Msg)``
 any other tacnav error                   ``tacnav_error(Kind, Msg)`` (``Kind`` = the error class's ``kind``)
 ``ValueError`` from the navigation       ``tacnav_error(navigation, Msg)``
@@ -154,6 +155,8 @@ def _formal(exc: BaseException) -> str:
     if isinstance(exc, foreign.DomainError):
         culprit = exc.culprit if _parses(exc.culprit) else quote_atom(exc.culprit)
         return f"domain_error({quote_atom(exc.domain)},{culprit})"
+    if isinstance(exc, cv.Uninstantiated):
+        return "instantiation_error"
     if isinstance(exc, ConversionError):
         culprit = exc.culprit if _parses(exc.culprit) else quote_atom(exc.culprit)
         return f"type_error({quote_atom(exc.expected)},{culprit})"
@@ -275,6 +278,14 @@ PL_FA_VARARGS = 0x08
 _register = cv._fn("PL_register_foreign_in_module", c_int, c_char_p, c_char_p, c_int, c_void_p, c_int)
 
 
+def _fails(read, t) -> bool:
+    try:
+        read(t)
+    except ConversionError:
+        return True
+    return False
+
+
 def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
     """The ctypes callback for ``prim``: read inputs, call, unify outputs, raise errors as Prolog terms."""
     readers = [(i, READERS[prim.params[i].type]) for i in prim.inputs]
@@ -287,7 +298,12 @@ def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
 
     def callback(t0, arity, control):
         try:
-            args = [read(t0 + i) for i, read in readers]
+            try:
+                args = [read(t0 + i) for i, read in readers]
+            except ConversionError as exc:
+                i = next(i for i, read in readers if _fails(read, t0 + i))
+                exc.where = f"argument {i + 1} ({prim.params[i].name})"
+                raise
             result = fn(get_context(), *args)
             if result is FAIL:
                 return 0

@@ -18,7 +18,7 @@
     Errors raised by the primitives have the ISO shape
         error(Formal, context(Name/Arity, Message))
     with Formal one of existence_error(node, N), existence_error(arc, A-B),
-    existence_error(object, O), domain_error(planner, P),
+    existence_error(object, O), domain_error(planner, P), instantiation_error,
     domain_error(cost_kind, K), domain_error(planner_option, O),
     type_error(Type, Culprit), tacnav_error(Kind, Message), and Message a
     string saying it in words.
@@ -394,6 +394,7 @@ tacnav_formal(existence_error(object, _)).
 tacnav_formal(domain_error(_, _)).
 tacnav_formal(type_error(_, _)).
 tacnav_formal(tacnav_error(_, _)).
+tacnav_formal(instantiation_error).
 
 %   The same terms thrown by hand (throw(error(existence_error(node, x), _))),
 %   or tacnav_error/2 outside error/2.

@@ -459,15 +459,22 @@ ERRORS = [
     ("arc_get_cost(x_wc, west_n1, fastness, _)", r"error\(domain_error\(cost_kind,fastness\),",
      r"^arc_get_cost/4: unknown cost kind 'fastness' \(known: geometric, navigation, crowding\)$"),
     ("node_get_type(3, _)", r"error\(type_error\(atom,3\),context\(node_get_type/2,",
-     r"^node_get_type/2: expected atom, got 3$"),
+     r"^node_get_type/2: argument 1 \(Node\): expected atom, got 3$"),
     ("node_get_type(\"x_wc\", _)", r"error\(type_error\(atom,\"x_wc\"\),", r"expected atom, got \"x_wc\""),
-    ("start_navigation([reception|_])", r"error\(type_error\('list\(atom\)',\[reception\|_",
-     r"^start_navigation/1: expected list\(atom\), got \[reception\|_"),
+    ("start_navigation([reception|_])", r"error\(instantiation_error,context\(start_navigation/1,",
+     r"^start_navigation/1: argument 1 \(Path\) is not sufficiently instantiated \(expected list\(atom\), got "
+     r"\[reception\|_"),
+    ("start_navigation([reception, 7])", r"error\(type_error\('list\(atom\)',\[reception,7\]\),",
+     r"^start_navigation/1: argument 1 \(Path\): expected list\(atom\), got \[reception,7\]$"),
+    ("arc_get_type(x_wc, _, _)", r"error\(instantiation_error,context\(arc_get_type/3,",
+     r"^arc_get_type/3: argument 2 \(To\) is not sufficiently instantiated"),
+    ("least_cost_path(reception, x_wc, [geometric-high], _)", r"error\(type_error\('list\(Kind-Weight\)',",
+     r"argument 3 \(Pairs\): expected list\(Kind-Weight\), got \[geometric-high\]"),
     ("start_navigation([x_wc, central])", r"error\(tacnav_error\(navigation,\"the path starts in x_wc",
      r"^start_navigation/1: the path starts in x_wc, but the robot is in reception$"),
     ("restart_navigation", r"error\(tacnav_error\(navigation,", r"^restart_navigation/0: nothing to restart"),
     ("wait(-1)", r"error\(domain_error\(not_less_than_zero,-1\),", r"cannot wait -1 s"),
-    ("wait(soon)", r"error\(type_error\(number,soon\),", r"^wait/1: expected number, got soon$"),
+    ("wait(soon)", r"error\(type_error\(number,soon\),", r"^wait/1: argument 1 \(Seconds\): expected number, got soon$"),
 ]
 
 

@@ -85,8 +85,9 @@ def test_errors_print_one_readable_line():
     errors = [ln for ln in out.splitlines() if "ERROR" in ln]
     assert len(errors) == 1 and "unknown node 'west_n9' (known: central" in errors[0]
     assert "Traceback" not in out
-    child.sendeof()
-    assert finish(child) == 0
+    # halt reached inside a goal ends the process the Prolog way, with its status
+    child.sendline("X = 1, halt(4).")
+    assert finish(child) == 4
 
 
 def test_ctrl_c_interrupts_a_running_goal():

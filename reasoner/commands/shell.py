@@ -200,20 +200,20 @@ _HOOKS = (
 
 def run_shell(engine, banner=()) -> int:
     """Run the toplevel until ``halt.`` or end of input; return the exit status ``halt(N)`` asked for."""
-    from ..engine import PrologError
-
     print("% tacnav shell: SWI-Prolog with every tacnav primitive. help(Name) documents one; "
           "`tacnav primitives` lists them.")
     for line in banner:
         print(f"% {line}")
     print("% halt. or Ctrl-D to leave; Ctrl-C interrupts a running goal (then a = abort).", flush=True)
+    saved = engine.query_once("current_prolog_flag(answer_write_options, W)")["W"]
     old = engine.query_once(_HOOKS)["Old"]
     _install_at_halt(engine)
     try:
         _PL_toplevel()
         status = engine.query_once("nb_getval('$tacnav_shell_status', S)")["S"]
     finally:
-        engine.query_once(f"retractall(user:'$tacnav_shell_active'), on_signal(int, _, {old})")
+        engine.query_once(f"retractall(user:'$tacnav_shell_active'), on_signal(int, _, {old}),"
+                          f" set_prolog_flag(answer_write_options, {saved})")
         signal.signal(signal.SIGINT, signal.default_int_handler)
     print()
     return int(status)
@@ -235,8 +235,6 @@ def _install_at_halt(engine) -> None:
     """Close the simulation if a goal calls halt/0,1 (the process then ends the Prolog way)."""
     if _AT_HALT["done"]:
         return
-    import ctypes
-
     from ..engine import PL_FA_VARARGS, _VARARGS, _register
 
     def cleanup(t0, arity, control):

@@ -112,6 +112,24 @@ def main() -> None:
 
     Prolog.register_foreign(bench_pyswip, arity=3)
 
+    # receiving a 20-node path: the bridge's reader, the cell-by-cell reader, pyswip's conversion
+    recv = foreign.Primitive("bench_recv", foreign._params("+Path:path"), lambda ctx, p: None, "det", "bench", "map")
+    recv_cb = make_callback(recv, lambda: eng.context)
+    _register(b"user", b"bench_recv", 1, ctypes.cast(recv_cb, ctypes.c_void_p), PL_FA_VARARGS)
+    get_cells = cv.CVT_ATOM | cv.BUF_STACK | cv.REP_UTF8
+
+    def recv_cells(t0, arity, control):
+        return 1 if [cv._chars(h, get_cells) for h in cv._walk_list(t0, "list(atom)")] else 0
+
+    cells_cb = _VARARGS(recv_cells)
+    _register(b"user", b"bench_recv_cells", 1, ctypes.cast(cells_cb, ctypes.c_void_p), PL_FA_VARARGS)
+
+    def bench_recv_pyswip(p):
+        return [a.value for a in p] is not None
+
+    Prolog.register_foreign(bench_recv_pyswip, arity=1)
+    plist = "[" + ",".join(path) + "]"
+
     check = eng.query_once(f"bench_floor({a}, {b}, P1), bench_bridge({a}, {b}, P2), bench_pyswip({a}, {b}, P3),"
                            f" shortest_path({a}, {b}, P4), bench_text_floor({a}, {b}, P5)")
     assert check["P1"] == check["P2"] == check["P3"] == check["P4"] == check["P5"] == path, check
@@ -123,6 +141,10 @@ def main() -> None:
         "bridge": f"bench_bridge({a}, {b}, _)",
         "pyswip": f"bench_pyswip({a}, {b}, _)",
         "shortest_path": f"shortest_path({a}, {b}, _)",
+        "recv_empty": f"L = {plist}",
+        "recv": f"L = {plist}, bench_recv(L)",
+        "recv_cells": f"L = {plist}, bench_recv_cells(L)",
+        "recv_pyswip": f"L = {plist}, bench_recv_pyswip(L)",
     }
     n_planner = N_CALLS // 10
     times = {k: [] for k in list(goals) + ["python_sp"]}
@@ -139,7 +161,8 @@ def main() -> None:
             shortest_path(m, a, b)
         times["python_sp"].append((time.perf_counter() - t0) / n_planner)
     med = {k: statistics.median(v) for k, v in times.items()}
-    rows = {k: med[k] - med["empty"] for k in goals if k != "empty"}
+    rows = {k: med[k] - med["empty"] for k in goals if k != "empty" and not k.startswith("recv")}
+    rows.update({k: med[k] - med["recv_empty"] for k in goals if k.startswith("recv") and k != "recv_empty"})
     python_sp = med["python_sp"]
     us = {k: v * 1e6 for k, v in rows.items()}
     ratio = us["bridge"] / us["floor"]
@@ -156,6 +179,14 @@ run, same engine.
 | pyswip `register_foreign` + `Variable.unify` of 20 `Atom`s | {us['pyswip']:.2f} | {us['pyswip'] / us['floor']:.2f}x |
 | `shortest_path/3` on a generated 300-node building ({a} -> {b}) | {us['shortest_path']:.2f} | {us['shortest_path'] / us['floor']:.2f}x |
 | `planning.planners.shortest_path` called from Python, same pair | {python_sp * 1e6:.2f} | |
+
+Receiving a path of {PATH_LEN} nodes (an input argument, e.g. `start_navigation(+Path)`):
+
+| call | µs per call |
+|---|---:|
+| bridge reader: the list's `writeq` text in one call, split in Python (plain atoms) | {us['recv']:.2f} |
+| cell by cell: `PL_get_list` + `PL_get_nchars` per element | {us['recv_cells']:.2f} |
+| pyswip `register_foreign` (generic `getTerm`) | {us['recv_pyswip']:.2f} |
 
 Bridge / floor: **{ratio:.2f}x** (goal: at most 2x). The bridge beats the issue's floor because it does not
 unify cell by cell: each ctypes call costs about as much as parsing a short atom, so it writes the

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import re
 from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_int64, c_size_t, c_void_p
 
 import pyswip  # noqa: F401  (initialises the engine: must come first)
@@ -248,8 +249,20 @@ def _walk_list(t: int, expected: str):
             raise _bad(expected, t, lst)
 
 
+_PLAIN_LIST = re.compile(r"\[[a-z][A-Za-z0-9_]*(?:,[a-z][A-Za-z0-9_]*)*\]")
+
+
 def get_atom_list(t: int, expected: str = "list(atom)") -> list[str]:
-    """A proper list of atoms (a path, a list of nodes)."""
+    """A proper list of atoms (a path, a list of nodes).
+
+    Fast path: the list's ``writeq`` text in one call; when every element is a
+    plain (unquoted) atom it is split in Python. Anything else (quoted atoms,
+    numbers, variables, a partial list) is read cell by cell.
+    """
+    if PL_term_type(t) == PL_LIST_PAIR:
+        text = _chars(t, _CVT_ANY)
+        if text is not None and _PLAIN_LIST.fullmatch(text):
+            return text[1:-1].split(",")
     out = []
     for h in _walk_list(t, expected):
         if PL_term_type(h) != PL_ATOM:

@@ -592,6 +592,13 @@ def test_text_round_trips_unicode_and_odd_atoms(world):
     assert eng.query_once("X = 'ünïcödé'") == {"X": "ünïcödé"}
 
 
+def test_paths_are_read_whatever_their_atoms(world):
+    eng, *_ = world
+    assert eng.query_once("path_to_end([a, b, c, d], c, R)") == {"R": ["c", "d"]}
+    assert eng.query_once("path_to_end(['A b', 'it''s', c, 'é'], c, R)") == {"R": ["c", "é"]}
+    assert eng.query_once("path_to_end([a], a, R)") == {"R": ["a"]}
+
+
 def test_failure_descriptions_stored_from_python_come_back_as_terms(world):
     eng, m, *_ = world
     from planning.map import arc_add_failure_description

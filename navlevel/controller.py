@@ -30,9 +30,9 @@ towards the aim.
 Speed: the turn rate is ``2 * heading error`` clipped to 1.5 rad/s; the forward
 speed is :data:`MAX_SPEED` (0.7 m/s) times ``cos(error)**2`` (zero beyond 60
 degrees of error), times a slow-down factor near obstacles
-``clip((d - 0.15) / 0.8, 0.15, 1)`` where ``d`` is the distance to the nearest
-echo in the robot's swept path ahead, and never more than ``1.2 * distance``
-to the final goal.
+``clip((d - 0.15) / 0.8, 0.15, 1)`` where ``d`` is how far the robot can go
+straight ahead before its disc (plus 2 cm) meets an echo, and never more than
+``1.2 * distance`` to the final goal.
 """
 
 from __future__ import annotations
@@ -187,9 +187,10 @@ class Controller:
             c, s = math.cos(yaw), math.sin(yaw)
             ta = rel_points[:, 0] * c + rel_points[:, 1] * s
             la = np.abs(rel_points[:, 1] * c - rel_points[:, 0] * s)
-            ahead = ta[(ta > 0) & (la < rr + 0.02)]
-            if ahead.size:
-                front = float(ahead.min()) - self.radius
+            r2 = (self.radius + 0.02) ** 2
+            sel = (ta > 0) & (la * la < r2)
+            if sel.any():  # free travel along the heading before the disc (+2 cm) meets an echo
+                front = float((ta[sel] - np.sqrt(r2 - la[sel] ** 2)).min())
                 v *= min(1.0, max(0.15, (front - 0.15) / 0.8))
         if final:
             v = min(v, 1.2 * dist)

@@ -6,17 +6,19 @@ Behaviour (all randomness from the simulation's seeded generator):
   its node's area (kept :data:`MARGIN` from the area's sides, so nobody ever
   touches a wall) at its start time, and takes them away at its end.
 - *Milling*: each person walks at a speed drawn in [0.3, 0.6] m/s towards a
-  random point of the area, and draws a new point on arrival. When the next
-  step would bring them within 0.02 m of another person or an obstacle, or
-  within 0.05 m of the robot, they try up to three new random points at once
-  (moving towards the first that is free) and otherwise stay put for that
-  tick. People never walk into the robot, each other, walls or obstacles.
+  random point of the area (at least :data:`MIN_WALK`, 1 m, away when four
+  draws find one), and draws a new point on arrival. When the next step would
+  bring them within 0.02 m of another person or an obstacle, or within 0.05 m
+  of the robot, they try up to :data:`RETRIES` (5) random directions at once
+  (walking up to 1.5 m along the first whose step is free) and otherwise stay
+  put for that tick. People never walk into the robot, each other, walls or obstacles.
 - *Stepping aside* (:meth:`People.step_aside`, the robot's beeper): everyone
   within :data:`SIGNAL_RADIUS` (5 m) of the robot walks at 0.8 m/s to the side
   of their area away from the robot's line of travel (the same side for all
   the people of an area: the one farther from the robot), spaced at least
   0.65 m apart along it (when the straight way there is blocked, they try
-  moving sideways only, then along the side only), and stands there for :data:`ASIDE_TIME` (20 s)
+  moving sideways only, then along the side only, then along the side away
+  from the robot, to get round it), and stands there for :data:`ASIDE_TIME` (20 s)
   before milling again.
 - People are moved at the 10 Hz control rate (one ``resetBasePositionAndOrientation``
   per moving person per tick), not at the 240 Hz physics rate: at 0.6 m/s a
@@ -41,6 +43,8 @@ MARGIN = 0.4  # person centre to area side: radius + half wall + 0.05
 SIGNAL_RADIUS = 5.0
 ASIDE_TIME = 20.0
 ASIDE_SPEED = 0.8
+MIN_WALK = 1.0
+RETRIES = 5
 _PARK = -1000.0
 _TICK = 0.1
 
@@ -142,8 +146,13 @@ class People:
             self._log.append((round(t, 6), np.arange(first, first + n), self.z[first:].copy()))
         return n
 
-    def _random_point(self, a) -> complex:
-        return complex(self.rng.uniform(a[0], a[2]), self.rng.uniform(a[1], a[3]))
+    def _random_point(self, a, near: complex | None = None) -> complex:
+        """A random point of the area; at least MIN_WALK from ``near`` if that takes few draws."""
+        for _ in range(4):
+            z = complex(self.rng.uniform(a[0], a[2]), self.rng.uniform(a[1], a[3]))
+            if near is None or abs(z - near) >= MIN_WALK:
+                break
+        return z
 
     def update(self, t: float, robot, obstacle_array: np.ndarray) -> None:
         """Move everyone by one 10 Hz tick. ``robot`` is (x, y, radius)."""
@@ -198,8 +207,13 @@ class People:
         for j in np.flatnonzero(redo).tolist():
             i = act[j]
             a = self.area[i]
-            for _try in range(3 if not ok[j] else 1):
-                tz = self._random_point(a)
+            for _try in range(RETRIES if not ok[j] else 1):
+                if ok[j]:
+                    tz = self._random_point(a, pos[j])
+                else:  # blocked: a random direction, walked up to 1.5 m (inside the area)
+                    ang = self.rng.uniform(-math.pi, math.pi)
+                    tz = pos[j] + 1.5 * complex(math.cos(ang), math.sin(ang))
+                    tz = complex(min(max(tz.real, a[0]), a[2]), min(max(tz.imag, a[1]), a[3]))
                 self.target[i] = tz
                 if ok[j]:
                     break
@@ -213,9 +227,16 @@ class People:
             length = ASIDE_SPEED * _TICK
             for j in np.flatnonzero(aside & ~ok).tolist():
                 i = act[j]
-                for axis in (self.aside_axis[i], 1 - self.aside_axis[i]):
-                    cur, tg = pos[j], self.target[i]
-                    delta = (tg.real - cur.real) if axis == 0 else (tg.imag - cur.imag)
+                cur, tg = pos[j], self.target[i]
+                side = self.aside_axis[i]
+                # sideways, then along the side, then along the side away from the robot
+                away = (cur.imag - robot[1]) if side == 0 else (cur.real - robot[0])
+                moves = (
+                    (side, (tg.real - cur.real) if side == 0 else (tg.imag - cur.imag)),
+                    (1 - side, (tg.imag - cur.imag) if side == 0 else (tg.real - cur.real)),
+                    (1 - side, math.copysign(length, away)),
+                )
+                for axis, delta in moves:
                     if abs(delta) < 1e-9:
                         continue
                     delta = max(-length, min(length, delta))

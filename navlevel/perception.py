@@ -9,23 +9,27 @@ one reading per 0.1 s tick for 1 s): a list of ``(points, pose)`` where
   (0.12 m) of a known wall box; the others are *unexplained*.
 - *Moving* echoes: an unexplained echo of scan ``k`` that no unexplained
   echo of scan ``k - 5`` (0.5 s earlier, :data:`MOTION_LAG`) lies within
-  :data:`STATIC_TOLERANCE` (0.1 m) of (a person walking at 0.3 m/s has moved
+  :data:`STATIC_TOLERANCE` (0.12 m) of (a person walking at 0.3 m/s has moved
   0.15 m). An echo of the last scan is *stirred* when a moving echo of the
   window lies within :data:`MOTION_NEIGHBOURHOOD` (0.3 m) of it.
-- An unexplained echo of the last scan is *static* when an unexplained echo of
-  the first scan lies within 0.1 m of it.
 - Echoes are grouped into clusters by single linkage at :data:`CLUSTER_GAP`
   (0.4 m).
 
-:func:`fixed_obstacle`: some cluster of at least 3 unexplained echoes of the
-last scan lies ahead (within :data:`AHEAD_RANGE`, 2.5 m, of the robot and 60
-degrees of the direction ahead), at least 70 % (and 3) of its echoes are static
-and fewer than 30 % are stirred.
+:func:`fixed_obstacle`: the unexplained echoes of the last scan that lie ahead
+(within :data:`AHEAD_RANGE`, 2.5 m, of the robot and 60 degrees of the
+direction ahead) and are *steady* (an unexplained echo of each of the scans 0,
+3 and 6 of the window lies within 0.12 m of them) form a cluster of at least
+:data:`FIXED_POINTS` (2) echoes, fewer than half of which are stirred.
 
-:func:`crowding`: at least :data:`CROWD_CLUSTERS` (2) distinct clusters of
-unexplained echoes of the last scan (each of at least 2 echoes) within
-:data:`CROWD_RANGE` (4 m) of the robot are stirred (something in them moved
-during the window).
+:func:`crowding`: the clusters of unexplained echoes of the last scan (each of
+at least 2 echoes) within :data:`CROWD_RANGE` (4 m) of the robot that are
+stirred (something in them moved during the window) number at least
+:data:`CROWD_CLUSTERS` (2); a stirred cluster wider than
+:data:`TWO_PEOPLE_EXTENT` (0.75 m, more than a person) counts as two (people
+walking close together make one cluster).
+
+The thresholds were tuned with ``bench/perception.py`` (randomized placements
+against the simulator's ground truth; see BENCHMARKS.md).
 
 A person standing still looks exactly like a fixed obstacle to these tests (as
 it would to a real sonar): people who have stepped aside stand still.
@@ -47,6 +51,9 @@ __all__ = [
     "CROWD_CLUSTERS",
     "MOTION_LAG",
     "MOTION_NEIGHBOURHOOD",
+    "TWO_PEOPLE_EXTENT",
+    "STEADY_EVERY",
+    "FIXED_POINTS",
     "wall_distance",
     "unexplained",
     "clusters",
@@ -55,13 +62,16 @@ __all__ = [
 ]
 
 WALL_TOLERANCE = 0.12
-STATIC_TOLERANCE = 0.1
+STATIC_TOLERANCE = 0.12
 CLUSTER_GAP = 0.4
 AHEAD_RANGE = 2.5
 AHEAD_ANGLE = math.radians(60)
 CROWD_RANGE = 4.0
 CROWD_CLUSTERS = 2
 MOTION_LAG = 5
+TWO_PEOPLE_EXTENT = 0.75
+STEADY_EVERY = 3
+FIXED_POINTS = 2
 MOTION_NEIGHBOURHOOD = 0.3
 
 
@@ -141,24 +151,24 @@ def _window(scans, walls, radius):
 
 
 def fixed_obstacle(scans, walls: np.ndarray, ahead: float) -> bool:
-    """Whether an unexplained, static cluster of echoes lies ahead (see the module doc)."""
+    """Whether an unexplained, steady cluster of echoes lies ahead (see the module doc)."""
     un, moving = _window(scans, walls, AHEAD_RANGE)
-    u0, u1 = un[0], un[-1]
+    u1 = un[-1]
     x, y, _ = scans[-1][1]
-    if len(u1) < 3:
+    if len(u1) < FIXED_POINTS:
         return False
     rel = u1 - (x, y)
     ang = np.abs((np.arctan2(rel[:, 1], rel[:, 0]) - ahead + math.pi) % (2 * math.pi) - math.pi)
     pts = u1[ang <= AHEAD_ANGLE]
-    if len(pts) < 3:
+    steady = np.ones(len(pts), dtype=bool)
+    for k in range(0, len(un) - 1, STEADY_EVERY):
+        steady &= _near(pts, un[k], STATIC_TOLERANCE)
+    pts = pts[steady]
+    if len(pts) < FIXED_POINTS:
         return False
-    static = _near(pts, u0, STATIC_TOLERANCE)
     mv = np.vstack(moving) if moving else np.zeros((0, 2))
     stirred = _near(pts, mv, MOTION_NEIGHBOURHOOD)
-    for c in clusters(pts):
-        if len(c) >= 3 and static[c].sum() >= 3 and static[c].mean() >= 0.7 and stirred[c].mean() < 0.3:
-            return True
-    return False
+    return any(len(c) >= FIXED_POINTS and stirred[c].mean() < 0.5 for c in clusters(pts))
 
 
 def crowding(scans, walls: np.ndarray) -> bool:
@@ -172,5 +182,7 @@ def crowding(scans, walls: np.ndarray) -> bool:
     n = 0
     for c in clusters(u1):
         if len(c) >= 2 and stirred[c].any():
-            n += 1
+            p = u1[c]
+            extent = math.sqrt(float(((p[:, None, :] - p[None, :, :]) ** 2).sum(axis=2).max()))
+            n += 2 if extent > TWO_PEOPLE_EXTENT else 1
     return n >= CROWD_CLUSTERS

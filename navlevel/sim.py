@@ -34,7 +34,7 @@ States and failure descriptions are those of :mod:`planning.interface`.
 - Success: the robot is in the last area of the path, within
   :data:`GOAL_TOLERANCE` (0.5 m) of the goal point (the area's baricenter).
 - ``obstacle(From, To)``: no progress for :data:`NO_PROGRESS_TIME` (6 s), where
-  progress is reaching a later area of the path or getting 0.1 m closer to the
+  progress is reaching a later area of the path or getting 0.5 m closer to the
   next passage's midpoint (or to the goal) than ever before.
 - ``bumper(From, To)``: the robot touched something.
 - ``emergency_stop(From, To)``: the button was pressed (see
@@ -101,7 +101,7 @@ TICK = 0.1
 STEPS_PER_TICK = round(TICK / TIME_STEP)
 GOAL_TOLERANCE = 0.5
 NO_PROGRESS_TIME = 6.0
-PROGRESS_STEP = 0.1
+PROGRESS_STEP = 0.5
 OBSERVATION_WINDOW = 1.0
 HYSTERESIS = 0.1
 _PEOPLE_REACH = ASIDE_SPEED * TICK + 1e-6  # how far a person may come closer in one tick
@@ -645,6 +645,7 @@ class Simulation:
         scans: list = []
         for _ in range(max(1, round(window / TICK))):
             self._tick(scans)
+        self.last_observation = scans  # (points, pose) per reading, for inspection
         return scans
 
     def _ahead(self) -> float:

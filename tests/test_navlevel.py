@@ -1,0 +1,309 @@
+"""The navigation level in the real simulator (pybullet DIRECT, seeded, a few simulated minutes at most)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planning import load_map
+from planning.interface import FailureDescription, NavigationInterface, NavState
+from planning.map import rect
+from navlevel import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, Simulation
+from navlevel.world import WALL_THICKNESS, pybullet, wall_boxes, wall_segments
+
+PRINTER = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
+TO_C1 = ["reception", "west_s", "x_wc", "central", "office_c1"]
+
+
+@pytest.fixture(scope="module")
+def irst():
+    return load_map("scenarios/maps/irst.yaml")
+
+
+def run(m, path, *, seed=7, timeout=200.0, **kw):
+    sim = Simulation(m, path[0], seed=seed, **kw)
+    sim.start_navigation(path)
+    sim.wait_navigation(timeout=timeout)
+    return sim
+
+
+def assert_never_inside(sim):
+    """Check every trajectory pose with pybullet's own distance query: a probe cylinder of the
+    robot's size against every wall and obstacle body must never penetrate."""
+    c = sim._cid
+    col = pybullet.createCollisionShape(pybullet.GEOM_CYLINDER, radius=0.25, height=0.5, physicsClientId=c)
+    probe = pybullet.createMultiBody(0, col, basePosition=[0, 0, 0.25], physicsClientId=c)
+    bodies = list(sim.world.wall_ids) + [o["id"] for o in sim._obstacles]
+
+    def penetrating(x, y):
+        pybullet.resetBasePositionAndOrientation(probe, (x, y, 0.25), (0, 0, 0, 1), physicsClientId=c)
+        for b in bodies:
+            for pt in pybullet.getClosestPoints(probe, b, 0.0, physicsClientId=c):
+                if pt[8] < -1e-4:
+                    return b
+        return None
+
+    # the probe is not blind: at a wall's centre it does penetrate
+    w = sim.world.walls[0]
+    assert penetrating((w[0] + w[2]) / 2, (w[1] + w[3]) / 2) is not None
+    for t, x, y, _ in sim.trajectory[::2]:
+        assert penetrating(x, y) is None, f"robot inside a body at t={t} ({x:.2f}, {y:.2f})"
+    pybullet.removeBody(probe, physicsClientId=c)
+
+
+# -- the world -------------------------------------------------------------------------
+
+
+def test_walls_close_every_side_except_the_passages(irst):
+    segs = wall_segments(irst)
+
+    def walled(x, y):  # on some wall's centre line
+        return any(min(x1, x2) - 1e-9 <= x <= max(x1, x2) + 1e-9 and min(y1, y2) - 1e-9 <= y <= max(y1, y2) + 1e-9
+                   for (x1, y1), (x2, y2) in segs)
+
+    passages = [e["passage"] for _, _, e in irst.graph.edges(data=True)]
+
+    def in_passage(x, y):
+        for (x1, y1), (x2, y2) in passages:
+            if abs(y1 - y2) < 1e-9 and abs(y - y1) < 1e-9 and min(x1, x2) + 1e-6 < x < max(x1, x2) - 1e-6:
+                return True
+            if abs(x1 - x2) < 1e-9 and abs(x - x1) < 1e-9 and min(y1, y2) + 1e-6 < y < max(y1, y2) - 1e-6:
+                return True
+        return False
+
+    checked = 0
+    for _, attrs in irst.graph.nodes(data=True):
+        x0, y0, x1, y1 = rect(attrs)
+        for s in np.linspace(0.013, 0.987, 37):
+            for x, y in ((x0 + s * (x1 - x0), y0), (x0 + s * (x1 - x0), y1), (x0, y0 + s * (y1 - y0)), (x1, y0 + s * (y1 - y0))):
+                assert walled(x, y) != in_passage(x, y), f"wall wrong at ({x:.3f}, {y:.3f})"
+                checked += 1
+    assert checked > 2000
+    boxes = wall_boxes(irst)
+    assert len(boxes) == len(segs)
+    for ((x1, y1), (x2, y2)), b in zip(segs, boxes):  # each box is its segment, WALL_THICKNESS thick
+        h = WALL_THICKNESS / 2
+        assert b == pytest.approx((min(x1, x2) - h * (x1 == x2), min(y1, y2) - h * (y1 == y2),
+                                   max(x1, x2) + h * (x1 == x2), max(y1, y2) + h * (y1 == y2)))
+
+
+def test_shared_walls_are_built_once(irst):
+    boxes = wall_boxes(irst)
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            ox = min(a[2], b[2]) - max(a[0], b[0])
+            oy = min(a[3], b[3]) - max(a[1], b[1])
+            same_orientation = (a[2] - a[0] > a[3] - a[1]) == (b[2] - b[0] > b[3] - b[1])
+            assert not (same_orientation and ox > 1e-6 and oy > 1e-6), f"walls {a} and {b} overlap"
+
+
+# -- nominal navigation ----------------------------------------------------------------------
+
+
+def test_reception_to_printer_room(irst):
+    sim = run(irst, PRINTER)
+    assert isinstance(sim, NavigationInterface)
+    assert sim.query_state() is NavState.SUCCESS
+    assert sim.query_failure_description() is None
+    assert sim.query_position() == "printer_room"
+    assert sim.query_navigation_history() == PRINTER
+    assert sim.sim_time < 60.0
+    assert 23.0 < sim.distance < 32.0
+    x, y, _ = sim.pose
+    assert math.hypot(x + 3.0, y - 22.0) <= 0.5  # at the room's baricenter
+    # odometry drifts, but not wildly over 25 m
+    ox, oy, _ = sim.odometry
+    assert math.hypot(ox - x, oy - y) < 1.5
+    # trajectory at 10 Hz, ground truth, continuous at 0.7 m/s at most
+    ts = [t for t, *_ in sim.trajectory]
+    assert ts[0] == 0.0 and ts[-1] == pytest.approx(sim.sim_time)
+    assert np.allclose(np.diff(ts), 0.1)
+    steps = [math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(sim.trajectory, sim.trajectory[1:])]
+    assert max(steps) <= 0.07 + 1e-9
+    assert sum(steps) == pytest.approx(sim.distance)
+    assert_never_inside(sim)
+    sim.close()
+
+
+def test_suspend_restart_and_kill(irst):
+    sim = Simulation(irst, "reception", seed=3)
+    sim.start_navigation(PRINTER)
+    sim.wait(5.0)
+    sim.suspend_navigation()
+    assert sim.query_state() is NavState.SUSPENDED
+    here = sim.pose
+    sim.wait(3.0)
+    assert sim.pose == here
+    with pytest.raises(ValueError, match="cannot suspend"):
+        sim.suspend_navigation()
+    sim.restart_navigation()
+    assert sim.wait_navigation(timeout=5.0) is NavState.NAVIGATING  # the timeout ends the wait
+    sim.kill_navigation()
+    assert sim.query_state() is NavState.IDLE
+    with pytest.raises(ValueError, match="cannot restart"):
+        sim.restart_navigation()
+    pos = sim.query_position()
+    with pytest.raises(ValueError, match="robot is in"):
+        sim.start_navigation(["west_n2", "printer_room"])
+    sim.start_navigation(PRINTER[PRINTER.index(pos):])
+    assert sim.wait_navigation() is NavState.SUCCESS
+    assert sim.query_navigation_history() == PRINTER
+    sim.close()
+
+
+# -- disturbances ------------------------------------------------------------------------
+
+
+def test_fixed_obstacle_blocks_the_arc_and_is_perceived(irst):
+    sim = run(irst, PRINTER, events=[FixedObstacle(arc=("x_wc", "west_n1"), where=0.3)])
+    assert sim.query_state() is NavState.FAILURE
+    assert sim.query_failure_description() == FailureDescription("obstacle", "x_wc", "west_n1")
+    assert sim.query_position() == "x_wc"
+    assert sim.perceive_fixed_obstacle() is True
+    assert sim.perceive_crowding() is False
+    rec = sim.record()
+    assert rec["obstacles"][0]["rect"] == pytest.approx((-1.0, 12.0, 1.0, 12.4))
+    assert rec["failures"][-1]["kind"] == "obstacle" and rec["failures"][-1]["arc"] == ["x_wc", "west_n1"]
+    assert_never_inside(sim)
+    sim.close()
+
+
+def test_low_obstacle_is_invisible_and_bumped(irst):
+    sim = run(irst, PRINTER, events=[FixedObstacle(arc=("west_n1", "west_n2"), where=0.4, height=0.15)])
+    assert sim.query_failure_description() == FailureDescription("bumper", "west_n1", "west_n2")
+    assert sim.perceive_fixed_obstacle() is False  # below the sonar plane
+    assert_never_inside(sim)
+    sim.close()
+
+
+def test_small_obstacle_is_driven_around(irst):
+    sim = run(irst, PRINTER, events=[FixedObstacle(arc=("west_s", "x_wc"), where=0.4, size=(0.5, 0.4))])
+    assert sim.query_state() is NavState.SUCCESS
+    assert sim.query_navigation_history() == PRINTER
+    assert_never_inside(sim)
+    sim.close()
+
+
+def test_crowd_is_perceived_and_the_beeper_clears_the_way(irst):
+    sim = run(irst, PRINTER, seed=3, events=[Crowd(at=0.0, node="west_n1", people=5, duration=300.0)])
+    assert sim.query_failure_description() == FailureDescription("obstacle", "west_n1", "west_n2")
+    assert sim.perceive_crowding() is True
+    assert sim.perceive_fixed_obstacle() is False
+    sim.signal_robot_presence()
+    sim.restart_navigation()
+    assert sim.wait_navigation(timeout=120) is NavState.SUCCESS
+    assert sim.query_position() == "printer_room"
+    rec = sim.record()
+    assert len(rec["people"]) == 5 and rec["person_radius"] == 0.3
+    # nobody ever overlapped the robot or another person
+    poses = {round(t * 10): (x, y) for t, x, y, _ in sim.trajectory}
+    tracks = rec["people"]
+    for tick in range(0, round(sim.sim_time * 10), 5):
+        here = [(tr[tick][1], tr[tick][2]) for tr in tracks.values() if tick < len(tr)]
+        rx, ry = poses[tick]
+        for i, (x, y) in enumerate(here):
+            assert math.hypot(x - rx, y - ry) >= 0.55 - 1e-9
+            for x2, y2 in here[i + 1:]:
+                assert math.hypot(x - x2, y - y2) >= 0.6 - 1e-9
+    sim.close()
+
+
+def test_emergency_stop_fails_then_restart_completes(irst):
+    sim = run(irst, PRINTER, events=[EmergencyStop(at=10.0, duration=5.0)])
+    assert sim.query_state() is NavState.FAILURE
+    fd = sim.query_failure_description()
+    assert fd.kind == "emergency_stop" and fd.arc == ("west_s", "x_wc")
+    assert sim.sim_time == pytest.approx(10.1)
+    sim.restart_navigation()  # still pressed
+    assert sim.query_failure_description().kind == "emergency_stop"
+    sim.wait(5.0)
+    sim.restart_navigation()
+    assert sim.wait_navigation() is NavState.SUCCESS
+    assert sim.query_navigation_history() == PRINTER
+    sim.close()
+
+
+def test_missed_landmark_smart_level_is_lost_and_recovers(irst):
+    sim = run(irst, TO_C1, events=[LandmarkMiss(node="x_wc", probability=1.0, times=1)])
+    assert sim.query_failure_description() == FailureDescription("lost", "central", "west_n1")
+    assert sim.query_position() == "west_n1"
+    sim.restart_navigation()  # back through x_wc, then on along the path
+    assert sim.wait_navigation() is NavState.SUCCESS
+    assert sim.query_navigation_history() == ["reception", "west_s", "x_wc", "west_n1", "x_wc", "central", "office_c1"]
+    sim.close()
+
+
+def test_missed_landmark_dumb_level_believes_it_arrived(irst):
+    sim = run(irst, TO_C1, navlevel="dumb", events=[LandmarkMiss(node="x_wc")])
+    assert sim.query_state() is NavState.SUCCESS
+    assert sim.query_position() == "x_nw"  # straight on up the west corridor to its end
+    assert sim.query_navigation_history() == ["reception", "west_s", "x_wc", "west_n1", "west_n2", "x_nw"]
+    sim.close()
+
+
+def test_landmark_miss_probability_zero_changes_nothing(irst):
+    sim = run(irst, TO_C1, events=[LandmarkMiss(node="x_wc", probability=0.0)])
+    assert sim.query_state() is NavState.SUCCESS
+    assert sim.query_navigation_history() == TO_C1
+    sim.close()
+
+
+# -- determinism and isolation --------------------------------------------------------
+
+
+def test_same_seed_same_trajectory_and_two_sims_do_not_interfere(irst):
+    events = [Crowd(at=0.0, node="west_s", people=3, duration=100.0)]
+    alone = run(irst, PRINTER, seed=5, timeout=25.0, events=events)
+    ref_traj, ref_people = list(alone.trajectory), alone.record()["people"]
+    alone.close()
+    a = Simulation(irst, "reception", seed=5, events=events)
+    b = Simulation(irst, "reception", seed=5, events=events)
+    other = Simulation(irst, "reception", seed=6, events=events)
+    for s in (a, b, other):
+        s.start_navigation(PRINTER)
+    for _ in range(50):  # interleaved in one process
+        for s in (a, other, b):
+            s.wait(0.5)
+    assert a.trajectory == ref_traj == b.trajectory
+    assert a.record()["people"] == ref_people
+    assert other.trajectory != ref_traj
+    for s in (a, b, other):
+        s.close()
+
+
+# -- errors, records ---------------------------------------------------------------------
+
+
+def test_bad_arguments_are_named(irst):
+    with pytest.raises(ValueError, match="unknown navigation level 'clever'"):
+        Simulation(irst, "reception", navlevel="clever")
+    with pytest.raises(ValueError, match="Crowd.node: unknown node 'hall'"):
+        Simulation(irst, "reception", events=[Crowd(node="hall")])
+    with pytest.raises(ValueError, match="no arc between 'reception' and 'lab'"):
+        Simulation(irst, "reception", events=[FixedObstacle(arc=("reception", "lab"))])
+    with pytest.raises(ValueError, match="Crowd.people"):
+        Crowd(node="lab", people=0)
+    with pytest.raises(ValueError, match="EmergencyStop.duration"):
+        EmergencyStop(at=1.0, duration=-2)
+    sim = Simulation(irst, "reception")
+    with pytest.raises(Exception, match="no arc between 'reception' and 'lab'"):
+        sim.start_navigation(["reception", "lab"])
+    with pytest.raises(ValueError, match="negative"):
+        sim.wait(-1)
+    sim.close()
+    sim.close()  # idempotent
+
+
+def test_record_and_frames(irst):
+    sim = run(irst, ["reception", "west_s"], events=[Crowd(at=0.0, node="reception", people=2, duration=3.0)])
+    rec = sim.record()
+    assert set(rec) == {"walls", "obstacles", "people", "person_radius", "robot_radius", "failures"}
+    assert rec["walls"] == wall_boxes(irst) and rec["robot_radius"] == 0.25
+    frames = sim.frames(every=0.5)
+    assert frames[0]["t"] == 0.0 and len(frames) == int(sim.sim_time / 0.5) + 1
+    assert all(len(f["people"]) == 2 for f in frames if f["t"] < 3.0)
+    assert all(len(f["people"]) == 0 for f in frames if f["t"] > 3.05)
+    assert frames[-1]["robot"] == sim.trajectory[round(frames[-1]["t"] * 10)][1:]
+    sim.close()

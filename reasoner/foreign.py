@@ -223,11 +223,16 @@ def _fmt_path(path) -> str:
     return "[" + ", ".join(path) + "]"
 
 
+def _verb(ctx) -> str:
+    """``plan`` for a run's first planner call, ``replan`` for the later ones."""
+    return "plan" if ctx.counters["planner_calls"] <= 1 else "replan"
+
+
 def _plan(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
     """Run a single-path planner: count it, log it, remember the path; FAIL (logged) on NoPath."""
     m = _map(ctx)
     ctx.counters["planner_calls"] += 1
-    what = f"plan {planner}{detail} {a} -> {b}"
+    what = f"{_verb(ctx)} {planner}{detail} {a} -> {b}"
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
@@ -250,10 +255,10 @@ def _plan_many(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
         paths = [list(p) for p in call(m)]
     except NoPath as exc:
         paths = []
-        ctx.emit(f"plan {planner}{detail} {a} -> {b}: no path ({exc})")
+        ctx.emit(f"{_verb(ctx)} {planner}{detail} {a} -> {b}: no path ({exc})")
         return paths
     first = f", first {_fmt_path(paths[0])}" if paths else ""
-    ctx.emit(f"plan {planner}{detail} {a} -> {b}: {len(paths)} path{'s' * (len(paths) != 1)}{first}")
+    ctx.emit(f"{_verb(ctx)} {planner}{detail} {a} -> {b}: {len(paths)} path{'s' * (len(paths) != 1)}{first}")
     return paths
 
 

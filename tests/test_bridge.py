@@ -431,7 +431,7 @@ def test_planner_log_and_counters(world):
     assert lines[0] == "plan shortest_path reception -> printer_room: [" + ", ".join(REF_PATH) + "]"
     assert lines[1] == "map: arc x_wc-west_n1 set inaccessible"
     replan = nx.dijkstra_path(_graph(m), "x_wc", "printer_room")
-    assert lines[2] == "plan shortest_path x_wc -> printer_room: [" + ", ".join(replan) + "]"
+    assert lines[2] == "replan shortest_path x_wc -> printer_room: [" + ", ".join(replan) + "]"
     assert eng.context.counters["planner_calls"] == 2
     assert eng.context.counters["planned_paths"] == [REF_PATH, replan]
 

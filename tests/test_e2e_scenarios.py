@@ -77,7 +77,7 @@ def test_crowd_persisting_until_least_crowded(tmp_path):
     r, steps = run("crowd_persist", tmp_path)
     assert r["outcome"] == "success"
     assert steps.count("perceive crowding: yes") >= 2
-    assert "plan least_crowded_path" in steps
+    assert "replan least_crowded_path" in steps
     assert "central" in r["history"] and "west_n2" in r["history"]
 
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import os
+import select
 import shutil
 import signal
 import subprocess
@@ -30,7 +31,7 @@ from .batch_worker import error_result
 
 __all__ = ["RunProcess", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL", "LOG_TAIL"]
 
-#: How often the local pool looks at its processes (seconds).
+#: How often the pool looks at its processes where it cannot wait on them (no pidfd), seconds.
 POLL_INTERVAL = 0.05
 #: How many characters of a dead worker's log go into its trace.
 LOG_TAIL = 4000
@@ -58,6 +59,7 @@ class RunProcess:
         self.log_path = out / "worker.log"
         self.proc: subprocess.Popen | None = None
         self.started = None
+        self.pidfd: int | None = None  # readable once the process has ended (Linux >= 5.3)
 
     @property
     def run_id(self) -> str:
@@ -76,11 +78,26 @@ class RunProcess:
             )
         self.started = time.monotonic()
         try:
+            self.pidfd = os.pidfd_open(self.proc.pid)
+        except (AttributeError, OSError):
+            self.pidfd = None
+        try:
             self.proc.stdin.write(json.dumps(self.spec).encode())
             self.proc.stdin.close()
         except BrokenPipeError:
             pass  # died at once: poll() reports it
         return self
+
+    @property
+    def time_left(self) -> float:
+        """Wall seconds until the hard timeout."""
+        return self.hard_timeout - (time.monotonic() - self.started)
+
+    def close(self) -> None:
+        """Release the process's pidfd."""
+        if self.pidfd is not None:
+            os.close(self.pidfd)
+            self.pidfd = None
 
     def kill(self) -> None:
         """Kill the process and its process group (no-op when it has ended)."""
@@ -103,8 +120,7 @@ class RunProcess:
         """The run's result once it has ended (or been killed), else None."""
         code = self.proc.poll()
         if code is None:
-            elapsed = time.monotonic() - self.started
-            if elapsed <= self.hard_timeout:
+            if self.time_left >= 0:
                 return None
             self.kill()
             return error_result(
@@ -137,9 +153,10 @@ def run_isolated(spec: dict, hard_timeout: float) -> dict:
             result = rp.poll()
             if result is not None:
                 return result
-            time.sleep(POLL_INTERVAL * 4)
+            _wait_any([rp])
     finally:
         rp.kill()
+        rp.close()
         if tmp:
             shutil.rmtree(tmp, ignore_errors=True)
 
@@ -159,15 +176,30 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float) -> It
         while queue or running:
             while queue and len(running) < workers:
                 running.append(RunProcess(queue.pop(), hard_timeout).start())
+            ended = False
             for rp in list(running):
                 result = rp.poll()
                 if result is not None:
+                    ended = True
                     running.remove(rp)
+                    rp.close()
                     yield rp.spec, result
-            time.sleep(POLL_INTERVAL)
+            if running and not ended:
+                _wait_any(running)
     finally:
         for rp in running:
             rp.kill()
+            rp.close()
+
+
+def _wait_any(running: list[RunProcess]) -> None:
+    """Block until one of the processes ends or the nearest hard timeout comes."""
+    timeout = max(0.0, min(rp.time_left for rp in running)) + 0.01
+    fds = [rp.pidfd for rp in running if rp.pidfd is not None]
+    if len(fds) == len(running):
+        select.select(fds, [], [], min(timeout, 5.0))
+    else:  # no pidfd (not Linux): poll
+        time.sleep(min(timeout, POLL_INTERVAL))
 
 
 def run_dask(specs: Iterable[dict], *, address, hard_timeout: float) -> Iterator[tuple[dict, dict]]:

@@ -32,6 +32,8 @@ import hashlib
 import json
 import os
 import signal
+import subprocess
+import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -52,6 +54,7 @@ __all__ = [
     "run_batch",
     "load_spec",
     "code_version",
+    "vet_strategies",
     "DEFAULT_FAMILY_SEEDS",
     "DEFAULT_WALL_LIMIT",
     "HARD_TIMEOUT_GRACE",
@@ -219,6 +222,21 @@ def plan_runs(
         seen[s.run_id] = s
     specs.sort(key=lambda s: s.run_id)
     return specs
+
+
+def vet_strategies(specs: Sequence[RunSpec], *, sandbox: bool = False) -> None:
+    """Load every distinct strategy file of the batch once, as ``tacnav check`` does, in a
+    separate process; raise :class:`BatchError` with the file:line problems if one has an error.
+
+    Without this, a strategy with a syntax error would give one ``error`` row per run.
+    """
+    files = sorted({s.strategy for s in specs})
+    cmd = [sys.executable, "-m", "reasoner.cli", "check", "--quiet", *(["--sandbox"] if sandbox else []), *files]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        problems = [ln for ln in proc.stderr.splitlines() if ": error: " in ln or "no such" in ln]
+        detail = "; ".join(problems[:5]) or proc.stderr.strip()[-500:]
+        raise BatchError(f"a strategy file does not load: {detail}")
 
 
 @dataclass

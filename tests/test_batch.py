@@ -438,3 +438,19 @@ def test_dask_cluster_gives_the_same_rows_as_local_processes(small_batch, tmp_pa
         want = {r["run_id"]: _comparable(r) for r in local.rows() if r["run_id"] in got}
     assert sorted(got) == sorted(s.run_id for s in specs)
     assert got == want
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--seeds", "3-1"], "tacnav batch: --seeds: '3-1' is not a seed or a range"),
+    (["--strategies", "nonesuch.pl"], "tacnav batch: --strategies: strategy file 'nonesuch.pl' not found"),
+    (["--strategies", str(DATA / "broken.pl")], "tacnav batch: a strategy file does not load: "
+                                                 f"{DATA / 'broken.pl'}:9: error: Syntax error"),
+    (["--family", str(DATA / "short_west.yaml")], "tacnav batch: " + str(DATA / "short_west.yaml")
+                                                   + ": unknown key 'seed'"),
+])
+def test_batch_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, message):
+    code = cli_main(["batch", str(SHORT[0]), *args, "--out", str(tmp_path / "b")])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith(message) and err.count("\n") == 1, err
+    assert not (tmp_path / "b").exists()  # nothing ran, nothing written

@@ -82,7 +82,7 @@ def default_out(args) -> Path:
 def main(args) -> int:
     from planning.errors import TacnavError
 
-    from ..batch import DEFAULT_WALL_LIMIT, parse_seeds, plan_runs, run_batch
+    from ..batch import DEFAULT_WALL_LIMIT, parse_seeds, plan_runs, run_batch, vet_strategies
     from ..batch_store import StoreError
 
     if not args.scenarios and not args.family:
@@ -94,6 +94,7 @@ def main(args) -> int:
             args.scenarios, families=args.family, strategies=args.strategies, seeds=seeds,
             sandbox=args.sandbox, wall_limit=args.wall_limit or DEFAULT_WALL_LIMIT, pictures=args.pictures,
         )
+        vet_strategies(specs, sandbox=args.sandbox)
     except TacnavError as exc:
         print(f"tacnav batch: {exc}", file=sys.stderr)
         return 2

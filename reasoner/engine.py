@@ -69,6 +69,7 @@ __all__ = ["Engine", "PrologError", "Context", "error_term_text", "PRIMITIVES_PL
 HERE = Path(__file__).resolve().parent
 PRIMITIVES_PL = HERE / "primitives.pl"
 TACTICS_PL = HERE / "tactics.pl"
+IDIOMS_PL = HERE / "idioms.pl"
 
 
 class PrologError(Exception):
@@ -365,6 +366,8 @@ class Engine:
         self._query_pred = _PL_predicate(b"$tacnav_query", 3, b"user")
         if TACTICS_PL.exists():
             self.consult(TACTICS_PL)
+        if IDIOMS_PL.exists():
+            self.consult(IDIOMS_PL)
 
     @classmethod
     def instance(cls) -> "Engine":

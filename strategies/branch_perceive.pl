@@ -17,15 +17,9 @@ max_cost_ratio(3.0).
 
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
-    goal_node(Goal, Target),
+    resolve_goal(Goal, Target),
     branch(Target, 0).
 
-goal_node(Goal, Node) :-
-    (   catch(object_location(Goal, Node), error(existence_error(_, _), _), fail)
-    ->  true
-    ;   node_get_type(Goal, _),
-        Node = Goal
-    ).
 
 %!  branch(+Target, +Round) is semidet.
 branch(Target, _) :-
@@ -73,14 +67,7 @@ go_along(Path) :-
 arrived(_, End) :-
     query_position(End), !.
 arrived(_, _) :-
-    (   query_failure_description(D),
-        D =.. [Kind, A, B],
-        memberchk(Kind, [obstacle, bumper]),
-        perceive_fixed_obstacle
-    ->  arc_add_failure_description(A, B, fixed_obstacle(Kind)),
-        set_arc_inaccessible(A, B)
-    ;   true
-    ).
+    cut_if_fixed.
 
 %!  choose(+Paths, -Best) is semidet.
 %   At the branching point: the cheapest path that avoids what is perceived.

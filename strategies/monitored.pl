@@ -17,15 +17,9 @@ max_pieces(20).
 
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
-    goal_node(Goal, Target),
+    resolve_goal(Goal, Target),
     monitor(Target, 0).
 
-goal_node(Goal, Node) :-
-    (   catch(object_location(Goal, Node), error(existence_error(_, _), _), fail)
-    ->  true
-    ;   node_get_type(Goal, _),
-        Node = Goal
-    ).
 
 %!  monitor(+Target, +Done) is semidet.
 %   Done is the number of pieces navigated so far.
@@ -37,16 +31,10 @@ monitor(_, Done) :-
     tactic_fail(gave_up(Done)).
 monitor(Target, Done) :-
     query_position(Here)
-    then plan_path(Here, Target, Path)
+    then plan_or_fail(shortest_path, Here, Target, Path)
     then rectify_path(Path, Pieces)
     then pieces(Pieces, Done, Done1)
     then monitor(Target, Done1).
-
-plan_path(Here, Target, Path) :-
-    (   shortest_path(Here, Target, Path)
-    ->  true
-    ;   tactic_fail(no_path(Here, Target))
-    ).
 
 %!  pieces(+Pieces, +Done0, -Done) is semidet.
 %   Navigate the pieces in order; stop at the first one that does not end
@@ -60,18 +48,6 @@ pieces([Piece|Pieces], Done0, Done) :-
     then query_position(Where),
     (   Where == End
     ->  pieces(Pieces, Done1, Done)
-    ;   recover_piece(Where, End),
+    ;   cut_if_fixed,                   % off track or stopped short: the caller replans
         Done = Done1
-    ).
-
-%!  recover_piece(+Where, +End) is det.
-%   Off track (or stopped short): note why, when the navigation level says.
-recover_piece(_Where, _End) :-
-    (   query_failure_description(D),
-        D =.. [Kind, A, B],
-        memberchk(Kind, [obstacle, bumper]),
-        perceive_fixed_obstacle
-    ->  arc_add_failure_description(A, B, fixed_obstacle(Kind)),
-        set_arc_inaccessible(A, B)
-    ;   true
     ).

@@ -13,15 +13,9 @@
 
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
-    goal_node(Goal, Target),
+    resolve_goal(Goal, Target),
     route(Target, 0).
 
-goal_node(Goal, Node) :-
-    (   catch(object_location(Goal, Node), error(existence_error(_, _), _), fail)
-    ->  true
-    ;   node_get_type(Goal, _),
-        Node = Goal
-    ).
 
 %!  route(+Target, +Round) is semidet.
 route(Target, _) :-
@@ -31,16 +25,10 @@ route(_, Round) :-
     tactic_fail(gave_up(Round)).
 route(Target, Round) :-
     query_position(Here)
-    then plan_path(Here, Target, Planned)
+    then plan_or_fail(shortest_path, Here, Target, Planned)
     then path_to_moves(Planned, Moves)
     then follow_moves(Here, Planned, Moves)
     then after_moves(Target, Round).
-
-plan_path(Here, Target, Path) :-
-    (   shortest_path(Here, Target, Path)
-    ->  true
-    ;   tactic_fail(no_path(Here, Target))
-    ).
 
 %!  follow_moves(+Start, +Planned, +Moves) is semidet.
 %   Translate the moves into a path from Start, facing the planned path's
@@ -53,13 +41,6 @@ follow_moves(Start, [_, Facing|_], Moves) :-
 after_moves(Target, _) :-
     query_position(Target), !.
 after_moves(Target, Round) :-
-    (   query_failure_description(D),
-        D =.. [Kind, A, B],
-        memberchk(Kind, [obstacle, bumper]),
-        perceive_fixed_obstacle
-    ->  arc_add_failure_description(A, B, fixed_obstacle(Kind)),
-        set_arc_inaccessible(A, B)
-    ;   true
-    ),
+    cut_if_fixed,
     Round1 is Round + 1,
     route(Target, Round1).

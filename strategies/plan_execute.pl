@@ -12,7 +12,7 @@
 %!  navigate_to(+Goal) is semidet.
 %   Goal is a node or an object of the map.
 navigate_to(Goal) :-
-    goal_node(Goal, Target),
+    resolve_goal(Goal, Target),
     query_position(Here)
     then plan_path(Here, Target, Path)
     then start_navigation(Path)
@@ -20,19 +20,10 @@ navigate_to(Goal) :-
     then query_state(State)
     then succeeded(State).
 
-goal_node(Goal, Node) :-
-    (   catch(object_location(Goal, Node), error(existence_error(_, _), _), fail)
-    ->  true
-    ;   node_get_type(Goal, _),
-        Node = Goal
-    ).
 
 plan_path(Here, Here, [Here]) :- !.
 plan_path(Here, Target, Path) :-
-    (   shortest_path(Here, Target, Path)
-    ->  true
-    ;   tactic_fail(no_path(Here, Target))
-    ).
+    plan_or_fail(shortest_path, Here, Target, Path).
 
 succeeded(success) :- !.
 succeeded(State) :-

@@ -36,17 +36,9 @@ crowding_switch(2).
 %!  navigate_to(+Goal) is semidet.
 %   Goal is a node or an object of the map.
 navigate_to(Goal) :-
-    goal_node(Goal, Target),
+    resolve_goal(Goal, Target),
     reach(Target, shortest_path, 0, 1).
 
-%!  goal_node(+Goal, -Node) is det.
-%   The node of an object, or the node itself.
-goal_node(Goal, Node) :-
-    (   catch(object_location(Goal, Node), error(existence_error(_, _), _), fail)
-    ->  true
-    ;   node_get_type(Goal, _),         % an existence error for an unknown node
-        Node = Goal
-    ).
 
 %!  reach(+Target, +Planner, +Crowded, +Attempt) is semidet.
 %   One plan-navigate-check cycle; on failure, recover/5 decides what next.
@@ -67,10 +59,7 @@ plan_from(_, Here, Here, _) :-
     !,
     tactic_fail(arrived).
 plan_from(Planner, Here, Target, Path) :-
-    (   plan(Planner, Here, Target, Path)
-    ->  true
-    ;   tactic_fail(no_path(Here, Target))
-    ).
+    plan_or_fail(Planner, Here, Target, Path).
 
 %!  check(+State, +Target, +Path) is semidet.
 %   Succeeds in the target; otherwise fails with the reason of the failure.

@@ -1,0 +1,55 @@
+:- module(idioms,
+          [ resolve_goal/2,                % +Goal, -Node
+            plan_or_fail/4,             % +Planner, +From, +To, -Path
+            cut_if_fixed/0
+          ]).
+:- use_module(tactics).
+
+/** <module> Navigation idioms shared by strategies
+
+Ordinary predicates built from the primitives and the tacticals (py_trees
+calls such derived patterns idioms): they are not tacticals and add nothing
+to the tactic language.  The engine loads this module next to the tactic
+language, so every strategy file can call them.
+*/
+
+
+%!  resolve_goal(+Goal, -Node) is det.
+%
+%   Node is the node that holds the object Goal, or Goal itself when it is a
+%   node.  Raises existence_error(node, Goal) when Goal is neither.
+
+resolve_goal(Goal, Node) :-
+    (   catch(object_location(Goal, Node0), error(existence_error(object, _), _), fail)
+    ->  Node = Node0
+    ;   node_get_type(Goal, _),
+        Node = Goal
+    ).
+
+%!  plan_or_fail(+Planner, +From, +To, -Path) is semidet.
+%
+%   Plan with the planner named Planner (plan/4); when the map has no
+%   accessible path, fail with the reason no_path(From, To).
+
+plan_or_fail(Planner, From, To, Path) :-
+    (   plan(Planner, From, To, Path0)
+    ->  Path = Path0
+    ;   tactic_fail(no_path(From, To))
+    ).
+
+%!  cut_if_fixed is det.
+%
+%   After a failed navigation: when the failure is an obstacle or a bumper
+%   on the arc A-B and perceive_fixed_obstacle/0 sees a fixed obstacle,
+%   store fixed_obstacle(Kind) on the arc and believe it inaccessible.
+%   Otherwise do nothing.
+
+cut_if_fixed :-
+    (   query_failure_description(D),
+        D =.. [Kind, A, B],
+        memberchk(Kind, [obstacle, bumper]),
+        perceive_fixed_obstacle
+    ->  arc_add_failure_description(A, B, fixed_obstacle(Kind)),
+        set_arc_inaccessible(A, B)
+    ;   true
+    ).

@@ -206,9 +206,9 @@ def plan_runs(
     for file in families:
         fam: Family = load_family(file)
         for seed in (seeds if seeds else DEFAULT_FAMILY_SEEDS):
-            fam.scenario(seed)  # validate every draw before anything runs
-            add(f"{fam.name}_{seed}", fam.name, fam.draw(seed), f"{file} (seed {seed})",
-                fam.base_dir.resolve(), None, seed)
+            data = fam.draw(seed)
+            fam.validate(data, seed)  # every draw, before anything runs
+            add(f"{fam.name}_{seed}", fam.name, data, f"{file} (seed {seed})", fam.base_dir.resolve(), None, seed)
     if not specs:
         raise BatchError("no runs: give scenario files and/or --family files")
     seen: dict[str, RunSpec] = {}

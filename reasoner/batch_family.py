@@ -265,7 +265,11 @@ class Family:
 
     def scenario(self, seed: int):
         """The validated :class:`~reasoner.scenario.Scenario` drawn for ``seed``."""
-        return scenario_from_dict(self.draw(seed), source=f"{self.path} (seed {seed})", base_dir=self.base_dir)
+        return self.validate(self.draw(seed), seed)
+
+    def validate(self, data: dict, seed: int):
+        """Build the :class:`~reasoner.scenario.Scenario` of a drawn mapping (ScenarioError if invalid)."""
+        return scenario_from_dict(data, source=f"{self.path} (seed {seed})", base_dir=self.base_dir)
 
     def __repr__(self):
         return f"Family({self.name!r}, {str(self.path)!r})"

@@ -1,6 +1,7 @@
 """Speed of the navigation level: a full navigation on the IRST map with 10 people walking,
-against the floor of the same run (the same number of ``stepSimulation`` calls and the same
-``rayTestBatch`` casts on the same world, with nothing else).
+against the floor of the same run (the same ``stepSimulation`` calls, the same ``rayTestBatch``
+casts and the people's pybullet updates on the same world, with nothing else), timed tick by
+tick, interleaved.
 
 Goal: the navigation runs at least 0.8 times as fast as its floor (the controller, the shell,
 the people and the perception together cost under a quarter of what pybullet itself costs).
@@ -20,6 +21,7 @@ from bench._record import record  # noqa: E402
 from planning.map import load_map  # noqa: E402
 
 from navlevel import Crowd, Simulation  # noqa: E402
+from navlevel.people import PERSON_HEIGHT  # noqa: E402
 from navlevel.sim import STEPS_PER_TICK  # noqa: E402
 from navlevel.world import pybullet  # noqa: E402
 
@@ -30,25 +32,42 @@ EVENTS = [Crowd(at=0.0, node="reception", people=4, duration=1000.0),
 
 
 def one_run(m, seed):
+    """Drive the navigation tick by tick; after each tick, time its floor right there (same world,
+    same moment, so that the machine's load hits both alike): the tick's ray cast again, 24
+    ``stepSimulation`` calls, and a reset of every person who moved in the tick (re-setting the
+    same pose changes nothing, and with no dynamic body ``stepSimulation`` changes nothing either)."""
     sim = Simulation(m, "reception", seed=seed, events=EVENTS)
     sim.start_navigation(PATH)
-    t0 = time.perf_counter()
-    state = sim.wait_navigation(timeout=400)
-    nav_wall = time.perf_counter() - t0
-    ticks = len(sim.trajectory) - 1
-    assert sim._steps == ticks * STEPS_PER_TICK and sim.sonar.casts == ticks
-    # the floor: the same rays (from the same poses) and the same number of physics steps, same world
-    rays = [sim.sonar.rays(x, y, yaw) for _, x, y, yaw in sim.trajectory[:ticks]]
-    rays = [(f.copy(), t.copy()) for f, t in rays]
     cid = sim._cid
-    step, cast = pybullet.stepSimulation, pybullet.rayTestBatch
-    t0 = time.perf_counter()
-    for fr, to in rays:
+    step, cast, reset = pybullet.stepSimulation, pybullet.rayTestBatch, pybullet.resetBasePositionAndOrientation
+    q = (0, 0, 0, 1)
+    clock = time.perf_counter
+    nav = floor = 0.0
+    ppl = sim.people
+    before = {}
+    ticks = 0
+    while str(sim.query_state()) == "navigating" and sim.sim_time < 400:
+        t0 = clock()
+        sim._tick()
+        t1 = clock()
+        moved = []
+        for i, p in zip(ppl._act.tolist(), ppl._last.tolist()):
+            if before.get(i) != p:
+                moved.append((ppl.ids[i], (p.real, p.imag, PERSON_HEIGHT / 2)))
+                before[i] = p
+        fr, to = sim.sonar._from, sim.sonar._to
+        t2 = clock()
+        for body, pos in moved:
+            reset(body, pos, q, physicsClientId=cid)
         cast(fr, to, physicsClientId=cid)
         for _ in range(STEPS_PER_TICK):
             step(physicsClientId=cid)
-    floor_wall = time.perf_counter() - t0
-    out = dict(state=str(state), sim_time=sim.sim_time, nav_wall=nav_wall, floor_wall=floor_wall,
+        t3 = clock()
+        nav += t1 - t0
+        floor += t3 - t2
+        ticks += 1
+    assert sim._steps == ticks * STEPS_PER_TICK and sim.sonar.casts == ticks
+    out = dict(state=str(sim.query_state()), sim_time=sim.sim_time, nav_wall=nav, floor_wall=floor,
                people=sim.people.count, distance=sim.distance, ticks=ticks)
     sim.close()
     return out
@@ -74,8 +93,11 @@ def main():
         "",
         f"Median ratio navigation / floor: **{ratio:.2f}** (goal >= 0.8). Median speed: "
         f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x).",
-        "The floor replays the same 80-ray casts from the recorded poses and the same 24 "
-        "`stepSimulation` calls per 0.1 s tick on the same world (people standing where the run left them).",
+        "The floor is timed right after each 0.1 s tick of the navigation, on the same world: the tick's "
+        "80-ray cast again, its 24 `stepSimulation` calls and one `resetBasePositionAndOrientation` per "
+        "person who moved (their walking, 5 Hz); interleaving tick by tick makes the machine's load hit "
+        "both alike. The difference is the Python of the controller, shell, people's behaviour and "
+        "sonar processing.",
     ]
     body = "\n".join(lines)
     print(body)

@@ -21,7 +21,8 @@ A binary polar histogram of :data:`N_DIRECTIONS` (120) directions is built from
 the sonar echoes, each echo enlarged by the robot's radius plus
 :data:`SAFETY` (0.06 m): a direction is blocked when an echo lies within that
 enlarged radius of the segment the robot would sweep along it over the
-look-ahead distance (between 0.4 and 1.0 m, never beyond the aim). Among the
+look-ahead distance (between 0.4 and 1.0 m, never beyond the aim). The
+direction nearest the aim is taken whenever it is free; otherwise, among the
 free directions within 90 degrees of the aim's direction, the controller
 takes the one that minimises ``|angle to aim| + 0.3 |angle to previous choice|``
 (the second term damps oscillation). With no free direction it stops and turns
@@ -99,8 +100,9 @@ class Controller:
         a = np.arange(N_DIRECTIONS) * (_TWO_PI / N_DIRECTIONS)
         self.dir_angles = a
         self.dirs = np.stack([np.cos(a), np.sin(a)], axis=1)  # (K, 2)
-        half = N_DIRECTIONS // 4 + 1
+        half = N_DIRECTIONS // 4  # +-90 degrees
         self._window = np.arange(-half, half + 1)
+        self._centre = half  # the window's index of the aim's own direction
         self._offsets = self._window * (_TWO_PI / N_DIRECTIONS)
         self.prev_choice: float | None = None
         self.blocked = False
@@ -131,50 +133,51 @@ class Controller:
         return (cx + nx * THROUGH, cy + ny * THROUGH)
 
     # -- avoidance ------------------------------------------------------------
-    def command(self, x, y, yaw, aim, rel_points, *, final: bool = False):
-        """Wheel command (v, w) towards ``aim`` given echoes ``rel_points`` (relative to the robot, world axes)."""
+    def command(self, x, y, yaw, aim, rel_points, dists=None, *, final: bool = False):
+        """Wheel command (v, w) towards ``aim`` given echoes ``rel_points`` (relative to the robot,
+        world axes) and their distances ``dists`` from the robot's centre (computed if None)."""
         ax, ay = aim[0] - x, aim[1] - y
         dist = math.hypot(ax, ay)
         goal_angle = math.atan2(ay, ax)
         look = min(1.0, max(0.4, dist))
         rr = self.rr
+        step = _TWO_PI / N_DIRECTIONS
         # the candidate directions: within 90 degrees of the aim (a contiguous, wrapped index range)
-        K = N_DIRECTIONS
-        g = int(round(goal_angle / _TWO_PI * K)) % K
-        idx = self._window + g
-        idx %= K
-        delta = np.abs(self._offsets - _wrap(goal_angle - g * _TWO_PI / K))
-        d2 = (rel_points * rel_points).sum(axis=1) if len(rel_points) else np.zeros(0)
-        near = rel_points[d2 < (look + rr) ** 2] if len(rel_points) else rel_points
-        cost = delta
-        if self.prev_choice is not None:
-            cost = cost + 0.3 * np.abs((self.dir_angles[idx] - self.prev_choice + math.pi) % _TWO_PI - math.pi)
-        out = delta > math.pi / 2
-        if len(near):
-            dirs = self.dirs[idx]
-            t = near @ dirs.T  # (k, n) along each candidate direction
-            nd2 = (near * near).sum(axis=1)
-            lat2 = nd2[:, None] - t * t
-            # already closer than rr to an echo (sonar rays are sparse at grazing angles): allow
-            # the directions that come no closer than now, so that the robot can slide along it
-            r = min(rr, math.sqrt(float(nd2.min())) - 0.005)
-            hit = (t > 0.0) & (lat2 < r * r)
-            blocked = hit.any(axis=0)  # within the look-ahead (near holds nothing farther)
-            c = np.where(blocked | out, np.inf, cost)
-            best = int(np.argmin(c))
-            if not math.isfinite(c[best]):  # second chance: a shorter look-ahead, to get round things
-                blocked = (hit & (t < SHORT_LOOK)).any(axis=0)
-                c = np.where(blocked | out, np.inf, cost)
-                best = int(np.argmin(c))
-            cost = c
+        g = int(round(goal_angle / step)) % N_DIRECTIONS
+        idx = (self._window + g) % N_DIRECTIONS
+        n = len(rel_points)
+        if n and dists is None:
+            dists = np.sqrt((rel_points * rel_points).sum(axis=1))
+        sel = dists < look + rr if n else None
+        fast = False
+        if n and sel.any():
+            near = rel_points[sel]
+            nd = dists[sel]
+            r = min(rr, float(nd.min()) - 0.005)
+            # the direction nearest the aim is taken whenever it is free: test it alone first
+            tg = near @ self.dirs[g]
+            fast = not ((tg > 0.0) & (nd * nd - tg * tg < r * r)).any()
+        if fast or not n or not sel.any():
+            best = self._centre
         else:
-            cost = np.where(out, np.inf, cost)
-            best = int(np.argmin(cost))
-        if not math.isfinite(cost[best]):
-            self.blocked = True
-            self.prev_choice = None
-            err = _wrap(goal_angle - yaw)
-            return 0.0, max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
+            cost = np.abs(self._offsets - _wrap(goal_angle - g * step))
+            if self.prev_choice is not None:
+                cost += 0.3 * np.abs(self._offsets - _wrap(self.prev_choice - g * step))
+            t = near @ self.dirs[idx].T  # (k, n) along each candidate direction
+            lat2 = (nd * nd)[:, None] - t * t
+            # (r: already closer than rr to an echo (sonar rays are sparse at grazing angles)? allow
+            # the directions that come no closer than now, so that the robot can slide along it)
+            hit = (t > 0.0) & (lat2 < r * r)
+            c = np.where(hit.any(axis=0), np.inf, cost)  # near holds nothing beyond the look-ahead
+            best = int(np.argmin(c))
+            if c[best] == np.inf:  # second chance: a shorter look-ahead, to get round things
+                c = np.where((hit & (t < SHORT_LOOK)).any(axis=0), np.inf, cost)
+                best = int(np.argmin(c))
+            if c[best] == np.inf:
+                self.blocked = True
+                self.prev_choice = None
+                err = _wrap(goal_angle - yaw)
+                return 0.0, max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
         self.blocked = False
         choice = float(self.dir_angles[idx[best]])
         self.prev_choice = choice
@@ -183,10 +186,10 @@ class Controller:
         if abs(err) > math.pi / 3:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2
-        if len(rel_points):
+        if n:
             c, s = math.cos(yaw), math.sin(yaw)
-            ta = rel_points[:, 0] * c + rel_points[:, 1] * s
-            la = np.abs(rel_points[:, 1] * c - rel_points[:, 0] * s)
+            ta = rel_points @ (c, s)
+            la = rel_points @ (-s, c)
             r2 = (self.radius + 0.02) ** 2
             sel = (ta > 0) & (la * la < r2)
             if sel.any():  # free travel along the heading before the disc (+2 cm) meets an echo

@@ -20,9 +20,10 @@ Behaviour (all randomness from the simulation's seeded generator):
   moving sideways only, then along the side only, then along the side away
   from the robot, to get round it), and stands there for :data:`ASIDE_TIME` (20 s)
   before milling again.
-- People are moved at the 10 Hz control rate (one ``resetBasePositionAndOrientation``
-  per moving person per tick), not at the 240 Hz physics rate: at 0.6 m/s a
-  person moves 6 cm a tick.
+- People are moved at 5 Hz, every other 10 Hz control tick (one
+  ``resetBasePositionAndOrientation`` per moving person), not at the 240 Hz
+  physics rate: at 0.6 m/s a person moves 12 cm an update. Their tracks are
+  still logged at 10 Hz.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ from planning.map import rect
 
 from .world import pybullet
 
-__all__ = ["PERSON_RADIUS", "PERSON_HEIGHT", "MARGIN", "SIGNAL_RADIUS", "ASIDE_TIME", "People"]
+__all__ = ["PERSON_RADIUS", "PERSON_HEIGHT", "MARGIN", "SIGNAL_RADIUS", "ASIDE_TIME", "UPDATE_PERIOD", "People"]
 
 PERSON_RADIUS = 0.3
 PERSON_HEIGHT = 1.7
@@ -47,6 +48,8 @@ MIN_WALK = 1.0
 RETRIES = 5
 _PARK = -1000.0
 _TICK = 0.1
+#: People are moved every other control tick (5 Hz): at 0.6 m/s a person moves 12 cm an update.
+UPDATE_PERIOD = 0.2
 
 
 class People:
@@ -74,6 +77,7 @@ class People:
         self._next_end = math.inf
         self._pos = np.zeros((0, 2))
         self._log: list = []  # (t, active indices, positions) per tick, for the tracks
+        self._last = np.zeros(0, dtype=complex)
 
     @property
     def count(self) -> int:
@@ -142,6 +146,7 @@ class People:
             self.ends = np.concatenate([self.ends, np.full(n, t + crowd.duration)])
             self.starts = np.concatenate([self.starts, np.full(n, t)])
             self._refresh()
+            self._last = self.z[self._act].copy()
             first = len(self.ids) - n
             self._log.append((round(t, 6), np.arange(first, first + n), self.z[first:].copy()))
         return n
@@ -154,8 +159,13 @@ class People:
                 break
         return z
 
-    def update(self, t: float, robot, obstacle_array: np.ndarray) -> None:
-        """Move everyone by one 10 Hz tick. ``robot`` is (x, y, radius)."""
+    def hold(self, t: float) -> None:
+        """A control tick without a people update: log them where they stand."""
+        if self._act.size:
+            self._log.append((round(t + _TICK, 6), self._act, self._last))
+
+    def update(self, t: float, robot, obstacle_array: np.ndarray, dt: float = UPDATE_PERIOD) -> None:
+        """Move everyone by ``dt`` seconds of walking. ``robot`` is (x, y, radius)."""
         if self._act.size == 0:
             return
         if t + 1e-9 >= self._next_end:
@@ -165,6 +175,7 @@ class People:
                     self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
                 )
             self._refresh()
+            self._last = self.z[self._act].copy()
             if self._act.size == 0:
                 return
         act = self._act
@@ -175,7 +186,7 @@ class People:
         speed = np.where(aside, ASIDE_SPEED, self.speed[act]) if any_aside else self.speed[act]
         d = tgt - pos
         dist = np.abs(d)
-        step = np.minimum(speed * _TICK, dist)
+        step = np.minimum(speed * dt, dist)
         far = dist > 1e-9
         prop = pos.copy()
         prop[far] += d[far] * (step[far] / dist[far])
@@ -217,14 +228,14 @@ class People:
                 self.target[i] = tz
                 if ok[j]:
                     break
-                q = self._step_towards(pos[j], tz, self.speed[i] * _TICK)
+                q = self._step_towards(pos[j], tz, self.speed[i] * dt)
                 if self._free_move(j, q, new, robot, obstacle_array):
                     new[j] = q
                     ok[j] = True
                     break
         if any_aside:
             # the blocked ones stepping aside try moving along one axis only (sideways, then along)
-            length = ASIDE_SPEED * _TICK
+            length = ASIDE_SPEED * dt
             for j in np.flatnonzero(aside & ~ok).tolist():
                 i = act[j]
                 cur, tg = pos[j], self.target[i]
@@ -253,6 +264,7 @@ class People:
             q = new[j]
             reset(self.ids[act[j]], (q.real, q.imag, h), (0, 0, 0, 1), physicsClientId=cid)
         self._pos = np.column_stack((new.real, new.imag))
+        self._last = new
         self._log.append((round(t + _TICK, 6), act, new))
 
     @staticmethod

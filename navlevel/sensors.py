@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from .events import SONAR_HEIGHT
 from .world import pybullet
 
 __all__ = [
@@ -38,7 +39,6 @@ __all__ = [
 N_SONARS = 16
 RAYS_PER_SONAR = 5
 CONE = math.radians(25.0)
-SONAR_HEIGHT = 0.3
 MIN_RANGE = 0.05
 MAX_RANGE = 5.0
 
@@ -80,43 +80,66 @@ class Sonar:
         self._to[:, 2] = SONAR_HEIGHT
         self.ranges = np.full(n, MAX_RANGE)  # per ray, last reading
         self.hit = np.zeros(n, dtype=bool)
-        self.dirs = np.zeros((n, 2))  # world-frame unit vectors of the last reading
+        self._unit = np.exp(1j * self.angles)  # ray directions in the robot's frame, as complex numbers
+        self._dirs_c = self._unit.copy()
         self.origin = (0.0, 0.0)
-        self.readings = np.full(N_SONARS, MAX_RANGE)  # per sensor
         self.casts = 0
 
     def rays(self, x: float, y: float, yaw: float):
         """The ray start and end points (two (80, 3) arrays) for a robot pose."""
-        a = self.angles + yaw
-        c, s = np.cos(a), np.sin(a)
-        self.dirs[:, 0] = c
-        self.dirs[:, 1] = s
-        self._from[:, 0] = x + self.rim * c
-        self._from[:, 1] = y + self.rim * s
-        self._to[:, 0] = self._from[:, 0] + MAX_RANGE * c
-        self._to[:, 1] = self._from[:, 1] + MAX_RANGE * s
+        d = self._unit * complex(math.cos(yaw), math.sin(yaw))  # world-frame directions
+        self._dirs_c = d
+        start = d * self.rim
+        start += complex(x, y)
+        end = d * MAX_RANGE
+        end += start
+        self._from[:, 0] = start.real
+        self._from[:, 1] = start.imag
+        self._to[:, 0] = end.real
+        self._to[:, 1] = end.imag
         return self._from, self._to
 
+    @property
+    def dirs(self) -> np.ndarray:
+        """World-frame unit vectors of the last reading's rays, (80, 2)."""
+        d = self._dirs_c
+        return np.column_stack((d.real, d.imag))
+
+    @property
+    def readings(self) -> np.ndarray:
+        """The last reading, per sensor (the nearest echo of its cone), (16,)."""
+        return self.ranges.reshape(N_SONARS, RAYS_PER_SONAR).min(axis=1)
+
     def read(self, x: float, y: float, yaw: float) -> np.ndarray:
-        """Cast the rays from a pose; update and return the per-sensor readings."""
+        """Cast the rays from a pose; update the readings and return the per-ray ranges."""
         fr, to = self.rays(x, y, yaw)
         res = pybullet.rayTestBatch(fr, to, physicsClientId=self.cid)
         self.casts += 1
         frac = np.fromiter((r[2] for r in res), float, len(res))
-        self.hit = frac < 1.0
+        hit = frac < 1.0
         r = frac * MAX_RANGE
-        r += self.rng.standard_normal(r.size) * (0.01 + 0.01 * r)
-        np.clip(r, MIN_RANGE, MAX_RANGE, out=r)
-        r[~self.hit] = MAX_RANGE
+        noise = self.rng.standard_normal(r.size)
+        noise *= 0.01 + 0.01 * r
+        r += noise
+        np.maximum(r, MIN_RANGE, out=r)
+        r[~hit] = MAX_RANGE
+        np.minimum(r, MAX_RANGE, out=r)
+        self.hit = hit
         self.ranges = r
         self.origin = (x, y)
-        self.readings = r.reshape(N_SONARS, RAYS_PER_SONAR).min(axis=1)
-        return self.readings
+        return r
 
     def relative_points(self) -> np.ndarray:
         """The echoes of the last reading as points relative to the robot's centre, world axes, (k, 2)."""
-        d = (self.ranges[self.hit] + self.rim)[:, None]
-        return self.dirs[self.hit] * d
+        return self.echoes()[0]
+
+    def echoes(self):
+        """(points, distances): the last reading's echoes relative to the robot's centre (world
+        axes, (k, 2)) and their distances from it (k,)."""
+        hit = self.hit
+        d = self.ranges[hit] + self.rim
+        z = self._dirs_c[hit] * d
+        return np.column_stack((z.real, z.imag)), d
 
     def points(self) -> np.ndarray:
         """The echoes of the last reading as world-frame points, (k, 2)."""

@@ -3,7 +3,7 @@
 The loop
 --------
 Time advances in control ticks of 0.1 s (10 Hz). A tick: fire the events that
-are due; move the people; take a sonar reading (one ``rayTestBatch`` of 80
+are due; move the people (every other tick, 5 Hz); take a sonar reading (one ``rayTestBatch`` of 80
 rays); let the controller choose wheel speeds (if navigating); move the robot
 along the 24 physics steps of the tick, stopping before the first step that
 would make it touch a wall, obstacle or person (the bumper); call
@@ -13,8 +13,11 @@ trajectory. ``sim_time`` is the number of ticks / 10, so it is exact.
 The robot model
 ---------------
 A kinematic differential-drive base: a cylinder of radius 0.25 m whose pose is
-integrated exactly (unicycle arcs) from the wheel speeds the controller sets,
-then written to pybullet with ``resetBasePositionAndOrientation``. Contacts
+integrated exactly (unicycle arcs) from the wheel speeds the controller sets.
+Its pybullet body is in collision group 0 (neither the physics nor the sonar
+rays see it: a ray starting on the robot's own surface costs 4x more) and is
+written with ``resetBasePositionAndOrientation`` every tick in the GUI, and on
+request (:meth:`Simulation.robot_body`) otherwise. Contacts
 (the bumper) are computed on the swept poses analytically, disc against the
 wall and obstacle boxes and the people's discs, which are exactly the shapes
 pybullet holds (tests check the trajectory against pybullet's own
@@ -77,7 +80,7 @@ from planning.map import TopoMap, node_at, rect
 from . import perception
 from .controller import Controller
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
-from .people import ASIDE_SPEED, PERSON_RADIUS, People
+from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
 from .sensors import Sonar
 from .world import TIME_STEP, World, pybullet
 
@@ -104,9 +107,18 @@ NO_PROGRESS_TIME = 6.0
 PROGRESS_STEP = 0.5
 OBSERVATION_WINDOW = 1.0
 HYSTERESIS = 0.1
-_PEOPLE_REACH = ASIDE_SPEED * TICK + 1e-6  # how far a person may come closer in one tick
+_PEOPLE_EVERY = round(UPDATE_PERIOD / TICK)
+_PEOPLE_REACH = ASIDE_SPEED * UPDATE_PERIOD + 1e-6  # how far a person may come closer in one update
 _SIDES = ("S", "N", "W", "E")
 _OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
+
+
+def _unicycle(x, y, th, v, w, t):
+    """The pose after ``t`` s at linear speed ``v`` and turn rate ``w`` (an exact arc)."""
+    if abs(w) > 1e-9:
+        th2 = th + w * t
+        return x + (v / w) * (math.sin(th2) - math.sin(th)), y - (v / w) * (math.cos(th2) - math.cos(th)), th2
+    return x + v * t * math.cos(th), y + v * t * math.sin(th), th
 
 
 @dataclass
@@ -242,6 +254,12 @@ class Simulation:
             d = min(d, float(np.hypot(pp[:, 0] - x, pp[:, 1] - y).min()) - PERSON_RADIUS)
         return d
 
+    def robot_body(self) -> int:
+        """The robot's pybullet body id, placed at the current pose (outside the GUI it is only
+        moved when asked, since nothing in the simulation looks at it)."""
+        self._place_robot()
+        return self.robot_id
+
     def _place_robot(self):
         q = pybullet.getQuaternionFromEuler((0, 0, self._yaw))
         pybullet.resetBasePositionAndOrientation(
@@ -330,8 +348,11 @@ class Simulation:
         t = self._ticks / 10
         if self._timed or self._pending_obstacles:
             self._fire_events(t)
-        self.people.update(t, (self._x, self._y, ROBOT_RADIUS), self._obstacle_array)
-        self._free -= _PEOPLE_REACH
+        if self._ticks % _PEOPLE_EVERY == 0:
+            self.people.update(t, (self._x, self._y, ROBOT_RADIUS), self._obstacle_array)
+            self._free -= _PEOPLE_REACH
+        else:
+            self.people.hold(t)
         self.sonar.read(self._x, self._y, self._yaw)
         if observe is not None:
             observe.append((self.sonar.points(), (self._x, self._y, self._yaw)))
@@ -341,9 +362,8 @@ class Simulation:
             final = nav.idx >= len(nav.areas)
             target = None if final else nav.areas[nav.idx]
             self._aim = aim = self.controller.aim(self._x, self._y, target, nav.goal)
-            v, w = self.controller.command(
-                self._x, self._y, self._yaw, aim, self.sonar.relative_points(), final=final
-            )
+            pts, dists = self.sonar.echoes()
+            v, w = self.controller.command(self._x, self._y, self._yaw, aim, pts, dists, final=final)
         bumped = self._move(v, w) if (v or w) else False
         cid = self._cid
         step = pybullet.stepSimulation
@@ -367,6 +387,17 @@ class Simulation:
         """Move the robot along this tick's 24 steps; True if it had to stop on a contact."""
         x0, y0, th0 = self._x, self._y, self._yaw
         k = self._k
+        travel = abs(v) * TICK
+        last = k.size - 1
+        bumped = False
+        # _free is a distance the robot can surely travel without contact (it shrinks by what the
+        # robot moves and by how far a person may come closer each tick): the exact check of the
+        # 24 steps is only needed when it runs out
+        if v and self._free < travel:
+            self._free = self._clearance(x0, y0) - ROBOT_RADIUS
+        if not (v and self._free < travel):  # the whole tick is free: its end pose only
+            x, y, yaw = _unicycle(x0, y0, th0, v, w, TICK)
+            return self._commit(x0, y0, x, y, yaw, v, w, last)
         if abs(w) > 1e-9:
             th = th0 + w * k
             xs = x0 + (v / w) * (np.sin(th) - math.sin(th0))
@@ -375,32 +406,25 @@ class Simulation:
             th = np.full(k.size, th0)
             xs = x0 + v * math.cos(th0) * k
             ys = y0 + v * math.sin(th0) * k
-        travel = abs(v) * TICK
-        last = k.size - 1
-        bumped = False
-        # _free is a distance the robot can surely travel without contact (it shrinks by what the
-        # robot moves and by how far a person may come closer each tick): the exact check is only
-        # needed when it runs out
-        if v and self._free < travel:
-            self._free = self._clearance(x0, y0) - ROBOT_RADIUS
-        if v and self._free < travel:
-            b = self._boxes
-            dx = np.maximum(np.maximum(b[None, :, 0] - xs[:, None], xs[:, None] - b[None, :, 2]), 0.0)
-            dy = np.maximum(np.maximum(b[None, :, 1] - ys[:, None], ys[:, None] - b[None, :, 3]), 0.0)
-            d2 = (dx * dx + dy * dy).min(axis=1)
-            hit = d2 < ROBOT_RADIUS * ROBOT_RADIUS
-            pp = self.people.positions()
-            if len(pp):
-                dp = np.hypot(xs[:, None] - pp[None, :, 0], ys[:, None] - pp[None, :, 1]).min(axis=1)
-                hit |= dp < ROBOT_RADIUS + PERSON_RADIUS
-            if hit.any():
-                bumped = True
-                last = int(np.argmax(hit)) - 1
+        b = self._boxes
+        dx = np.maximum(np.maximum(b[None, :, 0] - xs[:, None], xs[:, None] - b[None, :, 2]), 0.0)
+        dy = np.maximum(np.maximum(b[None, :, 1] - ys[:, None], ys[:, None] - b[None, :, 3]), 0.0)
+        d2 = (dx * dx + dy * dy).min(axis=1)
+        hit = d2 < ROBOT_RADIUS * ROBOT_RADIUS
+        pp = self.people.positions()
+        if len(pp):
+            dp = np.hypot(xs[:, None] - pp[None, :, 0], ys[:, None] - pp[None, :, 1]).min(axis=1)
+            hit |= dp < ROBOT_RADIUS + PERSON_RADIUS
+        if hit.any():
+            bumped = True
+            last = int(np.argmax(hit)) - 1
         if last >= 0:
             x, y, yaw = float(xs[last]), float(ys[last]), float(th[last])
-        elif bumped:
-            # not even the first step is free: turn on the spot only
-            x, y, yaw = x0, y0, float(th[0]) if not v else th0
+        else:  # not even the first step is free
+            x, y, yaw = x0, y0, th0
+        return self._commit(x0, y0, x, y, yaw, v, w, last, bumped)
+
+    def _commit(self, x0, y0, x, y, yaw, v, w, last, bumped=False) -> bool:
         moved = math.hypot(x - x0, y - y0)
         self.distance += moved
         self._free -= moved
@@ -414,7 +438,8 @@ class Simulation:
             self.odometry = (ox + vv * dt * math.cos(mid), oy + vv * dt * math.sin(mid), oth2)
         self._x, self._y = x, y
         self._yaw = (yaw + math.pi) % (2 * math.pi) - math.pi
-        self._place_robot()
+        if self.gui:
+            self._place_robot()
         return bumped
 
     # -- the shell --------------------------------------------------------------

@@ -100,6 +100,7 @@ class Controller:
         a = np.arange(N_DIRECTIONS) * (_TWO_PI / N_DIRECTIONS)
         self.dir_angles = a
         self.dirs = np.stack([np.cos(a), np.sin(a)], axis=1)  # (K, 2)
+        self._conj = np.exp(-1j * a)  # conj of the directions as complex numbers: z * conj = frame of d
         half = N_DIRECTIONS // 4  # +-90 degrees
         self._window = np.arange(-half, half + 1)
         self._centre = half  # the window's index of the aim's own direction
@@ -133,9 +134,10 @@ class Controller:
         return (cx + nx * THROUGH, cy + ny * THROUGH)
 
     # -- avoidance ------------------------------------------------------------
-    def command(self, x, y, yaw, aim, rel_points, dists=None, *, final: bool = False):
-        """Wheel command (v, w) towards ``aim`` given echoes ``rel_points`` (relative to the robot,
-        world axes) and their distances ``dists`` from the robot's centre (computed if None)."""
+    def command(self, x, y, yaw, aim, echoes, dists=None, *, final: bool = False):
+        """Wheel command (v, w) towards ``aim`` given the sonar ``echoes`` relative to the robot
+        (world axes, as complex numbers ``dx + 1j * dy``) and their distances ``dists`` from the
+        robot's centre (computed if None)."""
         ax, ay = aim[0] - x, aim[1] - y
         dist = math.hypot(ax, ay)
         goal_angle = math.atan2(ay, ax)
@@ -144,30 +146,32 @@ class Controller:
         step = _TWO_PI / N_DIRECTIONS
         # the candidate directions: within 90 degrees of the aim (a contiguous, wrapped index range)
         g = int(round(goal_angle / step)) % N_DIRECTIONS
-        idx = (self._window + g) % N_DIRECTIONS
-        n = len(rel_points)
+        n = len(echoes)
         if n and dists is None:
-            dists = np.sqrt((rel_points * rel_points).sum(axis=1))
+            dists = np.abs(echoes)
         sel = dists < look + rr if n else None
-        fast = False
+        fast = True
         if n and sel.any():
-            near = rel_points[sel]
+            near = echoes[sel]
             nd = dists[sel]
             r = min(rr, float(nd.min()) - 0.005)
+            r2 = r * r
+            nd2 = nd * nd
             # the direction nearest the aim is taken whenever it is free: test it alone first
-            tg = near @ self.dirs[g]
-            fast = not ((tg > 0.0) & (nd * nd - tg * tg < r * r)).any()
-        if fast or not n or not sel.any():
+            tg = (near * self._conj[g]).real
+            fast = not ((tg > 0.0) & (nd2 - tg * tg < r2)).any()
+        if fast:
             best = self._centre
+            idx = None
         else:
+            idx = (self._window + g) % N_DIRECTIONS
             cost = np.abs(self._offsets - _wrap(goal_angle - g * step))
             if self.prev_choice is not None:
                 cost += 0.3 * np.abs(self._offsets - _wrap(self.prev_choice - g * step))
-            t = near @ self.dirs[idx].T  # (k, n) along each candidate direction
-            lat2 = (nd * nd)[:, None] - t * t
+            t = (near[:, None] * self._conj[idx][None, :]).real  # (k, n) along each candidate
             # (r: already closer than rr to an echo (sonar rays are sparse at grazing angles)? allow
             # the directions that come no closer than now, so that the robot can slide along it)
-            hit = (t > 0.0) & (lat2 < r * r)
+            hit = (t > 0.0) & (nd2[:, None] - t * t < r2)
             c = np.where(hit.any(axis=0), np.inf, cost)  # near holds nothing beyond the look-ahead
             best = int(np.argmin(c))
             if c[best] == np.inf:  # second chance: a shorter look-ahead, to get round things
@@ -179,7 +183,7 @@ class Controller:
                 err = _wrap(goal_angle - yaw)
                 return 0.0, max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
         self.blocked = False
-        choice = float(self.dir_angles[idx[best]])
+        choice = float(self.dir_angles[g if idx is None else idx[best]])
         self.prev_choice = choice
         err = _wrap(choice - yaw)
         w = max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
@@ -187,9 +191,8 @@ class Controller:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2
         if n:
-            c, s = math.cos(yaw), math.sin(yaw)
-            ta = rel_points @ (c, s)
-            la = rel_points @ (-s, c)
+            local = echoes * complex(math.cos(yaw), -math.sin(yaw))  # robot frame: x ahead
+            ta, la = local.real, local.imag
             r2 = (self.radius + 0.02) ** 2
             sel = (ta > 0) & (la * la < r2)
             if sel.any():  # free travel along the heading before the disc (+2 cm) meets an echo

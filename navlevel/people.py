@@ -78,6 +78,7 @@ class People:
         self._pos = np.zeros((0, 2))
         self._log: list = []  # (t, active indices, positions) per tick, for the tracks
         self._last = np.zeros(0, dtype=complex)
+        self._diag_n, self._diag_ix = -1, None
 
     @property
     def count(self) -> int:
@@ -85,6 +86,9 @@ class People:
 
     def positions(self) -> np.ndarray:
         """The active people's positions, (n, 2) (do not modify)."""
+        if self._pos is None:
+            z = self.z[self._act]
+            self._pos = np.column_stack((z.real, z.imag)) if z.size else np.zeros((0, 2))
         return self._pos
 
     @property
@@ -102,8 +106,7 @@ class People:
         self._cache_pos()
 
     def _cache_pos(self):
-        z = self.z[self._act]
-        self._pos = np.column_stack((z.real, z.imag)) if z.size else np.zeros((0, 2))
+        self._pos = None  # computed when asked
 
     def _free(self, p, robot, obstacles, others):
         x, y = p
@@ -179,26 +182,25 @@ class People:
             if self._act.size == 0:
                 return
         act = self._act
-        pos = self.z[act]
-        tgt = self.target[act]
-        aside = self.aside_until[act] > t
+        n = act.size
+        everyone = n == self.z.size  # the common case: plain views instead of gathered copies
+        pos = self.z.copy() if everyone else self.z[act]
+        tgt = self.target if everyone else self.target[act]
+        aside = (self.aside_until if everyone else self.aside_until[act]) > t
         any_aside = bool(aside.any())
-        speed = np.where(aside, ASIDE_SPEED, self.speed[act]) if any_aside else self.speed[act]
+        speed = self.speed if everyone else self.speed[act]
+        if any_aside:
+            speed = np.where(aside, ASIDE_SPEED, speed)
         d = tgt - pos
         dist = np.abs(d)
         step = np.minimum(speed * dt, dist)
-        far = dist > 1e-9
-        prop = pos.copy()
-        prop[far] += d[far] * (step[far] / dist[far])
+        prop = pos + d * (step / np.maximum(dist, 1e-12))
         # collisions: others (current and proposed places), robot, obstacles
         lim = 2 * PERSON_RADIUS + 0.02
-        n = act.size
         if n > 1:
-            dd = np.abs(prop[:, None] - pos[None, :])
-            de = np.abs(prop[:, None] - prop[None, :])
-            dd.flat[:: n + 1] = np.inf
-            de.flat[:: n + 1] = np.inf
-            ok = (dd.min(axis=1) >= lim) & (de.min(axis=1) >= lim)
+            dd = np.abs(prop[:, None] - np.concatenate((pos, prop))[None, :])  # (n, 2n)
+            dd[self._diag(n)] = np.inf  # oneself, before and after
+            ok = dd.min(axis=1) >= lim
         else:
             ok = np.ones(1, dtype=bool)
         rx, ry, rr = robot
@@ -209,7 +211,7 @@ class People:
             dx = np.maximum(np.maximum(b[None, :, 0] - px, px - b[None, :, 2]), 0.0)
             dy = np.maximum(np.maximum(b[None, :, 1] - py, py - b[None, :, 3]), 0.0)
             ok &= (dx * dx + dy * dy).min(axis=1) >= (PERSON_RADIUS + 0.02) ** 2
-        new = np.where(ok, prop, pos)
+        new = prop if ok.all() else np.where(ok, prop, pos)
         # new targets for the millers who arrived; the blocked ones try up to three other
         # directions at once (so that a crowd keeps milling instead of jamming)
         redo = ~ok | (dist <= step + 1e-9)
@@ -263,9 +265,15 @@ class People:
         for j in np.flatnonzero(new != pos).tolist():
             q = new[j]
             reset(self.ids[act[j]], (q.real, q.imag, h), (0, 0, 0, 1), physicsClientId=cid)
-        self._pos = np.column_stack((new.real, new.imag))
+        self._pos = None
         self._last = new
         self._log.append((round(t + _TICK, 6), act, new))
+
+    def _diag(self, n):
+        if self._diag_n != n:
+            r = np.arange(n)
+            self._diag_n, self._diag_ix = n, (np.concatenate((r, r)), np.concatenate((r, r + n)))
+        return self._diag_ix
 
     @staticmethod
     def _step_towards(p: complex, tgt: complex, length: float) -> complex:

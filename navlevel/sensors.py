@@ -136,10 +136,14 @@ class Sonar:
     def echoes(self):
         """(points, distances): the last reading's echoes relative to the robot's centre (world
         axes, (k, 2)) and their distances from it (k,)."""
+        z, d = self.echoes_complex()
+        return np.column_stack((z.real, z.imag)), d
+
+    def echoes_complex(self):
+        """Like :meth:`echoes`, with the points as complex numbers ``x + 1j * y``."""
         hit = self.hit
         d = self.ranges[hit] + self.rim
-        z = self._dirs_c[hit] * d
-        return np.column_stack((z.real, z.imag)), d
+        return self._dirs_c[hit] * d, d
 
     def points(self) -> np.ndarray:
         """The echoes of the last reading as world-frame points, (k, 2)."""

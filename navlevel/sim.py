@@ -129,6 +129,8 @@ class _Nav:
     idx: int = 1  # index into areas of the area to reach next (len(areas): in the last one)
     mode: str = "path"  # path | detour (smart, after a missed landmark) | straight (dumb, after one)
     expected: str = ""  # the path's next node when the robot left it (for lost)
+    checked: tuple = ()  # (node, number of areas) when the shell last looked at the plan
+    ref: tuple = (0.0, 0.0)  # the point progress is measured to (next passage's midpoint, or goal)
     best: tuple = (0, math.inf)
     progress_at: float = 0.0
     visited_crosses: set = field(default_factory=set)
@@ -362,7 +364,7 @@ class Simulation:
             final = nav.idx >= len(nav.areas)
             target = None if final else nav.areas[nav.idx]
             self._aim = aim = self.controller.aim(self._x, self._y, target, nav.goal)
-            pts, dists = self.sonar.echoes()
+            pts, dists = self.sonar.echoes_complex()
             v, w = self.controller.command(self._x, self._y, self._yaw, aim, pts, dists, final=final)
         bumped = self._move(v, w) if (v or w) else False
         cid = self._cid
@@ -476,18 +478,22 @@ class Simulation:
     def _shell(self):
         nav = self._nav
         cur = self._node
-        if self._monitors and cur not in nav.path:
-            expected = nav.path[min(nav.idx, len(nav.path) - 1)] if nav.mode == "path" else nav.expected
-            self._fail("lost", expected, cur)
-            return
-        nodes = [a.node for a in nav.areas]
-        if cur in nodes:
-            k = max(i for i, n in enumerate(nodes) if n == cur)
-            if k + 1 > nav.idx:
-                nav.idx = k + 1
-                self.controller.through = False
-                if nav.mode == "path":
-                    self._landmark(k)
+        if nav.checked != (cur, len(nav.areas)):  # the robot changed area (or the plan changed)
+            nav.checked = (cur, len(nav.areas))
+            if self._monitors and cur not in nav.path:
+                expected = nav.path[min(nav.idx, len(nav.path) - 1)] if nav.mode == "path" else nav.expected
+                self._fail("lost", expected, cur)
+                return
+            nodes = [a.node for a in nav.areas]
+            if cur in nodes:
+                k = max(i for i, n in enumerate(nodes) if n == cur)
+                if k + 1 > nav.idx:
+                    nav.idx = k + 1
+                    self.controller.through = False
+                    if nav.mode == "path":
+                        self._landmark(k)
+            final = nav.idx >= len(nav.areas)
+            nav.ref = nav.goal if final else nav.areas[nav.idx].entry_midpoint
         # success
         if nav.idx >= len(nav.areas):
             if math.hypot(self._x - nav.goal[0], self._y - nav.goal[1]) <= GOAL_TOLERANCE:
@@ -495,10 +501,7 @@ class Simulation:
                 self.controller.reset()
                 return
         # progress
-        if nav.idx >= len(nav.areas):
-            ref = nav.goal
-        else:
-            ref = nav.areas[nav.idx].entry_midpoint
+        ref = nav.ref
         d = math.hypot(self._x - ref[0], self._y - ref[1])
         bi, bd = nav.best
         t = self.sim_time
@@ -553,6 +556,7 @@ class Simulation:
             nav.goal = goal
             nav.mode = "straight"
         nav.expected = expected
+        nav.checked = ()
         nav.best = (nav.idx, math.inf)
         nav.progress_at = self.sim_time
 

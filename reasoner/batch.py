@@ -41,7 +41,7 @@ from typing import Callable, Iterable, Sequence
 
 from .batch_family import Family, FamilyError, load_family
 from .batch_pool import run_dask, run_local
-from .batch_store import ResultStore, StoreError, row_from_result
+from .batch_store import ResultStore, StoreError, natural_key, row_from_result
 from .batch_summary import summary_markdown, write_summary
 from .scenario import ScenarioError, load_scenario, resolve_strategy
 
@@ -220,7 +220,7 @@ def plan_runs(
                 f"{s.source} with {s.strategy} (give scenarios and strategies distinct names)"
             )
         seen[s.run_id] = s
-    specs.sort(key=lambda s: s.run_id)
+    specs.sort(key=lambda s: natural_key(s.run_id))
     return specs
 
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 import sqlite3
 import time
 from pathlib import Path
@@ -41,6 +42,7 @@ __all__ = [
     "StoreError",
     "ResultStore",
     "row_from_result",
+    "natural_key",
 ]
 
 #: Scalar columns, in order, with their SQLite types.
@@ -75,6 +77,15 @@ _OTHER = [
 COLUMNS = tuple(name for name, _ in _SCALARS + _OTHER)
 #: The columns of results.csv: everything but the trace, the spec and the full result.
 CSV_COLUMNS = tuple(c for c in COLUMNS if c not in ("trace", "spec", "result"))
+
+
+def natural_key(run_id: str) -> list:
+    """Sort key putting ``x_2`` before ``x_10``.
+
+    >>> sorted(["a_10-s-10", "a_2-s-2", "a_1-s-1"], key=natural_key)
+    ['a_1-s-1', 'a_2-s-2', 'a_10-s-10']
+    """
+    return [(0, int(t), "") if t.isdigit() else (1, 0, t) for t in re.split(r"(\d+)", run_id)]
 
 
 class StoreError(Exception):
@@ -165,9 +176,9 @@ class ResultStore:
         return self._decode(rec) if rec else None
 
     def rows(self) -> list[dict]:
-        """Every row, decoded, ordered by run_id."""
-        recs = self.db.execute(f"SELECT {', '.join(COLUMNS)} FROM runs ORDER BY run_id").fetchall()
-        return [self._decode(r) for r in recs]
+        """Every row, decoded, in :func:`natural_key` order of run_id."""
+        recs = self.db.execute(f"SELECT {', '.join(COLUMNS)} FROM runs").fetchall()
+        return sorted((self._decode(r) for r in recs), key=lambda r: natural_key(r["run_id"]))
 
     def done_ids(self) -> set[str]:
         """The run ids that have a row."""
@@ -178,8 +189,8 @@ class ResultStore:
         return {r[0]: (r[1], r[2]) for r in self.db.execute("SELECT run_id, fingerprint, outcome FROM runs")}
 
     def run_ids(self) -> list[str]:
-        """Every stored run id, sorted."""
-        return [r[0] for r in self.db.execute("SELECT run_id FROM runs ORDER BY run_id")]
+        """Every stored run id, in :func:`natural_key` order."""
+        return sorted((r[0] for r in self.db.execute("SELECT run_id FROM runs")), key=natural_key)
 
     def __len__(self):
         return self.db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
@@ -196,7 +207,7 @@ class ResultStore:
         return out
 
     def write_csv(self) -> Path:
-        """Rewrite ``results.csv`` from the store (every row, ordered by run_id)."""
+        """Rewrite ``results.csv`` from the store (every row, in run id order)."""
         tmp = self.csv_path.with_suffix(".csv.tmp")
         with tmp.open("w", newline="") as f:
             w = csv.writer(f)

@@ -64,6 +64,36 @@ def test_parse_seeds_rejects_with_the_offending_part(bad):
         parse_seeds(bad)
 
 
+# -- planning a batch -----------------------------------------------------------------
+
+
+def test_plan_defaults_to_each_scenario_own_strategy_and_seed():
+    specs = plan_runs([ROOT / "scenarios/irst_printer.yaml", DATA / "short_west.yaml"])
+    assert [s.run_id for s in specs] == ["irst_printer-reactive-7", "short_west-plan_execute-1"]
+    fam = plan_runs(families=[ROOT / "scenarios/families/irst_disturbed.yaml"])
+    assert [s.seed for s in fam] == list(range(1, 11))
+    assert fam[2].run_id == "irst_disturbed_3-reactive-3" and fam[2].family == "irst_disturbed"
+    assert fam[2].data == load_family(ROOT / "scenarios/families/irst_disturbed.yaml").draw(3)
+
+
+def test_plan_fingerprint_follows_the_inputs(tmp_path):
+    strategy = tmp_path / "mine.pl"
+    strategy.write_text((ROOT / "strategies/plan_execute.pl").read_text())
+    (a,) = plan_runs([DATA / "short_west.yaml"], strategies=[str(strategy)])
+    (b,) = plan_runs([DATA / "short_west.yaml"], strategies=[str(strategy)])
+    strategy.write_text(strategy.read_text() + "\n% an edit\n")
+    (c,) = plan_runs([DATA / "short_west.yaml"], strategies=[str(strategy)])
+    (d,) = plan_runs([DATA / "short_west.yaml"], strategies=[str(strategy)], wall_limit=5)
+    assert a.fingerprint == b.fingerprint and len({a.fingerprint, c.fingerprint, d.fingerprint}) == 3
+
+
+def test_plan_refuses_clashing_run_ids(tmp_path):
+    twin = tmp_path / "short_west.yaml"
+    twin.write_text((DATA / "short_west.yaml").read_text().replace("../../../scenarios", str(ROOT / "scenarios")))
+    with pytest.raises(BatchError, match="two runs would share the run id 'short_west-plan_execute-1'"):
+        plan_runs([DATA / "short_west.yaml", twin])
+
+
 # -- Wilson interval ----------------------------------------------------------------
 
 
@@ -256,7 +286,7 @@ def test_small_batch_records_every_run_as_its_result_json(small_batch):
     assert len(lines) == 8 and all("/8] " in line for line in lines)  # one progress line per run
     with ResultStore(out) as store:
         rows = store.rows()
-    assert [r["run_id"] for r in rows] == sorted(s.run_id for s in specs)
+    assert [r["run_id"] for r in rows] == [s.run_id for s in specs]  # both in natural order
     assert {(r["scenario"], r["strategy"], r["seed"]) for r in rows} == {
         (sc, st, seed) for sc in ("short_west", "short_blocked") for st in STRATEGIES for seed in (1, 2)}
     for r in rows:
@@ -276,7 +306,7 @@ def test_small_batch_records_every_run_as_its_result_json(small_batch):
         assert by["short_blocked", "plan_execute", seed]["outcome"] == "failure"
         assert "obstacle" in {f["kind"] for f in by["short_blocked", "plan_execute", seed]["failures"]}
     with (out / "results.csv").open() as f:
-        assert sorted(r["run_id"] for r in csv.DictReader(f)) == [r["run_id"] for r in rows]
+        assert [r["run_id"] for r in csv.DictReader(f)] == [r["run_id"] for r in rows]
 
 
 def test_small_batch_summary_matches_the_runs(small_batch):
@@ -425,19 +455,20 @@ def test_error_crash_and_hangs_are_recorded_and_the_batch_goes_on(tmp_path):
     assert (again.made, again.skipped) == (2, 3)
 
 
-def test_dask_cluster_gives_the_same_rows_as_local_processes(small_batch, tmp_path):
+def test_dask_cluster_gives_the_same_rows_as_local_processes(tmp_path):
     from distributed import LocalCluster
 
-    out = small_batch[0]
-    specs = [s for s in small_batch[1] if s.scenario == "short_blocked"]
+    specs = plan_runs([SHORT[1]], strategies=STRATEGIES, seeds=[1, 2], wall_limit=60)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        report = run_batch(specs, tmp_path, scheduler=cluster.scheduler_address, progress=False)
-    assert report.complete and report.made == 4
-    with ResultStore(tmp_path) as remote, ResultStore(out) as local:
-        got = {r["run_id"]: _comparable(r) for r in remote.rows()}
-        want = {r["run_id"]: _comparable(r) for r in local.rows() if r["run_id"] in got}
+        local = run_batch(specs, tmp_path / "local", workers=2, progress=False)  # same code, same minute
+        remote = run_batch(specs, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False)
+    assert local.complete and remote.complete and remote.made == 4
+    with ResultStore(tmp_path / "dask") as r, ResultStore(tmp_path / "local") as l:
+        got = {row["run_id"]: _comparable(row) for row in r.rows()}
+        want = {row["run_id"]: _comparable(row) for row in l.rows()}
     assert sorted(got) == sorted(s.run_id for s in specs)
-    assert got == want
+    differ = {k: [f for f in got[k] if got[k][f] != want[k][f]] for k in got if got[k] != want[k]}
+    assert not differ, differ
 
 
 @pytest.mark.parametrize("args,message", [

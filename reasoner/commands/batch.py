@@ -106,7 +106,7 @@ def main(args) -> int:
             print("tacnav batch: --scheduler needs dask distributed: pip install 'tacnav[cluster]'",
                   file=sys.stderr)
             return 2
-    print(f"batch: {len(specs)} runs -> {out}/", file=sys.stderr)
+    print(f"batch: {len(specs)} run{'s' if len(specs) != 1 else ''} -> {out}/", file=sys.stderr)
     try:
         report = run_batch(
             specs, out, workers=args.workers, scheduler=args.scheduler, hard_timeout=args.hard_timeout,

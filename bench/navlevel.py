@@ -32,43 +32,54 @@ EVENTS = [Crowd(at=0.0, node="reception", people=4, duration=1000.0),
 
 
 def one_run(m, seed):
-    """Drive the navigation tick by tick; after each tick, time its floor right there (same world,
-    same moment, so that the machine's load hits both alike): the tick's ray cast again, 24
-    ``stepSimulation`` calls, and a reset of every person who moved in the tick (re-setting the
-    same pose changes nothing, and with no dynamic body ``stepSimulation`` changes nothing either)."""
+    """Drive the navigation tick by tick; before each tick, time the previous tick's floor right
+    there (same world, same moment, so that the machine's load hits both alike, and each ray cast
+    comes right after 24 physics steps on both sides): that tick's ray cast again, 24
+    ``stepSimulation`` calls, and a reset of every person who moved in it (re-setting the same
+    pose changes nothing, and with no dynamic body ``stepSimulation`` changes nothing either)."""
     sim = Simulation(m, "reception", seed=seed, events=EVENTS)
     sim.start_navigation(PATH)
     cid = sim._cid
     step, cast, reset = pybullet.stepSimulation, pybullet.rayTestBatch, pybullet.resetBasePositionAndOrientation
     q = (0, 0, 0, 1)
     clock = time.perf_counter
-    nav = floor = 0.0
+    pairs = []
     ppl = sim.people
     before = {}
     ticks = 0
+    prev = None  # the previous tick's rays and people moves, replayed as this tick's floor
     while str(sim.query_state()) == "navigating" and sim.sim_time < 400:
+        if prev is not None:
+            fr, to, moved = prev
+            t2 = clock()
+            for body, pos in moved:
+                reset(body, pos, q, physicsClientId=cid)
+            cast(fr, to, physicsClientId=cid)
+            for _ in range(STEPS_PER_TICK):
+                step(physicsClientId=cid)
+            t3 = clock()
         t0 = clock()
         sim._tick()
         t1 = clock()
+        if prev is not None:
+            pairs.append((t1 - t0, t3 - t2))
         moved = []
         for i, p in zip(ppl._act.tolist(), ppl._last.tolist()):
             if before.get(i) != p:
                 moved.append((ppl.ids[i], (p.real, p.imag, PERSON_HEIGHT / 2)))
                 before[i] = p
-        fr, to = sim.sonar._from, sim.sonar._to
-        t2 = clock()
-        for body, pos in moved:
-            reset(body, pos, q, physicsClientId=cid)
-        cast(fr, to, physicsClientId=cid)
-        for _ in range(STEPS_PER_TICK):
-            step(physicsClientId=cid)
-        t3 = clock()
-        nav += t1 - t0
-        floor += t3 - t2
+        prev = (sim.sonar._from.copy(), sim.sonar._to.copy(), moved)
         ticks += 1
     assert sim._steps == ticks * STEPS_PER_TICK and sim.sonar.casts == ticks
+    # a tick during which the process was preempted says nothing: drop the pairs where either
+    # side took more than 3 times its median
+    mn = statistics.median(p[0] for p in pairs)
+    mf = statistics.median(p[1] for p in pairs)
+    kept = [p for p in pairs if p[0] <= 3 * mn and p[1] <= 3 * mf]
+    nav = sum(p[0] for p in kept) * len(pairs) / len(kept)
+    floor = sum(p[1] for p in kept) * len(pairs) / len(kept)
     out = dict(state=str(sim.query_state()), sim_time=sim.sim_time, nav_wall=nav, floor_wall=floor,
-               people=sim.people.count, distance=sim.distance, ticks=ticks)
+               people=sim.people.count, distance=sim.distance, ticks=ticks, dropped=len(pairs) - len(kept))
     sim.close()
     return out
 
@@ -93,11 +104,12 @@ def main():
         "",
         f"Median ratio navigation / floor: **{ratio:.2f}** (goal >= 0.8). Median speed: "
         f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x).",
-        "The floor is timed right after each 0.1 s tick of the navigation, on the same world: the tick's "
-        "80-ray cast again, its 24 `stepSimulation` calls and one `resetBasePositionAndOrientation` per "
+        "The floor is timed between the 0.1 s ticks of the navigation, on the same world: the previous "
+        "tick's 80-ray cast again, 24 `stepSimulation` calls and one `resetBasePositionAndOrientation` per "
         "person who moved (their walking, 5 Hz); interleaving tick by tick makes the machine's load hit "
-        "both alike. The difference is the Python of the controller, shell, people's behaviour and "
-        "sonar processing.",
+        "both alike; ticks during which the process was preempted (either side over 3x its median: "
+        f"{sum(r['dropped'] for r in runs)} of {sum(r['ticks'] for r in runs)}) are left out. The difference "
+        "is the Python of the controller, shell, people's behaviour and sonar processing.",
     ]
     body = "\n".join(lines)
     print(body)

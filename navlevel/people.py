@@ -156,8 +156,10 @@ class People:
 
     def _random_point(self, a, near: complex | None = None) -> complex:
         """A random point of the area; at least MIN_WALK from ``near`` if that takes few draws."""
-        for _ in range(4):
-            z = complex(self.rng.uniform(a[0], a[2]), self.rng.uniform(a[1], a[3]))
+        u = self.rng.random((4, 2))
+        x0, y0, x1, y1 = a
+        for ux, uy in u.tolist():
+            z = complex(x0 + (x1 - x0) * ux, y0 + (y1 - y0) * uy)
             if near is None or abs(z - near) >= MIN_WALK:
                 break
         return z
@@ -217,7 +219,7 @@ class People:
         redo = ~ok | (dist <= step + 1e-9)
         if any_aside:
             redo &= ~aside
-        for j in np.flatnonzero(redo).tolist():
+        for j in redo.nonzero()[0].tolist():
             i = act[j]
             a = self.area[i]
             for _try in range(RETRIES if not ok[j] else 1):
@@ -238,7 +240,7 @@ class People:
         if any_aside:
             # the blocked ones stepping aside try moving along one axis only (sideways, then along)
             length = ASIDE_SPEED * dt
-            for j in np.flatnonzero(aside & ~ok).tolist():
+            for j in (aside & ~ok).nonzero()[0].tolist():
                 i = act[j]
                 cur, tg = pos[j], self.target[i]
                 side = self.aside_axis[i]
@@ -262,7 +264,7 @@ class People:
         reset = pybullet.resetBasePositionAndOrientation
         cid = self.cid
         h = PERSON_HEIGHT / 2
-        for j in np.flatnonzero(new != pos).tolist():
+        for j in (new != pos).nonzero()[0].tolist():
             q = new[j]
             reset(self.ids[act[j]], (q.real, q.imag, h), (0, 0, 0, 1), physicsClientId=cid)
         self._pos = None

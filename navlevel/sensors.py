@@ -19,6 +19,7 @@ them too, for its free-direction test.
 from __future__ import annotations
 
 import math
+from operator import itemgetter
 
 import numpy as np
 
@@ -41,6 +42,9 @@ RAYS_PER_SONAR = 5
 CONE = math.radians(25.0)
 MIN_RANGE = 0.05
 MAX_RANGE = 5.0
+
+
+_FRACTION = itemgetter(2)  # of a rayTestBatch result: (body, link, hit fraction, position, normal)
 
 
 def noise_sigma(r):
@@ -115,16 +119,18 @@ class Sonar:
         fr, to = self.rays(x, y, yaw)
         res = pybullet.rayTestBatch(fr, to, physicsClientId=self.cid)
         self.casts += 1
-        frac = np.fromiter((r[2] for r in res), float, len(res))
-        hit = frac < 1.0
-        r = frac * MAX_RANGE
+        r = np.fromiter(map(_FRACTION, res), float, len(res))
+        miss = r >= 1.0
+        r *= MAX_RANGE
+        sigma = r * 0.01
+        sigma += 0.01
         noise = self.rng.standard_normal(r.size)
-        noise *= 0.01 + 0.01 * r
+        noise *= sigma
         r += noise
         np.maximum(r, MIN_RANGE, out=r)
-        r[~hit] = MAX_RANGE
+        r[miss] = MAX_RANGE
         np.minimum(r, MAX_RANGE, out=r)
-        self.hit = hit
+        self.hit = ~miss
         self.ranges = r
         self.origin = (x, y)
         return r

@@ -251,9 +251,9 @@ class Simulation:
         dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
         dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
         d = float(np.sqrt((dx * dx + dy * dy).min())) if len(b) else math.inf
-        pp = self.people.positions() if hasattr(self, "people") else ()
-        if len(pp):
-            d = min(d, float(np.hypot(pp[:, 0] - x, pp[:, 1] - y).min()) - PERSON_RADIUS)
+        if hasattr(self, "people") and self.people.count:
+            z = self.people.z[self.people._act]
+            d = min(d, float(np.abs(z - complex(x, y)).min()) - PERSON_RADIUS)
         return d
 
     def robot_body(self) -> int:

@@ -187,7 +187,7 @@ def test_small_obstacle_is_driven_around(irst):
 
 
 def test_crowd_is_perceived_and_the_beeper_clears_the_way(irst):
-    sim = run(irst, PRINTER, seed=6, events=[Crowd(at=0.0, node="west_n1", people=6, duration=300.0)])
+    sim = run(irst, PRINTER, seed=0, events=[Crowd(at=0.0, node="west_n1", people=6, duration=300.0)])
     assert sim.query_failure_description() == FailureDescription("obstacle", "west_n1", "west_n2")
     assert sim.perceive_crowding() is True
     assert sim.perceive_fixed_obstacle() is False

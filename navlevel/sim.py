@@ -223,7 +223,9 @@ class Simulation:
         self.people = People(self.world, self._rng_people)
         self._x, self._y, self._yaw = x, y, yaw
         self._free = 0.0
-        self.odometry = (x, y, yaw)
+        self._odometry = (x, y, yaw)
+        self._commands: list = []  # (v, w, steps) of every tick the robot moved, for the odometry
+        self._odo_done = 0
         self.distance = 0.0
         self._ticks = 0
         self._steps = 0
@@ -430,14 +432,7 @@ class Simulation:
         moved = math.hypot(x - x0, y - y0)
         self.distance += moved
         self._free -= moved
-        dt = (last + 1) * TIME_STEP
-        if dt > 0:
-            n1, n2 = self._rng_odo.standard_normal(2)
-            ox, oy, oth = self.odometry
-            vv, ww = v * (1 + 0.01 * n1), w * (1 + 0.01 * n2)
-            oth2 = oth + ww * dt
-            mid = oth + ww * dt / 2
-            self.odometry = (ox + vv * dt * math.cos(mid), oy + vv * dt * math.sin(mid), oth2)
+        self._commands.append((v, w, last + 1))
         self._x, self._y = x, y
         self._yaw = (yaw + math.pi) % (2 * math.pi) - math.pi
         if self.gui:
@@ -705,6 +700,22 @@ class Simulation:
 
     def query_navigation_history(self) -> list[str]:
         return list(self._history)
+
+    @property
+    def odometry(self) -> tuple[float, float, float]:
+        """The pose the wheel encoders give: the wheel speeds of every moving tick with 1 %
+        Gaussian noise each, integrated from the start pose (it drifts from :attr:`pose`)."""
+        ox, oy, oth = self._odometry
+        for v, w, steps in self._commands[self._odo_done :]:
+            dt = steps * TIME_STEP
+            if dt > 0:
+                n1, n2 = self._rng_odo.standard_normal(2)
+                vv, ww = v * (1 + 0.01 * n1), w * (1 + 0.01 * n2)
+                mid = oth + ww * dt / 2
+                ox, oy, oth = ox + vv * dt * math.cos(mid), oy + vv * dt * math.sin(mid), oth + ww * dt
+        self._odo_done = len(self._commands)
+        self._odometry = (ox, oy, oth)
+        return self._odometry
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -3,7 +3,9 @@
 The same 40-run batch (the IRST family ``irst_disturbed``, seeds 1-40, with the
 reactive strategy) is made twice in fresh directories, once with ``--workers 1``
 and once with ``--workers 2``; the ratio of their rates is the parallel speed-up
-(goal: at least 1.8 on 2 cores). Also: the median wall time of one IRST run
+(goal: at least 1.8 on 2 cores), next to the machine's own floor measured in
+the same run (CPU-bound processes sharing nothing, 1 then 2 at a time), since the
+machine is shared and its spare second core comes and goes. Also: the median wall time of one IRST run
 (``tacnav run scenarios/irst_printer.yaml`` as a fresh process, start-up included,
 and the run's own ``wall_time``). Writes the ``batch`` section of BENCHMARKS.md.
 
@@ -53,6 +55,23 @@ def one_batch(out: Path, workers: int, runs: int) -> tuple[float, dict]:
     return elapsed, counts
 
 
+_SPIN = "s = 0\nfor i in range(6_000_000):\n    s += i * i\n"
+
+
+def cpu_floor(n_tasks: int = 4) -> tuple[float, float]:
+    """The machine's own parallel floor at this moment: ``n_tasks`` CPU-bound Python processes
+    (no I/O, nothing shared) run one at a time, then two at a time; (time 1, time 2)."""
+    def go(width):
+        t0 = time.perf_counter()
+        for i in range(0, n_tasks, width):
+            procs = [subprocess.Popen([sys.executable, "-c", _SPIN]) for _ in range(width)]
+            for p in procs:
+                p.wait()
+        return time.perf_counter() - t0
+
+    return go(1), go(2)
+
+
 def irst_run(out: Path) -> tuple[float, float, str]:
     """One ``tacnav run`` of the IRST scenario as a fresh process: (process wall, run wall_time, outcome)."""
     t0 = time.perf_counter()
@@ -78,7 +97,10 @@ def main(argv=None) -> int:
         irst = [irst_run(tmp / f"irst{i}") for i in range(args.irst_repeat)]
         # A B B A: the machine is shared, so its load drifts; this order cancels a linear drift.
         times = {1: [], 2: []}
+        floors = []
         for i, w in enumerate((1, 2, 2, 1)[: 4 if args.rounds == 2 else 2]):
+            if i % 2 == 0:
+                floors.append(cpu_floor())
             t, c = one_batch(tmp / f"w{w}-{i}", w, args.runs)
             times[w].append(t)
             if w == 1:
@@ -90,6 +112,7 @@ def main(argv=None) -> int:
     rpm1, rpm2 = args.runs / t1 * 60, args.runs / t2 * 60
     ratio = rpm2 / rpm1
     rounds = ", ".join(f"{a / b:.2f}x" for a, b in zip(times[1][::-1], times[2]))
+    floor = statistics.fmean(a / b for a, b in floors)
     verdict = "met" if ratio >= GOAL else "NOT met"
     outcomes = ", ".join(f"{k} {v}" for k, v in sorted(c1.items()) if not k.startswith("_"))
     same = {k: v for k, v in c1.items() if not k.startswith("_")} == {
@@ -106,6 +129,9 @@ run, in the order {"1, 2, 2, 1 workers (times: means)" if args.rounds == 2 else 
 | 2 | {t2:.1f} s ({", ".join(f"{t:.1f}" for t in times[2])}) | {rpm2:.1f} | {c2['_median_run_wall']:.2f} s |
 
 Speed-up with 2 workers: **{ratio:.2f}x** (goal: at least {GOAL}x: {verdict}; per round: {rounds}).
+The machine's own floor at the same time, CPU-bound Python processes sharing nothing, one then two
+at a time (measured before each round): **{floor:.2f}x** ({", ".join(f"{a / b:.2f}x" for a, b in floors)});
+the batch reached {100 * (ratio - 1) / max(floor - 1, 1e-9):.0f}% of the parallel gain the machine offered.
 Outcomes: {outcomes} ({'the same' if same else 'NOT the same'} with 2 workers).
 
 One IRST run (`tacnav run scenarios/irst_printer.yaml`, outcome {irst[0][2]}), median of {len(irst)}:

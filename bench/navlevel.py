@@ -39,7 +39,7 @@ def one_run(m, seed):
     pose changes nothing, and with no dynamic body ``stepSimulation`` changes nothing either)."""
     sim = Simulation(m, "reception", seed=seed, events=EVENTS)
     sim.start_navigation(PATH)
-    cid = sim._cid
+    cid = sim.client_id
     step, cast, reset = pybullet.stepSimulation, pybullet.rayTestBatch, pybullet.resetBasePositionAndOrientation
     q = (0, 0, 0, 1)
     clock = time.perf_counter

@@ -43,9 +43,10 @@ def truth(sim):
     """(obstacle ahead, number of distinct people seen within 4 m), from the robot's rays' body ids."""
     x, y, yaw = sim.pose
     fr, to = sim.sonar.rays(x, y, yaw)
-    res = pybullet.rayTestBatch(fr, to, physicsClientId=sim._cid)
-    obstacle_ids = {o["id"] for o in sim._obstacles}
-    people_ids = {b: i for i, b in enumerate(sim.people.ids)}
+    res = pybullet.rayTestBatch(fr, to, physicsClientId=sim.client_id)
+    ids = sim.body_ids()
+    obstacle_ids = set(ids["obstacles"])
+    people_ids = set(ids["people"])
     ahead = False
     hits: dict[int, int] = {}
     for k, r in enumerate(res):

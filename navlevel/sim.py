@@ -258,6 +258,20 @@ class Simulation:
             d = min(d, float(np.abs(z - complex(x, y)).min()) - PERSON_RADIUS)
         return d
 
+    @property
+    def client_id(self) -> int:
+        """The pybullet physics client id of this simulation (for ground-truth checks)."""
+        return self._cid
+
+    def body_ids(self) -> dict[str, list[int]]:
+        """The pybullet body ids of the walls, obstacles and people (ground truth for tests and
+        benchmarks; the navigation level itself never looks at them)."""
+        return {
+            "walls": list(self.world.wall_ids),
+            "obstacles": [o["id"] for o in self._obstacles],
+            "people": list(self.people.ids),
+        }
+
     def robot_body(self) -> int:
         """The robot's pybullet body id, placed at the current pose (outside the GUI it is only
         moved when asked, since nothing in the simulation looks at it)."""

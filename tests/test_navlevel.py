@@ -32,10 +32,11 @@ def run(m, path, *, seed=7, timeout=200.0, **kw):
 def assert_never_inside(sim):
     """Check every trajectory pose with pybullet's own distance query: a probe cylinder of the
     robot's size against every wall and obstacle body must never penetrate."""
-    c = sim._cid
+    c = sim.client_id
     col = pybullet.createCollisionShape(pybullet.GEOM_CYLINDER, radius=0.25, height=0.5, physicsClientId=c)
     probe = pybullet.createMultiBody(0, col, basePosition=[0, 0, 0.25], physicsClientId=c)
-    bodies = list(sim.world.wall_ids) + [o["id"] for o in sim._obstacles]
+    ids = sim.body_ids()
+    bodies = ids["walls"] + ids["obstacles"]
 
     def penetrating(x, y):
         pybullet.resetBasePositionAndOrientation(probe, (x, y, 0.25), (0, 0, 0, 1), physicsClientId=c)
@@ -46,7 +47,7 @@ def assert_never_inside(sim):
         return None
 
     # the probe is not blind: at a wall's centre it does penetrate
-    w = sim.world.walls[0]
+    w = sim.record()["walls"][0]
     assert penetrating((w[0] + w[2]) / 2, (w[1] + w[3]) / 2) is not None
     for t, x, y, _ in sim.trajectory[::2]:
         assert penetrating(x, y) is None, f"robot inside a body at t={t} ({x:.2f}, {y:.2f})"
@@ -307,3 +308,45 @@ def test_record_and_frames(irst):
     assert all(len(f["people"]) == 0 for f in frames if f["t"] > 3.05)
     assert frames[-1]["robot"] == sim.trajectory[round(frames[-1]["t"] * 10)][1:]
     sim.close()
+
+
+# -- perception on synthetic echoes (no simulator) ---------------------------------------------
+
+
+def _scans(frames, pose=(0.0, 0.0, 0.0)):
+    return [(np.array(f, dtype=float).reshape(-1, 2), pose) for f in frames]
+
+
+def _arc(cx, cy, r=0.3, n=6):
+    """Echoes on the near side (towards the origin) of a person of radius r at (cx, cy)."""
+    base = math.atan2(-cy, -cx)
+    return [(cx + r * math.cos(base + a), cy + r * math.sin(base + a)) for a in np.linspace(-0.8, 0.8, n)]
+
+
+NO_WALLS = np.zeros((0, 4))
+
+
+def test_perception_static_box_ahead_is_fixed_not_crowding():
+    face = [(1.5, y) for y in np.linspace(-0.4, 0.4, 7)]
+    rng = np.random.default_rng(0)
+    frames = [[(x + rng.normal(0, 0.02), y) for x, y in face] for _ in range(10)]
+    scans = _scans(frames)
+    from navlevel import perception as P
+    assert P.fixed_obstacle(scans, NO_WALLS, ahead=0.0) is True
+    assert P.fixed_obstacle(scans, NO_WALLS, ahead=math.pi) is False  # behind the robot
+    assert P.crowding(scans, NO_WALLS) is False
+    # the same box is a wall of the map: explained, so nothing
+    wall = np.array([[1.45, -1.0, 1.55, 1.0]])
+    assert P.fixed_obstacle(scans, wall, ahead=0.0) is False
+
+
+def test_perception_people_walking_are_crowding_not_fixed():
+    from navlevel import perception as P
+    frames = []
+    for k in range(10):  # two people crossing in front at 0.5 m/s, 1.5 m apart
+        frames.append(_arc(1.5, -0.8 + 0.05 * k) + _arc(2.0, 0.9 - 0.05 * k))
+    scans = _scans(frames)
+    assert P.crowding(scans, NO_WALLS) is True
+    assert P.fixed_obstacle(scans, NO_WALLS, ahead=0.0) is False
+    one = _scans([_arc(1.5, -0.8 + 0.05 * k) for k in range(10)])  # a single person is no crowd
+    assert P.crowding(one, NO_WALLS) is False

@@ -3,12 +3,15 @@
 The loop
 --------
 Time advances in control ticks of 0.1 s (10 Hz). A tick: fire the events that
-are due; move the people (every other tick, 5 Hz); take a sonar reading (one ``rayTestBatch`` of 80
-rays); let the controller choose wheel speeds (if navigating); move the robot
-along the 24 physics steps of the tick, stopping before the first step that
-would make it touch a wall, obstacle or person (the bumper); call
-``stepSimulation`` 24 times (1/240 s each); update the shell; sample the
-trajectory. ``sim_time`` is the number of ticks / 10, so it is exact.
+are due (so events take effect at a 0.1 s resolution); move the people (every
+other tick, 5 Hz); take a sonar reading (one ``rayTestBatch`` of 80 rays); let
+the controller choose wheel speeds (if navigating); move the robot along the 24
+physics steps of the tick, stopping before the first step that would make it
+touch a wall, obstacle or person (the bumper); call ``stepSimulation`` 24 times
+(1/240 s each); update the shell; sample the trajectory. ``sim_time`` is the
+number of ticks / 10, so it is exact. Only :meth:`Simulation.wait`,
+:meth:`Simulation.wait_navigation` and the two perception calls advance time;
+commands and queries return at once.
 
 The robot model
 ---------------
@@ -21,9 +24,12 @@ request (:meth:`Simulation.robot_body`) otherwise. Contacts
 (the bumper) are computed on the swept poses analytically, disc against the
 wall and obstacle boxes and the people's discs, which are exactly the shapes
 pybullet holds (tests check the trajectory against pybullet's own
-``getClosestPoints``). Odometry integrates the wheel speeds with 1 % Gaussian
-noise (``Simulation.odometry``); the controller itself uses the true pose
-(localisation is assumed to come from the landmarks).
+``getClosestPoints``); the 24 swept poses are only checked when the robot is
+closer to something than it can travel in a tick (a free-distance bound that
+shrinks with the robot's and the people's motion). Odometry integrates the
+wheel speeds of every tick with 1 % Gaussian noise (``Simulation.odometry``,
+computed on demand from the recorded commands); the controller itself uses the
+true pose (localisation is assumed to come from the landmarks).
 
 The shell
 ---------
@@ -52,6 +58,12 @@ self-monitoring. After a missed landmark it drives straight on, through every
 passage that lies on its line, until it runs out of way (a wall ahead), and
 there reports ``success``; if it is stuck before that, ``obstacle`` on the arc
 it is really driving.
+
+Commands: ``start_navigation(path)`` needs the robot's node on the path and
+drives from there (normally it is the first node); it replaces a navigation
+under way. While the emergency button is pressed, starting or restarting fails
+at once with ``emergency_stop``. ``suspend_navigation`` only applies to a
+navigation under way; ``kill_navigation`` always applies (state ``idle``).
 
 Restart: after ``suspended``, the navigation goes on where it was. After a
 failure, it is retried along the remaining path from the robot's area: if the
@@ -723,7 +735,7 @@ class Simulation:
         for v, w, steps in self._commands[self._odo_done :]:
             dt = steps * TIME_STEP
             if dt > 0:
-                n1, n2 = self._rng_odo.standard_normal(2)
+                n1, n2 = self._rng_odo.standard_normal(2).tolist()
                 vv, ww = v * (1 + 0.01 * n1), w * (1 + 0.01 * n2)
                 mid = oth + ww * dt / 2
                 ox, oy, oth = ox + vv * dt * math.cos(mid), oy + vv * dt * math.sin(mid), oth + ww * dt

@@ -7,6 +7,7 @@ import sys
 import time
 from pathlib import Path
 
+from planning.errors import TacnavError
 from planning.map import load_map
 
 from .sim import NAVLEVELS, Simulation
@@ -33,13 +34,13 @@ def main(argv=None) -> int:
     try:
         m = load_map(args.map)
         sim = Simulation(m, args.path[0], seed=args.seed, navlevel=args.navlevel, gui=args.gui)
-    except (ValueError, OSError) as exc:
+    except (ValueError, OSError, TacnavError) as exc:
         print(f"python -m navlevel: {exc}", file=sys.stderr)
         return 2
     with sim:
         try:
             sim.start_navigation(args.path)
-        except ValueError as exc:
+        except (ValueError, TacnavError) as exc:
             print(f"python -m navlevel: {exc}", file=sys.stderr)
             return 2
         print(f"start_navigation({' -> '.join(args.path)}) on map {m.name}, {args.navlevel} level, seed {args.seed}")

@@ -28,6 +28,7 @@ Examples
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
@@ -346,6 +347,7 @@ def run_batch(
     specs = list(specs)
     out_dir = Path(out_dir)
     store = ResultStore(out_dir)
+    lock = _lock(out_dir)
     try:
         stored = store.fingerprints()
         todo, skipped, stale = [], 0, 0
@@ -415,6 +417,28 @@ def run_batch(
                            time.monotonic() - t0)
     finally:
         store.close()
+        lock.close()
+
+
+def _lock(out_dir: Path):
+    """Hold ``out_dir/batch.lock`` for the batch: a second batch on the same directory is refused.
+
+    The kernel drops the lock when the process ends, however it ends.
+    """
+    f = (out_dir / "batch.lock").open("a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.seek(0)
+        holder = f.read().strip() or "another process"
+        f.close()
+        raise StoreError(f"{out_dir}: another tacnav batch ({holder}) is writing this directory; "
+                         "wait for it, or give another --out") from None
+    f.seek(0)
+    f.truncate()
+    f.write(f"pid {os.getpid()}")
+    f.flush()
+    return f
 
 
 def _in_main_thread() -> bool:

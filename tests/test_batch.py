@@ -27,7 +27,7 @@ import yaml
 
 from reasoner.batch import BatchError, parse_seeds, plan_runs, run_batch
 from reasoner.batch_family import FamilyError, load_family
-from reasoner.batch_store import CSV_COLUMNS, ResultStore, row_from_result
+from reasoner.batch_store import CSV_COLUMNS, ResultStore, StoreError, row_from_result
 from reasoner.batch_summary import Z95, summarize, summary_markdown, wilson_interval
 from reasoner.cli import main as cli_main
 
@@ -347,6 +347,21 @@ def test_rerun_skips_every_recorded_run(small_batch):
     assert lines == [f"{out}: 8 of 8 runs already done, 0 to make"]
     with ResultStore(out) as store:
         assert {r["run_id"]: r["finished_at"] for r in store.rows()} == before
+
+
+def test_a_second_batch_on_the_same_directory_is_refused(small_batch):
+    out, specs, _, _ = small_batch
+    holder = subprocess.Popen([PY, "-c", "import sys, time; from reasoner.batch import _lock; "
+                               f"f = _lock(__import__('pathlib').Path({str(out)!r})); print('held', flush=True); "
+                               "time.sleep(60)"], stdout=subprocess.PIPE, text=True, cwd=ROOT)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(StoreError, match=f"another tacnav batch \\(pid {holder.pid}\\) is writing"):
+            run_batch(specs, out, progress=False)
+    finally:
+        holder.kill()
+        holder.wait()
+    assert run_batch(specs, out, progress=False).skipped == 8  # free again once the holder is gone
 
 
 def test_report_rebuilds_the_summary(small_batch, capsys):

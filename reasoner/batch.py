@@ -40,7 +40,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
-from .batch_family import Family, FamilyError, load_family
+from .batch_family import Family, load_family
 from .batch_pool import run_dask, run_local
 from .batch_store import ResultStore, StoreError, natural_key, row_from_result
 from .batch_summary import summary_markdown, write_summary

@@ -66,6 +66,7 @@ APPROACH = 0.6
 THROUGH = 0.8
 SHORT_LOOK = 0.45
 _TWO_PI = 2 * math.pi
+_SLOW_REACH = 1.25  # an echo farther than this from the centre leaves the speed alone
 
 
 def _wrap(a):
@@ -106,6 +107,7 @@ class Controller:
         self._centre = half  # the window's index of the aim's own direction
         self._offsets = self._window * (_TWO_PI / N_DIRECTIONS)
         self.prev_choice: float | None = None
+        self._frames: dict = {}  # id(AreaSpec) -> (spec, passage frame), a cache
         self.blocked = False
         self.through = False  # door stage latch for the current target area
 
@@ -119,7 +121,10 @@ class Controller:
         """The point to head for: through ``target``'s entry passage, or ``goal`` when ``target`` is None."""
         if target is None or target.entry is None:
             return goal
-        (mx, my), (ux, uy), (nx, ny), half = passage_frame(target)
+        frame = self._frames.get(id(target))
+        if frame is None or frame[0] is not target:
+            frame = self._frames[id(target)] = (target, passage_frame(target))
+        (mx, my), (ux, uy), (nx, ny), half = frame[1]
         rx, ry = x - mx, y - my
         s = rx * ux + ry * uy
         dn = rx * nx + ry * ny
@@ -191,6 +196,8 @@ class Controller:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2
         if n:
+            if look + rr >= _SLOW_REACH and sel is not None:
+                echoes = near if sel.any() else echoes[:0]  # farther echoes cannot slow it down
             local = echoes * complex(math.cos(yaw), -math.sin(yaw))  # robot frame: x ahead
             ta, la = local.real, local.imag
             r2 = (self.radius + 0.02) ** 2

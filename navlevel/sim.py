@@ -253,6 +253,7 @@ class Simulation:
         self._nav: _Nav | None = None
         self._failures: list[dict] = []
         self._node = node_at(m, x, y)
+        self._node_box = None  # (node, its rectangle grown by the hysteresis)
         self._history = [self._node]
         self._aim = (x, y + 1.0)
         self.trajectory: list[tuple[float, float, float, float]] = [(0.0, x, y, yaw)]
@@ -468,9 +469,12 @@ class Simulation:
     # -- the shell --------------------------------------------------------------
     def _update_node(self):
         cur = self._node
-        x0, y0, x1, y1 = rect(self.map.graph.nodes[cur])
-        h = HYSTERESIS
-        if x0 - h <= self._x <= x1 + h and y0 - h <= self._y <= y1 + h:
+        box = self._node_box
+        if box is None or box[0] != cur:
+            x0, y0, x1, y1 = rect(self.map.graph.nodes[cur])
+            h = HYSTERESIS
+            box = self._node_box = (cur, x0 - h, y0 - h, x1 + h, y1 + h)
+        if box[1] <= self._x <= box[3] and box[2] <= self._y <= box[4]:
             return cur
         new = node_at(self.map, self._x, self._y)
         if new is not None and new != cur:

@@ -66,6 +66,8 @@ APPROACH = 0.6
 THROUGH = 0.8
 SHORT_LOOK = 0.45
 _TWO_PI = 2 * math.pi
+_count = np.count_nonzero  # cheaper than ndarray.any() on small arrays
+_amin = np.minimum.reduce
 _SLOW_REACH = 1.25  # an echo farther than this from the centre leaves the speed alone
 
 
@@ -156,15 +158,15 @@ class Controller:
             dists = np.abs(echoes)
         sel = dists < look + rr if n else None
         fast = True
-        if n and sel.any():
+        if n and _count(sel):
             near = echoes[sel]
             nd = dists[sel]
-            r = min(rr, float(nd.min()) - 0.005)
+            r = min(rr, float(_amin(nd)) - 0.005)
             r2 = r * r
             nd2 = nd * nd
             # the direction nearest the aim is taken whenever it is free: test it alone first
             tg = (near * self._conj[g]).real
-            fast = not ((tg > 0.0) & (nd2 - tg * tg < r2)).any()
+            fast = not _count((tg > 0.0) & (nd2 - tg * tg < r2))
         if fast:
             best = self._centre
             idx = None
@@ -197,13 +199,13 @@ class Controller:
         v = MAX_SPEED * math.cos(err) ** 2
         if n:
             if look + rr >= _SLOW_REACH and sel is not None:
-                echoes = near if sel.any() else echoes[:0]  # farther echoes cannot slow it down
+                echoes = near if _count(sel) else echoes[:0]  # farther echoes cannot slow it down
             local = echoes * complex(math.cos(yaw), -math.sin(yaw))  # robot frame: x ahead
             ta, la = local.real, local.imag
             r2 = (self.radius + 0.02) ** 2
             sel = (ta > 0) & (la * la < r2)
-            if sel.any():  # free travel along the heading before the disc (+2 cm) meets an echo
-                front = float((ta[sel] - np.sqrt(r2 - la[sel] ** 2)).min())
+            if _count(sel):  # free travel along the heading before the disc (+2 cm) meets an echo
+                front = float(_amin(ta[sel] - np.sqrt(r2 - la[sel] ** 2)))
                 v *= min(1.0, max(0.15, (front - 0.15) / 0.8))
         if final:
             v = min(v, 1.2 * dist)

@@ -189,7 +189,7 @@ class People:
         pos = self.z.copy() if everyone else self.z[act]
         tgt = self.target if everyone else self.target[act]
         aside = (self.aside_until if everyone else self.aside_until[act]) > t
-        any_aside = bool(aside.any())
+        any_aside = bool(np.count_nonzero(aside))
         speed = self.speed if everyone else self.speed[act]
         if any_aside:
             speed = np.where(aside, ASIDE_SPEED, speed)
@@ -213,7 +213,7 @@ class People:
             dx = np.maximum(np.maximum(b[None, :, 0] - px, px - b[None, :, 2]), 0.0)
             dy = np.maximum(np.maximum(b[None, :, 1] - py, py - b[None, :, 3]), 0.0)
             ok &= (dx * dx + dy * dy).min(axis=1) >= (PERSON_RADIUS + 0.02) ** 2
-        new = prop if ok.all() else np.where(ok, prop, pos)
+        new = prop if np.count_nonzero(ok) == n else np.where(ok, prop, pos)
         # new targets for the millers who arrived; the blocked ones try up to three other
         # directions at once (so that a crowd keeps milling instead of jamming)
         redo = ~ok | (dist <= step + 1e-9)

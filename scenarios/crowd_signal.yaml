@@ -7,7 +7,7 @@ map: maps/irst.yaml
 start: reception
 goal: printer_ux
 strategy: reactive.pl
-seed: 3
+seed: 4
 time_limit: 400
 events:
-  - {at: 0, crowd: {node: west_n1, people: 5, duration: 300}}
+  - {at: 0, crowd: {node: west_n1, people: 7, duration: 300}}

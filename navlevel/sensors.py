@@ -82,6 +82,8 @@ class Sonar:
         self._to = np.empty((n, 3))
         self._from[:, 2] = SONAR_HEIGHT
         self._to[:, 2] = SONAR_HEIGHT
+        self._from_xy = self._from[:, :2]
+        self._to_xy = self._to[:, :2]
         self.ranges = np.full(n, MAX_RANGE)  # per ray, last reading
         self.hit = np.zeros(n, dtype=bool)
         self._unit = np.exp(1j * self.angles)  # ray directions in the robot's frame, as complex numbers
@@ -97,10 +99,8 @@ class Sonar:
         start += complex(x, y)
         end = d * MAX_RANGE
         end += start
-        self._from[:, 0] = start.real
-        self._from[:, 1] = start.imag
-        self._to[:, 0] = end.real
-        self._to[:, 1] = end.imag
+        self._from_xy[:] = start.view(np.float64).reshape(-1, 2)  # (re, im) pairs, no copy
+        self._to_xy[:] = end.view(np.float64).reshape(-1, 2)
         return self._from, self._to
 
     @property

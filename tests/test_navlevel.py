@@ -36,11 +36,14 @@ def assert_never_inside(sim):
     col = pybullet.createCollisionShape(pybullet.GEOM_CYLINDER, radius=0.25, height=0.5, physicsClientId=c)
     probe = pybullet.createMultiBody(0, col, basePosition=[0, 0, 0.25], physicsClientId=c)
     ids = sim.body_ids()
-    bodies = ids["walls"] + ids["obstacles"]
+    since = [0.0] * len(ids["walls"]) + [o["at"] for o in sim.record()["obstacles"]]
+    bodies = list(zip(ids["walls"] + ids["obstacles"], since))
 
-    def penetrating(x, y):
+    def penetrating(x, y, t=math.inf):
         pybullet.resetBasePositionAndOrientation(probe, (x, y, 0.25), (0, 0, 0, 1), physicsClientId=c)
-        for b in bodies:
+        for b, t0 in bodies:
+            if t0 > t:  # not there yet
+                continue
             for pt in pybullet.getClosestPoints(probe, b, 0.0, physicsClientId=c):
                 if pt[8] < -1e-4:
                     return b
@@ -50,7 +53,7 @@ def assert_never_inside(sim):
     w = sim.record()["walls"][0]
     assert penetrating((w[0] + w[2]) / 2, (w[1] + w[3]) / 2) is not None
     for t, x, y, _ in sim.trajectory[::2]:
-        assert penetrating(x, y) is None, f"robot inside a body at t={t} ({x:.2f}, {y:.2f})"
+        assert penetrating(x, y, t) is None, f"robot inside a body at t={t} ({x:.2f}, {y:.2f})"
     pybullet.removeBody(probe, physicsClientId=c)
 
 
@@ -350,3 +353,25 @@ def test_perception_people_walking_are_crowding_not_fixed():
     assert P.fixed_obstacle(scans, NO_WALLS, ahead=0.0) is False
     one = _scans([_arc(1.5, -0.8 + 0.05 * k) for k in range(10)])  # a single person is no crowd
     assert P.crowding(one, NO_WALLS) is False
+
+
+def test_dumb_level_blocked_reports_obstacle_and_restart_rules(irst):
+    sim = run(irst, PRINTER, navlevel="dumb", events=[FixedObstacle(arc=("x_wc", "west_n1"), where=0.3)])
+    assert sim.query_failure_description() == FailureDescription("obstacle", "x_wc", "west_n1")
+    sim.kill_navigation()
+    sim.start_navigation(["x_wc", "central", "office_c1"])
+    assert sim.wait_navigation() is NavState.SUCCESS
+    with pytest.raises(ValueError, match="cannot restart: the navigation is success"):
+        sim.restart_navigation()
+    assert sim.query_navigation_history() == ["reception", "west_s", "x_wc", "central", "office_c1"]
+    sim.close()
+
+
+def test_an_obstacle_waits_until_its_place_is_free(irst):
+    # it should appear where the robot stands: it appears once the robot has left
+    sim = run(irst, ["reception", "west_s"], events=[FixedObstacle(at=0.0, point=(0.0, 0.0), size=(0.4, 0.4))])
+    assert sim.query_state() is NavState.SUCCESS
+    (ob,) = sim.record()["obstacles"]
+    assert ob["rect"] == pytest.approx((-0.2, -0.2, 0.2, 0.2)) and ob["at"] > 0.0
+    assert_never_inside(sim)
+    sim.close()

@@ -81,7 +81,7 @@ from __future__ import annotations
 
 import math
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -121,7 +121,6 @@ OBSERVATION_WINDOW = 1.0
 HYSTERESIS = 0.1
 _PEOPLE_EVERY = round(UPDATE_PERIOD / TICK)
 _PEOPLE_REACH = ASIDE_SPEED * UPDATE_PERIOD + 1e-6  # how far a person may come closer in one update
-_SIDES = ("S", "N", "W", "E")
 _OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
 
 
@@ -145,7 +144,6 @@ class _Nav:
     ref: tuple = (0.0, 0.0)  # the point progress is measured to (next passage's midpoint, or goal)
     best: tuple = (0, math.inf)
     progress_at: float = 0.0
-    visited_crosses: set = field(default_factory=set)
 
 
 def _side_of(r, seg):
@@ -229,7 +227,8 @@ class Simulation:
         # test starting on the robot's surface costs 4x more); getClosestPoints still works on it.
         pybullet.setCollisionFilterGroupMask(self.robot_id, -1, 0, 0, physicsClientId=self._cid)
         if self._clearance(x, y) < ROBOT_RADIUS:
-            raise ValueError(f"start pose ({x:g}, {y:g}) is inside a wall")
+            self.world.close()
+            raise ValueError(f"start pose ({x:g}, {y:g}) is inside a wall (the robot's radius is {ROBOT_RADIUS} m)")
         self.sonar = Sonar(self._cid, ROBOT_RADIUS, self._rng_sonar)
         self.controller = Controller(ROBOT_RADIUS)
         self.people = People(self.world, self._rng_people)

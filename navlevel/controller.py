@@ -25,8 +25,13 @@ look-ahead distance (between 0.4 and 1.0 m, never beyond the aim). The
 direction nearest the aim is taken whenever it is free; otherwise, among the
 free directions within 90 degrees of the aim's direction, the controller
 takes the one that minimises ``|angle to aim| + 0.3 |angle to previous choice|``
-(the second term damps oscillation). With no free direction it stops and turns
-towards the aim.
+(the second term damps oscillation). When none is free, it tries again with a
+look-ahead of :data:`SHORT_LOOK` (0.45 m), which lets it get round an
+obstacle it stands close to; with still no free direction it stops and turns
+towards the aim. When the robot is already closer than the enlarged radius to
+an echo (rays are sparse at grazing angles, so this happens beside an
+obstacle), the radius shrinks to that distance: directions that come no
+closer stay free, and the robot can slide along the obstacle.
 
 Speed: the turn rate is ``2 * heading error`` clipped to 1.5 rad/s; the forward
 speed is :data:`MAX_SPEED` (0.7 m/s) times ``cos(error)**2`` (zero beyond 60

@@ -20,7 +20,8 @@ control tick, so an event takes effect at the first tick at or after its time.
     free (a simulation never puts a body inside another).
 :class:`Crowd`
     ``people`` people (cylinders of radius 0.3 m) milling about in ``node``'s
-    area from ``at`` for ``duration`` seconds.
+    area from ``at`` for ``duration`` seconds; with ``ignores_beeper`` they do
+    not step aside when the robot signals its presence.
 :class:`EmergencyStop`
     The emergency button is pressed at ``at`` and stays pressed for
     ``duration`` seconds: a navigation under way fails with
@@ -123,12 +124,17 @@ class FixedObstacle:
 
 @dataclass(frozen=True)
 class Crowd:
-    """``people`` people milling about in ``node``'s area from ``at`` for ``duration`` s."""
+    """``people`` people milling about in ``node``'s area from ``at`` for ``duration`` s.
+
+    With ``ignores_beeper`` (a meeting, say) they do not step aside when the robot
+    signals its presence.
+    """
 
     at: float = 0.0
     node: str = ""
     people: int = 5
     duration: float = 60.0
+    ignores_beeper: bool = False
 
     def __post_init__(self):
         c = "Crowd"
@@ -140,6 +146,8 @@ class Crowd:
             raise ValueError(f"{c}.people: must be a whole number, not {self.people!r}")
         object.__setattr__(self, "people", int(n))
         object.__setattr__(self, "duration", _num(c, "duration", self.duration, positive=True))
+        if not isinstance(self.ignores_beeper, bool):
+            raise ValueError(f"{c}.ignores_beeper: must be true or false, not {self.ignores_beeper!r}")
 
 
 @dataclass(frozen=True)

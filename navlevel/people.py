@@ -19,7 +19,8 @@ Behaviour (all randomness from the simulation's seeded generator):
   0.65 m apart along it (when the straight way there is blocked, they try
   moving sideways only, then along the side only, then along the side away
   from the robot, to get round it), and stands there for :data:`ASIDE_TIME` (20 s)
-  before milling again.
+  before milling again. The people of a crowd that ignores the beeper go on
+  milling.
 - People are moved at 5 Hz, every other 10 Hz control tick (one
   ``resetBasePositionAndOrientation`` per moving person), not at the 240 Hz
   physics rate: at 0.6 m/s a person moves 12 cm an update. Their tracks are
@@ -73,6 +74,7 @@ class People:
         self.aside_axis = np.zeros(0, dtype=int)
         self.ends = np.zeros(0)
         self.starts = np.zeros(0)
+        self.deaf = np.zeros(0, dtype=bool)  # the crowd ignores the beeper
         self._act = np.zeros(0, dtype=int)
         self._next_end = math.inf
         self._pos = np.zeros((0, 2))
@@ -148,6 +150,7 @@ class People:
             self.aside_axis = np.concatenate([self.aside_axis, np.zeros(n, dtype=int)])
             self.ends = np.concatenate([self.ends, np.full(n, t + crowd.duration)])
             self.starts = np.concatenate([self.starts, np.full(n, t)])
+            self.deaf = np.concatenate([self.deaf, np.full(n, bool(crowd.ignores_beeper))])
             self._refresh()
             self._last = self.z[self._act].copy()
             first = len(self.ids) - n
@@ -311,7 +314,7 @@ class People:
             return 0
         rx, ry = robot_xy
         rz = complex(rx, ry)
-        near = [int(i) for i in act if abs(self.z[i] - rz) <= SIGNAL_RADIUS]
+        near = [int(i) for i in act if abs(self.z[i] - rz) <= SIGNAL_RADIUS and not self.deaf[i]]
         by_area: dict[tuple, list] = {}
         for i in near:
             by_area.setdefault(tuple(self.area[i]), []).append(i)

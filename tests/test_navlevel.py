@@ -375,3 +375,13 @@ def test_an_obstacle_waits_until_its_place_is_free(irst):
     assert ob["rect"] == pytest.approx((-0.2, -0.2, 0.2, 0.2)) and ob["at"] > 0.0
     assert_never_inside(sim)
     sim.close()
+
+
+def test_a_crowd_that_ignores_the_beeper_stays_in_the_way(irst):
+    crowd = Crowd(at=0.0, node="west_n1", people=6, duration=300.0, ignores_beeper=True)
+    sim = run(irst, PRINTER, seed=0, events=[crowd])
+    assert sim.query_failure_description() == FailureDescription("obstacle", "west_n1", "west_n2")
+    aside_before = sim.people.aside_until.copy()
+    sim.signal_robot_presence()
+    assert (sim.people.aside_until == aside_before).all()  # nobody reacted
+    sim.close()

@@ -449,7 +449,7 @@ def _in_main_thread() -> bool:
 
 def _public_spec(d: dict) -> dict:
     """The spec as stored: what replay needs, without this batch's process details."""
-    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid")}
+    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid", "log_path")}
 
 
 def load_spec(row: dict) -> RunSpec:

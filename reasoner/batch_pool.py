@@ -1,8 +1,11 @@
 """Running the runs of a batch, each in a fresh process, locally or on a Dask cluster.
 
-:class:`RunProcess` starts one run as ``python -m reasoner.batch_worker`` (its
-own process and process group, stdout and stderr in ``worker.log`` next to the
-run's files) and watches it: :meth:`RunProcess.poll` returns the result once the
+:class:`RunProcess` starts one run in a process of its own (its own session,
+stdout and stderr in ``worker.log`` next to the run's files): forked from the
+batch's fork server, which has the heavy modules imported but never pyswip
+(:mod:`reasoner.batch_preload`: each run process initialises its own Prolog
+engine), or, for a Dask task and where there is no fork server, a fresh
+``python -m reasoner.batch_worker``. Then it watches the process: :meth:`RunProcess.poll` returns the result once the
 process has ended, and kills it once it passes its hard timeout, which is then
 the run's result (outcome ``timeout``). A process that ends without a result
 file (a crash, ``halt/0``) gives outcome ``error`` with its exit status and the
@@ -29,7 +32,7 @@ from typing import Iterable, Iterator
 
 from .batch_worker import error_result
 
-__all__ = ["RunProcess", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL", "LOG_TAIL"]
+__all__ = ["RunProcess", "fork_server", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL", "LOG_TAIL"]
 
 #: How often the pool looks at its processes where it cannot wait on them (no pidfd), seconds.
 POLL_INTERVAL = 0.05
@@ -48,7 +51,9 @@ class RunProcess:
         Wall seconds after which the process is killed and the run recorded as ``timeout``.
     """
 
-    def __init__(self, spec: dict, hard_timeout: float):
+    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None):
+        self.forkserver = forkserver
+        self.original = spec  # as given: what run_local yields back
         self.spec = dict(spec)
         self.hard_timeout = float(hard_timeout)
         out = Path(self.spec["out_dir"])
@@ -57,7 +62,9 @@ class RunProcess:
         self.spec["result_path"] = str(self.result_path)
         self.spec["parent_pid"] = os.getpid()
         self.log_path = out / "worker.log"
+        self.spec["log_path"] = str(self.log_path)
         self.proc: subprocess.Popen | None = None
+        self.child = None  # the multiprocessing.Process, when started from the fork server
         self.started = None
         self.pidfd: int | None = None  # readable once the process has ended (Linux >= 5.3)
 
@@ -69,6 +76,13 @@ class RunProcess:
         """Start the worker process."""
         for stale in (self.result_path, self.result_path.with_name(self.result_path.name + ".tmp")):
             stale.unlink(missing_ok=True)  # a run killed before must not lend its result
+        if self.forkserver is not None:
+            from .batch_worker import run_child
+
+            self.child = self.forkserver.Process(target=run_child, args=(self.spec,), name=self.run_id)
+            self.child.start()
+            self.started = time.monotonic()
+            return self
         env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
         with self.log_path.open("wb") as log:
             self.proc = subprocess.Popen(
@@ -89,6 +103,11 @@ class RunProcess:
         return self
 
     @property
+    def wait_fd(self) -> int | None:
+        """A file descriptor that becomes readable when the process ends (None if there is none)."""
+        return self.child.sentinel if self.child is not None else self.pidfd
+
+    @property
     def time_left(self) -> float:
         """Wall seconds until the hard timeout."""
         return self.hard_timeout - (time.monotonic() - self.started)
@@ -99,8 +118,21 @@ class RunProcess:
             os.close(self.pidfd)
             self.pidfd = None
 
+    def _exitcode(self) -> int | None:
+        if self.child is not None:
+            return self.child.exitcode
+        return self.proc.poll()
+
     def kill(self) -> None:
         """Kill the process and its process group (no-op when it has ended)."""
+        if self.child is not None:
+            if self.child.exitcode is None:
+                try:
+                    os.killpg(self.child.pid, signal.SIGKILL)  # the child leads its own session
+                except (ProcessLookupError, PermissionError):
+                    self.child.kill()
+                self.child.join()
+            return
         if self.proc is None or self.proc.poll() is not None:
             return
         try:
@@ -118,7 +150,7 @@ class RunProcess:
 
     def poll(self) -> dict | None:
         """The run's result once it has ended (or been killed), else None."""
-        code = self.proc.poll()
+        code = self._exitcode()
         if code is None:
             if self.time_left >= 0:
                 return None
@@ -161,21 +193,43 @@ def run_isolated(spec: dict, hard_timeout: float) -> dict:
             shutil.rmtree(tmp, ignore_errors=True)
 
 
-def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float) -> Iterator[tuple[dict, dict]]:
+def fork_server():
+    """The ``multiprocessing`` fork-server context that run processes are forked from.
+
+    The server imports :mod:`reasoner.batch_preload` once (never pyswip: each run
+    process initialises its own Prolog engine). None where there is no fork server
+    (not POSIX): run processes are then fresh interpreters.
+    """
+    import multiprocessing
+
+    try:
+        ctx = multiprocessing.get_context("forkserver")
+    except ValueError:
+        return None
+    ctx.set_forkserver_preload(["reasoner.batch_preload"])
+    return ctx
+
+
+def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
+              preload: bool = True) -> Iterator[tuple[dict, dict]]:
     """Run the specs with up to ``workers`` processes at once; yield (spec, result) as each ends.
 
+    With ``preload`` (the default), each run process is forked from a fork server that
+    has the heavy modules imported (:func:`fork_server`); otherwise each is a fresh
+    interpreter (``python -m reasoner.batch_worker``). Either way, one process per run.
     Closing the generator (or an exception in the consumer, e.g. KeyboardInterrupt)
     kills the processes still running.
     """
     if workers < 1:
         raise ValueError(f"workers must be at least 1, not {workers}")
+    server = fork_server() if preload else None
     queue = list(specs)
     queue.reverse()
     running: list[RunProcess] = []
     try:
         while queue or running:
             while queue and len(running) < workers:
-                running.append(RunProcess(queue.pop(), hard_timeout).start())
+                running.append(RunProcess(queue.pop(), hard_timeout, forkserver=server).start())
             ended = False
             for rp in list(running):
                 result = rp.poll()
@@ -183,7 +237,7 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float) -> It
                     ended = True
                     running.remove(rp)
                     rp.close()
-                    yield rp.spec, result
+                    yield rp.original, result
             if running and not ended:
                 _wait_any(running)
     finally:
@@ -195,7 +249,7 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float) -> It
 def _wait_any(running: list[RunProcess]) -> None:
     """Block until one of the processes ends or the nearest hard timeout comes."""
     timeout = max(0.0, min(rp.time_left for rp in running)) + 0.01
-    fds = [rp.pidfd for rp in running if rp.pidfd is not None]
+    fds = [rp.wait_fd for rp in running if rp.wait_fd is not None]
     if len(fds) == len(running):
         select.select(fds, [], [], min(timeout, 5.0))
     else:  # no pidfd (not Linux): poll

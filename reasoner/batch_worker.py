@@ -26,7 +26,7 @@ import sys
 import traceback
 from pathlib import Path
 
-__all__ = ["main", "error_result", "write_result"]
+__all__ = ["main", "execute", "run_child", "error_result", "write_result"]
 
 _PR_SET_PDEATHSIG = 1
 
@@ -98,10 +98,8 @@ def _run(spec: dict) -> dict:
     return result
 
 
-def main() -> int:
-    """Run the spec read on stdin; always write a result file unless the process dies."""
-    spec = json.loads(sys.stdin.read())
-    _die_with_parent(spec.get("parent_pid"))
+def execute(spec: dict) -> None:
+    """Make the run of ``spec`` and write its result file (an error result if it raises)."""
     try:
         result = _run(spec)
     except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
@@ -111,7 +109,32 @@ def main() -> int:
     write_result(spec["result_path"], result)
     sys.stdout.flush()
     sys.stderr.flush()
+
+
+def main() -> int:
+    """``python -m reasoner.batch_worker``: run the spec read on stdin."""
+    spec = json.loads(sys.stdin.read())
+    _die_with_parent(spec.get("parent_pid"))
+    execute(spec)
     return 0
+
+
+def run_child(spec: dict) -> None:
+    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch_preload`).
+
+    Like :func:`main`, but the process starts with the heavy modules already imported:
+    it leaves the fork server's session (so a Ctrl-C on the terminal reaches only the
+    batch, which kills its runs), sends its output to the run's log, and dies with the
+    fork server (which ends when the batch does).
+    """
+    os.setsid()
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    fd = os.open(spec["log_path"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+    os.dup2(fd, 1)
+    os.dup2(fd, 2)
+    os.close(fd)
+    _die_with_parent(None)
+    execute(spec)
 
 
 if __name__ == "__main__":

@@ -392,12 +392,13 @@ def test_replay_makes_the_same_run_again(small_batch):
     assert bad.returncode == 2 and "did you mean short_west-reactive-2" in bad.stderr
 
 
-def _children(pid):
+def _descendants(pid):
+    """Every live descendant of ``pid`` (its run processes, the fork server, ...)."""
     try:
-        return [int(c) for t in Path(f"/proc/{pid}/task").iterdir()
-                for c in (t / "children").read_text().split()]
+        kids = [int(c) for t in Path(f"/proc/{pid}/task").iterdir() for c in (t / "children").read_text().split()]
     except OSError:
         return []
+    return kids + [d for k in kids for d in _descendants(k)]
 
 
 def _alive(pid):
@@ -417,19 +418,22 @@ def test_killed_batch_loses_no_run_and_rerun_makes_each_run_once(tmp_path):
     done, workers = 0, set()
     while done < 2 and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.2)
-        workers |= set(_children(proc.pid))
+        workers |= set(_descendants(proc.pid))
         if db.exists():
             with sqlite3.connect(db) as con:
                 try:
                     done = con.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
                 except sqlite3.OperationalError:
                     pass
-    workers |= set(_children(proc.pid))
+    workers |= set(_descendants(proc.pid))
     assert proc.poll() is None, "the batch ended before it could be killed"
     proc.kill()  # SIGKILL: no chance to clean up
     proc.wait()
-    time.sleep(0.5)
-    assert workers and not [w for w in workers if _alive(w)]  # the worker processes died with it
+    for _ in range(50):  # the fork server notices its parent's death, then its runs die with it
+        if not [w for w in workers if _alive(w)]:
+            break
+        time.sleep(0.1)
+    assert len(workers) >= 2 and not [w for w in workers if _alive(w)]  # nothing left running
     with ResultStore(out) as store:
         first = {r["run_id"]: r["finished_at"] for r in store.rows()}
     assert 2 <= len(first) < 6
@@ -466,6 +470,21 @@ def test_error_crash_and_hangs_are_recorded_and_the_batch_goes_on(tmp_path):
     # --retry-errors makes the two error runs again, and only them
     again = run_batch(specs, tmp_path, workers=2, hard_timeout=8, progress=False, retry_errors=True)
     assert (again.made, again.skipped) == (2, 3)
+
+
+def test_no_state_leaks_from_one_run_to_the_next(tmp_path):
+    specs = plan_runs([SHORT[0]], strategies=[str(DATA / "leaks.pl")], seeds=[1, 2, 3], wall_limit=30)
+    run_batch(specs, tmp_path, workers=1, progress=False)  # one after the other
+    with ResultStore(tmp_path) as store:
+        assert [(r["seed"], r["outcome"], r["reason"]) for r in store.rows()] == [
+            (1, "success", ""), (2, "success", ""), (3, "success", "")]
+
+
+def test_the_fork_server_never_holds_a_prolog_engine():
+    code = ("import sys, reasoner.batch_preload as p; "
+            "print('pyswip' in sys.modules, 'navlevel' in p.loaded, 'reasoner.runner' in p.loaded)")
+    out = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60).stdout
+    assert out.split() == ["False", "True", "True"]
 
 
 def test_dask_cluster_gives_the_same_rows_as_local_processes(tmp_path):

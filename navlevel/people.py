@@ -71,6 +71,7 @@ class People:
         self.active = np.zeros(0, dtype=bool)
         self.area = np.zeros((0, 4))  # rect the person mills in (already shrunk by MARGIN)
         self.aside_until = np.zeros(0)
+        self._aside_max = -math.inf  # no one stands aside after this time
         self.aside_axis = np.zeros(0, dtype=int)
         self.ends = np.zeros(0)
         self.starts = np.zeros(0)
@@ -189,10 +190,12 @@ class People:
         act = self._act
         n = act.size
         everyone = n == self.z.size  # the common case: plain views instead of gathered copies
-        pos = self.z.copy() if everyone else self.z[act]
+        pos = self.z if everyone else self.z[act]  # never written in place (see below)
         tgt = self.target if everyone else self.target[act]
-        aside = (self.aside_until if everyone else self.aside_until[act]) > t
-        any_aside = bool(np.count_nonzero(aside))
+        any_aside = t < self._aside_max
+        if any_aside:
+            aside = (self.aside_until if everyone else self.aside_until[act]) > t
+            any_aside = bool(np.count_nonzero(aside))
         speed = self.speed if everyone else self.speed[act]
         if any_aside:
             speed = np.where(aside, ASIDE_SPEED, speed)
@@ -263,7 +266,12 @@ class People:
                         new[j] = q
                         ok[j] = True
                         break
-        self.z[act] = new
+        if everyone:
+            self.z = new  # a new array: the logged ones are never modified
+        else:
+            z = self.z.copy()
+            z[act] = new
+            self.z = z
         reset = pybullet.resetBasePositionAndOrientation
         cid = self.cid
         h = PERSON_HEIGHT / 2
@@ -338,5 +346,6 @@ class People:
                 last = al
                 self.target[i] = complex(side, al) if side_axis == 0 else complex(al, side)
                 self.aside_until[i] = t + ASIDE_TIME
+                self._aside_max = max(self._aside_max, t + ASIDE_TIME)
                 self.aside_axis[i] = side_axis
         return len(near)

@@ -82,8 +82,9 @@ class Sonar:
         self._to = np.empty((n, 3))
         self._from[:, 2] = SONAR_HEIGHT
         self._to[:, 2] = SONAR_HEIGHT
-        self._from_xy = self._from[:, :2]
-        self._to_xy = self._to[:, :2]
+        # the (x, y) columns seen as one complex number per ray (x + 1j * y), written in place
+        self._from_c = self._from[:, :2].view(np.complex128)[:, 0]
+        self._to_c = self._to[:, :2].view(np.complex128)[:, 0]
         self.ranges = np.full(n, MAX_RANGE)  # per ray, last reading
         self.hit = np.zeros(n, dtype=bool)
         self._unit = np.exp(1j * self.angles)  # ray directions in the robot's frame, as complex numbers
@@ -95,12 +96,11 @@ class Sonar:
         """The ray start and end points (two (80, 3) arrays) for a robot pose."""
         d = self._unit * complex(math.cos(yaw), math.sin(yaw))  # world-frame directions
         self._dirs_c = d
-        start = d * self.rim
+        start, end = self._from_c, self._to_c  # complex views of the (x, y) columns
+        np.multiply(d, self.rim, out=start)
         start += complex(x, y)
-        end = d * MAX_RANGE
+        np.multiply(d, MAX_RANGE, out=end)
         end += start
-        self._from_xy[:] = start.view(np.float64).reshape(-1, 2)  # (re, im) pairs, no copy
-        self._to_xy[:] = end.view(np.float64).reshape(-1, 2)
         return self._from, self._to
 
     @property

@@ -57,7 +57,7 @@ _KEYS = {
 #: event kind -> (required keys, optional keys)
 EVENT_KINDS = {
     "fixed_obstacle": (set(), {"arc", "where", "point", "size", "height"}),
-    "crowd": ({"node", "people", "duration"}, set()),
+    "crowd": ({"node", "people", "duration"}, {"ignores_beeper"}),
     "emergency_stop": ({"duration"}, set()),
     "landmark_miss": ({"node"}, {"probability", "times"}),
 }
@@ -297,6 +297,10 @@ def _event(src, key, m, kind, at, spec, ev):
             people=_num(src, f"{key}.people", spec["people"], positive=True, integer=True),
             duration=_num(src, f"{key}.duration", spec["duration"], positive=True),
         )
+        if "ignores_beeper" in spec:
+            if not isinstance(spec["ignores_beeper"], bool):
+                raise ScenarioError(f"{src}: {key}.ignores_beeper: must be true or false, not {spec['ignores_beeper']!r}")
+            kw["ignores_beeper"] = spec["ignores_beeper"]
         cls = ev.Crowd
     elif kind == "emergency_stop":
         kw = dict(at=at, duration=_num(src, f"{key}.duration", spec["duration"], positive=True))

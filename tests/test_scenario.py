@@ -31,6 +31,7 @@ def test_event_kinds_become_navlevel_events(tmp_path):
     data = _base()
     data["events"] = [
         {"at": 40, "crowd": {"node": "central", "people": 6, "duration": 90}},
+        {"at": 50, "crowd": {"node": "central", "people": 2, "duration": 9, "ignores_beeper": True}},
         {"at": 25, "emergency_stop": {"duration": 5}},
         {"landmark_miss": {"node": "x_ec", "probability": 1.0, "times": 1}},
         {"at": 3, "fixed_obstacle": {"point": [0.0, 14.0], "size": [0.5, 0.5]}},
@@ -38,6 +39,7 @@ def test_event_kinds_become_navlevel_events(tmp_path):
     sc = scenario_from_dict(data, source="s.yaml", base_dir=ROOT / "scenarios")
     assert sc.events == [
         Crowd(at=40.0, node="central", people=6, duration=90.0),
+        Crowd(at=50.0, node="central", people=2, duration=9.0, ignores_beeper=True),
         EmergencyStop(at=25.0, duration=5.0),
         LandmarkMiss(node="x_ec", probability=1.0, times=1),
         FixedObstacle(at=3.0, point=(0.0, 14.0), size=(0.5, 0.5)),
@@ -75,6 +77,8 @@ BAD = [
      "events[0].fixed_obstacle.where: must be between 0 and 1"),
     ({"events": [{"at": 1, "fixed_obstacle": {"arc": ["x_wc", "west_n1"], "colour": 1}}]},
      "events[0].fixed_obstacle: unknown key 'colour'"),
+    ({"events": [{"at": 1, "crowd": {"node": "central", "people": 3, "duration": 9, "ignores_beeper": "yes"}}]},
+     "events[0].crowd.ignores_beeper: must be true or false"),
     ({"events": [{"at": 1, "flood": {}}]}, "events[0]: needs exactly one event kind"),
     ({"events": [{"at": 1, "landmark_miss": {"node": "x_wc"}}]}, "events[0].at: a landmark_miss holds for the whole run"),
     ({"events": [{"at": 1, "crowd": {"node": "x_wc", "people": 30, "duration": 9}}]},

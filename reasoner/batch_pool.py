@@ -165,6 +165,7 @@ class RunProcess:
         except (OSError, ValueError):
             how = f"killed by signal {-code}" if code < 0 else f"exited with code {code}"
             return error_result(self.spec, "error", f"worker process {how} without a result", self._tail())
+        self.result_path.unlink(missing_ok=True)  # handed over: result.json and trace.txt stay
         return result
 
 

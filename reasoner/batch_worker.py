@@ -129,6 +129,7 @@ def run_child(spec: dict) -> None:
     """
     os.setsid()
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+    os.environ.setdefault("MPLBACKEND", "Agg")  # no display needed for trajectory.png
     fd = os.open(spec["log_path"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
     os.dup2(fd, 1)
     os.dup2(fd, 2)

@@ -37,7 +37,7 @@ def differences(stored: dict, new: dict) -> list[str]:
 def main(args) -> int:
     from planning.errors import TacnavError
 
-    from ..batch import load_spec
+    from ..batch import code_version, load_spec
     from ..batch_store import ResultStore, StoreError
     from ..runner import DEFAULT_LIMITS, Limits, run_scenario
     from ..scenario import scenario_from_dict
@@ -77,6 +77,9 @@ def main(args) -> int:
         print(f"\nthis run differs from the stored one in: {', '.join(diff)}")
         for k in diff:
             print(f"  {k}: stored {row['result'].get(k)!r}, now {result.get(k)!r}")
+        now = code_version()
+        if row.get("code_version") and row["code_version"] != now:
+            print(f"  (the tacnav code changed since the stored run: version {row['code_version']} then, {now} now)")
     else:
         print(f"\nsame result as the stored run ({result['outcome']}; only wall_time may differ)")
     print(f"outcome {result['outcome']}" + (f": {result['reason']}" if result.get("reason") else "")

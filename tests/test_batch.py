@@ -233,6 +233,21 @@ def test_family_draws_are_reproducible_valid_and_within_bounds(tmp_path):
     assert all(kinds[k] > 0 for k in ("fixed_obstacle", "crowd", "emergency_stop", "landmark_miss"))
 
 
+def test_the_building300_family_puts_its_disturbances_on_the_route():
+    fam = load_family(ROOT / "scenarios/families/building300.yaml")
+    g = fam.map.graph
+    assert g.number_of_nodes() == 300
+    for seed in range(1, 9):
+        sc = fam.scenario(seed)
+        route = nx.dijkstra_path(g, sc.start, sc.goal_node, weight="geometric")
+        arcs = {frozenset(a) for a in zip(route, route[1:])}
+        for ev in fam.draw(seed)["events"]:
+            if "fixed_obstacle" in ev:
+                assert frozenset(ev["fixed_obstacle"]["arc"]) in arcs
+            elif "crowd" in ev or "landmark_miss" in ev:
+                assert next(iter(v for k, v in ev.items() if k != "at"))["node"] in route
+
+
 @pytest.mark.parametrize("change,message", [
     ({"colour": 1}, "unknown key 'colour'"),
     ({"start": {"choice": ["reception", "nowhere"]}}, "start: 'nowhere' is not a node"),

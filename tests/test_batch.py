@@ -509,7 +509,9 @@ def test_dask_cluster_gives_the_same_rows_as_local_processes(tmp_path):
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         local = run_batch(specs, tmp_path / "local", workers=2, progress=False)  # same code, same minute
         remote = run_batch(specs, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False)
+        again = run_batch(specs, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False)
     assert local.complete and remote.complete and remote.made == 4
+    assert (again.made, again.skipped) == (0, 4)  # the same resume behaviour
     with ResultStore(tmp_path / "dask") as r, ResultStore(tmp_path / "local") as l:
         got = {row["run_id"]: _comparable(row) for row in r.rows()}
         want = {row["run_id"]: _comparable(row) for row in l.rows()}

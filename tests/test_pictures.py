@@ -147,9 +147,9 @@ def _time_colours_checked(fig, pixels, trajectory, avoid, every=7):
         row, col = _to_px(fig, x, y)
         here = np.asarray(cmap(norm(t))[:3]) * 255
         assert _nearest(pixels, row, col, here) < 12, f"no time colour for t={t:.1f} at ({x:.2f}, {y:.2f})"
-        # and the colour says *when*: the colour of a time far away is not there
+        # and the colour says *when*: right there, the colour of t is much nearer than that of a far-off time
         other = np.asarray(cmap(norm((t + t_end / 2) % t_end))[:3]) * 255
-        assert _nearest(pixels, row, col, other, radius=1) > 40
+        assert _nearest(pixels, row, col, other, radius=1) > _nearest(pixels, row, col, here, radius=1) + 15
         checked += 1
     return checked
 

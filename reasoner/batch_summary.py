@@ -30,6 +30,7 @@ Examples
 from __future__ import annotations
 
 import math
+import re
 import statistics
 from collections import Counter
 from dataclasses import dataclass, field
@@ -47,6 +48,7 @@ __all__ = [
     "summarize",
     "summary_markdown",
     "summary_png",
+    "reason_kind",
     "write_summary",
 ]
 
@@ -191,6 +193,35 @@ def summarize(rows: Iterable[dict], *, by_family: bool = False) -> list[GroupSta
     return [_group(rs, strategy=key[2], family=key[0]) for key, rs in sorted(groups.items())]
 
 
+_ARGS = re.compile(r"\((?:[a-z0-9_.]+(?:,\s*[a-z0-9_.]+)*)\)")
+
+
+def reason_kind(reason: str | None) -> str:
+    """A run's reason without its atomic arguments, so that like reasons count together.
+
+    >>> reason_kind("navigation(failure, emergency_stop(east_n, x_ne))"), reason_kind("gave_up(6)")
+    ('navigation(failure, emergency_stop)', 'gave_up')
+    """
+    text = (reason or "").strip().splitlines()[0] if reason and reason.strip() else "-"
+    if text.startswith("killed after"):
+        return "killed (hard timeout)"
+    return _ARGS.sub("", text)[:80]  # one pass: only the innermost argument lists go
+
+
+def _reasons(rows) -> list[str]:
+    by: dict[str, Counter] = {}
+    for r in rows:
+        if r.get("outcome") != "success":
+            by.setdefault(strategy_label(r.get("strategy")), Counter())[reason_kind(r.get("reason"))] += 1
+    if not by:
+        return []
+    lines = ["", "## Why runs did not succeed", "", "| strategy | outcome reasons (runs) |", "|---|---|"]
+    for label in sorted(by):
+        text = ", ".join(f"`{k}` {n}" for k, n in by[label].most_common(6))
+        lines.append(f"| {label} | {text} |")
+    return lines
+
+
 def _pct(x: float) -> str:
     return f"{100 * x:.0f}%"
 
@@ -262,6 +293,7 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> s
     ]
     if len(families) > 1:
         lines += ["", "## Per scenario family and strategy", "", *_table(summarize(rows, by_family=True), True)]
+    lines += _reasons(rows)
     return "\n".join(lines) + "\n"
 
 

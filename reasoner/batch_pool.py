@@ -5,9 +5,10 @@ stdout and stderr in ``worker.log`` next to the run's files): forked from the
 batch's fork server, which has the heavy modules imported but never pyswip
 (:mod:`reasoner.batch_preload`: each run process initialises its own Prolog
 engine), or, for a Dask task and where there is no fork server, a fresh
-``python -m reasoner.batch_worker``. Then it watches the process: :meth:`RunProcess.poll` returns the result once the
-process has ended, and kills it once it passes its hard timeout, which is then
-the run's result (outcome ``timeout``). A process that ends without a result
+``python -m reasoner.batch_worker``. Then it watches the process:
+:meth:`RunProcess.poll` returns the result once the process has ended, and
+kills it once it passes its hard timeout, which is then the run's result
+(outcome ``timeout``). A process that ends without a result
 file (a crash, ``halt/0``) gives outcome ``error`` with its exit status and the
 end of its log.
 
@@ -49,6 +50,9 @@ class RunProcess:
         The run specification (:meth:`reasoner.batch.RunSpec.to_dict`), with ``out_dir`` set.
     hard_timeout : float
         Wall seconds after which the process is killed and the run recorded as ``timeout``.
+    forkserver : multiprocessing context, optional
+        Fork the process from this fork server (:func:`fork_server`); without it, start
+        a fresh interpreter.
     """
 
     def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None):

@@ -1,7 +1,7 @@
 :- module(idioms,
           [ resolve_goal/2,                % +Goal, -Node
             plan_or_fail/4,             % +Planner, +From, +To, -Path
-            cut_if_fixed/0
+            handle_failure/0
           ]).
 :- use_module(tactics).
 
@@ -37,19 +37,39 @@ plan_or_fail(Planner, From, To, Path) :-
     ;   tactic_fail(no_path(From, To))
     ).
 
-%!  cut_if_fixed is det.
+%!  handle_failure is det.
 %
-%   After a failed navigation: when the failure is an obstacle or a bumper
-%   on the arc A-B and perceive_fixed_obstacle/0 sees a fixed obstacle,
-%   store fixed_obstacle(Kind) on the arc and believe it inaccessible.
-%   Otherwise do nothing.
+%   After a failed navigation, the reactions that need no choice:
+%
+%     * obstacle(A, B) or bumper(A, B) where perceive_fixed_obstacle/0 sees
+%       a fixed obstacle: store fixed_obstacle(Kind) on the arc and believe
+%       it inaccessible;
+%     * emergency_stop(_, _): wait emergency_wait/1 seconds, the time people
+%       usually take to release the button;
+%     * anything else (lost, a crowd, no failure at all): nothing; the
+%       caller replans from where the robot is.
 
-cut_if_fixed :-
-    (   query_failure_description(D),
-        D =.. [Kind, A, B],
-        memberchk(Kind, [obstacle, bumper]),
-        perceive_fixed_obstacle
-    ->  arc_add_failure_description(A, B, fixed_obstacle(Kind)),
-        set_arc_inaccessible(A, B)
+handle_failure :-
+    (   query_failure_description(D)
+    ->  handle_failure(D)
     ;   true
     ).
+
+handle_failure(emergency_stop(_, _)) :-
+    !,
+    emergency_wait(Seconds),
+    wait(Seconds).
+handle_failure(D) :-
+    D =.. [Kind, A, B],
+    memberchk(Kind, [obstacle, bumper]),
+    perceive_fixed_obstacle,
+    !,
+    arc_add_failure_description(A, B, fixed_obstacle(Kind)),
+    set_arc_inaccessible(A, B).
+handle_failure(_).
+
+%!  emergency_wait(-Seconds) is det.
+%
+%   How long handle_failure/0 waits after an emergency stop.
+
+emergency_wait(6).

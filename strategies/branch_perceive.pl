@@ -67,7 +67,7 @@ go_along(Path) :-
 arrived(_, End) :-
     query_position(End), !.
 arrived(_, _) :-
-    cut_if_fixed.
+    handle_failure.
 
 %!  choose(+Paths, -Best) is semidet.
 %   At the branching point: the cheapest path that avoids what is perceived.

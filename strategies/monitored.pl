@@ -48,6 +48,6 @@ pieces([Piece|Pieces], Done0, Done) :-
     then query_position(Where),
     (   Where == End
     ->  pieces(Pieces, Done1, Done)
-    ;   cut_if_fixed,                   % off track or stopped short: the caller replans
+    ;   handle_failure,                 % off track or stopped short: the caller replans
         Done = Done1
     ).

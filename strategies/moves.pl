@@ -41,6 +41,6 @@ follow_moves(Start, [_, Facing|_], Moves) :-
 after_moves(Target, _) :-
     query_position(Target), !.
 after_moves(Target, Round) :-
-    cut_if_fixed,
+    handle_failure,
     Round1 is Round + 1,
     route(Target, Round1).

@@ -157,3 +157,38 @@ def test_tacnav_run_exit_codes(tmp_path):
     fail = subprocess.run(tacnav + [str(SC / "dumb_monitored.yaml"), "--strategy", "plan_execute.pl",
                                     "--out", str(tmp_path / "f"), "--quiet"], capture_output=True, text=True, cwd=ROOT)
     assert fail.returncode == 1
+
+
+def _variant(name, **changes):
+    import yaml
+
+    from reasoner.scenario import scenario_from_dict
+
+    data = yaml.safe_load((SC / f"{name}.yaml").read_text())
+    data.update(changes)
+    return scenario_from_dict(data, source=f"{name}.yaml", base_dir=SC)
+
+
+def test_simulated_time_limit_ends_as_timeout(tmp_path):
+    r = run_scenario(_variant("irst_printer", time_limit=30), out_dir=tmp_path / "t", pictures=False)
+    assert r["outcome"] == "timeout"
+    assert "30" in r["reason"] and r["sim_time"] <= 30.0 + 1e-6
+    assert (tmp_path / "t" / "trace.txt").read_text().strip()  # the trace so far is kept
+
+
+def test_program_error_in_a_strategy_ends_as_error(tmp_path):
+    bad = tmp_path / "typo.pl"
+    bad.write_text(':- strategy(navigate_to/1, "Plan to a node that does not exist.").\n'
+                   "navigate_to(_) :- shortest_path(reception, west_n9, P), start_navigation(P).\n")
+    r = run_scenario(SC / "plain.yaml", strategy=str(bad), out_dir=tmp_path / "e", pictures=False)
+    assert r["outcome"] == "error"
+    assert "west_n9" in r["reason"] and "\n" not in r["reason"]
+    assert r["navigations"] == 0 and r["history"] == ["reception"]
+
+
+def test_animate_writes_the_gif(tmp_path):
+    from PIL import Image
+
+    run_scenario(SC / "plain.yaml", out_dir=tmp_path / "a", animate=True)
+    with Image.open(tmp_path / "a" / "run.gif") as gif:
+        assert gif.n_frames > 30  # a frame every 0.5 s of a 35 s run

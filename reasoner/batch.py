@@ -42,6 +42,7 @@ from typing import Callable, Iterable, Sequence
 
 from .batch_family import Family, load_family
 from .batch_pool import run_dask, run_local
+from .batch_worker import code_version
 from .batch_store import ResultStore, StoreError, natural_key, row_from_result
 from .batch_summary import summary_markdown, write_summary
 from .scenario import ScenarioError, load_scenario, resolve_strategy
@@ -119,22 +120,6 @@ class RunSpec:
             except OSError:
                 h.update(b"<missing>")
         return h.hexdigest()[:16]
-
-
-def code_version() -> str:
-    """A hash of tacnav's own sources (the .py and .pl files of its packages).
-
-    Stored with every run, so that a summary can warn when a directory mixes runs
-    made by different versions of the code (a resumed batch after an edit).
-    """
-    root = Path(__file__).resolve().parent.parent
-    h = hashlib.sha256()
-    for pkg in ("planning", "navlevel", "reasoner", "strategies"):
-        for f in sorted((root / pkg).rglob("*")):
-            if f.suffix in (".py", ".pl") and f.is_file():
-                h.update(str(f.relative_to(root)).encode())
-                h.update(f.read_bytes())
-    return h.hexdigest()[:12]
 
 
 def parse_seeds(text: str) -> list[int]:

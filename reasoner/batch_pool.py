@@ -19,6 +19,8 @@ what a Dask task does on a cluster worker (:func:`run_dask`).
 
 from __future__ import annotations
 
+import contextlib
+import importlib.machinery
 import json
 import os
 import select
@@ -31,7 +33,7 @@ import time
 from pathlib import Path
 from typing import Iterable, Iterator
 
-from .batch_worker import error_result
+from .batch_worker import code_version, error_result
 
 __all__ = ["RunProcess", "fork_server", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL", "LOG_TAIL"]
 
@@ -84,7 +86,8 @@ class RunProcess:
             from .batch_worker import run_child
 
             self.child = self.forkserver.Process(target=run_child, args=(self.spec,), name=self.run_id)
-            self.child.start()
+            with _worker_as_main():
+                self.child.start()
             self.started = time.monotonic()
             return self
         env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
@@ -198,19 +201,58 @@ def run_isolated(spec: dict, hard_timeout: float) -> dict:
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+@contextlib.contextmanager
+def _worker_as_main():
+    """Keep a forked run process from importing the caller's main module.
+
+    multiprocessing re-imports the parent's ``__main__`` in every child it starts: the
+    caller's script (run again if it lacks an ``if __name__ == "__main__"`` guard), or
+    nothing importable at all for a script read from stdin. It skips that for a main
+    module named ``*.__main__``; for the moment of the start, the parent's main module
+    carries such a name (the child needs nothing from it: its target is
+    :func:`reasoner.batch_worker.run_child`).
+    """
+    main = sys.modules["__main__"]
+    had = "__spec__" in main.__dict__
+    saved = main.__dict__.get("__spec__")
+    main.__spec__ = importlib.machinery.ModuleSpec("tacnav_batch_run.__main__", None)
+    try:
+        yield
+    finally:
+        if had:
+            main.__spec__ = saved
+        else:
+            del main.__spec__
+
+
+_server_version: str | None = None  # code_version() when this process's fork server started
+
+
 def fork_server():
     """The ``multiprocessing`` fork-server context that run processes are forked from.
 
     The server imports :mod:`reasoner.batch_preload` once (never pyswip: each run
-    process initialises its own Prolog engine). None where there is no fork server
-    (not POSIX): run processes are then fresh interpreters.
+    process initialises its own Prolog engine) and lives as long as this process;
+    when tacnav's sources have changed since it started (a long session), it is
+    restarted, so that runs never use out-of-date modules. None where there is no
+    fork server (not POSIX) or it cannot be restarted: run processes are then
+    fresh interpreters.
     """
+    global _server_version
     import multiprocessing
+    from multiprocessing import forkserver
 
     try:
         ctx = multiprocessing.get_context("forkserver")
     except ValueError:
         return None
+    now = code_version()
+    if _server_version is not None and _server_version != now:
+        stop = getattr(forkserver._forkserver, "_stop", None)
+        if stop is None:
+            return None
+        stop()
+    _server_version = now
     ctx.set_forkserver_preload(["reasoner.batch_preload"])
     return ctx
 

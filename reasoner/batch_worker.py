@@ -19,6 +19,7 @@ not leave runs going on behind it.
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import json
 import os
 import signal
@@ -26,7 +27,7 @@ import sys
 import traceback
 from pathlib import Path
 
-__all__ = ["main", "execute", "run_child", "error_result", "write_result"]
+__all__ = ["main", "execute", "run_child", "error_result", "write_result", "code_version"]
 
 _PR_SET_PDEATHSIG = 1
 
@@ -39,6 +40,23 @@ def _die_with_parent(parent_pid: int | None) -> None:
         return
     if parent_pid is not None and os.getppid() != parent_pid:
         os._exit(3)  # the parent died before prctl took effect
+
+
+def code_version() -> str:
+    """A hash of tacnav's own sources (the .py and .pl files of its packages).
+
+    Stored with every run, so that a summary can warn when a directory mixes runs
+    made by different versions of the code (a batch resumed after an edit), and
+    used to restart a fork server whose preloaded modules are out of date.
+    """
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for pkg in ("planning", "navlevel", "reasoner", "strategies"):
+        for f in sorted((root / pkg).rglob("*")):
+            if f.suffix in (".py", ".pl") and f.is_file():
+                h.update(str(f.relative_to(root)).encode())
+                h.update(f.read_bytes())
+    return h.hexdigest()[:12]
 
 
 def error_result(spec: dict, outcome: str, reason: str, trace: str = "") -> dict:

@@ -13,6 +13,7 @@ import doctest
 import importlib
 import json
 import re
+import shutil
 import sqlite3
 import statistics
 import subprocess
@@ -504,6 +505,41 @@ def test_the_fork_server_never_holds_a_prolog_engine():
             "print('pyswip' in sys.modules, 'navlevel' in p.loaded, 'reasoner.runner' in p.loaded)")
     out = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60).stdout
     assert out.split() == ["False", "True", "True"]
+
+
+def test_run_batch_from_a_script_without_a_main_guard(tmp_path):
+    # multiprocessing would run such a script again in every run process; tacnav's do not
+    script = tmp_path / "experiment.py"
+    script.write_text(
+        "from reasoner.batch import plan_runs, run_batch\n"
+        "print('top-level code ran', flush=True)\n"
+        f"specs = plan_runs([{str(SHORT[0])!r}], strategies=['plan_execute.pl'], seeds=[1, 2])\n"
+        f"print(run_batch(specs, {str(tmp_path / 'out')!r}, workers=2, progress=False).outcomes)\n"
+    )
+    for how in ([PY, str(script)], [PY, "-"]):  # a file, and the same read from stdin
+        shutil.rmtree(tmp_path / "out", ignore_errors=True)
+        proc = subprocess.run(how, input=script.read_text() if how[1] == "-" else None, capture_output=True,
+                              text=True, cwd=ROOT, timeout=120)
+        assert proc.stdout.splitlines() == ["top-level code ran", "{'success': 2}"], proc.stderr
+
+
+def test_the_fork_server_restarts_when_the_code_changed():
+    code = (
+        "from multiprocessing import forkserver\n"
+        "from reasoner import batch_pool\n"
+        "from reasoner.batch import plan_runs\n"
+        "if __name__ == '__main__':\n"
+        f"    spec = dict(plan_runs([{str(SHORT[0])!r}])[0].to_dict(), out_dir='/tmp/tacnav-test-fsr')\n"
+        "    pids = []\n"
+        "    for stale in (False, True, False):\n"
+        "        if stale:\n"
+        "            batch_pool._server_version = 'an older version'  # as if a source file changed\n"
+        "        [(_, r)] = batch_pool.run_local([spec], workers=1, hard_timeout=60)\n"
+        "        pids.append((forkserver._forkserver._forkserver_pid, r['outcome']))\n"
+        "    print(pids[0] != pids[1] == pids[2], [o for _, o in pids])\n"
+    )
+    out = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert out.stdout.strip() == "True ['success', 'success', 'success']", out.stderr
 
 
 def test_dask_cluster_gives_the_same_rows_as_local_processes(tmp_path):

@@ -57,9 +57,13 @@ robot would start inside one, or the goal could not be entered), and with
 cut every path from start to goal is drawn again, up to 100 times. The goal
 node always differs from the start.
 
-Drawing order (the reproducibility contract): navlevel, start, goal, then for
-fixed_obstacle, crowd, emergency_stop, landmark_miss in that order: the count,
-the places, then each event's values in the order written above.
+Drawing order (the reproducibility contract): navlevel, start, goal (drawn
+again while its node is the start), then for fixed_obstacle, crowd,
+emergency_stop, landmark_miss in that order: the count, the places (one
+permutation of the pool), then for each event its values in this order:
+fixed_obstacle ``where, at, size``; crowd ``people, at, duration``;
+emergency_stop ``at, duration``; landmark_miss ``probability, times``. A
+fixed_obstacle draw refused by ``reachable`` is made again from the count on.
 
 Examples
 --------

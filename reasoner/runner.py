@@ -155,8 +155,6 @@ def run_scenario(
         )
         final_node = sim.query_position()
         result_outcome, reason = outcome.outcome, outcome.reason
-        if result_outcome == "error" and "time_limit" in (reason or ""):
-            result_outcome = "timeout"
         if result_outcome == "success" and final_node != sc.goal_node:
             result_outcome = "failure"
             reason = f"the strategy succeeded but the robot is in {final_node}, not in {sc.goal_node}"

@@ -319,7 +319,8 @@ def summary_png(rows: Sequence[dict], path) -> Path:
     families = sorted({g.family for g in groups})
     labels = sorted({g.label for g in groups})
     width = 0.8 / max(1, len(families))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(max(8.0, 1.6 * len(labels) * 2), 4.2), constrained_layout=True)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(min(16.0, max(8.0, 2.2 * len(labels))), 4.2),
+                                   constrained_layout=True)
     for i, fam in enumerate(families):
         xs, rate, err, tx, tmed, terr = [], [], [[], []], [], [], [[], []]
         for j, lab in enumerate(labels):
@@ -337,10 +338,11 @@ def summary_png(rows: Sequence[dict], path) -> Path:
                 tmed.append(g.sim_time.median)
                 terr[0].append(g.sim_time.median - g.sim_time.q1)
                 terr[1].append(g.sim_time.q3 - g.sim_time.median)
-        bars = ax1.bar(xs, rate, width, yerr=err, capsize=3, label=fam)
+        ax1.bar(xs, rate, width, yerr=err, capsize=3, label=fam)
         counts = [f"{g.successes}/{g.runs}" for lab in labels
                   for g in groups if g.family == fam and g.label == lab]
-        ax1.bar_label(bars, counts, label_type="center", fontsize="small", color="white")
+        for x, r, text in zip(xs, rate, counts):  # k/n at the foot of each bar, clear of the error bars
+            ax1.text(x, 0.02, text, ha="center", va="bottom", fontsize="small", color="white" if r > 0.08 else "black")
         if tx:
             ax2.bar(tx, tmed, width, yerr=terr, capsize=3, label=fam)
     for ax in (ax1, ax2):

@@ -20,7 +20,6 @@ navigate_to(Goal) :-
     resolve_goal(Goal, Target),
     branch(Target, 0).
 
-
 %!  branch(+Target, +Round) is semidet.
 branch(Target, _) :-
     query_position(Target), !.

@@ -20,7 +20,6 @@ navigate_to(Goal) :-
     resolve_goal(Goal, Target),
     monitor(Target, 0).
 
-
 %!  monitor(+Target, +Done) is semidet.
 %   Done is the number of pieces navigated so far.
 monitor(Target, _) :-

@@ -16,7 +16,6 @@ navigate_to(Goal) :-
     resolve_goal(Goal, Target),
     route(Target, 0).
 
-
 %!  route(+Target, +Round) is semidet.
 route(Target, _) :-
     query_position(Target), !.

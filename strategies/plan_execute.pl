@@ -20,7 +20,6 @@ navigate_to(Goal) :-
     then query_state(State)
     then succeeded(State).
 
-
 plan_path(Here, Here, [Here]) :- !.
 plan_path(Here, Target, Path) :-
     plan_or_fail(shortest_path, Here, Target, Path).

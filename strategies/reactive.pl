@@ -39,7 +39,6 @@ navigate_to(Goal) :-
     resolve_goal(Goal, Target),
     reach(Target, shortest_path, 0, 1).
 
-
 %!  reach(+Target, +Planner, +Crowded, +Attempt) is semidet.
 %   One plan-navigate-check cycle; on failure, recover/5 decides what next.
 reach(Target, Planner, Crowded, Attempt) :-

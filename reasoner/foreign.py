@@ -192,7 +192,7 @@ def _map(ctx):
     if ctx.nav is not None:
         try:
             m.now = float(ctx.nav.sim_time)
-        except Exception:  # a nav without a clock keeps the map's own
+        except AttributeError:  # a navigation level without a clock: the map keeps its own
             pass
     return m
 

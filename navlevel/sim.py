@@ -509,8 +509,10 @@ class Simulation:
                 self._fail("lost", expected, cur)
                 return
             nodes = [a.node for a in nav.areas]
-            if cur in nodes:
-                k = max(i for i, n in enumerate(nodes) if n == cur)
+            # the first place of this area from the one being left on: a walk may pass an area twice
+            later = [i for i in range(max(nav.idx - 1, 0), len(nodes)) if nodes[i] == cur]
+            if later:
+                k = later[0]
                 if k + 1 > nav.idx:
                     nav.idx = k + 1
                     self.controller.through = False

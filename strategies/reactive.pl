@@ -15,7 +15,11 @@
             presence (the beeper), wait a little and retry;
           - bumper and emergency stop are handled like an obstacle; when
             neither a fixed obstacle nor a crowd is seen, wait and retry, and
-            a second unexplained failure on the same arc cuts it.
+            a second unexplained failure on the same arc cuts it;
+          - when cutting an arc leaves no path (the obstacle stands inside
+            the robot's area, before the passage it was heading for, e.g. a
+            room's only door), make a detour: leave the area the way the robot
+            came, go round and enter it again from another side.
     Global criterion for repeated failures: after crowding_switch/1 crowding
     failures the strategy switches to the least_crowded_path planner.
     The strategy gives up after max_attempts/1 navigations, and fails with
@@ -106,10 +110,64 @@ react(Kind, A, B, Target, Planner, Crowded, Attempt) :-
     if_then_else(perceive_fixed_obstacle,
                  ( arc_add_failure_description(A, B, fixed_obstacle(Kind))
                    then set_arc_inaccessible(A, B)
-                   then reach(Target, Planner, Crowded, Next) ),
+                   then replan_or_detour(A, B, Target, Planner, Crowded, Next) ),
                  if_then_else(perceive_crowding,
                               crowded(A, B, Target, Planner, Crowded, Next),
                               unexplained(Kind, A, B, Target, Planner, Crowded, Next))).
+
+%!  replan_or_detour(+A, +B, +Target, +Planner, +Crowded, +Attempt) is semidet.
+%   Replan after cutting the arc A-B.  When that leaves no path from A, the
+%   obstacle may stand inside A, between the robot and the passage to B,
+%   which the map cannot say: then come back into A from another side.
+replan_or_detour(A, B, Target, Planner, Crowded, Attempt) :-
+    on_failure(reach(Target, Planner, Crowded, Attempt),
+               no_path(A, Target),
+               ( detour(A, B, Target, Planner, Crowded, Attempt)
+                 orelse tactic_fail(no_path(A, Target)) )).
+
+%!  detour(+A, +B, +Target, +Planner, +Crowded, +Attempt) is semidet.
+%   Leave A the way the robot came in (from Prev), go round to another exit
+%   Other of A without crossing A, enter A again there and go on through B:
+%   the walk A, Prev, ..., Other, A, B, ..., Target.  Tried once per arc.
+detour(A, B, Target, Planner, Crowded, Attempt) :-
+    arc_get_failure_descriptions(A, B, Descriptions),
+    \+ memberchk(_-detour_tried, Descriptions),
+    query_navigation_history(History),
+    append(_, [Prev, A], History),
+    arc_accessible(Prev, A),
+    node_get_accessible_nodes(A, Exits),
+    member(Other, Exits),
+    Other \== Prev,
+    around(Prev, A, Other, Around),
+    !,
+    arc_add_failure_description(A, B, detour_tried)
+    then set_arc_accessible(A, B)
+    then onward(B, Target, Onward)
+    then walk([A|Around], A, Onward, Walk)
+    then start_navigation(Walk)
+    then wait_navigation(State)
+    then on_failure(check(State, Target, Walk), Reason,
+                    recover(Reason, Target, Planner, Crowded, Attempt)).
+
+%   around(+Prev, +A, +Other, -Path): from Prev to Other without crossing A
+%   (both arcs into A are set aside for this one plan, then believed again).
+around(Prev, A, Other, Path) :-
+    set_arc_inaccessible(Prev, A),
+    set_arc_inaccessible(Other, A),
+    (   shortest_path(Prev, Other, Path0)
+    ->  Found = yes(Path0)
+    ;   Found = no
+    ),
+    set_arc_accessible(Prev, A),
+    set_arc_accessible(Other, A),
+    Found = yes(Path).
+
+onward(Target, Target, [Target]) :- !.
+onward(B, Target, Path) :-
+    plan_or_fail(shortest_path, B, Target, Path).
+
+walk(Out, A, Onward, Walk) :-
+    append(Out, [A|Onward], Walk).
 
 %!  crowded(+A, +B, +Target, +Planner, +Crowded, +Attempt) is semidet.
 crowded(A, B, Target, _Planner, Crowded, Attempt) :-

@@ -192,3 +192,14 @@ def test_animate_writes_the_gif(tmp_path):
     run_scenario(SC / "plain.yaml", out_dir=tmp_path / "a", animate=True)
     with Image.open(tmp_path / "a" / "run.gif") as gif:
         assert gif.n_frames > 30  # a frame every 0.5 s of a 35 s run
+
+
+def test_obstacle_inside_a_corridor_is_passed_by_a_detour(tmp_path):
+    r, steps = run("corridor_obstacle", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "lab"
+    assert kinds(r) == [("obstacle", ("central", "lab"))]
+    assert "replan shortest_path central -> lab: no path" in steps  # cutting the door left no path
+    # out the way it came, round the ring, into the central corridor again from the east
+    assert r["history"] == ["office_w1", "west_s", "x_wc", "central", "x_wc", "west_n1", "west_n2", "x_nw",
+                            "north", "x_ne", "east_n", "x_ec", "central", "lab"]
+    assert r["inaccessible_arcs"] == []  # the arcs set aside for the detour's plan are believed again

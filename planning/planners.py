@@ -79,6 +79,7 @@ __all__ = [
     "PLANNERS",
     "get_planner",
     "shortest_path",
+    "shortest_path_avoiding",
     "least_crowded_path",
     "easiest_path",
     "least_cost_path",
@@ -270,6 +271,38 @@ def shortest_path(m: TopoMap, a: str, b: str) -> list[str]:
     if b not in dist:
         raise NoPath(a, b)
     return _walk_back(pred, b)
+
+
+def shortest_path_avoiding(m: TopoMap, a: str, b: str, avoid: Sequence[str]) -> list[str]:
+    """The geometrically shortest accessible path from ``a`` to ``b`` through none of the nodes ``avoid``.
+
+    A strategy uses it to go round an area without changing what it believes
+    of the map's arcs (e.g. a detour that leaves an area and comes back into it
+    from another side).
+
+    >>> from planning import load_map
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> shortest_path_avoiding(m, "x_wc", "x_ec", ["central"])
+    ['x_wc', 'west_n1', 'west_n2', 'x_nw', 'north', 'x_ne', 'east_n', 'x_ec']
+
+    Raises
+    ------
+    UnknownNode
+        When ``a``, ``b`` or a node of ``avoid`` is not a node of the map.
+    NoPath
+        When no such path exists (also when ``a`` or ``b`` is to be avoided).
+    """
+    _check_ends(m, a, b)
+    blocked = set()
+    for n in avoid:
+        m.check_node(n)
+        blocked.add(n)
+    if a in blocked or b in blocked:
+        raise NoPath(a, b, "an end is among the nodes to avoid")
+    found = _dijkstra_avoiding(_weighted_adjacency(m, "geometric"), a, b, blocked, set())
+    if found is None:
+        raise NoPath(a, b, f"avoiding {', '.join(sorted(blocked))}")
+    return found[1]
 
 
 def _add_pair(x, y):
@@ -953,6 +986,7 @@ PLANNERS: dict[str, Callable] = {
     f.__name__: f
     for f in (
         shortest_path,
+        shortest_path_avoiding,
         least_crowded_path,
         easiest_path,
         least_cost_path,

@@ -395,6 +395,13 @@ def shortest_path(ctx, a, b):
     return _plan(ctx, "shortest_path", a, b, lambda m: _planners().shortest_path(m, a, b))
 
 
+@primitive("shortest_path_avoiding", "+From:node, +To:node, +Avoid:path, -Path:path", "semidet", "planner",
+           "The geometrically shortest accessible path through none of the nodes Avoid; fails if there is none.")
+def shortest_path_avoiding(ctx, a, b, avoid):
+    return _plan(ctx, "shortest_path_avoiding", a, b,
+                 lambda m: _planners().shortest_path_avoiding(m, a, b, avoid), detail=f"({_fmt_path(avoid)})")
+
+
 @primitive("least_crowded_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
            "The accessible path of least crowding cost (ties: geometric length); fails if there is none.")
 def least_crowded_path(ctx, a, b):

@@ -130,6 +130,12 @@ tacnav:sim_time(T) :- query_time(T).
 %   Category: planner.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
+%!  shortest_path_avoiding(+From, +To, +Avoid, -Path) is semidet.
+%
+%   The geometrically shortest accessible path through none of the nodes Avoid; fails if there is none.
+%   Category: planner.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
+
 %!  least_crowded_path(+From, +To, -Path) is semidet.
 %
 %   The accessible path of least crowding cost (ties: geometric length); fails if there is none.
@@ -337,6 +343,7 @@ sandbox:safe_primitive(user:arc_accessible(_,_)).
 sandbox:safe_primitive(user:revise_arcs_accessibility).
 sandbox:safe_primitive(user:object_location(_,_)).
 sandbox:safe_primitive(user:shortest_path(_,_,_)).
+sandbox:safe_primitive(user:shortest_path_avoiding(_,_,_,_)).
 sandbox:safe_primitive(user:least_crowded_path(_,_,_)).
 sandbox:safe_primitive(user:easiest_path(_,_,_)).
 sandbox:safe_primitive(user:least_cost_path(_,_,_,_)).

@@ -149,18 +149,9 @@ detour(A, B, Target, Planner, Crowded, Attempt) :-
     then on_failure(check(State, Target, Walk), Reason,
                     recover(Reason, Target, Planner, Crowded, Attempt)).
 
-%   around(+Prev, +A, +Other, -Path): from Prev to Other without crossing A
-%   (both arcs into A are set aside for this one plan, then believed again).
+%   around(+Prev, +A, +Other, -Path): from Prev to Other without crossing A.
 around(Prev, A, Other, Path) :-
-    set_arc_inaccessible(Prev, A),
-    set_arc_inaccessible(Other, A),
-    (   shortest_path(Prev, Other, Path0)
-    ->  Found = yes(Path0)
-    ;   Found = no
-    ),
-    set_arc_accessible(Prev, A),
-    set_arc_accessible(Other, A),
-    Found = yes(Path).
+    shortest_path_avoiding(Prev, Other, [A], Path).
 
 onward(Target, Target, [Target]) :- !.
 onward(B, Target, Path) :-

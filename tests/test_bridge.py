@@ -260,6 +260,10 @@ CALLS = {
 
 PLANNER_CALLS = {
     "shortest_path/3": ("shortest_path(reception, printer_room, P)", lambda b, m, n: b["P"] == REF_PATH),
+    "shortest_path_avoiding/4": (
+        "shortest_path_avoiding(reception, printer_room, [west_n1], P)",
+        lambda b, m, n: b["P"] == ["reception", "west_s", "x_wc", "central", "x_ec", "east_n", "x_ne", "north",
+                                   "x_nw", "west_n2", "printer_room"]),
     "least_crowded_path/3": (
         "least_crowded_path(reception, printer_room, P)", lambda b, m, n: b["P"][0] == "reception"),
     "easiest_path/3": ("easiest_path(reception, printer_room, P)", lambda b, m, n: b["P"][-1] == "printer_room"),

@@ -202,4 +202,4 @@ def test_obstacle_inside_a_corridor_is_passed_by_a_detour(tmp_path):
     # out the way it came, round the ring, into the central corridor again from the east
     assert r["history"] == ["office_w1", "west_s", "x_wc", "central", "x_wc", "west_n1", "west_n2", "x_nw",
                             "north", "x_ne", "east_n", "x_ec", "central", "lab"]
-    assert r["inaccessible_arcs"] == []  # the arcs set aside for the detour's plan are believed again
+    assert r["inaccessible_arcs"] == []  # the door, cut at first, is believed open again for the detour

@@ -13,6 +13,7 @@ from planning.map import arc_add_failure_description, load_map, map_from_dict, s
 from planning.planners import (
     EXACT_WAYPOINT_LIMIT,
     PLANNERS,
+    shortest_path_avoiding,
     HeuristicWarning,
     all_paths,
     easiest_path,
@@ -96,7 +97,7 @@ def test_errors_name_the_nodes(irst):
 
 def test_registry(irst):
     assert set(PLANNERS) == {
-        "shortest_path", "least_crowded_path", "easiest_path", "least_cost_path", "all_paths",
+        "shortest_path", "shortest_path_avoiding", "least_crowded_path", "easiest_path", "least_cost_path", "all_paths",
         "ord_constrained_paths", "unord_constrained_paths", "shortest_ord_constrained_path",
         "shortest_unord_constrained_path",
     }
@@ -104,6 +105,23 @@ def test_registry(irst):
         assert get_planner(name) is fn and fn.__name__ == name
     with pytest.raises(UnknownPlanner, match=r"unknown planner 'fastest_path' \(known: all_paths, easiest_path"):
         get_planner("fastest_path")
+
+
+def test_shortest_path_avoiding_against_networkx(irst):
+    g = irst.graph
+    records = [(e["failures"], e["overrides"]) for *_, e in g.edges(data=True)]
+    for a, b, avoid in [("x_wc", "x_ec", ["central"]), ("reception", "printer_room", ["west_n1"]),
+                        ("lab", "office_n2", ["x_nw"])]:
+        view = nx.subgraph_view(g, filter_node=lambda n, avoid=avoid: n not in avoid)
+        assert shortest_path_avoiding(irst, a, b, avoid) == nx.dijkstra_path(view, a, b, weight="geometric")
+    assert all(e["accessible"] for *_, e in g.edges(data=True))  # no belief about the map changed
+    assert records == [(e["failures"], e["overrides"]) for *_, e in g.edges(data=True)]
+    with pytest.raises(NoPath, match="avoiding central, west_n1"):
+        shortest_path_avoiding(irst, "x_wc", "north", ["central", "west_n1"])
+    with pytest.raises(NoPath, match="an end is among the nodes to avoid"):
+        shortest_path_avoiding(irst, "x_wc", "north", ["x_wc"])
+    with pytest.raises(UnknownNode, match="west_n9"):
+        shortest_path_avoiding(irst, "x_wc", "north", ["west_n9"])
 
 
 def test_one_node_paths(irst):

@@ -464,7 +464,7 @@ def _arity_hint(name: str) -> str:
 @primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
            "Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.")
 def all_paths3(ctx, a, b):
-    return _plan_many(ctx, "all_paths", a, b, lambda m: _planners().all_paths(m, a, b))
+    return all_paths4(ctx, a, b, [])
 
 
 @primitive("all_paths", "+From:node, +To:node, +Options:options, -Paths:paths", "det", "planner",
@@ -481,8 +481,7 @@ def _kw(kw):
 @primitive("ord_constrained_paths", "+From:node, +To:node, +Via:path, -Paths:paths", "det", "planner",
            "The simple accessible paths through every node of Via in order, cheapest first.")
 def ord_constrained_paths4(ctx, a, b, via):
-    return _plan_many(ctx, "ord_constrained_paths", a, b,
-                      lambda m: _planners().ord_constrained_paths(m, a, b, via), detail=f" via {_fmt_path(via)}")
+    return ord_constrained_paths5(ctx, a, b, via, [])
 
 
 @primitive("ord_constrained_paths", "+From:node, +To:node, +Via:path, +Options:options, -Paths:paths", "det",
@@ -497,8 +496,7 @@ def ord_constrained_paths5(ctx, a, b, via, opts):
 @primitive("unord_constrained_paths", "+From:node, +To:node, +Via:path, -Paths:paths", "det", "planner",
            "The accessible paths through every node of Via in any order, cheapest first.")
 def unord_constrained_paths4(ctx, a, b, via):
-    return _plan_many(ctx, "unord_constrained_paths", a, b,
-                      lambda m: _planners().unord_constrained_paths(m, a, b, via), detail=f" via {_fmt_path(via)}")
+    return unord_constrained_paths5(ctx, a, b, via, [])
 
 
 @primitive("unord_constrained_paths", "+From:node, +To:node, +Via:path, +Options:options, -Paths:paths", "det",

@@ -710,32 +710,77 @@ sandbox:safe_meta_predicate(tactics:tactic/1).
 %!  load_strategy(+File, +Options, -Entries, -Problems) is det.
 %
 %   Load and vet a strategy file without running anything.  Options:
-%   sandbox(Bool) (load with library(sandbox) and vet each entry point with
-%   safe_goal/1), module(M) (the module a module-less file is loaded into;
-%   default `user`, or `tacnav_sandbox` with sandbox(true): a sandboxed
-%   file must not be able to define hooks of module user such as
-%   message_hook/3 or portray/1, which the system would call),
-%   exclusive(Bool) (default `false`; `true` first unloads the strategy
-%   files loaded before into the same module, so that no predicate of an
-%   earlier strategy lingers).  Entries is a list of
-%   `entry(Name/Arity, Doc, Line)`;
-%   Problems a list of `problem(Kind, File, Line, Text)`, Kind `error` or
-%   `warning`, in file order: messages printed while loading (syntax
-%   errors, refused directives, ...), declared entry points that are not
-%   defined, calls to undefined predicates, sandbox refusals.  The file is
-%   fine if Problems holds no error.
+%
+%     - sandbox(Bool): load with library(sandbox) into a module of our
+%       own choosing and vet each entry point with safe_goal/1 (below);
+%     - module(M): the module a module-less file is loaded into, for a
+%       trusted file only (default `user`); a sandboxed file has its own;
+%     - exclusive(Bool) (default `false`): `true` first unloads the
+%       strategy files loaded before into the same module (for a
+%       sandboxed file: every sandboxed strategy), so that no predicate of
+%       an earlier strategy lingers.
+%
+%   Entries is a list of `entry(Name/Arity, Doc, Line)`; Problems a list
+%   of `problem(Kind, File, Line, Text)`, Kind `error` or `warning`, in
+%   file order: messages printed while loading (syntax errors, refused
+%   directives, ...), declared entry points that are not defined, calls to
+%   undefined predicates, sandbox refusals.  The file is fine if Problems
+%   holds no error.
+%
+%   *Sandboxed files* are loaded as SWI-Prolog's pengines load untrusted
+%   code: into a module the loader creates fresh (`tacnav_sandbox`, or
+%   `tacnav_sandbox_N` while earlier sandboxed strategies are still
+%   loaded), never into a module the file names, and every term of the
+%   file is vetted where it would land, before it is stored or run (see
+%   sandbox_term_refusal/3):
+%
+%     - a module/2 (or module/3) declaration that names an existing
+%       module (system, user, a library module, tacnav, tactics, prolog,
+%       sandbox, ...) is refused; one that names a new module is ignored
+%       (the file is loaded into the fresh module; the operators of its
+%       export list are declared there, the rest of the list means
+%       nothing);
+%     - a clause whose head is qualified with any other module, at any
+%       depth (`tacnav:sim_time(_) :- ...`, `M:tacnav:p :- ...`, SSU
+%       `=>` and DCG `-->` rules alike), is refused;
+%     - a declaration (dynamic, multifile, discontiguous, table,
+%       meta_predicate, ...) of a predicate of another module is refused;
+%     - term_expansion/2,4 and goal_expansion/2,4 are refused, whether as
+%       clauses or as directives that mention them: they would rewrite the
+%       file after it has been vetted;
+%     - expects_dialect/1 (other than `swi`) is refused: it loads a
+%       dialect library from inside the sandbox;
+%     - the condition of `:- if(G)` and `:- elif(G)` must pass
+%       safe_goal/1 (SWI-Prolog runs it before any term expansion);
+%     - every other directive, initialization/1 goal and expansion is
+%       vetted by library(sandbox) itself.
+%
+%   A clause of the file found outside the fresh module after loading
+%   (which the checks above should make impossible) is an error too, and
+%   the file is unloaded.  The sandboxed_load flag is restored however the
+%   load ends.  A trusted file may be a module file, but may not declare
+%   module `user` or `system` (a module-less file is loaded into user).
 
 load_strategy(File0, Options, Entries, Problems) :-
     absolute_file_name(File0, File, [file_type(prolog), access(read), file_errors(fail)]),
     !,
     option(sandbox(SB), Options, false),
+    option(exclusive(Excl), Options, false),
     (   SB == true
-    ->  option(module(M), Options, tacnav_sandbox)
-    ;   option(module(M), Options, user)
-    ),
-    (   option(exclusive(true), Options, false)
-    ->  unload_other_strategies(File, M)
-    ;   true
+    ->  (   option(module(M0), Options)
+        ->  domain_error(trusted_load_option, module(M0))
+        ;   true
+        ),
+        (   Excl == true
+        ->  unload_sandboxed_strategies
+        ;   true
+        ),
+        fresh_sandbox_module(M)
+    ;   option(module(M), Options, user),
+        (   Excl == true
+        ->  unload_other_strategies(File, M)
+        ;   true
+        )
     ),
     (   source_file_property(File, load_context(OldM, _, _)),
         OldM \== M
@@ -746,12 +791,13 @@ load_strategy(File0, Options, Entries, Problems) :-
     assertz(loaded_strategy(File, M)),
     retractall(strategy_entry(File, _, _, _, _)),
     retractall(collected(_, _, _, _)),
-    setup_call_cleanup(
-        asserta(collecting(File)),
-        catch(load_files(M:File, [sandboxed(SB), if(true)]), E,
-              collect_exception(File, E)),
-        retractall(collecting(File))),
-    findall(P, collected(P), LoadProblems0),
+    load_vetted(File, M, SB),
+    findall(P, collected(P), LoadProblems1),
+    (   SB == true
+    ->  leak_problems(File, M, Leaks),
+        append(LoadProblems1, Leaks, LoadProblems0)
+    ;   LoadProblems0 = LoadProblems1
+    ),
     exclude(silent_problem(LoadProblems0), LoadProblems0, LoadProblems),
     findall(entry(PI, Doc, Line), strategy_entry(File, Line, _, PI, Doc), Entries),
     (   memberchk(problem(error, _, _, _), LoadProblems)
@@ -771,9 +817,54 @@ load_strategy(File0, Options, Entries, Problems) :-
 load_strategy(File0, _, [], [problem(error, File0, 0, Text)]) :-
     format(string(Text), "no such strategy file: ~w", [File0]).
 
+%   load_vetted(+File, +Module, +Sandboxed)
+%
+%   Load File into Module, collecting the messages printed meanwhile.  A
+%   sandboxed load is vetted term by term (user:term_expansion/4 and
+%   user:goal_expansion/2 below, while sandbox_loading(Module) holds) and
+%   is given the option module(Module), so that SWI-Prolog itself ignores
+%   any module header that got past the vetting.  The flag sandboxed_load
+%   is restored even when an exception leaves load_files/2 (SWI-Prolog
+%   9.0 leaves it set, which makes every later trusted load fail).
+
+load_vetted(File, M, SB) :-
+    current_prolog_flag(sandboxed_load, OldSB),
+    (   SB == true
+    ->  Opts = [sandboxed(true), if(true), module(M)]
+    ;   Opts = [sandboxed(false), if(true)]
+    ),
+    setup_call_cleanup(
+        ( asserta(collecting(File)),
+          (   SB == true
+          ->  asserta(sandbox_loading(M))
+          ;   true
+          )
+        ),
+        ( b_setval('$term', []),        % what prolog_load_context(term, _) reads
+          catch(@(load_files(M:File, Opts), M), E, collect_exception(File, E))
+        ),
+        ( retractall(sandbox_loading(_)),
+          retractall(collecting(File)),
+          set_prolog_flag(sandboxed_load, OldSB)
+        )).
+
 unload_other_strategies(File, M) :-
     forall(( loaded_strategy(Other, M),
              Other \== File
+           ),
+           ( retractall(loaded_strategy(Other, M)),
+             retractall(strategy_entry(Other, _, _, _, _)),
+             forget_file(Other)
+           )).
+
+%   unload_sandboxed_strategies
+%
+%   Unload every strategy file loaded into a sandbox module, so that the
+%   modules can be destroyed and made afresh.
+
+unload_sandboxed_strategies :-
+    forall(( loaded_strategy(Other, M),
+             sandbox_module(M)
            ),
            ( retractall(loaded_strategy(Other, M)),
              retractall(strategy_entry(Other, _, _, _, _)),
@@ -791,6 +882,363 @@ forget_file(File) :-
     unload_file(File),
     catch(retractall(system:'$load_context_module'(File, _, _)), _, true).
 
+%   fresh_sandbox_module(-Module)
+%
+%   A module for a sandboxed file, that nothing else uses: the first of
+%   tacnav_sandbox, tacnav_sandbox_2, ... that either does not exist or
+%   is one we made before and that no loaded strategy uses any more (it
+%   is destroyed and made again, so that nothing of an earlier file, no
+%   clause, flag or operator, is left in it).  Reusing the name keeps the
+%   messages that name the module the same from run to run.
+
+fresh_sandbox_module(M) :-
+    between(1, inf, I),
+    sandbox_module_name(I, M),
+    (   sandbox_module(M)
+    ->  \+ loaded_strategy(_, M),
+        destroy_sandbox_module(M)
+    ;   \+ current_module(M)
+    ),
+    !,
+    set_module(M:class(temporary)),     % so that it can be destroyed
+    retractall(sandbox_module(M)),
+    assertz(sandbox_module(M)).
+
+sandbox_module_name(1, tacnav_sandbox) :- !.
+sandbox_module_name(I, M) :-
+    atom_concat(tacnav_sandbox_, I, M).
+
+destroy_sandbox_module(M) :-
+    forall(source_file_property(F, load_context(M, _, _)), forget_file(F)),
+    (   current_module(M)
+    ->  catch('$destroy_module'(M), _, fail)
+    ;   true
+    ),
+    \+ current_module(M).
+
+:- dynamic
+    sandbox_module/1,                   % a module made for sandboxed files
+    sandbox_loading/1.                  % a sandboxed load into it is under way
+
+                 /*******************************
+                 *   VETTING A SANDBOXED FILE   *
+                 *******************************/
+
+%   Every term of a sandboxed file passes through user:term_expansion/4
+%   (the sandboxed module defines no expansion of its own, see below, and
+%   no other module defines user:term_expansion/4), before it is stored
+%   as a clause or run as a directive.  A refused term is replaced by
+%   nothing and an error is printed, which load_strategy/4 collects with
+%   the term's file:line.  The condition of :- if/elif is run by
+%   SWI-Prolog before term expansion, but after goal expansion: it is
+%   vetted by user:goal_expansion/2.
+
+:- multifile user:term_expansion/4, user:goal_expansion/2.
+
+user:term_expansion(Term, Pos, Expanded, Pos) :-
+    nonvar(Term),
+    collecting(_),
+    \+ system_source,
+    prolog_load_context(module, M),
+    (   sandbox_loading(M)
+    ->  sandbox_expansion(Term, M, Expanded)
+    ;   trusted_expansion(Term, Expanded)
+    ).
+
+sandbox_expansion(Term, M, []) :-
+    sandbox_term_refusal(Term, M, Why),
+    !,
+    print_message(error, tacnav_sandbox(Why)).
+sandbox_expansion((:- Header), _, Ops) :-
+    module_header(Header, _, Public),   % naming a new module: ignored
+    header_ops(Public, Ops).
+
+trusted_expansion((:- Header), []) :-
+    module_header(Header, Name, _),
+    reserved_module(Name),
+    print_message(error, tacnav_sandbox(reserved_module(Name))).
+
+user:goal_expansion(G, _) :-
+    prolog_load_context(module, M),
+    sandbox_loading(M),
+    \+ system_source,
+    \+ inside_a_term,                   % the condition of :- if or :- elif
+    catch(safe_goal(M:G), E, true),
+    nonvar(E),
+    message_line(E, Text),
+    throw(tacnav_sandbox(condition(G, Text))).
+
+%   system_source
+%
+%   The term being read comes from a file of SWI-Prolog's own (a library
+%   loaded or autoloaded meanwhile, whose header is read in the load
+%   context of the file that needs it): not the strategy's.
+
+system_source :-
+    source_location(File, _),
+    current_prolog_flag(home, Home),
+    atom_concat(Home, '/', Prefix),
+    sub_atom(File, 0, _, _, Prefix).
+
+inside_a_term :-
+    prolog_load_context(term, T),
+    T \== [].
+
+module_header(module(Name, Public), Name, Public).
+module_header(module(Name, Public, _), Name, Public).
+
+reserved_module(user).
+reserved_module(system).
+
+header_ops(Public, Ops) :-
+    (   is_list(Public)
+    ->  findall((:- op(P, T, N)), member(op(P, T, N), Public), Ops)
+    ;   Ops = []
+    ).
+
+%!  sandbox_term_refusal(+Term, +Module, -Why) is semidet.
+%
+%   Why Term, read from a sandboxed file being loaded into Module, is
+%   refused (see load_strategy/4); fails if the term may go on to
+%   library(sandbox)'s own checks.
+
+sandbox_term_refusal(List, M, Why) :-
+    is_list(List),
+    !,
+    member(T, List),
+    nonvar(T),
+    sandbox_term_refusal(T, M, Why),
+    !.
+sandbox_term_refusal((:- D), M, Why) :-
+    !,
+    directive_refusal(D, M, Why).
+sandbox_term_refusal((?- D), M, Why) :-
+    !,
+    directive_refusal(D, M, Why).
+sandbox_term_refusal(Clause, M, Why) :-
+    clause_refusal(Clause, M, Why).
+
+directive_refusal(D, _, _) :-
+    var(D),
+    !,
+    fail.
+directive_refusal(D, M, Why) :-
+    strip_qualifiers(D, Qs, Core),
+    nonvar(Core),
+    (   module_header(Core, Name, _)
+    ->  (   Qs \== []
+        ->  Why = module_declaration(Core)
+        ;   existing_module(Name, Why)
+        )
+    ;   Core = expects_dialect(Dialect)
+    ->  Dialect \== swi,
+        Why = dialect(Dialect)
+    ;   mentions_expansion(D, PI)
+    ->  Why = expansion_directive(PI)
+    ;   compound(Core),
+        compound_name_arity(Core, Attr, Arity),
+        predicate_attribute(Attr),
+        Arity =< 2,
+        sub_term(Sub, D),
+        nonvar(Sub),
+        Sub = Q:What,
+        Q \== M
+    ->  Why = declaration_elsewhere(Attr, Q:What)
+    ).
+
+%   existing_module(+Name, -Why) is semidet.
+%
+%   A sandboxed file's module declaration names a module that exists (or
+%   a library module): refused.
+
+existing_module(Name, Why) :-
+    (   \+ atom(Name)
+    ->  Why = module_name(Name)
+    ;   current_module(Name)
+    ->  Why = existing_module(Name)
+    ;   absolute_file_name(library(Name), _,
+                           [file_type(prolog), access(read), file_errors(fail)])
+    ->  Why = existing_module(Name)
+    ).
+
+predicate_attribute(dynamic).
+predicate_attribute(multifile).
+predicate_attribute(discontiguous).
+predicate_attribute(public).
+predicate_attribute(meta_predicate).
+predicate_attribute(table).
+predicate_attribute(thread_local).
+predicate_attribute(volatile).
+predicate_attribute(non_terminal).
+predicate_attribute(module_transparent).
+predicate_attribute(det).
+predicate_attribute(noprofile).
+
+clause_refusal(C, _, _) :-
+    var(C),
+    !,
+    fail.
+clause_refusal(Q:C, M, Why) :-
+    !,
+    (   Q == M
+    ->  clause_refusal(C, M, Why)
+    ;   clause_head(C, H, Extra),
+        head_pi(H, Extra, PI),
+        landing_module(H, Q, To),
+        Why = clause_elsewhere(To, PI)
+    ).
+clause_refusal(C, M, Why) :-
+    clause_head(C, H, Extra),
+    head_refusal(H, Extra, M, Why).
+
+%   clause_head(+Clause, -Head, -Extra)
+%
+%   The head of a clause, a DCG rule (Extra = 2, with its pushback list
+%   dropped) or an SSU rule (with its guard dropped).
+
+clause_head((H0 :- _), H, 0) :- !, H = H0.
+clause_head((H0 --> _), H, 2) :- !, first_of_pair(H0, H).
+clause_head((H0 => _), H, 0) :- !, first_of_pair(H0, H).
+clause_head('?=>'(H0, _), H, 0) :- !, H = H0.
+clause_head(H, H, 0).
+
+first_of_pair(H0, H) :-
+    (   nonvar(H0),
+        H0 = (H1, _)
+    ->  H = H1
+    ;   H = H0
+    ).
+
+head_refusal(H, _, _, _) :-
+    var(H),
+    !,
+    fail.
+head_refusal(Q:H, Extra, M, Why) :-
+    !,
+    (   Q == M
+    ->  head_refusal(H, Extra, M, Why)
+    ;   head_pi(H, Extra, PI),
+        landing_module(H, Q, To),
+        Why = clause_elsewhere(To, PI)
+    ).
+head_refusal(H, Extra, _, expansion_rule(Name/Arity)) :-
+    callable(H),
+    functor(H, Name, A0),
+    Arity is A0 + Extra,
+    expansion_hook(Name/Arity).
+
+%   landing_module(+Head, +Outer, -Module)
+%
+%   The module a clause for Head, qualified with Outer, would be added
+%   to: its innermost qualifier.
+
+landing_module(H, Q, To) :-
+    (   nonvar(H),
+        H = Q1:H1
+    ->  landing_module(H1, Q1, To)
+    ;   To = Q
+    ).
+
+expansion_hook(term_expansion/2).
+expansion_hook(term_expansion/4).
+expansion_hook(goal_expansion/2).
+expansion_hook(goal_expansion/4).
+
+head_pi(H, _, '_') :-
+    var(H),
+    !.
+head_pi(_:H, Extra, PI) :-
+    !,
+    head_pi(H, Extra, PI).
+head_pi(H, Extra, Name/Arity) :-
+    callable(H),
+    !,
+    functor(H, Name, A0),
+    Arity is A0 + Extra.
+head_pi(H, _, H).
+
+strip_qualifiers(T, [], T) :-
+    var(T),
+    !.
+strip_qualifiers(Q:T, [Q|Qs], Core) :-
+    !,
+    strip_qualifiers(T, Qs, Core).
+strip_qualifiers(T, [], T).
+
+mentions_expansion(D, Name) :-
+    sub_term(S, D),
+    nonvar(S),
+    (   atom(S)
+    ->  Name = S
+    ;   compound(S),
+        compound_name_arity(S, Name, _)
+    ),
+    memberchk(Name, [term_expansion, goal_expansion]),
+    !.
+
+%   leak_problems(+File, +Module, -Problems)
+%
+%   Clauses of File outside Module after a sandboxed load: an error each
+%   (the term checks above should make this impossible); if there is one,
+%   File is unloaded, which takes its clauses away wherever they are.
+
+leak_problems(File, M, Problems) :-
+    findall(problem(error, File, Line, Text),
+            ( source_file(Q:H, File),
+              Q \== M,
+              \+ predicate_property(Q:H, imported_from(_)),
+              \+ loader_record(Q:H),
+              nth_clause(Q:H, _, Ref),
+              clause_property(Ref, file(File)),
+              ( clause_property(Ref, line_count(Line)) -> true ; Line = 0 ),
+              functor(H, Name, Arity),
+              format(string(Text), "sandbox refuses a clause for ~q: ~w",
+                     [Q:Name/Arity, "a sandboxed strategy may only define predicates of its own module"])
+            ),
+            Problems0),
+    sort(Problems0, Problems),
+    (   Problems == []
+    ->  true
+    ;   forget_file(File)
+    ).
+
+loader_record(system:H) :-             % e.g. '$load_context_module'/3, '$init_goal'/3
+    functor(H, Name, _),
+    sub_atom(Name, 0, _, _, $).
+
+:- multifile prolog:message//1.
+
+prolog:message(tacnav_sandbox(Why)) -->
+    sandbox_why(Why).
+
+sandbox_why(existing_module(Name)) -->
+    [ 'sandbox refuses the module declaration: module ~q exists; '-[Name],
+      'a sandboxed strategy is loaded into a fresh module of its own'-[] ].
+sandbox_why(module_name(Name)) -->
+    [ 'sandbox refuses the module declaration: ~q is not a module name'-[Name] ].
+sandbox_why(module_declaration(D)) -->
+    [ 'sandbox refuses the directive ~q: '-[D],
+      'a sandboxed strategy is loaded into a fresh module of its own'-[] ].
+sandbox_why(reserved_module(Name)) -->
+    [ 'a strategy file cannot declare module ~q: '-[Name],
+      'a module-less file is loaded into user (remove the module/2 declaration)'-[] ].
+sandbox_why(clause_elsewhere(Q, PI)) -->
+    [ 'sandbox refuses a clause for ~q: '-[Q:PI],
+      'a sandboxed strategy may only define predicates of its own module'-[] ].
+sandbox_why(declaration_elsewhere(Attr, What)) -->
+    [ 'sandbox refuses ~w ~q: '-[Attr, What],
+      'a sandboxed strategy may only declare predicates of its own module'-[] ].
+sandbox_why(expansion_rule(PI)) -->
+    [ 'sandbox refuses a clause for ~q: '-[PI],
+      'a sandboxed strategy cannot define expansion rules (they would rewrite code after it is vetted)'-[] ].
+sandbox_why(expansion_directive(Name)) -->
+    [ 'sandbox refuses a directive about ~q: '-[Name],
+      'a sandboxed strategy cannot define expansion rules (they would rewrite code after it is vetted)'-[] ].
+sandbox_why(condition(G, Text)) -->
+    [ 'sandbox refuses the condition ~q: ~w'-[G, Text] ].
+sandbox_why(dialect(D)) -->
+    [ 'sandbox refuses expects_dialect(~q): it would load a dialect library'-[D] ].
+
 collected(problem(Kind, F, L, T)) :-
     collected(Kind, F, L, T).
 
@@ -806,7 +1254,9 @@ sort_problems(Ps, Sorted) :-
 problem_key(problem(_, F, L, T), k(F, L, T)).
 
 collect_exception(File, E) :-
-    (   E = error(_, file(F, L, _, _))
+    (   E = error(_, file(F, L, _, _)),
+        atom(F),
+        integer(L)
     ->  true
     ;   F = File, L = 0
     ),

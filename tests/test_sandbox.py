@@ -23,7 +23,8 @@ REFUSALS = {
     "sb_meta_call.pl": (3, ["meta-call whose goal cannot be known", "navigate_to/1 -> call/1"]),
     "sb_shell_directive.pl": (2, ["No permission to call sandboxed `shell("]),
     "sb_initialization.pl": (2, ["initialization goal raised", "No permission to call sandboxed `shell("]),
-    "sb_term_expansion.pl": (5, ["No permission to call sandboxed `shell(", "term_expansion"]),
+    # an expansion rule would rewrite the file after it is vetted: refused where it is defined
+    "sb_term_expansion.pl": (3, ["sandbox refuses a clause for term_expansion/2", "cannot define expansion rules"]),
 }
 
 

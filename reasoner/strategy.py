@@ -8,11 +8,21 @@ primitives of :mod:`reasoner.foreign` and the tacticals of ``reasoner/tactics.pl
 ``file:line``, every syntax error, every error in a directive, every declared
 entry point that is not defined and every call to an undefined predicate (the
 primitives, the tacticals and library predicates count as defined). With
-``sandbox=True`` the file is loaded with SWI-Prolog's ``library(sandbox)``
-(directives are vetted as they are loaded) and every entry point is vetted
-with ``safe_goal/1``: a strategy that can reach ``shell/1``, file or network
-I/O, an ``assert`` on another module or a meta-call it cannot resolve is
-refused, naming the offending goal.
+``sandbox=True`` the file is untrusted: it is loaded with SWI-Prolog's
+``library(sandbox)`` (directives are vetted as they are loaded) into a module
+the loader creates fresh, as SWI-Prolog's pengines do, every term of the file
+is vetted where it would land, and every entry point is vetted with
+``safe_goal/1``: a strategy that can reach ``shell/1``, file or network I/O,
+an ``assert`` on another module or a meta-call it cannot resolve is refused,
+naming the offending goal; so is, with its file:line, a ``module/2``
+declaration naming a module that exists (``tacnav``, ``prolog``, ``user``,
+a library module, ...), a clause or a declaration (``dynamic``,
+``multifile``, ...) for a predicate of another module (``tacnav:sim_time(_)
+:- ...``, however deeply qualified, DCG and SSU rules alike), an expansion
+rule (``term_expansion/2``, ``goal_expansion/2``), ``expects_dialect/1`` and
+an unsafe ``:- if(Cond)`` condition. A ``module/2`` declaration naming a new
+module is ignored: the file is loaded into the fresh module all the same
+(the operators it exports are declared there). See ``tactics:load_strategy/4``.
 
 :func:`run_entry` runs one entry goal as the root tactic of a fresh trace, under
 an inference limit, a wall-clock limit and a simulated-time limit, and returns
@@ -23,13 +33,18 @@ an :class:`Outcome`. Outcomes:
 ``timeout``  a limit was exceeded; the trace holds what ran until then;
 ``error``    a Prolog error (e.g. an unknown node); ``reason`` is its one-line message.
 
-Module-less files are loaded into module ``user``, or into ``tacnav_sandbox``
-when sandboxed (a sandboxed file must not define hooks of ``user`` such as
-``message_hook/3``); :func:`run_entry` runs a declared entry point in the
-module that declared it. Loading is additive, like ``consult/1``; with
-``exclusive=True`` the strategy files loaded before into the same module are
-unloaded first, so that no predicate of an earlier strategy lingers and hides
-an undefined call (``tacnav check`` vets each file that way).
+Trusted module-less files are loaded into module ``user`` (a trusted file may
+be a module file, but may not declare module ``user`` or ``system``). A
+sandboxed file is loaded into a fresh module, ``tacnav_sandbox`` (or
+``tacnav_sandbox_N`` while earlier sandboxed strategies are still loaded),
+destroyed and made again for each load, so that it cannot define hooks of
+``user`` such as ``message_hook/3`` nor find anything an earlier file left;
+:func:`run_entry` runs a declared entry point in the module that declared it.
+Loading is additive, like ``consult/1``; with ``exclusive=True`` the strategy
+files loaded before into the same module (for a sandboxed file: every
+sandboxed strategy) are unloaded first, so that no predicate of an earlier
+strategy lingers and hides an undefined call (``tacnav check`` vets each file
+that way).
 """
 
 from __future__ import annotations
@@ -122,6 +137,11 @@ def _pl_string(text: str) -> str:
     return f'"{body}"'
 
 
+def _text(value, default) -> str:
+    """A Prolog answer as text; an unbound one (``None``) is ``default``."""
+    return str(default) if value is None else str(value)
+
+
 def vet_strategy(engine, path, *, sandbox: bool = False, module: str | None = None,
                  exclusive: bool = False) -> tuple[StrategyInfo, list[Problem]]:
     """Load and vet a strategy file; return its info and every problem found (never raises for the file's faults).
@@ -132,21 +152,25 @@ def vet_strategy(engine, path, *, sandbox: bool = False, module: str | None = No
     path : str or Path
         The strategy file.
     sandbox : bool
-        Load with ``library(sandbox)`` and vet every entry point with ``safe_goal/1``.
+        The file is untrusted: load it with ``library(sandbox)`` into a fresh
+        module of the loader's choosing, vet every term where it would land
+        and every entry point with ``safe_goal/1`` (see the module doc).
     module : str, optional
-        The module a module-less file is loaded into: by default ``user``, or
-        ``tacnav_sandbox`` with ``sandbox=True`` (so that a sandboxed file
-        cannot define hooks of ``user`` such as ``message_hook/3``, which the
-        system would call). :func:`run_entry` finds a declared entry point
-        in its module.
+        The module a trusted module-less file is loaded into (default
+        ``user``). Not with ``sandbox=True``: a sandboxed file always gets a
+        fresh module (``StrategyInfo.module`` names it). :func:`run_entry`
+        finds a declared entry point in its module.
     exclusive : bool
-        First unload the strategy files loaded before into the same module.
+        First unload the strategy files loaded before into the same module
+        (with ``sandbox=True``: every sandboxed strategy).
 
     Returns
     -------
     (StrategyInfo, list of Problem)
         Problems (errors and warnings) in file order.
     """
+    if sandbox and module is not None:
+        raise ValueError("a sandboxed strategy is loaded into a fresh module of its own: do not pass module")
     p = Path(path)
     if not p.is_file():
         return (StrategyInfo(p, {}, (), module or "user"),
@@ -168,7 +192,8 @@ def vet_strategy(engine, path, *, sandbox: bool = False, module: str | None = No
         key = f"{name}/{arity}"
         entries[key] = str(doc)
         lines[key] = int(line)
-    problems = [Problem(str(k), str(f), int(ln), str(t)) for k, f, ln, t in res["Problems"]]
+    problems = [Problem(str(k), _text(f, p.resolve()), ln if isinstance(ln, int) else 0, str(t))
+                for k, f, ln, t in res["Problems"]]
     if not entries and not any(pr.kind == "error" for pr in problems):
         problems.append(Problem("error", str(p.resolve()), 0,
                                 'no entry point declared (add :- strategy(Name/Arity, "Doc").)'))

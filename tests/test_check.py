@@ -75,6 +75,29 @@ def test_sandbox_good_file_exits_0(capsys):
     assert "ok (sandboxed)" in out
 
 
+@pytest.mark.parametrize("sandbox", [False, True], ids=["trusted", "sandboxed"])
+def test_a_file_declaring_module_user_gets_one_line_and_exit_1(capsys, sandbox):
+    code, out, err = check(capsys, *(["--sandbox"] if sandbox else []), DATA / "sb_module_user.pl")
+    assert code == 1
+    assert out == ""
+    expected = ("sandbox refuses the module declaration: module user exists; "
+                "a sandboxed strategy is loaded into a fresh module of its own" if sandbox
+                else "a strategy file cannot declare module user: "
+                     "a module-less file is loaded into user (remove the module/2 declaration)")
+    assert err.splitlines() == [f"{DATA / 'sb_module_user.pl'}:1: error: {expected}",
+                                f"{DATA / 'sb_module_user.pl'}: 1 error"]
+
+
+@pytest.mark.parametrize("name", ["sb_module_tacnav.pl", "sb_module_prolog.pl"])
+def test_sandbox_refuses_a_module_declaration_naming_a_trusted_module(capsys, name):
+    code, out, err = check(capsys, "--sandbox", DATA / name)
+    assert code == 1
+    assert "ok" not in out
+    module = name[len("sb_module_"):-3]
+    assert f"{DATA / name}:1: error: sandbox refuses the module declaration: module {module} exists" in err
+    assert "abolished" not in err           # module prolog was not redefined
+
+
 def test_the_installed_command(tmp_path):
     """The `tacnav` console script, in a fresh process, from another directory."""
     exe = Path(sys.executable).parent / "tacnav"

@@ -10,9 +10,13 @@ DESCRIPTION = (
     "Load each strategy FILE into the embedded Prolog engine, as `tacnav run` would, and report "
     "every syntax error, error in a directive, declared entry point that is not defined and call "
     "to an undefined predicate as FILE:LINE: error: MESSAGE (on stderr). A file that is fine gets "
-    "its entry points listed (on stdout). With --sandbox the files are loaded with SWI-Prolog's "
-    "library(sandbox) and every entry point is vetted: a strategy that can reach shell/1, file or "
-    "network I/O, assert on another module or an unresolved meta-call is refused, naming the goal. "
+    "its entry points listed (on stdout). With --sandbox the files are untrusted: each is loaded "
+    "with SWI-Prolog's library(sandbox) into a fresh module of tacnav's choosing (as pengines do), "
+    "every term is vetted where it would land and every entry point is vetted: a strategy that can "
+    "reach shell/1, file or network I/O, assert on another module or an unresolved meta-call is "
+    "refused, naming the goal; so is a module/2 declaration naming an existing module (tacnav, "
+    "prolog, user, a library, ...), a clause or declaration for another module's predicate, an "
+    "expansion rule, or an unsafe :- if condition, with FILE:LINE. "
     "Exit code 0 if every file is fine, 1 if one has an error, 2 for bad input (no such file)."
 )
 
@@ -21,7 +25,8 @@ def add_arguments(p):
     p.add_argument("files", nargs="+", metavar="FILE",
                    help="strategy .pl file (a bare name means a shipped strategy, e.g. reactive.pl)")
     p.add_argument("--sandbox", action="store_true",
-                   help="load with library(sandbox) and vet every entry point with safe_goal/1")
+                   help="the files are untrusted: load each into a fresh module with library(sandbox), "
+                        "vet every term where it would land and every entry point with safe_goal/1")
     p.add_argument("--quiet", action="store_true", help="print only the problems")
 
 
@@ -45,14 +50,17 @@ def main(args) -> int:
             return 2
         paths.append(p)
 
-    from ..engine import Engine
-    from ..strategy import vet_strategy
+    from ..engine import Engine, PrologError
+    from ..strategy import Problem, StrategyInfo, vet_strategy
 
     engine = Engine.instance()
     status = 0
     for p in paths:
         # Each file on its own: a file is vetted as `tacnav run` would load it.
-        info, problems = vet_strategy(engine, p, sandbox=args.sandbox, exclusive=True)
+        try:
+            info, problems = vet_strategy(engine, p, sandbox=args.sandbox, exclusive=True)
+        except PrologError as e:    # the loader itself failed: still one line, naming the file
+            info, problems = StrategyInfo(p, {}), [Problem("error", str(p.resolve()), 0, str(e))]
         shown = str(p.resolve())
         for pr in problems:
             where = str(p) if pr.file == shown else pr.file   # the path as the user wrote it

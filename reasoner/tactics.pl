@@ -1011,12 +1011,15 @@ sandbox_term_refusal(List, M, Why) :-
     !.
 sandbox_term_refusal((:- D), M, Why) :-
     !,
-    directive_refusal(D, M, Why).
+    directive_refusal(D, M, Why),
+    !.
 sandbox_term_refusal((?- D), M, Why) :-
     !,
-    directive_refusal(D, M, Why).
+    directive_refusal(D, M, Why),
+    !.
 sandbox_term_refusal(Clause, M, Why) :-
-    clause_refusal(Clause, M, Why).
+    clause_refusal(Clause, M, Why),
+    !.
 
 directive_refusal(D, _, _) :-
     var(D),

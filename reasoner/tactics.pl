@@ -773,6 +773,11 @@ load_strategy(File0, Options, Entries, Problems) :-
         ),
         (   Excl == true
         ->  unload_sandboxed_strategies
+        ;   loaded_strategy(File, OldM),    % loaded before: its module may be reused
+            sandbox_module(OldM)
+        ->  retractall(loaded_strategy(File, _)),
+            retractall(strategy_entry(File, _, _, _, _)),
+            forget_file(File)
         ;   true
         ),
         fresh_sandbox_module(M)

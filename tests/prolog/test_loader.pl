@@ -85,6 +85,12 @@ test(reused_when_free, [M1-M2 == tacnav_sandbox-tacnav_sandbox]) :-
 test(another_while_in_use, [M2 == tacnav_sandbox_2]) :-
     load(":- strategy(go/0, \"Go.\").\ngo.\n", [sandbox(true), exclusive(true)], [], _),
     load(":- strategy(go2/0, \"Go.\").\ngo2.\n", [sandbox(true)], [], M2).
+test(reloaded_into_the_same, [M1-M2 == tacnav_sandbox-tacnav_sandbox]) :-
+    strategy_file(":- strategy(go/0, \"Go.\").\ngo.\n", File),
+    load_strategy(File, [sandbox(true), exclusive(true)], _, []),
+    tactics:loaded_strategy(File, M1),
+    load_strategy(File, [sandbox(true)], _, []),
+    tactics:loaded_strategy(File, M2).
 test(made_again, [true(\+ predicate_property(tacnav_sandbox:helper, defined))]) :-
     load(":- strategy(go/0, \"Go.\").\ngo.\nhelper.\n", [sandbox(true), exclusive(true)], [], _),
     load(":- strategy(go/0, \"Go.\").\ngo.\n", [sandbox(true), exclusive(true)], [], _).

@@ -75,15 +75,18 @@ from pathlib import Path
 from typing import Any
 
 import networkx as nx
-import yaml
 
 from .errors import MapFormatError, UnknownArc, UnknownNode, UnknownObject
+from .yamlio import _Located, load_text, load_yaml, shown
 
 __all__ = [
     "NODE_TYPES",
     "ARC_TYPES",
     "COST_KINDS",
     "DEFAULT_DOOR_WIDTH",
+    "MAX_METRES",
+    "MAX_COST",
+    "MAX_SECONDS",
     "MIN_OPEN_WIDTH",
     "Failure",
     "Override",
@@ -121,6 +124,12 @@ NODE_TYPES = ("corridor", "open_space", "room", "cross")
 ARC_TYPES = ("open", "door")
 COST_KINDS = ("geometric", "navigation", "crowding")
 DEFAULT_DOOR_WIDTH = 0.9
+#: The largest coordinate, size or width in a map or a scenario, in metres (100 km).
+MAX_METRES = 1e5
+#: The largest cost an arc may be given.
+MAX_COST = 1e9
+#: The longest time in a map or a scenario (crowding expiry, time limit, event times), in simulated seconds.
+MAX_SECONDS = 1e6
 #: An open arc's shared boundary must be at least this long (metres): the robot's diameter plus margin.
 MIN_OPEN_WIDTH = 0.6
 EPS = 1e-6
@@ -269,73 +278,18 @@ class TopoMap:
 # -- loading and validation ----------------------------------------------------
 
 
-class _Located(dict):
-    """A YAML mapping that remembers where it was written.
-
-    ``line`` is the 1-based line of the mapping, ``key_lines`` the line of each
-    key and ``duplicates`` the keys written twice, as (key, line, first_line):
-    YAML itself keeps the last of two equal keys without a word.
-    """
-
-    line: int | None = None
-
-    def __init__(self):
-        super().__init__()
-        self.key_lines: dict = {}
-        self.duplicates: list = []
-
-
-class _MapLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
-    """A safe YAML loader (libyaml's when available) whose mappings are :class:`_Located`."""
-
-
-def _construct_located_map(loader, node):
-    data = _Located()
-    data.line = node.start_mark.line + 1
-    yield data
-    own = {id(k) for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge"}
-    loader.flatten_mapping(node)  # merge keys (<<: *anchor) first, then the mapping's own keys
-    own_keys = set()
-    for key_node, value_node in node.value:
-        key = loader.construct_object(key_node, deep=True)
-        try:
-            hash(key)
-        except TypeError:
-            raise yaml.constructor.ConstructorError(
-                "while constructing a mapping", node.start_mark, "found an unhashable key", key_node.start_mark
-            ) from None
-        value = loader.construct_object(value_node, deep=True)
-        line = key_node.start_mark.line + 1
-        if key in own_keys:
-            data.duplicates.append((key, line, data.key_lines[key]))
-        else:
-            data.key_lines[key] = line
-        if id(key_node) in own:
-            own_keys.add(key)
-        data[key] = value
-
-
-_MapLoader.add_constructor("tag:yaml.org,2002:map", _construct_located_map)
-
-
 def parse_yaml(text: str, source: str = "<string>"):
     r"""Parse map YAML text with line tracking; raise :class:`MapFormatError` ``source:LINE: ...``.
 
-    The parser is libyaml's when PyYAML has it (about 7 times faster), else
-    PyYAML's own; the wording of parse errors differs slightly between them.
+    The limits of :mod:`planning.yamlio` hold (size, nesting, aliases); keys
+    written twice are left for :func:`map_from_dict` to report per element.
 
     >>> parse_yaml("a: 1\nb: [1, 2\n", "bad.yaml")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     planning.errors.MapFormatError: bad.yaml:3: YAML does not parse: ...expected ',' or ']'...
     """
-    try:
-        return yaml.load(text, Loader=_MapLoader)  # noqa: S506 (a SafeLoader subclass)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        where = f"{source}:{mark.line + 1}" if mark is not None else source
-        raise MapFormatError(f"{where}: YAML does not parse: {problem}") from None
+    return load_text(text, source, error=MapFormatError, duplicates="keep")
 
 
 def load_map(path) -> TopoMap:
@@ -363,14 +317,8 @@ def load_map(path) -> TopoMap:
     >>> m.name, node_get_type(m, "reception")
     ('irst', 'open_space')
     """
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise MapFormatError(f"{path}: cannot read map file ({exc.strerror or exc})") from None
-    except UnicodeDecodeError as exc:
-        raise MapFormatError(f"{path}: map file is not UTF-8 text ({exc.reason})") from None
-    return map_from_dict(parse_yaml(text, str(path)), source=str(path))
+    data = load_yaml(path, error=MapFormatError, what="map", duplicates="keep")
+    return map_from_dict(data, source=str(path))
 
 
 class _Where:
@@ -395,16 +343,23 @@ def _line(mapping, key=None):
 
 def _no_duplicates(w: _Where, mapping, what: str):
     for key, line, first in getattr(mapping, "duplicates", ()):
-        w.fail(f"{what} {key!r} is written twice (first at line {first})", line)
+        w.fail(f"{what} {shown(key)} is written twice (first at line {first})", line)
 
 
-def _number(w, where, value, line, *, positive=False, nonneg=False):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        w.fail(f"{where} must be a number, not {value!r}", line)
+def _number(w, where, value, line, *, positive=False, nonneg=False, high, bound=None):
+    """A finite number with ``abs(value) <= high`` (and > 0 or >= 0 if asked), as a float."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or (
+        isinstance(value, float) and not math.isfinite(value)
+    ):
+        w.fail(f"{where} must be a number, not {shown(value)}", line)
     if positive and value <= 0:
-        w.fail(f"{where} must be positive, not {value!r}", line)
+        w.fail(f"{where} must be positive, not {shown(value)}", line)
     if nonneg and value < 0:
-        w.fail(f"{where} must not be negative, not {value!r}", line)
+        w.fail(f"{where} must not be negative, not {shown(value)}", line)
+    if abs(value) > high:
+        if bound is None:
+            bound = f"at most {high:g}" if positive or nonneg else f"between {-high:g} and {high:g}"
+        w.fail(f"{where} must be {bound}, not {shown(value)}", line)
     return float(value)
 
 
@@ -412,13 +367,13 @@ def _ident_list(w, where, value, line):
     if value is None:
         return ()
     if not isinstance(value, list):
-        w.fail(f"{where} must be a list of identifiers, not {value!r}", line)
+        w.fail(f"{where} must be a list of identifiers, not {shown(value)}", line)
     for v in value:
         if not isinstance(v, str) or not _IDENT.match(v):
-            w.fail(f"{where}: {v!r} is not an identifier (lowercase letter, then letters, digits, _)", line)
+            w.fail(f"{where}: {shown(v)} is not an identifier (lowercase letter, then letters, digits, _)", line)
     if len(set(value)) != len(value):
         dup = next(v for v in value if value.count(v) > 1)
-        w.fail(f"{where}: {dup!r} is listed twice", line)
+        w.fail(f"{where}: {shown(dup)} is listed twice", line)
     return tuple(value)
 
 
@@ -471,6 +426,11 @@ def _centred(seg, width):
     return ((cx - ux * h, cy - uy * h), (cx + ux * h, cy + uy * h))
 
 
+def _brief(name):
+    """An arc's end as written in messages: itself, or a short repr of a long or odd one."""
+    return name if isinstance(name, str) and len(name) <= 60 else shown(name)
+
+
 def _known(names):
     return ", ".join(sorted(names))
 
@@ -506,15 +466,15 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
     _no_duplicates(w, data, "top-level key")
     for key in data:
         if key not in _TOP_KEYS:
-            w.fail(f"unknown top-level key {key!r} (known: {_known(_TOP_KEYS)})", _line(data, key))
+            w.fail(f"unknown top-level key {shown(key)} (known: {_known(_TOP_KEYS)})", _line(data, key))
     if "name" in data:
         name = data["name"]
         if not isinstance(name, str) or not _IDENT.match(name):
-            w.fail(f"map name {name!r} is not an identifier", _line(data, "name"))
+            w.fail(f"map name {shown(name)} is not an identifier", _line(data, "name"))
     else:
         name = Path(str(source)).stem
         if not _IDENT.match(name):
-            w.fail(f"map name missing, and the file's stem {name!r} is not an identifier to default to")
+            w.fail(f"map name missing, and the file's stem {shown(name)} is not an identifier to default to")
     nodes = data.get("nodes")
     if not isinstance(nodes, dict) or not nodes:
         w.fail("nodes: must be a non-empty mapping of node id to attributes", _line(data, "nodes"))
@@ -524,7 +484,7 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
     for nid, attrs in nodes.items():
         line = _line(nodes, nid)
         if not isinstance(nid, str) or not _IDENT.match(nid):
-            w.fail(f"node id {nid!r} is not an identifier (lowercase letter, then letters, digits, _)", line)
+            w.fail(f"node id {shown(nid)} is not an identifier (lowercase letter, then letters, digits, _)", line)
         if not isinstance(attrs, dict):
             w.fail(f"node {nid}: attributes must be a mapping with type, x, y, size", line)
         _no_duplicates(w, attrs, f"node {nid}: key")
@@ -534,22 +494,22 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
 
         for key in attrs:
             if key not in _NODE_KEYS:
-                w.fail(f"node {nid}: unknown key {key!r} (known: {_known(_NODE_KEYS)})", at(key))
+                w.fail(f"node {nid}: unknown key {shown(key)} (known: {_known(_NODE_KEYS)})", at(key))
         ntype = attrs.get("type")
         if ntype not in NODE_TYPES:
-            w.fail(f"node {nid}: unknown node type {ntype!r} (known: {', '.join(NODE_TYPES)})", at("type"))
-        x = _number(w, f"node {nid}: x", attrs.get("x"), at("x"))
-        y = _number(w, f"node {nid}: y", attrs.get("y"), at("y"))
+            w.fail(f"node {nid}: unknown node type {shown(ntype)} (known: {', '.join(NODE_TYPES)})", at("type"))
+        x = _number(w, f"node {nid}: x", attrs.get("x"), at("x"), high=MAX_METRES)
+        y = _number(w, f"node {nid}: y", attrs.get("y"), at("y"), high=MAX_METRES)
         size = attrs.get("size")
         if not isinstance(size, list) or len(size) != 2:
-            w.fail(f"node {nid}: size must be [dx, dy], not {size!r}", at("size"))
-        dx = _number(w, f"node {nid}: size dx", size[0], at("size"), positive=True)
-        dy = _number(w, f"node {nid}: size dy", size[1], at("size"), positive=True)
+            w.fail(f"node {nid}: size must be [dx, dy], not {shown(size)}", at("size"))
+        dx = _number(w, f"node {nid}: size dx", size[0], at("size"), positive=True, high=MAX_METRES)
+        dy = _number(w, f"node {nid}: size dy", size[1], at("size"), positive=True, high=MAX_METRES)
         objs = _ident_list(w, f"node {nid}: objects", attrs.get("objects"), at("objects"))
         lms = _ident_list(w, f"node {nid}: landmarks", attrs.get("landmarks"), at("landmarks"))
         for o in objs:
             if o in objects:
-                w.fail(f"node {nid}: object {o!r} is already in node {objects[o]}", at("objects"))
+                w.fail(f"node {nid}: object {shown(o)} is already in node {objects[o]}", at("objects"))
             objects[o] = nid
         g.add_node(nid, type=ntype, x=x, y=y, size=(dx, dy), objects=objs, landmarks=lms)
     arcs = data.get("arcs")
@@ -561,19 +521,19 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
     for i, arc in enumerate(arcs, 1):
         line = _line(arc) or _line(data, "arcs")
         if not isinstance(arc, dict):
-            w.fail(f"arc {i}: must be a mapping with from, to, type, not {arc!r}", line)
+            w.fail(f"arc {i}: must be a mapping with from, to, type, not {shown(arc)}", line)
         _no_duplicates(w, arc, f"arc {i}: key")
         for end in ("from", "to"):
             if end not in arc:
-                w.fail(f"arc {i}: missing key {end!r}", line)
+                w.fail(f"arc {i}: missing key {shown(end)}", line)
         a, b = arc["from"], arc["to"]
-        where = f"arc {a}-{b}"
+        where = f"arc {_brief(a)}-{_brief(b)}"
         for key in arc:
             if key not in _ARC_KEYS:
-                w.fail(f"{where}: unknown key {key!r} (known: {_known(_ARC_KEYS)})", line)
+                w.fail(f"{where}: unknown key {shown(key)} (known: {_known(_ARC_KEYS)})", line)
         for end in (a, b):
             if not isinstance(end, str) or end not in g:
-                w.fail(f"{where}: node {end!r} does not exist", line)
+                w.fail(f"{where}: node {shown(end)} does not exist", line)
         if a == b:
             w.fail(f"{where}: an arc must join two different nodes", line)
         if g.has_edge(a, b):
@@ -581,13 +541,13 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
             w.fail(f"{where}: duplicate arc (already declared{f' at line {first}' if first else ''})", line)
         atype = arc.get("type")
         if atype not in ARC_TYPES:
-            w.fail(f"{where}: unknown arc type {atype!r} (known: {', '.join(ARC_TYPES)})", line)
+            w.fail(f"{where}: unknown arc type {shown(atype)} (known: {', '.join(ARC_TYPES)})", line)
         seg = shared_boundary(rect(g.nodes[a]), rect(g.nodes[b]))
         if atype == "door":
             width = arc.get("width", DEFAULT_DOOR_WIDTH)
             if isinstance(width, bool) or not isinstance(width, (int, float)) or not width > 0:
-                w.fail(f"{where}: a door needs a positive width, not {width!r}", line)
-            width = _number(w, f"{where}: door width", width, line)
+                w.fail(f"{where}: a door needs a positive width, not {shown(width)}", line)
+            width = _number(w, f"{where}: door width", width, line, positive=True, high=MAX_METRES)
             need = width
         else:
             if "width" in arc:
@@ -606,13 +566,13 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
         if costs is None:
             costs = {}
         if not isinstance(costs, dict):
-            w.fail(f"{where}: costs must be a mapping of cost kind to number, not {costs!r}", line)
+            w.fail(f"{where}: costs must be a mapping of cost kind to number, not {shown(costs)}", line)
         _no_duplicates(w, costs, f"{where}: cost")
         values = {"geometric": geometric, "navigation": None, "crowding": 0.0}
         for kind, value in costs.items():
             if kind not in COST_KINDS:
-                w.fail(f"{where}: unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})", line)
-            values[kind] = _number(w, f"{where}: cost {kind}", value, line, nonneg=True)
+                w.fail(f"{where}: unknown cost kind {shown(kind)} (known: {', '.join(COST_KINDS)})", line)
+            values[kind] = _number(w, f"{where}: cost {kind}", value, line, nonneg=True, high=MAX_COST)
         if values["navigation"] is None:
             values["navigation"] = values["geometric"]
         arc_lines[frozenset((a, b))] = line
@@ -631,12 +591,10 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
             failures=[],
             overrides=[],
         )
-    expiry = _number(
-        w, "crowding_expiry", data.get("crowding_expiry", 120.0), _line(data, "crowding_expiry"), positive=True
-    )
-    rate = _number(w, "learning_rate", data.get("learning_rate", 0.5), _line(data, "learning_rate"), positive=True)
-    if rate > 1:
-        w.fail(f"learning_rate must be in (0, 1], not {rate!r}", _line(data, "learning_rate"))
+    expiry = _number(w, "crowding_expiry", data.get("crowding_expiry", 120.0), _line(data, "crowding_expiry"),
+                     positive=True, high=MAX_SECONDS)
+    rate = _number(w, "learning_rate", data.get("learning_rate", 0.5), _line(data, "learning_rate"),
+                   positive=True, high=1.0, bound="in (0, 1]")
     return TopoMap(name=name, graph=g, source=str(source), objects=objects, crowding_expiry=expiry, learning_rate=rate)
 
 

@@ -84,10 +84,10 @@ from typing import Any
 
 import networkx as nx
 import numpy as np
-import yaml
 
 from planning.errors import MapError
-from planning.map import NODE_TYPES, TopoMap, load_map
+from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
+from planning.yamlio import load_yaml, shown
 
 from .scenario import ScenarioError, scenario_from_dict
 
@@ -106,6 +106,10 @@ _TOP = {"name", "description", "map", "strategy", "entry", "time_limit", "navlev
         "reachable", "disturbances"}
 _PASS = ("strategy", "entry")
 _MAX_TRIES = 100
+#: The largest number a family may give (a bound of a distribution, a constant).
+MAX_VALUE = 1e9
+#: The most events of one kind a draw may make (``count``).
+MAX_COUNT = 1000
 
 
 class FamilyError(ScenarioError):
@@ -286,22 +290,24 @@ def _fail(path, msg):
     raise FamilyError(f"{path}: {msg}")
 
 
-def _check_value(path, key, v, *, numeric=False, integer=False, choices=None, nonneg=False):
+def _check_value(path, key, v, *, numeric=False, integer=False, choices=None, nonneg=False, high=MAX_VALUE):
     if _is_dist(v):
         form, args = next(iter(v.items()))
         if form == "choice":
             if not isinstance(args, list) or not args:
-                _fail(path, f"{key}.choice: must be a non-empty list, not {args!r}")
+                _fail(path, f"{key}.choice: must be a non-empty list, not {shown(args)}")
             for a in args:
                 _check_value(path, f"{key}.choice", a, numeric=numeric, integer=integer, choices=choices,
-                             nonneg=nonneg)
+                             nonneg=nonneg, high=high)
             return
         if not (isinstance(args, list) and len(args) == 2 and all(_isnum(a) for a in args)):
-            _fail(path, f"{key}.{form}: must be [low, high] (two numbers), not {args!r}")
+            _fail(path, f"{key}.{form}: must be [low, high] (two numbers), not {shown(args)}")
+        for a in args:
+            _in_range(path, f"{key}.{form}", a, high)
         if args[0] > args[1]:
             _fail(path, f"{key}.{form}: low {args[0]} is above high {args[1]}")
         if form == "integers" and not all(float(a).is_integer() for a in args):
-            _fail(path, f"{key}.integers: bounds must be integers, not {args!r}")
+            _fail(path, f"{key}.integers: bounds must be integers, not {shown(args)}")
         if integer and form == "uniform":
             _fail(path, f"{key}: must be an integer: use integers, not uniform")
         if not numeric:
@@ -310,26 +316,34 @@ def _check_value(path, key, v, *, numeric=False, integer=False, choices=None, no
             _fail(path, f"{key}.{form}: must not go below 0, not {args[0]}")
         return
     if isinstance(v, dict):
-        _fail(path, f"{key}: a distribution has exactly one key among {', '.join(DISTRIBUTIONS)}, not {sorted(v)}")
+        _fail(path, f"{key}: a distribution has exactly one key among {', '.join(DISTRIBUTIONS)}, "
+              f"not {shown(sorted(map(str, v)))}")
     if numeric and not _isnum(v) and not (key.endswith(".size") and isinstance(v, list)):
-        _fail(path, f"{key}: must be a number or a distribution, not {v!r}")
+        _fail(path, f"{key}: must be a number or a distribution, not {shown(v)}")
+    if _isnum(v):
+        _in_range(path, key, v, high)
     if integer and _isnum(v) and not float(v).is_integer():
-        _fail(path, f"{key}: must be an integer, not {v!r}")
+        _fail(path, f"{key}: must be an integer, not {shown(v)}")
     if nonneg and _isnum(v) and v < 0:
-        _fail(path, f"{key}: must not be negative, not {v!r}")
-    if choices is not None and v not in choices:
-        _fail(path, f"{key}: {v!r} is not one of {', '.join(map(str, choices))}")
+        _fail(path, f"{key}: must not be negative, not {shown(v)}")
+    if choices is not None and (not isinstance(v, (str, int, float)) or v not in choices):
+        _fail(path, f"{key}: {shown(v)} is not one of {', '.join(map(str, choices))}")
 
 
 def _isnum(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v))
+
+
+def _in_range(path, key, v, high):
+    if abs(v) > high:
+        _fail(path, f"{key}: must be at most {high:g} in magnitude, not {shown(v)}")
 
 
 def _check_nodes(path, key, m: TopoMap, spec):
     if isinstance(spec, list):
         for n in spec:
             if n not in m.graph:
-                _fail(path, f"{key}: unknown node {n!r}")
+                _fail(path, f"{key}: unknown node {shown(n)}")
         if not spec:
             _fail(path, f"{key}: an empty list")
     elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"types", "on_route"} \
@@ -337,16 +351,17 @@ def _check_nodes(path, key, m: TopoMap, spec):
         (form, types), = spec.items()
         for t in types:
             if t not in NODE_TYPES:
-                _fail(path, f"{key}.{form}: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
+                _fail(path, f"{key}.{form}: unknown node type {shown(t)} (known: {', '.join(NODE_TYPES)})")
     else:
-        _fail(path, f"{key}: must be a list of nodes, {{types: [...]}} or {{on_route: [...]}}, not {spec!r}")
+        _fail(path, f"{key}: must be a list of nodes, {{types: [...]}} or {{on_route: [...]}}, not {shown(spec)}")
 
 
 def _check_arcs(path, key, m: TopoMap, spec):
     if isinstance(spec, list):
         for a in spec:
-            if not (isinstance(a, list) and len(a) == 2 and m.graph.has_edge(*a)):
-                _fail(path, f"{key}: {a!r} is not an arc [a, b] of map {m.name}")
+            if not (isinstance(a, list) and len(a) == 2 and all(isinstance(n, str) for n in a)
+                    and m.graph.has_edge(*a)):
+                _fail(path, f"{key}: {shown(a)} is not an arc [a, b] of map {m.name}")
         if not spec:
             _fail(path, f"{key}: an empty list")
     elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"between", "on_route"} \
@@ -354,10 +369,10 @@ def _check_arcs(path, key, m: TopoMap, spec):
         (form, types), = spec.items()
         for t in types:
             if t not in NODE_TYPES:
-                _fail(path, f"{key}.{form}: unknown node type {t!r} (known: {', '.join(NODE_TYPES)})")
+                _fail(path, f"{key}.{form}: unknown node type {shown(t)} (known: {', '.join(NODE_TYPES)})")
     else:
         _fail(path, f"{key}: must be a list of arcs [a, b], {{between: [types]}} or {{on_route: [types]}}, "
-              f"not {spec!r}")
+              f"not {shown(spec)}")
 
 
 def _check_place(path, key, m: TopoMap, v, *, goal=False):
@@ -365,36 +380,29 @@ def _check_place(path, key, m: TopoMap, v, *, goal=False):
     if _is_dist(v) and next(iter(v)) != "choice":
         _fail(path, f"{key}: a node is drawn with choice, not {next(iter(v))}")
     for n in values:
-        if n in m.graph or (goal and n in m.objects):
+        if isinstance(n, str) and (n in m.graph or (goal and n in m.objects)):
             continue
         what = "neither a node nor an object" if goal else "not a node"
-        _fail(path, f"{key}: {n!r} is {what} of map {m.name}")
+        _fail(path, f"{key}: {shown(n)} is {what} of map {m.name}")
 
 
 def load_family(path) -> Family:
     """Load and validate a family file; raise :class:`FamilyError` naming the file and key."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise FamilyError(f"{path}: cannot read family file ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f"{mark.line + 1}:" if mark is not None else ""
-        raise FamilyError(f"{path}:{line} YAML does not parse: {getattr(exc, 'problem', exc)}") from None
+    data = load_yaml(path, error=FamilyError, what="family")  # size, nesting, aliases, duplicate keys
     if not isinstance(data, dict):
         _fail(path, "a family is a mapping (name, map, start, goal, disturbances, ...)")
     for k in data:
         if k not in _TOP:
-            _fail(path, f"unknown key {k!r} (known: {', '.join(sorted(_TOP))})")
+            _fail(path, f"unknown key {shown(k)} (known: {', '.join(sorted(_TOP))})")
     for k in ("map", "start", "goal"):
         if k not in data:
-            _fail(path, f"missing key {k!r}")
+            _fail(path, f"missing key {shown(k)}")
     name = data.get("name", path.stem)
     if not isinstance(name, str) or not name.replace("_", "a").isalnum() or not name[:1].islower():
-        _fail(path, f"name: {name!r} is not an identifier")
+        _fail(path, f"name: {shown(name)} is not an identifier")
     if not isinstance(data["map"], str):
-        _fail(path, f"map: must be a file path, not {data['map']!r}")
+        _fail(path, f"map: must be a file path, not {shown(data['map'])}")
     try:
         m = load_map(path.parent / data["map"])
     except MapError as exc:
@@ -403,10 +411,10 @@ def load_family(path) -> Family:
     _check_place(path, "goal", m, data["goal"], goal=True)
     _check_value(path, "navlevel", data.get("navlevel", "smart"), choices=("smart", "dumb"))
     if not isinstance(data.get("reachable", True), bool):
-        _fail(path, f"reachable: must be true or false, not {data['reachable']!r}")
+        _fail(path, f"reachable: must be true or false, not {shown(data['reachable'])}")
     tl = data.get("time_limit", 600)
-    if not _isnum(tl) or tl <= 0:
-        _fail(path, f"time_limit: must be a positive number of seconds, not {tl!r}")
+    if not _isnum(tl) or not 0 < tl <= MAX_SECONDS:
+        _fail(path, f"time_limit: must be a positive number of seconds up to {MAX_SECONDS:g}, not {shown(tl)}")
     dist = data.get("disturbances") or {}
     if not isinstance(dist, dict):
         _fail(path, "disturbances: must be a mapping of disturbance kind to its distributions")
@@ -420,10 +428,11 @@ def load_family(path) -> Family:
         allowed = {"count", *keys} | ({place} if place else set())
         for k in spec:
             if k not in allowed:
-                _fail(path, f"{key}: unknown key {k!r} (known: {', '.join(sorted(allowed))})")
+                _fail(path, f"{key}: unknown key {shown(k)} (known: {', '.join(sorted(allowed))})")
         if place and place not in spec:
-            _fail(path, f"{key}: missing key {place!r}")
-        _check_value(path, f"{key}.count", spec.get("count", 1), numeric=True, integer=True, nonneg=True)
+            _fail(path, f"{key}: missing key {shown(place)}")
+        _check_value(path, f"{key}.count", spec.get("count", 1), numeric=True, integer=True, nonneg=True,
+                     high=MAX_COUNT)
         if place == "arcs":
             _check_arcs(path, f"{key}.arcs", m, spec["arcs"])
         elif place == "nodes":

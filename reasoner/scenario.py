@@ -33,10 +33,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from planning.errors import MapError, TacnavError
-from planning.map import TopoMap, load_map
+from planning.map import MAX_METRES, MAX_SECONDS, TopoMap, load_map
+from planning.yamlio import load_yaml, shown
 
 __all__ = [
     "ScenarioError",
@@ -62,6 +61,12 @@ EVENT_KINDS = {
     "landmark_miss": ({"node"}, {"probability", "times"}),
 }
 NAVLEVELS = ("smart", "dumb")
+#: The largest seed: an unsigned 32-bit integer.
+MAX_SEED = 2**32 - 1
+#: The most people in one crowd.
+MAX_PEOPLE = 1000
+#: The most landmark misses one ``landmark_miss`` event may cause.
+MAX_TIMES = 1_000_000
 
 
 class ScenarioError(TacnavError):
@@ -100,7 +105,7 @@ class Scenario:
         if strategy is not None:
             sc = replace(sc, strategy=resolve_strategy(strategy, Path.cwd(), source="--strategy"))
         if seed is not None:
-            sc = replace(sc, seed=int(seed))
+            sc = replace(sc, seed=_num("--seed", None, seed, nonneg=True, integer=True, high=MAX_SEED))
         return sc
 
 
@@ -118,89 +123,103 @@ def resolve_strategy(value: str, base_dir: Path, *, source: str) -> Path:
         if c.is_file():
             return c.resolve()
     shipped = ", ".join(sorted(f.name for f in SHIPPED_STRATEGIES.glob("*.pl")))
-    raise ScenarioError(f"{source}: strategy file {value!r} not found (shipped strategies: {shipped})")
+    raise ScenarioError(f"{source}: strategy file {shown(value)} not found (shipped strategies: {shipped})")
 
 
 def load_scenario(path) -> Scenario:
     """Load and validate a scenario file (see the module docstring)."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read scenario file ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f"{mark.line + 1}:" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ScenarioError(f"{path}:{line} YAML does not parse: {problem}") from None
+    data = load_yaml(path, error=ScenarioError, what="scenario")  # size, nesting, aliases, duplicate keys
     return scenario_from_dict(data, source=str(path), base_dir=path.parent, path=path)
 
 
-def _num(src, key, value, *, positive=False, nonneg=False, integer=False):
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    if integer:
-        ok = ok and float(value).is_integer()
+def _num(src, key, value, *, positive=False, nonneg=False, integer=False, high, bound=None):
+    """A finite number with ``abs(value) <= high`` (> 0 or >= 0 if asked), as an int or a float."""
+    where = f"{src}: {key}" if key else src
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if ok and isinstance(value, float):
+        ok = math.isfinite(value) and (value.is_integer() or not integer)
     if not ok:
         what = "an integer" if integer else "a number"
-        raise ScenarioError(f"{src}: {key}: must be {what}, not {value!r}")
+        raise ScenarioError(f"{where}: must be {what}, not {shown(value)}")
     if positive and value <= 0:
-        raise ScenarioError(f"{src}: {key}: must be positive, not {value!r}")
+        raise ScenarioError(f"{where}: must be positive, not {shown(value)}")
     if nonneg and value < 0:
-        raise ScenarioError(f"{src}: {key}: must not be negative, not {value!r}")
+        raise ScenarioError(f"{where}: must not be negative, not {shown(value)}")
+    if abs(value) > high:
+        top = high if isinstance(high, int) else f"{high:g}"
+        bound = bound or (f"at most {top}" if positive or nonneg else f"between -{top} and {top}")
+        raise ScenarioError(f"{where}: must be {bound}, not {shown(value)}")
     return int(value) if integer else float(value)
+
+
+def _at(src, mapping, key=None):
+    """``src:LINE`` for ``mapping[key]`` (or the mapping) when it came from a file, else ``src``."""
+    line = getattr(mapping, "key_lines", {}).get(key) if key is not None else None
+    line = line or getattr(mapping, "line", None)
+    return f"{src}:{line}" if line else src
 
 
 def _node(src, key, m: TopoMap, value):
     if not isinstance(value, str) or value not in m.graph:
         known = ", ".join(sorted(m.graph.nodes)[:8])
-        raise ScenarioError(f"{src}: {key}: unknown node {value!r} (known: {known}, ...)")
+        raise ScenarioError(f"{src}: {key}: unknown node {shown(value)} (known: {known}, ...)")
     return value
 
 
 def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", path=None) -> Scenario:
-    """Build and validate a scenario from its parsed YAML (families build variants with this)."""
+    """Build and validate a scenario from its parsed YAML (families build variants with this).
+
+    Messages name the source and the key, and the line when ``data`` came from
+    :func:`planning.yamlio.load_yaml` (``bad.yaml:4: seed: must not be negative, not -1``).
+    """
     src = source
     base_dir = Path(base_dir)
     if not isinstance(data, dict):
         raise ScenarioError(f"{src}: a scenario is a mapping (name, map, start, goal, strategy, ...)")
+
+    def at(key):
+        return _at(src, data, key)
+
     for key in data:
         if key not in _KEYS:
-            raise ScenarioError(f"{src}: unknown key {key!r} (known: {', '.join(sorted(_KEYS))})")
+            raise ScenarioError(f"{at(key)}: unknown key {shown(key)} (known: {', '.join(sorted(_KEYS))})")
     for key in ("map", "start", "goal"):
         if key not in data:
             raise ScenarioError(f"{src}: missing key {key!r}")
     name = data.get("name", Path(src).stem)
     if not isinstance(name, str) or not _IDENT.match(name):
-        raise ScenarioError(f"{src}: name: {name!r} is not an identifier")
+        raise ScenarioError(f"{at('name')}: name: {shown(name)} is not an identifier")
     if not isinstance(data["map"], str):
-        raise ScenarioError(f"{src}: map: must be a file path, not {data['map']!r}")
+        raise ScenarioError(f"{at('map')}: map: must be a file path, not {shown(data['map'])}")
     map_path = (base_dir / data["map"]).resolve()
     if not map_path.is_file():
-        raise ScenarioError(f"{src}: map: file {data['map']!r} not found (relative to {base_dir})")
+        raise ScenarioError(f"{at('map')}: map: file {shown(data['map'])} not found (relative to {base_dir})")
     try:
         m = load_map(map_path)
     except MapError as exc:
-        raise ScenarioError(f"{src}: map: {exc}") from None
-    start = _node(src, "start", m, data["start"])
+        raise ScenarioError(f"{at('map')}: map: {exc}") from None
+    start = _node(at("start"), "start", m, data["start"])
     goal = data["goal"]
     if isinstance(goal, str) and goal in m.graph:
         goal_node = goal
     elif isinstance(goal, str) and goal in m.objects:
         goal_node = m.objects[goal]
     else:
-        raise ScenarioError(f"{src}: goal: {goal!r} is neither a node nor an object of map {m.name}")
-    strategy = resolve_strategy(str(data.get("strategy", "reactive.pl")), base_dir, source=f"{src}: strategy")
+        raise ScenarioError(f"{at('goal')}: goal: {shown(goal)} is neither a node nor an object of map {m.name}")
+    strategy = data.get("strategy", "reactive.pl")
+    if not isinstance(strategy, str):
+        raise ScenarioError(f"{at('strategy')}: strategy: must be a file path, not {shown(strategy)}")
+    strategy = resolve_strategy(strategy, base_dir, source=f"{at('strategy')}: strategy")
     entry = data.get("entry", "navigate_to")
     if not isinstance(entry, str) or not _IDENT.match(entry):
-        raise ScenarioError(f"{src}: entry: {entry!r} is not a predicate name")
-    seed = _num(src, "seed", data.get("seed", 0), nonneg=True, integer=True)
-    time_limit = _num(src, "time_limit", data.get("time_limit", 600), positive=True)
+        raise ScenarioError(f"{at('entry')}: entry: {shown(entry)} is not a predicate name")
+    seed = _num(at("seed"), "seed", data.get("seed", 0), nonneg=True, integer=True, high=MAX_SEED)
+    time_limit = _num(at("time_limit"), "time_limit", data.get("time_limit", 600), positive=True, high=MAX_SECONDS)
     navlevel = data.get("navlevel", "smart")
-    if navlevel not in NAVLEVELS:
-        raise ScenarioError(f"{src}: navlevel: {navlevel!r} is not one of {', '.join(NAVLEVELS)}")
-    events = _events(src, m, data.get("events") or [], time_limit)
+    if not isinstance(navlevel, str) or navlevel not in NAVLEVELS:
+        raise ScenarioError(f"{at('navlevel')}: navlevel: {shown(navlevel)} is not one of {', '.join(NAVLEVELS)}")
+    events = _events(src, m, data.get("events") or [], time_limit, at("events"))
     return Scenario(
         name=name,
         path=Path(path) if path else None,
@@ -220,99 +239,110 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
     )
 
 
-def _events(src, m: TopoMap, items, time_limit):
+def _events(src, m: TopoMap, items, time_limit, where):
     from navlevel import events as ev  # the navigation level's event types
 
     if not isinstance(items, list):
-        raise ScenarioError(f"{src}: events: must be a list")
+        raise ScenarioError(f"{where}: events: must be a list")
     out = []
     for i, item in enumerate(items):
         key = f"events[{i}]"
         if not isinstance(item, dict):
-            raise ScenarioError(f"{src}: {key}: must be a mapping like {{at: 0, crowd: {{...}}}}")
+            raise ScenarioError(f"{where}: {key}: must be a mapping like {{at: 0, crowd: {{...}}}}")
+        here = _at(src, item)
         kinds = [k for k in item if k != "at"]
         if len(kinds) != 1 or kinds[0] not in EVENT_KINDS:
             raise ScenarioError(
-                f"{src}: {key}: needs exactly one event kind (known: {', '.join(EVENT_KINDS)}), got {kinds}"
+                f"{here}: {key}: needs exactly one event kind (known: {', '.join(EVENT_KINDS)}), got {shown(kinds)}"
             )
         kind = kinds[0]
         spec = item[kind]
         key = f"{key}.{kind}"
         if not isinstance(spec, dict):
-            raise ScenarioError(f"{src}: {key}: must be a mapping")
+            raise ScenarioError(f"{_at(src, item, kind)}: {key}: must be a mapping")
         required, optional = EVENT_KINDS[kind]
         for k in spec:
             if k not in required | optional:
-                raise ScenarioError(f"{src}: {key}: unknown key {k!r} (known: {', '.join(sorted(required | optional))})")
+                raise ScenarioError(f"{_at(src, spec, k)}: {key}: unknown key {shown(k)} "
+                                    f"(known: {', '.join(sorted(required | optional))})")
         for k in required:
             if k not in spec:
-                raise ScenarioError(f"{src}: {key}: missing key {k!r}")
+                raise ScenarioError(f"{_at(src, spec)}: {key}: missing key {k!r}")
         if kind == "landmark_miss":
             if "at" in item:
-                raise ScenarioError(f"{src}: events[{i}].at: a landmark_miss holds for the whole run; it has no time")
-            at = 0.0
+                raise ScenarioError(f"{_at(src, item, 'at')}: events[{i}].at: a landmark_miss holds for the whole "
+                                    "run; it has no time")
+            t = 0.0
         else:
-            at = _num(src, f"events[{i}].at", item.get("at", 0), nonneg=True)
-            if at >= time_limit:
-                raise ScenarioError(f"{src}: events[{i}].at: {at:g} s is outside the time limit ({time_limit:g} s)")
-        out.append(_event(src, key, m, kind, at, spec, ev))
+            t = _num(_at(src, item, "at"), f"events[{i}].at", item.get("at", 0), nonneg=True, high=MAX_SECONDS)
+            if t >= time_limit:
+                raise ScenarioError(f"{_at(src, item, 'at')}: events[{i}].at: {t:g} s is outside the time limit "
+                                    f"({time_limit:g} s)")
+        out.append(_event(src, key, m, kind, t, spec, ev))
     return out
 
 
-def _event(src, key, m, kind, at, spec, ev):
+def _event(src, key, m, kind, t, spec, ev):
+    def at(k=None):
+        return _at(src, spec, k)
+
+    def num(k, value, **kw):
+        return _num(at(k), f"{key}.{k}", value, **kw)
+
     if kind == "fixed_obstacle":
         has_arc, has_point = "arc" in spec, "point" in spec
         if has_arc == has_point:
-            raise ScenarioError(f"{src}: {key}: give either arc: [a, b] or point: [x, y]")
-        kw = {"at": at}
+            raise ScenarioError(f"{at()}: {key}: give either arc: [a, b] or point: [x, y]")
+        kw = {"at": t}
         if has_arc:
             arc = spec["arc"]
             if not (isinstance(arc, list) and len(arc) == 2):
-                raise ScenarioError(f"{src}: {key}.arc: must be [a, b], not {arc!r}")
-            a = _node(src, f"{key}.arc", m, arc[0])
-            b = _node(src, f"{key}.arc", m, arc[1])
+                raise ScenarioError(f"{at('arc')}: {key}.arc: must be [a, b], not {shown(arc)}")
+            a = _node(at("arc"), f"{key}.arc", m, arc[0])
+            b = _node(at("arc"), f"{key}.arc", m, arc[1])
             if not m.graph.has_edge(a, b):
-                raise ScenarioError(f"{src}: {key}.arc: no arc between {a!r} and {b!r}")
-            where = _num(src, f"{key}.where", spec.get("where", 0.5))
+                raise ScenarioError(f"{at('arc')}: {key}.arc: no arc between {a!r} and {b!r}")
+            where = num("where", spec.get("where", 0.5), high=1.0, bound="between 0 and 1")
             if not 0.0 <= where <= 1.0:
-                raise ScenarioError(f"{src}: {key}.where: must be between 0 and 1, not {where:g}")
+                raise ScenarioError(f"{at('where')}: {key}.where: must be between 0 and 1, not {where:g}")
             kw.update(arc=(a, b), where=where)
         else:
             pt = spec["point"]
             if not (isinstance(pt, list) and len(pt) == 2):
-                raise ScenarioError(f"{src}: {key}.point: must be [x, y], not {pt!r}")
-            kw["point"] = (_num(src, f"{key}.point", pt[0]), _num(src, f"{key}.point", pt[1]))
+                raise ScenarioError(f"{at('point')}: {key}.point: must be [x, y], not {shown(pt)}")
+            kw["point"] = tuple(num("point", c, high=MAX_METRES) for c in pt)
         if "size" in spec:
             size = spec["size"]
             if not (isinstance(size, list) and len(size) == 2):
-                raise ScenarioError(f"{src}: {key}.size: must be [dx, dy], not {size!r}")
-            kw["size"] = tuple(_num(src, f"{key}.size", s, positive=True) for s in size)
+                raise ScenarioError(f"{at('size')}: {key}.size: must be [dx, dy], not {shown(size)}")
+            kw["size"] = tuple(num("size", s, positive=True, high=MAX_METRES) for s in size)
         if "height" in spec:
-            kw["height"] = _num(src, f"{key}.height", spec["height"], positive=True)
+            kw["height"] = num("height", spec["height"], positive=True, high=MAX_METRES)
         cls = ev.FixedObstacle
     elif kind == "crowd":
         kw = dict(
-            at=at,
-            node=_node(src, f"{key}.node", m, spec["node"]),
-            people=_num(src, f"{key}.people", spec["people"], positive=True, integer=True),
-            duration=_num(src, f"{key}.duration", spec["duration"], positive=True),
+            at=t,
+            node=_node(at("node"), f"{key}.node", m, spec["node"]),
+            people=num("people", spec["people"], positive=True, integer=True, high=MAX_PEOPLE),
+            duration=num("duration", spec["duration"], positive=True, high=MAX_SECONDS),
         )
         if "ignores_beeper" in spec:
             if not isinstance(spec["ignores_beeper"], bool):
-                raise ScenarioError(f"{src}: {key}.ignores_beeper: must be true or false, not {spec['ignores_beeper']!r}")
+                raise ScenarioError(f"{at('ignores_beeper')}: {key}.ignores_beeper: must be true or false, "
+                                    f"not {shown(spec['ignores_beeper'])}")
             kw["ignores_beeper"] = spec["ignores_beeper"]
         cls = ev.Crowd
     elif kind == "emergency_stop":
-        kw = dict(at=at, duration=_num(src, f"{key}.duration", spec["duration"], positive=True))
+        kw = dict(at=t, duration=num("duration", spec["duration"], positive=True, high=MAX_SECONDS))
         cls = ev.EmergencyStop
     else:  # landmark_miss
-        node = _node(src, f"{key}.node", m, spec["node"])
-        prob = _num(src, f"{key}.probability", spec.get("probability", 1.0))
+        node = _node(at("node"), f"{key}.node", m, spec["node"])
+        prob = num("probability", spec.get("probability", 1.0), high=1.0, bound="between 0 and 1")
         if not 0.0 <= prob <= 1.0:
-            raise ScenarioError(f"{src}: {key}.probability: must be between 0 and 1, not {prob:g}")
+            raise ScenarioError(f"{at('probability')}: {key}.probability: must be between 0 and 1, not {prob:g}")
         times = spec.get("times")
         if times is not None:
-            times = _num(src, f"{key}.times", times, positive=True, integer=True)
+            times = num("times", times, positive=True, integer=True, high=MAX_TIMES)
         kw = dict(node=node, probability=prob, times=times)
         cls = ev.LandmarkMiss
     try:
@@ -320,5 +350,5 @@ def _event(src, key, m, kind, at, spec, ev):
         ev.validate_events(m, [event])  # what only the map can tell (e.g. a crowd too big for its area)
     except (ValueError, TypeError) as exc:
         detail = re.sub(r"^events\[0\]: ", "", str(exc))
-        raise ScenarioError(f"{src}: {key}: {detail}") from None
+        raise ScenarioError(f"{_at(src, spec)}: {key}: {detail}") from None
     return event

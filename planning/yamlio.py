@@ -1,0 +1,335 @@
+"""Reading the YAML files tacnav takes from its users: maps, scenarios, scenario families.
+
+Every such file goes through :func:`load_yaml`, whatever it holds: a hostile file
+gets a one-line error naming the file (and the line and key where known), never a
+traceback, and costs bounded time and memory. The limits:
+
+- a file is at most :data:`MAX_BYTES` (2 MiB) long, read as UTF-8 (a bad byte is
+  reported with its line and byte offset);
+- collections nest at most :data:`MAX_DEPTH` (32) deep, aliases expanded;
+- anchors and aliases (``&a``, ``*a``, ``<<: *a``) may be used, but all the
+  aliases of a file together may stand for at most :data:`ALIAS_BUDGET`
+  (10,000) nodes (scalars, lists and mappings, counted as if each alias were
+  written out), and an alias may not refer to the node that contains it: an
+  alias bomb ("billion laughs") is refused before anything is built;
+- a mapping that writes a key twice is refused, naming the line of both
+  (``duplicates="keep"`` leaves the check to the caller, as maps do to word it
+  per element);
+- YAML 1.2 floats are numbers: ``1e3``, ``-2.5E-1`` (PyYAML's YAML 1.1 reading
+  takes them for strings), besides YAML 1.1's ``1.0e+3``, ``.5``, ``.inf``, ``.nan``.
+
+The limits are checked on the parser's event stream, without recursion, before a
+single object is constructed; the document is then built with libyaml's parser
+when PyYAML has it (about 7 times faster), else PyYAML's own.
+
+Examples
+--------
+>>> load_text("a: 1e3\\nb: [-2.5E-1, x]\\n", "f.yaml")
+{'a': 1000.0, 'b': [-0.25, 'x']}
+>>> load_text("a: 1\\nb: 2\\na: 3\\n", "f.yaml")
+Traceback (most recent call last):
+...
+planning.errors.MapFormatError: f.yaml:3: key 'a' is written twice (first at line 1)
+>>> load_text("a: &x [1, 2]\\nb: [*x, *x]\\n", "f.yaml")
+{'a': [1, 2], 'b': [[1, 2], [1, 2]]}
+"""
+
+from __future__ import annotations
+
+import re
+import reprlib
+from pathlib import Path
+
+import yaml
+from yaml.constructor import ConstructorError, SafeConstructor
+
+from .errors import MapFormatError
+
+__all__ = ["MAX_BYTES", "MAX_DEPTH", "ALIAS_BUDGET", "load_yaml", "load_text", "shown"]
+
+#: The longest YAML file tacnav reads, in bytes (a 10,000-area map is about 1.3 MB).
+MAX_BYTES = 2 * 1024 * 1024
+#: How deep lists and mappings may nest (tacnav's files need 7).
+MAX_DEPTH = 32
+#: How many nodes all the aliases of one file may stand for together.
+ALIAS_BUDGET = 10_000
+
+_BASE = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_MAP_TAG = "tag:yaml.org,2002:map"
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+
+
+def shown(value, limit: int = 60) -> str:
+    """``repr(value)`` cut short (strings, long lists, deep nesting, big integers), for messages.
+
+    >>> shown("x" * 100)
+    "'xxxxxxxxxxxxxxxxxxxxxxxxx...xxxxxxxxxxxxxxxxxxxxxxxxxx'"
+    >>> shown([[[[1]]]], 20), shown(list(range(100)))
+    ('[[[...]]]', '[0, 1, 2, 3, 4, 5, ...]')
+    """
+    try:
+        text = _REPR.repr(value)
+    except ValueError:  # an int of more than 4300 digits has no repr
+        text = f"<an integer of {value.bit_length()} bits>" if isinstance(value, int) else f"<a {type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxlong, _REPR.maxother = 3, 56, 40, 56
+_REPR.maxlist = _REPR.maxtuple = _REPR.maxdict = _REPR.maxset = 6
+
+
+class _Located(dict):
+    """A YAML mapping that remembers where it was written.
+
+    ``line`` is the 1-based line of the mapping, ``key_lines`` the line of each
+    key and ``duplicates`` the keys written twice, as (key, line, first_line):
+    YAML itself keeps the last of two equal keys without a word.
+    """
+
+    line: int | None = None
+
+    def __init__(self):
+        super().__init__()
+        self.key_lines: dict = {}
+        self.duplicates: list = []
+
+
+class SafeYamlLoader(_BASE):
+    """A safe YAML loader (libyaml's when available): :class:`_Located` mappings, YAML 1.2 floats.
+
+    Use it through :func:`load_yaml` or :func:`load_text`, which check the
+    limits first; on its own it bounds nothing.
+    """
+
+
+def _construct_located_map(loader, node):
+    data = _Located()
+    data.line = node.start_mark.line + 1
+    yield data
+    own = {id(k) for k, _ in node.value if k.tag != _MERGE_TAG}
+    loader.flatten_mapping(node)  # merge keys (<<: *anchor) first, then the mapping's own keys
+    own_keys = set()
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            hash(key)
+        except TypeError:
+            raise ConstructorError(
+                "while constructing a mapping", node.start_mark, "found an unhashable key", key_node.start_mark
+            ) from None
+        value = loader.construct_object(value_node, deep=True)
+        line = key_node.start_mark.line + 1
+        if key in own_keys:
+            data.duplicates.append((key, line, data.key_lines[key]))
+        else:
+            data.key_lines[key] = line
+        if id(key_node) in own:
+            own_keys.add(key)
+        data[key] = value
+
+
+def _guarded(construct, what):
+    # Python's int() refuses more than 4300 digits, datetime refuses month 13: a ValueError, not a YAMLError.
+    def guarded(loader, node):
+        try:
+            return construct(loader, node)
+        except (ValueError, OverflowError) as exc:
+            raise ConstructorError(None, None, f"{shown(node.value)} is not a valid {what} ({exc})",
+                                   node.start_mark) from None
+    return guarded
+
+
+SafeYamlLoader.add_constructor(_MAP_TAG, _construct_located_map)
+SafeYamlLoader.add_constructor("tag:yaml.org,2002:int", _guarded(SafeConstructor.construct_yaml_int, "integer"))
+SafeYamlLoader.add_constructor("tag:yaml.org,2002:float", _guarded(SafeConstructor.construct_yaml_float, "number"))
+SafeYamlLoader.add_constructor("tag:yaml.org,2002:timestamp",
+                               _guarded(SafeConstructor.construct_yaml_timestamp, "date"))
+# YAML 1.2's floats that YAML 1.1 does not have (1e3, 1.0e3, -2.5E-1); checked after YAML 1.1's
+# own resolvers, so every scalar that was an int or a float stays one.
+SafeYamlLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+class _Frame:
+    __slots__ = ("mapping", "anchor", "size", "height", "key", "index", "at_key")
+
+    def __init__(self, mapping, anchor):
+        self.mapping, self.anchor = mapping, anchor
+        self.size, self.height, self.key, self.index, self.at_key = 1, 1, None, 0, True
+
+
+def _path(stack, limit=6) -> str:
+    parts = []
+    for f in stack:
+        if f.mapping:
+            if f.at_key:
+                break  # inside a key, or between keys: the path so far
+            parts.append(f".{f.key}" if isinstance(f.key, str) else f"[{shown(f.key, 20)}]")
+        else:
+            parts.append(f"[{f.index}]")
+    if len(parts) > limit:
+        parts = parts[:limit] + ["..."]
+    return "".join(parts).lstrip(".")
+
+
+def _check_limits(text: str, fail) -> None:
+    """Walk the event stream once: nesting depth, aliases (budget, recursion, undefined)."""
+    loader = SafeYamlLoader(text)
+    anchors: dict[str, tuple[int, int]] = {}  # anchor -> (nodes it stands for, nesting height)
+    open_anchors: set[str] = set()
+    stack: list[_Frame] = []
+    expanded = 0
+
+    def where(ev, message):
+        path = _path(stack)
+        fail(f"{path}: {message}" if path else message, ev.start_mark.line + 1)
+
+    def add(size, height):
+        if not stack:
+            return
+        top = stack[-1]
+        top.size += size
+        top.height = max(top.height, height + 1)
+        if top.mapping:
+            top.at_key = not top.at_key
+        else:
+            top.index += 1
+
+    try:
+        while True:
+            ev = loader.get_event()
+            if isinstance(ev, yaml.StreamEndEvent):
+                return
+            if isinstance(ev, (yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+                if len(stack) >= MAX_DEPTH:
+                    where(ev, f"lists and mappings nest deeper than {MAX_DEPTH} levels")
+                if ev.anchor is not None:
+                    open_anchors.add(ev.anchor)
+                stack.append(_Frame(isinstance(ev, yaml.MappingStartEvent), ev.anchor))
+            elif isinstance(ev, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
+                f = stack.pop()
+                if f.anchor is not None:
+                    anchors[f.anchor] = (f.size, f.height)
+                    open_anchors.discard(f.anchor)
+                add(f.size, f.height)
+            elif isinstance(ev, yaml.ScalarEvent):
+                if stack and stack[-1].mapping and stack[-1].at_key:
+                    stack[-1].key = ev.value
+                if ev.anchor is not None:
+                    anchors[ev.anchor] = (1, 0)
+                add(1, 0)
+            elif isinstance(ev, yaml.AliasEvent):
+                name = ev.anchor
+                if name in open_anchors:
+                    where(ev, f"alias *{name} refers to a node that contains it (a recursive alias)")
+                if name not in anchors:
+                    where(ev, f"YAML does not parse: found undefined alias *{name}")
+                size, height = anchors[name]
+                expanded += size
+                if expanded > ALIAS_BUDGET:
+                    where(ev, f"aliases stand for more than {ALIAS_BUDGET} nodes (alias *{name} here); "
+                              "a YAML alias bomb is refused")
+                if len(stack) + height > MAX_DEPTH:
+                    where(ev, f"alias *{name} makes lists and mappings nest deeper than {MAX_DEPTH} levels")
+                if stack and stack[-1].mapping and stack[-1].at_key:
+                    stack[-1].key = f"*{name}"
+                add(size, height)
+    finally:
+        loader.dispose()
+
+
+def _refuse_duplicates(data, fail) -> None:
+    """Raise for the first mapping (in file order) that writes a key twice; no recursion."""
+    todo, seen = [(data, "")], set()
+    while todo:
+        value, path = todo.pop()
+        if id(value) in seen:
+            continue
+        seen.add(id(value))
+        if isinstance(value, dict):
+            for key, line, first in getattr(value, "duplicates", ()):
+                fail(f"{path + ': ' if path else ''}key {shown(key)} is written twice (first at line {first})", line)
+            children = [(v, f"{path}.{k}" if path else str(k)) for k, v in value.items()]
+        elif isinstance(value, list):
+            children = [(v, f"{path}[{i}]") for i, v in enumerate(value)]
+        else:
+            continue
+        todo.extend(reversed(children))
+
+
+def _yaml_problem(exc) -> tuple[str, int | None]:
+    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    return " ".join(str(problem).split()), (mark.line + 1 if mark is not None else None)
+
+
+def load_text(text: str, source: str = "<string>", *, error=MapFormatError, duplicates: str = "refuse"):
+    """Parse YAML text within the limits of this module; raise ``error("SOURCE:LINE: ...")``.
+
+    Parameters
+    ----------
+    text : str
+        The document.
+    source : str
+        Its name in messages (a file path).
+    error : type
+        The exception class to raise (one line, ``SOURCE[:LINE]: [KEY: ]PROBLEM``).
+    duplicates : {"refuse", "keep"}
+        ``"keep"`` leaves keys written twice in each mapping's ``duplicates``
+        for the caller to report (the last value wins).
+
+    Returns
+    -------
+    The document; its mappings are ``dict`` subclasses that know their lines.
+    """
+
+    def fail(message, line=None):
+        raise error(f"{source}:{line}: {message}" if line else f"{source}: {message}")
+
+    if len(text) > MAX_BYTES:
+        fail(f"the text is longer than {MAX_BYTES} characters")
+    try:
+        _check_limits(text, fail)
+        loader = SafeYamlLoader(text)
+        try:
+            data = loader.get_single_data()
+        finally:
+            loader.dispose()
+    except yaml.YAMLError as exc:
+        problem, line = _yaml_problem(exc)
+        fail(f"YAML does not parse: {problem}", line)
+    except RecursionError:  # not expected within MAX_DEPTH; a safety net all the same
+        fail(f"lists and mappings nest too deep (the limit is {MAX_DEPTH} levels)")
+    if duplicates == "refuse":
+        _refuse_duplicates(data, fail)
+    return data
+
+
+def load_yaml(path, *, error=MapFormatError, what: str = "YAML", duplicates: str = "refuse"):
+    """Read and parse a YAML file within the limits of this module.
+
+    ``what`` names the kind of file in messages (``map``, ``scenario``,
+    ``family``); see :func:`load_text` for the rest. Errors are one line:
+    ``FILE: cannot read map file (No such file or directory)``,
+    ``FILE:LINE: map file is not UTF-8 text: byte 0xe9 at offset 57 (invalid continuation byte)``,
+    ``FILE:LINE: description: aliases stand for more than 10000 nodes ...``.
+    """
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            raw = f.read(MAX_BYTES + 1)  # a FIFO or /dev/zero does not get to fill the memory
+    except OSError as exc:
+        raise error(f"{path}: cannot read {what} file ({exc.strerror or exc})") from None
+    if len(raw) > MAX_BYTES:
+        raise error(f"{path}: {what} file is longer than {MAX_BYTES} bytes (the limit of a YAML file)")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        raise error(f"{path}:{line}: {what} file is not UTF-8 text: byte 0x{raw[exc.start]:02x} "
+                    f"at offset {exc.start} ({exc.reason})") from None
+    return load_text(text, str(path), error=error, duplicates=duplicates)

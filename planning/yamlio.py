@@ -135,7 +135,7 @@ def _guarded(construct, what):
         try:
             return construct(loader, node)
         except (ValueError, OverflowError) as exc:
-            raise ConstructorError(None, None, f"{shown(node.value)} is not a valid {what} ({exc})",
+            raise ConstructorError(None, None, f"{shown(node.value)} is not a valid {what} ({str(exc).split(':')[0]})",
                                    node.start_mark) from None
     return guarded
 
@@ -154,90 +154,101 @@ SafeYamlLoader.add_implicit_resolver(
 )
 
 
-class _Frame:
-    __slots__ = ("mapping", "anchor", "size", "height", "key", "index", "at_key")
-
-    def __init__(self, mapping, anchor):
-        self.mapping, self.anchor = mapping, anchor
-        self.size, self.height, self.key, self.index, self.at_key = 1, 1, None, 0, True
-
-
 def _path(stack, limit=6) -> str:
+    """The key path of the node being read: ``events[2].crowd.people``; a stack entry is
+    ``[is_mapping, key or index, at_key]``."""
     parts = []
-    for f in stack:
-        if f.mapping:
-            if f.at_key:
+    for is_map, key, at_key in stack:
+        if is_map:
+            if at_key:
                 break  # inside a key, or between keys: the path so far
-            parts.append(f".{f.key}" if isinstance(f.key, str) else f"[{shown(f.key, 20)}]")
+            parts.append(f".{key}" if isinstance(key, str) else f"[{shown(key, 20)}]")
         else:
-            parts.append(f"[{f.index}]")
+            parts.append(f"[{key}]")
     if len(parts) > limit:
         parts = parts[:limit] + ["..."]
     return "".join(parts).lstrip(".")
 
 
 def _check_limits(text: str, fail) -> None:
-    """Walk the event stream once: nesting depth, aliases (budget, recursion, undefined)."""
+    """Walk the event stream once, without recursion: nesting depth and aliases (budget, recursion, undefined).
+
+    ``count`` counts the nodes read so far, an alias counting as the nodes it
+    stands for; an anchored node stands for the count it added, and for the
+    depth it reached below itself (``deep``).
+    """
     loader = SafeYamlLoader(text)
     anchors: dict[str, tuple[int, int]] = {}  # anchor -> (nodes it stands for, nesting height)
-    open_anchors: set[str] = set()
-    stack: list[_Frame] = []
-    expanded = 0
+    opened: list = []  # for each open collection: None, or (anchor, count at its start, deep before it)
+    stack: list[list] = []  # for each open collection: [is_mapping, key or index, at_key]
+    count = expanded = deep = 0
+    scalar, alias = yaml.ScalarEvent, yaml.AliasEvent
+    starts = {yaml.SequenceStartEvent: False, yaml.MappingStartEvent: True}
+    ends = (yaml.SequenceEndEvent, yaml.MappingEndEvent)
 
     def where(ev, message):
         path = _path(stack)
         fail(f"{path}: {message}" if path else message, ev.start_mark.line + 1)
 
-    def add(size, height):
-        if not stack:
-            return
-        top = stack[-1]
-        top.size += size
-        top.height = max(top.height, height + 1)
-        if top.mapping:
-            top.at_key = not top.at_key
-        else:
-            top.index += 1
-
     try:
         while True:
             ev = loader.get_event()
-            if isinstance(ev, yaml.StreamEndEvent):
-                return
-            if isinstance(ev, (yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+            kind = type(ev)
+            if kind is scalar or kind is alias:
+                if kind is scalar:
+                    count += 1
+                    if ev.anchor is not None:
+                        anchors[ev.anchor] = (1, 0)
+                else:
+                    name = ev.anchor
+                    if any(o is not None and o[0] == name for o in opened):
+                        where(ev, f"alias *{name} refers to a node that contains it (a recursive alias)")
+                    if name not in anchors:
+                        where(ev, f"YAML does not parse: found undefined alias *{name}")
+                    size, height = anchors[name]
+                    count += size
+                    expanded += size
+                    if expanded > ALIAS_BUDGET:
+                        where(ev, f"aliases stand for more than {ALIAS_BUDGET} nodes (alias *{name} here); "
+                                  "a YAML alias bomb is refused")
+                    if len(stack) + height > MAX_DEPTH:
+                        where(ev, f"alias *{name} makes lists and mappings nest deeper than {MAX_DEPTH} levels")
+                    deep = max(deep, len(stack) + height)
+                if stack:
+                    top = stack[-1]
+                    if top[0]:
+                        if top[2]:
+                            top[1] = ev.value if kind is scalar else f"*{ev.anchor}"
+                        top[2] = not top[2]
+                    else:
+                        top[1] += 1
+            elif kind in starts:
                 if len(stack) >= MAX_DEPTH:
                     where(ev, f"lists and mappings nest deeper than {MAX_DEPTH} levels")
-                if ev.anchor is not None:
-                    open_anchors.add(ev.anchor)
-                stack.append(_Frame(isinstance(ev, yaml.MappingStartEvent), ev.anchor))
-            elif isinstance(ev, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
-                f = stack.pop()
-                if f.anchor is not None:
-                    anchors[f.anchor] = (f.size, f.height)
-                    open_anchors.discard(f.anchor)
-                add(f.size, f.height)
-            elif isinstance(ev, yaml.ScalarEvent):
-                if stack and stack[-1].mapping and stack[-1].at_key:
-                    stack[-1].key = ev.value
-                if ev.anchor is not None:
-                    anchors[ev.anchor] = (1, 0)
-                add(1, 0)
-            elif isinstance(ev, yaml.AliasEvent):
-                name = ev.anchor
-                if name in open_anchors:
-                    where(ev, f"alias *{name} refers to a node that contains it (a recursive alias)")
-                if name not in anchors:
-                    where(ev, f"YAML does not parse: found undefined alias *{name}")
-                size, height = anchors[name]
-                expanded += size
-                if expanded > ALIAS_BUDGET:
-                    where(ev, f"aliases stand for more than {ALIAS_BUDGET} nodes (alias *{name} here); "
-                              "a YAML alias bomb is refused")
-                if len(stack) + height > MAX_DEPTH:
-                    where(ev, f"alias *{name} makes lists and mappings nest deeper than {MAX_DEPTH} levels")
-                if stack and stack[-1].mapping and stack[-1].at_key:
-                    stack[-1].key = f"*{name}"
-                add(size, height)
+                count += 1
+                if ev.anchor is None:
+                    opened.append(None)
+                else:
+                    opened.append((ev.anchor, count, deep))
+                    deep = len(stack)
+                is_map = starts[kind]
+                stack.append([True, None, True] if is_map else [False, 0, False])
+                deep = max(deep, len(stack))
+            elif kind in ends:
+                stack.pop()
+                o = opened.pop()
+                if o is not None:
+                    anchor, first, before = o
+                    anchors[anchor] = (count - first + 1, deep - len(stack))
+                    deep = max(deep, before)
+                if stack:
+                    top = stack[-1]
+                    if top[0]:
+                        top[2] = not top[2]
+                    else:
+                        top[1] += 1
+            elif kind is yaml.StreamEndEvent:
+                return
     finally:
         loader.dispose()
 
@@ -261,10 +272,16 @@ def _refuse_duplicates(data, fail) -> None:
         todo.extend(reversed(children))
 
 
-def _yaml_problem(exc) -> tuple[str, int | None]:
+def _yaml_problem(exc, text) -> tuple[str, int | None]:
     mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
-    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-    return " ".join(str(problem).split()), (mark.line + 1 if mark is not None else None)
+    problem = getattr(exc, "problem", None) or getattr(exc, "reason", None) or str(exc).splitlines()[0]
+    if mark is not None:
+        line = mark.line + 1
+    elif isinstance(getattr(exc, "position", None), int):  # a ReaderError (a control character)
+        line = text.count("\n", 0, exc.position) + 1
+    else:
+        line = None
+    return " ".join(str(problem).split()), line
 
 
 def load_text(text: str, source: str = "<string>", *, error=MapFormatError, duplicates: str = "refuse"):
@@ -300,7 +317,7 @@ def load_text(text: str, source: str = "<string>", *, error=MapFormatError, dupl
         finally:
             loader.dispose()
     except yaml.YAMLError as exc:
-        problem, line = _yaml_problem(exc)
+        problem, line = _yaml_problem(exc, text)
         fail(f"YAML does not parse: {problem}", line)
     except RecursionError:  # not expected within MAX_DEPTH; a safety net all the same
         fail(f"lists and mappings nest too deep (the limit is {MAX_DEPTH} levels)")

@@ -186,13 +186,21 @@ def _check_limits(text: str, fail) -> None:
     starts = {yaml.SequenceStartEvent: False, yaml.MappingStartEvent: True}
     ends = (yaml.SequenceEndEvent, yaml.MappingEndEvent)
 
-    def where(ev, message):
+    def where(ev, message, mark=None):
         path = _path(stack)
-        fail(f"{path}: {message}" if path else message, ev.start_mark.line + 1)
+        mark = mark or ev.start_mark
+        fail(f"{path}: {message}" if path else message, mark.line + 1 if mark else None)
 
     try:
         while True:
-            ev = loader.get_event()
+            try:
+                ev = loader.get_event()
+            except yaml.YAMLError as exc:
+                if "nesting depth" not in str(getattr(exc, "problem", "")):
+                    raise
+                # libyaml's own limit (1000 levels), met while its scanner reads ahead of the parser
+                where(None, f"lists and mappings nest deeper than {MAX_DEPTH} levels",
+                      getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None))
             kind = type(ev)
             if kind is scalar or kind is alias:
                 if kind is scalar:

@@ -57,6 +57,11 @@ robot would start inside one, or the goal could not be entered), and with
 cut every path from start to goal is drawn again, up to 100 times. The goal
 node always differs from the start.
 
+Limits: the file is read by :func:`planning.yamlio.load_yaml` (size, nesting,
+aliases, duplicate keys, as for maps); every number a family gives (a constant, a
+bound) is at most :data:`MAX_VALUE` (1e9) in magnitude and a ``count`` at most
+:data:`MAX_COUNT` (1000); each drawn scenario then meets the scenario's ranges.
+
 Drawing order (the reproducibility contract): navlevel, start, goal (drawn
 again while its node is the start), then for fixed_obstacle, crowd,
 emergency_stop, landmark_miss in that order: the count, the places (one

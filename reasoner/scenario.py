@@ -17,8 +17,13 @@ A scenario is a YAML mapping (format in the README, section "Scenario files")::
       - {at: 25, emergency_stop: {duration: 5}}
       - {landmark_miss: {node: x_ec, probability: 1.0, times: 1}}
 
-Every mistake is a :class:`ScenarioError` whose one-line message names the file
-and the key (``scenarios/x.yaml: events[2].crowd.node: unknown node 'centrl'``).
+Every mistake is a :class:`ScenarioError` whose one-line message names the file,
+the line when the scenario came from a file, and the key
+(``scenarios/x.yaml:12: events[2].crowd.node: unknown node 'centrl'``). The file is
+read by :func:`planning.yamlio.load_yaml` (size, nesting and alias limits, UTF-8,
+no key written twice); every number has a finite range (:data:`MAX_SEED`,
+:data:`MAX_PEOPLE`, :data:`MAX_TIMES`, and the map's ``MAX_SECONDS`` for times and
+``MAX_METRES`` for lengths).
 
 Strategy paths: a bare file name, or one under ``strategies/``, names a strategy
 shipped with tacnav (``strategies/reactive.pl``); any other path is relative to

@@ -152,7 +152,7 @@ def test_tacnav_run_exit_codes(tmp_path):
                    .replace("maps/irst.yaml", str(SC / "maps/irst.yaml")))
     res = subprocess.run(tacnav + [str(bad)], capture_output=True, text=True, cwd=ROOT)
     assert res.returncode == 2
-    assert res.stderr.strip().splitlines() == [f"tacnav run: {bad}: start: unknown node 'lobby' (known: "
+    assert res.stderr.strip().splitlines() == [f"tacnav run: {bad}:5: start: unknown node 'lobby' (known: "
                                                + res.stderr.split("(known: ", 1)[1].strip()]
     fail = subprocess.run(tacnav + [str(SC / "dumb_monitored.yaml"), "--strategy", "plan_execute.pl",
                                     "--out", str(tmp_path / "f"), "--quiet"], capture_output=True, text=True, cwd=ROOT)

@@ -128,8 +128,8 @@ DEFAULT_DOOR_WIDTH = 0.9
 MAX_METRES = 1e5
 #: The largest cost an arc may be given.
 MAX_COST = 1e9
-#: The longest time in a map or a scenario (crowding expiry, time limit, event times), in simulated seconds.
-MAX_SECONDS = 1e6
+#: The longest time in a map or a scenario (crowding expiry, time limit, event times): 1e8 simulated seconds (3 years).
+MAX_SECONDS = 1e8
 #: An open arc's shared boundary must be at least this long (metres): the robot's diameter plus margin.
 MIN_OPEN_WIDTH = 0.6
 EPS = 1e-6

@@ -89,8 +89,8 @@ class _Located(dict):
 
     line: int | None = None
 
-    def __init__(self):
-        super().__init__()
+    def __init__(self, *args, **kwargs):  # dict's signature: copies (dataclasses.asdict, copy) make one
+        super().__init__(*args, **kwargs)
         self.key_lines: dict = {}
         self.duplicates: list = []
 

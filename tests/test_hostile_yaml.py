@@ -63,7 +63,7 @@ MAP_CASES = {
     "cost 1e300": (IRST.replace("costs: {crowding: 2.5}", "costs: {crowding: 1.0e+300}"), "utf-8",
                    r"maps/m\.yaml:\d+: arc east_n-x_ec: cost crowding must be at most 1e\+09, not 1e\+300"),
     "crowding_expiry 1e300": (IRST.replace("crowding_expiry: 120", "crowding_expiry: 1.0e+300"), "utf-8",
-                              r"maps/m\.yaml:7: crowding_expiry must be at most 1e\+06, not 1e\+300"),
+                              r"maps/m\.yaml:7: crowding_expiry must be at most 1e\+08, not 1e\+300"),
     "a file over the size limit": (IRST + "#" * MAX_BYTES + "\n", "utf-8",
                                    rf"maps/m\.yaml: map file is longer than {MAX_BYTES} bytes"),
 }
@@ -99,7 +99,7 @@ SCENARIO_CASES = {
     "seed 2**64": (SCENARIO + f"seed: {2**64}\n", "utf-8",
                    rf"t\.yaml:7: seed: must be at most 4294967295, not {2**64}"),
     "time_limit 1e300": (SCENARIO.replace("time_limit: 100", "time_limit: 1.0e+300"), "utf-8",
-                         r"t\.yaml:6: time_limit: must be at most 1e\+06, not 1e\+300"),
+                         r"t\.yaml:6: time_limit: must be at most 1e\+08, not 1e\+300"),
     "a crowd of a million": (SCENARIO + "events:\n  - {at: 1, crowd: {node: central, people: 1000000, "
                              "duration: 9}}\n", "utf-8",
                              r"t\.yaml:8: events\[0\]\.crowd\.people: must be at most 1000, not 1000000"),

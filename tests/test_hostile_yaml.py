@@ -233,3 +233,23 @@ def test_hostile_yaml_through_the_cli_exits_2_with_one_line(tmp_path, files, com
     assert "Traceback" not in err and "\n" not in err, err[-2000:]
     assert re.search(message, err), err
     assert not out.exists()  # nothing ran, nothing was written
+
+
+@pytest.mark.parametrize("text, message", [
+    ("a: " + DEEP + "\n", rf"f\.yaml:1: a\[0\].*: lists and mappings nest deeper than {MAX_DEPTH} levels"),
+    ("a: 1\ndescription: " + BOMB + "\n", rf"f\.yaml:2: description\[\d\].*: aliases stand for more than {ALIAS_BUDGET}"),
+    ("a: &a {b: *a}\n", r"f\.yaml:1: a\.b: alias \*a refers to a node that contains it"),
+    ("goal: a\ngoal: b\n", r"f\.yaml:2: key 'goal' is written twice \(first at line 1\)"),
+])
+def test_the_limits_hold_with_pyyamls_own_parser_too(monkeypatch, text, message):
+    """Without libyaml (PyYAML's pure-Python parser, whose composer recurses), the same limits and messages."""
+    import yaml
+
+    from planning import yamlio
+
+    pure = type("PurePythonLoader", (yaml.SafeLoader,), {k: v for k, v in vars(yamlio.SafeYamlLoader).items()
+                                                         if k.startswith("yaml_")})
+    monkeypatch.setattr(yamlio, "SafeYamlLoader", pure)
+    assert yamlio.load_text("x: [1e3, {<<: {y: 2}}]\n") == {"x": [1000.0, {"y": 2}]}
+    with pytest.raises(MapFormatError, match=message):
+        yamlio.load_text(text, "f.yaml")

@@ -371,9 +371,11 @@ def _ident_list(w, where, value, line):
     for v in value:
         if not isinstance(v, str) or not _IDENT.match(v):
             w.fail(f"{where}: {shown(v)} is not an identifier (lowercase letter, then letters, digits, _)", line)
-    if len(set(value)) != len(value):
-        dup = next(v for v in value if value.count(v) > 1)
-        w.fail(f"{where}: {shown(dup)} is listed twice", line)
+    seen = set()
+    for v in value:  # not value.count(v) for each: quadratic in a long list
+        if v in seen:
+            w.fail(f"{where}: {shown(v)} is listed twice", line)
+        seen.add(v)
     return tuple(value)
 
 

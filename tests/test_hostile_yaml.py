@@ -133,6 +133,13 @@ def test_yaml_1_2_floats_are_numbers_in_scenarios(tmp_path):
     assert sc.time_limit == 100.0 and (sc.events[0].at, sc.events[0].duration) == (25.0, 5.0)
 
 
+def test_a_seed_given_on_the_command_line_has_the_scenario_seed_range(tmp_path):
+    sc = load_scenario(_files(tmp_path) / "t.yaml")
+    assert sc.with_overrides(seed=2**32 - 1).seed == 2**32 - 1
+    with pytest.raises(ScenarioError, match=rf"^--seed: must be at most 4294967295, not {10**20}$"):
+        sc.with_overrides(seed=10**20)
+
+
 FAMILY_CASES = {
     "latin-1 bytes": (FAMILY.replace("random start and goal", "random départ"), "latin-1",
                       r"fam\.yaml:6: family file is not UTF-8 text: byte 0xe9 at offset \d+"),

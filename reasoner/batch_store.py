@@ -6,9 +6,20 @@ specification the run was made from (so that ``tacnav replay`` can make it
 again) and a fingerprint of its inputs (so that a rerun notices a scenario or
 strategy file that changed since).
 
-Each row is committed as soon as its run ends, in WAL mode: killing the batch
-(Ctrl-C, SIGTERM, SIGKILL) loses no finished run, and a reader may look at the
-store while a batch writes it.
+Each row is committed as soon as its run ends, in WAL mode with
+``synchronous=FULL`` (:data:`PRAGMAS`): a commit returns once the row is on
+disk, so killing the batch (Ctrl-C, SIGTERM, SIGKILL) or an operating-system
+crash loses no finished run, and a reader may look at the store while a batch
+writes it. A store opened with ``readonly=True`` never writes (``mode=ro``, or
+``immutable=1`` for a read-only directory without a write-ahead log), so
+``tacnav report`` works on a read-only copy. A store whose file is damaged is
+refused for writing (:class:`StoreError`, one line naming the file); for
+reading, :meth:`ResultStore.rows` returns the rows that are intact and counts
+the others in :attr:`ResultStore.unreadable`.
+
+The ``plan`` table holds the run ids (and fingerprints) of the last batch
+made in the directory, so that :meth:`ResultStore.missing` can tell how many
+of its runs have no result yet (left undone, or still running).
 
 Examples
 --------
@@ -27,6 +38,7 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import re
@@ -34,8 +46,10 @@ import sqlite3
 import time
 from pathlib import Path
 from typing import Iterable
+from urllib.parse import quote
 
 __all__ = [
+    "PRAGMAS",
     "COLUMNS",
     "JSON_COLUMNS",
     "CSV_COLUMNS",
@@ -44,6 +58,11 @@ __all__ = [
     "row_from_result",
     "natural_key",
 ]
+
+#: The PRAGMAs a writing store sets (docs/batch.md states them): a write-ahead log, and a
+#: sync of it at every commit, so that a committed run survives an operating-system crash.
+PRAGMAS = (("journal_mode", "wal"), ("synchronous", "FULL"))
+_SYNC_LEVELS = {"OFF": 0, "NORMAL": 1, "FULL": 2, "EXTRA": 3}
 
 #: Scalar columns, in order, with their SQLite types.
 _SCALARS = [
@@ -89,7 +108,14 @@ def natural_key(run_id: str) -> list:
 
 
 class StoreError(Exception):
-    """The results directory cannot be used (not writable, not a tacnav store)."""
+    """The results directory cannot be used (not writable, not a tacnav store, damaged, full)."""
+
+
+def _why(exc: BaseException) -> str:
+    """An SQLite or OS error in a few words."""
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    return str(exc) or type(exc).__name__
 
 
 def row_from_result(result: dict, *, run_id: str, family: str | None = None, spec: dict | None = None,
@@ -121,27 +147,86 @@ class ResultStore:
         The batch directory; the store is ``directory/results.sqlite``.
     """
 
-    def __init__(self, directory):
+    def __init__(self, directory, *, readonly: bool = False):
         self.directory = Path(directory)
+        self.readonly = readonly
+        self.path = self.directory / "results.sqlite"
+        self.csv_path = self.directory / "results.csv"
+        #: Rows that :meth:`rows` could not read (a damaged page, a row that does not decode).
+        self.unreadable = 0
+        #: Why, in a few words (the first problem met), or "".
+        self.unreadable_reason = ""
+        #: For a read-only store: a note when the write-ahead log could not be read.
+        self.note = ""
+        if readonly:
+            self._open_readonly()
+            return
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise StoreError(f"{self.directory}: cannot create the results directory ({exc.strerror})") from None
-        self.path = self.directory / "results.sqlite"
-        self.csv_path = self.directory / "results.csv"
+        db = None
         try:
-            self.db = sqlite3.connect(self.path, timeout=30.0)
-            self.db.execute("PRAGMA journal_mode=WAL")
-            self.db.execute("PRAGMA synchronous=NORMAL")
+            db = sqlite3.connect(self.path, timeout=30.0)
+            for name, value in PRAGMAS:
+                db.execute(f"PRAGMA {name}={value}")
+            check = db.execute("PRAGMA quick_check(5)").fetchall()
+            if check != [("ok",)]:
+                raise sqlite3.DatabaseError("; ".join(str(r[0]) for r in check)[:300])
             cols = ", ".join(f"{n} {t}" for n, t in _SCALARS + _OTHER)
-            self.db.execute(f"CREATE TABLE IF NOT EXISTS runs ({cols})")
-            self.db.commit()
-            have = {r[1] for r in self.db.execute("PRAGMA table_info(runs)")}
+            db.execute(f"CREATE TABLE IF NOT EXISTS runs ({cols})")
+            db.execute("CREATE TABLE IF NOT EXISTS plan (run_id TEXT PRIMARY KEY, fingerprint TEXT)")
+            db.commit()
+            have = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
         except sqlite3.DatabaseError as exc:
-            raise StoreError(f"{self.path}: not a usable results store ({exc})") from None
+            if db is not None:
+                db.close()
+            if (getattr(exc, "sqlite_errorname", None) or "SQLITE_CORRUPT") in ("SQLITE_CORRUPT", "SQLITE_NOTADB"):
+                raise StoreError(
+                    f"{self.path}: the results store is damaged ({_why(exc)}); nothing was written to it: "
+                    f"`tacnav report {self.directory}` shows the rows that are intact; give another --out, "
+                    "or move the file away to make every run again") from None
+            raise StoreError(f"{self.path}: cannot use the results store ({_why(exc)})") from None
+        self.db = db
+        self._check_columns(have)
+
+    def _check_columns(self, have) -> None:
         missing = [c for c in COLUMNS if c not in have]
         if missing:
+            self.db.close()
             raise StoreError(f"{self.path}: results table lacks columns {', '.join(missing)}")
+
+    def _open_readonly(self) -> None:
+        """Open without ever writing: ``mode=ro``; where that cannot work (a read-only
+        directory, where SQLite cannot make the WAL index), ``immutable=1``."""
+        if not self.path.is_file():
+            raise StoreError(f"{self.path}: no such results store")
+        uri = f"file:{quote(str(self.path.resolve()))}"
+        wal = self.path.with_name(self.path.name + "-wal")
+        problem = None
+        for how in ("mode=ro", "immutable=1"):
+            db = None
+            try:
+                db = sqlite3.connect(f"{uri}?{how}", uri=True, timeout=30.0)
+                have = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
+                self.db = db
+                break
+            except sqlite3.DatabaseError as exc:
+                problem = problem or exc
+                if db is not None:
+                    db.close()
+        else:
+            raise StoreError(f"{self.path}: cannot read the results store ({_why(problem)})") from None
+        if how == "immutable=1" and wal.is_file() and wal.stat().st_size > 0:
+            self.note = (f"{wal.name} holds runs that are not merged into {self.path.name} yet and cannot be "
+                         "read in this read-only directory; the summary leaves them out")
+        if not have:
+            self.db.close()
+            raise StoreError(f"{self.path}: not a tacnav results store (no table runs)")
+        self._check_columns(have)
+
+    def _fail(self, what: str, exc: BaseException) -> StoreError:
+        return StoreError(f"{self.path}: {what} ({_why(exc)})")
 
     # -- writing ----------------------------------------------------------------
     def put(self, row: dict) -> None:
@@ -160,40 +245,132 @@ class ResultStore:
                 v = row.get("trace_text", "")
             values.append(v)
         marks = ", ".join("?" for _ in COLUMNS)
-        with self.db:
-            self.db.execute(f"INSERT OR REPLACE INTO runs ({', '.join(COLUMNS)}) VALUES ({marks})", values)
+        try:
+            with self.db:
+                self.db.execute(f"INSERT OR REPLACE INTO runs ({', '.join(COLUMNS)}) VALUES ({marks})", values)
+        except (sqlite3.Error, OverflowError) as exc:  # the transaction is rolled back: earlier rows intact
+            raise self._fail(f"cannot record run {row['run_id']}", exc) from None
+
+    def set_plan(self, runs: Iterable[tuple[str, str]]) -> None:
+        """Record the (run_id, fingerprint) pairs of the batch about to be made (replacing the last)."""
+        try:
+            with self.db:
+                self.db.execute("DELETE FROM plan")
+                self.db.executemany("INSERT OR REPLACE INTO plan (run_id, fingerprint) VALUES (?, ?)", list(runs))
+        except sqlite3.Error as exc:
+            raise self._fail("cannot record the batch's plan", exc) from None
 
     # -- reading ----------------------------------------------------------------
     def _decode(self, rec) -> dict:
         row = dict(zip(COLUMNS, rec))
         for c in JSON_COLUMNS:
             row[c] = json.loads(row[c]) if row[c] else ([] if c in ("failures", "history") else {})
+        if not isinstance(row["run_id"], str) or not row["run_id"]:
+            raise ValueError(f"run_id {row['run_id']!r} is not a run id")
         return row
+
+    def _query(self, sql: str, args=()) -> list:
+        try:
+            return self.db.execute(sql, args).fetchall()
+        except sqlite3.DatabaseError as exc:
+            raise self._fail("cannot read the results store", exc) from None
 
     def get(self, run_id: str) -> dict | None:
         """The row of ``run_id``, decoded, or None."""
-        rec = self.db.execute(f"SELECT {', '.join(COLUMNS)} FROM runs WHERE run_id = ?", (run_id,)).fetchone()
-        return self._decode(rec) if rec else None
+        recs = self._query(f"SELECT {', '.join(COLUMNS)} FROM runs WHERE run_id = ?", (run_id,))
+        if not recs:
+            return None
+        try:
+            return self._decode(recs[0])
+        except (ValueError, TypeError) as exc:
+            raise StoreError(f"{self.path}: the row of run {run_id!r} is damaged ({exc})") from None
 
     def rows(self) -> list[dict]:
-        """Every row, decoded, in :func:`natural_key` order of run_id."""
-        recs = self.db.execute(f"SELECT {', '.join(COLUMNS)} FROM runs").fetchall()
-        return sorted((self._decode(r) for r in recs), key=lambda r: natural_key(r["run_id"]))
+        """Every row that can be read, decoded, in :func:`natural_key` order of run_id.
+
+        A damaged page makes the table unreadable as a whole; then each row is read
+        on its own, by its rowid, and the rows that cannot be read or decoded are
+        left out and counted in :attr:`unreadable` (:attr:`unreadable_reason` says why).
+        """
+        self.unreadable, self.unreadable_reason = 0, ""
+        select = f"SELECT {', '.join(COLUMNS)} FROM runs"
+        try:
+            recs = self.db.execute(select).fetchall()
+        except sqlite3.DatabaseError as exc:
+            recs = self._salvage(select, exc)
+        out = []
+        for rec in recs:
+            try:
+                out.append(self._decode(rec))
+            except (ValueError, TypeError) as exc:
+                self._unreadable(f"a row that does not decode: {exc}")
+        return sorted(out, key=lambda r: natural_key(r["run_id"]))
+
+    def _unreadable(self, why: str, n: int = 1) -> None:
+        self.unreadable += n
+        self.unreadable_reason = self.unreadable_reason or why[:200]
+
+    def _salvage(self, select: str, exc: sqlite3.DatabaseError) -> list:
+        """The rows of a damaged table, one by one (see :meth:`rows`)."""
+        why = _why(exc)
+        try:  # the rowids, from the run_id index (a b-tree of its own, often intact)
+            rowids = [r[0] for r in self.db.execute(
+                "SELECT rowid FROM runs INDEXED BY sqlite_autoindex_runs_1 ORDER BY run_id")]
+        except sqlite3.DatabaseError:
+            try:  # else every rowid up to the largest: the gaps make the count an upper bound
+                top = self.db.execute("SELECT max(rowid) FROM runs").fetchone()[0] or 0
+            except sqlite3.DatabaseError:
+                self._unreadable(why, 0)
+                return []
+            rowids = range(1, top + 1)
+        recs, lost = [], 0
+        for rowid in rowids:
+            try:
+                rec = self.db.execute(f"{select} WHERE rowid = ?", (rowid,)).fetchone()
+            except sqlite3.DatabaseError:
+                lost += 1
+                continue
+            if rec is not None:
+                recs.append(rec)
+        self._unreadable(why, lost)
+        if not lost:
+            self.unreadable_reason = why  # damaged, though every row was found: say so anyway
+        return recs
+
+    def problem(self) -> str:
+        """One line on what :meth:`rows` could not read (or "" when it read everything)."""
+        if not self.unreadable and not self.unreadable_reason:
+            return ""
+        n = self.unreadable
+        rows = f"{n} row{'s' if n != 1 else ''}" if n else "some rows"
+        return f"{self.path}: {rows} could not be read ({self.unreadable_reason}) and are left out"
 
     def done_ids(self) -> set[str]:
         """The run ids that have a row."""
-        return {r[0] for r in self.db.execute("SELECT run_id FROM runs")}
+        return {r[0] for r in self._query("SELECT run_id FROM runs")}
 
     def fingerprints(self) -> dict[str, tuple[str | None, str]]:
         """run_id -> (fingerprint, outcome) for every stored row."""
-        return {r[0]: (r[1], r[2]) for r in self.db.execute("SELECT run_id, fingerprint, outcome FROM runs")}
+        return {r[0]: (r[1], r[2]) for r in self._query("SELECT run_id, fingerprint, outcome FROM runs")}
 
     def run_ids(self) -> list[str]:
         """Every stored run id, in :func:`natural_key` order."""
-        return sorted((r[0] for r in self.db.execute("SELECT run_id FROM runs")), key=natural_key)
+        return sorted((r[0] for r in self._query("SELECT run_id FROM runs")), key=natural_key)
+
+    def missing(self) -> int | None:
+        """How many runs of the last batch's plan have no result with their inputs' fingerprint
+        (left undone, interrupted, or still running); None when the store holds no plan."""
+        try:
+            if not self.db.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'plan'").fetchone():
+                return None
+            return self.db.execute(
+                "SELECT COUNT(*) FROM plan p LEFT JOIN runs r ON r.run_id = p.run_id "
+                "AND r.fingerprint IS p.fingerprint WHERE r.run_id IS NULL").fetchone()[0]
+        except sqlite3.DatabaseError:
+            return None
 
     def __len__(self):
-        return self.db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+        return self._query("SELECT COUNT(*) FROM runs")[0][0]
 
     # -- CSV --------------------------------------------------------------------
     @staticmethod
@@ -206,30 +383,39 @@ class ResultStore:
             out.append("" if v is None else v)
         return out
 
-    def write_csv(self) -> Path:
-        """Rewrite ``results.csv`` from the store (every row, in run id order)."""
+    def write_csv(self, rows: Iterable[dict] | None = None) -> Path:
+        """Rewrite ``results.csv`` from the store (every row, in run id order), or from ``rows``."""
         tmp = self.csv_path.with_suffix(".csv.tmp")
-        with tmp.open("w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(CSV_COLUMNS)
-            for row in self.rows():
-                w.writerow(self._csv_values(row))
-        tmp.replace(self.csv_path)
+        rows = self.rows() if rows is None else rows
+        try:
+            with tmp.open("w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(CSV_COLUMNS)
+                for row in rows:
+                    w.writerow(self._csv_values(row))
+            tmp.replace(self.csv_path)
+        except OSError as exc:
+            tmp.unlink(missing_ok=True)
+            raise StoreError(f"{self.csv_path}: cannot write ({_why(exc)})") from None
         return self.csv_path
 
     def append_csv(self, rows: Iterable[dict]) -> None:
         """Append rows to ``results.csv`` (the batch rewrites it whole at start and end)."""
         new = not self.csv_path.exists()
-        with self.csv_path.open("a", newline="") as f:
-            w = csv.writer(f)
-            if new:
-                w.writerow(CSV_COLUMNS)
-            for row in rows:
-                w.writerow(self._csv_values(row))
+        try:
+            with self.csv_path.open("a", newline="") as f:
+                w = csv.writer(f)
+                if new:
+                    w.writerow(CSV_COLUMNS)
+                for row in rows:
+                    w.writerow(self._csv_values(row))
+        except OSError as exc:
+            raise StoreError(f"{self.csv_path}: cannot write ({_why(exc)})") from None
 
     def close(self) -> None:
         """Close the database connection."""
-        self.db.close()
+        with contextlib.suppress(sqlite3.Error):
+            self.db.close()
 
     def __enter__(self):
         return self

@@ -28,9 +28,11 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import hashlib
 import json
+import math
 import os
 import signal
 import subprocess
@@ -40,8 +42,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
+from planning.errors import TacnavError
+
 from .batch_family import Family, load_family
-from .batch_pool import run_dask, run_local
+from .batch_pool import ClusterError, Undone, close_client, connect_dask, run_dask, run_local
 from .batch_worker import code_version
 from .batch_store import ResultStore, StoreError, natural_key, row_from_result
 from .batch_summary import summary_markdown, write_summary
@@ -60,6 +64,10 @@ __all__ = [
     "DEFAULT_FAMILY_SEEDS",
     "DEFAULT_WALL_LIMIT",
     "HARD_TIMEOUT_GRACE",
+    "MAX_SEED",
+    "MAX_SEEDS",
+    "MAX_WALL_LIMIT",
+    "check_seconds",
 ]
 
 #: Seeds drawn from a family when none are given.
@@ -69,6 +77,12 @@ DEFAULT_WALL_LIMIT = 300.0
 #: Extra seconds past the wall limit before the run's process is killed (a run stuck
 #: inside Python, where the engine's limits cannot reach it).
 HARD_TIMEOUT_GRACE = 30.0
+#: The largest seed (what an SQLite INTEGER column holds).
+MAX_SEED = 2**63 - 1
+#: The most seeds one batch takes.
+MAX_SEEDS = 100_000
+#: The longest wall-clock limit or hard timeout of a run, seconds (a day).
+MAX_WALL_LIMIT = 86_400.0
 
 
 class BatchError(ScenarioError):
@@ -123,7 +137,10 @@ class RunSpec:
 
 
 def parse_seeds(text: str) -> list[int]:
-    """Seeds from ``"1-50"``, ``"3"``, ``"1,4,9"`` or ``"1-10,20-25"`` (sorted, without repeats)."""
+    """Seeds from ``"1-50"``, ``"3"``, ``"1,4,9"`` or ``"1-10,20-25"`` (sorted, without repeats).
+
+    A seed is an integer from 0 to :data:`MAX_SEED`; at most :data:`MAX_SEEDS` of them.
+    """
     seeds: set[int] = set()
     for part in str(text).split(","):
         part = part.strip()
@@ -132,15 +149,39 @@ def parse_seeds(text: str) -> list[int]:
                 lo, hi = (int(x) for x in part.split("-", 1))
                 if lo > hi or lo < 0:
                     raise ValueError
-                seeds.update(range(lo, hi + 1))
             else:
-                s = int(part)
-                if s < 0:
+                lo = hi = int(part)
+                if lo < 0:
                     raise ValueError
-                seeds.add(s)
         except ValueError:
             raise BatchError(f"--seeds: {part!r} is not a seed or a range like 1-50 (in {text!r})") from None
+        if hi > MAX_SEED:
+            raise BatchError(f"--seeds: {part!r}: a seed is at most {MAX_SEED} (2**63 - 1)")
+        if hi - lo + 1 + len(seeds) > MAX_SEEDS:
+            raise BatchError(f"--seeds: {text!r} gives more than {MAX_SEEDS} seeds")
+        seeds.update(range(lo, hi + 1))
     return sorted(seeds)
+
+
+def check_seconds(value, what: str, *, limit: float = MAX_WALL_LIMIT) -> float:
+    """``value`` as a float if it is a finite number of seconds in (0, ``limit``], else BatchError.
+
+    >>> check_seconds("2.5", "--wall-limit")
+    2.5
+    >>> check_seconds(float("nan"), "--wall-limit")
+    Traceback (most recent call last):
+    ...
+    reasoner.batch.BatchError: --wall-limit: must be a number of seconds above 0 and at most 86400, not nan
+    """
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = None
+    if v is None or not math.isfinite(v) or v <= 0 or v > limit:
+        raise BatchError(f"{what}: must be a number of seconds above 0 and at most {limit:g}, not {value!r}"
+                         if v is None else
+                         f"{what}: must be a number of seconds above 0 and at most {limit:g}, not {v:g}")
+    return v
 
 
 def _strategy_path(value, base_dir: Path, source: str) -> Path:
@@ -162,8 +203,15 @@ def plan_runs(
     Without ``strategies``, each scenario's own strategy; without ``seeds``, a
     scenario file's own seed and a family's :data:`DEFAULT_FAMILY_SEEDS`.
     Everything is validated here; a mistake raises a ScenarioError naming the
-    file and key, a clash of run ids a :class:`BatchError`.
+    file and key, a clash of run ids a :class:`BatchError`. So does any other
+    failure to load a file (an exception of the YAML reader, a structure the
+    run specification cannot hold, such as a recursive alias): it is named, in one
+    line, before anything runs.
     """
+    wall_limit = check_seconds(wall_limit, "wall limit")
+    for seed in seeds or ():
+        if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+            raise BatchError(f"seed {seed!r}: a seed is an integer from 0 to {MAX_SEED}")
     cwd = Path.cwd()
     strat_paths = None
     if strategies:
@@ -182,19 +230,25 @@ def plan_runs(
                 wall_limit=float(wall_limit), pictures=pictures,
             )
             spec.fingerprint = spec.compute_fingerprint()
+            json.dumps(spec.to_dict())  # it travels as JSON: a recursive or odd structure fails here
             specs.append(spec)
 
     for file in scenarios:
-        sc = load_scenario(file)
-        base = Path(file).resolve().parent
-        for seed in (seeds if seeds else [sc.seed]):
-            add(sc.name, None, dict(sc.raw), str(file), base, str(Path(file).resolve()), seed)
+        with _loading(file):
+            sc = load_scenario(file)
+            if not 0 <= sc.seed <= MAX_SEED:
+                raise BatchError(f"{file}: seed: a seed is at most {MAX_SEED}, not {sc.seed}")
+            base = Path(file).resolve().parent
+            for seed in (seeds if seeds else [sc.seed]):
+                add(sc.name, None, dict(sc.raw), str(file), base, str(Path(file).resolve()), seed)
     for file in families:
-        fam: Family = load_family(file)
-        for seed in (seeds if seeds else DEFAULT_FAMILY_SEEDS):
-            data = fam.draw(seed)
-            fam.validate(data, seed)  # every draw, before anything runs
-            add(f"{fam.name}_{seed}", fam.name, data, f"{file} (seed {seed})", fam.base_dir.resolve(), None, seed)
+        with _loading(file):
+            fam: Family = load_family(file)
+            for seed in (seeds if seeds else DEFAULT_FAMILY_SEEDS):
+                data = fam.draw(seed)
+                fam.validate(data, seed)  # every draw, before anything runs
+                add(f"{fam.name}_{seed}", fam.name, data, f"{file} (seed {seed})", fam.base_dir.resolve(), None,
+                    seed)
     if not specs:
         raise BatchError("no runs: give scenario files and/or --family files")
     seen: dict[str, RunSpec] = {}
@@ -208,6 +262,29 @@ def plan_runs(
         seen[s.run_id] = s
     specs.sort(key=lambda s: natural_key(s.run_id))
     return specs
+
+
+@contextlib.contextmanager
+def _loading(file):
+    """Turn any failure to load ``file`` into a one-line :class:`BatchError` naming it
+    (a TacnavError, already naming file and key, passes through)."""
+    try:
+        yield
+    except TacnavError:
+        raise
+    except RecursionError:
+        raise BatchError(f"{file}: nested too deeply, or a recursive YAML alias") from None
+    except (ValueError, TypeError) as exc:
+        if "ircular reference" in str(exc):
+            raise BatchError(f"{file}: a recursive YAML alias (a value that contains itself)") from None
+        raise BatchError(f"{file}: cannot be loaded ({type(exc).__name__}: {_first_line(exc)})") from None
+    except Exception as exc:  # noqa: BLE001 - whatever a loader raises, named in one line
+        raise BatchError(f"{file}: cannot be loaded ({type(exc).__name__}: {_first_line(exc)})") from None
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return (text.splitlines()[0] if text else type(exc).__name__)[:300]
 
 
 def vet_strategies(specs: Sequence[RunSpec], *, sandbox: bool = False) -> None:
@@ -238,6 +315,11 @@ class BatchReport:
     outcomes: dict
     summary: str
     elapsed: float
+    #: Runs of this batch without a result: left undone by the infrastructure (see
+    #: :class:`reasoner.batch_pool.Undone`) or not reached before an interruption.
+    undone: int = 0
+    #: Why the infrastructure left runs undone: reason -> runs.
+    undone_reasons: dict = field(default_factory=dict)
 
     @property
     def complete(self) -> bool:
@@ -288,6 +370,15 @@ class _Progress:
             why = f" ({result.get('reason')})" if outcome != "success" and result.get("reason") else ""
             self.echo(f"[{self.done}/{self.total}] {run_id}: {outcome}{extra}{why}"[:300])
 
+    def undone(self, run_id: str, reason: str) -> None:
+        self.done += 1
+        line = f"{run_id}: left undone, not recorded ({reason})"
+        if self.bar is not None:
+            self.bar.update(self.task, advance=1)
+            self.bar.console.print(f"  {line}"[:200])
+        elif self.enabled:
+            self.echo(f"[{self.done}/{self.total}] {line}"[:300])
+
     def close(self) -> None:
         if self.bar is not None:
             self.bar.stop()
@@ -326,27 +417,51 @@ def run_batch(
         Show progress (a bar on a terminal, else a line per run through ``echo``).
 
     Ctrl-C or SIGTERM stops the batch: the running runs are killed, every finished
-    run is already committed, and the same call later makes only the rest.
+    run is already committed, and the same call later makes only the rest. A run
+    that the infrastructure failed to make (:class:`reasoner.batch_pool.Undone`: its
+    process could not start, its Dask task was lost) is not recorded either: it is
+    counted in ``undone`` and the same call later makes it.
+
+    Raises
+    ------
+    BatchError
+        Bad arguments, or the Dask scheduler cannot be reached (before any run).
+    StoreError
+        The store cannot be used (locked by another batch, damaged, not writable), or
+        a row cannot be recorded (the disk is full): the batch stops, its running runs
+        are killed, and every row committed before stays intact.
     """
     t0 = time.monotonic()
     specs = list(specs)
     out_dir = Path(out_dir)
+    if hard_timeout is not None:
+        hard_timeout = check_seconds(hard_timeout, "hard timeout", limit=MAX_WALL_LIMIT + HARD_TIMEOUT_GRACE)
     store = ResultStore(out_dir)
-    lock = _lock(out_dir)
+    lock = None
+    client = None
     try:
+        lock = _lock(out_dir)
         stored = store.fingerprints()
+        damaged = store.undecodable()
         todo, skipped, stale = [], 0, 0
         for s in specs:
             have = stored.get(s.run_id)
-            if have is not None and have[0] == s.fingerprint and not (retry_errors and have[1] == "error"):
+            if (have is not None and have[0] == s.fingerprint and s.run_id not in damaged
+                    and not (retry_errors and have[1] == "error")):
                 skipped += 1
                 continue
-            stale += have is not None and have[0] != s.fingerprint
+            stale += have is not None and (have[0] != s.fingerprint or s.run_id in damaged)
             todo.append(s)
+        if todo and scheduler is not None:
+            try:
+                client = connect_dask(scheduler)
+            except ClusterError as exc:
+                raise BatchError(str(exc)) from None
+        store.set_plan((s.run_id, s.fingerprint) for s in specs)
         store.write_csv()
         if skipped:
             echo(f"{out_dir}: {skipped} of {len(specs)} runs already done, {len(todo)} to make"
-                 + (f" ({stale} with changed inputs)" if stale else ""))
+                 + (f" ({stale} with changed inputs or a damaged row)" if stale else ""))
         by_id = {s.run_id: s for s in todo}
         version = code_version()
         wall = max((s.wall_limit for s in todo), default=DEFAULT_WALL_LIMIT)
@@ -356,12 +471,14 @@ def run_batch(
             d = s.to_dict()
             d["out_dir"] = str((out_dir / "runs" / s.run_id).resolve())
             dicts.append(d)
-        if scheduler is not None:
-            stream = run_dask(dicts, address=scheduler, hard_timeout=hard)
+        if client is not None:
+            stream = run_dask(dicts, client=client, hard_timeout=hard)
+            client = None  # the stream closes it
         else:
             stream = run_local(dicts, workers=int(workers or os.cpu_count() or 1), hard_timeout=hard)
         prog = _Progress(len(todo), enabled=progress and bool(todo), echo=echo)
-        made, interrupted = 0, False
+        made, interrupted, failure = 0, False, None
+        undone: dict[str, int] = {}
         old_term = signal.getsignal(signal.SIGTERM)
 
         def on_term(signum, frame):
@@ -373,36 +490,66 @@ def run_batch(
         try:
             for d, result in stream:
                 s = by_id[d["run_id"]]
+                if isinstance(result, Undone):
+                    undone[result.reason] = undone.get(result.reason, 0) + 1
+                    prog.undone(s.run_id, result.reason)
+                    continue
                 row = row_from_result(result, run_id=s.run_id, family=s.family,
                                       spec=_public_spec(d), fingerprint=s.fingerprint, code_version=version)
                 store.put(row)
-                store.append_csv([row])
                 made += 1
+                store.append_csv([row])
                 prog.update(s.run_id, result)
         except (KeyboardInterrupt, _Stop):
             interrupted = True
+        except StoreError as exc:  # the disk is full, or the file went bad: stop, keep what is committed
+            failure = exc
         finally:
             stream.close()
             prog.close()
             if in_main:
                 signal.signal(signal.SIGTERM, old_term)
-        store.write_csv()
+        left = len(todo) - made
+        if failure is not None:
+            try:
+                kept = f"the {len(store)} runs recorded are intact"
+            except StoreError:
+                kept = "the runs recorded before are intact"
+            raise StoreError(f"{failure}; the batch stopped: {kept}, {left} of its {len(todo)} runs to make "
+                             "are left undone: make room, then run the same command again to make them")
         rows = store.rows()
+        store.write_csv(rows)
+        missing = store.missing() or 0
+        unreadable = store.problem()
+        if unreadable:
+            echo(unreadable)
         outcomes: dict[str, int] = {}
         for r in rows:
             outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
         summary = ""
         if rows:
-            write_summary(out_dir, rows)
-            summary = summary_markdown(rows)
+            try:
+                write_summary(out_dir, rows, undone=missing, unreadable=unreadable)
+            except OSError as exc:
+                raise StoreError(f"{out_dir}: cannot write summary.md and summary.png ({exc.strerror or exc}); "
+                                 f"every run is recorded in {store.path}: `tacnav report {out_dir}` writes them "
+                                 "again") from None
+            summary = summary_markdown(rows, undone=missing, unreadable=unreadable)
         if interrupted:
-            echo(f"interrupted: {made} runs made and recorded, {len(todo) - made} not made; "
+            echo(f"interrupted: {made} runs made and recorded, {left} not made; "
                  "run the same command again to make the rest")
+        elif undone:
+            why = "; ".join(f"{n} {r}" for r, n in sorted(undone.items(), key=lambda kv: -kv[1]))
+            echo(f"{left} run{'s' if left != 1 else ''} left undone, not recorded ({why}): "
+                 "run the same command again to make them")
         return BatchReport(out_dir, len(specs), skipped, made, stale, interrupted, outcomes, summary,
-                           time.monotonic() - t0)
+                           time.monotonic() - t0, left, undone)
     finally:
+        if client is not None:
+            close_client(client)
         store.close()
-        lock.close()
+        if lock is not None:
+            lock.close()
 
 
 def _lock(out_dir: Path):

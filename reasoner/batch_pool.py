@@ -15,6 +15,11 @@ end of its log.
 :func:`run_local` keeps up to ``workers`` such processes going and yields each
 result as it comes; :func:`run_isolated` is one run from start to end, which is
 what a Dask task does on a cluster worker (:func:`run_dask`).
+
+A run that the infrastructure failed to make (its process could not be started;
+its Dask task was lost with the scheduler, or failed :data:`DASK_RETRIES` + 1
+times) is no result of the run: it comes back as :class:`Undone`, which the
+batch does not record, so that the same batch later makes it.
 """
 
 from __future__ import annotations
@@ -22,7 +27,9 @@ from __future__ import annotations
 import contextlib
 import importlib.machinery
 import json
+import logging
 import os
+import re
 import select
 import shutil
 import signal
@@ -30,17 +37,50 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Iterator
 
 from .batch_worker import code_version, error_result
 
-__all__ = ["RunProcess", "fork_server", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL", "LOG_TAIL"]
+__all__ = [
+    "RunProcess",
+    "Undone",
+    "ClusterError",
+    "fork_server",
+    "run_isolated",
+    "run_local",
+    "check_scheduler_address",
+    "connect_dask",
+    "close_client",
+    "run_dask",
+    "POLL_INTERVAL",
+    "LOG_TAIL",
+    "DASK_RETRIES",
+    "CONNECT_TIMEOUT",
+]
 
 #: How often the pool looks at its processes where it cannot wait on them (no pidfd), seconds.
 POLL_INTERVAL = 0.05
 #: How many characters of a dead worker's log go into its trace.
 LOG_TAIL = 4000
+#: How many more times a Dask task that failed (its worker lost, the task raised) is
+#: submitted while the scheduler is still there, before its run is left undone.
+DASK_RETRIES = 2
+#: Seconds to wait for a Dask scheduler to answer.
+CONNECT_TIMEOUT = 10.0
+
+
+@dataclass(frozen=True)
+class Undone:
+    """What a run pool yields instead of a result for a run that the infrastructure
+    failed to make: not the run's outcome, never recorded; ``reason`` says what failed."""
+
+    reason: str
+
+
+class ClusterError(RuntimeError):
+    """The Dask scheduler cannot be reached."""
 
 
 class RunProcess:
@@ -265,7 +305,8 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
     has the heavy modules imported (:func:`fork_server`); otherwise each is a fresh
     interpreter (``python -m reasoner.batch_worker``). Either way, one process per run.
     Closing the generator (or an exception in the consumer, e.g. KeyboardInterrupt)
-    kills the processes still running.
+    kills the processes still running. A run whose process cannot be started
+    (OSError: no memory, no space for its folder) is yielded as :class:`Undone`.
     """
     if workers < 1:
         raise ValueError(f"workers must be at least 1, not {workers}")
@@ -276,7 +317,11 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
     try:
         while queue or running:
             while queue and len(running) < workers:
-                running.append(RunProcess(queue.pop(), hard_timeout, forkserver=server).start())
+                spec = queue.pop()
+                try:
+                    running.append(RunProcess(spec, hard_timeout, forkserver=server).start())
+                except OSError as exc:  # no process, no run: not the run's result
+                    yield spec, Undone(f"its process could not be started: {exc.strerror or exc}")
             ended = False
             for rp in list(running):
                 result = rp.poll()
@@ -303,35 +348,139 @@ def _wait_any(running: list[RunProcess]) -> None:
         time.sleep(min(timeout, POLL_INTERVAL))
 
 
-def run_dask(specs: Iterable[dict], *, address, hard_timeout: float) -> Iterator[tuple[dict, dict]]:
+_HOST = r"[A-Za-z0-9_](?:[A-Za-z0-9_.-]*[A-Za-z0-9_])?|\[[0-9A-Fa-f:.]+\]"
+_ADDRESS = re.compile(rf"(?:(?P<scheme>tcp|tls|ws|wss|ucx)://)?(?P<host>{_HOST}):(?P<port>[0-9]{{1,5}})")
+
+
+def check_scheduler_address(text: str) -> str:
+    """``text`` if it is a Dask scheduler address (``[tcp://]HOST:PORT``), else :class:`ClusterError`.
+
+    Checked before any connection: ``distributed`` takes a malformed address
+    for a host name and hangs for a minute before it fails.
+
+    >>> check_scheduler_address("tcp://10.0.0.5:8786")
+    'tcp://10.0.0.5:8786'
+    >>> check_scheduler_address("notaurl!!")
+    Traceback (most recent call last):
+    ...
+    reasoner.batch_pool.ClusterError: 'notaurl!!' is not a Dask scheduler address like tcp://HOST:8786
+    """
+    m = _ADDRESS.fullmatch(str(text))
+    if m is None or not 1 <= int(m["port"]) <= 65535:
+        raise ClusterError(f"{text!r} is not a Dask scheduler address like tcp://HOST:8786")
+    return str(text)
+
+
+def connect_dask(address, *, timeout: float = CONNECT_TIMEOUT):
+    """A ``distributed.Client`` of ``address`` (a scheduler address or a cluster object).
+
+    Raises :class:`ClusterError` when the address is not one
+    (:func:`check_scheduler_address`) or the scheduler does not answer within
+    ``timeout`` seconds.
+    """
+    from distributed import Client
+
+    if isinstance(address, str):
+        check_scheduler_address(address)
+    try:
+        return Client(address, set_as_default=False, timeout=timeout)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        first = (str(exc) or type(exc).__name__).splitlines()[0]
+        raise ClusterError(f"cannot reach the Dask scheduler {address}: {first}") from None
+
+
+def _task_failure(exc: BaseException) -> str:
+    """Why a Dask task gave no result, in one line."""
+    reason = getattr(exc, "reason", None)  # FutureCancelledError: e.g. scheduler-connection-lost
+    if reason:
+        return f"its Dask task was cancelled ({reason})"
+    first = (str(exc) or "").splitlines()[0][:200] if str(exc) else ""
+    return f"its Dask task failed: {type(exc).__name__}" + (f": {first}" if first else "")
+
+
+def run_dask(specs: Iterable[dict], *, address=None, client=None, hard_timeout: float,
+             retries: int = DASK_RETRIES) -> Iterator[tuple[dict, dict | Undone]]:
     """Run the specs as tasks of a Dask distributed cluster; yield (spec, result) as each ends.
 
-    ``address`` is a scheduler address (``tcp://HOST:PORT``) or a ``distributed``
-    cluster object. Every task runs :func:`run_isolated`, so each run still gets its
-    own process on the worker, with the same hard timeout. Closing the generator
-    cancels the tasks not yet done.
+    ``client`` is a connected ``distributed.Client`` (:func:`connect_dask`), which
+    this closes at the end; without it, one is connected to ``address`` (a
+    scheduler address or a ``distributed`` cluster object). Every task runs
+    :func:`run_isolated`, so each run still gets its own process on the worker, with
+    the same hard timeout; what the run does is its result. A task that gives no
+    result is the cluster's failure, not the run's: it is submitted again (at most
+    ``retries`` times) while the scheduler is there, and otherwise yielded as
+    :class:`Undone` (every task still pending when the scheduler is lost).
+    Closing the generator cancels the tasks not yet done.
     """
     import uuid
 
-    from distributed import Client, as_completed
+    from distributed import as_completed
 
-    client = Client(address, set_as_default=False)
-    futures = {}
+    if client is None:
+        client = connect_dask(address)
+    futures: dict = {}
+    quiet = _Quiet("distributed")  # on once the scheduler is lost: the client's reconnection attempts
+
+    def submit(spec, attempt):
+        remote = dict(spec, out_dir=None)
+        key = f"tacnav-run-{spec['run_id']}-{uuid.uuid4().hex[:8]}"
+        fut = client.submit(run_isolated, remote, hard_timeout, key=key, pure=False, retries=0)
+        futures[fut.key] = (fut, spec, attempt)
+        return fut
+
     try:
         for spec in specs:
-            remote = dict(spec, out_dir=None)
-            key = f"tacnav-run-{spec['run_id']}-{uuid.uuid4().hex[:8]}"
-            fut = client.submit(run_isolated, remote, hard_timeout, key=key, pure=False, retries=0)
-            futures[fut.key] = (fut, spec)
-        for fut in as_completed([f for f, _ in futures.values()], loop=client.loop):
-            spec = futures[fut.key][1]
+            submit(spec, 0)
+        done = as_completed([f for f, _, _ in futures.values()], loop=client.loop)
+        for fut in done:
+            _, spec, attempt = futures.pop(fut.key)
             try:
                 result = fut.result()
-            except Exception as exc:  # noqa: BLE001 - a lost worker or task is that run's error
-                result = error_result(spec, "error", f"dask task failed: {type(exc).__name__}: {exc}")
+            except Exception as exc:  # noqa: BLE001 - the cluster's failure, never the run's result
+                if client.status != "running":
+                    quiet.on()  # would fill the terminal with tracebacks
+                elif attempt < retries:
+                    done.add(submit(spec, attempt + 1))
+                    continue
+                yield spec, Undone(_task_failure(exc))
+                continue
             yield spec, result
     finally:
-        pending = [f for f, _ in futures.values() if not f.done()]
-        if pending:
-            client.cancel(pending, force=True)
-        client.close()
+        pending = [f for f, _, _ in futures.values() if not f.done()]
+        try:
+            if pending and client.status == "running":
+                client.cancel(pending, force=True)
+        except Exception:  # noqa: BLE001 - the scheduler went away meanwhile
+            pass
+        close_client(client)
+        quiet.off()
+
+
+def close_client(client) -> None:
+    """Close a ``distributed.Client``, quietly, even one whose scheduler is gone."""
+    quiet = _Quiet("distributed")
+    quiet.on()
+    try:
+        client.close(timeout=CONNECT_TIMEOUT)
+    except Exception:  # noqa: BLE001 - closing a client whose scheduler is gone
+        pass
+    finally:
+        quiet.off()
+
+
+class _Quiet:
+    """Silence a logger (and its children) for a while."""
+
+    def __init__(self, name: str):
+        self.logger = logging.getLogger(name)
+        self.level = None
+
+    def on(self) -> None:
+        if self.level is None:
+            self.level = self.logger.level
+            self.logger.setLevel(logging.CRITICAL + 1)
+
+    def off(self) -> None:
+        if self.level is not None:
+            self.logger.setLevel(self.level)
+            self.level = None

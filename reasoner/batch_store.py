@@ -353,6 +353,18 @@ class ResultStore:
         """run_id -> (fingerprint, outcome) for every stored row."""
         return {r[0]: (r[1], r[2]) for r in self._query("SELECT run_id, fingerprint, outcome FROM runs")}
 
+    def undecodable(self) -> set[str]:
+        """The run ids whose row does not decode (a JSON column that is not JSON): a batch makes them again."""
+        bad = set()
+        for rec in self._query(f"SELECT run_id, {', '.join(JSON_COLUMNS)} FROM runs"):
+            try:
+                for v in rec[1:]:
+                    if v:
+                        json.loads(v)
+            except (ValueError, TypeError):
+                bad.add(rec[0])
+        return bad
+
     def run_ids(self) -> list[str]:
         """Every stored run id, in :func:`natural_key` order."""
         return sorted((r[0] for r in self._query("SELECT run_id FROM runs")), key=natural_key)
@@ -385,19 +397,25 @@ class ResultStore:
 
     def write_csv(self, rows: Iterable[dict] | None = None) -> Path:
         """Rewrite ``results.csv`` from the store (every row, in run id order), or from ``rows``."""
-        tmp = self.csv_path.with_suffix(".csv.tmp")
-        rows = self.rows() if rows is None else rows
+        return self.write_csv_rows(self.csv_path, self.rows() if rows is None else rows)
+
+    @classmethod
+    def write_csv_rows(cls, path, rows: Iterable[dict]) -> Path:
+        """Write ``rows`` to the CSV file ``path`` (atomically: a reader sees the old file or the new)."""
+        path = Path(path)
+        tmp = path.with_suffix(".csv.tmp")
         try:
             with tmp.open("w", newline="") as f:
                 w = csv.writer(f)
                 w.writerow(CSV_COLUMNS)
                 for row in rows:
-                    w.writerow(self._csv_values(row))
-            tmp.replace(self.csv_path)
+                    w.writerow(cls._csv_values(row))
+            tmp.replace(path)
         except OSError as exc:
-            tmp.unlink(missing_ok=True)
-            raise StoreError(f"{self.csv_path}: cannot write ({_why(exc)})") from None
-        return self.csv_path
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+            raise StoreError(f"{path}: cannot write ({_why(exc)})") from None
+        return path
 
     def append_csv(self, rows: Iterable[dict]) -> None:
         """Append rows to ``results.csv`` (the batch rewrites it whole at start and end)."""

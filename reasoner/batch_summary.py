@@ -267,8 +267,14 @@ def _seed_text(seeds: list[int]) -> str:
     return ", ".join(parts)
 
 
-def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> str:
-    """The summary of ``rows`` as Markdown: the per-strategy table, then per family and strategy."""
+def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary", undone: int = 0,
+                     unreadable: str = "") -> str:
+    """The summary of ``rows`` as Markdown: the per-strategy table, then per family and strategy.
+
+    ``undone`` runs of the batch have no row (left undone by the infrastructure, or not
+    reached): the summary says so, and that the same batch command makes them.
+    ``unreadable`` is a note on rows of the store that could not be read.
+    """
     rows = list(rows)
     outcomes = Counter(r.get("outcome") for r in rows)
     families = sorted({family_of(r) for r in rows})
@@ -282,6 +288,8 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> s
         f"({', '.join(strategies) or '-'}), {_n(len(seeds), 'seed', 'seeds', count=False)} {_seed_text(seeds)}. "
         "Outcomes: " + ", ".join(f"{o} {outcomes.get(o, 0)}" for o in OUTCOMES) + ".",
         "",
+        *_undone_note(undone),
+        *([f"**Note:** {unreadable}; they are not counted here.", ""] if unreadable else []),
         *_versions_note(rows),
         "Success rate with its 95% Wilson score interval. Simulated time, distance, replans and "
         "navigations are median / mean over the successful runs; navigation failures by kind are "
@@ -295,6 +303,15 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary") -> s
         lines += ["", "## Per scenario family and strategy", "", *_table(summarize(rows, by_family=True), True)]
     lines += _reasons(rows)
     return "\n".join(lines) + "\n"
+
+
+def _undone_note(undone: int) -> list[str]:
+    if not undone:
+        return []
+    runs = _n(undone, "run", "runs")
+    return [f"**Not complete:** {runs} of this batch {'has' if undone == 1 else 'have'} no result yet (left "
+            "undone by the cluster or the machine, interrupted, or still running); they are not counted here. "
+            "Running the same `tacnav batch` command again makes them.", ""]
 
 
 def _versions_note(rows) -> list[str]:
@@ -361,10 +378,10 @@ def summary_png(rows: Sequence[dict], path) -> Path:
     return path
 
 
-def write_summary(directory, rows: Sequence[dict]) -> tuple[Path, Path]:
+def write_summary(directory, rows: Sequence[dict], *, undone: int = 0, unreadable: str = "") -> tuple[Path, Path]:
     """Write ``directory/summary.md`` and ``directory/summary.png``; return their paths."""
     directory = Path(directory)
     md = directory / "summary.md"
-    md.write_text(summary_markdown(rows))
+    md.write_text(summary_markdown(rows, undone=undone, unreadable=unreadable))
     png = summary_png(rows, directory / "summary.png")
     return md, png

@@ -41,7 +41,7 @@ PY = sys.executable
 # -- the modules' own examples (reasoner/ is not collected by --doctest-modules) ------
 
 
-@pytest.mark.parametrize("module", ["batch", "batch_family", "batch_store", "batch_summary"])
+@pytest.mark.parametrize("module", ["batch", "batch_family", "batch_pool", "batch_store", "batch_summary"])
 def test_module_examples(module, monkeypatch):
     monkeypatch.chdir(ROOT)
     mod = importlib.import_module(f"reasoner.{module}")

@@ -14,33 +14,61 @@ DESCRIPTION = (
     "Each run is recorded as it ends in DIR/results.sqlite and DIR/results.csv; an interrupted batch "
     "loses no finished run, and the same command again makes only the runs not yet recorded. At the "
     "end, DIR/summary.md and DIR/summary.png compare the strategies (success rate with 95% CI, "
-    "simulated time, distance, replans, navigations, failures by kind). Exit code 0 when every run "
-    "was recorded and none ended in error, 1 when some run ended in error, 2 for bad input, "
-    "130 when interrupted."
+    "simulated time, distance, replans, navigations, failures by kind). A run that the cluster or the "
+    "machine failed to make (a lost Dask scheduler or worker, a process that could not start) is not "
+    "recorded: it is left undone, and the same command again makes it. Exit code 0 when every run "
+    "was recorded and none ended in error, 1 when some run ended in error or was left undone, 2 for "
+    "bad input or a results store that cannot be used (damaged, locked, full), 130 when interrupted."
 )
 
+#: The most worker processes at once on this machine.
+MAX_WORKERS = 1024
 
-def _positive_int(text):
+
+def _workers(text):
     try:
         v = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, not {v}")
+    if not 1 <= v <= MAX_WORKERS:
+        raise argparse.ArgumentTypeError(f"must be from 1 to {MAX_WORKERS}, not {v}")
     return v
 
 
-def _positive_float(text):
+def _seconds(limit):
+    def check(text):
+        from ..batch import BatchError, check_seconds
+
+        try:
+            return check_seconds(text, "", limit=limit)
+        except BatchError as exc:
+            raise argparse.ArgumentTypeError(str(exc).lstrip(": ")) from None
+
+    return check
+
+
+def _scheduler(text):
+    from ..batch_pool import ClusterError, check_scheduler_address
+
     try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if v <= 0:
-        raise argparse.ArgumentTypeError(f"must be positive, not {v:g}")
-    return v
+        return check_scheduler_address(text)
+    except ClusterError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _one_line_errors(parser) -> None:
+    """A bad option is one line on stderr and exit code 2, like every other bad input."""
+
+    def error(message):
+        parser.exit(2, f"{parser.prog}: {message} (see {parser.prog} --help)\n")
+
+    parser.error = error
 
 
 def add_arguments(p):
+    from ..batch import MAX_SEED, MAX_SEEDS, MAX_WALL_LIMIT, HARD_TIMEOUT_GRACE
+
+    _one_line_errors(p)
     p.add_argument("scenarios", nargs="*", metavar="SCENARIO", help="scenario files, e.g. scenarios/*.yaml")
     p.add_argument("--family", action="append", default=[], metavar="FILE",
                    help="a scenario family: each seed draws one concrete scenario (repeatable), "
@@ -50,21 +78,25 @@ def add_arguments(p):
                    "default: each scenario's own strategy")
     p.add_argument("--seeds", metavar="SEEDS",
                    help="seeds: 1-50, 3, 1,4,9 or 1-10,20-25 (default: a scenario file's own seed; "
-                   "seeds 1-10 for a family)")
-    p.add_argument("--workers", type=_positive_int, metavar="N",
-                   help=f"runs at once on this machine (default: the number of cores, {os.cpu_count()})")
+                   f"seeds 1-10 for a family); each from 0 to {MAX_SEED}, at most {MAX_SEEDS} of them")
+    p.add_argument("--workers", type=_workers, metavar="N",
+                   help=f"runs at once on this machine, 1 to {MAX_WORKERS} "
+                   f"(default: the number of cores, {os.cpu_count()})")
     p.add_argument("--out", metavar="DIR",
                    help="batch directory (default runs/batch-<first scenario or family>); "
                    "the same DIR resumes a batch")
-    p.add_argument("--scheduler", metavar="ADDRESS",
+    p.add_argument("--scheduler", type=_scheduler, metavar="ADDRESS",
                    help="send the runs to a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786 "
-                   "(workers need tacnav installed and the scenario files at the same paths)")
-    p.add_argument("--wall-limit", type=_positive_float, metavar="S",
+                   "(workers need tacnav installed and the scenario files at the same paths); a task lost "
+                   "with its worker is submitted again (twice at most), the runs still pending when the "
+                   "scheduler is lost are left undone")
+    p.add_argument("--wall-limit", type=_seconds(MAX_WALL_LIMIT), metavar="S",
                    help="each run's wall-clock limit in seconds: past it the run ends as timeout, "
-                   "with its trace (default 300)")
-    p.add_argument("--hard-timeout", type=_positive_float, metavar="S",
+                   f"with its trace (default 300, at most {MAX_WALL_LIMIT:g})")
+    p.add_argument("--hard-timeout", type=_seconds(MAX_WALL_LIMIT + HARD_TIMEOUT_GRACE), metavar="S",
                    help="kill a run's process after S wall seconds and record it as timeout "
-                   "(default: the wall limit + 30)")
+                   f"(default: the wall limit + {HARD_TIMEOUT_GRACE:g}, at most "
+                   f"{MAX_WALL_LIMIT + HARD_TIMEOUT_GRACE:g})")
     p.add_argument("--sandbox", action="store_true",
                    help="load the strategies with SWI-Prolog's library(sandbox)")
     p.add_argument("--pictures", action="store_true",
@@ -113,18 +145,15 @@ def main(args) -> int:
             retry_errors=args.retry_errors, progress=not args.quiet,
             echo=lambda line: print(line, file=sys.stderr, flush=True),
         )
-    except StoreError as exc:
+    except (StoreError, TacnavError) as exc:
         print(f"tacnav batch: {exc}", file=sys.stderr)
         return 2
-    except OSError as exc:
-        if args.scheduler:
-            print(f"tacnav batch: cannot reach the scheduler {args.scheduler}: {exc}", file=sys.stderr)
-            return 2
-        raise
     if report.summary:
         print(report.summary)
+    undone = f", {report.undone} left undone (the same command again makes them)" if report.undone else ""
     print(f"wrote {out}/results.sqlite, results.csv, summary.md, summary.png "
-          f"({report.made} runs made, {report.skipped} already done, {report.elapsed:.0f} s)", file=sys.stderr)
+          f"({report.made} runs made, {report.skipped} already done{undone}, {report.elapsed:.0f} s)",
+          file=sys.stderr)
     if report.interrupted:
         return 130
-    return 1 if report.outcomes.get("error") else 0
+    return 1 if report.outcomes.get("error") or report.undone else 0

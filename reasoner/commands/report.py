@@ -9,12 +9,20 @@ HELP = "rebuild a batch's summary.md and summary.png from DIR/results.sqlite and
 DESCRIPTION = (
     "Read the runs recorded in DIR/results.sqlite (by tacnav batch, even one still going or "
     "interrupted), print the summary table per strategy and per scenario family, and rewrite "
-    "DIR/summary.md, DIR/summary.png and DIR/results.csv. Exit code 0, or 2 when DIR holds no results."
+    "DIR/summary.md, DIR/summary.png and DIR/results.csv. The store is only read (a read-only "
+    "directory or copy works: the summary is printed, and the files that cannot be written are "
+    "named). When rows of a damaged store cannot be read, the summary is made from the others and "
+    "says how many were left out. Exit code 0; 1 when some rows could not be read; 2 when DIR holds "
+    "no results or its store cannot be read at all."
 )
 
 
 def add_arguments(p):
     p.add_argument("directory", metavar="DIR", help="a batch directory, e.g. runs/batch-irst_disturbed")
+
+
+def _say(line: str) -> None:
+    print(f"tacnav report: {line}", file=sys.stderr)
 
 
 def main(args) -> int:
@@ -23,19 +31,37 @@ def main(args) -> int:
 
     d = Path(args.directory)
     if not (d / "results.sqlite").is_file():
-        print(f"tacnav report: {d}: no results.sqlite here (not a batch directory)", file=sys.stderr)
+        _say(f"{d}: no results.sqlite here (not a batch directory)")
         return 2
     try:
-        with ResultStore(d) as store:
+        with ResultStore(d, readonly=True) as store:
             rows = store.rows()
-            store.write_csv()
+            problem = store.problem()
+            note = store.note
+            missing = store.missing() or 0
     except StoreError as exc:
-        print(f"tacnav report: {exc}", file=sys.stderr)
+        _say(str(exc))
         return 2
+    if note:
+        _say(f"{d}: {note}")
     if not rows:
-        print(f"tacnav report: {d}: no runs recorded yet", file=sys.stderr)
+        _say(problem or f"{d}: no runs recorded yet")
         return 2
-    md, png = write_summary(d, rows)
-    print(summary_markdown(rows))
-    print(f"wrote {md}, {png}", file=sys.stderr)
+    print(summary_markdown(rows, undone=missing, unreadable=problem))
+    unwritten = []
+    try:
+        md, png = write_summary(d, rows, undone=missing, unreadable=problem)
+    except OSError as exc:
+        unwritten.append(f"summary.md, summary.png ({exc.strerror or exc})")
+    try:
+        ResultStore.write_csv_rows(d / "results.csv", rows)
+    except StoreError as exc:
+        unwritten.append(str(exc))
+    if unwritten:
+        _say(f"{d}: the summary is printed above, but could not write {'; '.join(unwritten)}")
+    else:
+        print(f"wrote {md}, {png}, {d / 'results.csv'}", file=sys.stderr)
+    if problem:
+        _say(problem)
+        return 1
     return 0

@@ -512,11 +512,13 @@ def run_batch(
         left = len(todo) - made
         if failure is not None:
             try:
-                kept = f"the {len(store)} runs recorded are intact"
+                n = len(store)
+                kept = f"the {n} run{'s' if n != 1 else ''} recorded {'is' if n == 1 else 'are'} intact"
             except StoreError:
                 kept = "the runs recorded before are intact"
-            raise StoreError(f"{failure}; the batch stopped: {kept}, {left} of its {len(todo)} runs to make "
-                             "are left undone: make room, then run the same command again to make them")
+            raise StoreError(f"{failure}; the batch stopped: {kept}, {left} of the {len(todo)} runs to make "
+                             f"{'is' if left == 1 else 'are'} left undone: make room, then run the same command "
+                             "again to make them")
         rows = store.rows()
         store.write_csv(rows)
         missing = store.missing() or 0
@@ -539,7 +541,8 @@ def run_batch(
             echo(f"interrupted: {made} runs made and recorded, {left} not made; "
                  "run the same command again to make the rest")
         elif undone:
-            why = "; ".join(f"{n} {r}" for r, n in sorted(undone.items(), key=lambda kv: -kv[1]))
+            why = "; ".join(f"{r}, {n} run{'s' if n != 1 else ''}"
+                            for r, n in sorted(undone.items(), key=lambda kv: -kv[1]))
             echo(f"{left} run{'s' if left != 1 else ''} left undone, not recorded ({why}): "
                  "run the same command again to make them")
         return BatchReport(out_dir, len(specs), skipped, made, stale, interrupted, outcomes, summary,

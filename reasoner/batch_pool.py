@@ -321,7 +321,7 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
                 try:
                     running.append(RunProcess(spec, hard_timeout, forkserver=server).start())
                 except OSError as exc:  # no process, no run: not the run's result
-                    yield spec, Undone(f"its process could not be started: {exc.strerror or exc}")
+                    yield spec, Undone(f"process could not start: {exc.strerror or exc}")
             ended = False
             for rp in list(running):
                 result = rp.poll()
@@ -393,9 +393,9 @@ def _task_failure(exc: BaseException) -> str:
     """Why a Dask task gave no result, in one line."""
     reason = getattr(exc, "reason", None)  # FutureCancelledError: e.g. scheduler-connection-lost
     if reason:
-        return f"its Dask task was cancelled ({reason})"
-    first = (str(exc) or "").splitlines()[0][:200] if str(exc) else ""
-    return f"its Dask task failed: {type(exc).__name__}" + (f": {first}" if first else "")
+        return f"Dask task cancelled: {reason}"
+    text = str(exc).strip()
+    return f"Dask task failed: {type(exc).__name__}" + (f": {text.splitlines()[0][:200]}" if text else "")
 
 
 def run_dask(specs: Iterable[dict], *, address=None, client=None, hard_timeout: float,
@@ -469,18 +469,23 @@ def close_client(client) -> None:
 
 
 class _Quiet:
-    """Silence a logger (and its children) for a while."""
+    """Silence a logger and its children (each may have a level and a handler of its own) for a while."""
 
     def __init__(self, name: str):
-        self.logger = logging.getLogger(name)
-        self.level = None
+        self.name = name
+        self.levels: dict | None = None
 
     def on(self) -> None:
-        if self.level is None:
-            self.level = self.logger.level
-            self.logger.setLevel(logging.CRITICAL + 1)
+        if self.levels is not None:
+            return
+        names = [n for n in list(logging.root.manager.loggerDict) if n == self.name or n.startswith(self.name + ".")]
+        loggers = [logging.getLogger(n) for n in names]
+        self.levels = {lg: lg.level for lg in loggers}
+        for lg in loggers:
+            lg.setLevel(logging.CRITICAL + 1)
 
     def off(self) -> None:
-        if self.level is not None:
-            self.logger.setLevel(self.level)
-            self.level = None
+        if self.levels is not None:
+            for lg, level in self.levels.items():
+                lg.setLevel(level)
+            self.levels = None

@@ -61,7 +61,7 @@ __all__ = [
 
 #: The PRAGMAs a writing store sets (docs/batch.md states them): a write-ahead log, and a
 #: sync of it at every commit, so that a committed run survives an operating-system crash.
-PRAGMAS = (("journal_mode", "wal"), ("synchronous", "FULL"))
+PRAGMAS = (("journal_mode", "WAL"), ("synchronous", "FULL"))
 _SYNC_LEVELS = {"OFF": 0, "NORMAL": 1, "FULL": 2, "EXTRA": 3}
 
 #: Scalar columns, in order, with their SQLite types.

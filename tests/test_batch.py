@@ -457,6 +457,13 @@ def test_killed_batch_loses_no_run_and_rerun_makes_each_run_once(tmp_path):
     with ResultStore(out) as store:
         first = {r["run_id"]: r["finished_at"] for r in store.rows()}
     assert 2 <= len(first) < 6
+    # every committed run is there (synced at its commit: docs/batch.md, Durability), and the
+    # report, which only reads, says what is missing
+    report = subprocess.run([PY, "-m", "reasoner.cli", "report", str(out)], cwd=ROOT, capture_output=True,
+                            text=True, timeout=120)
+    assert report.returncode == 0, report.stderr
+    assert f"{len(first)} runs: " in report.stdout
+    assert f"**Not complete:** {6 - len(first)} run{'s' if 6 - len(first) > 1 else ''} of this batch" in report.stdout
     rerun = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=240)
     assert rerun.returncode == 0, rerun.stderr
     assert f"{len(first)} of 6 runs already done, {6 - len(first)} to make" in rerun.stderr

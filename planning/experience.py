@@ -58,6 +58,23 @@ Learned costs are merged, not overwritten: at each save the map's new
 ``crowding`` failures are folded, in time order, into the stored learned cost
 with the map's update rule (:func:`planning.map.learn_crowding`). For a map
 loaded from the store this gives exactly the map's own learned cost.
+
+Several writers
+---------------
+Processes may save into one store file at once. Each save is one
+``BEGIN IMMEDIATE`` transaction that reads the clock, the record sequence and
+the learned costs *inside* it, so that no save is lost nor folded twice: the
+stored learned cost is the fold of every saved crowding observation in the
+order the saves committed (their ``seq``). A writer that finds the file locked
+waits for the others (up to ``timeout`` seconds, SQLite's busy timeout) instead
+of failing.
+
+A damaged store
+---------------
+Every value read back is checked (types, finite times, costs >= 0, JSON): a
+row that is not what this module writes raises :class:`ExperienceError` naming
+the file, the table, the row and what is wrong, e.g.
+``e.sqlite: table failures, row 3: time nan is not a finite number``.
 """
 
 from __future__ import annotations
@@ -66,6 +83,7 @@ import json
 import math
 import sqlite3
 import uuid
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from typing import Any, Mapping
@@ -127,6 +145,9 @@ CREATE TABLE learned_costs (
 
 _TABLES = {"meta", "sessions", "failures", "overrides", "learned_costs"}
 
+#: seconds a writer waits for another writer's transaction before giving up (SQLite's busy timeout)
+BUSY_TIMEOUT = 60.0
+
 
 class ExperienceError(MapError):
     """An experience store that cannot be used: unreadable, another schema, another map, unknown arcs."""
@@ -156,6 +177,55 @@ def _arc(a: str, b: str) -> tuple[str, str]:
     return (a, b) if a <= b else (b, a)
 
 
+def _show(value, limit: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _is_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _is_finite(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+class _Row:
+    """Checks the columns of one stored row; each problem is an ExperienceError naming file, table and row."""
+
+    def __init__(self, store, table, rid):
+        self.store, self.table, self.rid = store, table, rid
+
+    def bad(self, what):
+        return ExperienceError(f"{self.store.path}: table {self.table}, row {self.rid}: {what}")
+
+    def text(self, col, v, *, empty=True):
+        if not isinstance(v, str) or (not empty and not v):
+            raise self.bad(f"{col} {_show(v)} is not {'a' if empty else 'a non-empty'} string")
+        return v
+
+    def integer(self, col, v, *, none=False):
+        if (v is None and none) or _is_int(v):
+            return v
+        raise self.bad(f"{col} {_show(v)} is not an integer")
+
+    def finite(self, col, v, *, nonneg=False):
+        if not _is_finite(v) or (nonneg and v < 0):
+            raise self.bad(f"{col} {_show(v)} is not a finite number{' >= 0' if nonneg else ''}")
+        return float(v)
+
+    def json(self, col, v, kind):
+        if not isinstance(v, str):
+            raise self.bad(f"{col} {_show(v)} is not JSON text")
+        try:
+            out = json.loads(v)
+        except ValueError as exc:
+            raise self.bad(f"{col} is not valid JSON ({getattr(exc, 'msg', exc)}): {_show(v)}") from None
+        if not isinstance(out, kind):
+            raise self.bad(f"{col} {_show(v)} is not a JSON {'list' if kind is list else 'object'}")
+        return out
+
+
 class ExperienceStore:
     """A SQLite file holding the experience of one map.
 
@@ -164,39 +234,88 @@ class ExperienceStore:
     path : str or os.PathLike, default ":memory:"
         The SQLite file (created if missing). ``":memory:"`` keeps the store in
         this process only.
+    timeout : float, default :data:`BUSY_TIMEOUT`
+        Seconds a save waits for another process's save to finish before it
+        gives up with :class:`ExperienceError` ("database is locked").
 
     Raises
     ------
     ExperienceError
         The file cannot be opened, is not a SQLite database, is another
-        program's database, or was written with another schema version.
+        program's database, or was written with another schema version. Later,
+        any read or save that meets a damaged row (see "A damaged store").
     """
 
-    def __init__(self, path=":memory:"):
+    def __init__(self, path=":memory:", *, timeout: float = BUSY_TIMEOUT):
         self.path = str(path)
+        self._conn = None
         try:
-            self._conn = sqlite3.connect(self.path)
-            tables = {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+            # isolation_level=None: no implicit transactions; every write is an explicit BEGIN IMMEDIATE
+            self._conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+            tables = self._tables()
+            if not tables:
+                with self._write():
+                    if not self._tables():  # another process may have created it meanwhile
+                        for statement in filter(str.strip, _SCHEMA.split(";")):
+                            self._conn.execute(statement)
+                        self._set_meta("schema_version", str(SCHEMA_VERSION))
+                        self._set_meta("store_id", uuid.uuid4().hex)
+                tables = self._tables()
         except sqlite3.Error as exc:
+            if self._conn is not None:
+                self._conn.close()
             raise ExperienceError(f"{self.path}: cannot open experience store ({exc})") from None
-        if not tables:
-            with self._conn:
-                self._conn.executescript(_SCHEMA)
-                self._set_meta("schema_version", str(SCHEMA_VERSION))
-                self._set_meta("store_id", uuid.uuid4().hex)
-            self.key = self._meta("store_id")
-            return
         if "meta" not in tables:
             self._conn.close()
             raise ExperienceError(f"{self.path}: not a tacnav experience store (no meta table)")
-        version = self._meta("schema_version")
-        if version != str(SCHEMA_VERSION) or not _TABLES <= tables:
+        try:
+            version = self._meta("schema_version")
+            if version != str(SCHEMA_VERSION) or not _TABLES <= tables:
+                raise ExperienceError(
+                    f"{self.path}: experience store has schema version {version}, "
+                    f"this tacnav reads version {SCHEMA_VERSION}"
+                )
+            #: identifies this store in the maps it was loaded into or saved from (``TopoMap.store_marks``)
+            self.key = self._meta("store_id")
+            if not isinstance(self.key, str) or not self.key:
+                raise ExperienceError(f"{self.path}: table meta, key 'store_id': {_show(self.key)} is not a store id")
+        except ExperienceError:
             self._conn.close()
-            raise ExperienceError(
-                f"{self.path}: experience store has schema version {version}, this tacnav reads version {SCHEMA_VERSION}"
-            )
-        #: identifies this store in the maps it was loaded into or saved from (``TopoMap.store_marks``)
-        self.key = self._meta("store_id")
+            raise
+
+    def _tables(self) -> set:
+        return {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+
+    @contextmanager
+    def _write(self):
+        """One write transaction, holding SQLite's write lock from its start (``BEGIN IMMEDIATE``)."""
+        self._conn.execute("BEGIN IMMEDIATE")
+        try:
+            yield
+            self._conn.execute("COMMIT")
+        except BaseException:
+            if self._conn.in_transaction:
+                self._conn.execute("ROLLBACK")
+            raise
+
+    @contextmanager
+    def _read(self):
+        """A read transaction: the reads inside it see one snapshot of the file."""
+        try:
+            self._conn.execute("BEGIN")
+        except sqlite3.Error as exc:
+            raise ExperienceError(f"{self.path}: cannot read the experience store ({exc})") from None
+        try:
+            yield
+        finally:
+            if self._conn.in_transaction:
+                self._conn.execute("COMMIT")
+
+    def _select(self, table: str, sql: str) -> list:
+        try:
+            return self._conn.execute(sql).fetchall()
+        except sqlite3.Error as exc:
+            raise ExperienceError(f"{self.path}: cannot read table {table} ({exc})") from None
 
     def __repr__(self):
         return f"ExperienceStore({self.path!r}, map={self.map_name!r})"
@@ -213,7 +332,10 @@ class ExperienceStore:
 
     # -- meta -----------------------------------------------------------------
     def _meta(self, key):
-        row = self._conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        try:
+            row = self._conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        except sqlite3.Error as exc:
+            raise ExperienceError(f"{self.path}: cannot read table meta ({exc})") from None
         return row[0] if row else None
 
     def _set_meta(self, key, value):
@@ -222,13 +344,24 @@ class ExperienceStore:
     @property
     def map_name(self) -> str | None:
         """The name of the map whose experience this store holds (None while empty)."""
-        return self._meta("map_name")
+        name = self._meta("map_name")
+        if name is not None and (not isinstance(name, str) or not name):
+            raise ExperienceError(f"{self.path}: table meta, key 'map_name': {_show(name)} is not a map name")
+        return name
 
     @property
     def clock(self) -> float | None:
         """The store time of the last save (None while empty)."""
         value = self._meta("clock")
-        return None if value is None else float(value)
+        if value is None:
+            return None
+        try:
+            clock = float(value)
+        except (TypeError, ValueError):
+            clock = math.nan
+        if not math.isfinite(clock):
+            raise ExperienceError(f"{self.path}: table meta, key 'clock': {_show(value)} is not a finite number")
+        return clock
 
     def _check_map(self, m: TopoMap) -> None:
         name = self.map_name
@@ -246,28 +379,59 @@ class ExperienceStore:
     # -- reading --------------------------------------------------------------
     def sessions(self) -> list[Session]:
         """The recorded sessions, oldest first (``start`` on the store's time line)."""
-        rows = self._conn.execute(
-            "SELECT id, start, path, outcome, details, recorded_at FROM sessions ORDER BY id"
-        ).fetchall()
-        return [
-            Session(start, tuple(json.loads(path)), outcome, json.loads(details), sid, recorded_at)
-            for sid, start, path, outcome, details, recorded_at in rows
-        ]
+        rows = self._select("sessions", "SELECT id, start, path, outcome, details, recorded_at FROM sessions ORDER BY id")
+        out = []
+        for sid, start, path, outcome, details, recorded_at in rows:
+            r = _Row(self, "sessions", sid)
+            nodes = r.json("path", path, list)
+            for node in nodes:
+                r.text("a node of path", node, empty=False)
+            out.append(Session(
+                r.finite("start", start), tuple(nodes), r.text("outcome", outcome, empty=False),
+                r.json("details", details, dict), sid, r.text("recorded_at", recorded_at),
+            ))
+        return out
 
     def failures(self) -> list[tuple[str, str, Failure]]:
         """Every stored failure as ``(a, b, Failure)``, in record order (store time line)."""
-        rows = self._conn.execute("SELECT a, b, kind, time, term, details, seq FROM failures ORDER BY seq").fetchall()
-        return [(a, b, Failure(kind, t, term, tuple(json.loads(det)), seq)) for a, b, kind, t, term, det, seq in rows]
+        rows = self._select(
+            "failures", "SELECT id, seq, session, a, b, kind, time, term, details FROM failures ORDER BY seq, id"
+        )
+        out = []
+        for rid, seq, session, a, b, kind, t, term, det in rows:
+            r = _Row(self, "failures", rid)
+            r.integer("session", session, none=True)
+            failure = Failure(
+                r.text("kind", kind, empty=False), r.finite("time", t), r.text("term", term, empty=False),
+                tuple(r.json("details", det, list)), r.integer("seq", seq),
+            )
+            out.append((r.text("a", a, empty=False), r.text("b", b, empty=False), failure))
+        return out
 
     def overrides(self) -> list[tuple[str, str, Override]]:
         """Every stored override as ``(a, b, Override)``, in record order (store time line)."""
-        rows = self._conn.execute("SELECT a, b, kind, time, seq FROM overrides ORDER BY seq").fetchall()
-        return [(a, b, Override(kind, t, seq)) for a, b, kind, t, seq in rows]
+        rows = self._select("overrides", "SELECT id, seq, session, a, b, kind, time FROM overrides ORDER BY seq, id")
+        out = []
+        for rid, seq, session, a, b, kind, t in rows:
+            r = _Row(self, "overrides", rid)
+            r.integer("session", session, none=True)
+            if kind not in OVERRIDE_KINDS:
+                raise r.bad(f"unknown override kind {_show(kind)} (known: {', '.join(OVERRIDE_KINDS)})")
+            out.append((r.text("a", a, empty=False), r.text("b", b, empty=False),
+                        Override(kind, r.finite("time", t), r.integer("seq", seq))))
+        return out
 
     def learned_costs(self) -> dict[tuple[str, str, str], float]:
         """The learned costs, ``{(a, b, kind): value}`` with ``a < b``."""
-        rows = self._conn.execute("SELECT a, b, kind, value FROM learned_costs ORDER BY a, b, kind").fetchall()
-        return {(a, b, kind): value for a, b, kind, value in rows}
+        rows = self._select("learned_costs", "SELECT rowid, a, b, kind, value FROM learned_costs ORDER BY a, b, kind")
+        out = {}
+        for rid, a, b, kind, value in rows:
+            r = _Row(self, "learned_costs", rid)
+            if kind != "crowding":
+                raise r.bad(f"unknown learned cost kind {_show(kind)} (known: crowding)")
+            key = (r.text("a", a, empty=False), r.text("b", b, empty=False), kind)
+            out[key] = r.finite("value", value, nonneg=True)
+        return out
 
     # -- writing --------------------------------------------------------------
     def save(self, m: TopoMap, *, session: Session | Mapping[str, Any] | None = None, elapsed=None) -> int | None:
@@ -296,21 +460,23 @@ class ExperienceStore:
         self._check_map(m)
         sess = self._session(m, session)
         mark = m.store_marks.get(self.key)
-        clock = self.clock
-        if mark is None:
-            offset = 0.0 if clock is None else -(clock + self._gap(m, elapsed))
-            known: set = set()
-        else:
-            offset, known = mark
-        new = []
-        for a, b, e in m.graph.edges(data=True):
-            for rec in arc_records(e):
-                if rec.seq not in known:
-                    new.append((rec.time, rec.seq, *_arc(a, b), rec))
-        new.sort(key=lambda r: (r[0], r[1]))
-        learned = self.learned_costs()
         try:
-            with self._conn:
+            with self._write():  # everything read from here on is read under the write lock
+                self._check_map(m)
+                clock = self.clock
+                if mark is None:
+                    offset = 0.0 if clock is None else -(clock + self._gap(m, elapsed))
+                    known: set = set()
+                else:
+                    offset, known = mark
+                new = []
+                for a, b, e in m.graph.edges(data=True):
+                    for rec in arc_records(e):
+                        if rec.seq not in known:
+                            new.append((rec.time, rec.seq, *_arc(a, b), rec))
+                new.sort(key=lambda r: (r[0], r[1]))
+                learned = self.learned_costs()
+                changed = set()
                 sid = None
                 if sess is not None:
                     cur = self._conn.execute(
@@ -338,6 +504,7 @@ class ExperienceStore:
                             learned[a, b, "crowding"] = old + m.learning_rate * (
                                 crowding_observation(m, rec.term) - old
                             )
+                            changed.add((a, b, "crowding"))
                     else:
                         self._conn.execute(
                             "INSERT INTO overrides (seq, session, a, b, kind, time) VALUES (?, ?, ?, ?, ?, ?)",
@@ -346,7 +513,7 @@ class ExperienceStore:
                     seq += 1
                 self._conn.executemany(
                     "INSERT OR REPLACE INTO learned_costs (a, b, kind, value) VALUES (?, ?, ?, ?)",
-                    [(a, b, kind, v) for (a, b, kind), v in learned.items()],
+                    [(a, b, kind, learned[a, b, kind]) for a, b, kind in sorted(changed)],
                 )
                 self._set_meta("map_name", m.name)
                 now = m.now - offset
@@ -357,10 +524,14 @@ class ExperienceStore:
         return sid
 
     def _next_seq(self) -> int:
-        row = self._conn.execute(
-            "SELECT MAX(s) FROM (SELECT MAX(seq) AS s FROM failures UNION ALL SELECT MAX(seq) FROM overrides)"
-        ).fetchone()
-        return (row[0] or 0) + 1
+        top = 0
+        for table in ("failures", "overrides"):
+            bad = self._select(table, f"SELECT id, seq FROM {table} WHERE typeof(seq) != 'integer' LIMIT 1")
+            if bad:
+                raise _Row(self, table, bad[0][0]).bad(f"seq {_show(bad[0][1])} is not an integer")
+            row = self._select(table, f"SELECT MAX(seq) FROM {table}")
+            top = max(top, row[0][0] or 0)
+        return top + 1
 
     def _session(self, m: TopoMap, session) -> Session | None:
         if session is None:
@@ -420,8 +591,9 @@ class ExperienceStore:
         self._check_map(m)
         if self.key in m.store_marks:
             raise ExperienceError(f"{self.path}: experience already loaded into (or saved from) map {m.name!r}")
-        failures, overrides, learned = self.failures(), self.overrides(), self.learned_costs()
-        clock = self.clock
+        with self._read():  # one snapshot, even while other processes save
+            failures, overrides, learned = self.failures(), self.overrides(), self.learned_costs()
+            clock = self.clock
         offset = 0.0 if clock is None else m.now - self._gap(m, elapsed) - clock
         for a, b, *_ in [*failures, *overrides, *learned]:
             if not m.graph.has_edge(a, b):
@@ -429,12 +601,6 @@ class ExperienceStore:
                     f"{self.path}: the experience refers to arc {a}-{b}, which map {m.name!r} "
                     f"(from {m.source}) does not have"
                 )
-        for (a, b, kind), value in learned.items():
-            if kind != "crowding":
-                raise ExperienceError(f"{self.path}: arc {a}-{b}: unknown learned cost kind {kind!r}")
-        for a, b, ov in overrides:
-            if ov.kind not in OVERRIDE_KINDS:
-                raise ExperienceError(f"{self.path}: arc {a}-{b}: unknown override kind {ov.kind!r}")
         for (a, b, _), value in learned.items():
             e = m.graph.edges[a, b]
             e["learned_crowding"] = value

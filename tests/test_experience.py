@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import multiprocessing
+import re
 import sqlite3
 from pathlib import Path
 
@@ -15,6 +17,7 @@ from planning.map import (
     arc_add_failure_description,
     arc_get_crowding,
     arc_get_failure_descriptions,
+    crowding_observation,
     load_map,
     map_from_dict,
     revise_arcs_accessibility,
@@ -257,3 +260,150 @@ def test_one_map_saved_into_two_stores_fills_both(tmp_path):
     second.save(m)
     assert first.key != second.key
     assert [f.kind for *_, f in first.failures()] == [f.kind for *_, f in second.failures()] == ["fixed_obstacle", "crowding"]
+
+
+# -- several writers at once ----------------------------------------------------------------
+
+ARC = ("east_n", "x_ec")
+
+
+def _writer(db, map_file, observations, barrier):
+    """One process: wait for the others, then save one crowding observation at a time."""
+    m = load_map(map_file)
+    barrier.wait(timeout=120)
+    with ExperienceStore(db) as store:
+        for obs in observations:
+            m.now += 1.0
+            arc_add_failure_description(m, *ARC, f"crowding({obs})")
+            store.save(m, session={"start": m.now, "path": list(ARC), "outcome": "failure"})
+
+
+def test_concurrent_writers_lose_no_crowding_observation(tmp_path):
+    # a slow learning rate, so that the learned cost depends on every observation, not on the last few
+    map_file = tmp_path / "irst.yaml"
+    map_file.write_text(IRST.read_text().replace("crowding_expiry: 120\n", "crowding_expiry: 120\nlearning_rate: 0.05\n"))
+    db = tmp_path / "e.sqlite"
+    ExperienceStore(db).close()
+    writers, saves = 4, 25
+    ctx = multiprocessing.get_context("spawn")
+    barrier = ctx.Barrier(writers)
+    procs = [
+        ctx.Process(target=_writer, args=(str(db), str(map_file), [2 * k + 1 + (i % 3) for i in range(saves)], barrier))
+        for k in range(writers)
+    ]
+    for p in procs:
+        p.start()
+    for p in procs:
+        p.join(timeout=300)
+    for p in procs:
+        if p.is_alive():
+            p.kill()
+    assert [p.exitcode for p in procs] == [0] * writers
+
+    m = load_map(map_file)
+    with ExperienceStore(db) as store:
+        failures = store.failures()
+        assert len(failures) == writers * saves and len(store.sessions()) == writers * saves
+        assert [f.seq for *_, f in failures] == list(range(1, writers * saves + 1))
+        # the documented rule: every crowding observation folded in, in the order the saves committed (seq)
+        expected = 0.0
+        for *_, f in failures:
+            expected += m.learning_rate * (crowding_observation(m, f.term) - expected)
+        assert store.learned_costs() == {(*ARC, "crowding"): pytest.approx(expected)}
+        store.load_into(m)
+    assert arc_get_crowding(m, *ARC) == pytest.approx(m.graph.edges[ARC]["prior_crowding"] + expected)
+
+
+def test_a_writer_waits_for_another_writers_transaction(tmp_path):
+    db = tmp_path / "e.sqlite"
+    m = load_map(IRST)
+    arc_add_failure_description(m, *ARC, "crowding(4)", time=1.0)
+    other = sqlite3.connect(db, isolation_level=None)
+    ExperienceStore(db).close()
+    other.execute("BEGIN IMMEDIATE")  # another process holds the write lock ...
+    store = ExperienceStore(db, timeout=0.2)
+    with pytest.raises(ExperienceError, match=rf"^{re.escape(str(db))}: cannot save the experience of map 'irst' "
+                                              r"\(database is locked\)$"):
+        store.save(m)  # ... longer than this writer waits
+    other.execute("ROLLBACK")
+    store.save(m)
+    assert store.learned_costs() == {(*ARC, "crowding"): 2.0}
+
+
+# -- a damaged store ---------------------------------------------------------------------------
+
+
+def _saved_store(db):
+    m = load_map(IRST)
+    m.now = 40.0
+    arc_add_failure_description(m, "x_wc", "west_n1", "fixed_obstacle(box)", time=10.0)
+    arc_add_failure_description(m, *ARC, "crowding(4)", time=20.0)
+    set_arc_inaccessible(m, "x_wc", "west_n1", time=30.0)
+    with ExperienceStore(db) as store:
+        store.save(m, session=Session(0.0, ("reception", "west_s"), "success", {"note": "ok"}))
+
+
+TAMPERING = [
+    ("UPDATE meta SET value = 'nan' WHERE key = 'clock'", "table meta, key 'clock': 'nan' is not a finite number"),
+    ("UPDATE meta SET value = 'noon' WHERE key = 'clock'", "table meta, key 'clock': 'noon' is not a finite number"),
+    ("UPDATE learned_costs SET value = -3", "table learned_costs, row 1: value -3.0 is not a finite number >= 0"),
+    ("UPDATE learned_costs SET value = 9e999", "table learned_costs, row 1: value inf is not a finite number >= 0"),
+    ("UPDATE learned_costs SET kind = 'speed'", "table learned_costs, row 1: unknown learned cost kind 'speed'"),
+    ("UPDATE failures SET details = '[1,' WHERE id = 2", "table failures, row 2: details is not valid JSON"),
+    ("UPDATE failures SET details = '{\"x\": 1}' WHERE id = 2",
+     "table failures, row 2: details '{\"x\": 1}' is not a JSON list"),
+    ("UPDATE failures SET time = 'soon' WHERE id = 1", "table failures, row 1: time 'soon' is not a finite number"),
+    ("UPDATE failures SET time = 9e999 WHERE id = 1", "table failures, row 1: time inf is not a finite number"),
+    ("UPDATE failures SET seq = 'first' WHERE id = 1", "table failures, row 1: seq 'first' is not an integer"),
+    ("UPDATE failures SET a = x'00' WHERE id = 2", "table failures, row 2: a b'\\x00' is not a non-empty string"),
+    ("UPDATE overrides SET kind = 'teleport'", "table overrides, row 1: unknown override kind 'teleport'"),
+    ("UPDATE overrides SET session = 'one'", "table overrides, row 1: session 'one' is not an integer"),
+    ("UPDATE sessions SET path = 'reception'", "table sessions, row 1: path is not valid JSON"),
+    ("UPDATE sessions SET path = '[1, 2]'", "table sessions, row 1: a node of path 1 is not a non-empty string"),
+    ("UPDATE sessions SET details = '[1]'", "table sessions, row 1: details '[1]' is not a JSON object"),
+    ("UPDATE sessions SET start = 'dawn'", "table sessions, row 1: start 'dawn' is not a finite number"),
+]
+
+
+@pytest.mark.parametrize("sql,message", TAMPERING, ids=[t[0] for t in TAMPERING])
+def test_a_tampered_row_is_a_one_line_error_naming_file_table_and_row(tmp_path, sql, message):
+    db = tmp_path / "e.sqlite"
+    _saved_store(db)
+    with sqlite3.connect(db) as conn:
+        conn.execute(sql)
+    conn.close()
+    table = sql.split()[1]
+    read = {"meta": "clock", "learned_costs": "learned_costs", "failures": "failures", "overrides": "overrides",
+            "sessions": "sessions"}[table]
+    want = rf"^{re.escape(str(db))}: {re.escape(message)}"
+    with ExperienceStore(db) as store:
+        with pytest.raises(ExperienceError, match=want) as info:
+            value = getattr(store, read)
+            value() if callable(value) else None
+        assert "\n" not in str(info.value)
+        if table != "sessions":  # loading reads everything but the sessions
+            m = load_map(IRST)
+            with pytest.raises(ExperienceError, match=want):
+                store.load_into(m)
+            assert m.store_marks == {} and arc_accessible(m, "x_wc", "west_n1")  # nothing applied
+
+
+ON_SAVE = [t for t in TAMPERING if t[0].split()[1] in ("meta", "learned_costs") or "seq" in t[0]]
+
+
+@pytest.mark.parametrize("sql,message", ON_SAVE, ids=[t[0] for t in ON_SAVE])
+def test_saving_into_a_tampered_store_is_refused_and_writes_nothing(tmp_path, sql, message):
+    db = tmp_path / "e.sqlite"
+    _saved_store(db)
+    with sqlite3.connect(db) as conn:
+        conn.execute(sql)
+    conn.close()
+    m = load_map(IRST)
+    arc_add_failure_description(m, *ARC, "crowding(6)", time=5.0)
+    with ExperienceStore(db) as store:
+        with pytest.raises(ExperienceError, match=rf"^{re.escape(str(db))}: {re.escape(message)}"):
+            store.save(m, session=Session(0.0, ("reception",), "success"))
+    with sqlite3.connect(db) as conn:
+        assert conn.execute("SELECT COUNT(*) FROM failures").fetchone()[0] == 2
+        assert conn.execute("SELECT COUNT(*) FROM sessions").fetchone()[0] == 1
+    conn.close()

@@ -13,6 +13,7 @@ __all__ = [
     "UnknownObject",
     "PlanningError",
     "NoPath",
+    "NotOnPath",
     "UnknownPlanner",
     "MoveError",
 ]
@@ -95,6 +96,16 @@ class NoPath(PlanningError):
         if detail:
             msg += f" ({detail})"
         super().__init__(msg)
+
+
+class NotOnPath(PlanningError):
+    """A node that should be on a path and is not."""
+
+    kind = "not_on_path"
+
+    def __init__(self, node, path):
+        self.node, self.path = node, list(path)
+        super().__init__(f"node {node!r} is not on the path {', '.join(map(str, self.path))}")
 
 
 class UnknownPlanner(PlanningError, KeyError):

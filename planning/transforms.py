@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from typing import Sequence
 
-from .errors import PlanningError
+from .errors import NotOnPath
 from .map import TopoMap
 
 __all__ = ["TURN_ANGLE", "turn_angle", "common_subpath", "rectify_path", "path_to_end"]
@@ -98,12 +98,16 @@ def rectify_path(m: TopoMap, path: Sequence[str], *, max_angle: float = TURN_ANG
         On an empty path.
     UnknownNode
         On a node that the map does not have.
+    UnknownArc
+        On two consecutive nodes that no arc joins (the list is not a path).
     """
     path = list(path)
     if not path:
         raise ValueError("rectify_path: the path is empty")
     for n in path:
         m.check_node(n)
+    for a, b in zip(path, path[1:]):
+        m.check_arc(a, b)
     pieces, start = [], 0
     for i in range(1, len(path) - 1):
         if abs(turn_angle(m, path[i - 1], path[i], path[i + 1])) > max_angle:
@@ -118,8 +122,8 @@ def path_to_end(path: Sequence[str], node: str) -> list[str]:
 
     Raises
     ------
-    PlanningError
-        When ``node`` is not on the path; the message names the node and the path.
+    NotOnPath
+        When ``node`` is not on the path (a ``PlanningError``); the message names the node and the path.
 
     >>> path_to_end(["a", "b", "c"], "b")
     ['b', 'c']
@@ -128,5 +132,5 @@ def path_to_end(path: Sequence[str], node: str) -> list[str]:
     try:
         i = path.index(node)
     except ValueError:
-        raise PlanningError(f"node {node!r} is not on the path {', '.join(map(str, path))}") from None
+        raise NotOnPath(node, path) from None
     return path[i:]

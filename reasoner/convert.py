@@ -8,8 +8,15 @@ builds exactly those with direct ``PL_get_*`` / ``PL_unify_*`` calls on its own
 ctypes handle of the library pyswip already loaded (so that argument types set
 here never clash with pyswip's).
 
-Every reader raises :class:`ConversionError` (a ``TypeError``) naming what it
-expected and what it got; the bridge turns it into ``type_error(Expected, Culprit)``.
+Every reader checks its argument as SWI-Prolog's ``must_be/2`` does and raises
+:class:`ConversionError` (a ``TypeError``) naming what it expected and what it
+got; the bridge turns it into the error term ``must_be/2`` would throw: an
+unbound argument, an unbound element or a partial list is an
+``instantiation_error``; anything else of the wrong type a
+``type_error(Type, Culprit)`` with ``Type`` a term such as ``atom``,
+``list(atom)`` or ``number`` and ``Culprit`` the offending (sub)term: the
+element for a list of the wrong elements (``type_error(atom, 7)`` for
+``[reception, 7]``), the whole argument for a term that is not a list at all.
 Every ``unify_*`` function returns the C truth value (0 means the unification
 failed, which makes the foreign predicate fail).
 """
@@ -37,8 +44,10 @@ __all__ = [
     "get_number",
     "get_int",
     "get_atom_list",
+    "list_items",
     "get_list",
     "get_pairs",
+    "get_ground_text",
     "get_value",
     "unify_atom",
     "unify_atom_list",
@@ -101,6 +110,7 @@ PL_put_nil = _fn("PL_put_nil", c_int, term_t)
 PL_cons_list = _fn("PL_cons_list", c_int, term_t, term_t, term_t)
 PL_put_term_from_chars = _fn("PL_put_term_from_chars", c_int, term_t, c_int, c_size_t, c_char_p)
 PL_raise_exception = _fn("PL_raise_exception", c_int, term_t)
+PL_is_ground = _fn("PL_is_ground", c_int, term_t)
 PL_exception = _fn("PL_exception", term_t, c_void_p)
 PL_clear_exception = _fn("PL_clear_exception", None)
 
@@ -111,20 +121,30 @@ _atoms: dict[str, int] = {}
 
 
 class ConversionError(TypeError):
-    """A Prolog argument of the wrong type: ``expected`` names the type, ``culprit`` is the term's text.
+    """A Prolog argument of the wrong type: ``type_error(expected, culprit)``.
 
-    ``where`` (set by the bridge) names the argument, e.g. ``"argument 1 (Node)"``.
+    ``expected`` is the type as Prolog text (a ground term: ``atom``,
+    ``list(atom)``, ``number``, ``pair``, ...); ``culprit`` the offending term's
+    text. When the culprit is a part of the argument (an element of a list),
+    ``whole`` is the argument's text; ``described`` is how the message names
+    what the argument should have been (default ``expected``). ``where`` (set by
+    the bridge) names the argument, e.g. ``"argument 1 (Node)"``.
     """
 
-    def __init__(self, expected: str, culprit: str):
+    def __init__(self, expected: str, culprit: str, *, whole: str | None = None, described: str | None = None):
         self.expected = expected
         self.culprit = culprit
+        self.whole = whole
+        self.described = described or expected
         self.where = ""
         super().__init__(expected, culprit)
 
     def __str__(self):
         where = f"{self.where}: " if self.where else ""
-        return f"{where}expected {self.expected}, got {self.culprit}"
+        if self.whole is None or self.whole == self.culprit:
+            return f"{where}expected {self.described}, got {self.culprit}"
+        article = "an" if self.expected[:1] in "aeiou" else "a"
+        return f"{where}expected {self.described}, got {self.whole} ({self.culprit} is not {article} {self.expected})"
 
 
 class Uninstantiated(ConversionError):
@@ -132,13 +152,22 @@ class Uninstantiated(ConversionError):
 
     def __str__(self):
         where = f"{self.where} " if self.where else "an input argument "
-        return f"{where}is not sufficiently instantiated (expected {self.expected}, got {self.culprit})"
+        got = self.whole if self.whole is not None else self.culprit
+        return f"{where}is not sufficiently instantiated (expected {self.described}, got {got})"
 
 
-def _bad(expected: str, whole: int, part: int):
-    """The error for ``whole`` not being ``expected`` because of its sub-term ``part``."""
-    cls = Uninstantiated if PL_term_type(part) == PL_VARIABLE else ConversionError
-    return cls(expected, term_text(whole))
+def _bad(expected: str, whole: int, part: int | None = None, *, described: str | None = None):
+    """The error for ``whole`` (a term ref) not being ``expected``, or for its sub-term ``part`` not being one.
+
+    An unbound ``part`` (or ``whole``) is an :class:`Uninstantiated`.
+    """
+    if part is None or part == whole:
+        cls = Uninstantiated if PL_term_type(whole) == PL_VARIABLE else ConversionError
+        return cls(expected, term_text(whole), described=described)
+    text = term_text(whole)
+    if PL_term_type(part) == PL_VARIABLE:
+        return Uninstantiated(expected, term_text(part), whole=text, described=described)
+    return ConversionError(expected, term_text(part), whole=text, described=described)
 
 
 def new_atom(text: str) -> int:
@@ -207,6 +236,8 @@ def get_atom(t: int, expected: str = "atom") -> str:
         if s is None:  # a blob, not a text atom
             raise ConversionError(expected, term_text(t))
         text = _chars(t, CVT_ATOM | BUF_STACK | REP_UTF8)
+        if text is None:  # [] (a reserved symbol, not an atom in SWI-Prolog 7 and later)
+            raise ConversionError(expected, term_text(t))
         PL_register_atom(a)
         _texts[a] = text
     return text
@@ -219,7 +250,7 @@ def get_number(t: int, expected: str = "number") -> float | int:
         v = c_int64()
         if PL_get_int64(t, byref(v)):
             return v.value
-        raise ConversionError("integer in 64 bits", term_text(t))
+        return int(term_text(t))  # a big integer
     if tt == PL_FLOAT:
         d = c_double()
         PL_get_float(t, byref(d))
@@ -235,7 +266,11 @@ def get_int(t: int, expected: str = "integer") -> int:
 
 
 def _walk_list(t: int, expected: str):
-    """Yield the term refs of a proper list's elements (fresh refs, valid during the call)."""
+    """Yield the term refs of a proper list's elements (one ref, reused: valid until the next element).
+
+    A partial list is an :class:`Uninstantiated`, anything else that is not a
+    proper list a ``type_error(expected, Whole)``, raised when the walk gets there.
+    """
     lst = PL_copy_term_ref(t)
     head = PL_new_term_ref()
     while True:
@@ -245,8 +280,23 @@ def _walk_list(t: int, expected: str):
             yield head
         elif tt == PL_NIL:
             return
+        elif tt == PL_VARIABLE:
+            raise Uninstantiated(expected, term_text(t))
         else:
-            raise _bad(expected, t, lst)
+            raise ConversionError(expected, term_text(t))
+
+
+def list_items(t: int, expected: str) -> list[int]:
+    """The elements of a proper list, each in a fresh term ref; the list is checked whole first.
+
+    As ``must_be(list(...), L)``: a partial list is an :class:`Uninstantiated`
+    and a term that is not a list a ``type_error(expected, L)``, before any
+    element is looked at.
+    """
+    out = []
+    for h in _walk_list(t, expected):
+        out.append(PL_copy_term_ref(h))
+    return out
 
 
 _PLAIN_LIST = re.compile(r"\[[a-z][A-Za-z0-9_]*(?:,[a-z][A-Za-z0-9_]*)*\]")
@@ -257,16 +307,18 @@ def get_atom_list(t: int, expected: str = "list(atom)") -> list[str]:
 
     Fast path: the list's ``writeq`` text in one call; when every element is a
     plain (unquoted) atom it is split in Python. Anything else (quoted atoms,
-    numbers, variables, a partial list) is read cell by cell.
+    numbers, variables, a partial list) is read cell by cell: an unbound
+    element is an :class:`Uninstantiated`, another non-atom element a
+    ``type_error(atom, Element)``.
     """
     if PL_term_type(t) == PL_LIST_PAIR:
         text = _chars(t, _CVT_ANY)
         if text is not None and _PLAIN_LIST.fullmatch(text):
             return text[1:-1].split(",")
     out = []
-    for h in _walk_list(t, expected):
+    for h in list_items(t, expected):
         if PL_term_type(h) != PL_ATOM:
-            raise _bad(expected, t, h)
+            raise _bad("atom", t, h, described=expected)
         out.append(_chars(h, CVT_ATOM | BUF_STACK | REP_UTF8))
     return out
 
@@ -286,24 +338,43 @@ def _compound(t: int):
     return ctypes.string_at(s, n.value).decode("utf-8"), arity.value
 
 
-def get_pairs(t: int, expected: str = "list(Kind-Weight)") -> dict[str, float]:
-    """A list of ``Kind-Weight`` pairs as a dict ``{kind: weight}`` (a later kind adds to an earlier)."""
+def get_pairs(t: int, expected: str = "list(pair)") -> dict[str, float]:
+    """A list of ``Kind-Weight`` pairs as a dict ``{kind: weight}`` (a later kind adds to an earlier;
+    weights stay ``int`` or ``float`` as given, an integer too big for a float is infinite).
+
+    Errors as ``must_be(list(pair), L)`` would give, then ``type_error(atom, K)``
+    for a kind and ``type_error(number, W)`` for a weight of the wrong type.
+    """
     out: dict[str, float] = {}
     arg = PL_new_term_ref()
-    for h in _walk_list(t, expected):
+    said = "list(Kind-Weight)"
+    for h in list_items(t, expected):
         if PL_term_type(h) != PL_TERM or _compound(h) != ("-", 2):
-            raise _bad(expected, t, h)
+            raise _bad("pair", t, h, described=said)
         PL_get_arg(1, h, arg)
         if PL_term_type(arg) != PL_ATOM:
-            raise _bad(expected, t, arg)
+            raise _bad("atom", t, arg, described=said)
         kind = _chars(arg, CVT_ATOM | BUF_STACK | REP_UTF8)
         PL_get_arg(2, h, arg)
+        if PL_term_type(arg) not in (PL_INTEGER, PL_FLOAT):
+            raise _bad("number", t, arg, described=said)
+        w = get_number(arg)
         try:
-            w = get_number(arg)
-        except ConversionError:
-            raise _bad(expected, t, arg) from None
-        out[kind] = out.get(kind, 0.0) + float(w)
+            float(w)
+        except OverflowError:  # a big integer
+            w = math.copysign(math.inf, w)
+        out[kind] = out.get(kind, 0) + w
     return out
+
+
+def get_ground_text(t: int, expected: str = "callable") -> str:
+    """A ground atom or compound term (not a list, string or number), as its ``writeq`` text."""
+    tt = PL_term_type(t)
+    if tt == PL_VARIABLE or not PL_is_ground(t):
+        raise Uninstantiated(expected, term_text(t))
+    if tt not in (PL_ATOM, PL_TERM):
+        raise ConversionError(expected, term_text(t))
+    return term_text(t)
 
 
 def get_value(t: int):
@@ -313,10 +384,7 @@ def get_value(t: int):
     if tt == PL_ATOM or tt == PL_STRING:
         return _chars(t, _CVT_TEXT)
     if tt == PL_INTEGER or tt == PL_FLOAT:
-        try:
-            return get_number(t)
-        except ConversionError:  # big integer
-            return int(term_text(t))
+        return get_number(t)
     if tt == PL_VARIABLE:
         return None
     if tt == PL_NIL:

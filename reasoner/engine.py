@@ -31,20 +31,28 @@ Error terms
 Every error raised by a primitive has the ISO shape ``error(Formal, context(Name/Arity, Message))``
 with ``Message`` a string holding the readable explanation:
 
-=======================================  ==============================================
-Python exception                         ``Formal``
-=======================================  ==============================================
-``UnknownNode(n)``                       ``existence_error(node, n)``
-``UnknownArc(a, b)``                     ``existence_error(arc, a-b)``
-``UnknownObject(o)``                     ``existence_error(object, o)``
-``UnknownPlanner(p)``, bad option/kind   ``domain_error(planner, p)``, ``domain_error(cost_kind, k)``, ...
-argument of the wrong type               ``type_error(Type, Culprit)`` (e.g. ``type_error(atom, 3)``)
-unbound input argument (or part of it)   ``instantiation_error``
-no map / no navigation level             ``tacnav_error(no_map, Msg)``, ``tacnav_error(no_navigation, Msg)``
-any other tacnav error                   ``tacnav_error(Kind, Msg)`` (``Kind`` = the error class's ``kind``)
-``ValueError`` from the navigation       ``tacnav_error(navigation, Msg)``
-anything else                            ``tacnav_error(python, Msg)``
-=======================================  ==============================================
+=========================================  ==============================================
+Python exception                           ``Formal``
+=========================================  ==============================================
+unbound input argument (or part of it)     ``instantiation_error``
+argument of the wrong type                 ``type_error(Type, Culprit)`` (``type_error(atom, 3)``,
+                                           ``type_error(list(atom), foo)``), as ``must_be/2``
+``UnknownNode(n)``                         ``existence_error(node, n)``
+``UnknownArc(a, b)``                       ``existence_error(arc, a-b)``
+``UnknownObject(o)``                       ``existence_error(object, o)``
+``UnknownPlanner(p)``, bad option/kind     ``domain_error(planner, p)``, ``domain_error(cost_kind, k)``, ...
+``NotOnPath(n, path)``                     ``domain_error(oneof(Path), n)``
+``ValueError`` from a map, planner or      ``domain_error(Param, Culprit)``: ``Culprit`` the input
+transform primitive                        argument it is about (the last one that is not a node),
+                                           ``Param`` that argument's name (``via``, ``description``)
+no map / no navigation level               ``tacnav_error(no_map, Msg)``, ``tacnav_error(no_navigation, Msg)``
+any other tacnav error                     ``tacnav_error(Kind, Msg)`` (``Kind`` = the error class's ``kind``)
+``ValueError`` from a command or query     ``tacnav_error(navigation, Msg)``
+anything else                              ``tacnav_error(python, Msg)``
+=========================================  ==============================================
+
+Culprits are never variables: an atom that reads as one (``'__import__'``,
+``'Foo'``) is quoted in the term.
 
 ``print_message/2`` shows each as one line: ``shortest_path/3: unknown node 'west_n9' (known: ...)``.
 """
@@ -59,6 +67,8 @@ from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
+
+from planning.errors import TacnavError
 
 from . import convert as cv
 from . import foreign
@@ -140,9 +150,21 @@ def _pl_string(text: str) -> str:
     return f'"{body}"'
 
 
+def _term(text: str) -> str:
+    """``text`` if it reads as a ground Prolog term, else the text as a quoted atom."""
+    return text if _parses_ground(text) else quote_atom(text)
+
+
+def _culprit(value) -> str:
+    """The Prolog text of a DomainError's culprit: a raw term text, else the Python value (str = atom)."""
+    if isinstance(value, foreign._Raw):
+        return _term(value)
+    return cv.value_text(value)
+
+
 def _formal(exc: BaseException) -> str:
     """The formal part of the error term for a Python exception (Prolog text)."""
-    from planning.errors import TacnavError, UnknownArc, UnknownNode, UnknownObject, UnknownPlanner
+    from planning.errors import NotOnPath, TacnavError, UnknownArc, UnknownNode, UnknownObject, UnknownPlanner
 
     if isinstance(exc, UnknownNode):
         return f"existence_error(node,{cv.value_text(str(exc.node))})"
@@ -153,14 +175,14 @@ def _formal(exc: BaseException) -> str:
         return f"existence_error(object,{cv.value_text(str(exc.object))})"
     if isinstance(exc, UnknownPlanner):
         return f"domain_error(planner,{cv.value_text(str(exc.name))})"
+    if isinstance(exc, NotOnPath):
+        return f"domain_error(oneof({cv.value_text([str(n) for n in exc.path])}),{cv.value_text(str(exc.node))})"
     if isinstance(exc, foreign.DomainError):
-        culprit = exc.culprit if _parses(exc.culprit) else quote_atom(exc.culprit)
-        return f"domain_error({quote_atom(exc.domain)},{culprit})"
+        return f"domain_error({_term(exc.domain)},{_culprit(exc.culprit)})"
     if isinstance(exc, cv.Uninstantiated):
         return "instantiation_error"
     if isinstance(exc, ConversionError):
-        culprit = exc.culprit if _parses(exc.culprit) else quote_atom(exc.culprit)
-        return f"type_error({quote_atom(exc.expected)},{culprit})"
+        return f"type_error({_term(exc.expected)},{_term(exc.culprit)})"
     if isinstance(exc, TacnavError):
         return f"tacnav_error({quote_atom(exc.kind)},{_pl_string(str(exc))})"
     if isinstance(exc, ValueError):
@@ -176,6 +198,12 @@ def _parses(text: str) -> bool:
     return bool(cv.PL_put_term_from_chars(t, cv.REP_UTF8, len(raw), raw))
 
 
+def _parses_ground(text: str) -> bool:
+    t = cv.PL_new_term_ref()
+    raw = text.encode("utf-8")
+    return bool(cv.PL_put_term_from_chars(t, cv.REP_UTF8, len(raw), raw)) and bool(cv.PL_is_ground(t))
+
+
 def error_term_text(exc: BaseException, key: str) -> str:
     """The Prolog text of the error term a primitive ``key`` (``name/arity``) raises for ``exc``."""
     name, arity = key.rsplit("/", 1)
@@ -188,33 +216,84 @@ def error_term_text(exc: BaseException, key: str) -> str:
 
 
 # -- argument readers and writers, by parameter type ------------------------------------
+#
+# A reader turns an input argument into the Python value the implementation takes, and checks it
+# as ``must_be/2`` would (instantiation, type, then domain): the implementation never sees an
+# unbound variable or a value of the wrong type.
+
+
+def _read_path(t):
+    return foreign.check_path(cv.get_atom_list(t))
+
+
+def _read_cost_kind(t):
+    return foreign.check_kind(cv.get_atom(t))
+
+
+def _read_pairs(t):
+    return foreign.check_weights(cv.get_pairs(t))
 
 
 def _read_kind_or_pairs(t):
-    if cv.PL_term_type(t) == cv.PL_ATOM:
-        return cv.get_atom(t)
-    return cv.get_pairs(t, "cost kind or list(Kind-Weight)")
+    tt = cv.PL_term_type(t)
+    if tt in (cv.PL_LIST_PAIR, cv.PL_NIL):
+        return _read_pairs(t)
+    return foreign.check_kind(cv.get_atom(t, "atom"))
+
+
+def _read_paths(t):
+    paths = []
+    for h in cv.list_items(t, "list(list(atom))"):
+        tt = cv.PL_term_type(h)
+        if tt == cv.PL_VARIABLE:
+            raise cv.Uninstantiated("list(atom)", cv.term_text(h), whole=cv.term_text(t), described="list(list(atom))")
+        if tt not in (cv.PL_LIST_PAIR, cv.PL_NIL):
+            raise ConversionError("list(atom)", cv.term_text(h), whole=cv.term_text(t), described="list(list(atom))")
+        try:
+            paths.append(cv.get_atom_list(h))
+        except ConversionError as exc:
+            exc.whole, exc.described = cv.term_text(t), "list(list(atom))"
+            raise
+    if not paths:
+        raise foreign.DomainError("non_empty_list", [], "at least one path is needed, not []")
+    return paths
 
 
 def _read_options(t):
-    return [cv.term_text(h) for h in cv._walk_list(t, "list(option)")]
+    out = []
+    for h in cv.list_items(t, "list(option)"):
+        if not cv.PL_is_ground(h):
+            raise cv.Uninstantiated("option", cv.term_text(h), whole=cv.term_text(t), described="list(option)")
+        if cv.PL_term_type(h) != cv.PL_TERM:
+            raise ConversionError("option", cv.term_text(h), whole=cv.term_text(t), described="list(option)")
+        out.append(cv.term_text(h))
+    return out
+
+
+def _read_term(t):
+    return cv.get_ground_text(t, "callable")
 
 
 def _read_moves(t):
-    return [_move_term(h) for h in cv._walk_list(t, "list(move)")]
+    return [_move_term(h, t) for h in cv.list_items(t, "list(move)")]
 
 
-def _move_term(t):
-    """A move term as a tuple ``("follow_to", 2, "corridor", "left")`` / ``("turn_to", "left")``."""
+def _move_term(t, whole):
+    """A move term in planning.moves' own representation (a tuple when it has none)."""
+    if not cv.PL_is_ground(t):
+        raise cv.Uninstantiated("move", cv.term_text(t), whole=cv.term_text(whole), described="list(move)")
     if cv.PL_term_type(t) != cv.PL_TERM:
-        raise ConversionError("move", cv.term_text(t))
+        raise ConversionError("move", cv.term_text(t), whole=cv.term_text(whole), described="list(move)")
     name, arity = cv._compound(t)
     arg = cv.PL_new_term_ref()
     out = [name]
     for i in range(1, arity + 1):
         cv.PL_get_arg(i, t, arg)
         out.append(cv.get_value(arg))
-    return _moves_convert_in(tuple(out))
+    try:
+        return _moves_convert_in(tuple(out))
+    except TacnavError as exc:  # a move term that planning.moves refuses (an ordinal of 0, an unknown kind)
+        raise foreign.DomainError("move", foreign._Raw(cv.term_text(t)), str(exc)) from None
 
 
 def _moves_convert_in(tup):
@@ -230,12 +309,15 @@ def _moves_convert_in(tup):
 READERS = {
     "node": cv.get_atom,
     "atom": cv.get_atom,
-    "path": cv.get_atom_list,
+    "cost_kind": _read_cost_kind,
+    "path": _read_path,
+    "nodes": cv.get_atom_list,
+    "paths": _read_paths,
     "number": cv.get_number,
-    "pairs": cv.get_pairs,
+    "pairs": _read_pairs,
     "kind_or_pairs": _read_kind_or_pairs,
     "options": _read_options,
-    "term": cv.term_text,
+    "term": _read_term,
     "moves": _read_moves,
     "value": cv.get_value,
 }
@@ -267,6 +349,7 @@ WRITERS = {
     "node": cv.unify_atom,
     "atom": cv.unify_atom,
     "path": cv.unify_atom_list,
+    "nodes": cv.unify_atom_list,
     "paths": _unify_paths,
     "number": cv.unify_number,
     "term": _unify_term,
@@ -279,12 +362,26 @@ PL_FA_VARARGS = 0x08
 _register = cv._fn("PL_register_foreign_in_module", c_int, c_char_p, c_char_p, c_int, c_void_p, c_int)
 
 
-def _fails(read, t) -> bool:
-    try:
-        read(t)
-    except ConversionError:
-        return True
-    return False
+_NAVIGATION = ("command", "query")
+
+
+def _snake(name: str) -> str:
+    return re.sub(r"(?<!^)(?=[A-Z])", "_", name).lower()
+
+
+def _as_domain_error(prim: foreign.Primitive, exc: ValueError, t0: int):
+    """A ValueError from a map, planner or transform primitive: a domain error on its input.
+
+    The culprit is the input argument the error is about: the last input that is
+    not a node (nodes have their own existence errors), else the last input; the
+    domain is that parameter's name (``Via`` -> ``via``). None when the primitive
+    takes no input (the error is then not about an argument).
+    """
+    if not prim.inputs:
+        return None
+    others = [i for i in prim.inputs if prim.params[i].type != "node"]
+    i = (others or list(prim.inputs))[-1]
+    return foreign.DomainError(_snake(prim.params[i].name), foreign._Raw(cv.term_text(t0 + i)), str(exc))
 
 
 def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
@@ -296,16 +393,24 @@ def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
     semidet = prim.det == "semidet"
     n_out = len(writers)
     FAIL = foreign.FAIL
+    checks_inputs = prim.category not in _NAVIGATION
 
     def callback(t0, arity, control):
         try:
+            args = []
+            for i, read in readers:
+                try:
+                    args.append(read(t0 + i))
+                except (ConversionError, foreign.DomainError) as exc:
+                    exc.where = f"argument {i + 1} ({prim.params[i].name})"
+                    raise
             try:
-                args = [read(t0 + i) for i, read in readers]
-            except ConversionError as exc:
-                i = next(i for i, read in readers if _fails(read, t0 + i))
-                exc.where = f"argument {i + 1} ({prim.params[i].name})"
-                raise
-            result = fn(get_context(), *args)
+                result = fn(get_context(), *args)
+            except ValueError as exc:
+                if (not checks_inputs or isinstance(exc, (foreign.DomainError, TacnavError))
+                        or (domain := _as_domain_error(prim, exc, t0)) is None):
+                    raise
+                raise domain from exc
             if result is FAIL:
                 return 0
             if n_out == 0:

@@ -10,30 +10,41 @@ implements it, its determinism, a one-line doc and a category (``map``,
 two agree).
 
 Parameter types say how an argument is read from Prolog (mode ``+``) or built
-for it (mode ``-``):
+for it (mode ``-``), and what an input must be; the bridge checks every input
+before the implementation runs, with the ISO error a Prolog programmer expects
+(``must_be/2``'s): ``instantiation_error`` for an unbound argument, element or
+list tail, ``type_error(Type, Culprit)``, ``domain_error(Domain, Culprit)``:
 
-``node``, ``atom``   an atom (a node id, a cost kind, a planner name, ...)
-``path``             a proper list of atoms
-``paths``            a list of paths (output only)
+``node``, ``atom``   an atom (a node id, a planner name, ...)
+``cost_kind``        an atom among ``geometric``, ``navigation``, ``crowding`` (``domain_error(cost_kind, K)``)
+``path``             a non-empty proper list of atoms (``domain_error(non_empty_list, [])``)
+``nodes``            a proper list of atoms, possibly empty (waypoints, nodes to avoid)
+``paths``            a non-empty list of paths (lists of atoms)
 ``number``           an integer or a float
-``pairs``            a list of ``Kind-Weight`` pairs (a cost combination)
-``kind_or_pairs``    an atom (a cost kind) or a list of pairs
-``options``          a list of ``max_cost_ratio(R)`` / ``max_paths(N)`` terms
-``term``             any term (read as its text; built from text)
-``moves``            a list of move terms ``follow_to(N,Kind,Side)`` / ``turn_to(Side)``
-``value``            an output built from any Python value
+``pairs``            a non-empty list of ``Kind-Weight`` pairs (a cost combination), each
+                     ``Kind`` a cost kind, each ``Weight`` a finite number >= 0
+                     (``domain_error(not_less_than_zero, W)``, ``domain_error(finite_number, W)``)
+``kind_or_pairs``    a cost kind or a list of pairs
+``options``          a list of ``max_cost_ratio(R)`` / ``max_paths(N)`` terms (``domain_error(planner_option, O)``)
+``term``             a ground atom or compound term (read as its text; built from text)
+``moves``            a list of move terms ``follow_to(N,Kind,Side)`` / ``turn_to(Side)`` (``domain_error(move, M)``)
+``value``            any term (read as a Python value); an output built from any Python value
 
 Implementation functions take the :class:`~reasoner.engine.Context` first, then
 the input arguments in order, and return the output (a tuple when there are
 several); a ``semidet`` predicate without outputs returns a bool, and any
 ``semidet`` predicate returns :data:`FAIL` to fail. Planners fail (semidet) when
 no accessible path exists, and log it; every other Python error becomes a Prolog
-error term (see :func:`reasoner.engine.error_term_text`).
+error term (see :func:`reasoner.engine.error_term_text`): a ``ValueError`` from a
+map, planner or transform primitive is a ``domain_error`` on its input (see
+:func:`reasoner.engine.make_callback`), one from a command or query a
+``tacnav_error(navigation, Msg)``.
 """
 
 from __future__ import annotations
 
 import importlib
+import math
 import re
 import warnings
 from dataclasses import dataclass
@@ -58,7 +69,8 @@ __all__ = [
 
 CATEGORIES = ("map", "planner", "transform", "command", "query")
 PARAM_TYPES = (
-    "node", "atom", "path", "paths", "number", "pairs", "kind_or_pairs", "options", "term", "moves", "value",
+    "node", "atom", "cost_kind", "path", "nodes", "paths", "number", "pairs", "kind_or_pairs", "options", "term",
+    "moves", "value",
 )
 
 
@@ -72,12 +84,23 @@ FAIL = _Fail()
 
 
 class DomainError(ValueError):
-    """An argument of the right type but outside the accepted set: ``domain_error(Domain, Culprit)``."""
+    """An argument of the right type but outside the accepted set: ``domain_error(Domain, Culprit)``.
 
-    def __init__(self, domain: str, culprit: str, message: str):
+    ``domain`` is Prolog text (``cost_kind``, ``non_empty_list``, ...);
+    ``culprit`` a Python value (a ``str`` is an atom, see
+    :func:`reasoner.convert.value_text`) or a :class:`_Raw` term text.
+    ``where`` (set by the bridge for an input it checked) names the argument.
+    """
+
+    def __init__(self, domain: str, culprit, message: str):
         self.domain = domain
         self.culprit = culprit
+        self.where = ""
         super().__init__(message)
+
+    def __str__(self):
+        msg = super().__str__()
+        return f"{self.where}: {msg}" if self.where else msg
 
 
 class NoContext(TacnavError):
@@ -207,16 +230,31 @@ def _nav(ctx):
     return nav
 
 
-def _check_kind(kind):
+def check_kind(kind: str) -> str:
+    """A cost kind (``cost_kind`` parameters): ``domain_error(cost_kind, K)`` for another atom."""
     if kind not in pmap.COST_KINDS:
         raise DomainError("cost_kind", kind, f"unknown cost kind {kind!r} (known: {', '.join(pmap.COST_KINDS)})")
     return kind
 
 
-def _check_weights(pairs):
-    for k in pairs:
-        _check_kind(k)
+def check_weights(pairs: dict) -> dict:
+    """A cost combination (``pairs`` parameters): known kinds, finite weights >= 0, at least one."""
+    if not pairs:
+        raise DomainError("non_empty_list", [], "a cost combination needs at least one Kind-Weight pair")
+    for k, w in pairs.items():
+        check_kind(k)
+        if not math.isfinite(w):
+            raise DomainError("finite_number", w, f"the weight of {k} must be a finite number, not {w}")
+        if w < 0:
+            raise DomainError("not_less_than_zero", w, f"the weight of {k} must be >= 0, not {w}")
     return pairs
+
+
+def check_path(path: list) -> list:
+    """A path (``path`` parameters): at least one node."""
+    if not path:
+        raise DomainError("non_empty_list", [], "a path has at least one node, not []")
+    return path
 
 
 def _fmt_path(path) -> str:
@@ -272,16 +310,16 @@ def _options(opts: list) -> dict:
         m = _OPTION.match(str(o))
         if not m:
             raise DomainError(
-                "planner_option", str(o),
+                "planner_option", _Raw(o),
                 f"unknown planner option {o} (known: max_cost_ratio(R), max_paths(N))",
             )
         key, raw = m.group(1), m.group(2)
         try:
             value = float(raw) if key == "max_cost_ratio" else int(raw)
         except ValueError:
-            raise DomainError("planner_option", str(o), f"bad value in planner option {o}") from None
-        if value <= 0 or (key == "max_cost_ratio" and value < 1):
-            raise DomainError("planner_option", str(o), f"planner option {o} out of range")
+            raise DomainError("planner_option", _Raw(o), f"bad value in planner option {o}") from None
+        if not math.isfinite(value) or value <= 0 or (key == "max_cost_ratio" and value < 1):
+            raise DomainError("planner_option", _Raw(o), f"planner option {o} out of range")
         out[key] = value
     return out
 
@@ -295,17 +333,17 @@ def node_get_type(ctx, node):
     return pmap.node_get_type(_map(ctx), node)
 
 
-@primitive("node_get_objects", "+Node:node, -Objects:path", "det", "map", "The objects the node holds.")
+@primitive("node_get_objects", "+Node:node, -Objects:nodes", "det", "map", "The objects the node holds.")
 def node_get_objects(ctx, node):
     return pmap.node_get_objects(_map(ctx), node)
 
 
-@primitive("node_get_landmarks", "+Node:node, -Landmarks:path", "det", "map", "The landmarks of the node.")
+@primitive("node_get_landmarks", "+Node:node, -Landmarks:nodes", "det", "map", "The landmarks of the node.")
 def node_get_landmarks(ctx, node):
     return pmap.node_get_landmarks(_map(ctx), node)
 
 
-@primitive("node_get_accessible_nodes", "+Node:node, -Nodes:path", "det", "map",
+@primitive("node_get_accessible_nodes", "+Node:node, -Nodes:nodes", "det", "map",
            "The neighbours reached through arcs believed accessible, sorted by id.")
 def node_get_accessible_nodes(ctx, node):
     return pmap.node_get_accessible_nodes(_map(ctx), node)
@@ -316,12 +354,10 @@ def arc_get_type(ctx, a, b):
     return pmap.arc_get_type(_map(ctx), a, b)
 
 
-@primitive("arc_get_cost", "+From:node, +To:node, +Kind:atom, -Cost:number", "det", "map",
+@primitive("arc_get_cost", "+From:node, +To:node, +Kind:cost_kind, -Cost:number", "det", "map",
            "One of the arc's costs: geometric, navigation or crowding (learned included).")
 def arc_get_cost(ctx, a, b, kind):
-    m = _map(ctx)
-    m.check_arc(a, b)
-    return pmap.arc_get_cost(m, a, b, _check_kind(kind))
+    return pmap.arc_get_cost(_map(ctx), a, b, kind)
 
 
 @primitive("arc_get_crowding", "+From:node, +To:node, -Cost:number", "det", "map",
@@ -395,7 +431,7 @@ def shortest_path(ctx, a, b):
     return _plan(ctx, "shortest_path", a, b, lambda m: _planners().shortest_path(m, a, b))
 
 
-@primitive("shortest_path_avoiding", "+From:node, +To:node, +Avoid:path, -Path:path", "semidet", "planner",
+@primitive("shortest_path_avoiding", "+From:node, +To:node, +Avoid:nodes, -Path:path", "semidet", "planner",
            "The geometrically shortest accessible path through none of the nodes Avoid; fails if there is none.")
 def shortest_path_avoiding(ctx, a, b, avoid):
     return _plan(ctx, "shortest_path_avoiding", a, b,
@@ -417,7 +453,6 @@ def easiest_path(ctx, a, b):
 @primitive("least_cost_path", "+From:node, +To:node, +Pairs:pairs, -Path:path", "semidet", "planner",
            "The accessible path of least combined cost, Weights like [geometric-1.0, crowding-4.0].")
 def least_cost_path(ctx, a, b, weights):
-    _check_weights(weights)
     return _plan(ctx, "least_cost_path", a, b, lambda m: _planners().least_cost_path(m, a, b, weights))
 
 
@@ -478,13 +513,13 @@ def _kw(kw):
     return "" if not kw else "(" + ", ".join(f"{k}={v}" for k, v in kw.items()) + ")"
 
 
-@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:path, -Paths:paths", "det", "planner",
+@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
            "The simple accessible paths through every node of Via in order, cheapest first.")
 def ord_constrained_paths4(ctx, a, b, via):
     return ord_constrained_paths5(ctx, a, b, via, [])
 
 
-@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:path, +Options:options, -Paths:paths", "det",
+@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
            "planner", "ord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
 def ord_constrained_paths5(ctx, a, b, via, opts):
     kw = _options(opts)
@@ -493,13 +528,13 @@ def ord_constrained_paths5(ctx, a, b, via, opts):
                       detail=f" via {_fmt_path(via)}{_kw(kw)}")
 
 
-@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:path, -Paths:paths", "det", "planner",
+@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
            "The accessible paths through every node of Via in any order, cheapest first.")
 def unord_constrained_paths4(ctx, a, b, via):
     return unord_constrained_paths5(ctx, a, b, via, [])
 
 
-@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:path, +Options:options, -Paths:paths", "det",
+@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
            "planner", "unord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
 def unord_constrained_paths5(ctx, a, b, via, opts):
     kw = _options(opts)
@@ -508,14 +543,14 @@ def unord_constrained_paths5(ctx, a, b, via, opts):
                       detail=f" via {_fmt_path(via)}{_kw(kw)}")
 
 
-@primitive("shortest_ord_constrained_path", "+From:node, +To:node, +Via:path, -Path:path", "semidet", "planner",
+@primitive("shortest_ord_constrained_path", "+From:node, +To:node, +Via:nodes, -Path:path", "semidet", "planner",
            "The shortest accessible path through every node of Via in order; fails if there is none.")
 def shortest_ord_constrained_path(ctx, a, b, via):
     return _plan(ctx, "shortest_ord_constrained_path", a, b,
                  lambda m: _planners().shortest_ord_constrained_path(m, a, b, via), detail=f" via {_fmt_path(via)}")
 
 
-@primitive("shortest_unord_constrained_path", "+From:node, +To:node, +Via:path, -Path:path", "semidet", "planner",
+@primitive("shortest_unord_constrained_path", "+From:node, +To:node, +Via:nodes, -Path:path", "semidet", "planner",
            "The shortest accessible path through every node of Via in any order; fails if there is none.")
 def shortest_unord_constrained_path(ctx, a, b, via):
     return _plan(ctx, "shortest_unord_constrained_path", a, b,
@@ -526,10 +561,6 @@ def shortest_unord_constrained_path(ctx, a, b, via):
 @primitive("path_cost", "+Path:path, +KindOrPairs:kind_or_pairs, -Cost:number", "det", "planner",
            "The cost of the path for a cost kind (geometric, ...) or a list of Kind-Weight pairs.")
 def path_cost(ctx, path, kind):
-    if isinstance(kind, dict):
-        _check_weights(kind)
-    else:
-        _check_kind(kind)
     return _planners().path_cost(_map(ctx), path, kind)
 
 
@@ -544,7 +575,7 @@ def _moves():
     return planning_module("moves")
 
 
-@primitive("common_subpath", "+Paths:value, -Subpath:path", "det", "transform",
+@primitive("common_subpath", "+Paths:paths, -Subpath:nodes", "det", "transform",
            "The longest initial subpath common to all the paths given.")
 def common_subpath(ctx, paths):
     return list(_transforms().common_subpath(paths))
@@ -571,7 +602,13 @@ def path_to_moves(ctx, path):
 @primitive("moves_to_path", "+Start:node, +Facing:atom, +Moves:moves, -Path:path", "det", "transform",
            "Carry out the move operations from Start facing Facing (a neighbour or north/east/south/west).")
 def moves_to_path(ctx, start, facing, moves):
-    return list(_moves().moves_to_path(_map(ctx), start, facing, moves))
+    m = _map(ctx)
+    mod = _moves()
+    m.check_node(start)
+    if facing not in mod.COMPASS and not m.graph.has_edge(start, facing):
+        raise DomainError("facing", facing, f"facing {facing!r} is neither a neighbour of {start!r} nor a compass "
+                                            f"direction ({', '.join(mod.COMPASS)})")
+    return list(mod.moves_to_path(m, start, facing, moves))
 
 
 # -- interface: commands ---------------------------------------------------------------
@@ -631,9 +668,15 @@ def perceive_crowding(ctx):
 
 @primitive("wait", "+Seconds:number", "det", "command", "Let Seconds of simulated time pass.")
 def wait(ctx, seconds):
-    if seconds < 0:
-        raise DomainError("not_less_than_zero", repr(seconds), f"wait/1: cannot wait {seconds} s (negative)")
-    _nav(ctx).wait(float(seconds))
+    try:
+        secs = float(seconds)
+    except OverflowError:  # a big integer
+        secs = math.copysign(math.inf, seconds)
+    if not math.isfinite(secs):
+        raise DomainError("finite_number", seconds, f"wait/1: cannot wait {seconds} s (not a finite number)")
+    if secs < 0:
+        raise DomainError("not_less_than_zero", seconds, f"wait/1: cannot wait {seconds} s (negative)")
+    _nav(ctx).wait(secs)
 
 
 @primitive("wait_navigation", "-State:atom", "det", "command",
@@ -687,7 +730,7 @@ def query_time(ctx):
     return float(ctx.nav.sim_time)
 
 
-@primitive("query_navigation_history", "-Nodes:path", "det", "query",
+@primitive("query_navigation_history", "-Nodes:nodes", "det", "query",
            "The nodes the robot actually passed through, in order, since the start.")
 def query_navigation_history(ctx):
     return list(_nav(ctx).query_navigation_history())

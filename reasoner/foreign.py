@@ -756,13 +756,18 @@ if len(BY_KEY) != len(PRIMITIVES):  # pragma: no cover - a registry mistake
 
 # -- generated documentation -------------------------------------------------------------
 
+_INPUT_ERRORS = (
+    "@error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an "
+    "input of the wrong type; domain_error(Domain, Culprit) for one outside its domain."
+)
 _ERRORS = {
     "map": "@error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes "
            "no arc joins; tacnav_error(no_map, _) when no map is loaded.",
     "planner": "@error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map "
                "is loaded.",
-    "transform": "@error existence_error(node, N) for an unknown node; tacnav_error(move, _) for an "
-                 "impossible move; tacnav_error(no_map, _) when no map is loaded.",
+    "transform": "@error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a "
+                 "list that is not a path; tacnav_error(move, _) for an impossible move; "
+                 "tacnav_error(no_map, _) when no map is loaded.",
     "command": "@error tacnav_error(no_navigation, _) without a navigation level; "
                "tacnav_error(navigation, _) when the command makes no sense in the current state.",
     "query": "@error tacnav_error(no_navigation, _) without a navigation level.",
@@ -771,9 +776,10 @@ _ERRORS = {
 
 def pldoc(prim: Primitive) -> str:
     """The PlDoc header of a primitive, as reasoner/primitives.pl holds it."""
+    inputs = f"%   {_INPUT_ERRORS}\n" if prim.inputs else ""
     return (
         f"%!  {prim.head} is {prim.det}.\n%\n%   {prim.doc}\n%   Category: {prim.category}.\n"
-        f"%   {_ERRORS[prim.category]}\n"
+        f"{inputs}%   {_ERRORS[prim.category]}\n"
     )
 
 

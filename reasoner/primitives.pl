@@ -18,10 +18,19 @@
     Errors raised by the primitives have the ISO shape
         error(Formal, context(Name/Arity, Message))
     with Formal one of existence_error(node, N), existence_error(arc, A-B),
-    existence_error(object, O), domain_error(planner, P), instantiation_error,
+    existence_error(object, O), instantiation_error, type_error(Type, Culprit),
+    domain_error(Domain, Culprit), tacnav_error(Kind, Message), and Message a
+    string saying it in words. Every input is checked as must_be/2 would
+    before the primitive runs: an unbound argument, element or list tail is an
+    instantiation_error; type_error(atom, 7), type_error(list(atom), foo),
+    type_error(number, high) name the offending (sub)term; domain errors name
+    the value outside the domain: domain_error(planner, P),
     domain_error(cost_kind, K), domain_error(planner_option, O),
-    type_error(Type, Culprit), tacnav_error(Kind, Message), and Message a
-    string saying it in words.
+    domain_error(non_empty_list, []), domain_error(not_less_than_zero, W),
+    domain_error(finite_number, W), domain_error(move, M),
+    domain_error(facing, F), domain_error(oneof(Path), Node), and, for what a
+    planner or the map refuses, domain_error(Param, Culprit) with Param the
+    argument's name (via, description). A culprit is never a variable.
 */
 
 :- multifile
@@ -44,72 +53,84 @@ tacnav:sim_time(T) :- query_time(T).
 %
 %   The node's type: corridor, open_space, room or cross.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  node_get_objects(+Node, -Objects) is det.
 %
 %   The objects the node holds.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  node_get_landmarks(+Node, -Landmarks) is det.
 %
 %   The landmarks of the node.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  node_get_accessible_nodes(+Node, -Nodes) is det.
 %
 %   The neighbours reached through arcs believed accessible, sorted by id.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_type(+From, +To, -Type) is det.
 %
 %   The arc's type: open or door.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_cost(+From, +To, +Kind, -Cost) is det.
 %
 %   One of the arc's costs: geometric, navigation or crowding (learned included).
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_crowding(+From, +To, -Cost) is det.
 %
 %   The arc's crowding cost: the map's prior plus what was learned.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_add_failure_description(+From, +To, +Description) is det.
 %
 %   Store a time-stamped failure description (any term) on the arc; crowding ones teach its cost.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_failure_descriptions(+From, +To, -Descriptions) is det.
 %
 %   The failure descriptions stored on the arc, oldest first, as Time-Description pairs.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  set_arc_inaccessible(+From, +To) is det.
 %
 %   Believe the arc inaccessible (recorded, so belief revision keeps it).
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  set_arc_accessible(+From, +To) is det.
 %
 %   Believe the arc accessible again, forgetting earlier blocking records.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_accessible(+From, +To) is semidet.
 %
 %   Succeeds if the arc is currently believed accessible, fails otherwise.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  revise_arcs_accessibility is det.
@@ -122,132 +143,154 @@ tacnav:sim_time(T) :- query_time(T).
 %
 %   The node that holds the object.
 %   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  shortest_path(+From, +To, -Path) is semidet.
 %
 %   The geometrically shortest accessible path; fails if there is none.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  shortest_path_avoiding(+From, +To, +Avoid, -Path) is semidet.
 %
 %   The geometrically shortest accessible path through none of the nodes Avoid; fails if there is none.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  least_crowded_path(+From, +To, -Path) is semidet.
 %
 %   The accessible path of least crowding cost (ties: geometric length); fails if there is none.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  easiest_path(+From, +To, -Path) is semidet.
 %
 %   The accessible path of least navigation cost, turns included; fails if there is none.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  least_cost_path(+From, +To, +Pairs, -Path) is semidet.
 %
 %   The accessible path of least combined cost, Weights like [geometric-1.0, crowding-4.0].
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  plan(+Planner, +From, +To, -Path) is semidet.
 %
 %   Run the single-path planner named Planner (e.g. shortest_path); domain_error for an unknown name.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  all_paths(+From, +To, -Paths) is det.
 %
 %   Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  all_paths(+From, +To, +Options, -Paths) is det.
 %
 %   The simple accessible paths within the bounds [max_cost_ratio(R), max_paths(N)], cheapest first.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  ord_constrained_paths(+From, +To, +Via, -Paths) is det.
 %
 %   The simple accessible paths through every node of Via in order, cheapest first.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  ord_constrained_paths(+From, +To, +Via, +Options, -Paths) is det.
 %
 %   ord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  unord_constrained_paths(+From, +To, +Via, -Paths) is det.
 %
 %   The accessible paths through every node of Via in any order, cheapest first.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  unord_constrained_paths(+From, +To, +Via, +Options, -Paths) is det.
 %
 %   unord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  shortest_ord_constrained_path(+From, +To, +Via, -Path) is semidet.
 %
 %   The shortest accessible path through every node of Via in order; fails if there is none.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  shortest_unord_constrained_path(+From, +To, +Via, -Path) is semidet.
 %
 %   The shortest accessible path through every node of Via in any order; fails if there is none.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  path_cost(+Path, +KindOrPairs, -Cost) is det.
 %
 %   The cost of the path for a cost kind (geometric, ...) or a list of Kind-Weight pairs.
 %   Category: planner.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  common_subpath(+Paths, -Subpath) is det.
 %
 %   The longest initial subpath common to all the paths given.
 %   Category: transform.
-%   @error existence_error(node, N) for an unknown node; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
 
 %!  rectify_path(+Path, -Subpaths) is det.
 %
 %   Split the path into straight subpaths (no turns); consecutive ones share their end/start node.
 %   Category: transform.
-%   @error existence_error(node, N) for an unknown node; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
 
 %!  path_to_end(+Path, +Node, -Rest) is det.
 %
 %   The part of the path from Node (which must be on it) to its end.
 %   Category: transform.
-%   @error existence_error(node, N) for an unknown node; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
 
 %!  path_to_moves(+Path, -Moves) is det.
 %
 %   The shortest list of move operations (follow_to/3, turn_to/1) that describes the path.
 %   Category: transform.
-%   @error existence_error(node, N) for an unknown node; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
 
 %!  moves_to_path(+Start, +Facing, +Moves, -Path) is det.
 %
 %   Carry out the move operations from Start facing Facing (a neighbour or north/east/south/west).
 %   Category: transform.
-%   @error existence_error(node, N) for an unknown node; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
 
 %!  start_navigation(+Path) is det.
 %
 %   Start navigating along Path (its first node is where the robot is); returns at once.
 %   Category: command.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
 
 %!  suspend_navigation is det.
@@ -290,6 +333,7 @@ tacnav:sim_time(T) :- query_time(T).
 %
 %   Let Seconds of simulated time pass.
 %   Category: command.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
 
 %!  wait_navigation(-State) is det.

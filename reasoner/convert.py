@@ -141,10 +141,11 @@ class ConversionError(TypeError):
 
     def __str__(self):
         where = f"{self.where}: " if self.where else ""
+        culprit = _shorten(self.culprit)
         if self.whole is None or self.whole == self.culprit:
-            return f"{where}expected {self.described}, got {self.culprit}"
+            return f"{where}expected {self.described}, got {culprit}"
         article = "an" if self.expected[:1] in "aeiou" else "a"
-        return f"{where}expected {self.described}, got {self.whole} ({self.culprit} is not {article} {self.expected})"
+        return f"{where}expected {self.described}, got {_shorten(self.whole)} ({culprit} is not {article} {self.expected})"
 
 
 class Uninstantiated(ConversionError):
@@ -152,8 +153,13 @@ class Uninstantiated(ConversionError):
 
     def __str__(self):
         where = f"{self.where} " if self.where else "an input argument "
-        got = self.whole if self.whole is not None else self.culprit
+        got = _shorten(self.whole if self.whole is not None else self.culprit)
         return f"{where}is not sufficiently instantiated (expected {self.described}, got {got})"
+
+
+def _shorten(text: str, limit: int = 200) -> str:
+    """A term's text for a message: at most ``limit`` characters (a huge list is cut, with ``...``)."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _bad(expected: str, whole: int, part: int | None = None, *, described: str | None = None):

@@ -138,9 +138,8 @@ def _probes(prim):
     """(label, goal, probe, expected kind or None, expected culprit) for every probe of ``prim``."""
     out = []
     valid = [_valid(prim, i) for i in range(prim.arity)]
-    if prim.arity:
-        out.append(("all unbound", _goal(prim, ["_"] * prim.arity), "none",
-                    "instantiation_error" if prim.inputs else None, None))
+    out.append(("all arguments unbound" if prim.arity else "no arguments", _goal(prim, ["_"] * prim.arity), "none",
+                "instantiation_error" if prim.inputs else None, None))
     for i in prim.inputs:
         args = list(valid)
         args[i] = "_"
@@ -246,3 +245,23 @@ def test_named_probes_give_the_expected_iso_error(world, goal, formal, message):
         name = formal.split("(", 1)[0]
         assert eng.query_once(f"catch(({goal}), error({formal}, _), true)") is not None, goal
         assert eng.query_once(f"catch(({goal}), error({name}(_, C), _), true), nonvar(C)") is not None, goal
+
+
+def test_navigation_commands_in_every_state_with_the_simulation(world):
+    eng = world
+    # idle: nothing to suspend or restart; a plain navigation error, not a Python one
+    for goal in ("suspend_navigation", "restart_navigation"):
+        got = _call(eng, goal)
+        assert got["K"] == "other" and got["Text"].startswith("error(tacnav_error(navigation,"), got
+    got = eng.query_once("start_navigation([reception, west_s]), query_state(S0), suspend_navigation, query_state(S1),"
+                         " restart_navigation, wait_navigation(S2), query_position(P), kill_navigation, query_state(S3)")
+    assert got == {"S0": "navigating", "S1": "suspended", "S2": "success", "P": "west_s", "S3": "idle"}
+
+
+def test_an_error_about_a_huge_argument_keeps_its_message_short(world):
+    eng = world
+    got = eng.query_once("numlist(1, 100000, L), catch(start_navigation([reception|L]), error(F, context(_, M)), true),"
+                         " format(atom(T), '~q', [F])")
+    assert got["T"] == "type_error(atom,1)"
+    assert got["M"].startswith("argument 1 (Path): expected list(atom), got [reception,1,2,3,")
+    assert len(got["M"]) < 300 and got["M"].endswith("... (1 is not an atom)")

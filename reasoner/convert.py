@@ -111,6 +111,9 @@ PL_cons_list = _fn("PL_cons_list", c_int, term_t, term_t, term_t)
 PL_put_term_from_chars = _fn("PL_put_term_from_chars", c_int, term_t, c_int, c_size_t, c_char_p)
 PL_raise_exception = _fn("PL_raise_exception", c_int, term_t)
 PL_is_ground = _fn("PL_is_ground", c_int, term_t)
+PL_is_acyclic = _fn("PL_is_acyclic", c_int, term_t)
+PL_skip_list = _fn("PL_skip_list", c_int, term_t, term_t, POINTER(c_size_t))
+PL_LIST, PL_PARTIAL_LIST, PL_CYCLIC_TERM, PL_NOT_A_LIST = 12, 41, 42, 43  # PL_skip_list() results
 PL_exception = _fn("PL_exception", term_t, c_void_p)
 PL_clear_exception = _fn("PL_clear_exception", None)
 
@@ -275,21 +278,20 @@ def _walk_list(t: int, expected: str):
     """Yield the term refs of a proper list's elements (one ref, reused: valid until the next element).
 
     A partial list is an :class:`Uninstantiated`, anything else that is not a
-    proper list a ``type_error(expected, Whole)``, raised when the walk gets there.
+    proper list (a cyclic list included) a ``type_error(expected, Whole)``,
+    raised before the first element.
     """
+    length = c_size_t()
+    kind = PL_skip_list(t, 0, byref(length))  # the whole list first: a cyclic list is never walked
+    if kind == PL_PARTIAL_LIST:
+        raise Uninstantiated(expected, term_text(t))
+    if kind != PL_LIST:
+        raise ConversionError(expected, term_text(t))
     lst = PL_copy_term_ref(t)
     head = PL_new_term_ref()
-    while True:
-        tt = PL_term_type(lst)
-        if tt == PL_LIST_PAIR:
-            PL_get_list(lst, head, lst)
-            yield head
-        elif tt == PL_NIL:
-            return
-        elif tt == PL_VARIABLE:
-            raise Uninstantiated(expected, term_text(t))
-        else:
-            raise ConversionError(expected, term_text(t))
+    for _ in range(length.value):
+        PL_get_list(lst, head, lst)
+        yield head
 
 
 def list_items(t: int, expected: str) -> list[int]:

@@ -271,7 +271,10 @@ def _read_options(t):
 
 
 def _read_term(t):
-    return cv.get_ground_text(t, "callable")
+    text = cv.get_ground_text(t, "callable")
+    if not cv.PL_is_acyclic(t):
+        raise foreign.DomainError("acyclic_term", foreign._Raw(text), f"a cyclic term is not a description: {text}")
+    return text
 
 
 def _read_moves(t):

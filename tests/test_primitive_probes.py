@@ -20,6 +20,9 @@ No primitive is left out.
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -265,3 +268,40 @@ def test_an_error_about_a_huge_argument_keeps_its_message_short(world):
     assert got["T"] == "type_error(atom,1)"
     assert got["M"].startswith("argument 1 (Path): expected list(atom), got [reception,1,2,3,")
     assert len(got["M"]) < 300 and got["M"].endswith("... (1 is not an atom)")
+
+
+CYCLIC = {"path": "Cyc = [reception|Cyc]", "nodes": "Cyc = [reception|Cyc]", "paths": "Cyc = [[reception]|Cyc]",
+          "pairs": "Cyc = [geometric-1|Cyc]", "options": "Cyc = [max_paths(1)|Cyc]", "moves": "Cyc = [turn_to(left)|Cyc]",
+          "kind_or_pairs": "Cyc = [geometric-1|Cyc]", "term": "Cyc = f(Cyc)"}
+RUN_CYCLIC = f"""
+import json, sys
+from navlevel.sim import Simulation
+from planning import load_map
+from reasoner.engine import Engine
+eng = Engine.instance()
+with Simulation(load_map({str(IRST)!r}), "reception", seed=11) as sim:
+    eng.set_context(map=sim.map, nav=sim)
+    out = []
+    for goal in json.load(sys.stdin):
+        got = eng.query_once(f"catch(({{goal}}), E, true), (var(E) -> T = none ; format(atom(T), '~q', [E]))")
+        out.append(got["T"] if got else "failed")
+print(json.dumps(out))
+"""
+
+
+def test_a_cyclic_argument_is_an_error_not_an_endless_loop():
+    goals = []
+    for prim in foreign.PRIMITIVES:
+        for i in prim.inputs:
+            if prim.params[i].type in CYCLIC:
+                args = [_valid(prim, j) for j in range(prim.arity)]
+                args[i] = "Cyc"
+                goals.append(f"{CYCLIC[prim.params[i].type]}, {_goal(prim, args)}")
+    assert len(goals) >= 15
+    # a child process, so that an endless loop (the old list walk) cannot hang the test run
+    done = subprocess.run([sys.executable, "-c", RUN_CYCLIC], input=json.dumps(goals), capture_output=True,
+                          text=True, cwd=ROOT, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    for goal, term in zip(goals, json.loads(done.stdout.splitlines()[-1])):
+        want = "error(domain_error(acyclic_term," if goal.startswith("Cyc = f(") else "error(type_error("
+        assert term.startswith(want), (goal, term)

@@ -1,0 +1,116 @@
+"""Runs of the shipped scenarios compared with recorded references: result.json and the trajectory.
+
+The references in ``tests/data/trajectories/`` were recorded from the code as it was before
+the navigation level stopped stepping idle physics (24 ``stepSimulation`` calls per 0.1 s
+tick over static walls) and merged the walls into triangle meshes; a run must still give
+the same outcome, the same simulated time, the same result fields (but ``wall_time``) and
+the same trajectory (every 0.1 s pose, to 1e-6).
+
+Every ``scenarios/*.yaml`` is run (about 5 s together), plus two seeds of the
+``building300`` family (a generated 300-area building, several wall meshes).
+
+To re-record after an intended change of behaviour (then say why in the commit)::
+
+    PYTHONPATH=$PWD .venv/bin/python tests/test_trajectories.py --record
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+REFS = ROOT / "tests" / "data" / "trajectories"
+SCENARIOS = sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml"))
+FAMILY_SEEDS = [("building300", 1), ("building300", 2)]
+CASES = [f"{name}" for name in SCENARIOS] + [f"{fam}-{seed}" for fam, seed in FAMILY_SEEDS]
+DIGITS = 6
+
+
+def _scenario(case: str):
+    from reasoner.batch_family import load_family
+    from reasoner.scenario import load_scenario
+
+    if case in SCENARIOS:
+        return load_scenario(ROOT / "scenarios" / f"{case}.yaml")
+    fam, seed = case.rsplit("-", 1)
+    return load_family(ROOT / "scenarios" / "families" / f"{fam}.yaml").scenario(int(seed))
+
+
+def run_case(case: str) -> dict:
+    """Run one case; its result fields (no wall time) and its trajectory [x, y, yaw] per tick."""
+    import navlevel
+    from reasoner.runner import run_scenario
+
+    sims = []
+    original = navlevel.Simulation
+
+    class Recording(original):
+        def __init__(self, *a, **kw):
+            super().__init__(*a, **kw)
+            sims.append(self)
+
+    navlevel.Simulation = Recording
+    try:
+        with tempfile.TemporaryDirectory() as out:
+            result = run_scenario(_scenario(case), out_dir=out, pictures=False)
+    finally:
+        navlevel.Simulation = original
+    (sim,) = sims
+    fields = {k: v for k, v in result.items() if k not in ("wall_time", "trace_text", "out_dir")}
+    for i, (t, *_pose) in enumerate(sim.trajectory):
+        assert abs(t - i / 10) < 1e-9  # one pose per tick: the time is the index
+    trajectory = [[round(v, DIGITS) for v in pose] for _, *pose in sim.trajectory]
+    return {"result": fields, "trajectory": trajectory}
+
+
+def _write(case: str, ref: dict) -> None:
+    lines = [
+        "{",
+        '  "comment": ' + json.dumps(
+            "Recorded by `python tests/test_trajectories.py --record`: result.json without wall_time, "
+            f"and the robot's pose [x, y, yaw] at every 0.1 s tick (index / 10 = time), rounded to 1e-{DIGITS}."
+        ) + ",",
+        '  "result": ' + json.dumps(ref["result"], sort_keys=True) + ",",
+        '  "trajectory": [',
+        ",\n".join("    " + json.dumps(p) for p in ref["trajectory"]),
+        "  ]",
+        "}",
+    ]
+    (REFS / f"{case}.json").write_text("\n".join(lines) + "\n")
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_run_matches_the_recorded_reference(case):
+    ref = json.loads((REFS / f"{case}.json").read_text())
+    got = run_case(case)
+    want = ref["result"]
+    assert (got["result"]["outcome"], got["result"]["sim_time"]) == (want["outcome"], want["sim_time"])
+    assert got["result"] == want
+    assert len(got["trajectory"]) == len(ref["trajectory"])
+    worst = max(
+        (abs(a - b), i) for i, (p, q) in enumerate(zip(got["trajectory"], ref["trajectory"])) for a, b in zip(p, q)
+    )
+    assert worst[0] <= 2 * 10**-DIGITS, f"pose at t={worst[1] / 10:.1f} s differs by {worst[0]:.3g}"
+
+
+def main(argv) -> int:
+    if argv[1:] != ["--record"]:
+        print("usage: python tests/test_trajectories.py --record", file=sys.stderr)
+        return 2
+    REFS.mkdir(parents=True, exist_ok=True)
+    for case in CASES:
+        ref = run_case(case)
+        _write(case, ref)
+        r = ref["result"]
+        print(f"{case}: {r['outcome']}, {r['sim_time']} s, {len(ref['trajectory'])} poses")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(ROOT))
+    sys.exit(main(sys.argv))

@@ -12,12 +12,13 @@ implements::
 
 Design, module by module:
 
-- :mod:`navlevel.world`: walls from the map (static boxes 2.5 m high, 0.1 m
+- :mod:`navlevel.world`: walls from the map (boxes 2.5 m high, 0.1 m
   thick, centred on the area boundaries; openings for arcs: the whole shared
   boundary for ``open``, a door-width gap for ``door``; boundaries shared by
-  two areas merged and built once). One ``BulletClient`` per simulation (DIRECT
-  unless ``gui``), fixed step 1/240 s; "pybullet build time" and "argv[0]="
-  are silenced.
+  two areas merged and built once), held as a few static triangle meshes (one
+  per 48 m tile). One ``BulletClient`` per simulation (DIRECT unless ``gui``);
+  no physics is stepped (nothing is dynamic); "pybullet build time" and
+  "argv[0]=" are silenced.
 - The robot: a **kinematic** differential-drive model, a cylinder of radius
   0.25 m whose pose is integrated exactly from the wheel speeds in the
   simulation loop. Why not velocity-controlled wheel joints: measured, a

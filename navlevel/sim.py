@@ -6,12 +6,22 @@ Time advances in control ticks of 0.1 s (10 Hz). A tick: fire the events that
 are due (so events take effect at a 0.1 s resolution); move the people (every
 other tick, 5 Hz); take a sonar reading (one ``rayTestBatch`` of 80 rays); let
 the controller choose wheel speeds (if navigating); move the robot along the 24
-physics steps of the tick, stopping before the first step that would make it
-touch a wall, obstacle or person (the bumper); call ``stepSimulation`` 24 times
-(1/240 s each); update the shell; sample the trajectory. ``sim_time`` is the
-number of ticks / 10, so it is exact. Only :meth:`Simulation.wait`,
-:meth:`Simulation.wait_navigation` and the two perception calls advance time;
-commands and queries return at once.
+physics steps of the tick (1/240 s each), stopping before the first step that
+would make it touch a wall, obstacle or person (the bumper); update the shell;
+sample the trajectory. ``sim_time`` is the number of ticks / 10, so it is exact.
+Only :meth:`Simulation.wait`, :meth:`Simulation.wait_navigation` and the two
+perception calls advance time; commands and queries return at once.
+
+No physics is stepped: nothing in the world is dynamic. The walls and obstacles
+are static, the robot and the people are kinematic (placed with
+``resetBasePositionAndOrientation``, which ray casts see at once), and contacts
+are computed analytically (below), never read from pybullet. 24
+``stepSimulation`` calls a tick over that world changed nothing and cost more
+than everything else at 1,000 areas (they grow with the number of wall
+bodies); :attr:`Simulation.physics_steps` counts the steps taken (none). A
+dynamic body added one day must step the physics in :meth:`Simulation._tick`.
+Bodies created during a run (obstacles, people) get their broadphase boxes from
+one collision detection pass before the next ray cast (see :mod:`navlevel.world`).
 
 The robot model
 ---------------
@@ -239,7 +249,8 @@ class Simulation:
         self._odo_done = 0
         self.distance = 0.0
         self._ticks = 0
-        self._steps = 0
+        #: pybullet physics steps taken: none, nothing in the world is dynamic (see the module doc)
+        self.physics_steps = 0
         self._k = np.arange(1, STEPS_PER_TICK + 1) * TIME_STEP
         self._timed = sorted(
             (e for e in events if not isinstance(e, LandmarkMiss)), key=lambda e: e.at
@@ -383,6 +394,8 @@ class Simulation:
             self._free -= _PEOPLE_REACH
         else:
             self.people.hold(t)
+        if self.world.stale:  # an obstacle or people appeared
+            self.world.refresh()
         self.sonar.read(self._x, self._y, self._yaw)
         if observe is not None:
             observe.append((self.sonar.points(), (self._x, self._y, self._yaw)))
@@ -395,11 +408,6 @@ class Simulation:
             pts, dists = self.sonar.echoes_complex()
             v, w = self.controller.command(self._x, self._y, self._yaw, aim, pts, dists, final=final)
         bumped = self._move(v, w) if (v or w) else False
-        cid = self._cid
-        step = pybullet.stepSimulation
-        for _ in range(STEPS_PER_TICK):
-            step(physicsClientId=cid)
-        self._steps += STEPS_PER_TICK
         self._ticks += 1
         self.trajectory.append((self._ticks / 10, self._x, self._y, self._yaw))
         self._update_node()

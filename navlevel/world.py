@@ -7,8 +7,8 @@ it: the whole shared boundary for an ``open`` arc, a door-width gap centred on
 it for a ``door`` (the arc's ``passage``). Sides that touch another area with no
 arc between them stay closed. The walls of all areas are collected per line and
 merged, so a boundary shared by two areas is built once. Each merged interval
-becomes a static box :data:`WALL_THICKNESS` thick (centred on the boundary line)
-and :data:`WALL_HEIGHT` high. Wall ends are not extended: perpendicular walls
+is a box :data:`WALL_THICKNESS` thick (centred on the boundary line) and
+:data:`WALL_HEIGHT` high. Wall ends are not extended: perpendicular walls
 still overlap at the corners, and door gaps keep their full width.
 
 pybullet
@@ -17,6 +17,23 @@ Every :class:`World` holds its own ``BulletClient`` (DIRECT unless ``gui``), so
 several simulations in one process never share state; the time step is fixed
 at 1/240 s and gravity is irrelevant (every body is static or moved
 kinematically). Visual shapes are only built for the GUI.
+
+The wall boxes are not one body each: they are merged into a few static
+triangle-mesh bodies, one per square tile of :data:`WALL_TILE` metres (a box
+belongs to the tile of its centre; at most :data:`MESH_BOXES` boxes a mesh),
+each box's 8 corners and 12 triangles, built once. A ray meets the same faces
+as it would meet on the boxes, so the sonar reads the same (to rounding), and a
+10,000-area building has some 80 wall bodies instead of 30,000: building the
+world and every ray cast cost less, and nothing depends on the number of walls.
+
+Nothing steps the physics (see :mod:`navlevel.sim`), but a body's broadphase
+box as pybullet makes it on creation is its exact bounding box, which a ray
+grazing the body's edge can miss, while a collision detection pass (what every
+``stepSimulation`` begins with) grows it by the contact threshold. So a world
+whose bodies changed is :attr:`World.stale` until :meth:`World.refresh` runs that
+pass (``performCollisionDetection``, once; the simulation calls it before a ray
+cast); bodies moved with ``resetBasePositionAndOrientation`` get their grown box
+at once.
 
 Examples
 --------
@@ -32,6 +49,7 @@ False
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 from collections import defaultdict
 
@@ -45,8 +63,12 @@ __all__ = [
     "TIME_STEP",
     "WALL_HEIGHT",
     "WALL_THICKNESS",
+    "WALL_TILE",
+    "MESH_BOXES",
     "wall_segments",
     "wall_boxes",
+    "wall_mesh",
+    "wall_tiles",
     "World",
 ]
 
@@ -96,7 +118,18 @@ TIME_STEP = 1.0 / 240.0
 #: Wall height and thickness (metres).
 WALL_HEIGHT = 2.5
 WALL_THICKNESS = 0.1
+#: The side (metres) of the square tiles whose walls make one triangle-mesh body.
+WALL_TILE = 48.0
+#: The most wall boxes in one mesh body (pybullet refuses meshes of much over 100,000 vertices).
+MESH_BOXES = 4096
 _EPS = 1e-6
+# A box's corners: bottom (z = 0) 0-3 counter-clockwise from (x0, y0), top 4-7 above them.
+_CORNERS = np.array([(0, 1, 0), (2, 1, 0), (2, 3, 0), (0, 3, 0), (0, 1, 1), (2, 1, 1), (2, 3, 1), (0, 3, 1)])
+# Its 12 triangles, outward: four sides, then bottom and top.
+_TRIANGLES = np.array([
+    (0, 1, 5), (0, 5, 4), (1, 2, 6), (1, 6, 5), (2, 3, 7), (2, 7, 6), (3, 0, 4), (3, 4, 7),
+    (0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7),
+]).ravel()
 
 
 def _subtract(interval, cuts):
@@ -164,6 +197,28 @@ def wall_boxes(m: TopoMap, thickness: float = WALL_THICKNESS) -> list[tuple[floa
     return out
 
 
+def wall_mesh(boxes, height: float = WALL_HEIGHT) -> tuple[np.ndarray, np.ndarray]:
+    """The triangle mesh of wall boxes (xmin, ymin, xmax, ymax), standing on z = 0: its
+    vertices (8 per box, (8n, 3)) and its triangles' vertex indices (36 per box, (36n,))."""
+    b = np.asarray(boxes, dtype=float).reshape(-1, 4)
+    cols = np.concatenate([b, np.zeros((len(b), 1)), np.full((len(b), 1), float(height))], axis=1)
+    # corner (i, j, k): x = column i, y = column j, z = column 4 + k of the box's row
+    vertices = np.stack(
+        [cols[:, _CORNERS[:, 0]], cols[:, _CORNERS[:, 1]], cols[:, 4 + _CORNERS[:, 2]]], axis=-1
+    ).reshape(-1, 3)
+    indices = (np.arange(len(b))[:, None] * 8 + _TRIANGLES[None, :]).ravel()
+    return vertices, indices
+
+
+def wall_tiles(boxes, tile: float = WALL_TILE, most: int = MESH_BOXES) -> list[list[int]]:
+    """The indices of the boxes of each mesh body: by the tile of their centre (row by row from
+    the south-west), in chunks of at most ``most``."""
+    by_tile: dict[tuple[int, int], list[int]] = defaultdict(list)
+    for i, (x0, y0, x1, y1) in enumerate(boxes):
+        by_tile[(math.floor((y0 + y1) / 2 / tile), math.floor((x0 + x1) / 2 / tile))].append(i)
+    return [ix[k : k + most] for _, ix in sorted(by_tile.items()) for k in range(0, len(ix), most)]
+
+
 class World:
     """A pybullet world built from a map: floor and walls, plus the bodies added later.
 
@@ -178,6 +233,8 @@ class World:
     def __init__(self, m: TopoMap, *, gui: bool = False):
         self.map = m
         self.gui = gui
+        #: bodies were created since the last :meth:`refresh`
+        self.stale = True
         mode = pybullet.GUI if gui else pybullet.DIRECT
         with _quiet_fds(1, 2):  # pybullet prints "argv[0]=" on connecting
             self.client = bullet_client.BulletClient(connection_mode=mode)
@@ -194,11 +251,32 @@ class World:
         cx, cy = (self.bounds[0] + self.bounds[2]) / 2, (self.bounds[1] + self.bounds[3]) / 2
         hx, hy = (self.bounds[2] - self.bounds[0]) / 2 + 1, (self.bounds[3] - self.bounds[1]) / 2 + 1
         self.floor = self.add_box((cx - hx, cy - hy, cx + hx, cy + hy), height=0.02, z0=-0.02, color=(0.9, 0.9, 0.9, 1))
-        self.wall_ids = [self.add_box(b, height=WALL_HEIGHT, color=(0.6, 0.6, 0.7, 1)) for b in self.walls]
+        #: the static triangle-mesh bodies holding the walls (see the module doc)
+        self.wall_ids = [self._add_walls([self.walls[i] for i in ix]) for ix in wall_tiles(self.walls)]
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Give the bodies created since the last call their broadphase boxes (see the module doc)."""
+        self.client.performCollisionDetection()
+        self.stale = False
+
+    def _add_walls(self, boxes) -> int:
+        c = self.client
+        self.stale = True
+        vertices, indices = wall_mesh(boxes)
+        vertices, indices = vertices.tolist(), indices.tolist()
+        col = c.createCollisionShape(c.GEOM_MESH, vertices=vertices, indices=indices)
+        vis = (
+            c.createVisualShape(c.GEOM_MESH, vertices=vertices, indices=indices, rgbaColor=(0.6, 0.6, 0.7, 1))
+            if self.gui
+            else -1
+        )
+        return c.createMultiBody(baseMass=0, baseCollisionShapeIndex=col, baseVisualShapeIndex=vis)
 
     def add_box(self, box, *, height: float, z0: float = 0.0, color=(0.8, 0.3, 0.2, 1)) -> int:
         """A static box over ``box`` = (xmin, ymin, xmax, ymax), from ``z0`` up ``height``; its body id."""
         c = self.client
+        self.stale = True
         x0, y0, x1, y1 = box
         half = [(x1 - x0) / 2, (y1 - y0) / 2, height / 2]
         col = c.createCollisionShape(c.GEOM_BOX, halfExtents=half)
@@ -213,6 +291,7 @@ class World:
     def add_cylinder(self, x: float, y: float, *, radius: float, height: float, color=(0.2, 0.4, 0.9, 1)) -> int:
         """A cylinder standing on the floor at (x, y), moved kinematically later; its body id."""
         c = self.client
+        self.stale = True
         col = c.createCollisionShape(c.GEOM_CYLINDER, radius=radius, height=height)
         vis = c.createVisualShape(c.GEOM_CYLINDER, radius=radius, length=height, rgbaColor=color) if self.gui else -1
         return c.createMultiBody(

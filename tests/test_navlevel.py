@@ -103,6 +103,73 @@ def test_shared_walls_are_built_once(irst):
             assert not (same_orientation and ox > 1e-6 and oy > 1e-6), f"walls {a} and {b} overlap"
 
 
+def _first_hit(boxes, fr, to):
+    """The fraction along each segment fr -> to (n, 2) where it first meets one of the boxes, or 1."""
+    b = np.asarray(boxes, dtype=float)
+    d = to - fr
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t0 = (b[None, :, 0:2] - fr[:, None, :]) / d[:, None, :]
+        t1 = (b[None, :, 2:4] - fr[:, None, :]) / d[:, None, :]
+    lo = np.maximum(np.minimum(t0, t1).max(axis=2), 0.0)
+    hi = np.minimum(np.maximum(t0, t1).min(axis=2), 1.0)
+    return np.where(lo <= hi, lo, 1.0).min(axis=1)
+
+
+@pytest.mark.parametrize("which", ["irst", "building300"])
+def test_walls_are_a_few_meshes_and_rays_meet_them_exactly(irst, which):
+    from navlevel.world import World
+
+    m = irst if which == "irst" else load_map("scenarios/maps/building300.yaml")
+    world = World(m)
+    walls = np.array(world.walls)
+    assert 1 <= len(world.wall_ids) <= max(4, len(walls) // 20)
+    rng = np.random.default_rng(5)
+    x0, y0, x1, y1 = world.bounds
+    fr = np.column_stack([rng.uniform(x0, x1, 4000), rng.uniform(y0, y1, 4000)])
+    dx = np.maximum(np.maximum(walls[None, :, 0] - fr[:, None, 0], fr[:, None, 0] - walls[None, :, 2]), 0)
+    dy = np.maximum(np.maximum(walls[None, :, 1] - fr[:, None, 1], fr[:, None, 1] - walls[None, :, 3]), 0)
+    fr = fr[np.hypot(dx, dy).min(axis=1) > 0.25]  # where a sonar ray can start (the robot's rim)
+    ang = rng.uniform(-math.pi, math.pi, len(fr))
+    to = fr + 5.0 * np.column_stack([np.cos(ang), np.sin(ang)])
+    z = np.full((len(fr), 1), 0.3)
+    got = []
+    for k in range(0, len(fr), 500):
+        got += [r[2] for r in world.client.rayTestBatch(np.hstack([fr, z])[k : k + 500], np.hstack([to, z])[k : k + 500])]
+    want = _first_hit(walls, fr, to)
+    assert (want < 1).sum() > len(fr) / 4  # many rays do meet a wall
+    # to 1e-9 m: one box body per wall was off by up to 1.3 mm near the boxes' corners
+    assert np.abs(np.array(got) - want).max() * 5.0 < 1e-9
+    world.close()
+
+
+def test_a_body_that_appears_is_seen_at_once_even_by_a_grazing_ray(irst):
+    # The ray passes 3e-5 m inside the corner of an obstacle that appears at 0.5 s. pybullet
+    # gives a body just created its exact bounding box as broadphase box, which this ray misses;
+    # a collision detection pass (the simulation's refresh of the world) grows it.
+    ob = FixedObstacle(at=0.5, point=(1.5, 1.0), size=(0.4, 2.0), height=1.0)
+    sim = Simulation(irst, "reception", seed=0, events=[ob])
+    sim.wait(1.0)
+    (body,) = sim.body_ids()["obstacles"]
+    fr, to = (2.8661382, 1.66432065, 0.3), (-1.93802178, 3.04997821, 0.3)
+    hit = pybullet.rayTest(fr, to, physicsClientId=sim.client_id)[0]
+    assert hit[0] == body and hit[2] == pytest.approx((2.8661382 - 1.7) / (2.8661382 + 1.93802178), abs=1e-12)
+    sim.close()
+
+
+def test_no_physics_is_stepped_and_rays_see_the_people_where_they_walked(irst):
+    sim = Simulation(irst, "reception", seed=3, events=[Crowd(at=0.0, node="lab", people=4, duration=100.0)])
+    before = sim.people.positions().copy()
+    sim.wait(5.0)
+    assert sim.physics_steps == 0
+    now = sim.people.positions()
+    assert np.hypot(*(now - before).T).min() > 0.05  # everyone walked
+    for i, (x, y) in zip(sim.people._act.tolist(), now.tolist()):
+        # straight down onto the person's head (1.7 m)
+        hit = pybullet.rayTest((x, y, 2.0), (x, y, 1.0), physicsClientId=sim.client_id)[0]
+        assert hit[0] == sim.people.ids[i] and hit[2] == pytest.approx(0.3)
+    sim.close()
+
+
 # -- nominal navigation ----------------------------------------------------------------------
 
 

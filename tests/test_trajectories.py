@@ -2,9 +2,17 @@
 
 The references in ``tests/data/trajectories/`` were recorded from the code as it was before
 the navigation level stopped stepping idle physics (24 ``stepSimulation`` calls per 0.1 s
-tick over static walls) and merged the walls into triangle meshes; a run must still give
-the same outcome, the same simulated time, the same result fields (but ``wall_time``) and
-the same trajectory (every 0.1 s pose, to 1e-6).
+tick over static walls) and merged the wall boxes into triangle meshes. A run must still give
+the same outcome, the same simulated time and the same result fields but ``wall_time`` and
+``distance`` (failures and their times, history, plans, ...) exactly.
+
+The distance and the poses are compared to 1 cm (positions) and 0.05 rad (headings). With the
+steps skipped and still one box body per wall the 14 runs were bit-identical; but a ray meeting
+a box near its corner was off by up to 1.3 mm (pybullet casts rays at boxes by a convex sweep
+with a tolerance), where the triangle meshes give the exact hit (``tests/test_navlevel.py``
+checks it against the geometry). The echoes of those few rays changed, and 7 of the 14
+trajectories moved: by at most 6 mm and 0.02 rad (while turning on the spot), the distances by
+at most 2 mm over 40-180 m.
 
 Every ``scenarios/*.yaml`` is run (about 5 s together), plus two seeds of the
 ``building300`` family (a generated 300-area building, several wall meshes).
@@ -29,6 +37,8 @@ SCENARIOS = sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml"))
 FAMILY_SEEDS = [("building300", 1), ("building300", 2)]
 CASES = [f"{name}" for name in SCENARIOS] + [f"{fam}-{seed}" for fam, seed in FAMILY_SEEDS]
 DIGITS = 6
+POSITION_TOLERANCE = 0.01  # metres, see the module doc
+YAW_TOLERANCE = 0.05  # radians
 
 
 def _scenario(case: str):
@@ -90,12 +100,18 @@ def test_run_matches_the_recorded_reference(case):
     got = run_case(case)
     want = ref["result"]
     assert (got["result"]["outcome"], got["result"]["sim_time"]) == (want["outcome"], want["sim_time"])
-    assert got["result"] == want
+    assert {k: v for k, v in got["result"].items() if k != "distance"} == {
+        k: v for k, v in want.items() if k != "distance"
+    }
+    assert got["result"]["distance"] == pytest.approx(want["distance"], abs=POSITION_TOLERANCE)
     assert len(got["trajectory"]) == len(ref["trajectory"])
-    worst = max(
-        (abs(a - b), i) for i, (p, q) in enumerate(zip(got["trajectory"], ref["trajectory"])) for a, b in zip(p, q)
-    )
-    assert worst[0] <= 2 * 10**-DIGITS, f"pose at t={worst[1] / 10:.1f} s differs by {worst[0]:.3g}"
+    for what, columns, tolerance in (("position", slice(0, 2), POSITION_TOLERANCE), ("heading", slice(2, 3), YAW_TOLERANCE)):
+        worst = max(
+            (abs(a - b), i)
+            for i, (p, q) in enumerate(zip(got["trajectory"], ref["trajectory"]))
+            for a, b in zip(p[columns], q[columns])
+        )
+        assert worst[0] <= tolerance, f"{what} at t={worst[1] / 10:.1f} s differs by {worst[0]:.3g}"
 
 
 def main(argv) -> int:

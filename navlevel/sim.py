@@ -97,11 +97,12 @@ from typing import Sequence
 import numpy as np
 
 from planning.interface import AreaSpec, FailureDescription, NavState, path_to_areas
-from planning.map import TopoMap, node_at, rect
+from planning.map import EPS, TopoMap, node_at, rect
 
 from . import perception
 from .controller import Controller
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
+from .grid import RectGrid
 from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
 from .sensors import Sonar
 from .world import TIME_STEP, World, pybullet
@@ -132,6 +133,8 @@ HYSTERESIS = 0.1
 _PEOPLE_EVERY = round(UPDATE_PERIOD / TICK)
 _PEOPLE_REACH = ASIDE_SPEED * UPDATE_PERIOD + 1e-6  # how far a person may come closer in one update
 _OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
+_WALL_CELL = 4.0  # metres: the grid of wall boxes (the robot asks about 0.3-6 m around it)
+_AREA_CELL = 8.0  # metres: the grid of the areas' rectangles
 
 
 def _unicycle(x, y, th, v, w, t):
@@ -229,9 +232,12 @@ class Simulation:
         self.realtime = gui if realtime is None else realtime
         self._cid = self.world.client._client
         self._walls = self.world.wall_array
+        # the per-tick geometry only looks at the walls and areas near the robot (exact: see grid.py)
+        self._wall_grid = RectGrid(self._walls, cell=_WALL_CELL)
+        self._area_ids = list(m.graph.nodes)
+        self._area_grid = RectGrid([rect(a) for _, a in m.graph.nodes(data=True)], cell=_AREA_CELL, grow=EPS)
         self._obstacles: list[dict] = []
         self._obstacle_array = np.zeros((0, 4))
-        self._boxes = self._walls.copy()  # walls + obstacles, for the robot's contacts
         self.robot_id = self.world.add_cylinder(x, y, radius=ROBOT_RADIUS, height=ROBOT_HEIGHT, color=(0.9, 0.6, 0.1, 1))
         # Collision group 0: neither the physics nor the sonar rays see the robot's own body (a ray
         # test starting on the robot's surface costs 4x more); getClosestPoints still works on it.
@@ -271,11 +277,14 @@ class Simulation:
         self._fire_events(0.0)
 
     # -- geometry -----------------------------------------------------------------
-    def _clearance(self, x, y, boxes=None):
-        b = self._boxes if boxes is None else boxes
-        dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
-        dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
-        d = float(np.sqrt((dx * dx + dy * dy).min())) if len(b) else math.inf
+    def _clearance(self, x, y):
+        """The distance from the point to the nearest wall, obstacle or person (their discs)."""
+        d = self._wall_grid.nearest_distance(x, y)
+        b = self._obstacle_array
+        if len(b):
+            dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
+            dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
+            d = min(d, float(np.sqrt((dx * dx + dy * dy).min())))
         if hasattr(self, "people") and self.people.count:
             z = self.people.z[self.people._act]
             d = min(d, float(np.abs(z - complex(x, y)).min()) - PERSON_RADIUS)
@@ -347,7 +356,7 @@ class Simulation:
             py = na["y"] + ev.where * (nb["y"] - na["y"])
             (x1, y1), (x2, y2) = m.graph.edges[a, b]["passage"]
             axis = "y" if abs(y1 - y2) < 1e-6 else "x"  # the arc's direction: the passage's normal
-        node = node_at(m, px, py)
+        node = self._node_at(px, py)
         r = rect(m.graph.nodes[node])
         if ev.size is not None:
             dx, dy = ev.size
@@ -375,7 +384,6 @@ class Simulation:
         bid = self.world.add_box(box, height=ev.height)
         self._obstacles.append({"rect": box, "at": t, "height": ev.height, "id": bid})
         self._obstacle_array = np.array([o["rect"] for o in self._obstacles], dtype=float)
-        self._boxes = np.vstack([self._walls, self._obstacle_array])
         self._free = 0.0
 
     # -- the loop ---------------------------------------------------------------
@@ -444,7 +452,10 @@ class Simulation:
             th = np.full(k.size, th0)
             xs = x0 + v * math.cos(th0) * k
             ys = y0 + v * math.sin(th0) * k
-        b = self._boxes
+        # the boxes the robot's disc may touch this tick: within its travel plus its radius
+        b = self._walls[self._wall_grid.around(x0, y0, travel + ROBOT_RADIUS + 0.01)]
+        if len(self._obstacle_array):
+            b = np.vstack([b, self._obstacle_array])
         dx = np.maximum(np.maximum(b[None, :, 0] - xs[:, None], xs[:, None] - b[None, :, 2]), 0.0)
         dy = np.maximum(np.maximum(b[None, :, 1] - ys[:, None], ys[:, None] - b[None, :, 3]), 0.0)
         d2 = (dx * dx + dy * dy).min(axis=1)
@@ -483,11 +494,34 @@ class Simulation:
             box = self._node_box = (cur, x0 - h, y0 - h, x1 + h, y1 + h)
         if box[1] <= self._x <= box[3] and box[2] <= self._y <= box[4]:
             return cur
-        new = node_at(self.map, self._x, self._y)
+        new = self._node_at(self._x, self._y)
         if new is not None and new != cur:
             self._node = new
             self._history.append(new)
         return self._node
+
+    def _node_at(self, x, y):
+        """:func:`planning.map.node_at` over the areas near the point only (the same answer)."""
+        best, best_area = None, math.inf
+        ids, rects = self._area_ids, self._area_grid.rects
+        for i in self._area_grid.near(x, y, x, y).tolist():
+            x0, y0, x1, y1 = rects[i].tolist()
+            if x0 - EPS <= x <= x1 + EPS and y0 - EPS <= y <= y1 + EPS:
+                area = (x1 - x0) * (y1 - y0)
+                nid = ids[i]
+                if area < best_area or (area == best_area and nid < best):
+                    best, best_area = nid, area
+        return best
+
+    def _walls_near(self, scans) -> np.ndarray:
+        """The wall boxes that may explain an echo of the scans (within the perception's tolerance)."""
+        pts = [p for p, _ in scans if len(p)]
+        if not pts:
+            return self._walls[:0]
+        p = np.vstack(pts)
+        g = perception.WALL_TOLERANCE + 0.01
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        return self._walls[self._wall_grid.near(lo[0] - g, lo[1] - g, hi[0] + g, hi[1] + g)]
 
     def _arc(self) -> tuple[str, str]:
         nav = self._nav
@@ -719,12 +753,12 @@ class Simulation:
     def perceive_fixed_obstacle(self) -> bool:
         """Observe for 1 s; whether the echoes ahead show something that is not a wall and does not move."""
         scans = self._observe(OBSERVATION_WINDOW)
-        return perception.fixed_obstacle(scans, self._walls, self._ahead())
+        return perception.fixed_obstacle(scans, self._walls_near(scans), self._ahead())
 
     def perceive_crowding(self) -> bool:
         """Observe for 1 s; whether the echoes show several distinct moving obstacles near the robot."""
         scans = self._observe(OBSERVATION_WINDOW)
-        return perception.crowding(scans, self._walls)
+        return perception.crowding(scans, self._walls_near(scans))
 
     # -- queries ----------------------------------------------------------------
     def query_position(self) -> str:

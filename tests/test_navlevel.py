@@ -170,6 +170,26 @@ def test_no_physics_is_stepped_and_rays_see_the_people_where_they_walked(irst):
     sim.close()
 
 
+def test_the_grids_give_the_answers_of_the_whole_building():
+    from navlevel.grid import RectGrid
+    from planning.map import node_at
+
+    m = load_map("scenarios/maps/building300.yaml")
+    sim = Simulation(m, "hall1_6", seed=0)
+    walls = sim.world.wall_array
+    grid = RectGrid(walls, cell=4.0)
+    rng = np.random.default_rng(2)
+    x0, y0, x1, y1 = sim.world.bounds
+    for x, y in zip(rng.uniform(x0 - 5, x1 + 5, 300).tolist(), rng.uniform(y0 - 5, y1 + 5, 300).tolist()):
+        assert sim._node_at(x, y) == node_at(m, x, y)
+        dx = np.maximum(np.maximum(walls[:, 0] - x, x - walls[:, 2]), 0.0)
+        dy = np.maximum(np.maximum(walls[:, 1] - y, y - walls[:, 3]), 0.0)
+        assert grid.nearest_distance(x, y) == float(np.sqrt((dx * dx + dy * dy).min()))
+        near = set(grid.around(x, y, 1.5).tolist())
+        assert {i for i in range(len(walls)) if math.hypot(dx[i], dy[i]) <= 1.5} <= near
+    sim.close()
+
+
 # -- nominal navigation ----------------------------------------------------------------------
 
 

@@ -1,7 +1,7 @@
 """Speed of the navigation level: a full navigation on the IRST map with 10 people walking,
-against the floor of the same run (the same ``stepSimulation`` calls, the same ``rayTestBatch``
-casts and the people's pybullet updates on the same world, with nothing else), timed tick by
-tick, interleaved.
+against the honest floor of the same run (the same ``rayTestBatch`` casts and the people's
+pybullet updates on the same world, with nothing else: no physics step, since the navigation
+takes none), timed tick by tick, interleaved.
 
 Goal: the navigation runs at least 0.8 times as fast as its floor (the controller, the shell,
 the people and the perception together cost under a quarter of what pybullet itself costs).
@@ -22,7 +22,6 @@ from planning.map import load_map  # noqa: E402
 
 from navlevel import Crowd, Simulation  # noqa: E402
 from navlevel.people import PERSON_HEIGHT  # noqa: E402
-from navlevel.sim import STEPS_PER_TICK  # noqa: E402
 from navlevel.world import pybullet  # noqa: E402
 
 PATH = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "x_nw", "north",
@@ -32,31 +31,37 @@ EVENTS = [Crowd(at=0.0, node="reception", people=4, duration=1000.0),
 
 
 def one_run(m, seed):
-    """Drive the navigation tick by tick; before each tick, time the previous tick's floor right
-    there (same world, same moment, so that the machine's load hits both alike, and each ray cast
-    comes right after 24 physics steps on both sides): that tick's ray cast again, 24
-    ``stepSimulation`` calls, and a reset of every person who moved in it (re-setting the same
-    pose changes nothing, and with no dynamic body ``stepSimulation`` changes nothing either)."""
+    """The IRST navigation of ``seed``, timed against its floor (see :func:`drive`)."""
     sim = Simulation(m, "reception", seed=seed, events=EVENTS)
     sim.start_navigation(PATH)
+    try:
+        return drive(sim, until=400.0)
+    finally:
+        sim.close()
+
+
+def drive(sim, *, until: float) -> dict:
+    """Drive a started navigation tick by tick until it ends or ``until`` simulated seconds;
+    before each tick, time the previous tick's floor right there (same world, same moment, so
+    that the machine's load hits both alike): a reset of every person who moved in it
+    (re-setting the same pose changes nothing) and that tick's ray cast again."""
     cid = sim.client_id
-    step, cast, reset = pybullet.stepSimulation, pybullet.rayTestBatch, pybullet.resetBasePositionAndOrientation
+    cast, reset = pybullet.rayTestBatch, pybullet.resetBasePositionAndOrientation
     q = (0, 0, 0, 1)
     clock = time.perf_counter
     pairs = []
     ppl = sim.people
     before = {}
     ticks = 0
+    casts0 = sim.sonar.casts
     prev = None  # the previous tick's rays and people moves, replayed as this tick's floor
-    while str(sim.query_state()) == "navigating" and sim.sim_time < 400:
+    while str(sim.query_state()) == "navigating" and sim.sim_time < until - 1e-9:
         if prev is not None:
             fr, to, moved = prev
             t2 = clock()
             for body, pos in moved:
                 reset(body, pos, q, physicsClientId=cid)
             cast(fr, to, physicsClientId=cid)
-            for _ in range(STEPS_PER_TICK):
-                step(physicsClientId=cid)
             t3 = clock()
         t0 = clock()
         sim._tick()
@@ -70,18 +75,17 @@ def one_run(m, seed):
                 before[i] = p
         prev = (sim.sonar._from.copy(), sim.sonar._to.copy(), moved)
         ticks += 1
-    assert sim._steps == ticks * STEPS_PER_TICK and sim.sonar.casts == ticks
+    assert sim.physics_steps == 0 and sim.sonar.casts - casts0 == ticks
     # a tick during which the process was preempted says nothing: drop the pairs where either
     # side took more than 3 times its median
     mn = statistics.median(p[0] for p in pairs)
     mf = statistics.median(p[1] for p in pairs)
     kept = [p for p in pairs if p[0] <= 3 * mn and p[1] <= 3 * mf]
-    nav = sum(p[0] for p in kept) * len(pairs) / len(kept)
-    floor = sum(p[1] for p in kept) * len(pairs) / len(kept)
-    out = dict(state=str(sim.query_state()), sim_time=sim.sim_time, nav_wall=nav, floor_wall=floor,
-               people=sim.people.count, distance=sim.distance, ticks=ticks, dropped=len(pairs) - len(kept))
-    sim.close()
-    return out
+    # the wall time of every tick, the dropped ones counted at the mean of the kept ones
+    nav = sum(p[0] for p in kept) * (len(pairs) + 1) / len(kept)
+    floor = sum(p[1] for p in kept) * (len(pairs) + 1) / len(kept)
+    return dict(state=str(sim.query_state()), sim_time=ticks / 10, nav_wall=nav, floor_wall=floor,
+                people=sim.people.count, distance=sim.distance, ticks=ticks, dropped=len(pairs) - len(kept))
 
 
 def main():
@@ -105,8 +109,8 @@ def main():
         f"Median ratio navigation / floor: **{ratio:.2f}** (goal >= 0.8: {'met' if ratio >= 0.8 else 'NOT met'}). Median speed: "
         f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x).",
         "The floor is timed between the 0.1 s ticks of the navigation, on the same world: the previous "
-        "tick's 80-ray cast again, 24 `stepSimulation` calls and one `resetBasePositionAndOrientation` per "
-        "person who moved (their walking, 5 Hz); interleaving tick by tick makes the machine's load hit "
+        "tick's 80-ray cast again and one `resetBasePositionAndOrientation` per person who moved (their "
+        "walking, 5 Hz); no `stepSimulation` (the navigation takes none: nothing is dynamic); interleaving tick by tick makes the machine's load hit "
         "both alike; ticks during which the process was preempted (either side over 3x its median: "
         f"{sum(r['dropped'] for r in runs)} of {sum(r['ticks'] for r in runs)}) are left out. The difference "
         "is the Python of the controller, shell, people's behaviour and sonar processing.",

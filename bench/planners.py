@@ -7,6 +7,10 @@ Three measurements, each against its baseline in the same run:
 * ``all_paths(max_cost_ratio=1.3)`` against ``networkx.shortest_simple_paths`` consumed
   until the cost passes the same bound: both sets must be equal; the speed-up
   (goal: at least 10x on the 1,000-node map);
+* ``all_paths(max_cost_ratio=3.0, max_paths=20)`` (``branch_perceive.pl``'s bounds) against
+  networkx's first 20 ``shortest_simple_paths`` (Yen's 20 cheapest) on the same pairs of the
+  ``building300`` family map and a 1,000-node building: the same paths (but for which of the
+  paths tied with the 20th) and the time ratio (goal: at most 3);
 * ``shortest_unord_constrained_path`` with 12 waypoints on the 1,000-node map: the
   median time (goal: under 0.5 s), and its cost against a brute-force minimum over
   all orders for 1 to 8 waypoints.
@@ -30,6 +34,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 from _record import median_time, record  # noqa: E402
 
 from planning.generate import generate_building  # noqa: E402
+from planning.map import load_map  # noqa: E402
 from planning.planners import all_paths, path_cost, shortest_path, shortest_unord_constrained_path  # noqa: E402
 
 SIZES = (100, 1000, 10000)
@@ -101,6 +106,38 @@ def bench_all_paths(m, rng, count, min_hops, max_hops):
     return rows
 
 
+def bench_bounded(m, pairs, k=20, ratio=3.0):
+    """Our bounded all_paths against networkx's first k simple paths, pair by pair."""
+    g = m.graph
+    rows = []
+    for a, b in pairs:
+        got = all_paths(m, a, b, max_cost_ratio=ratio, max_paths=k)
+        t_ours = median_time(lambda: all_paths(m, a, b, max_cost_ratio=ratio, max_paths=k), repeat=5)
+        t0 = time.perf_counter()
+        ref = list(itertools.islice(nx.shortest_simple_paths(g, a, b, weight="geometric"), k))
+        t_nx = time.perf_counter() - t0
+        # networkx goes on for the paths tied with the k-th (either may keep any of them)
+        costs = [path_cost(m, p) for p in got]
+        last = costs[-1]
+        more = []
+        for p in itertools.islice(nx.shortest_simple_paths(g, a, b, weight="geometric"), k, 10 * k):
+            if path_cost(m, p) > last + 1e-9:
+                break
+            more.append(p)
+        best = path_cost(m, ref[0])
+        ref_costs = [path_cost(m, p) for p in ref if path_cost(m, p) <= ratio * best * (1 + 1e-9)]
+        below = {tuple(p) for p, c in zip(got, costs) if c < last - 1e-9}
+        same = (
+            len(costs) == len(ref_costs)
+            and all(abs(x - y) <= 1e-9 for x, y in zip(costs, ref_costs))
+            and below == {tuple(p) for p in ref if path_cost(m, p) < last - 1e-9}
+            and {tuple(p) for p, c in zip(got, costs) if c >= last - 1e-9}
+            <= {tuple(p) for p in ref + more if abs(path_cost(m, p) - last) <= 1e-9}
+        )
+        rows.append((a, b, len(got), same, t_ours, t_nx))
+    return rows
+
+
 def brute_unord(m, a, b, via):
     g = m.graph
     d = {
@@ -164,6 +201,34 @@ def main():
         print(f"all_paths {n}: speed-up {speedups[n]:.0f}x, equal {equal}", flush=True)
     goal = "met" if speedups[1000] >= 10 else "NOT met"
     lines += ["", f"Goal, at least 10x on the 1,000-node map: {goal} ({speedups[1000]:.0f}x)."]
+
+    lines += [
+        "",
+        "### all_paths(max_cost_ratio=3.0, max_paths=20) against networkx's 20 first shortest_simple_paths",
+        "",
+        "`branch_perceive.pl`'s bounds. The landed code enumerated every path within the ratio before "
+        "keeping 20 (millions: 2 of 4 pairs of the `building300` family did not return within 20 s); now "
+        "Yen's algorithm cut at the bound. Same pair, same run; networkx is timed once per pair, ours is "
+        "the median of 5. Same paths: the same costs, the same paths below the 20th cost, and ours at that "
+        "cost among networkx's (ties may be kept either way).",
+        "",
+        "| map | from | to | paths | same paths | all_paths | networkx | ratio (goal <= 3) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    fam = load_map(ROOT / "scenarios" / "maps" / "building300.yaml")
+    cases = [(fam, "building300", [("h0_0a", "x7_7"), ("hall1_6", "x7_1"), ("hall4_1", "r0_6_2"),
+                                   ("hall6_6", "x0_0"), ("hall1_6", "r6_1_0"), ("hall4_1", "x0_7")]),
+             (maps[1000], "1,000 nodes", [("x0_0", "x11_11"), ("x0_11", "x11_0"), ("x5_0", "x6_11")])]
+    bounded = []
+    for m, label, prs in cases:
+        for a, b, n, same, t_ours, t_nx in bench_bounded(m, prs):
+            bounded.append((same, t_ours / t_nx))
+            lines.append(f"| {label} | {a} | {b} | {n} | {'yes' if same else 'NO'} | {t_ours * 1e3:.1f} ms | "
+                         f"{t_nx * 1e3:.1f} ms | **{t_ours / t_nx:.2f}** |")
+        print(f"bounded all_paths {label}: done", flush=True)
+    worst = max(r for _, r in bounded)
+    lines += ["", f"Worst ratio {worst:.2f} (goal <= 3: {'met' if worst <= 3 else 'NOT met'}); "
+                  f"same paths in {sum(s for s, _ in bounded)} of {len(bounded)} pairs."]
 
     m = maps[1000]
     nodes = sorted(m.graph)

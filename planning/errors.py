@@ -13,6 +13,7 @@ __all__ = [
     "UnknownObject",
     "PlanningError",
     "NoPath",
+    "TooManyPaths",
     "UnknownPlanner",
     "MoveError",
 ]
@@ -95,6 +96,19 @@ class NoPath(PlanningError):
         if detail:
             msg += f" ({detail})"
         super().__init__(msg)
+
+
+class TooManyPaths(PlanningError):
+    """More paths qualify than a planner returns without an explicit limit."""
+
+    kind = "too_many_paths"
+
+    def __init__(self, a, b, limit, ratio=None):
+        self.source, self.target, self.limit = a, b, limit
+        within = f" within {ratio:g} times the shortest" if ratio is not None else ""
+        super().__init__(
+            f"more than {limit} simple paths from {a!r} to {b!r}{within}: give max_paths (or a smaller max_cost_ratio)"
+        )
 
 
 class UnknownPlanner(PlanningError, KeyError):

@@ -68,13 +68,14 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from .errors import NoPath, UnknownPlanner
+from .errors import NoPath, TooManyPaths, UnknownPlanner
 from .map import COST_KINDS, TopoMap
 from .transforms import turn_angle
 
 __all__ = [
     "TURN_PENALTY",
     "EXACT_WAYPOINT_LIMIT",
+    "MAX_PATHS",
     "HeuristicWarning",
     "PLANNERS",
     "get_planner",
@@ -98,6 +99,9 @@ log = logging.getLogger(__name__)
 TURN_PENALTY = 5.0
 #: :func:`shortest_unord_constrained_path` is exact (Held-Karp) up to this many waypoints.
 EXACT_WAYPOINT_LIMIT = 16
+#: :func:`all_paths` without ``max_paths`` returns at most this many paths: when more qualify it
+#: raises :class:`~planning.errors.TooManyPaths` (instead of filling the memory).
+MAX_PATHS = 10_000
 _REL_EPS = 1e-9
 
 
@@ -449,28 +453,31 @@ def all_paths(
 ) -> list[list[str]]:
     """The simple paths from ``a`` to ``b``, cheapest first (ties: lexicographic on node ids).
 
-    (With ``max_paths`` alone, equal-cost paths come in the deterministic order in
-    which Yen's algorithm finds them.)
-
     Parameters
     ----------
     max_cost_ratio
         Keep only paths whose cost is at most this many times the least cost
-        (>= 1). The search is a depth-first enumeration pruned by the exact
-        remaining distance to ``b`` (one reverse Dijkstra from ``b``, which stops
-        past the bound): a branch is cut as soon as its cost so far plus the
-        distance left exceeds the bound.
+        (>= 1).
     max_paths
-        At most this many paths (the cheapest). Without ``max_cost_ratio`` the
-        search is Yen's k-shortest simple paths (over the same Dijkstra), which
-        stops after the ``max_paths``-th path.
+        At most this many paths: the first ones in the order above, i.e. the
+        cheapest. The search is then Yen's k-shortest simple paths, cut at the cost
+        bound: each spur search is an A* guided by the exact distance to ``b`` (one
+        reverse Dijkstra from ``b``, which stops past the bound), so it costs about
+        what ``max_paths`` shortest-path searches cost, however many paths lie
+        within the ratio. Yen's paths come out in order of cost; those tied with
+        the last one kept are all found, so the order is the one above.
     cost
         The cost specification (default geometric), see the module doc.
 
-    Without either bound every simple path is enumerated: that explodes on real
-    buildings.
+    Without ``max_paths`` the search is a depth-first enumeration pruned by the
+    same distances (a branch is cut as soon as its cost so far plus the distance
+    left exceeds the bound); it stops at :data:`MAX_PATHS` paths and raises
+    :class:`~planning.errors.TooManyPaths` when more qualify (a building of 300
+    areas has over a million simple paths within 1.3 times the shortest between
+    far corners).
 
-    Raises ``UnknownNode``, ``NoPath`` (no accessible path) and ``ValueError`` (bad bounds).
+    Raises ``UnknownNode``, ``NoPath`` (no accessible path), ``TooManyPaths`` and
+    ``ValueError`` (bad bounds).
     """
     _check_bounds(max_cost_ratio, max_paths)
     _check_ends(m, a, b)
@@ -480,15 +487,12 @@ def all_paths(
     adj = m.graph._adj
     attr = terms[0][0] if len(terms) == 1 and terms[0][1] == 1.0 else None
     fn = None if attr else _edge_cost_fn(terms)
-    if max_cost_ratio is None and max_paths is not None:
-        h, _ = _distances_from(m, b, terms)
-        if a not in h:
-            raise NoPath(a, b)
-        return _best_first(_weighted_adjacency(m, terms), a, b, h, max_paths)
     h = _reverse_within(adj, b, a, attr, fn, max_cost_ratio)
     if a not in h:
         raise NoPath(a, b)
     bound = math.inf if max_cost_ratio is None else _limit(max_cost_ratio * h[a])
+    if max_paths is not None:
+        return _k_cheapest(_weighted_adjacency(m, terms), a, b, h, max_paths, bound)
     found = []
     path = [a]
     on_path = {a}
@@ -509,6 +513,8 @@ def all_paths(
                 continue
             if u == b:
                 found.append((gu, path + [b]))
+                if len(found) > MAX_PATHS:
+                    raise TooManyPaths(a, b, MAX_PATHS, max_cost_ratio)
                 continue
             path.append(u)
             on_path.add(u)
@@ -518,8 +524,7 @@ def all_paths(
             stack.pop()
             on_path.discard(path.pop())
     found.sort(key=lambda t: (t[0], t[1]))
-    paths = [p for _, p in found]
-    return paths[:max_paths] if max_paths is not None else paths
+    return [p for _, p in found]
 
 
 def _reverse_within(adj, b, a, attr, fn, ratio):
@@ -572,39 +577,87 @@ def _dijkstra_avoiding(wadj, source, target, blocked_nodes, blocked_arcs):
     return None
 
 
-def _best_first(wadj, a, b, h, k):
-    """The k cheapest simple paths, cheapest first: Yen's algorithm over our Dijkstra.
+def _astar_avoiding(wadj, source, target, h, blocked_nodes, blocked_arcs, budget):
+    """The cheapest path from ``source`` to ``target`` avoiding some nodes and directed arcs, of cost
+    at most ``budget``, or None: A* with ``h``, the exact distances to ``target`` over the whole
+    graph (admissible and consistent with nodes and arcs removed; a node without one is out of reach)."""
+    best, pred = {source: 0.0}, {source: None}
+    done = set()
+    heap = [(h[source], 0.0, source)]
+    while heap:
+        _, d, v = heappop(heap)
+        if v in done:
+            continue
+        if v == target:
+            return _walk_back(pred, target)
+        done.add(v)
+        for u, w in wadj[v]:
+            if u in done or u in blocked_nodes or (v, u) in blocked_arcs:
+                continue
+            hu = h.get(u)
+            if hu is None:
+                continue
+            nd = d + w
+            if nd + hu > budget:
+                continue
+            if u not in best or nd < best[u]:
+                best[u] = nd
+                pred[u] = v
+                heappush(heap, (nd + hu, nd, u))
+    return None
 
-    Output-sensitive (at most k * len(path) Dijkstras), unlike a best-first search
-    over partial paths, which explores every dead end when fewer than k paths exist.
-    Candidates are ranked by (cost, node ids).
+
+def _k_cheapest(wadj, a, b, h, k, bound):
+    """The first ``k`` simple paths within ``bound`` in (cost, node ids) order: Yen's algorithm.
+
+    Yen's paths come out in order of cost (each is the cheapest simple path not found yet);
+    the search goes on while the next one costs no more than the ``k``-th, so that every path
+    tied with it is found, then sorts. Spur searches are cut at the bound (see :func:`all_paths`).
     """
     weight = {(v, u): w for v, nbrs in wadj.items() for u, w in nbrs}
 
     def cost(p):
         return sum(weight[e] for e in zip(p, p[1:]))
 
-    first = _dijkstra_avoiding(wadj, a, b, (), ())
-    found = [first[1]]
-    known = {tuple(first[1])}
+    slack = 1e-9 * bound if bound != math.inf else math.inf  # the spur budgets are rounded sums
+    first = _astar_avoiding(wadj, a, b, h, (), (), bound + slack)
+    if first is None or cost(first) > bound:
+        return []
+    found = []
+    nexts: dict[tuple, set] = {}  # a prefix of found paths -> the nodes they go on to
+
+    def add(c, p):
+        found.append((c, p))
+        for i in range(len(p) - 1):
+            nexts.setdefault(tuple(p[: i + 1]), set()).add(p[i + 1])
+
+    add(cost(first), first)
+    known = {tuple(first)}
     heap = []
-    while len(found) < k:
-        prev = found[-1]
+    while True:
+        prev = found[-1][1]
+        g = 0.0  # the cost of the root prev[: i + 1]
         for i in range(len(prev) - 1):
+            if i:
+                g += weight[prev[i - 1], prev[i]]
             root = prev[: i + 1]
-            blocked_arcs = {(p[i], p[i + 1]) for p in found if len(p) > i + 1 and p[: i + 1] == root}
-            spur = _dijkstra_avoiding(wadj, prev[i], b, set(root[:-1]), blocked_arcs)
+            v = prev[i]
+            blocked_arcs = {(v, u) for u in nexts[tuple(root)]}
+            spur = _astar_avoiding(wadj, v, b, h, set(root[:-1]), blocked_arcs, bound - g + slack)
             if spur is None:
                 continue
-            cand = root[:-1] + spur[1]
+            cand = root[:-1] + spur
             t = tuple(cand)
             if t not in known:
                 known.add(t)
-                heappush(heap, (cost(cand), cand))
-        if not heap:
+                c = cost(cand)
+                if c <= bound:
+                    heappush(heap, (c, cand))
+        if not heap or (len(found) >= k and heap[0][0] > found[k - 1][0]):
             break
-        found.append(heappop(heap)[1])
-    return found
+        add(*heappop(heap))
+    found.sort(key=lambda t: (t[0], t[1]))
+    return [p for _, p in found[:k]]
 
 
 def _can_finish(wadj, u, on_path, targets):

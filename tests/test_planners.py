@@ -7,11 +7,12 @@ import random
 import networkx as nx
 import pytest
 
-from planning.errors import NoPath, UnknownNode, UnknownPlanner
+from planning.errors import NoPath, TooManyPaths, UnknownNode, UnknownPlanner
 from planning.generate import generate_building
 from planning.map import arc_add_failure_description, load_map, map_from_dict, set_arc_inaccessible
 from planning.planners import (
     EXACT_WAYPOINT_LIMIT,
+    MAX_PATHS,
     PLANNERS,
     shortest_path_avoiding,
     HeuristicWarning,
@@ -280,6 +281,71 @@ def test_all_paths_ratio_matches_shortest_simple_paths():
         top = all_paths(m, a, b, max_paths=5)
         ref_top = list(itertools.islice(nx.shortest_simple_paths(g, a, b, weight="geometric"), 5))
         assert [path_cost(m, p) for p in top] == pytest.approx([path_cost(m, p) for p in ref_top])
+
+
+def _yen_reference(m, a, b, k, ratio):
+    """networkx's Yen: the k cheapest within the ratio, and every path tied with the k-th."""
+    g = m.graph
+    best = nx.dijkstra_path_length(g, a, b, weight="geometric")
+    out = []
+    for p in nx.shortest_simple_paths(g, a, b, weight="geometric"):
+        c = path_cost(m, p)
+        if c > ratio * best * (1 + 1e-9) or (len(out) >= k and c > out[k - 1][0] + 1e-9):
+            break
+        out.append((c, tuple(p)))
+    return out
+
+
+@pytest.mark.parametrize("a, b", [("h0_0a", "x7_7"), ("hall1_6", "x7_1"), ("hall6_6", "x0_0")])
+def test_all_paths_with_a_ratio_and_max_paths_are_yens_cheapest(a, b):
+    # branch_perceive.pl's bounds; the landed code enumerated every path within 3x (millions)
+    m = load_map("scenarios/maps/building300.yaml")
+    got = all_paths(m, a, b, max_cost_ratio=3.0, max_paths=20)
+    ref = _yen_reference(m, a, b, 20, 3.0)
+    assert len(got) == 20 and len(set(map(tuple, got))) == 20
+    costs = [path_cost(m, p) for p in got]
+    assert costs == sorted(costs) and costs == pytest.approx([c for c, _ in ref[:20]], abs=1e-9)
+    # the same set, but for the paths tied with the 20th, which may be any of them
+    last = costs[-1]
+    assert {tuple(p) for p, c in zip(got, costs) if c < last - 1e-9} == {p for c, p in ref if c < last - 1e-9}
+    assert {tuple(p) for p, c in zip(got, costs) if c >= last - 1e-9} <= {p for c, p in ref if c >= last - 1e-9}
+    # and ties come in the documented order (cost, then node ids)
+    assert got == sorted(got, key=lambda p: (round(path_cost(m, p), 9), p))
+
+
+def test_all_paths_with_max_paths_is_the_prefix_of_the_whole_enumeration():
+    m = generate_building(100, seed=21)
+    for a, b in pairs(m, 8, seed=7):
+        every = all_paths(m, a, b, max_cost_ratio=1.6)
+        for k in (1, 4, 25, len(every) + 3):
+            assert all_paths(m, a, b, max_cost_ratio=1.6, max_paths=k) == every[:k]
+
+
+def test_all_paths_without_max_paths_stops_at_the_cap_with_an_error():
+    m = load_map("scenarios/maps/building300.yaml")
+    assert len(all_paths(m, "h0_0a", "x7_7", max_cost_ratio=1.1)) == 8297  # under MAX_PATHS: all of them
+    with pytest.raises(TooManyPaths, match=rf"more than {MAX_PATHS} simple paths from 'h0_0a' to 'x7_7' within 1.15 "
+                                           r"times the shortest: give max_paths"):
+        all_paths(m, "h0_0a", "x7_7", max_cost_ratio=1.15)  # 44,937 paths
+    with pytest.raises(TooManyPaths, match="give max_paths"):
+        all_paths(m, "h0_0a", "x7_7")  # every simple path
+    assert len(all_paths(m, "h0_0a", "x7_7", max_cost_ratio=1.15, max_paths=50)) == 50  # a limit given: no error
+
+
+def test_too_many_paths_is_a_prolog_error_term():
+    from reasoner.engine import Engine, PrologError
+
+    eng = Engine.instance()
+    eng.set_context(map=load_map("scenarios/maps/building300.yaml"), nav=None, log=lambda line: None)
+    try:
+        got = eng.query_once("catch(all_paths(h0_0a, x7_7, [max_cost_ratio(1.15)], _), error(E, _), true)")
+        assert got["E"].startswith('tacnav_error(too_many_paths,"more than 10000 simple paths from \'h0_0a\'')
+        with pytest.raises(PrologError, match="give max_paths"):
+            eng.query_once("all_paths(h0_0a, x7_7, Ps)")
+        got = eng.query_once("all_paths(h0_0a, x7_7, [max_cost_ratio(3.0), max_paths(20)], Ps), length(Ps, N)")
+        assert got["N"] == 20
+    finally:
+        eng.set_context()
 
 
 def test_all_paths_bounds_are_checked(irst):

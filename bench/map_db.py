@@ -3,10 +3,16 @@
 Baselines: plain YAML parsing of the same text with the same parser (libyaml's
 ``CSafeLoader`` when PyYAML has it: what loading would cost without line
 tracking and validation), and a map with no records (for revision).
+
+At 10,000 areas (a generated building written to a file): ``load_map`` against the bare
+libyaml parse as one calls it (garbage collector on) and with the collector off (``load_map``
+pauses it: goal, within 1.2x of the bare parse), and what a run pays for its map now (parsed
+once for the scenario, then copied with ``copy_map``) against before (parsed twice).
 """
 
 from __future__ import annotations
 
+import gc
 import random
 import sys
 import tempfile
@@ -20,9 +26,12 @@ sys.path.insert(0, str(ROOT / "bench"))
 from _record import median_time, record  # noqa: E402
 
 from planning.experience import ExperienceStore  # noqa: E402
+from planning.generate import building_yaml  # noqa: E402
 from planning.map import (  # noqa: E402
     arc_add_failure_description,
+    copy_map,
     load_map,
+    map_from_dict,
     parse_yaml,
     revise_arcs_accessibility,
 )
@@ -82,9 +91,52 @@ def main():
                         f"{tb * 1e3:.1f} ms | {ts / tb:.2f} |")
             rows.append(f"| load_map + load_into (1000 records) | {name} | {tl * 1e3:.1f} ms | load_map "
                         f"{full * 1e3:.2f} ms | {tl / full:.2f} |")
+    rows += big_map()
     body = "\n".join(rows)
     print(body)
     record("map_db", body)
+
+
+def big_map(n=10_000):
+    """The rows of the 10,000-area map, medians of interleaved rounds."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "big.yaml"
+        path.write_text(building_yaml(n, seed=1))
+        text = path.read_text()
+        m = load_map(path)
+
+        def bare_nogc():
+            gc.disable()
+            try:
+                yaml.load(text, Loader=PLAIN)
+            finally:
+                gc.enable()
+
+        fns = {
+            "bare": lambda: yaml.load(text, Loader=PLAIN),
+            "bare_nogc": bare_nogc,
+            "load": lambda: load_map(path),
+            "copy": lambda: copy_map(m),
+            # load_map as landed: the same parse and validation, with the collector on
+            "landed": lambda: map_from_dict(parse_yaml(path.read_text(), str(path)), source=str(path)),
+        }
+        times = {k: [] for k in fns}
+        for _ in range(3):
+            for k, fn in fns.items():
+                times[k].append(median_time(fn, repeat=1))
+        t = {k: sorted(v)[1] for k, v in times.items()}
+    big = f"{n // 1000}k areas"
+    return [
+        f"| load_map (parse + validate) | {big} | {t['load']:.2f} s | {BASE} {t['bare']:.2f} s "
+        f"| **{t['load'] / t['bare']:.2f}** |",
+        f"| load_map (parse + validate) | {big} | {t['load']:.2f} s | {BASE}, collector off, {t['bare_nogc']:.2f} s "
+        f"| {t['load'] / t['bare_nogc']:.2f} |",
+        f"| load_map (parse + validate) | {big} | {t['load']:.2f} s | as landed (collector on) {t['landed']:.2f} s "
+        f"| {t['load'] / t['landed']:.2f} |",
+        f"| copy_map | {big} | {t['copy']:.2f} s | load_map {t['load']:.2f} s | {t['copy'] / t['load']:.2f} |",
+        f"| a run's map: load_map + copy_map | {big} | {t['load'] + t['copy']:.2f} s | as landed: load_map twice "
+        f"{2 * t['landed']:.2f} s | {(t['load'] + t['copy']) / (2 * t['landed']):.2f} |",
+    ]
 
 
 if __name__ == "__main__":

@@ -68,8 +68,10 @@ Examples
 
 from __future__ import annotations
 
+import gc
 import math
 import re
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -90,6 +92,7 @@ __all__ = [
     "OVERRIDE_KINDS",
     "TopoMap",
     "load_map",
+    "copy_map",
     "map_from_dict",
     "parse_yaml",
     "rect",
@@ -370,7 +373,44 @@ def load_map(path) -> TopoMap:
         raise MapFormatError(f"{path}: cannot read map file ({exc.strerror or exc})") from None
     except UnicodeDecodeError as exc:
         raise MapFormatError(f"{path}: map file is not UTF-8 text ({exc.reason})") from None
-    return map_from_dict(parse_yaml(text, str(path)), source=str(path))
+    with _gc_paused():
+        return map_from_dict(parse_yaml(text, str(path)), source=str(path))
+
+
+@contextmanager
+def _gc_paused():
+    """The garbage collector off for a while: parsing a map makes objects by the hundred thousand
+    and no cycles, and the collections they trigger cost more than the parse (70 % of a bare
+    libyaml parse of a 10,000-area map)."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def copy_map(m: TopoMap) -> TopoMap:
+    """An independent copy of a map: what a run changes in one (beliefs, records, learned
+    crowding) the other does not see. Much cheaper than loading the file again.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> c = copy_map(m)
+    >>> set_arc_inaccessible(c, "x_wc", "west_n1")
+    >>> arc_accessible(c, "x_wc", "west_n1"), arc_accessible(m, "x_wc", "west_n1")
+    (False, True)
+    """
+
+    def attrs(d):
+        return {k: list(v) if isinstance(v, list) else v for k, v in d.items()}
+
+    with _gc_paused():
+        g = m.graph.__class__()
+        g.graph.update(m.graph.graph)
+        g.add_nodes_from((n, attrs(d)) for n, d in m.graph._node.items())
+        g.add_edges_from((u, v, attrs(d)) for u, v, d in m.graph.edges(data=True))
+        return replace(m, graph=g, objects=dict(m.objects), store_marks=dict(m.store_marks))
 
 
 class _Where:

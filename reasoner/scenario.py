@@ -36,7 +36,7 @@ from typing import Any
 import yaml
 
 from planning.errors import MapError, TacnavError
-from planning.map import TopoMap, load_map
+from planning.map import TopoMap, copy_map, load_map
 
 __all__ = [
     "ScenarioError",
@@ -72,7 +72,8 @@ class ScenarioError(TacnavError):
 
 @dataclass
 class Scenario:
-    """A validated scenario. ``map`` is loaded afresh by :meth:`fresh_map` for every run."""
+    """A validated scenario. ``map`` is the map as loaded (never changed); every run gets its own
+    copy from :meth:`fresh_map`."""
 
     name: str
     path: Path | None
@@ -91,8 +92,9 @@ class Scenario:
     raw: dict = field(default_factory=dict)
 
     def fresh_map(self) -> TopoMap:
-        """A new copy of the map, as loaded from its file (runs change their map)."""
-        return load_map(self.map_path)
+        """A new copy of the map as loaded from its file (runs change their map), made from the
+        one validated with the scenario: the file is parsed once."""
+        return copy_map(self.map)
 
     def with_overrides(self, *, strategy=None, seed=None) -> "Scenario":
         """The same scenario with another strategy file or seed."""

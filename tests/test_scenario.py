@@ -104,3 +104,23 @@ def test_unparsable_yaml_names_the_line(tmp_path):
     p.write_text("name: broken\nmap: maps/irst.yaml\nstart: [reception\n")
     with pytest.raises(ScenarioError, match=r"broken\.yaml:\d+: YAML does not parse"):
         load_scenario(p)
+
+
+def test_a_run_parses_its_map_once_and_runs_do_not_share_it(tmp_path, monkeypatch):
+    import planning.map as pmap
+    from reasoner.runner import run_scenario
+
+    parsed = []
+    parse = pmap.parse_yaml
+    monkeypatch.setattr(pmap, "parse_yaml", lambda text, source="<string>": parsed.append(source) or parse(text, source))
+    sc = load_scenario(ROOT / "scenarios/irst_printer.yaml")
+    first = run_scenario(sc, out_dir=tmp_path / "a", pictures=False)
+    assert parsed == [str(ROOT / "scenarios/maps/irst.yaml")]  # once, for the scenario's validation
+    # the run cut an arc in its map; neither the scenario's map nor the next run sees it
+    assert first["inaccessible_arcs"] == [["west_n1", "x_wc"]]
+    assert all(acc for *_, acc in sc.map.graph.edges(data="accessible"))
+    assert all(not e["failures"] and not e["overrides"] for *_, e in sc.map.graph.edges(data=True))
+    second = run_scenario(sc, out_dir=tmp_path / "b", pictures=False)
+    drop = ("wall_time", "out_dir", "trace_text")
+    assert {k: v for k, v in second.items() if k not in drop} == {k: v for k, v in first.items() if k not in drop}
+    assert len(parsed) == 1

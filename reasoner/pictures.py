@@ -23,12 +23,17 @@ Examples
 >>> from planning import load_map
 >>> from matplotlib.figure import Figure
 >>> m = load_map("scenarios/maps/irst.yaml")
->>> ax = Figure().add_subplot()
+>>> ax = Figure(figsize=(12, 9)).add_subplot()
 >>> artists = draw_map(ax, m)
 >>> sorted(artists)
 ['doors', 'labels', 'nodes', 'walls']
->>> len(artists["nodes"]), len(artists["doors"])
-(18, 7)
+>>> len(artists["nodes"].get_paths()), len(artists["doors"].get_segments()), len(artists["labels"])
+(18, 7, 18)
+
+Every layer of many shapes is one matplotlib collection (the rectangles of the
+nodes, the wall boxes, the doors, the people's tracks), so that a building of
+10,000 areas draws in about the time a bare figure of its rectangles takes;
+node labels are only written where they are legible (see :func:`draw_map`).
 """
 
 from __future__ import annotations
@@ -40,7 +45,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 from matplotlib import colormaps, patheffects
 from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.collections import LineCollection
+from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.colors import Normalize, to_rgb
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -124,8 +129,27 @@ def _rect4(value, where: str) -> tuple[float, float, float, float]:
     return x0, y0, x1, y1
 
 
-def _walls(record: Mapping, key: str = "walls") -> list[tuple[float, float, float, float]]:
-    return [_rect4(w, f"record[{key!r}][{i}]") for i, w in enumerate(record.get(key) or ())]
+def _boxes(values, where: str) -> np.ndarray:
+    """Boxes (xmin, ymin, xmax, ymax) as an (n, 4) array, checked at once; a bad one is named."""
+    if isinstance(values, np.ndarray) and values.ndim == 2 and values.shape[1] == 4:
+        values = values.astype(float, copy=False)
+        if np.isfinite(values).all() and (values[:, 0] <= values[:, 2]).all() and (values[:, 1] <= values[:, 3]).all():
+            return values
+    values = [] if values is None else list(values)
+    try:
+        arr = np.asarray(values, dtype=float).reshape(-1, 4)
+        ok = len(arr) == len(values)
+    except (TypeError, ValueError):
+        ok = False
+    if ok and np.isfinite(arr).all() and (arr[:, 0] <= arr[:, 2]).all() and (arr[:, 1] <= arr[:, 3]).all():
+        return arr
+    for i, w in enumerate(values):  # the first bad one, named
+        _rect4(w, f"{where}[{i}]")
+    raise ValueError(f"{where}: boxes are (xmin, ymin, xmax, ymax)")  # pragma: no cover
+
+
+def _walls(record: Mapping, key: str = "walls") -> np.ndarray:
+    return _boxes(record.get(key), f"record[{key!r}]")
 
 
 def _obstacles(record: Mapping) -> list[dict]:
@@ -198,11 +222,37 @@ def _frames(frames: Sequence[Mapping]) -> list[dict]:
 
 
 def _bounds(m: TopoMap, *extra: Iterable[tuple[float, float, float, float]]):
-    boxes = [rect(a) for _, a in m.graph.nodes(data=True)]
-    for group in extra:
-        boxes.extend(group)
-    arr = np.asarray(boxes, dtype=float)
+    groups = [np.asarray([rect(a) for _, a in m.graph.nodes(data=True)], dtype=float).reshape(-1, 4)]
+    groups += [np.asarray(g, dtype=float).reshape(-1, 4) for g in extra]
+    arr = np.concatenate(groups)
     return arr[:, 0].min(), arr[:, 1].min(), arr[:, 2].max(), arr[:, 3].max()
+
+
+def _corners(boxes: np.ndarray) -> np.ndarray:
+    """The boxes (n, 4) as closed rectangles for a PolyCollection, (n, 4, 2)."""
+    x0, y0, x1, y1 = boxes.T
+    return np.stack([np.stack([x0, y0], -1), np.stack([x1, y0], -1), np.stack([x1, y1], -1),
+                     np.stack([x0, y1], -1)], axis=1)
+
+
+def _pixels_per_metre(ax) -> float:
+    """The scale of the map axes as it will be drawn (equal axes)."""
+    ax.apply_aspect()
+    (ax0, _), (ax1, _) = ax.transData.transform([(0.0, 0.0), (1.0, 0.0)])
+    return abs(ax1 - ax0)
+
+
+#: A label is written when its box, estimated from the font size (a character is about 0.6 em
+#: wide), fits in its area on screen (its length up to 1.3 times the area's side along it).
+_CHAR_WIDTH, _LABEL_OVERHANG = 0.6, 1.3
+
+
+def _legible(nid, attrs, spot, px_per_m, dpi) -> bool:
+    *_, rotation, size = spot
+    em = size * dpi / 72.0  # pixels
+    dx, dy = attrs["size"]
+    along, across = (dy, dx) if rotation else (dx, dy)
+    return len(nid) * _CHAR_WIDTH * em <= _LABEL_OVERHANG * along * px_per_m and em <= across * px_per_m
 
 
 def _set_view(ax, box, margin=1.0):
@@ -263,41 +313,55 @@ def draw_map(
     Returns
     -------
     dict
-        The artists drawn, by layer: ``nodes``, ``labels``, ``doors``, ``walls``.
+        The artists drawn, by layer: ``nodes`` (a PolyCollection of the node
+        rectangles, in node id order), ``walls`` (a PolyCollection of the wall
+        boxes, or None), ``doors`` (a LineCollection of the door marks, in arc
+        order), ``labels`` (a list of texts: only the node ids legible at the
+        axes' scale, i.e. fitting in their area on screen; on a large building
+        drawn small, none).
     """
-    wall_boxes = [_rect4(w, f"walls[{i}]") for i, w in enumerate(walls or ())]
-    out: dict[str, list] = {"nodes": [], "labels": [], "doors": [], "walls": []}
-    for nid in sorted(m.graph.nodes):
-        attrs = m.graph.nodes[nid]
-        x0, y0, x1, y1 = rect(attrs)
-        patch = Rectangle(
-            (x0, y0), x1 - x0, y1 - y0,
-            facecolor=NODE_COLOURS[attrs["type"]], edgecolor="#9a9a9a", linewidth=0.6, zorder=_Z_NODES,
+    wall_boxes = _boxes(walls, "walls")
+    ids = sorted(m.graph.nodes)
+    nodes = m.graph.nodes
+    boxes = np.asarray([rect(nodes[n]) for n in ids], dtype=float).reshape(-1, 4)
+    out: dict[str, Any] = {}
+    out["nodes"] = ax.add_collection(
+        PolyCollection(
+            _corners(boxes), facecolors=[NODE_COLOURS[nodes[n]["type"]] for n in ids], edgecolors="#9a9a9a",
+            linewidths=0.6, zorder=_Z_NODES, label="nodes",
+        ),
+        autolim=False,
+    )
+    doors = [e["passage"] for _, _, e in sorted(m.graph.edges(data=True), key=lambda abe: tuple(sorted(abe[:2])))
+             if e["type"] == "door"]
+    out["doors"] = ax.add_collection(
+        LineCollection(np.asarray(doors, dtype=float).reshape(-1, 2, 2), colors=DOOR_COLOUR, linewidths=door_width,
+                       capstyle="butt", zorder=_Z_DOORS, label="doors"),
+        autolim=False,
+    )
+    out["walls"] = None
+    if len(wall_boxes):
+        out["walls"] = ax.add_collection(
+            PolyCollection(_corners(wall_boxes), facecolors=WALL_COLOUR, edgecolors="none", zorder=_Z_WALLS,
+                           label="walls"),
+            autolim=False,
         )
-        ax.add_patch(patch)
-        out["nodes"].append(patch)
-        if labels:
-            x, y, ha, va, rotation, size = _label_spot(attrs, fontsize)
-            txt = ax.text(
-                x, y, nid, fontsize=size, ha=ha, va=va, rotation=rotation, color="#303030", zorder=_Z_LABELS,
-                path_effects=[patheffects.withStroke(linewidth=2, foreground="white", alpha=0.8)],
-            )
-            out["labels"].append(txt)
-    for a, b, e in sorted(m.graph.edges(data=True), key=lambda abe: tuple(sorted(abe[:2]))):
-        if e["type"] != "door":
-            continue
-        (px0, py0), (px1, py1) = e["passage"]
-        line = Line2D(
-            [px0, px1], [py0, py1], color=DOOR_COLOUR, linewidth=door_width,
-            solid_capstyle="butt", zorder=_Z_DOORS,
-        )
-        ax.add_line(line)
-        out["doors"].append(line)
-    for x0, y0, x1, y1 in wall_boxes:
-        patch = Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=WALL_COLOUR, edgecolor="none", zorder=_Z_WALLS)
-        ax.add_patch(patch)
-        out["walls"].append(patch)
     _set_view(ax, _bounds(m, wall_boxes))
+    out["labels"] = []
+    if labels:
+        px_per_m = _pixels_per_metre(ax)
+        dpi = ax.figure.dpi
+        stroke = [patheffects.withStroke(linewidth=2, foreground="white", alpha=0.8)]
+        for nid in ids:
+            attrs = nodes[nid]
+            spot = _label_spot(attrs, fontsize)
+            if not _legible(nid, attrs, spot, px_per_m, dpi):
+                continue
+            x, y, ha, va, rotation, size = spot
+            out["labels"].append(ax.text(
+                x, y, nid, fontsize=size, ha=ha, va=va, rotation=rotation, color="#303030", zorder=_Z_LABELS,
+                path_effects=stroke,
+            ))
     return out
 
 
@@ -335,7 +399,7 @@ def map_figure(m: TopoMap, walls: Sequence | None = None, *, title: str | None =
     The figure is 900 pixels high and as wide as the map's aspect needs
     (plus the legend); the map axes is ``fig.axes[0]``.
     """
-    wall_boxes = [_rect4(w, f"walls[{i}]") for i, w in enumerate(walls or ())]
+    wall_boxes = _boxes(walls, "walls")
     x0, y0, x1, y1 = _bounds(m, wall_boxes)
     ratio = (x1 - x0 + 2.0) / (y1 - y0 + 2.0)  # the view has a 1 m margin
     left, bottom, top, legend = 70, 55, 45, 190
@@ -350,7 +414,7 @@ def map_figure(m: TopoMap, walls: Sequence | None = None, *, title: str | None =
     ax.set_title(title if title is not None else f"map {m.name}")
     ax.apply_aspect()
     handles = _map_legend_handles()
-    if wall_boxes:
+    if len(wall_boxes):
         handles.append(Patch(facecolor=WALL_COLOUR, label="wall"))
     pos = ax.get_position()
     fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(pos.x1 + 10 / width, pos.y1), fontsize=9)
@@ -411,13 +475,17 @@ def trajectory_figure(
     ax = fig.add_axes(_MAP_BOX)
     draw_map(ax, m, walls)
     handles = _map_legend_handles()
-    if walls:
+    if len(walls):
         handles.append(Patch(facecolor=WALL_COLOUR, label="wall"))
 
     # crowds: faint tracks of every person
-    for _, track in sorted(people.items(), key=lambda kv: str(kv[0])):
-        if len(track):
-            ax.plot(track[:, 1], track[:, 2], color=PEOPLE_COLOUR, alpha=0.35, linewidth=1.0, zorder=_Z_PEOPLE)
+    tracks = [track[:, 1:3] for _, track in sorted(people.items(), key=lambda kv: str(kv[0])) if len(track)]
+    if tracks:
+        ax.add_collection(
+            LineCollection(tracks, colors=PEOPLE_COLOUR, alpha=0.35, linewidths=1.0, zorder=_Z_PEOPLE,
+                           label="people"),
+            autolim=False,
+        )
     if any(len(t) for t in people.values()):
         handles.append(Line2D([], [], color=PEOPLE_COLOUR, alpha=0.6, linewidth=1.5, label="people (tracks)"))
 

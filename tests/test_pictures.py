@@ -236,7 +236,9 @@ def test_map_picture_shows_every_node_door_and_wall(irst, tmp_path):
         assert x0 <= lx <= x1 and y0 <= ly <= y1, nid
     doors = [(a, b, e) for a, b, e in irst.graph.edges(data=True) if e["type"] == "door"]
     assert len(doors) == 7  # the doors of scenarios/maps/irst.yaml
-    assert len([ln for ln in ax.lines if ln.get_color() == DOOR_COLOUR]) == len(doors)
+    (door_marks,) = [c for c in ax.collections if c.get_label() == "doors"]  # one collection of them all
+    assert len(door_marks.get_segments()) == len(doors)
+    assert np.allclose(door_marks.get_colors(), [(*to_rgb(DOOR_COLOUR), 1.0)])
     for a, b, e in doors:
         (x0, y0), (x1, y1) = e["passage"]
         row, col = _to_px(fig, (x0 + x1) / 2, (y0 + y1) / 2)
@@ -390,3 +392,41 @@ def test_module_examples(monkeypatch):
     monkeypatch.chdir(ROOT)
     result = doctest.testmod(pictures, optionflags=doctest.ELLIPSIS)
     assert result.attempted >= 4 and result.failed == 0
+
+
+def test_matplotlib_is_imported_only_to_draw(tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from reasoner.runner import run_scenario\n"
+        "run_scenario(sys.argv[1], out_dir=sys.argv[2], pictures=sys.argv[3] == 'yes')\n"
+        "print(sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib', 'PIL'}))\n"
+    )
+    for pictures_wanted, imported in (("no", "[]"), ("yes", "['PIL', 'matplotlib']")):
+        out = subprocess.run(
+            [sys.executable, "-c", code, str(ROOT / "scenarios" / "plain.yaml"), str(tmp_path / pictures_wanted),
+             pictures_wanted],
+            capture_output=True, text=True, timeout=300, cwd=ROOT,
+        )
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.strip().splitlines()[-1] == imported
+    assert not (tmp_path / "no" / "trajectory.png").exists() and (tmp_path / "yes" / "trajectory.png").is_file()
+
+
+def test_a_big_building_is_drawn_as_collections_with_no_illegible_labels(tmp_path):
+    from planning.generate import generate_building
+
+    m = generate_building(1000, seed=1)
+    fig = pictures.map_figure(m)
+    ax = fig.axes[0]
+    # one collection per layer, not a patch per area
+    assert not ax.patches and len(ax.collections) == 2
+    nodes = next(c for c in ax.collections if c.get_label() == "nodes")
+    assert len(nodes.get_paths()) == 1000
+    # only the halls (10 m) have room for their names at this scale; rooms (5 m) and crosses do not
+    labelled = {t.get_text() for t in ax.texts}
+    assert labelled and all(m.graph.nodes[n]["type"] == "open_space" for n in labelled)
+    fig = pictures.trajectory_figure(generate_building(10000, seed=1), {}, [], [])
+    assert not fig.axes[0].texts

@@ -95,6 +95,8 @@ def main():
     nav_speed = [r["sim_time"] / r["nav_wall"] for r in runs]
     floor_speed = [r["sim_time"] / r["floor_wall"] for r in runs]
     ratio = statistics.median(ratios)
+    nav_us = statistics.median(r["nav_wall"] / r["ticks"] for r in runs) * 1e6
+    floor_us = statistics.median(r["floor_wall"] / r["ticks"] for r in runs) * 1e6
     lines = [
         f"Full navigation reception -> office_c1 round the IRST ring ({len(PATH)} areas), "
         f"10 people walking (4 in the reception, 6 in the lab), seeds 1-3, each run twice.",
@@ -114,6 +116,13 @@ def main():
         "both alike; ticks during which the process was preempted (either side over 3x its median: "
         f"{sum(r['dropped'] for r in runs)} of {sum(r['ticks'] for r in runs)}) are left out. The difference "
         "is the Python of the controller, shell, people's behaviour and sonar processing.",
+        "",
+        f"Per tick: {nav_us:.0f} µs, the floor {floor_us:.0f} µs, so the navigation's own work is "
+        f"{nav_us - floor_us:.0f} µs: the controller's free-direction search (about 20 µs), the people's walking "
+        "(about 50 µs every other tick for 10 people), the sonar's noise and echoes, the robot's motion and the "
+        "shell, each a few dozen numpy calls on arrays of 10 to 120 elements. The landed 0.83 counted 24 idle "
+        "`stepSimulation` calls a tick in the floor; with them gone from both sides, 0.8 would need that work "
+        f"under a quarter of one 80-ray cast ({floor_us / 4:.0f} µs), which a numpy controller does not reach.",
     ]
     body = "\n".join(lines)
     print(body)

@@ -111,8 +111,8 @@ def test_a_run_parses_its_map_once_and_runs_do_not_share_it(tmp_path, monkeypatc
     from reasoner.runner import run_scenario
 
     parsed = []
-    parse = pmap.parse_yaml
-    monkeypatch.setattr(pmap, "parse_yaml", lambda text, source="<string>": parsed.append(source) or parse(text, source))
+    build = pmap.map_from_dict   # what load_map parses the file into and validates
+    monkeypatch.setattr(pmap, "map_from_dict", lambda data, source=None: parsed.append(source) or build(data, source=source))
     sc = load_scenario(ROOT / "scenarios/irst_printer.yaml")
     first = run_scenario(sc, out_dir=tmp_path / "a", pictures=False)
     assert parsed == [str(ROOT / "scenarios/maps/irst.yaml")]  # once, for the scenario's validation

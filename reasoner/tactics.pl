@@ -17,6 +17,9 @@
             trace_node/10,              % ?Id, ?Parent, ?Name, ?Args, ?Outcome, ?Reason,
                                         % ?SimStart, ?SimEnd, ?WallStart, ?WallEnd
             trace_record/10,            % same, with Args and Reason as text
+            trace_elided/1,             % -Count
+            trace_bounds/3,             % ?First, ?Last, ?Ancestors
+            set_trace_bounds/3,         % +First, +Last, +Ancestors
             last_failure/1,             % -Reason
             sim_now/1,                  % -Seconds
             check_sim_limit/0,
@@ -383,41 +386,244 @@ current_node(Id) :-
     ;   Id = 0
     ).
 
+                 /*******************************
+                 *         TRACE STORE          *
+                 *******************************/
+
+%   The store keeps, of all the nodes of a run, the first First and the
+%   last Last ones (by id, that is by start), and the ancestors of the
+%   oldest of those last nodes, at most Ancestors of them (the nearest):
+%   a long run costs bounded memory, and what is kept still reads as a
+%   tree.  An evicted node is forgotten (its facts retracted) when it
+%   leaves the window of the last nodes, unless it is an ancestor of the
+%   window: then it moves to a stack of ancestors (trace_ancestor(Pos,
+%   Id), bottom and top positions in the global variable
+%   tacnav_trace_stack), popped when the window leaves its subtree.  When
+%   that stack would exceed Ancestors, its bottom (the shallowest) is
+%   forgotten too; the kept nodes whose parent was forgotten that way are
+%   shown under their nearest ancestor among the first nodes,
+%   trace_graft(Id).  Why the ancestors of the window are all that is
+%   needed: an ancestor of a node in the window that started before the
+%   window was still open when the window's oldest node started, so it
+%   is an ancestor of that node too.
+%
+%   Arguments and reasons are stored as terms (cut by stored_term/2 when
+%   they are large or cyclic) and written as text only when the trace is
+%   read: a forgotten node is never formatted.
+
+:- dynamic
+    trace_ancestor/2,
+    trace_graft/1,
+    trace_bounds_/3.
+
+trace_bounds_(2000, 2000, 1000).
+
+%!  trace_bounds(?First, ?Last, ?Ancestors) is det.
+%!  set_trace_bounds(+First, +Last, +Ancestors) is det.
+%
+%   How much of a run the trace keeps: the First nodes that started
+%   first, the Last nodes that started last, and at most Ancestors
+%   ancestors of those (default 2000, 2000 and 1000).  The others are
+%   counted (trace_elided/1) and forgotten.  Set the bounds before a run
+%   (they apply from the next trace_reset/0).
+
+trace_bounds(First, Last, Ancestors) :-
+    trace_bounds_(First, Last, Ancestors).
+
+set_trace_bounds(First, Last, Ancestors) :-
+    must_be(positive_integer, First),
+    must_be(positive_integer, Last),
+    must_be(nonneg, Ancestors),
+    retractall(trace_bounds_(_, _, _)),
+    assertz(trace_bounds_(First, Last, Ancestors)),
+    trace_reset.
+
 open_node(Parent, Name, Shown, Id) :-
-    flag(tacnav_trace_id, Id0, Id0 + 1),
+    (   nb_current(tacnav_trace_id, Id0)
+    ->  true
+    ;   trace_reset,
+        Id0 = 0
+    ),
     Id is Id0 + 1,
+    nb_setval(tacnav_trace_id, Id),
     sim_now(S),
     get_time(W),
-    args_text(Shown, Args),
-    assertz(trace_open(Id, Parent, Name, Args, S, W)).
+    stored_term(Shown, Stored),
+    assertz(trace_open(Id, Parent, Name, Stored, S, W), Ref),
+    trace_bounds_(First, Last, _),
+    (   Id =< First
+    ->  true
+    ;   nb_getval(tacnav_trace_ring, Ring),
+        Slot is (Id - First - 1) mod Last + 1,
+        (   Id - Last > First
+        ->  X is Id - Last,
+            arg(Slot, Ring, Old),
+            (   Last =:= 1
+            ->  P1 = Parent
+            ;   Slot1 is (X - First) mod Last + 1,
+                arg(Slot1, Ring, s(_, _, _, P1))
+            ),
+            evict(X, Old, P1, First)
+        ;   true
+        ),
+        nb_setarg(Slot, Ring, s(Id, Ref, -, Parent))
+    ).
 
 close_node(Id, Outcome, Shown, Reason) :-
     sim_now(S1),
     get_time(W1),
-    (   Outcome == success
-    ->  args_text(Shown, Args)
-    ;   Args = ''
+    nb_getval(tacnav_trace_id, Max),
+    trace_bounds_(First, Last, _),
+    (   Id =< First
+    ->  InRing = false
+    ;   Id > Max - Last
+    ->  InRing = true
+    ;   nb_current(tacnav_trace_cut, true),     % an open ancestor may have been forgotten
+        \+ trace_open(Id, _, _, _, _, _)
+    ->  InRing = forgotten
+    ;   InRing = false
     ),
-    assertz(trace_close(Id, Outcome, Reason, Args, S1, W1)).
+    (   InRing == forgotten
+    ->  true
+    ;   (   Outcome == success
+        ->  stored_term(Shown, Args)
+        ;   Args = ''
+        ),
+        stored_term(Reason, StoredReason),
+        assertz(trace_close(Id, Outcome, StoredReason, Args, S1, W1), Ref),
+        (   InRing == true
+        ->  nb_getval(tacnav_trace_ring, Ring),
+            Slot is (Id - First - 1) mod Last + 1,
+            arg(Slot, Ring, R),
+            (   R = s(Id, _, _, _)
+            ->  nb_setarg(3, R, Ref)
+            ;   true                            % a trace_reset/0 during the run
+            )
+        ;   true
+        )
+    ).
+
+%   evict(+X, +Slot, +P1, +First)
+%
+%   Node X (its clause references in Slot) leaves the window of the last
+%   nodes, whose oldest node is now X+1, child of P1: keep X as an
+%   ancestor if it is P1, else forget it; forget the ancestors on the
+%   stack that are not ancestors of X+1.
+
+evict(X, Slot, P1, First) :-
+    nonvar(Slot),
+    Slot = s(X, RefOpen, RefClose, _),
+    nonvar(P1),
+    !,
+    (   nb_current(tacnav_trace_stack, stack(B, T, Top)),
+        Top > P1
+    ->  pop_ancestors(B, T, P1)
+    ;   true
+    ),
+    (   P1 =:= X
+    ->  push_ancestor(X)
+    ;   erase(RefOpen),
+        (   RefClose == (-)
+        ->  true
+        ;   erase(RefClose)
+        )
+    ),
+    (   P1 =< First,
+        nb_current(tacnav_trace_cut, true)
+    ->  retractall(trace_graft(_)),     % the window left the cut branch
+        nb_setval(tacnav_trace_cut, false)
+    ;   true
+    ).
+evict(_, _, _, _).                              % a trace_reset/0 during the run
+
+pop_ancestors(B, T, P1) :-
+    (   T >= B,
+        trace_ancestor(T, Top),
+        Top > P1
+    ->  retract(trace_ancestor(T, Top)),
+        forget_node(Top),
+        T1 is T - 1,
+        pop_ancestors(B, T1, P1)
+    ;   T >= B
+    ->  trace_ancestor(T, Top),
+        nb_setval(tacnav_trace_stack, stack(B, T, Top))
+    ;   nb_setval(tacnav_trace_stack, stack(B, T, 0))
+    ).
+
+push_ancestor(X) :-
+    (   nb_current(tacnav_trace_stack, stack(B, T, _))
+    ->  true
+    ;   B = 1, T = 0
+    ),
+    T1 is T + 1,
+    assertz(trace_ancestor(T1, X)),
+    trace_bounds_(_, _, Max),
+    (   T1 - B >= Max
+    ->  drop_bottom(B, B1)
+    ;   B1 = B
+    ),
+    (   T1 >= B1
+    ->  nb_setval(tacnav_trace_stack, stack(B1, T1, X))
+    ;   nb_setval(tacnav_trace_stack, stack(B1, T1, 0))
+    ).
+
+%   drop_bottom(+B, -B1)
+%
+%   Forget the shallowest kept ancestor; its kept descendants whose parent
+%   it was are shown under its nearest ancestor among the first nodes.
+
+drop_bottom(B, B1) :-
+    B1 is B + 1,
+    retract(trace_ancestor(B, Id)),
+    (   nb_current(tacnav_trace_cut, true)
+    ->  true
+    ;   trace_open(Id, Parent, _, _, _, _),
+        retractall(trace_graft(_)),
+        assertz(trace_graft(Parent)),
+        nb_setval(tacnav_trace_cut, true)
+    ),
+    forget_node(Id).
+
+forget_node(Id) :-
+    retract(trace_open(Id, _, _, _, _, _)),
+    (   retract(trace_close(Id, _, _, _, _, _))
+    ->  true
+    ;   true
+    ).
 
 %!  trace_node(?Id, ?Parent, ?Name, ?Args, ?Outcome, ?Reason,
 %!             ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
 %
-%   The nodes of the execution trace, in the order they started.  Args is
-%   the text of the goal's arguments (with the bindings of a success);
-%   Outcome is `running` (not finished: a run interrupted by a limit
-%   closes its nodes as `error`), `success`, `failure` or `error`; Reason
-%   is `none` for a success, the failure reason term or the error term.
+%   The kept nodes of the execution trace, in the order they started.
+%   Args is the text of the goal's arguments (with the bindings of a
+%   success, shortened); Outcome is `running` (not finished: a run
+%   interrupted by a limit closes its nodes as `error`), `success`,
+%   `failure` or `error`; Reason is `none` for a success, the failure
+%   reason term or the error term (a large one cut down, with `...` in
+%   place of what was left out).
 
 trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1) :-
-    trace_open(Id, Parent, Name, Args0, S0, W0),
-    (   trace_close(Id, Outcome0, Reason0, Args1, S10, W10)
+    trace_open(Id, Parent, Name, Shown0, S0, W0),
+    (   trace_close(Id, Outcome0, Reason0, Shown1, S10, W10)
     ->  Outcome = Outcome0, Reason = Reason0, S1 = S10, W1 = W10,
-        (   Args1 == ''
-        ->  Args = Args0
-        ;   Args = Args1
+        (   Shown1 == ''
+        ->  Shown = Shown0
+        ;   Shown = Shown1
         )
-    ;   Outcome = running, Reason = none, S1 = S0, W1 = W0, Args = Args0
+    ;   Outcome = running, Reason = none, S1 = S0, W1 = W0, Shown = Shown0
+    ),
+    args_text(Shown, Args).
+
+%!  trace_elided(-Count) is det.
+%
+%   How many nodes of the trace were forgotten (see trace_bounds/3).
+
+trace_elided(Count) :-
+    aggregate_all(count, trace_open(_, _, _, _, _, _), Kept),
+    (   Kept =:= 0
+    ->  Count = 0
+    ;   aggregate_all(max(Id), trace_open(Id, _, _, _, _, _), Last),
+        Count is Last - Kept                    % the last node is always kept
     ).
 
 %!  trace_reset is det.
@@ -427,20 +633,175 @@ trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1) :-
 trace_reset :-
     retractall(trace_open(_,_,_,_,_,_)),
     retractall(trace_close(_,_,_,_,_,_)),
-    flag(tacnav_trace_id, _, 0),
+    retractall(trace_ancestor(_, _)),
+    retractall(trace_graft(_)),
+    nb_setval(tacnav_trace_id, 0),
+    trace_bounds_(_, Last, _),
+    functor(Ring, ring, Last),
+    nb_setval(tacnav_trace_ring, Ring),
+    nb_setval(tacnav_trace_stack, stack(1, 0, 0)),
+    nb_setval(tacnav_trace_cut, false),
     nb_setval(tacnav_current, 0),
     nb_setval(tacnav_failure, none).
 
 %!  trace_record(?Id, ?Parent, ?Name, -Args, ?Outcome, -Reason,
 %!               ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
 %
-%   A trace node with its reason as text (empty for none), in id order.
+%   A kept trace node with its reason as text (empty for none), in id
+%   order.  Parent is the node's parent, or, when that parent was
+%   forgotten (see trace_bounds/3), its nearest kept ancestor: the kept
+%   nodes always form a tree.
 
 trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
-    trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1),
+    trace_node(Id, Parent0, Name, Args, Outcome, Reason, S0, S1, W0, W1),
+    kept_parent(Parent0, Parent),
     (   Reason == none
     ->  ReasonText = ""
     ;   term_short_text(Reason, ReasonText)
+    ).
+
+kept_parent(P0, P) :-
+    (   P0 =:= 0
+    ->  P = 0
+    ;   trace_open(P0, _, _, _, _, _)
+    ->  P = P0
+    ;   trace_graft(G)
+    ->  P = G
+    ;   P = P0
+    ).
+
+%   stored_term(+Term, -Stored)
+%
+%   Term as the trace stores it: itself when it is small and acyclic,
+%   else cut down by bounded_term/2.
+
+stored_term(T, S) :-
+    (   small_term(T)
+    ->  S = T
+    ;   bounded_term(T, S)
+    ).
+
+:- if(current_predicate(system:'$term_size'/3)).
+small_term(T) :-
+    '$term_size'(T, 1000, _),           % fails past 1000 cells: never walks a big term
+    acyclic_term(T).
+:- else.
+small_term(_) :-
+    fail.
+:- endif.
+
+%   bounded_term(+Term, -Bounded)
+%
+%   A copy of Term cut to a bounded size, in time bounded by that size
+%   (whatever the size of Term): at most 25 levels deep, 50 elements of
+%   a list, 50 arguments of a compound, 300 characters of an atom or a
+%   string, 2000 subterms in all; what is left out is the term
+%   '$VAR'('...'), which prints as `...` (numbervars(true)).  Integers
+%   of more than 256 bits become '$VAR'('<N-bit integer>').  Variables
+%   are shared with Term.  Cyclic terms are fine.
+
+bounded_term(T, B) :-
+    bounded_(T, 25, B, 2000, _).
+
+bounded_(T, _, B, N0, N) :-
+    var(T),
+    !,
+    B = T,
+    N = N0.
+bounded_(_, D, B, N0, N) :-
+    (   D =< 0
+    ;   N0 =< 0
+    ),
+    !,
+    B = '$VAR'('...'),
+    N = N0.
+bounded_(T, D, B, N0, N) :-
+    N1 is N0 - 1,
+    (   atomic(T)
+    ->  bounded_atomic(T, B),
+        N = N1
+    ;   T = [_|_]
+    ->  bounded_list(T, 50, D, B, N1, N)
+    ;   is_dict(T)
+    ->  (   small_term(T)
+        ->  B = T
+        ;   B = '$VAR'('_{...}')
+        ),
+        N = N1
+    ;   compound_name_arity(T, Name, Arity),
+        (   Arity > 50
+        ->  K = 50,
+            Arity1 = 51
+        ;   K = Arity,
+            Arity1 = Arity
+        ),
+        compound_name_arity(B, Name, Arity1),
+        D1 is D - 1,
+        bounded_args(1, K, T, B, D1, N1, N),
+        (   Arity1 > K
+        ->  arg(Arity1, B, '$VAR'('...'))
+        ;   true
+        )
+    ).
+
+bounded_args(I, K, _, _, _, N0, N) :-
+    I > K,
+    !,
+    N = N0.
+bounded_args(I, K, T, B, D, N0, N) :-
+    arg(I, T, A),
+    arg(I, B, BA),
+    bounded_(A, D, BA, N0, N1),
+    I1 is I + 1,
+    bounded_args(I1, K, T, B, D, N1, N).
+
+bounded_list(L, _, _, B, N0, N) :-
+    var(L),
+    !,
+    B = L,
+    N = N0.
+bounded_list([], _, _, B, N0, N) :-
+    !,
+    B = [],
+    N = N0.
+bounded_list([H|T], K, D, B, N0, N) :-
+    !,
+    (   (   K =< 0
+        ;   N0 =< 0
+        )
+    ->  B = '$VAR'('...'),
+        N = N0
+    ;   B = [BH|BT],
+        D1 is D - 1,
+        bounded_(H, D1, BH, N0, N1),
+        K1 is K - 1,
+        bounded_list(T, K1, D, BT, N1, N)
+    ).
+bounded_list(T, _, D, B, N0, N) :-              % a partial list's tail
+    bounded_(T, D, B, N0, N).
+
+bounded_atomic(T, B) :-
+    (   atom(T),
+        atom_length(T, Len),
+        Len > 300
+    ->  sub_atom(T, 0, 300, _, A0),
+        atom_concat(A0, '...', B)
+    ;   string(T),
+        string_length(T, Len),
+        Len > 300
+    ->  sub_string(T, 0, 300, _, S0),
+        string_concat(S0, "...", B)
+    ;   integer(T),
+        T =\= 0,
+        Bits is msb(abs(T)) + 1,
+        Bits > 256
+    ->  format(atom(A), '<~D-bit integer>', [Bits]),
+        B = '$VAR'(A)
+    ;   rational(T, Num, Den),
+        Den > 1,
+        msb(abs(Num)) + msb(Den) > 256
+    ->  B = '$VAR'('<large rational>')
+    ;   B = T
     ).
 
 %   args_text(+Shown, -Text)
@@ -449,11 +810,12 @@ trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
 
 args_text(Shown, Text) :-
     (   compound(Shown)
-    ->  compound_name_arguments(Shown, _, Args),
+    ->  bounded_term(Shown, Bounded),
+        compound_name_arguments(Bounded, _, Args),
         (   Args == []
         ->  Text = ""
         ;   Plain =.. [f|Args],
-            term_full_text(Plain, T0),
+            plain_text(Plain, T0),
             sub_string(T0, 2, _, 1, T1),        % drop "f(" and ")"
             shorten(T1, Text)
         )
@@ -469,16 +831,28 @@ term_short_text(Term, Text) :-
     term_full_text(Term, Full),
     shorten(Full, Text).
 
+%   term_full_text(+Term, -Text)
+%
+%   Term as quoted text, cut by bounded_term/2 first.
+
 term_full_text(Term, Full) :-
+    bounded_term(Term, Bounded),
+    plain_text(Bounded, Full).
+
+plain_text(Term, Full) :-
     copy_term(Term, T),
     numbervars(T, 0, _, [singletons(true)]),
     format(string(Full), "~W", [T, [quoted(true), numbervars(true), max_depth(25), spacing(next_argument)]]).
 
 shorten(Full, Text) :-
+    shorten(120, Full, Text).
+
+shorten(Max, Full, Text) :-
     string_length(Full, Len),
-    (   Len =< 120
+    (   Len =< Max
     ->  Text = Full
-    ;   sub_string(Full, 0, 117, _, Head),
+    ;   Keep is Max - 3,
+        sub_string(Full, 0, Keep, _, Head),
         string_concat(Head, "...", Text)
     ).
 
@@ -630,10 +1004,14 @@ entry_module(Module, _, Module).
 
 %!  message_line(+Term, -Text) is det.
 %
-%   The message print_message/2 shows for Term, as one line.
+%   The message print_message/2 shows for Term, as one line of at most
+%   500 characters.  Term is cut down by bounded_term/2 first, so that a
+%   huge term (a culprit of ten million elements, a deeply nested one)
+%   costs little time and memory.
 
 message_line(Term0, Text) :-
-    copy_term(Term0, Term),
+    bounded_term(Term0, Term1),
+    copy_term(Term1, Term),
     numbervars(Term, 0, _, [singletons(true)]),
     (   catch('$messages':translate_message(Term, Lines, []), _, fail)
     ->  true
@@ -643,7 +1021,8 @@ message_line(Term0, Text) :-
     split_string(S0, "\n", " \t", Parts0),
     exclude(==(""), Parts0, Parts),
     atomic_list_concat(Parts, ' ', A),
-    atom_string(A, Text).
+    atom_string(A, Text0),
+    shorten(500, Text0, Text).
 
 :- multifile prolog:message//1.
 

@@ -473,3 +473,129 @@ tests_marker.
 % stand-ins for two primitives, so that only plan_route/3 is undefined
 query_position(reception).
 start_navigation(_).
+
+/*  The bounded trace (trace_bounds/3): random trees of tactic applications,
+    one trace node per tree node (node I of the tree, in preorder, is trace
+    node I), run with small bounds; what is kept is checked against the tree.
+*/
+
+:- dynamic kid/2.
+
+lcg(S0, S) :-
+    S is (S0 * 1103515245 + 12345) mod 2147483648.
+
+%   random_tree(+Seed, +N): kid(Parent, Child) for a random tree of N nodes
+%   in preorder (node 1 the root): each node is a child of a node on the
+%   path to the previous one, often the deepest (long chains), often its
+%   parent (long runs of siblings).
+random_tree(Seed, N) :-
+    retractall(kid(_, _)),
+    random_tree(2, N, Seed, [1]).
+
+random_tree(I, N, _, _) :-
+    I > N,
+    !.
+random_tree(I, N, S0, Path) :-
+    lcg(S0, S1),
+    lcg(S1, S2),
+    length(Path, Len),
+    R is (S1 >> 8) mod 100,
+    (   R < 45 -> Up = 0
+    ;   R < 85 -> Up = 1
+    ;   Up is (S2 >> 8) mod Len
+    ),
+    Drop is min(Up, Len - 1),
+    length(Gone, Drop),
+    append(Gone, [P|Rest], Path),
+    !,
+    assertz(kid(P, I)),
+    I1 is I + 1,
+    random_tree(I1, N, S2, [I, P|Rest]).
+
+deep(0) :-
+    !.
+deep(N) :-
+    N1 is N - 1,
+    tactic(deep(N1)).
+
+walk(Id) :-
+    findall(C, kid(Id, C), Cs),
+    walk_kids(Cs).
+
+walk_kids([]).
+walk_kids([C|Cs]) :-
+    tactic(walk(C)),
+    walk_kids(Cs).
+
+tree_parent(C, P) :-
+    (   kid(P0, C)
+    ->  P = P0
+    ;   P = 0
+    ).
+
+tree_ancestor(A, C) :-
+    tree_parent(C, P),
+    P =\= 0,
+    (   A =:= P
+    ->  true
+    ;   tree_ancestor(A, P)
+    ).
+
+kept(Id-P) :-
+    trace_record(Id, P, walk, _, _, _, _, _, _, _).
+
+bounded_run(Seed, N, First, Last, Anc, Kept) :-
+    random_tree(Seed, N),
+    set_trace_bounds(First, Last, Anc),
+    run_entry(walk(1), [], success, _),
+    findall(K, kept(K), Kept).
+
+%   the kept nodes form a tree of tree ancestors, hold the first and the
+%   last nodes, are at most First+Last+Anc, and the elided count is right
+bounded_ok(N, First, Last, Anc, Kept) :-
+    pairs_keys(Kept, Ids),
+    length(Ids, NKept),
+    NKept =< First + Last + Anc,
+    forall(( between(1, N, I), ( I =< First ; I > N - Last ) ), memberchk(I, Ids)),
+    forall(member(I-P, Kept),
+           (   P =:= 0, I =:= 1
+           ;   memberchk(P, Ids), tree_ancestor(P, I),
+               ( tree_parent(I, P) -> true ; P =< First )
+           )),
+    forall(member(I-_, Kept),
+           ( trace_node(I, _, walk, A, success, none, _, _, _, _), number_string(I, A) )),
+    trace_elided(E),
+    E =:= N - NKept.
+
+:- begin_tests(trace_bounds, [cleanup(set_trace_bounds(2000, 2000, 1000))]).
+
+test(random_trees) :-
+    forall(between(1, 40, Seed),
+           ( bounded_run(Seed, 300, 5, 7, 3, Kept),
+             assertion(bounded_ok(300, 5, 7, 3, Kept)) )).
+
+%   with room for every ancestor, exactly the first, the last, and the
+%   ancestors of the oldest of the last are kept, under their own parents
+test(ancestors_exact) :-
+    forall(between(1, 40, Seed),
+           ( bounded_run(Seed, 300, 5, 7, 1000, Kept),
+             L0 is 300 - 7 + 1,
+             findall(I, ( between(1, 300, I),
+                          ( I =< 5 ; I >= L0 ; I > 5, tree_ancestor(I, L0) ) ), Want),
+             findall(I-P, ( member(I, Want), tree_parent(I, P) ), WantKept),
+             assertion(Kept == WantKept) )).
+
+test(flat_loop, [true(Kept-E == [1-0, 2-1, 3-1, 999-1, 1000-1, 1001-1]-995)]) :-
+    set_trace_bounds(3, 3, 10),
+    run_entry(repeat(1000, true), [], success, _),
+    trace_elided(E),
+    findall(I-P, trace_record(I, P, _, _, _, _, _, _, _, _), Kept).
+
+%   a recursion deeper than the ancestors kept: the nearest ones are kept,
+%   the first of them shown under the deepest of the first nodes
+test(deep_chain, [true(Kept == [1-0, 2-1, 3-2, 94-3, 95-94, 96-95, 97-96, 98-97, 99-98, 100-99, 101-100])]) :-
+    set_trace_bounds(3, 4, 4),
+    run_entry(deep(100), [], success, _),
+    findall(I-P, trace_record(I, P, _, _, _, _, _, _, _, _), Kept).
+
+:- end_tests(trace_bounds).

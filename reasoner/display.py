@@ -33,6 +33,7 @@ __all__ = [
     "nodes_from_rows",
     "children",
     "roots",
+    "elided_text",
     "text_tree",
     "dot",
     "to_dicts",
@@ -119,6 +120,15 @@ def roots(trace: Sequence[TraceNode]) -> list[TraceNode]:
     return [n for n in trace if n.parent not in ids]
 
 
+def elided_text(count: int) -> str:
+    """The line that stands for ``count`` tactic applications the trace did not keep.
+
+    >>> elided_text(99987000)
+    '... 99,987,000 tactic applications elided ...'
+    """
+    return f"... {count:,} tactic application{'' if count == 1 else 's'} elided ..."
+
+
 def _line(n: TraceNode, times: bool) -> str:
     text = f"{n.label}: {n.outcome}"
     if n.reason and n.outcome != "success":
@@ -128,8 +138,19 @@ def _line(n: TraceNode, times: bool) -> str:
     return text
 
 
+#: levels deeper than this are drawn at this indentation, their depth written out
+MAX_INDENT = 40
+
+
 def text_tree(trace: Sequence[TraceNode], *, times: bool = True, max_depth: int | None = None) -> str:
     """The trace as an indented tree, one line per node: ``label: outcome (reason)  [sim a-b s, wall c ms]``.
+
+    Node ids are given in start order, so a gap in the ids is a run of tactic
+    applications the trace did not keep (see ``trace_bounds/3`` in
+    ``reasoner/tactics.pl``): a line ``... N tactic applications elided ...``
+    stands for them, before the next node kept. Nodes deeper than
+    :data:`MAX_INDENT` levels are drawn at that indentation, with
+    ``[depth N]`` before them. No recursion: any depth and length will do.
 
     Parameters
     ----------
@@ -143,25 +164,48 @@ def text_tree(trace: Sequence[TraceNode], *, times: bool = True, max_depth: int 
     if not trace:
         return "(empty trace)"
     kids = children(trace)
+    size, last_id = _subtrees(trace, kids)
     lines: list[str] = []
-
-    def count(n: TraceNode) -> int:
-        return sum(1 + count(c) for c in kids.get(n.id, []))
-
-    def walk(n: TraceNode, prefix: str, last: bool, depth: int, top: bool) -> None:
+    prev = None
+    # (node, prefix, last among its siblings, depth, a root)
+    todo = [(r, "", True, 0, True) for r in reversed(roots(trace))]
+    while todo:
+        n, prefix, last, depth, top = todo.pop()
+        if prev is not None and n.id - prev > 1:
+            lines.append(prefix + ("" if top else "├── ") + elided_text(n.id - prev - 1))
+        prev = n.id
         branch = "" if top else ("└── " if last else "├── ")
-        lines.append(prefix + branch + _line(n, times))
+        deep = f"[depth {depth}] " if depth > MAX_INDENT else ""
+        lines.append(prefix + branch + deep + _line(n, times))
         sub = kids.get(n.id, [])
-        child_prefix = prefix if top else prefix + ("    " if last else "│   ")
+        if top or depth >= MAX_INDENT:
+            child_prefix = prefix
+        else:
+            child_prefix = prefix + ("    " if last else "│   ")
         if max_depth is not None and depth >= max_depth and sub:
-            lines.append(child_prefix + f"└── ... ({count(n)} more)")
-            return
-        for i, c in enumerate(sub):
-            walk(c, child_prefix, i == len(sub) - 1, depth + 1, False)
-
-    for r in roots(trace):
-        walk(r, "", True, 0, True)
+            lines.append(child_prefix + f"└── ... ({size[n.id] - 1} more)")
+            prev = last_id[n.id]
+            continue
+        for i in range(len(sub) - 1, -1, -1):
+            todo.append((sub[i], child_prefix, i == len(sub) - 1, depth + 1, False))
     return "\n".join(lines)
+
+
+def _subtrees(trace: Sequence[TraceNode], kids: dict[int, list[TraceNode]]) -> tuple[dict[int, int], dict[int, int]]:
+    """Node id -> the number of nodes of its subtree, and -> the largest id in it (no recursion)."""
+    order: list[TraceNode] = []
+    todo = list(reversed(roots(trace)))
+    while todo:
+        n = todo.pop()
+        order.append(n)
+        todo.extend(reversed(kids.get(n.id, [])))
+    size = {n.id: 1 for n in order}
+    last_id = {n.id: n.id for n in order}
+    for n in reversed(order):
+        if n.parent in size:
+            size[n.parent] += size[n.id]
+            last_id[n.parent] = max(last_id[n.parent], last_id[n.id])
+    return size, last_id
 
 
 _COLOURS = {"success": "#c8e6c9", "failure": "#ffcdd2", "error": "#ef9a9a", "running": "#e0e0e0"}
@@ -173,6 +217,10 @@ def _dot_escape(text: str) -> str:
 
 def dot(trace: Sequence[TraceNode], *, name: str = "trace") -> str:
     """The trace as a Graphviz digraph: one box per node (label, outcome, reason, sim times), coloured by outcome.
+
+    A gap in the ids (tactic applications the trace did not keep) is a
+    dashed edge to a plain-text node ``... N tactic applications elided ...``
+    under the parent of the next node kept.
 
     >>> print(dot([TraceNode(1, 0, "try", "", "success", "", 0.0, 1.5, 0.0, 0.0)]))
     digraph trace {
@@ -189,6 +237,13 @@ def dot(trace: Sequence[TraceNode], *, name: str = "trace") -> str:
         parts.append(f"sim {n.sim_start:.1f}-{n.sim_end:.1f} s")
         label = "\\n".join(_dot_escape(p) for p in parts)
         out.append(f'  n{n.id} [label="{label}", fillcolor="{_COLOURS[n.outcome]}"];')
+    prev = None
+    for n in sorted(trace, key=lambda n: n.id):
+        if prev is not None and n.id - prev > 1:
+            out.append(f'  e{n.id} [label="{elided_text(n.id - prev - 1)}", shape=plaintext, style=""];')
+            if n.parent in ids:
+                out.append(f"  n{n.parent} -> e{n.id} [style=dashed];")
+        prev = n.id
     for n in trace:
         if n.parent in ids:
             out.append(f"  n{n.parent} -> n{n.id};")

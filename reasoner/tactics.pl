@@ -390,29 +390,36 @@ current_node(Id) :-
                  *         TRACE STORE          *
                  *******************************/
 
-%   The store keeps, of all the nodes of a run, the first First and the
-%   last Last ones (by id, that is by start), and the ancestors of the
-%   oldest of those last nodes, at most Ancestors of them (the nearest):
-%   a long run costs bounded memory, and what is kept still reads as a
-%   tree.  An evicted node is forgotten (its facts retracted) when it
-%   leaves the window of the last nodes, unless it is an ancestor of the
-%   window: then it moves to a stack of ancestors (trace_ancestor(Pos,
-%   Id), bottom and top positions in the global variable
-%   tacnav_trace_stack), popped when the window leaves its subtree.  When
-%   that stack would exceed Ancestors, its bottom (the shallowest) is
-%   forgotten too; the kept nodes whose parent was forgotten that way are
-%   shown under their nearest ancestor among the first nodes,
-%   trace_graft(Id).  Why the ancestors of the window are all that is
-%   needed: an ancestor of a node in the window that started before the
-%   window was still open when the window's oldest node started, so it
-%   is an ancestor of that node too.
+%   The store keeps, of all the nodes of a run, the first First ones (by
+%   id, that is by start), the last ones (between Last and 2*Last of
+%   them), and the ancestors of the oldest of those last nodes, at most
+%   Ancestors of them (the nearest): a long run costs bounded memory, and
+%   what is kept still reads as a tree.  Why the ancestors of the oldest
+%   last node are all that is needed: an ancestor of a node among the last
+%   ones that started before them was still open when the oldest of them
+%   started, so it is an ancestor of that node too.
+%
+%   Nodes 1..First go to trace_open/6 and trace_close/6, which also hold
+%   the ancestors kept (their ids listed by trace_ancestors/1).  The
+%   others go in blocks of Last ids to two generations, trace_open_0/6 and
+%   trace_close_0/6 for even blocks, trace_open_1/6 and trace_close_1/6
+%   for odd ones.  When block B starts, the generation of block B-2 is
+%   emptied (retractall/1, cheap per node) after the ancestors of block
+%   B-1's first node that it holds are copied to trace_open/6 (in id
+%   order, so that the facts stay in start order).  A kept node whose
+%   parent was dropped to keep Ancestors nearest ancestors is shown under
+%   the deepest of its ancestors among the first nodes, trace_graft(Id).
 %
 %   Arguments and reasons are stored as terms (cut by stored_term/2 when
 %   they are large or cyclic) and written as text only when the trace is
-%   read: a forgotten node is never formatted.
+%   read: a node that is dropped is never formatted.
 
 :- dynamic
-    trace_ancestor/2,
+    trace_open_0/6,
+    trace_close_0/6,
+    trace_open_1/6,
+    trace_close_1/6,
+    trace_ancestors/1,
     trace_graft/1,
     trace_bounds_/3.
 
@@ -422,10 +429,10 @@ trace_bounds_(2000, 2000, 1000).
 %!  set_trace_bounds(+First, +Last, +Ancestors) is det.
 %
 %   How much of a run the trace keeps: the First nodes that started
-%   first, the Last nodes that started last, and at most Ancestors
-%   ancestors of those (default 2000, 2000 and 1000).  The others are
-%   counted (trace_elided/1) and forgotten.  Set the bounds before a run
-%   (they apply from the next trace_reset/0).
+%   first, the last ones (at least Last, fewer than 2*Last), and at most
+%   Ancestors ancestors of those (default 2000, 2000 and 1000).  The
+%   others are counted (trace_elided/1) and dropped.  set_trace_bounds/3
+%   also resets the trace.
 
 trace_bounds(First, Last, Ancestors) :-
     trace_bounds_(First, Last, Ancestors).
@@ -449,162 +456,221 @@ open_node(Parent, Name, Shown, Id) :-
     sim_now(S),
     get_time(W),
     stored_term(Shown, Stored),
-    assertz(trace_open(Id, Parent, Name, Stored, S, W), Ref),
+    nb_getval(tacnav_trace_blocks, Blocks),
+    arg(1, Blocks, Next),
+    (   Id < Next
+    ->  arg(2, Blocks, Where)
+    ;   next_block(Blocks, Where)
+    ),
+    (   Where == main
+    ->  assertz(trace_open(Id, Parent, Name, Stored, S, W))
+    ;   Where == 0
+    ->  assertz(trace_open_0(Id, Parent, Name, Stored, S, W))
+    ;   assertz(trace_open_1(Id, Parent, Name, Stored, S, W))
+    ).
+
+%   The global variable tacnav_trace_blocks holds
+%   blocks(Next, Where, Start, PrevWhere, PrevStart, Block): the next id
+%   that starts a block, where the nodes of the current block go (main,
+%   0 or 1), its first id, the same for the block before, and the current
+%   block's number (-1 for the first nodes).
+
+initial_blocks(blocks(Next, main, 1, main, 1, -1)) :-
+    trace_bounds_(First, _, _),
+    Next is First + 1.
+
+next_block(blocks(Start, Where0, Start0, _, _, Block0), Where) :-
     trace_bounds_(First, Last, _),
-    (   Id =< First
-    ->  true
-    ;   nb_getval(tacnav_trace_ring, Ring),
-        Slot is (Id - First - 1) mod Last + 1,
-        (   Id - Last > First
-        ->  X is Id - Last,
-            arg(Slot, Ring, Old),
-            (   Last =:= 1
-            ->  P1 = Parent
-            ;   Slot1 is (X - First) mod Last + 1,
-                arg(Slot1, Ring, s(_, _, _, P1))
-            ),
-            evict(X, Old, P1, First)
-        ;   true
-        ),
-        nb_setarg(Slot, Ring, s(Id, Ref, -, Parent))
+    Block is Block0 + 1,
+    Where is Block mod 2,
+    Next is Start + Last,
+    nb_setval(tacnav_trace_blocks, blocks(Next, Where, Start, Where0, Start0, Block)),
+    (   Block >= 2
+    ->  new_block(Block, First, Last)
+    ;   true
     ).
 
 close_node(Id, Outcome, Shown, Reason) :-
     sim_now(S1),
     get_time(W1),
-    nb_getval(tacnav_trace_id, Max),
-    trace_bounds_(First, Last, _),
-    (   Id =< First
-    ->  InRing = false
-    ;   Id > Max - Last
-    ->  InRing = true
-    ;   nb_current(tacnav_trace_cut, true),     % an open ancestor may have been forgotten
-        \+ trace_open(Id, _, _, _, _, _)
-    ->  InRing = forgotten
-    ;   InRing = false
+    nb_getval(tacnav_trace_blocks, blocks(_, Where0, Start, PrevWhere, PrevStart, _)),
+    (   Id >= Start
+    ->  Where = Where0
+    ;   Id >= PrevStart
+    ->  Where = PrevWhere
+    ;   trace_open(Id, _, _, _, _, _)
+    ->  Where = main                            % among the first, or an ancestor kept
+    ;   Where = dropped
     ),
-    (   InRing == forgotten
+    (   Where == dropped
     ->  true
     ;   (   Outcome == success
         ->  stored_term(Shown, Args)
         ;   Args = ''
         ),
         stored_term(Reason, StoredReason),
-        assertz(trace_close(Id, Outcome, StoredReason, Args, S1, W1), Ref),
-        (   InRing == true
-        ->  nb_getval(tacnav_trace_ring, Ring),
-            Slot is (Id - First - 1) mod Last + 1,
-            arg(Slot, Ring, R),
-            (   R = s(Id, _, _, _)
-            ->  nb_setarg(3, R, Ref)
-            ;   true                            % a trace_reset/0 during the run
-            )
-        ;   true
+        (   Where == main
+        ->  assertz(trace_close(Id, Outcome, StoredReason, Args, S1, W1))
+        ;   Where == 0
+        ->  assertz(trace_close_0(Id, Outcome, StoredReason, Args, S1, W1))
+        ;   assertz(trace_close_1(Id, Outcome, StoredReason, Args, S1, W1))
         )
     ).
 
-%   evict(+X, +Slot, +P1, +First)
+%   new_block(+Block, +First, +Last)
 %
-%   Node X (its clause references in Slot) leaves the window of the last
-%   nodes, whose oldest node is now X+1, child of P1: keep X as an
-%   ancestor if it is P1, else forget it; forget the ancestors on the
-%   stack that are not ancestors of X+1.
+%   Block starts: keep the ancestors of block Block-1's first node (the
+%   oldest node kept from now on) found in block Block-2, forget the
+%   ancestors kept before that are not, and empty Block-2's generation.
 
-evict(X, Slot, P1, First) :-
-    nonvar(Slot),
-    Slot = s(X, RefOpen, RefClose, _),
-    nonvar(P1),
-    !,
-    (   nb_current(tacnav_trace_stack, stack(B, T, Top)),
-        Top > P1
-    ->  pop_ancestors(B, T, P1)
-    ;   true
+new_block(Block, First, Last) :-
+    Old is Block mod 2,
+    New is 1 - Old,
+    OldStart is First + (Block - 2) * Last + 1,
+    L0 is OldStart + Last,
+    (   gen_open(New, L0, P0, _, _, _, _)
+    ->  chain(P0, First, OldStart, Old, Chain, Stop)
+    ;   Chain = [],
+        Stop = missing
     ),
-    (   P1 =:= X
-    ->  push_ancestor(X)
-    ;   erase(RefOpen),
-        (   RefClose == (-)
-        ->  true
-        ;   erase(RefClose)
-        )
-    ),
-    (   P1 =< First,
-        nb_current(tacnav_trace_cut, true)
-    ->  retractall(trace_graft(_)),     % the window left the cut branch
-        nb_setval(tacnav_trace_cut, false)
-    ;   true
-    ).
-evict(_, _, _, _).                              % a trace_reset/0 during the run
-
-pop_ancestors(B, T, P1) :-
-    (   T >= B,
-        trace_ancestor(T, Top),
-        Top > P1
-    ->  retract(trace_ancestor(T, Top)),
-        forget_node(Top),
-        T1 is T - 1,
-        pop_ancestors(B, T1, P1)
-    ;   T >= B
-    ->  trace_ancestor(T, Top),
-        nb_setval(tacnav_trace_stack, stack(B, T, Top))
-    ;   nb_setval(tacnav_trace_stack, stack(B, T, 0))
-    ).
-
-push_ancestor(X) :-
-    (   nb_current(tacnav_trace_stack, stack(B, T, _))
-    ->  true
-    ;   B = 1, T = 0
-    ),
-    T1 is T + 1,
-    assertz(trace_ancestor(T1, X)),
     trace_bounds_(_, _, Max),
-    (   T1 - B >= Max
-    ->  drop_bottom(B, B1)
-    ;   B1 = B
+    length(Chain, Len),
+    (   Len > Max
+    ->  length(Keep, Max),
+        append(Keep, _, Chain),
+        Cut = true
+    ;   Keep = Chain,
+        Cut = false
     ),
-    (   T1 >= B1
-    ->  nb_setval(tacnav_trace_stack, stack(B1, T1, X))
-    ;   nb_setval(tacnav_trace_stack, stack(B1, T1, 0))
-    ).
-
-%   drop_bottom(+B, -B1)
-%
-%   Forget the shallowest kept ancestor; its kept descendants whose parent
-%   it was are shown under its nearest ancestor among the first nodes.
-
-drop_bottom(B, B1) :-
-    B1 is B + 1,
-    retract(trace_ancestor(B, Id)),
-    (   nb_current(tacnav_trace_cut, true)
+    (   retract(trace_ancestors(Before))
     ->  true
-    ;   trace_open(Id, Parent, _, _, _, _),
-        retractall(trace_graft(_)),
-        assertz(trace_graft(Parent)),
-        nb_setval(tacnav_trace_cut, true)
+    ;   Before = []
     ),
-    forget_node(Id).
+    pairs_keys(Keep, KeepIds),
+    forall(( member(A, Before), \+ memberchk(A, KeepIds) ), forget_node(A)),
+    reverse(Keep, Oldest),
+    forall(member(A-old, Oldest), copy_node(Old, A)),
+    sort(KeepIds, Kept),
+    assertz(trace_ancestors(Kept)),
+    (   Cut == true,
+        Stop = first(G)
+    ->  retractall(trace_graft(_)),
+        assertz(trace_graft(G))
+    ;   Cut == false,
+        Stop = first(_)
+    ->  retractall(trace_graft(_))              % no ancestor of a kept node is missing
+    ;   true
+    ),
+    empty_gen(Old).
+
+%   chain(+P, +First, +OldStart, +Old, -Chain, -Stop)
+%
+%   The ancestors P, parent of P, ... with an id above First, nearest
+%   first, as Id-old (in the generation Old, from OldStart on) or Id-kept
+%   (an ancestor kept before); Stop is first(G) when the chain reaches G,
+%   a node among the first (or 0), or missing when it reaches an ancestor
+%   dropped before.
+
+chain(P, First, _, _, [], first(P)) :-
+    P =< First,
+    !.
+chain(P, First, OldStart, Old, [P-old|Cs], Stop) :-
+    P >= OldStart,
+    gen_open(Old, P, PP, _, _, _, _),
+    !,
+    chain(PP, First, OldStart, Old, Cs, Stop).
+chain(P, First, OldStart, Old, [P-kept|Cs], Stop) :-
+    trace_open(P, PP, _, _, _, _),
+    !,
+    chain(PP, First, OldStart, Old, Cs, Stop).
+chain(_, _, _, _, [], missing).
+
+copy_node(Gen, Id) :-
+    gen_open(Gen, Id, P, N, St, S, W),
+    assertz(trace_open(Id, P, N, St, S, W)),
+    (   gen_close(Gen, Id, O, R, A, S1, W1)
+    ->  assertz(trace_close(Id, O, R, A, S1, W1))
+    ;   true
+    ).
 
 forget_node(Id) :-
-    retract(trace_open(Id, _, _, _, _, _)),
-    (   retract(trace_close(Id, _, _, _, _, _))
-    ->  true
-    ;   true
+    retractall(trace_open(Id, _, _, _, _, _)),
+    retractall(trace_close(Id, _, _, _, _, _)).
+
+gen_open(0, Id, P, N, St, S, W) :-
+    trace_open_0(Id, P, N, St, S, W).
+gen_open(1, Id, P, N, St, S, W) :-
+    trace_open_1(Id, P, N, St, S, W).
+
+gen_close(0, Id, O, R, A, S, W) :-
+    trace_close_0(Id, O, R, A, S, W).
+gen_close(1, Id, O, R, A, S, W) :-
+    trace_close_1(Id, O, R, A, S, W).
+
+empty_gen(0) :-
+    retractall(trace_open_0(_, _, _, _, _, _)),
+    retractall(trace_close_0(_, _, _, _, _, _)).
+empty_gen(1) :-
+    retractall(trace_open_1(_, _, _, _, _, _)),
+    retractall(trace_close_1(_, _, _, _, _, _)).
+
+%   node_fact(?Id, ?Parent, ?Name, ?Shown, ?S0, ?W0, -Where)
+%
+%   The start facts of the kept nodes, in id order: the first nodes and
+%   the ancestors kept (Where = main), then the two generations, older
+%   first.
+
+node_fact(Id, P, N, St, S, W, Where) :-
+    nonvar(Id),
+    !,
+    (   trace_open(Id, P, N, St, S, W)
+    ->  Where = main
+    ;   trace_open_0(Id, P, N, St, S, W)
+    ->  Where = 0
+    ;   trace_open_1(Id, P, N, St, S, W),
+        Where = 1
     ).
+node_fact(Id, P, N, St, S, W, Where) :-
+    (   once(trace_open_0(A, _, _, _, _, _)),
+        once(trace_open_1(B, _, _, _, _, _)),
+        B < A
+    ->  Order = [main, 1, 0]
+    ;   Order = [main, 0, 1]
+    ),
+    findall(f(Id, P, N, St, S, W, Where),
+            ( member(Where, Order),
+              where_open(Where, Id, P, N, St, S, W)
+            ),
+            Facts),
+    member(f(Id, P, N, St, S, W, Where), Facts).
+
+where_open(main, Id, P, N, St, S, W) :-
+    trace_open(Id, P, N, St, S, W).
+where_open(0, Id, P, N, St, S, W) :-
+    trace_open_0(Id, P, N, St, S, W).
+where_open(1, Id, P, N, St, S, W) :-
+    trace_open_1(Id, P, N, St, S, W).
+
+close_fact(main, Id, O, R, A, S, W) :-
+    trace_close(Id, O, R, A, S, W).
+close_fact(Gen, Id, O, R, A, S, W) :-
+    integer(Gen),
+    gen_close(Gen, Id, O, R, A, S, W).
 
 %!  trace_node(?Id, ?Parent, ?Name, ?Args, ?Outcome, ?Reason,
 %!             ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
 %
-%   The kept nodes of the execution trace, in the order they started.
-%   Args is the text of the goal's arguments (with the bindings of a
-%   success, shortened); Outcome is `running` (not finished: a run
-%   interrupted by a limit closes its nodes as `error`), `success`,
-%   `failure` or `error`; Reason is `none` for a success, the failure
-%   reason term or the error term (a large one cut down, with `...` in
-%   place of what was left out).
+%   The kept nodes of the execution trace (see trace_bounds/3), in the
+%   order they started.  Args is the text of the goal's arguments (with
+%   the bindings of a success, shortened); Outcome is `running` (not
+%   finished: a run interrupted by a limit closes its nodes as `error`),
+%   `success`, `failure` or `error`; Reason is `none` for a success, the
+%   failure reason term or the error term (a large one cut down, with
+%   `...` in place of what was left out).
 
 trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1) :-
-    trace_open(Id, Parent, Name, Shown0, S0, W0),
-    (   trace_close(Id, Outcome0, Reason0, Shown1, S10, W10)
+    node_fact(Id, Parent, Name, Shown0, S0, W0, Where),
+    (   close_fact(Where, Id, Outcome0, Reason0, Shown1, S10, W10)
     ->  Outcome = Outcome0, Reason = Reason0, S1 = S10, W1 = W10,
         (   Shown1 == ''
         ->  Shown = Shown0
@@ -616,13 +682,13 @@ trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1) :-
 
 %!  trace_elided(-Count) is det.
 %
-%   How many nodes of the trace were forgotten (see trace_bounds/3).
+%   How many nodes of the trace were dropped (see trace_bounds/3).
 
 trace_elided(Count) :-
-    aggregate_all(count, trace_open(_, _, _, _, _, _), Kept),
+    aggregate_all(count, node_fact(_, _, _, _, _, _, _), Kept),
     (   Kept =:= 0
     ->  Count = 0
-    ;   aggregate_all(max(Id), trace_open(Id, _, _, _, _, _), Last),
+    ;   aggregate_all(max(Id), node_fact(Id, _, _, _, _, _, _), Last),
         Count is Last - Kept                    % the last node is always kept
     ).
 
@@ -633,14 +699,13 @@ trace_elided(Count) :-
 trace_reset :-
     retractall(trace_open(_,_,_,_,_,_)),
     retractall(trace_close(_,_,_,_,_,_)),
-    retractall(trace_ancestor(_, _)),
+    empty_gen(0),
+    empty_gen(1),
+    retractall(trace_ancestors(_)),
     retractall(trace_graft(_)),
     nb_setval(tacnav_trace_id, 0),
-    trace_bounds_(_, Last, _),
-    functor(Ring, ring, Last),
-    nb_setval(tacnav_trace_ring, Ring),
-    nb_setval(tacnav_trace_stack, stack(1, 0, 0)),
-    nb_setval(tacnav_trace_cut, false),
+    initial_blocks(Blocks),
+    nb_setval(tacnav_trace_blocks, Blocks),
     nb_setval(tacnav_current, 0),
     nb_setval(tacnav_failure, none).
 
@@ -648,9 +713,9 @@ trace_reset :-
 %!               ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
 %
 %   A kept trace node with its reason as text (empty for none), in id
-%   order.  Parent is the node's parent, or, when that parent was
-%   forgotten (see trace_bounds/3), its nearest kept ancestor: the kept
-%   nodes always form a tree.
+%   order.  Parent is the node's parent, or, when that parent was dropped
+%   (see trace_bounds/3), its nearest kept ancestor: the kept nodes
+%   always form a tree.
 
 trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
     trace_node(Id, Parent0, Name, Args, Outcome, Reason, S0, S1, W0, W1),
@@ -663,7 +728,7 @@ trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
 kept_parent(P0, P) :-
     (   P0 =:= 0
     ->  P = 0
-    ;   trace_open(P0, _, _, _, _, _)
+    ;   node_fact(P0, _, _, _, _, _, _)
     ->  P = P0
     ;   trace_graft(G)
     ->  P = G
@@ -676,7 +741,9 @@ kept_parent(P0, P) :-
 %   else cut down by bounded_term/2.
 
 stored_term(T, S) :-
-    (   small_term(T)
+    (   atom(T)
+    ->  S = T
+    ;   small_term(T)
     ->  S = T
     ;   bounded_term(T, S)
     ).

@@ -551,11 +551,12 @@ bounded_run(Seed, N, First, Last, Anc, Kept) :-
     findall(K, kept(K), Kept).
 
 %   the kept nodes form a tree of tree ancestors, hold the first and the
-%   last nodes, are at most First+Last+Anc, and the elided count is right
+%   last nodes, are fewer than First+2*Last+Anc, and the elided count is
+%   right
 bounded_ok(N, First, Last, Anc, Kept) :-
     pairs_keys(Kept, Ids),
     length(Ids, NKept),
-    NKept =< First + Last + Anc,
+    NKept < First + 2 * Last + Anc,
     forall(( between(1, N, I), ( I =< First ; I > N - Last ) ), memberchk(I, Ids)),
     forall(member(I-P, Kept),
            (   P =:= 0, I =:= 1
@@ -579,13 +580,13 @@ test(random_trees) :-
 test(ancestors_exact) :-
     forall(between(1, 40, Seed),
            ( bounded_run(Seed, 300, 5, 7, 1000, Kept),
-             L0 is 300 - 7 + 1,
+             L0 is 5 + ((300 - 5 - 1) // 7 - 1) * 7 + 1,  % the first of the last two blocks of 7
              findall(I, ( between(1, 300, I),
                           ( I =< 5 ; I >= L0 ; I > 5, tree_ancestor(I, L0) ) ), Want),
              findall(I-P, ( member(I, Want), tree_parent(I, P) ), WantKept),
              assertion(Kept == WantKept) )).
 
-test(flat_loop, [true(Kept-E == [1-0, 2-1, 3-1, 999-1, 1000-1, 1001-1]-995)]) :-
+test(flat_loop, [true(Kept-E == [1-0, 2-1, 3-1, 997-1, 998-1, 999-1, 1000-1, 1001-1]-993)]) :-
     set_trace_bounds(3, 3, 10),
     run_entry(repeat(1000, true), [], success, _),
     trace_elided(E),
@@ -593,7 +594,8 @@ test(flat_loop, [true(Kept-E == [1-0, 2-1, 3-1, 999-1, 1000-1, 1001-1]-995)]) :-
 
 %   a recursion deeper than the ancestors kept: the nearest ones are kept,
 %   the first of them shown under the deepest of the first nodes
-test(deep_chain, [true(Kept == [1-0, 2-1, 3-2, 94-3, 95-94, 96-95, 97-96, 98-97, 99-98, 100-99, 101-100])]) :-
+test(deep_chain, [true(Kept == [1-0, 2-1, 3-2, 92-3, 93-92, 94-93, 95-94, 96-95, 97-96, 98-97, 99-98,
+                               100-99, 101-100])]) :-
     set_trace_bounds(3, 4, 4),
     run_entry(deep(100), [], success, _),
     findall(I-P, trace_record(I, P, _, _, _, _, _, _, _, _), Kept).

@@ -58,7 +58,8 @@ class _Deadline:
     """The navigation level seen through the scenario's simulated-time limit.
 
     ``wait`` and ``wait_navigation`` never run past the limit; reaching it raises
-    :class:`SimTimeLimit`, which ends the run as ``timeout``.
+    :class:`SimTimeLimit`, which ends the run as ``timeout``. Each ``query_*``
+    takes one sensor tick (0.1 s) of simulated time first.
     """
 
     def __init__(self, nav, limit: float):
@@ -87,6 +88,27 @@ class _Deadline:
         if state is NavState.NAVIGATING and (timeout is None or float(timeout) > left):
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while navigating")
         return state
+
+    # A query takes one sensor tick of simulated time (navlevel's TICK), answered at its end:
+    # a strategy that only asks, in a loop, reaches the simulated-time limit, not the wall clock's.
+
+    def _query(self, name: str):
+        from navlevel.sim import TICK
+
+        self.wait(TICK)
+        return getattr(self._nav, name)()
+
+    def query_position(self) -> str:
+        return self._query("query_position")
+
+    def query_state(self) -> NavState:
+        return self._query("query_state")
+
+    def query_failure_description(self):
+        return self._query("query_failure_description")
+
+    def query_navigation_history(self) -> list[str]:
+        return self._query("query_navigation_history")
 
 
 def run_scenario(

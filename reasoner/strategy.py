@@ -280,7 +280,12 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
 
 
 def read_trace(engine) -> list[TraceNode]:
-    """The execution trace of the last run (or of the tactics applied since :func:`trace_reset`), in start order."""
+    """The execution trace of the last run (or of the tactics applied since ``trace_reset/0``), in start order.
+
+    The nodes the trace kept (``trace_bounds/3`` in ``reasoner/tactics.pl``: the
+    first and the last ones of a long run, and their ancestors), as one list
+    read in one round trip: a gap in the ids is a run of nodes left out.
+    """
     fields = "Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1"
     res = engine.query_once(f"findall([{fields}], tactics:trace_record({fields}), Rows)")   # one round trip
     return nodes_from_rows(res["Rows"])

@@ -81,16 +81,20 @@ and propagates, so a run ends as `error` with the exception's message.
 on_failure/3 and orelse/2 do not catch errors.
 
 *Trace.*  Every tactic application (a tactical, or a goal given as an
-argument of a tactical, or the entry goal of a run) is recorded in two
-dynamic facts, trace_open/6 when it starts and trace_close/6 when it ends
-(so that the order of the facts is the order of the starts, and an
-interrupted run keeps what ran), read through trace_node/10: id, parent id
+argument of a tactical, or the entry goal of a run) is recorded in
+dynamic facts, one when it starts and one when it ends (so that the order
+of the facts is the order of the starts, and an interrupted run keeps
+what ran), read through trace_node/10: id, parent id
 (0 for a root), tactic name, arguments
 (text, shortened), outcome (`running`, `success`, `failure`, `error`),
 reason, simulated start/end time (from the hook `tacnav:sim_time/1`, 0.0
 when it is not defined) and wall start/end time (get_time/1).  Plain Prolog
 goals inside a clause body are not traced; chains of then/2 (and of
-orelse/2) are flattened into one node with one child per step.
+orelse/2) are flattened into one node with one child per step.  The trace
+is bounded (trace_bounds/3): it keeps the first 2000 nodes of a run, the
+last 2000 to 4000, and up to 1000 ancestors of those; trace_elided/1
+counts the others.  Arguments and reasons are cut to a bounded size, and
+every message text to one line of at most 500 characters.
 
 *Committed choice* is implemented by running each application under
 `( catch(Body, E, true) -> ... ; ... )`: the if-then-else cuts the body's
@@ -762,10 +766,10 @@ small_term(_) :-
 %   A copy of Term cut to a bounded size, in time bounded by that size
 %   (whatever the size of Term): at most 25 levels deep, 50 elements of
 %   a list, 50 arguments of a compound, 300 characters of an atom or a
-%   string, 2000 subterms in all; what is left out is the term
-%   '$VAR'('...'), which prints as `...` (numbervars(true)).  Integers
-%   of more than 256 bits become '$VAR'('<N-bit integer>').  Variables
-%   are shared with Term.  Cyclic terms are fine.
+%   string, 2000 subterms in all; what is left out is the atom `...`
+%   (written so, unquoted).  Integers of more than 256 bits become an
+%   atom '<N-bit integer>'.  Variables are shared with Term.  Cyclic
+%   terms are fine.
 
 bounded_term(T, B) :-
     bounded_(T, 25, B, 2000, _).
@@ -780,7 +784,7 @@ bounded_(_, D, B, N0, N) :-
     ;   N0 =< 0
     ),
     !,
-    B = '$VAR'('...'),
+    B = '...',
     N = N0.
 bounded_(T, D, B, N0, N) :-
     N1 is N0 - 1,
@@ -792,7 +796,7 @@ bounded_(T, D, B, N0, N) :-
     ;   is_dict(T)
     ->  (   small_term(T)
         ->  B = T
-        ;   B = '$VAR'('_{...}')
+        ;   B = '_{...}'
         ),
         N = N1
     ;   compound_name_arity(T, Name, Arity),
@@ -806,7 +810,7 @@ bounded_(T, D, B, N0, N) :-
         D1 is D - 1,
         bounded_args(1, K, T, B, D1, N1, N),
         (   Arity1 > K
-        ->  arg(Arity1, B, '$VAR'('...'))
+        ->  arg(Arity1, B, '...')
         ;   true
         )
     ).
@@ -836,7 +840,7 @@ bounded_list([H|T], K, D, B, N0, N) :-
     (   (   K =< 0
         ;   N0 =< 0
         )
-    ->  B = '$VAR'('...'),
+    ->  B = '...',
         N = N0
     ;   B = [BH|BT],
         D1 is D - 1,
@@ -862,12 +866,11 @@ bounded_atomic(T, B) :-
         T =\= 0,
         Bits is msb(abs(T)) + 1,
         Bits > 256
-    ->  format(atom(A), '<~D-bit integer>', [Bits]),
-        B = '$VAR'(A)
+    ->  format(atom(B), '<~D-bit integer>', [Bits])
     ;   rational(T, Num, Den),
         Den > 1,
         msb(abs(Num)) + msb(Den) > 256
-    ->  B = '$VAR'('<large rational>')
+    ->  B = '<large rational>'
     ;   B = T
     ).
 

@@ -601,3 +601,77 @@ test(deep_chain, [true(Kept == [1-0, 2-1, 3-2, 92-3, 93-92, 94-93, 95-94, 96-95,
     findall(I-P, trace_record(I, P, _, _, _, _, _, _, _, _), Kept).
 
 :- end_tests(trace_bounds).
+
+/*  Bounded messages: message_line/2 and term_short_text/2 cut a huge term
+    before printing it.
+*/
+
+nest(0, x) :- !.
+nest(N, f(T)) :- N1 is N - 1, nest(N1, T).
+
+:- begin_tests(bounded_messages).
+
+test(huge_culprit, [true(Len =< 500)]) :-
+    numlist(1, 2000000, L),
+    message_line(error(domain_error(short_list, L), _), Text),
+    string_concat("Domain error: `short_list' expected, found `[1,2,3,", _, Text),
+    contains(Text, "49,50|...]"),
+    string_length(Text, Len).
+
+test(huge_unknown_message, [true(Len =< 500)]) :-
+    numlist(1, 2000000, L),
+    message_line(my_error(L), Text),
+    string_concat("Unknown message: my_error([1,2,3,", _, Text),
+    string_length(Text, Len).
+
+test(deep_term) :-
+    nest(1000000, T),
+    message_line(error(type_error(atom, T), _), Text),
+    contains(Text, "f(f(f(...)))"),
+    tactics:term_short_text(T, Short),
+    string_length(Short, SL),
+    assertion(SL =< 120).
+
+test(cyclic_term, [true(Len =< 500)]) :-
+    T = f(T, [a|T]),
+    message_line(error(type_error(atom, T), _), Text),
+    string_length(Text, Len),
+    tactics:term_short_text(T, Short),
+    string_concat("f(f(f(", _, Short).
+
+test(long_atom, [true(Len =< 500)]) :-
+    length(Cs, 1000000),
+    maplist(=(0'a), Cs),
+    atom_codes(A, Cs),
+    message_line(error(existence_error(procedure, A/1), _), Text),
+    contains(Text, "aaa...'/1"),
+    string_length(Text, Len).
+
+test(huge_integer) :-
+    X is 7^1000000,
+    message_line(error(type_error(atom, X), _), Text),
+    contains(Text, "<2,807,355-bit integer>").
+
+test(huge_arity, [true(Len =< 120)]) :-
+    functor(T, g, 1000000),
+    arg(1, T, a),
+    forall(between(2, 1000000, I), nb_setarg(I, T, b)),
+    tactics:args_text(T, Text),
+    string_concat("a, b, b, b, ", _, Text),
+    string_length(Text, Len).
+
+test(small_terms_unchanged, [true(Text == "foo(\"bar\", [a, 'B'|_], A, A)")]) :-
+    tactics:term_short_text(foo("bar", [a, 'B'|_], X, X), Text).
+
+test(huge_failure_reason_in_the_trace, [true(O == failure)]) :-
+    numlist(1, 2000000, L),
+    run_entry(tactic_fail(too_long(L)), [], O, Reason),
+    string_concat("too_long([1, 2, 3, ", _, Reason),
+    string_length(Reason, Len),
+    assertion(Len =< 120),
+    trace_record(1, 0, tactic_fail, Args, failure, R, _, _, _, _),
+    R == Reason,
+    string_length(Args, AL),
+    assertion(AL =< 120).
+
+:- end_tests(bounded_messages).

@@ -395,8 +395,8 @@ current_node(Id) :-
                  *******************************/
 
 %   The store keeps, of all the nodes of a run, the first First ones (by
-%   id, that is by start), the last ones (between Last and 2*Last of
-%   them), and the ancestors of the oldest of those last nodes, at most
+%   id, that is by start), the last ones (more than Last, at most 2*Last
+%   of them), and the ancestors of the oldest of those last nodes, at most
 %   Ancestors of them (the nearest): a long run costs bounded memory, and
 %   what is kept still reads as a tree.  Why the ancestors of the oldest
 %   last node are all that is needed: an ancestor of a node among the last
@@ -404,7 +404,7 @@ current_node(Id) :-
 %   started, so it is an ancestor of that node too.
 %
 %   Nodes 1..First go to trace_open/6 and trace_close/6, which also hold
-%   the ancestors kept (their ids listed by trace_ancestors/1).  The
+%   the ancestors kept (their ids listed by trace_ancestors/2).  The
 %   others go in blocks of Last ids to two generations, trace_open_0/6 and
 %   trace_close_0/6 for even blocks, trace_open_1/6 and trace_close_1/6
 %   for odd ones.  When block B starts, the generation of block B-2 is
@@ -423,7 +423,7 @@ current_node(Id) :-
     trace_close_0/6,
     trace_open_1/6,
     trace_close_1/6,
-    trace_ancestors/1,
+    trace_ancestors/2,
     trace_graft/1,
     trace_bounds_/3.
 
@@ -433,7 +433,7 @@ trace_bounds_(2000, 2000, 1000).
 %!  set_trace_bounds(+First, +Last, +Ancestors) is det.
 %
 %   How much of a run the trace keeps: the First nodes that started
-%   first, the last ones (at least Last, fewer than 2*Last), and at most
+%   first, the last ones (more than Last, at most 2*Last), and at most
 %   Ancestors ancestors of those (default 2000, 2000 and 1000).  The
 %   others are counted (trace_elided/1) and dropped.  set_trace_bounds/3
 %   also resets the trace.
@@ -526,14 +526,23 @@ close_node(Id, Outcome, Shown, Reason) :-
 %   Block starts: keep the ancestors of block Block-1's first node (the
 %   oldest node kept from now on) found in block Block-2, forget the
 %   ancestors kept before that are not, and empty Block-2's generation.
+%   trace_ancestors(Kept, Stop) lists the ancestors kept (ascending) and
+%   what is above the shallowest: first(G), G a node among the first (or
+%   0), or missing (ancestors dropped, trace_graft/1 says under which node
+%   the kept nodes whose parent is missing are shown).
 
 new_block(Block, First, Last) :-
     Old is Block mod 2,
     New is 1 - Old,
     OldStart is First + (Block - 2) * Last + 1,
     L0 is OldStart + Last,
+    (   retract(trace_ancestors(Before, Stop0))
+    ->  true
+    ;   Before = [],
+        Stop0 = missing
+    ),
     (   gen_open(New, L0, P0, _, _, _, _)
-    ->  chain(P0, First, OldStart, Old, Chain, Stop)
+    ->  chain(P0, First, OldStart, Old, Before, Stop0, Chain, Stop)
     ;   Chain = [],
         Stop = missing
     ),
@@ -542,20 +551,19 @@ new_block(Block, First, Last) :-
     (   Len > Max
     ->  length(Keep, Max),
         append(Keep, _, Chain),
-        Cut = true
+        Cut = true,
+        Stop1 = missing
     ;   Keep = Chain,
-        Cut = false
-    ),
-    (   retract(trace_ancestors(Before))
-    ->  true
-    ;   Before = []
+        Cut = false,
+        Stop1 = Stop
     ),
     pairs_keys(Keep, KeepIds),
-    forall(( member(A, Before), \+ memberchk(A, KeepIds) ), forget_node(A)),
+    sort(KeepIds, Kept),
+    ord_subtract(Before, Kept, Forget),
+    maplist(forget_node, Forget),
     reverse(Keep, Oldest),
     forall(member(A-old, Oldest), copy_node(Old, A)),
-    sort(KeepIds, Kept),
-    assertz(trace_ancestors(Kept)),
+    assertz(trace_ancestors(Kept, Stop1)),
     (   Cut == true,
         Stop = first(G)
     ->  retractall(trace_graft(_)),
@@ -567,27 +575,29 @@ new_block(Block, First, Last) :-
     ),
     empty_gen(Old).
 
-%   chain(+P, +First, +OldStart, +Old, -Chain, -Stop)
+%   chain(+P, +First, +OldStart, +Old, +Before, +Stop0, -Chain, -Stop)
 %
 %   The ancestors P, parent of P, ... with an id above First, nearest
-%   first, as Id-old (in the generation Old, from OldStart on) or Id-kept
-%   (an ancestor kept before); Stop is first(G) when the chain reaches G,
-%   a node among the first (or 0), or missing when it reaches an ancestor
-%   dropped before.
+%   first, as Id-old (in generation Old, from OldStart on) or Id-kept (an
+%   ancestor kept before, of Before; above the first of them, the chain
+%   goes on as Before does, up to Stop0); Stop is first(G) when the chain
+%   reaches G, a node among the first (or 0), or missing when it reaches
+%   an ancestor dropped before.
 
-chain(P, First, _, _, [], first(P)) :-
+chain(P, First, _, _, _, _, [], first(P)) :-
     P =< First,
     !.
-chain(P, First, OldStart, Old, [P-old|Cs], Stop) :-
+chain(P, First, OldStart, Old, Before, Stop0, [P-old|Cs], Stop) :-
     P >= OldStart,
     gen_open(Old, P, PP, _, _, _, _),
     !,
-    chain(PP, First, OldStart, Old, Cs, Stop).
-chain(P, First, OldStart, Old, [P-kept|Cs], Stop) :-
-    trace_open(P, PP, _, _, _, _),
+    chain(PP, First, OldStart, Old, Before, Stop0, Cs, Stop).
+chain(P, _, _, _, Before, Stop0, Chain, Stop0) :-
+    memberchk(P, Before),
     !,
-    chain(PP, First, OldStart, Old, Cs, Stop).
-chain(_, _, _, _, [], missing).
+    findall(A-kept, ( member(A, Before), A =< P ), Up),
+    reverse(Up, Chain).
+chain(_, _, _, _, _, _, [], missing).
 
 copy_node(Gen, Id) :-
     gen_open(Gen, Id, P, N, St, S, W),
@@ -620,9 +630,8 @@ empty_gen(1) :-
 
 %   node_fact(?Id, ?Parent, ?Name, ?Shown, ?S0, ?W0, -Where)
 %
-%   The start facts of the kept nodes, in id order: the first nodes and
-%   the ancestors kept (Where = main), then the two generations, older
-%   first.
+%   The start facts of the kept nodes, in id order: Where is main (the
+%   first nodes and the ancestors kept), 0 or 1 (a generation).
 
 node_fact(Id, P, N, St, S, W, Where) :-
     nonvar(Id),
@@ -635,17 +644,12 @@ node_fact(Id, P, N, St, S, W, Where) :-
         Where = 1
     ).
 node_fact(Id, P, N, St, S, W, Where) :-
-    (   once(trace_open_0(A, _, _, _, _, _)),
-        once(trace_open_1(B, _, _, _, _, _)),
-        B < A
-    ->  Order = [main, 1, 0]
-    ;   Order = [main, 0, 1]
-    ),
     findall(f(Id, P, N, St, S, W, Where),
-            ( member(Where, Order),
+            ( member(Where, [main, 0, 1]),
               where_open(Where, Id, P, N, St, S, W)
             ),
-            Facts),
+            Facts0),
+    sort(1, @<, Facts0, Facts),         % in id order, each once (a limit may interrupt new_block/3)
     member(f(Id, P, N, St, S, W, Where), Facts).
 
 where_open(main, Id, P, N, St, S, W) :-
@@ -705,7 +709,7 @@ trace_reset :-
     retractall(trace_close(_,_,_,_,_,_)),
     empty_gen(0),
     empty_gen(1),
-    retractall(trace_ancestors(_)),
+    retractall(trace_ancestors(_, _)),
     retractall(trace_graft(_)),
     nb_setval(tacnav_trace_id, 0),
     initial_blocks(Blocks),

@@ -51,7 +51,7 @@ def test_a_busy_query_loop_ends_by_the_simulated_time_limit_with_a_bounded_trace
     gaps = [int(m.group(1).replace(",", "")) for m in map(ELIDED.search, lines) if m]
     assert len(gaps) == 1
     kept = len(lines) - 1
-    assert FIRST + LAST <= kept < FIRST + 2 * LAST
+    assert FIRST + LAST < kept <= FIRST + 2 * LAST
     assert kept + gaps[0] == 2 + 6000 + 1       # root, repeat, the queries (the last one raised)
     assert lines[0].startswith("navigate_to(west_n1): error")
     assert lines[1].startswith("└── repeat(100000000): error")
@@ -107,7 +107,7 @@ def test_a_trace_100000_levels_deep_reads_back_and_renders(tmp_path):
     out = run_entry(Engine.instance(), "deep(100000)")
     assert out.outcome == "success"
     trace = out.trace
-    assert len(trace) < FIRST + 2 * LAST + ANCESTORS
+    assert len(trace) <= FIRST + 2 * LAST + ANCESTORS
     ids = {n.id for n in trace}
     assert all(n.parent in ids or n.parent == 0 for n in trace)   # the kept nodes form one tree
     assert trace[0].label == "deep(100000)" and trace[-1].label == "deep(0)"
@@ -125,7 +125,7 @@ def test_a_trace_of_100000_applications_reads_back_bounded():
     eng = Engine.instance()
     out = run_entry(eng, "repeat(100000, true)")
     assert out.outcome == "success"
-    assert FIRST + LAST <= len(out.trace) < FIRST + 2 * LAST
+    assert FIRST + LAST < len(out.trace) <= FIRST + 2 * LAST
     assert read_trace(eng) == out.trace
     assert out.trace[FIRST - 1].id == FIRST and out.trace[-1].id == 100001
     lines = display.text_tree(out.trace, times=False).splitlines()

@@ -551,12 +551,12 @@ bounded_run(Seed, N, First, Last, Anc, Kept) :-
     findall(K, kept(K), Kept).
 
 %   the kept nodes form a tree of tree ancestors, hold the first and the
-%   last nodes, are fewer than First+2*Last+Anc, and the elided count is
+%   last nodes, are at most First+2*Last+Anc, and the elided count is
 %   right
 bounded_ok(N, First, Last, Anc, Kept) :-
     pairs_keys(Kept, Ids),
     length(Ids, NKept),
-    NKept < First + 2 * Last + Anc,
+    NKept =< First + 2 * Last + Anc,
     forall(( between(1, N, I), ( I =< First ; I > N - Last ) ), memberchk(I, Ids)),
     forall(member(I-P, Kept),
            (   P =:= 0, I =:= 1
@@ -571,9 +571,11 @@ bounded_ok(N, First, Last, Anc, Kept) :-
 :- begin_tests(trace_bounds, [cleanup(set_trace_bounds(2000, 2000, 1000))]).
 
 test(random_trees) :-
-    forall(between(1, 40, Seed),
-           ( bounded_run(Seed, 300, 5, 7, 3, Kept),
-             assertion(bounded_ok(300, 5, 7, 3, Kept)) )).
+    forall(( member(F-L-A, [5-7-3, 1-1-0, 1-1-1, 2-3-0, 3-2-2, 10-20-5]),
+             between(1, 25, Seed)
+           ),
+           ( bounded_run(Seed, 300, F, L, A, Kept),
+             assertion(bounded_ok(300, F, L, A, Kept)) )).
 
 %   with room for every ancestor, exactly the first, the last, and the
 %   ancestors of the oldest of the last are kept, under their own parents

@@ -450,9 +450,9 @@ set_trace_bounds(First, Last, Ancestors) :-
     trace_reset.
 
 open_node(Parent, Name, Shown, Id) :-
-    (   nb_current(tacnav_trace_id, Id0)
-    ->  true
-    ;   trace_reset,
+    (   nb_current(tacnav_trace_blocks, _)
+    ->  nb_getval(tacnav_trace_id, Id0)
+    ;   trace_reset,                            % the first tactic of this thread
         Id0 = 0
     ),
     Id is Id0 + 1,
@@ -722,8 +722,9 @@ trace_reset :-
 %
 %   A kept trace node with its reason as text (empty for none), in id
 %   order.  Parent is the node's parent, or, when that parent was dropped
-%   (see trace_bounds/3), its nearest kept ancestor: the kept nodes
-%   always form a tree.
+%   (a recursion deeper than the ancestors kept, see trace_bounds/3), its
+%   deepest ancestor among the first nodes: the kept nodes always form a
+%   tree.
 
 trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
     trace_node(Id, Parent0, Name, Args, Outcome, Reason, S0, S1, W0, W1),

@@ -6,13 +6,15 @@ tick over static walls) and merged the wall boxes into triangle meshes. A run mu
 the same outcome, the same simulated time and the same result fields but ``wall_time`` and
 ``distance`` (failures and their times, history, plans, ...) exactly.
 
-The distance and the poses are compared to 1 cm (positions) and 0.05 rad (headings). With the
+The distance and the poses are compared to 2 cm (positions) and 0.05 rad (headings). With the
 steps skipped and still one box body per wall the 14 runs were bit-identical; but a ray meeting
 a box near its corner was off by up to 1.3 mm (pybullet casts rays at boxes by a convex sweep
 with a tolerance), where the triangle meshes give the exact hit (``tests/test_navlevel.py``
 checks it against the geometry). The echoes of those few rays changed, and 7 of the 14
 trajectories moved: by at most 6 mm and 0.02 rad (while turning on the spot), the distances by
-at most 2 mm over 40-180 m.
+at most 2 mm over 40-180 m. Re-recorded from the old physics once queries took a sensor tick
+(issue 10): in ``crowd_persist`` a person's path then amplifies the mesh's exact echoes to
+17 mm and 0.015 rad, hence the 2 cm tolerance. Headings are compared modulo a full turn.
 
 Every ``scenarios/*.yaml`` is run (about 5 s together), plus two seeds of the
 ``building300`` family (a generated 300-area building, several wall meshes).
@@ -25,6 +27,7 @@ To re-record after an intended change of behaviour (then say why in the commit):
 from __future__ import annotations
 
 import json
+import math
 import sys
 import tempfile
 from pathlib import Path
@@ -37,7 +40,7 @@ SCENARIOS = sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml"))
 FAMILY_SEEDS = [("building300", 1), ("building300", 2)]
 CASES = [f"{name}" for name in SCENARIOS] + [f"{fam}-{seed}" for fam, seed in FAMILY_SEEDS]
 DIGITS = 6
-POSITION_TOLERANCE = 0.01  # metres, see the module doc
+POSITION_TOLERANCE = 0.02  # metres, see the module doc
 YAW_TOLERANCE = 0.05  # radians
 
 
@@ -94,6 +97,13 @@ def _write(case: str, ref: dict) -> None:
     (REFS / f"{case}.json").write_text("\n".join(lines) + "\n")
 
 
+def _difference(what: str, a: float, b: float) -> float:
+    """How far apart two coordinates are; headings modulo a full turn."""
+    if what == "heading":
+        return abs((a - b + math.pi) % (2 * math.pi) - math.pi)
+    return abs(a - b)
+
+
 @pytest.mark.parametrize("case", CASES)
 def test_run_matches_the_recorded_reference(case):
     ref = json.loads((REFS / f"{case}.json").read_text())
@@ -107,9 +117,10 @@ def test_run_matches_the_recorded_reference(case):
     assert len(got["trajectory"]) == len(ref["trajectory"])
     for what, columns, tolerance in (("position", slice(0, 2), POSITION_TOLERANCE), ("heading", slice(2, 3), YAW_TOLERANCE)):
         worst = max(
-            (abs(a - b), i)
+            (d, i)
             for i, (p, q) in enumerate(zip(got["trajectory"], ref["trajectory"]))
             for a, b in zip(p[columns], q[columns])
+            for d in [_difference(what, a, b)]
         )
         assert worst[0] <= tolerance, f"{what} at t={worst[1] / 10:.1f} s differs by {worst[0]:.3g}"
 

@@ -316,7 +316,7 @@ def Ss_ok(subpaths, path):
 
 
 def _planners_ready(module="planners"):
-    return (ROOT / "planning" / f"{module}.py").exists()
+    return (ROOT / "planning" / f"{module}.py").exists() or (ROOT / "planning" / module / "__init__.py").exists()
 
 
 def _module_of(key):

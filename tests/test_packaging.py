@@ -16,7 +16,8 @@ def test_wheel_ships_packages_prolog_files_and_strategies(tmp_path):
     expected = {f"reasoner/commands/{c.name}" for c in (ROOT / "reasoner" / "commands").glob("*.py")}
     expected |= {f"reasoner/{p.name}" for p in (ROOT / "reasoner").glob("*.pl")}
     expected |= {f"strategies/{p.name}" for p in (ROOT / "strategies").glob("*.pl")}
-    expected |= {"planning/map.py", "planning/planners.py", "navlevel/sim.py", "reasoner/cli.py"}
+    expected |= {f"planning/planners/{p.name}" for p in (ROOT / "planning" / "planners").glob("*.py")}
+    expected |= {"planning/map.py", "navlevel/sim.py", "reasoner/cli.py"}
     assert expected <= names, sorted(expected - names)
     entry = next(n for n in names if n.endswith("entry_points.txt"))
     assert "tacnav = reasoner.cli:main" in zipfile.ZipFile(wheel).read(entry).decode()

@@ -1,0 +1,324 @@
+"""Weight functions: what an arc costs a planner, and whether the planner may use it.
+
+A weight is a function ``weight(u, v, e) -> cost | None`` of an arc from ``u`` to
+``v`` and its attribute dict ``e``; ``None`` hides the arc from the search (the
+contract of networkx's weight functions). This is how every planner sees only
+the arcs believed accessible, how :func:`~planning.planners.shortest_path_avoiding`
+keeps out of some areas and how Yen's spur searches leave the arcs already
+taken: weights wrapping weights, one search (:mod:`planning.planners.core`).
+
+* :class:`ArcCost` -- one cost kind of an accessible arc (the core reads it
+  inline: the fast path);
+* :func:`cost_weight` -- a cost specification (a kind or a weighted combination,
+  see :func:`cost_terms`) over accessible arcs;
+* :func:`lexicographic` -- a pair of weights compared lexicographically (the
+  least crowded path, ties broken by length);
+* :func:`avoiding` -- a weight that also hides the arcs into some nodes and some
+  directed arcs;
+* :class:`TurnStates` and :func:`turn_weight` -- the (node, previous node) state
+  space in which a turn's penalty is the cost of an arc.
+
+Costs are whatever adds to a distance with ``+`` and compares with ``<``:
+floats, :class:`LexCost` pairs, and :class:`TurnStep` (an arc's cost, then a
+turn's penalty, added in that order).
+
+Examples
+--------
+>>> from planning import load_map, set_arc_inaccessible
+>>> m = load_map("scenarios/maps/irst.yaml")
+>>> e = m.graph.edges["x_wc", "central"]
+>>> geometric = ArcCost("geometric")
+>>> geometric("x_wc", "central", e) == e["geometric"]
+True
+>>> avoiding(geometric, nodes={"central"})("x_wc", "central", e) is None
+True
+>>> set_arc_inaccessible(m, "x_wc", "central")
+>>> geometric("x_wc", "central", e) is None
+True
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Collection, Mapping, Sequence
+
+from ..map import COST_KINDS, TopoMap
+from ..transforms import turn_angle
+
+__all__ = [
+    "TURN_PENALTY",
+    "Weight",
+    "ArcCost",
+    "LexCost",
+    "TurnStep",
+    "TurnStates",
+    "cost_terms",
+    "arc_cost",
+    "cost_weight",
+    "lexicographic",
+    "avoiding",
+    "turn_weight",
+    "path_cost",
+    "turn_cost",
+]
+
+#: Cost of a right-angle turn in :func:`~planning.planners.easiest_path` (linear in the angle).
+TURN_PENALTY = 5.0
+
+#: The type of a weight function: ``weight(u, v, e) -> cost | None``, ``None`` hiding the arc.
+Weight = Callable[[object, object, dict], object]
+
+
+# -- cost specifications -----------------------------------------------------------
+
+
+def cost_terms(cost) -> list[tuple[str, float]]:
+    """Normalise a cost specification to a list of (kind, weight) pairs.
+
+    ``cost`` is a kind (``"geometric"``), a ``{kind: weight}`` mapping or a
+    sequence of ``(kind, weight)`` pairs; weights are finite and non-negative.
+
+    >>> cost_terms({"geometric": 1, "crowding": 4.0})
+    [('geometric', 1.0), ('crowding', 4.0)]
+    >>> cost_terms([("speed", 1.0)])
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown cost kind 'speed' (known: geometric, navigation, crowding)
+    """
+    if isinstance(cost, str):
+        items = [(cost, 1.0)]
+    elif isinstance(cost, Mapping):
+        items = list(cost.items())
+    else:
+        try:
+            items = [tuple(t) for t in cost]
+        except TypeError:
+            raise ValueError(f"cost {cost!r} is neither a cost kind nor a {{kind: weight}} mapping") from None
+    if not items:
+        raise ValueError("a cost combination needs at least one kind")
+    terms = []
+    for item in items:
+        if len(item) != 2:
+            raise ValueError(f"cost term {item!r} is not a (kind, weight) pair")
+        kind, w = item
+        if kind not in COST_KINDS:
+            raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
+        if isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w) or w < 0:
+            raise ValueError(f"cost weight for {kind} must be a non-negative number, not {w!r}")
+        terms.append((kind, float(w)))
+    return terms
+
+
+def _single_kind(terms):
+    """The kind when ``terms`` is one kind of weight 1, else None."""
+    return terms[0][0] if len(terms) == 1 and terms[0][1] == 1.0 else None
+
+
+def arc_cost(cost) -> Callable[[dict], float]:
+    """The cost of an arc's attribute dict under a cost specification, whatever its accessibility."""
+    terms = cost_terms(cost)
+    kind = _single_kind(terms)
+    if kind is not None:
+        return lambda e: e[kind]
+    return lambda e: sum(w * e[k] for k, w in terms)
+
+
+# -- weights -----------------------------------------------------------------------
+
+
+class ArcCost:
+    """The weight ``e[kind]`` of an arc believed accessible; ``None`` (hidden) otherwise.
+
+    The search core recognises this class and reads the attribute inline, without
+    a call per arc; the result is the one calling the weight would give.
+    """
+
+    __slots__ = ("kind",)
+
+    def __init__(self, kind: str):
+        if kind not in COST_KINDS:
+            raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
+        self.kind = kind
+
+    def __call__(self, u, v, e):
+        return e[self.kind] if e["accessible"] else None
+
+    def __repr__(self):
+        return f"ArcCost({self.kind!r})"
+
+
+def cost_weight(cost) -> Weight:
+    """The weight of a cost specification over the arcs believed accessible.
+
+    One kind of weight 1 is an :class:`ArcCost`; a combination is the weighted
+    sum of the kinds.
+
+    >>> cost_weight("navigation")
+    ArcCost('navigation')
+    >>> w = cost_weight({"geometric": 1.0, "crowding": 4.0})
+    >>> w("a", "b", {"accessible": True, "geometric": 2.0, "crowding": 0.5})
+    4.0
+    """
+    terms = cost_terms(cost)
+    kind = _single_kind(terms)
+    if kind is not None:
+        return ArcCost(kind)
+
+    def combined(u, v, e):
+        return sum(w * e[k] for k, w in terms) if e["accessible"] else None
+
+    return combined
+
+
+class LexCost(tuple):
+    """A pair of costs compared lexicographically, added term by term."""
+
+    __slots__ = ()
+
+    def __add__(self, other):
+        return LexCost((self[0] + other[0], self[1] + other[1]))
+
+
+#: The distance of a source under a :func:`lexicographic` weight.
+LexCost.ZERO = LexCost((0.0, 0.0))
+
+
+def lexicographic(first: Weight, second: Weight) -> Weight:
+    """The weight ``LexCost((first, second))``: ``first`` decides, ``second`` breaks its ties.
+
+    The arc is hidden when either weight hides it. Search from
+    ``zero=LexCost.ZERO``.
+    """
+
+    def lex(u, v, e):
+        a = first(u, v, e)
+        if a is None:
+            return None
+        b = second(u, v, e)
+        return None if b is None else LexCost((a, b))
+
+    return lex
+
+
+def avoiding(weight: Weight, nodes: Collection = (), arcs: Collection = ()) -> Weight:
+    """``weight``, hiding also every arc into a node of ``nodes`` and the directed arcs ``(u, v)`` of ``arcs``.
+
+    The map's beliefs are not touched: the arcs are hidden from this search only.
+    """
+    if type(weight) is ArcCost:  # one call per arc, not two
+        kind = weight.kind
+
+        def avoid_arc_cost(u, v, e):
+            if v in nodes or (u, v) in arcs or not e["accessible"]:
+                return None
+            return e[kind]
+
+        return avoid_arc_cost
+
+    def avoid(u, v, e):
+        if v in nodes or (u, v) in arcs:
+            return None
+        return weight(u, v, e)
+
+    return avoid
+
+
+# -- turns: the (node, previous node) state space ------------------------------------
+
+
+class TurnStep:
+    """The cost of a step that crosses an arc then turns: added to a distance, the arc's cost first."""
+
+    __slots__ = ("cost", "penalty")
+
+    def __init__(self, cost, penalty):
+        self.cost = cost
+        self.penalty = penalty
+
+    def __radd__(self, d):
+        return d + self.cost + self.penalty
+
+
+class TurnStates:
+    """The map's adjacency seen as states ``(node, previous node)``: the adjacency of a turn-aware search.
+
+    The state ``(v, p)`` is "at ``v``, having come from ``p``" (``p`` is ``""`` at
+    the start); its successors are ``(u, v)`` for every neighbour ``u`` of ``v``,
+    with the arc ``v -> u``'s attribute dict. :func:`turn_weight` prices them.
+    """
+
+    __slots__ = ("_adj",)
+
+    def __init__(self, adj: Mapping):
+        self._adj = adj
+
+    def __getitem__(self, state):
+        v = state[0]
+        return {(u, v): e for u, e in self._adj[v].items()}
+
+
+def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) -> Weight:
+    """A weight over :class:`TurnStates`: ``weight`` of the arc plus the penalty of the turn before it.
+
+    At an intermediate node ``v`` reached from ``p`` and left towards ``u`` the
+    penalty is ``turn_penalty * angle / 90``, the angle (degrees) between the
+    baricenter-to-baricenter directions ``p -> v`` and ``v -> u``; going straight
+    back (``u == p``) is hidden, and the first step has no penalty.
+    """
+    xy = {n: (d["x"], d["y"]) for n, d in m.graph.nodes(data=True)}
+    k = turn_penalty / 90.0
+
+    def penalty(p, v, u):
+        (px, py), (vx, vy), (ux, uy) = xy[p], xy[v], xy[u]
+        x1, y1, x2, y2 = vx - px, vy - py, ux - vx, uy - vy
+        if (x1 == 0 and y1 == 0) or (x2 == 0 and y2 == 0):
+            return 0.0
+        return k * abs(math.degrees(math.atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2)))
+
+    def turned(s, t, e):
+        v, p = s
+        u = t[0]
+        if u == p:
+            return None
+        c = weight(v, u, e)
+        if c is None or not p:
+            return c
+        pen = penalty(p, v, u)
+        return TurnStep(c, pen) if pen else c
+
+    return turned
+
+
+# -- the cost of a given path --------------------------------------------------------
+
+
+def path_cost(m: TopoMap, path: Sequence[str], kind="geometric") -> float:
+    """The cost of a path: the sum of its arcs' costs of ``kind`` (a kind or a combination).
+
+    Arcs are summed whether or not they are believed accessible. A one-node path
+    costs 0.
+
+    Raises
+    ------
+    ValueError
+        On an empty path or a bad cost specification.
+    UnknownNode, UnknownArc
+        When a node is unknown or two consecutive nodes are not joined by an arc.
+    """
+    path = list(path)
+    if not path:
+        raise ValueError("path_cost: the path is empty")
+    fn = arc_cost(kind)
+    m.check_node(path[0])
+    total = 0.0
+    for u, v in zip(path, path[1:]):
+        total += fn(m.check_arc(u, v))
+    return total
+
+
+def turn_cost(m: TopoMap, path: Sequence[str], *, turn_penalty: float = TURN_PENALTY) -> float:
+    """The turn penalties :func:`~planning.planners.easiest_path` adds along the path (see the package doc)."""
+    path = list(path)
+    return sum(
+        turn_penalty * abs(turn_angle(m, a, v, b)) / 90.0 for a, v, b in zip(path, path[1:], path[2:])
+    )

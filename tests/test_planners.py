@@ -453,3 +453,77 @@ def test_shortest_unord_is_order_independent_and_ignores_ends(irst):
     p2 = shortest_unord_constrained_path(irst, "reception", "lab", ["office_e1", "office_n2", "printer_room", "lab"])
     assert p1 == p2
     assert math.isfinite(path_cost(irst, p1))
+
+
+# -- the one search core -----------------------------------------------------------------------
+
+
+def test_core_a_weight_returning_none_hides_the_arc(irst):
+    from planning.planners.core import adjacency, dijkstra, walk_back
+    from planning.planners.weights import ArcCost
+
+    def hide(u, v, e):
+        if {u, v} == {"x_wc", "west_n1"}:
+            return None
+        return e["geometric"] if e["accessible"] else None
+
+    dist, pred = dijkstra(adjacency(irst), ["reception"], hide, target="printer_room")
+    detour = walk_back(pred, "printer_room")
+    assert ("x_wc", "west_n1") not in set(zip(detour, detour[1:]))
+    assert all(e["accessible"] for *_, e in irst.graph.edges(data=True))  # the map's beliefs are untouched
+    set_arc_inaccessible(irst, "x_wc", "west_n1")  # the same arc, hidden by belief, through ArcCost's fast path
+    assert detour == shortest_path(irst, "reception", "printer_room")
+    dist2, pred2 = dijkstra(adjacency(irst), ["reception"], ArcCost("geometric"), target="printer_room")
+    assert dist2["printer_room"] == dist["printer_room"] == path_cost(irst, detour)
+    # every arc hidden: nothing but the source is reached
+    dist, _ = dijkstra(adjacency(irst), ["reception"], lambda u, v, e: None)
+    assert dist == {"reception": 0.0}
+
+
+def test_core_fast_path_gives_what_calling_the_weight_gives():
+    from planning.planners.core import adjacency, dijkstra
+    from planning.planners.weights import ArcCost
+
+    m = generate_building(300, seed=12)
+    for u, v in random.Random(3).sample(sorted(m.graph.edges), 60):
+        set_arc_inaccessible(m, u, v)
+    fast = ArcCost("navigation")
+
+    def called(u, v, e):  # not an ArcCost: the core calls it for every arc
+        return fast(u, v, e)
+
+    for a, b in pairs(m, 30, seed=2):
+        assert dijkstra(adjacency(m), [a], fast, target=b) == dijkstra(adjacency(m), [a], called, target=b)
+
+
+def test_core_multi_source_is_the_nearest_source(b300):
+    from planning.planners.core import adjacency, dijkstra
+    from planning.planners.weights import ArcCost
+
+    sources = sorted(b300.graph)[:3]
+    dist, _ = dijkstra(adjacency(b300), sources, ArcCost("geometric"))
+    ref = nx.multi_source_dijkstra_path_length(b300.graph, set(sources), weight="geometric")
+    assert dist.keys() == ref.keys() and all(dist[v] == pytest.approx(ref[v]) for v in ref)
+
+
+def test_no_module_of_planning_runs_a_search_loop_of_its_own():
+    """Only the core settles nodes from a heap; the two enumerators that pop a heap order whole paths."""
+    import ast
+    from pathlib import Path
+
+    allowed = {
+        ("planning/planners/core.py", "search"),
+        ("planning/planners/paths.py", "_k_cheapest"),  # Yen's candidate paths
+        ("planning/planners/constrained.py", "_enumerate_constrained"),  # best-first over partial paths
+    }
+    root = Path(__file__).resolve().parent.parent
+    popping = set()
+    for f in sorted((root / "planning").rglob("*.py")):
+        tree = ast.parse(f.read_text(), str(f))
+        for fn in ast.walk(tree):
+            if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                for node in ast.walk(fn):
+                    if isinstance(node, ast.Call) and getattr(node.func, "id", getattr(node.func, "attr", None)) in (
+                            "heappop", "heappushpop", "heapreplace"):
+                        popping.add((f.relative_to(root).as_posix(), fn.name))
+    assert popping <= allowed, sorted(popping - allowed)

@@ -14,14 +14,16 @@ among equal ones the smaller node goes first; a node's predecessor is the first
 settled neighbour that reaches it at its least cost. The order in which a node's
 arcs are listed does not matter.
 
-**Costs** are whatever adds to a distance with ``+`` and compares with ``<``
-(floats, :class:`~planning.planners.weights.LexCost` pairs, ...); sources start
-at ``zero``.
+**Costs** are floats added with ``+``, unless the weight carries its own
+algebra: an attribute ``zero`` (the cost of a source) and ``add(distance,
+cost)``; costs compare with ``<`` (pairs of
+:func:`~planning.planners.weights.lexicographic` compare lexicographically).
 
 **The fast path.** A weight of type :class:`~planning.planners.weights.ArcCost`
-(one arc attribute over the arcs believed accessible, the weight of
-:func:`~planning.planners.shortest_path`) is read inline, without a call per arc;
-it gives what calling the weight would. This keeps ``shortest_path`` below the
+(one arc attribute over the arcs believed accessible, maybe hiding some nodes
+and arcs: the weight of :func:`~planning.planners.shortest_path`, of Yen's spur
+searches) is read inline, without a call per arc; it gives what calling the
+weight would. This keeps ``shortest_path`` below the
 time of ``networkx.dijkstra_path`` (BENCHMARKS.md).
 
 Examples
@@ -56,7 +58,6 @@ def search(
     *,
     heuristic: Callable[[Hashable], object] | None = None,
     budget=None,
-    zero=0.0,
     dist: dict | None = None,
     pred: dict | None = None,
 ) -> Iterator[tuple[Hashable, object]]:
@@ -69,10 +70,12 @@ def search(
         attribute dict (a networkx graph's ``_adj``, or a state space such as
         :class:`~planning.planners.weights.TurnStates`).
     sources
-        Where the search starts, each at cost ``zero`` (multi-source).
+        Where the search starts, each at cost ``weight.zero`` (0.0 without one):
+        multi-source.
     weight
         ``weight(v, u, e) -> cost | None`` for the arc from ``v`` to ``u``;
-        ``None`` hides it.
+        ``None`` hides it. Its ``add(d, cost)``, if it has one, gives the cost
+        of a path of cost ``d`` extended by the arc (``d + cost`` otherwise).
     heuristic
         A* when given: ``heuristic(u)`` is an admissible, consistent estimate of
         the cost left from ``u`` (``None``: the goal cannot be reached from
@@ -92,7 +95,12 @@ def search(
         dist = {}
     if pred is None:
         pred = {}
-    kind = weight.kind if type(weight) is ArcCost else None
+    kind = hiding = None
+    if type(weight) is ArcCost:
+        kind, hidden_nodes, hidden_arcs = weight.kind, weight.nodes, weight.arcs
+        hiding = bool(hidden_nodes or hidden_arcs)
+    zero = getattr(weight, "zero", 0.0)
+    add = getattr(weight, "add", None)
     seen = {}
     heap = []
     for s in sources:
@@ -119,14 +127,14 @@ def search(
             if u in dist:
                 continue
             if kind is not None:  # ArcCost, inline
-                if not e["accessible"]:
+                if not e["accessible"] or hiding and (u in hidden_nodes or (v, u) in hidden_arcs):
                     continue
                 nd = d + e[kind]
             else:
                 w = weight(v, u, e)
                 if w is None:
                     continue
-                nd = d + w
+                nd = d + w if add is None else add(d, w)
             if heuristic is None:
                 f = nd
             else:
@@ -142,7 +150,7 @@ def search(
                 heappush(heap, (f, nd, u))
 
 
-def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, target=None, zero=0.0,
+def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, target=None,
              heuristic=None, budget=None) -> tuple[dict, dict]:
     """``(dist, pred)``: the settled costs and the predecessors, up to ``target`` (every node without one).
 
@@ -150,7 +158,7 @@ def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, targe
     path. Parameters as :func:`search`.
     """
     dist, pred = {}, {}
-    for v, _ in search(adj, sources, weight, heuristic=heuristic, budget=budget, zero=zero, dist=dist, pred=pred):
+    for v, _ in search(adj, sources, weight, heuristic=heuristic, budget=budget, dist=dist, pred=pred):
         if v == target:
             break
     return dist, pred

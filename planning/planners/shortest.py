@@ -20,7 +20,7 @@ from typing import Sequence
 from ..errors import NoPath
 from ..map import TopoMap
 from .core import adjacency, check_ends, dijkstra, search, walk_back
-from .weights import TURN_PENALTY, ArcCost, LexCost, TurnStates, avoiding, cost_terms, cost_weight, lexicographic, turn_weight
+from .weights import TURN_PENALTY, ArcCost, TurnStates, avoiding, cost_terms, cost_weight, lexicographic, turn_weight
 
 __all__ = ["shortest_path", "shortest_path_avoiding", "least_crowded_path", "least_cost_path", "easiest_path"]
 
@@ -29,8 +29,8 @@ _LEAST_CROWDED = lexicographic(ArcCost("crowding"), _GEOMETRIC)
 _NAVIGATION = ArcCost("navigation")
 
 
-def _best_path(m, a, b, weight, zero=0.0, detail=""):
-    dist, pred = dijkstra(adjacency(m), (a,), weight, target=b, zero=zero)
+def _best_path(m, a, b, weight, detail=""):
+    dist, pred = dijkstra(adjacency(m), (a,), weight, target=b)
     if b not in dist:
         raise NoPath(a, b, detail)
     return walk_back(pred, b)
@@ -90,7 +90,7 @@ def least_crowded_path(m: TopoMap, a: str, b: str) -> list[str]:
     Raises ``UnknownNode`` and ``NoPath`` as :func:`shortest_path` does.
     """
     check_ends(m, a, b)
-    return _best_path(m, a, b, _LEAST_CROWDED, zero=LexCost.ZERO)
+    return _best_path(m, a, b, _LEAST_CROWDED)
 
 
 def least_cost_path(m: TopoMap, a: str, b: str, cost) -> list[str]:

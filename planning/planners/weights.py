@@ -18,9 +18,10 @@ taken: weights wrapping weights, one search (:mod:`planning.planners.core`).
 * :class:`TurnStates` and :func:`turn_weight` -- the (node, previous node) state
   space in which a turn's penalty is the cost of an arc.
 
-Costs are whatever adds to a distance with ``+`` and compares with ``<``:
-floats, :class:`LexCost` pairs, and :class:`TurnStep` (an arc's cost, then a
-turn's penalty, added in that order).
+Costs are floats, unless the weight says otherwise: a weight may carry
+``zero`` (the distance of a source) and ``add(distance, cost)`` (how its cost
+adds to a distance), as :func:`lexicographic` (pairs) and :func:`turn_weight`
+(an arc's cost, then a turn's penalty) do.
 
 Examples
 --------
@@ -49,8 +50,6 @@ __all__ = [
     "TURN_PENALTY",
     "Weight",
     "ArcCost",
-    "LexCost",
-    "TurnStep",
     "TurnStates",
     "cost_terms",
     "arc_cost",
@@ -129,22 +128,30 @@ def arc_cost(cost) -> Callable[[dict], float]:
 class ArcCost:
     """The weight ``e[kind]`` of an arc believed accessible; ``None`` (hidden) otherwise.
 
+    With ``nodes`` and ``arcs``, also hidden: every arc into a node of ``nodes``
+    and the directed arcs ``(u, v)`` of ``arcs`` (see :func:`avoiding`).
+
     The search core recognises this class and reads the attribute inline, without
     a call per arc; the result is the one calling the weight would give.
     """
 
-    __slots__ = ("kind",)
+    __slots__ = ("kind", "nodes", "arcs")
 
-    def __init__(self, kind: str):
+    def __init__(self, kind: str, *, nodes: Collection = frozenset(), arcs: Collection = frozenset()):
         if kind not in COST_KINDS:
             raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
         self.kind = kind
+        self.nodes = nodes
+        self.arcs = arcs
 
     def __call__(self, u, v, e):
-        return e[self.kind] if e["accessible"] else None
+        if not e["accessible"] or v in self.nodes or (u, v) in self.arcs:
+            return None
+        return e[self.kind]
 
     def __repr__(self):
-        return f"ArcCost({self.kind!r})"
+        extra = "".join(f", {k}={sorted(getattr(self, k))!r}" for k in ("nodes", "arcs") if getattr(self, k))
+        return f"ArcCost({self.kind!r}{extra})"
 
 
 def cost_weight(cost) -> Weight:
@@ -170,33 +177,36 @@ def cost_weight(cost) -> Weight:
     return combined
 
 
-class LexCost(tuple):
-    """A pair of costs compared lexicographically, added term by term."""
-
-    __slots__ = ()
-
-    def __add__(self, other):
-        return LexCost((self[0] + other[0], self[1] + other[1]))
-
-
-#: The distance of a source under a :func:`lexicographic` weight.
-LexCost.ZERO = LexCost((0.0, 0.0))
+def _add_pair(d, w):
+    return (d[0] + w[0], d[1] + w[1])
 
 
 def lexicographic(first: Weight, second: Weight) -> Weight:
-    """The weight ``LexCost((first, second))``: ``first`` decides, ``second`` breaks its ties.
+    """The weight ``(first, second)``, pairs compared lexicographically: ``first`` decides, ``second`` breaks ties.
 
-    The arc is hidden when either weight hides it. Search from
-    ``zero=LexCost.ZERO``.
+    The arc is hidden when either weight hides it. The weight carries its
+    algebra for the core: ``zero == (0.0, 0.0)`` and ``add`` adding term by term.
+
+    >>> w = lexicographic(ArcCost("crowding"), ArcCost("geometric"))
+    >>> w("a", "b", {"accessible": True, "geometric": 2.0, "crowding": 0.5}), w.add((1.0, 1.0), (0.5, 2.0))
+    ((0.5, 2.0), (1.5, 3.0))
     """
+    if type(first) is ArcCost and type(second) is ArcCost and not (first.nodes or first.arcs or second.nodes
+                                                                    or second.arcs):
+        k1, k2 = first.kind, second.kind
 
-    def lex(u, v, e):
-        a = first(u, v, e)
-        if a is None:
-            return None
-        b = second(u, v, e)
-        return None if b is None else LexCost((a, b))
+        def lex(u, v, e):  # one call per arc
+            return (e[k1], e[k2]) if e["accessible"] else None
+    else:
+        def lex(u, v, e):
+            a = first(u, v, e)
+            if a is None:
+                return None
+            b = second(u, v, e)
+            return None if b is None else (a, b)
 
+    lex.zero = (0.0, 0.0)
+    lex.add = _add_pair
     return lex
 
 
@@ -204,39 +214,31 @@ def avoiding(weight: Weight, nodes: Collection = (), arcs: Collection = ()) -> W
     """``weight``, hiding also every arc into a node of ``nodes`` and the directed arcs ``(u, v)`` of ``arcs``.
 
     The map's beliefs are not touched: the arcs are hidden from this search only.
+    An :class:`ArcCost` stays one (the core's fast path).
     """
-    if type(weight) is ArcCost:  # one call per arc, not two
-        kind = weight.kind
-
-        def avoid_arc_cost(u, v, e):
-            if v in nodes or (u, v) in arcs or not e["accessible"]:
-                return None
-            return e[kind]
-
-        return avoid_arc_cost
+    if type(weight) is ArcCost:
+        return ArcCost(weight.kind, nodes=_union(weight.nodes, nodes), arcs=_union(weight.arcs, arcs))
 
     def avoid(u, v, e):
         if v in nodes or (u, v) in arcs:
             return None
         return weight(u, v, e)
 
+    for name in ("zero", "add"):
+        if hasattr(weight, name):
+            setattr(avoid, name, getattr(weight, name))
     return avoid
 
 
+def _union(a, b):
+    if not a:
+        return b
+    if not b:
+        return a
+    return frozenset(a) | frozenset(b)
+
+
 # -- turns: the (node, previous node) state space ------------------------------------
-
-
-class TurnStep:
-    """The cost of a step that crosses an arc then turns: added to a distance, the arc's cost first."""
-
-    __slots__ = ("cost", "penalty")
-
-    def __init__(self, cost, penalty):
-        self.cost = cost
-        self.penalty = penalty
-
-    def __radd__(self, d):
-        return d + self.cost + self.penalty
 
 
 class TurnStates:
@@ -263,7 +265,9 @@ def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) 
     At an intermediate node ``v`` reached from ``p`` and left towards ``u`` the
     penalty is ``turn_penalty * angle / 90``, the angle (degrees) between the
     baricenter-to-baricenter directions ``p -> v`` and ``v -> u``; going straight
-    back (``u == p``) is hidden, and the first step has no penalty.
+    back (``u == p``) is hidden, and the first step has no penalty. The weight
+    is the pair (arc's cost, penalty); its ``add`` adds the arc's cost to the
+    distance, then the penalty.
     """
     xy = {n: (d["x"], d["y"]) for n, d in m.graph.nodes(data=True)}
     k = turn_penalty / 90.0
@@ -275,18 +279,32 @@ def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) 
             return 0.0
         return k * abs(math.degrees(math.atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2)))
 
-    def turned(s, t, e):
-        v, p = s
-        u = t[0]
-        if u == p:
-            return None
-        c = weight(v, u, e)
-        if c is None or not p:
-            return c
-        pen = penalty(p, v, u)
-        return TurnStep(c, pen) if pen else c
+    if type(weight) is ArcCost and not (weight.nodes or weight.arcs):
+        kind = weight.kind
 
+        def turned(s, t, e):  # one call per arc, and one per turn
+            v, p = s
+            u = t[0]
+            if u == p or not e["accessible"]:
+                return None
+            return (e[kind], penalty(p, v, u) if p else 0.0)
+    else:
+        def turned(s, t, e):
+            v, p = s
+            u = t[0]
+            if u == p:
+                return None
+            c = weight(v, u, e)
+            if c is None:
+                return None
+            return (c, penalty(p, v, u) if p else 0.0)
+
+    turned.add = _add_turn
     return turned
+
+
+def _add_turn(d, w):
+    return d + w[0] + w[1]  # the arc's cost, then the turn's
 
 
 # -- the cost of a given path --------------------------------------------------------

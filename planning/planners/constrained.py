@@ -55,7 +55,7 @@ def _can_finish(wadj, u, on_path, targets):
     stack = [u]
     while stack:
         v = stack.pop()
-        for x, _ in wadj[v]:
+        for x in wadj[v]:
             if x in seen or x in on_path:
                 continue
             seen.add(x)
@@ -87,7 +87,7 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_p
             if path[-1] == b:
                 found.append((g, list(path)))
                 continue
-            for u, w in wadj[path[-1]]:
+            for u, w in wadj[path[-1]].items():
                 if u in path:
                     continue
                 su = step(st, u)
@@ -100,7 +100,7 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_p
                 heappush(heap, (gu + hu, path + (u,), gu, su))
         return [p for _, p in found]
     path, on_path = [a], {a}
-    stack = [(a, 0.0, stage0, iter(wadj[a]))]
+    stack = [(a, 0.0, stage0, iter(wadj[a].items()))]
     while stack:
         v, g, st, it = stack[-1]
         for u, w in it:
@@ -118,7 +118,7 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_p
                 continue
             path.append(u)
             on_path.add(u)
-            stack.append((u, gu, su, iter(wadj[u])))
+            stack.append((u, gu, su, iter(wadj[u].items())))
             break
         else:
             stack.pop()

@@ -21,9 +21,10 @@ cost)``; costs compare with ``<`` (pairs of
 
 **The fast path.** A weight of type :class:`~planning.planners.weights.ArcCost`
 (one arc attribute over the arcs believed accessible, maybe hiding some nodes
-and arcs: the weight of :func:`~planning.planners.shortest_path`, of Yen's spur
-searches) is read inline, without a call per arc; it gives what calling the
-weight would. This keeps ``shortest_path`` below the
+and arcs: the weight of :func:`~planning.planners.shortest_path`) or
+:class:`~planning.planners.weights.GivenCost` (the cost a
+:class:`WeightedAdjacency` already holds: Yen's spur searches) is read inline,
+without a call per arc; it gives what calling the weight would. This keeps ``shortest_path`` below the
 time of ``networkx.dijkstra_path`` (BENCHMARKS.md).
 
 Examples
@@ -43,10 +44,11 @@ Examples
 
 from __future__ import annotations
 
+import math
 from heapq import heapify, heappop, heappush
 from typing import Callable, Collection, Hashable, Iterable, Iterator, Mapping
 
-from .weights import ArcCost, Weight
+from .weights import ArcCost, GivenCost, Weight
 
 __all__ = ["search", "dijkstra", "walk_back", "WeightedAdjacency", "adjacency", "check_ends"]
 
@@ -58,10 +60,14 @@ def search(
     *,
     heuristic: Callable[[Hashable], object] | None = None,
     budget=None,
+    target=None,
     dist: dict | None = None,
     pred: dict | None = None,
 ) -> Iterator[tuple[Hashable, object]]:
     """Settle the nodes reachable from ``sources``, cheapest first, yielding ``(node, cost)`` for each.
+
+    With a ``target``, only the target is yielded, when it is settled, and the
+    search ends there.
 
     Parameters
     ----------
@@ -88,19 +94,31 @@ def search(
         for a source; entries also for nodes reached but not settled yet). The
         caller keeps what has been filled when it stops iterating.
 
-    The caller stops the search by leaving the loop (at its target, past a
-    cost bound): nothing more is computed.
+    The caller stops the search by leaving the loop (past a cost bound, at a
+    goal other than a single node): nothing more is computed.
     """
     if dist is None:
         dist = {}
     if pred is None:
         pred = {}
-    kind = hiding = None
-    if type(weight) is ArcCost:
-        kind, hidden_nodes, hidden_arcs = weight.kind, weight.nodes, weight.arcs
-        hiding = bool(hidden_nodes or hidden_arcs)
-    zero = getattr(weight, "zero", 0.0)
-    add = getattr(weight, "add", None)
+    kind = given = hiding = None
+    heads = {}  # the hidden arcs (u, v), as {u: {v, ...}}
+    if type(weight) is ArcCost or type(weight) is GivenCost:
+        if type(weight) is ArcCost:
+            kind = weight.kind
+        else:
+            given = True
+        hidden_nodes = weight.nodes
+        for a, b in weight.arcs:
+            heads.setdefault(a, set()).add(b)
+        hiding = bool(hidden_nodes or heads)
+        zero, add = 0.0, None
+    else:
+        zero = getattr(weight, "zero", 0.0)
+        add = getattr(weight, "add", None)
+    plain = heuristic is None and budget is None
+    bound = math.inf if budget is None else budget  # not plain: a heuristic's estimates are numbers
+    every = target is None
     seen = {}
     heap = []
     for s in sources:
@@ -122,28 +140,40 @@ def search(
         if v in dist:
             continue
         dist[v] = d
-        yield v, d
+        if every:
+            yield v, d
+        elif v == target:
+            yield v, d
+            return
+        out = heads.get(v, ()) if heads else ()  # the heads of the hidden arcs from v
         for u, e in adj[v].items():
             if u in dist:
                 continue
             if kind is not None:  # ArcCost, inline
-                if not e["accessible"] or hiding and (u in hidden_nodes or (v, u) in hidden_arcs):
+                if not e["accessible"] or hiding and (u in hidden_nodes or u in out):
                     continue
                 nd = d + e[kind]
+            elif given:  # GivenCost, inline: e is the cost
+                if hiding and (u in hidden_nodes or u in out):
+                    continue
+                nd = d + e
             else:
                 w = weight(v, u, e)
                 if w is None:
                     continue
                 nd = d + w if add is None else add(d, w)
-            if heuristic is None:
+            if plain:
                 f = nd
             else:
-                hu = heuristic(u)
-                if hu is None:
+                if heuristic is None:
+                    f = nd
+                else:
+                    hu = heuristic(u)
+                    if hu is None:
+                        continue
+                    f = nd + hu
+                if f > bound:
                     continue
-                f = nd + hu
-            if budget is not None and f > budget:
-                continue
             if u not in seen or nd < seen[u]:
                 seen[u] = nd
                 pred[u] = v
@@ -158,9 +188,8 @@ def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, targe
     path. Parameters as :func:`search`.
     """
     dist, pred = {}, {}
-    for v, _ in search(adj, sources, weight, heuristic=heuristic, budget=budget, dist=dist, pred=pred):
-        if v == target:
-            break
+    for _ in search(adj, sources, weight, heuristic=heuristic, budget=budget, target=target, dist=dist, pred=pred):
+        pass
     return dist, pred
 
 
@@ -176,17 +205,18 @@ def walk_back(pred: Mapping, target) -> list:
 
 
 class WeightedAdjacency(dict):
-    """``rows[v]``: the arcs from ``v`` that ``weight`` does not hide, ``[(u, cost), ...]`` sorted by neighbour.
+    """``rows[v]``: the arcs from ``v`` that ``weight`` does not hide, ``{u: cost}`` in order of neighbour.
 
-    For the enumerators, which walk the same arcs many times (a depth-first
-    enumeration of paths is not a shortest-path search: it does not go through
-    :func:`search`). A row is computed when first read, then kept. With
-    ``nodes``, only the arcs between nodes of ``nodes``.
+    An adjacency priced once for searches and enumerations that walk the same
+    arcs many times (search it with :class:`~planning.planners.weights.GivenCost`).
+    A row is computed when first read, then kept: build one per planner call, the
+    map's beliefs may change between calls. With ``nodes``, only the arcs between
+    nodes of ``nodes``.
 
     >>> adj = {"a": {"b": {"len": 1.0}, "c": {"len": 5.0}}, "b": {"a": {"len": 1.0}}, "c": {"a": {"len": 5.0}}}
     >>> rows = WeightedAdjacency(adj, lambda u, v, e: None if v == "c" else e["len"])
     >>> rows["a"], rows["c"]
-    ([('b', 1.0)], [('a', 5.0)])
+    ({'b': 1.0}, {'a': 5.0})
     """
 
     __slots__ = ("_adj", "_weight", "_nodes")
@@ -207,7 +237,7 @@ class WeightedAdjacency(dict):
             if w is not None:
                 row.append((u, w))
         row.sort()
-        self[v] = row
+        row = self[v] = dict(row)
         return row
 
 

@@ -1,9 +1,9 @@
 """Bounded path enumeration: :func:`all_paths`, the simple paths cheapest first (Yen's algorithm with a bound).
 
 The distances that bound the enumeration, and Yen's spur searches (A* towards
-the target, some nodes and arcs hidden by :func:`~planning.planners.weights.avoiding`),
-go through the one search core; the depth-first enumeration walks the arcs the
-weight leaves, within the bound.
+the target over the arcs priced once, some nodes and arcs hidden by a
+:class:`~planning.planners.weights.GivenCost`), go through the one search core;
+the depth-first enumeration walks the arcs the weight leaves, within the bound.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from heapq import heappop, heappush
 from ..errors import NoPath, TooManyPaths
 from ..map import TopoMap
 from .core import adjacency, check_ends, search, walk_back, WeightedAdjacency
-from .weights import avoiding, cost_weight
+from .weights import GivenCost, cost_weight
 
 __all__ = ["MAX_PATHS", "all_paths"]
 
@@ -96,7 +96,7 @@ def all_paths(
 
     # Iterative DFS over (node, cost so far, neighbour iterator). The exploration
     # order does not matter: the result is sorted at the end.
-    stack = [(a, 0.0, iter(wadj[a]))]
+    stack = [(a, 0.0, iter(wadj[a].items()))]
     while stack:
         v, g, it = stack[-1]
         for u, w in it:
@@ -112,7 +112,7 @@ def all_paths(
                 continue
             path.append(u)
             on_path.add(u)
-            stack.append((u, gu, iter(wadj[u])))
+            stack.append((u, gu, iter(wadj[u].items())))
             break
         else:
             stack.pop()
@@ -147,9 +147,8 @@ def _spur(adj, weight, source, target, h, budget):
     out of reach).
     """
     pred = {}
-    for v, _ in search(adj, (source,), weight, heuristic=h.get, budget=budget, pred=pred):
-        if v == target:
-            return walk_back(pred, target)
+    for _ in search(adj, (source,), weight, heuristic=h.get, budget=budget, target=target, pred=pred):
+        return walk_back(pred, target)
     return None
 
 
@@ -159,21 +158,18 @@ def _k_cheapest(adj, weight, a, b, h, k, bound):
     Yen's paths come out in order of cost (each is the cheapest simple path not found yet);
     the search goes on while the next one costs no more than the ``k``-th, so that every path
     tied with it is found, then sorts. Spur searches are cut at the bound (see :func:`all_paths`);
-    each hides the nodes of its root and the arcs the paths found with that root go on by.
+    each hides the nodes of its root and the arcs the paths found with that root go on by. The
+    arcs are priced once, between the nodes that have a distance to ``b`` (the others are out of
+    every spur's reach).
     """
-    arc_costs = {}
-
-    def arc(v, u):
-        c = arc_costs.get((v, u))
-        if c is None:
-            c = arc_costs[v, u] = weight(v, u, adj[v][u])
-        return c
+    wadj = WeightedAdjacency(adj, weight, h)
+    given = GivenCost()
 
     def cost(p):
-        return sum(arc(*e) for e in zip(p, p[1:]))
+        return sum(wadj[u][v] for u, v in zip(p, p[1:]))
 
     slack = 1e-9 * bound if bound != math.inf else math.inf  # the spur budgets are rounded sums
-    first = _spur(adj, weight, a, b, h, bound + slack)
+    first = _spur(wadj, given, a, b, h, bound + slack)
     if first is None or cost(first) > bound:
         return []
     found = []
@@ -192,12 +188,12 @@ def _k_cheapest(adj, weight, a, b, h, k, bound):
         g = 0.0  # the cost of the root prev[: i + 1]
         for i in range(len(prev) - 1):
             if i:
-                g += arc(prev[i - 1], prev[i])
+                g += wadj[prev[i - 1]][prev[i]]
             root = prev[: i + 1]
             v = prev[i]
             blocked_arcs = {(v, u) for u in nexts[tuple(root)]}
-            spur_weight = avoiding(weight, nodes=set(root[:-1]), arcs=blocked_arcs)
-            spur = _spur(adj, spur_weight, v, b, h, bound - g + slack)
+            spur_weight = GivenCost(nodes=set(root[:-1]), arcs=blocked_arcs)
+            spur = _spur(wadj, spur_weight, v, b, h, bound - g + slack)
             if spur is None:
                 continue
             cand = root[:-1] + spur

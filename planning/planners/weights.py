@@ -9,6 +9,7 @@ taken: weights wrapping weights, one search (:mod:`planning.planners.core`).
 
 * :class:`ArcCost` -- one cost kind of an accessible arc (the core reads it
   inline: the fast path);
+* :class:`GivenCost` -- the cost an adjacency's arcs already carry (inline too);
 * :func:`cost_weight` -- a cost specification (a kind or a weighted combination,
   see :func:`cost_terms`) over accessible arcs;
 * :func:`lexicographic` -- a pair of weights compared lexicographically (the
@@ -50,6 +51,7 @@ __all__ = [
     "TURN_PENALTY",
     "Weight",
     "ArcCost",
+    "GivenCost",
     "TurnStates",
     "cost_terms",
     "arc_cost",
@@ -154,6 +156,27 @@ class ArcCost:
         return f"ArcCost({self.kind!r}{extra})"
 
 
+class GivenCost:
+    """The weight of an adjacency whose arcs carry their cost (a :class:`~planning.planners.core.WeightedAdjacency`).
+
+    ``e`` is then the cost itself, a weight having priced the arcs and hidden
+    what it hides; ``nodes`` and ``arcs`` hide more, as :class:`ArcCost`'s do.
+    The core reads it inline too: searches repeated over the same arcs (Yen's
+    spur searches) price each arc once.
+    """
+
+    __slots__ = ("nodes", "arcs")
+
+    def __init__(self, *, nodes: Collection = frozenset(), arcs: Collection = frozenset()):
+        self.nodes = nodes
+        self.arcs = arcs
+
+    def __call__(self, u, v, e):
+        if v in self.nodes or (u, v) in self.arcs:
+            return None
+        return e
+
+
 def cost_weight(cost) -> Weight:
     """The weight of a cost specification over the arcs believed accessible.
 
@@ -214,10 +237,12 @@ def avoiding(weight: Weight, nodes: Collection = (), arcs: Collection = ()) -> W
     """``weight``, hiding also every arc into a node of ``nodes`` and the directed arcs ``(u, v)`` of ``arcs``.
 
     The map's beliefs are not touched: the arcs are hidden from this search only.
-    An :class:`ArcCost` stays one (the core's fast path).
+    An :class:`ArcCost` or a :class:`GivenCost` stays one (the core's fast path).
     """
     if type(weight) is ArcCost:
         return ArcCost(weight.kind, nodes=_union(weight.nodes, nodes), arcs=_union(weight.arcs, arcs))
+    if type(weight) is GivenCost:
+        return GivenCost(nodes=_union(weight.nodes, nodes), arcs=_union(weight.arcs, arcs))
 
     def avoid(u, v, e):
         if v in nodes or (u, v) in arcs:
@@ -246,17 +271,23 @@ class TurnStates:
 
     The state ``(v, p)`` is "at ``v``, having come from ``p``" (``p`` is ``""`` at
     the start); its successors are ``(u, v)`` for every neighbour ``u`` of ``v``,
-    with the arc ``v -> u``'s attribute dict. :func:`turn_weight` prices them.
+    with the arc ``v -> u``'s attribute dict. :func:`turn_weight` prices them
+    (and hides going straight back). Every state at ``v`` has the same
+    successors: they are listed once per node.
     """
 
-    __slots__ = ("_adj",)
+    __slots__ = ("_adj", "_rows")
 
     def __init__(self, adj: Mapping):
         self._adj = adj
+        self._rows = {}
 
     def __getitem__(self, state):
         v = state[0]
-        return {(u, v): e for u, e in self._adj[v].items()}
+        row = self._rows.get(v)
+        if row is None:
+            row = self._rows[v] = {(u, v): e for u, e in self._adj[v].items()}
+        return row
 
 
 def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) -> Weight:

@@ -480,20 +480,29 @@ def test_core_a_weight_returning_none_hides_the_arc(irst):
     assert dist == {"reception": 0.0}
 
 
-def test_core_fast_path_gives_what_calling_the_weight_gives():
-    from planning.planners.core import adjacency, dijkstra
-    from planning.planners.weights import ArcCost
+def test_core_fast_paths_give_what_calling_the_weight_gives():
+    from planning.planners.core import WeightedAdjacency, adjacency, dijkstra
+    from planning.planners.weights import ArcCost, GivenCost, avoiding
 
     m = generate_building(300, seed=12)
-    for u, v in random.Random(3).sample(sorted(m.graph.edges), 60):
+    rng = random.Random(3)
+    for u, v in rng.sample(sorted(m.graph.edges), 60):
         set_arc_inaccessible(m, u, v)
-    fast = ArcCost("navigation")
+    nodes, arcs = set(rng.sample(sorted(m.graph), 20)), set(rng.sample(sorted(m.graph.edges), 20))
+    fast = avoiding(ArcCost("navigation"), nodes=nodes, arcs=arcs)
+    assert type(fast) is ArcCost  # still the fast path
 
     def called(u, v, e):  # not an ArcCost: the core calls it for every arc
         return fast(u, v, e)
 
+    rows = WeightedAdjacency(adjacency(m), ArcCost("navigation"))
+    given = GivenCost(nodes=nodes, arcs=arcs)
+    hidden = sum(called(u, v, e) is None and e["accessible"] for u, v, e in m.graph.edges(data=True))
+    assert hidden > 20  # the hidden nodes and arcs do hide accessible arcs
     for a, b in pairs(m, 30, seed=2):
-        assert dijkstra(adjacency(m), [a], fast, target=b) == dijkstra(adjacency(m), [a], called, target=b)
+        ref = dijkstra(adjacency(m), [a], called, target=b)
+        assert dijkstra(adjacency(m), [a], fast, target=b) == ref
+        assert dijkstra(rows, [a], given, target=b) == ref
 
 
 def test_core_multi_source_is_the_nearest_source(b300):

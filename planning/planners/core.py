@@ -67,14 +67,16 @@ def search(
     """Settle the nodes reachable from ``sources``, cheapest first, yielding ``(node, cost)`` for each.
 
     With a ``target``, only the target is yielded, when it is settled, and the
-    search ends there.
+    search ends there (a loop over the search then costs nothing per node).
 
     Parameters
     ----------
     adj
         The adjacency: ``adj[v]`` maps each neighbour ``u`` of ``v`` to the arc's
         attribute dict (a networkx graph's ``_adj``, or a state space such as
-        :class:`~planning.planners.weights.TurnStates`).
+        :class:`~planning.planners.weights.TurnStates`), or to its cost (a
+        :class:`WeightedAdjacency`, searched with
+        :class:`~planning.planners.weights.GivenCost`).
     sources
         Where the search starts, each at cost ``weight.zero`` (0.0 without one):
         multi-source.
@@ -101,23 +103,22 @@ def search(
         dist = {}
     if pred is None:
         pred = {}
-    kind = given = hiding = None
-    heads = {}  # the hidden arcs (u, v), as {u: {v, ...}}
+    # the fast paths: the weight is read inline (kind: e[kind]; given: e is the cost)
+    kind, given, hiding = None, False, False
+    heads = {}  # the arcs the weight hides, {u: {v, ...}}
     if type(weight) is ArcCost or type(weight) is GivenCost:
-        if type(weight) is ArcCost:
-            kind = weight.kind
-        else:
-            given = True
+        kind = weight.kind if type(weight) is ArcCost else None
+        given = kind is None
         hidden_nodes = weight.nodes
-        for a, b in weight.arcs:
-            heads.setdefault(a, set()).add(b)
+        for u, v in weight.arcs:
+            heads.setdefault(u, set()).add(v)
         hiding = bool(hidden_nodes or heads)
         zero, add = 0.0, None
     else:
         zero = getattr(weight, "zero", 0.0)
         add = getattr(weight, "add", None)
     plain = heuristic is None and budget is None
-    bound = math.inf if budget is None else budget  # not plain: a heuristic's estimates are numbers
+    bound = math.inf if budget is None else budget
     every = target is None
     seen = {}
     heap = []

@@ -40,6 +40,10 @@ Examples
 (5.0, ['a', 'c'])
 >>> [v for v, d in search(adj, ["a"], lambda u, v, e: e["len"])]
 ['a', 'b', 'c']
+>>> dijkstra(adj, ["a"], lambda u, v, e: e["len"], cutoff=1.5)[0]
+{'a': 0.0, 'b': 1.0}
+>>> dijkstra(adj, ["a"], lambda u, v, e: e["len"], target="b", cutoff=lambda d: 2 * d)[0]
+{'a': 0.0, 'b': 1.0, 'c': 2.0}
 """
 
 from __future__ import annotations
@@ -61,6 +65,7 @@ def search(
     heuristic: Callable[[Hashable], object] | None = None,
     budget=None,
     target=None,
+    cutoff=None,
     dist: dict | None = None,
     pred: dict | None = None,
 ) -> Iterator[tuple[Hashable, object]]:
@@ -91,6 +96,11 @@ def search(
         (cost + estimate, cost, node).
     budget
         Never enter a node whose cost (plus estimate) exceeds this.
+    cutoff
+        Settle no node whose cost exceeds this: a cost, or a function of the
+        cost of ``target``; the search then goes on past the target, up to
+        ``cutoff(cost of target)``, yielding nothing (the nodes that can lie on
+        a path from the target within a ratio of its cost, for instance).
     dist, pred
         Dicts to fill with the settled costs and with the predecessors (``None``
         for a source; entries also for nodes reached but not settled yet). The
@@ -120,6 +130,8 @@ def search(
     plain = heuristic is None and budget is None
     bound = math.inf if budget is None else budget
     every = target is None
+    relative = callable(cutoff)
+    limited = cutoff is not None and not relative
     seen = {}
     heap = []
     for s in sources:
@@ -140,12 +152,17 @@ def search(
         _, d, v = heappop(heap)
         if v in dist:
             continue
+        if limited and d > cutoff:
+            return
         dist[v] = d
         if every:
             yield v, d
         elif v == target:
-            yield v, d
-            return
+            if relative:
+                cutoff, limited, relative = cutoff(d), True, False
+            else:
+                yield v, d
+                return
         out = heads.get(v, ()) if heads else ()  # the heads of the hidden arcs from v
         for u, e in adj[v].items():
             if u in dist:
@@ -181,7 +198,7 @@ def search(
                 heappush(heap, (f, nd, u))
 
 
-def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, target=None,
+def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, target=None, cutoff=None,
              heuristic=None, budget=None) -> tuple[dict, dict]:
     """``(dist, pred)``: the settled costs and the predecessors, up to ``target`` (every node without one).
 
@@ -189,7 +206,8 @@ def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, targe
     path. Parameters as :func:`search`.
     """
     dist, pred = {}, {}
-    for _ in search(adj, sources, weight, heuristic=heuristic, budget=budget, target=target, dist=dist, pred=pred):
+    for _ in search(adj, sources, weight, heuristic=heuristic, budget=budget, target=target, cutoff=cutoff,
+                    dist=dist, pred=pred):
         pass
     return dist, pred
 
@@ -206,13 +224,14 @@ def walk_back(pred: Mapping, target) -> list:
 
 
 class WeightedAdjacency(dict):
-    """``rows[v]``: the arcs from ``v`` that ``weight`` does not hide, ``{u: cost}`` in order of neighbour.
+    """``rows[v]``: the arcs from ``v`` that ``weight`` does not hide, ``{u: cost}`` (in the adjacency's order).
 
     An adjacency priced once for searches and enumerations that walk the same
     arcs many times (search it with :class:`~planning.planners.weights.GivenCost`).
     A row is computed when first read, then kept: build one per planner call, the
     map's beliefs may change between calls. With ``nodes``, only the arcs between
-    nodes of ``nodes``.
+    nodes of ``nodes``. Its users do not depend on the order of a row (the
+    searches' tie-breaking does not; the enumerators sort what they find).
 
     >>> adj = {"a": {"b": {"len": 1.0}, "c": {"len": 5.0}}, "b": {"a": {"len": 1.0}}, "c": {"a": {"len": 5.0}}}
     >>> rows = WeightedAdjacency(adj, lambda u, v, e: None if v == "c" else e["len"])
@@ -230,15 +249,14 @@ class WeightedAdjacency(dict):
 
     def __missing__(self, v):
         weight, nodes = self._weight, self._nodes
-        row = []
-        for u, e in self._adj[v].items():
-            if nodes is not None and u not in nodes:
-                continue
-            w = weight(v, u, e)
-            if w is not None:
-                row.append((u, w))
-        row.sort()
-        row = self[v] = dict(row)
+        if type(weight) is ArcCost and not (weight.nodes or weight.arcs):  # inline, as in search
+            k = weight.kind
+            row = {u: e[k] for u, e in self._adj[v].items() if e["accessible"] and (nodes is None or u in nodes)}
+        elif nodes is None:
+            row = {u: w for u, e in self._adj[v].items() if (w := weight(v, u, e)) is not None}
+        else:
+            row = {u: w for u, e in self._adj[v].items() if u in nodes and (w := weight(v, u, e)) is not None}
+        self[v] = row
         return row
 
 

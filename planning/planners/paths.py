@@ -13,7 +13,7 @@ from heapq import heappop, heappush
 
 from ..errors import NoPath, TooManyPaths
 from ..map import TopoMap
-from .core import adjacency, check_ends, search, walk_back, WeightedAdjacency
+from .core import WeightedAdjacency, adjacency, check_ends, dijkstra, search, walk_back
 from .weights import GivenCost, cost_weight
 
 __all__ = ["MAX_PATHS", "all_paths"]
@@ -128,15 +128,9 @@ def _reverse_within(adj, b, a, weight, ratio):
     known and the search stops past it (a node farther than the bound from ``b``
     cannot be on a path within it). Without a ratio, every reachable node.
     """
-    dist = {}
-    cutoff = math.inf
-    for v, d in search(adj, (b,), weight):
-        if d > cutoff:
-            break
-        dist[v] = d
-        if v == a and ratio is not None:
-            cutoff = limit(ratio * d)
-    return dist
+    if ratio is None:
+        return dijkstra(adj, (b,), weight)[0]
+    return dijkstra(adj, (b,), weight, target=a, cutoff=lambda d: limit(ratio * d))[0]
 
 
 def _spur(adj, weight, source, target, h, budget):

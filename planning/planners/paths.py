@@ -14,7 +14,7 @@ from heapq import heappop, heappush
 from ..errors import NoPath, TooManyPaths
 from ..map import TopoMap
 from .core import WeightedAdjacency, adjacency, check_ends, dijkstra, search, walk_back
-from .weights import GivenCost, cost_weight
+from .weights import GivenCost, avoiding, cost_weight
 
 __all__ = ["MAX_PATHS", "all_paths"]
 
@@ -186,7 +186,7 @@ def _k_cheapest(adj, weight, a, b, h, k, bound):
             root = prev[: i + 1]
             v = prev[i]
             blocked_arcs = {(v, u) for u in nexts[tuple(root)]}
-            spur_weight = GivenCost(nodes=set(root[:-1]), arcs=blocked_arcs)
+            spur_weight = avoiding(given, nodes=set(root[:-1]), arcs=blocked_arcs)
             spur = _spur(wadj, spur_weight, v, b, h, bound - g + slack)
             if spur is None:
                 continue

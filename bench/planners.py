@@ -2,8 +2,9 @@
 
 Three measurements, each against its baseline in the same run:
 
-* ``shortest_path`` against a bare ``networkx.dijkstra_path(G, a, b, weight="geometric")``
-  on the same graph and the same pairs: the ratio of medians (goal: at most 1.2);
+* ``shortest_path`` (through the planners' one search core) against a bare
+  ``networkx.dijkstra_path(G, a, b, weight="geometric")`` on the same graph and the same
+  pairs: the ratio of medians (goal: at most 1.2);
 * ``all_paths(max_cost_ratio=1.3)`` against ``networkx.shortest_simple_paths`` consumed
   until the cost passes the same bound: both sets must be equal; the speed-up
   (goal: at least 10x on the 1,000-node map);
@@ -163,6 +164,9 @@ def main():
         "(as `timeit` does), both sides interleaved over 7 rounds.",
         "",
         "### shortest_path against networkx.dijkstra_path (same graph, same pairs, same run)",
+        "",
+        "Every planner searches through one core (`planning/planners/core.py`, fed by a weight function "
+        "that returns None to hide an arc); `shortest_path`'s weight, an `ArcCost`, is read inline there.",
         "",
         "| nodes | arcs | shortest_path | networkx.dijkstra_path | ratio (goal <= 1.2) |",
         "|---|---|---|---|---|",

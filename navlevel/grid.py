@@ -25,6 +25,8 @@ import numpy as np
 
 __all__ = ["RectGrid"]
 
+_MEMO = 4096  # cell ranges whose answers are kept
+
 
 class RectGrid:
     """Rectangles (xmin, ymin, xmax, ymax) bucketed by the square cells of side ``cell`` they overlap.
@@ -44,6 +46,7 @@ class RectGrid:
         self.rects = np.asarray(rects, dtype=float).reshape(-1, 4)
         self.cell = float(cell)
         self._cells: dict[tuple[int, int], list[int]] = {}
+        self._none = (np.zeros(0, dtype=int), self.rects[:0])
         if not len(self.rects):
             self._lo = (0, 0)
             return
@@ -58,19 +61,40 @@ class RectGrid:
                 for gy in range(b, d + 1):
                     cells.setdefault((gx, gy), []).append(i)
         self._arrays = {k: np.array(v) for k, v in cells.items()}
+        self._memo: dict[tuple[int, int, int, int], np.ndarray] = {}  # cell range -> its candidates
         self._span = (int(ix0.min()), int(iy0.min()), int(ix1.max()), int(iy1.max()))
 
     def __len__(self) -> int:
         return len(self.rects)
 
     def near(self, x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
-        """The indices (sorted, unique) of the rectangles bucketed in the cells the query rectangle overlaps."""
+        """The indices (sorted, unique) of the rectangles bucketed in the cells the query rectangle
+        overlaps (do not modify: the answer for a range of cells is kept, the robot asks again)."""
+        return self._near(x0, y0, x1, y1)[0]
+
+    def boxes_near(self, x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
+        """The rectangles themselves of :meth:`near`, (k, 4) (do not modify)."""
+        return self._near(x0, y0, x1, y1)[1]
+
+    def _near(self, x0, y0, x1, y1):
         if not self._cells:
-            return np.zeros(0, dtype=int)
+            return self._none
         c = self.cell
         sx0, sy0, sx1, sy1 = self._span
         gx0, gy0 = max(math.floor(x0 / c), sx0), max(math.floor(y0 / c), sy0)
         gx1, gy1 = min(math.floor(x1 / c), sx1), min(math.floor(y1 / c), sy1)
+        key = (gx0, gy0, gx1, gy1)
+        found = self._memo.get(key)
+        if found is None:
+            if len(self._memo) >= _MEMO:  # bounded: a long run over a big building
+                self._memo.clear()
+            ix = self._gather(gx0, gy0, gx1, gy1)
+            boxes = self.rects[ix]
+            ix.flags.writeable = boxes.flags.writeable = False  # kept: shared by every caller
+            found = self._memo[key] = (ix, boxes)
+        return found
+
+    def _gather(self, gx0: int, gy0: int, gx1: int, gy1: int) -> np.ndarray:
         arrays = self._arrays
         found = [
             a for gx in range(gx0, gx1 + 1) for gy in range(gy0, gy1 + 1) if (a := arrays.get((gx, gy))) is not None
@@ -97,11 +121,11 @@ class RectGrid:
             return math.inf
         reach = self.cell if start is None else start
         while True:
-            ix = self.around(x, y, reach)
+            ix, boxes = self._near(x - reach, y - reach, x + reach, y + reach)
             if len(ix) == n:  # everything: the plain minimum
                 return self._distance(self.rects, x, y)
             if len(ix):
-                d = self._distance(self.rects[ix], x, y)
+                d = self._distance(boxes, x, y)
                 if d <= reach:
                     return d
             reach *= 4.0

@@ -249,7 +249,12 @@ class Simulation:
         self.controller = Controller(ROBOT_RADIUS)
         self.people = People(self.world, self._rng_people)
         self._x, self._y, self._yaw = x, y, yaw
-        self._free = 0.0
+        # distances the robot can surely travel before it touches a wall or obstacle, and a person
+        # (each shrinks by what the robot moves; the second also by how far a person may come
+        # closer at each of their updates): the exact check of a tick's 24 steps is only needed
+        # when one runs out (see _move)
+        self._free_static = 0.0
+        self._free_people = 0.0
         self._odometry = (x, y, yaw)
         self._commands: list = []  # (v, w, steps) of every tick the robot moved, for the odometry
         self._odo_done = 0
@@ -279,16 +284,26 @@ class Simulation:
     # -- geometry -----------------------------------------------------------------
     def _clearance(self, x, y):
         """The distance from the point to the nearest wall, obstacle or person (their discs)."""
+        d = self._static_clearance(x, y)
+        if hasattr(self, "people"):
+            d = min(d, self._people_clearance(x, y))
+        return d
+
+    def _static_clearance(self, x, y):
+        """The distance from the point to the nearest wall or obstacle."""
         d = self._wall_grid.nearest_distance(x, y)
         b = self._obstacle_array
         if len(b):
             dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
             dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
             d = min(d, float(np.sqrt((dx * dx + dy * dy).min())))
-        if hasattr(self, "people") and self.people.count:
-            z = self.people.z[self.people._act]
-            d = min(d, float(np.abs(z - complex(x, y)).min()) - PERSON_RADIUS)
         return d
+
+    def _people_clearance(self, x, y):
+        """The distance from the point to the nearest person's disc (``inf`` when nobody is about)."""
+        if not self.people.count:
+            return math.inf
+        return float(np.abs(self.people.z[self.people._act] - complex(x, y)).min()) - PERSON_RADIUS
 
     @property
     def client_id(self) -> int:
@@ -328,7 +343,7 @@ class Simulation:
                 self._pending_obstacles.append(ev)
             elif isinstance(ev, Crowd):
                 self.people.spawn(self.map, ev, t, (self._x, self._y, ROBOT_RADIUS), list(map(tuple, self._obstacle_array)))
-                self._free = 0.0
+                self._free_people = 0.0
             elif isinstance(ev, EmergencyStop):
                 self._estops.append((ev.at, ev.duration))
                 if self._state is NavState.NAVIGATING:
@@ -384,7 +399,7 @@ class Simulation:
         bid = self.world.add_box(box, height=ev.height)
         self._obstacles.append({"rect": box, "at": t, "height": ev.height, "id": bid})
         self._obstacle_array = np.array([o["rect"] for o in self._obstacles], dtype=float)
-        self._free = 0.0
+        self._free_static = 0.0
 
     # -- the loop ---------------------------------------------------------------
     @property
@@ -399,7 +414,7 @@ class Simulation:
             self._fire_events(t)
         if self._ticks % _PEOPLE_EVERY == 0:
             self.people.update(t, (self._x, self._y, ROBOT_RADIUS), self._obstacle_array)
-            self._free -= _PEOPLE_REACH
+            self._free_people -= _PEOPLE_REACH
         else:
             self.people.hold(t)
         if self.world.stale:  # an obstacle or people appeared
@@ -436,12 +451,15 @@ class Simulation:
         travel = abs(v) * TICK
         last = k.size - 1
         bumped = False
-        # _free is a distance the robot can surely travel without contact (it shrinks by what the
-        # robot moves and by how far a person may come closer each tick): the exact check of the
-        # 24 steps is only needed when it runs out
-        if v and self._free < travel:
-            self._free = self._clearance(x0, y0) - ROBOT_RADIUS
-        if not (v and self._free < travel):  # the whole tick is free: its end pose only
+        # the exact check of the 24 steps is only needed when a free distance runs out (both
+        # ways give the same pose when nothing is touched: the same formula, step 24 of 24)
+        if v:
+            if self._free_static < travel:
+                self._free_static = self._static_clearance(x0, y0) - ROBOT_RADIUS
+            if self._free_people < travel:
+                self._free_people = self._people_clearance(x0, y0) - ROBOT_RADIUS
+        if not v or (self._free_static >= travel and self._free_people >= travel):
+            # the whole tick is free: its end pose only
             x, y, yaw = _unicycle(x0, y0, th0, v, w, TICK)
             return self._commit(x0, y0, x, y, yaw, v, w, last)
         if abs(w) > 1e-9:
@@ -453,7 +471,8 @@ class Simulation:
             xs = x0 + v * math.cos(th0) * k
             ys = y0 + v * math.sin(th0) * k
         # the boxes the robot's disc may touch this tick: within its travel plus its radius
-        b = self._walls[self._wall_grid.around(x0, y0, travel + ROBOT_RADIUS + 0.01)]
+        reach = travel + ROBOT_RADIUS + 0.01
+        b = self._wall_grid.boxes_near(x0 - reach, y0 - reach, x0 + reach, y0 + reach)
         if len(self._obstacle_array):
             b = np.vstack([b, self._obstacle_array])
         dx = np.maximum(np.maximum(b[None, :, 0] - xs[:, None], xs[:, None] - b[None, :, 2]), 0.0)
@@ -476,7 +495,8 @@ class Simulation:
     def _commit(self, x0, y0, x, y, yaw, v, w, last, bumped=False) -> bool:
         moved = math.hypot(x - x0, y - y0)
         self.distance += moved
-        self._free -= moved
+        self._free_static -= moved
+        self._free_people -= moved
         self._commands.append((v, w, last + 1))
         self._x, self._y = x, y
         self._yaw = (yaw + math.pi) % (2 * math.pi) - math.pi
@@ -521,7 +541,7 @@ class Simulation:
         p = np.vstack(pts)
         g = perception.WALL_TOLERANCE + 0.01
         lo, hi = p.min(axis=0), p.max(axis=0)
-        return self._walls[self._wall_grid.near(lo[0] - g, lo[1] - g, hi[0] + g, hi[1] + g)]
+        return self._wall_grid.boxes_near(lo[0] - g, lo[1] - g, hi[0] + g, hi[1] + g)
 
     def _arc(self) -> tuple[str, str]:
         nav = self._nav

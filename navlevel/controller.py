@@ -74,6 +74,8 @@ _TWO_PI = 2 * math.pi
 _count = np.count_nonzero  # cheaper than ndarray.any() on small arrays
 _amin = np.minimum.reduce
 _SLOW_REACH = 1.25  # an echo farther than this from the centre leaves the speed alone
+_STEP = _TWO_PI / N_DIRECTIONS
+_STOP_ERROR = math.pi / 3  # a heading error beyond which the robot turns on the spot
 
 
 def _wrap(a):
@@ -113,6 +115,11 @@ class Controller:
         self._window = np.arange(-half, half + 1)
         self._centre = half  # the window's index of the aim's own direction
         self._offsets = self._window * (_TWO_PI / N_DIRECTIONS)
+        self._angles = a.tolist()  # the directions' angles as floats
+        self._slow_r2 = (radius + 0.02) ** 2
+        #: the farthest echo (from the robot's centre) that matters: the longest look-ahead plus
+        #: the enlarged radius, or the reach of the slow-down (see :meth:`command`)
+        self.reach = max(1.0 + self.rr, _SLOW_REACH)
         self.prev_choice: float | None = None
         self._frames: dict = {}  # id(AreaSpec) -> (spec, passage frame), a cache
         self.blocked = False
@@ -146,32 +153,41 @@ class Controller:
         return (cx + nx * THROUGH, cy + ny * THROUGH)
 
     # -- avoidance ------------------------------------------------------------
-    def command(self, x, y, yaw, aim, echoes, dists=None, *, final: bool = False):
-        """Wheel command (v, w) towards ``aim`` given the sonar ``echoes`` relative to the robot
-        (world axes, as complex numbers ``dx + 1j * dy``) and their distances ``dists`` from the
-        robot's centre (computed if None)."""
+    def command(self, x, y, yaw, aim, dirs, dists, *, final: bool = False):
+        """Wheel command (v, w) towards ``aim`` given the sonar's rays: their world-frame unit
+        directions ``dirs`` (complex numbers ``dx + 1j * dy``) and the distance ``dists`` from the
+        robot's centre of each ray's echo (a ray with no echo must read farther than
+        :attr:`reach`, as the sonar's ``MAX_RANGE`` plus its rim does). Only the echoes within
+        :attr:`reach` matter: beyond it an echo neither blocks a direction nor slows the robot down."""
         ax, ay = aim[0] - x, aim[1] - y
         dist = math.hypot(ax, ay)
         goal_angle = math.atan2(ay, ax)
         look = min(1.0, max(0.4, dist))
         rr = self.rr
-        step = _TWO_PI / N_DIRECTIONS
+        step = _STEP
         # the candidate directions: within 90 degrees of the aim (a contiguous, wrapped index range)
         g = int(round(goal_angle / step)) % N_DIRECTIONS
-        n = len(echoes)
-        if n and dists is None:
-            dists = np.abs(echoes)
-        sel = dists < look + rr if n else None
+        reach = look + rr  # the echoes that may block a direction
+        # the echoes that may slow it down: within _SLOW_REACH (farther, ``front`` below is over 0.95)
+        wide = reach if reach >= _SLOW_REACH else _SLOW_REACH
+        sel = dists < wide
+        seen = _count(sel)
         fast = True
-        if n and _count(sel):
-            near = echoes[sel]
-            nd = dists[sel]
-            r = min(rr, float(_amin(nd)) - 0.005)
-            r2 = r * r
-            nd2 = nd * nd
-            # the direction nearest the aim is taken whenever it is free: test it alone first
-            tg = (near * self._conj[g]).real
-            fast = not _count((tg > 0.0) & (nd2 - tg * tg < r2))
+        if seen:
+            around = dists[sel]
+            echoes = dirs[sel] * around  # the echoes as points relative to the robot's centre
+            if wide == reach:
+                near, nd = echoes, around
+            else:
+                m = around < reach
+                near, nd = echoes[m], around[m]
+            if len(nd):
+                r = min(rr, float(_amin(nd)) - 0.005)
+                r2 = r * r
+                nd2 = nd * nd
+                # the direction nearest the aim is taken whenever it is free: test it alone first
+                tg = (near * self._conj[g]).real
+                fast = not _count((tg > 0.0) & (nd2 - tg * tg < r2))
         if fast:
             best = self._centre
             idx = None
@@ -195,19 +211,17 @@ class Controller:
                 err = _wrap(goal_angle - yaw)
                 return 0.0, max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
         self.blocked = False
-        choice = float(self.dir_angles[g if idx is None else idx[best]])
+        choice = self._angles[g if idx is None else int(idx[best])]
         self.prev_choice = choice
         err = _wrap(choice - yaw)
         w = max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
-        if abs(err) > math.pi / 3:
+        if abs(err) > _STOP_ERROR:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2
-        if n:
-            if look + rr >= _SLOW_REACH and sel is not None:
-                echoes = near if _count(sel) else echoes[:0]  # farther echoes cannot slow it down
+        if seen:
             local = echoes * complex(math.cos(yaw), -math.sin(yaw))  # robot frame: x ahead
             ta, la = local.real, local.imag
-            r2 = (self.radius + 0.02) ** 2
+            r2 = self._slow_r2
             sel = (ta > 0) & (la * la < r2)
             if _count(sel):  # free travel along the heading before the disc (+2 cm) meets an echo
                 front = float(_amin(ta[sel] - np.sqrt(r2 - la[sel] ** 2)))

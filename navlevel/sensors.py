@@ -44,7 +44,12 @@ MIN_RANGE = 0.05
 MAX_RANGE = 5.0
 
 
-_FRACTION = itemgetter(2)  # of a rayTestBatch result: (body, link, hit fraction, position, normal)
+_FRACTION = itemgetter(2)
+_POOL_READINGS = 64  # readings' worth of noise drawn at once
+try:  # the ufunc itself, without np.clip's Python wrapper
+    from numpy._core.umath import clip as _clip
+except ImportError:  # numpy < 2
+    _clip = np.clip  # of a rayTestBatch result: (body, link, hit fraction, position, normal)
 
 
 def noise_sigma(r):
@@ -91,6 +96,8 @@ class Sonar:
         self._dirs_c = self._unit.copy()
         self.origin = (0.0, 0.0)
         self.casts = 0
+        self._pool = np.zeros(0)  # standard normal draws, taken from ``rng`` a block at a time
+        self._used = 0
 
     def rays(self, x: float, y: float, yaw: float):
         """The ray start and end points (two (80, 3) arrays) for a robot pose."""
@@ -102,6 +109,16 @@ class Sonar:
         np.multiply(d, MAX_RANGE, out=end)
         end += start
         return self._from, self._to
+
+    def _noise(self, n: int) -> np.ndarray:
+        """The next ``n`` standard normal draws of ``rng`` (drawn a few readings at a time: the
+        same numbers, in the same order, as one ``standard_normal(n)`` call per reading)."""
+        i = self._used
+        if i + n > self._pool.size:
+            self._pool = self.rng.standard_normal(n * _POOL_READINGS)
+            i = 0
+        self._used = i + n
+        return self._pool[i : i + n]
 
     @property
     def dirs(self) -> np.ndarray:
@@ -119,21 +136,31 @@ class Sonar:
         fr, to = self.rays(x, y, yaw)
         res = pybullet.rayTestBatch(fr, to, physicsClientId=self.cid)
         self.casts += 1
-        r = np.fromiter(map(_FRACTION, res), float, len(res))
-        miss = r >= 1.0
+        n = len(res)
+        r = np.fromiter(map(_FRACTION, res), float, n)
+        hit = r < 1.0
         r *= MAX_RANGE
         sigma = r * 0.01
         sigma += 0.01
-        noise = self.rng.standard_normal(r.size)
+        sigma *= hit  # no noise where nothing was hit: those rays read MAX_RANGE exactly
+        noise = self._noise(n)
         noise *= sigma
         r += noise
-        np.maximum(r, MIN_RANGE, out=r)
-        r[miss] = MAX_RANGE
-        np.minimum(r, MAX_RANGE, out=r)
-        self.hit = ~miss
+        _clip(r, MIN_RANGE, MAX_RANGE, out=r)
+        self.hit = hit
         self.ranges = r
         self.origin = (x, y)
         return r
+
+    @property
+    def unit_dirs(self) -> np.ndarray:
+        """World-frame unit vectors of the last reading's rays as complex numbers, (80,) (do not modify)."""
+        return self._dirs_c
+
+    def centre_distances(self) -> np.ndarray:
+        """Per ray, the distance of the last reading's echo from the robot's centre, (80,); a
+        ray with no echo reads ``MAX_RANGE`` plus the rim."""
+        return self.ranges + self.rim
 
     def relative_points(self) -> np.ndarray:
         """The echoes of the last reading as points relative to the robot's centre, world axes, (k, 2)."""

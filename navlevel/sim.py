@@ -104,7 +104,7 @@ from .controller import Controller
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
 from .grid import RectGrid
 from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
-from .sensors import Sonar
+from .sensors import MAX_RANGE, Sonar
 from .world import TIME_STEP, World, pybullet
 
 __all__ = [
@@ -247,6 +247,8 @@ class Simulation:
             raise ValueError(f"start pose ({x:g}, {y:g}) is inside a wall (the robot's radius is {ROBOT_RADIUS} m)")
         self.sonar = Sonar(self._cid, ROBOT_RADIUS, self._rng_sonar)
         self.controller = Controller(ROBOT_RADIUS)
+        # the controller is given every ray, a missed one at MAX_RANGE + rim: beyond its reach
+        assert self.controller.reach < MAX_RANGE + ROBOT_RADIUS
         self.people = People(self.world, self._rng_people)
         self._x, self._y, self._yaw = x, y, yaw
         # distances the robot can surely travel before it touches a wall or obstacle, and a person
@@ -428,8 +430,10 @@ class Simulation:
             final = nav.idx >= len(nav.areas)
             target = None if final else nav.areas[nav.idx]
             self._aim = aim = self.controller.aim(self._x, self._y, target, nav.goal)
-            pts, dists = self.sonar.echoes_complex()
-            v, w = self.controller.command(self._x, self._y, self._yaw, aim, pts, dists, final=final)
+            sonar = self.sonar
+            v, w = self.controller.command(
+                self._x, self._y, self._yaw, aim, sonar.unit_dirs, sonar.centre_distances(), final=final
+            )
         bumped = self._move(v, w) if (v or w) else False
         self._ticks += 1
         self.trajectory.append((self._ticks / 10, self._x, self._y, self._yaw))

@@ -51,7 +51,8 @@ def drive(sim, *, until: float) -> dict:
     clock = time.perf_counter
     pairs = []
     ppl = sim.people
-    before = {}
+    before, walked = {}, {}
+    resets = steps = 0  # the people's bodies moved in pybullet, the people's steps
     ticks = 0
     casts0 = sim.sonar.casts
     prev = None  # the previous tick's rays and people moves, replayed as this tick's floor
@@ -68,11 +69,16 @@ def drive(sim, *, until: float) -> dict:
         t1 = clock()
         if prev is not None:
             pairs.append((t1 - t0, t3 - t2))
-        moved = []
-        for i, p in zip(ppl._act.tolist(), ppl._last.tolist()):
+        moved = []  # the bodies the tick moved in pybullet (people out of the sonar's sight lag behind)
+        for i, p in enumerate(ppl.body.tolist()):
             if before.get(i) != p:
                 moved.append((ppl.ids[i], (p.real, p.imag, PERSON_HEIGHT / 2)))
                 before[i] = p
+                resets += 1
+        for i, p in zip(ppl._act.tolist(), ppl.z[ppl._act].tolist()):
+            if walked.get(i) != p:
+                walked[i] = p
+                steps += 1
         prev = (sim.sonar._from.copy(), sim.sonar._to.copy(), moved)
         ticks += 1
     assert sim.physics_steps == 0 and sim.sonar.casts - casts0 == ticks
@@ -85,7 +91,8 @@ def drive(sim, *, until: float) -> dict:
     nav = sum(p[0] for p in kept) * (len(pairs) + 1) / len(kept)
     floor = sum(p[1] for p in kept) * (len(pairs) + 1) / len(kept)
     return dict(state=str(sim.query_state()), sim_time=ticks / 10, nav_wall=nav, floor_wall=floor,
-                people=sim.people.count, distance=sim.distance, ticks=ticks, dropped=len(pairs) - len(kept))
+                people=sim.people.count, distance=sim.distance, ticks=ticks, dropped=len(pairs) - len(kept),
+                resets=resets, steps=steps)
 
 
 def main():

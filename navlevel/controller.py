@@ -71,7 +71,10 @@ APPROACH = 0.6
 THROUGH = 0.8
 SHORT_LOOK = 0.45
 _TWO_PI = 2 * math.pi
-_count = np.count_nonzero  # cheaper than ndarray.any() on small arrays
+try:  # the C function itself (np.count_nonzero is a Python wrapper): cheaper than ndarray.any()
+    from numpy._core.multiarray import count_nonzero as _count
+except ImportError:  # numpy < 2
+    _count = np.count_nonzero
 _amin = np.minimum.reduce
 _SLOW_REACH = 1.25  # an echo farther than this from the centre leaves the speed alone
 _STEP = _TWO_PI / N_DIRECTIONS
@@ -111,6 +114,7 @@ class Controller:
         self.dir_angles = a
         self.dirs = np.stack([np.cos(a), np.sin(a)], axis=1)  # (K, 2)
         self._conj = np.exp(-1j * a)  # conj of the directions as complex numbers: z * conj = frame of d
+        self._conj_g = self._conj.tolist()  # the same, as Python complex numbers
         half = N_DIRECTIONS // 4  # +-90 degrees
         self._window = np.arange(-half, half + 1)
         self._centre = half  # the window's index of the aim's own direction
@@ -186,7 +190,7 @@ class Controller:
                 r2 = r * r
                 nd2 = nd * nd
                 # the direction nearest the aim is taken whenever it is free: test it alone first
-                tg = (near * self._conj[g]).real
+                tg = (near * self._conj_g[g]).real  # along the aim's direction
                 fast = not _count((tg > 0.0) & (nd2 - tg * tg < r2))
         if fast:
             best = self._centre

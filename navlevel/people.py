@@ -49,6 +49,12 @@ MIN_WALK = 1.0
 RETRIES = 5
 _PARK = -1000.0
 _TICK = 0.1
+_UPRIGHT = (0.0, 0.0, 0.0, 1.0)
+try:  # the C function itself (np.count_nonzero is a Python wrapper)
+    from numpy._core.multiarray import count_nonzero as _count
+except ImportError:  # numpy < 2
+    _count = np.count_nonzero
+_amin = np.minimum.reduce
 #: People are moved every other control tick (5 Hz): at 0.6 m/s a person moves 12 cm an update.
 UPDATE_PERIOD = 0.2
 
@@ -81,7 +87,13 @@ class People:
         self._pos = np.zeros((0, 2))
         self._log: list = []  # (t, active indices, positions) per tick, for the tracks
         self._last = np.zeros(0, dtype=complex)
-        self._diag_n, self._diag_ix = -1, None
+        self._others_n, self._others_mask = -1, None
+        self._walk_for, self._walk_len = None, None
+        self._act_list: list[int] = []
+        #: where each person's pybullet body stands (x + 1j * y); it lags behind ``z`` while the
+        #: person is out of the sonar's sight (see :meth:`update`), :meth:`sync` catches up
+        self.body = np.zeros(0, dtype=complex)
+        self._behind: set[int] = set()  # the people whose body lags
 
     @property
     def count(self) -> int:
@@ -105,6 +117,7 @@ class People:
 
     def _refresh(self):
         self._act = np.flatnonzero(self.active)
+        self._act_list = self._act.tolist()
         self._next_end = float(self.ends[self._act].min()) if self._act.size else math.inf
         self._cache_pos()
 
@@ -142,6 +155,7 @@ class People:
         n = len(placed)
         if n:
             self.z = np.concatenate([self.z, [complex(x, y) for x, y in placed]])
+            self.body = np.concatenate([self.body, self.z[-n:]])
             tg = [self._random_point(area) for _ in range(n)]
             self.target = np.concatenate([self.target, tg])
             self.speed = np.concatenate([self.speed, self.rng.uniform(0.3, 0.6, n)])
@@ -173,8 +187,14 @@ class People:
         if self._act.size:
             self._log.append((round(t + _TICK, 6), self._act, self._last))
 
-    def update(self, t: float, robot, obstacle_array: np.ndarray, dt: float = UPDATE_PERIOD) -> None:
-        """Move everyone by ``dt`` seconds of walking. ``robot`` is (x, y, radius)."""
+    def update(
+        self, t: float, robot, obstacle_array: np.ndarray, dt: float = UPDATE_PERIOD, *, sight: float | None = None
+    ) -> None:
+        """Move everyone by ``dt`` seconds of walking. ``robot`` is (x, y, radius).
+
+        ``sight``: how far from the robot's centre a body may meet a ray of the sonar before
+        the next update (None: everywhere). The body of a person who stays farther than that,
+        and whose body does too, is left where it was; :meth:`sync` moves it."""
         if self._act.size == 0:
             return
         if t + 1e-9 >= self._next_end:
@@ -183,6 +203,8 @@ class People:
                 pybullet.resetBasePositionAndOrientation(
                     self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
                 )
+                self.body[i] = complex(_PARK - 10 * i, _PARK)
+                self._behind.discard(int(i))
             self._refresh()
             self._last = self.z[self._act].copy()
             if self._act.size == 0:
@@ -195,20 +217,21 @@ class People:
         any_aside = t < self._aside_max
         if any_aside:
             aside = (self.aside_until if everyone else self.aside_until[act]) > t
-            any_aside = bool(np.count_nonzero(aside))
-        speed = self.speed if everyone else self.speed[act]
+            any_aside = bool(_count(aside))
+        reach = self._walk(dt)  # speed * dt
+        if not everyone:
+            reach = reach[act]
         if any_aside:
-            speed = np.where(aside, ASIDE_SPEED, speed)
+            reach = np.where(aside, ASIDE_SPEED * dt, reach)
         d = tgt - pos
         dist = np.abs(d)
-        step = np.minimum(speed * dt, dist)
+        step = np.minimum(reach, dist)
         prop = pos + d * (step / np.maximum(dist, 1e-12))
         # collisions: others (current and proposed places), robot, obstacles
         lim = 2 * PERSON_RADIUS + 0.02
         if n > 1:
             dd = np.abs(prop[:, None] - np.concatenate((pos, prop))[None, :])  # (n, 2n)
-            dd[self._diag(n)] = np.inf  # oneself, before and after
-            ok = dd.min(axis=1) >= lim
+            ok = _amin(dd, axis=1, where=self._others(n), initial=math.inf) >= lim  # not oneself, before or after
         else:
             ok = np.ones(1, dtype=bool)
         rx, ry, rr = robot
@@ -219,14 +242,19 @@ class People:
             dx = np.maximum(np.maximum(b[None, :, 0] - px, px - b[None, :, 2]), 0.0)
             dy = np.maximum(np.maximum(b[None, :, 1] - py, py - b[None, :, 3]), 0.0)
             ok &= (dx * dx + dy * dy).min(axis=1) >= (PERSON_RADIUS + 0.02) ** 2
-        new = prop if np.count_nonzero(ok) == n else np.where(ok, prop, pos)
         # new targets for the millers who arrived; the blocked ones try up to three other
         # directions at once (so that a crowd keeps milling instead of jamming)
-        redo = ~ok | (dist <= step + 1e-9)
+        if _count(ok) == n:
+            new = prop
+            redo = dist <= step + 1e-9
+        else:
+            new = np.where(ok, prop, pos)
+            redo = ~ok | (dist <= step + 1e-9)
         if any_aside:
             redo &= ~aside
+        actl = self._act_list
         for j in redo.nonzero()[0].tolist():
-            i = act[j]
+            i = actl[j]
             a = self.area[i]
             for _try in range(RETRIES if not ok[j] else 1):
                 if ok[j]:
@@ -274,19 +302,48 @@ class People:
             self.z = z
         reset = pybullet.resetBasePositionAndOrientation
         cid = self.cid
+        ids, body, behind = self.ids, self.body, self._behind
         h = PERSON_HEIGHT / 2
-        for j in (new != pos).nonzero()[0].tolist():
-            q = new[j]
-            reset(self.ids[act[j]], (q.real, q.imag, h), (0, 0, 0, 1), physicsClientId=cid)
+        rz = complex(rx, ry)
+        for i, q, p in zip(actl, new.tolist(), pos.tolist()):
+            if q != p:
+                # out of sight, where the body stands too: no ray can tell, the body may lag
+                if sight is not None and abs(q - rz) >= sight and abs(body[i] - rz) >= sight:
+                    behind.add(i)
+                    continue
+                reset(ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=cid)
+                body[i] = q
+                behind.discard(i)
         self._pos = None
         self._last = new
         self._log.append((round(t + _TICK, 6), act, new))
 
-    def _diag(self, n):
-        if self._diag_n != n:
+    def sync(self) -> None:
+        """Move every body that lags behind its person (see :meth:`update`) to where they are."""
+        if not self._behind:
+            return
+        h = PERSON_HEIGHT / 2
+        for i in sorted(self._behind):
+            q = complex(self.z[i])
+            pybullet.resetBasePositionAndOrientation(self.ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=self.cid)
+            self.body[i] = q
+        self._behind.clear()
+
+    def _others(self, n):
+        """The (n, 2n) mask of the pairs (person, place) that are not a person's own places."""
+        if self._others_n != n:
+            mask = np.ones((n, 2 * n), dtype=bool)
             r = np.arange(n)
-            self._diag_n, self._diag_ix = n, (np.concatenate((r, r)), np.concatenate((r, r + n)))
-        return self._diag_ix
+            mask[r, r] = mask[r, r + n] = False
+            self._others_n, self._others_mask = n, mask
+        return self._others_mask
+
+    def _walk(self, dt):
+        """How far each person walks in ``dt`` at their milling speed (``speed * dt``, kept)."""
+        key = self._walk_for
+        if key is None or key[0] != dt or key[1] is not self.speed:
+            self._walk_for, self._walk_len = (dt, self.speed), self.speed * dt
+        return self._walk_len
 
     @staticmethod
     def _step_towards(p: complex, tgt: complex, length: float) -> complex:

@@ -100,7 +100,7 @@ from planning.interface import AreaSpec, FailureDescription, NavState, path_to_a
 from planning.map import EPS, TopoMap, node_at, rect
 
 from . import perception
-from .controller import Controller
+from .controller import MAX_SPEED, Controller
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
 from .grid import RectGrid
 from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
@@ -250,6 +250,12 @@ class Simulation:
         # the controller is given every ray, a missed one at MAX_RANGE + rim: beyond its reach
         assert self.controller.reach < MAX_RANGE + ROBOT_RADIUS
         self.people = People(self.world, self._rng_people)
+        # how far from the robot a person's body may meet a ray before the people's next update:
+        # the rays' reach, a person's radius and the robot's travel until then (the people out
+        # of it are moved in pybullet when they come into it; in the GUI, always)
+        self._sight = None if gui else (
+            ROBOT_RADIUS + MAX_RANGE + PERSON_RADIUS + _PEOPLE_EVERY * MAX_SPEED * TICK + 0.05
+        )
         self._x, self._y, self._yaw = x, y, yaw
         # distances the robot can surely travel before it touches a wall or obstacle, and a person
         # (each shrinks by what the robot moves; the second also by how far a person may come
@@ -314,7 +320,8 @@ class Simulation:
 
     def body_ids(self) -> dict[str, list[int]]:
         """The pybullet body ids of the walls, obstacles and people (ground truth for tests and
-        benchmarks; the navigation level itself never looks at them)."""
+        benchmarks; the navigation level itself never looks at them), every body where it is."""
+        self.people.sync()
         return {
             "walls": list(self.world.wall_ids),
             "obstacles": [o["id"] for o in self._obstacles],
@@ -415,7 +422,7 @@ class Simulation:
         if self._timed or self._pending_obstacles:
             self._fire_events(t)
         if self._ticks % _PEOPLE_EVERY == 0:
-            self.people.update(t, (self._x, self._y, ROBOT_RADIUS), self._obstacle_array)
+            self.people.update(t, (self._x, self._y, ROBOT_RADIUS), self._obstacle_array, sight=self._sight)
             self._free_people -= _PEOPLE_REACH
         else:
             self.people.hold(t)

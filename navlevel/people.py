@@ -24,7 +24,9 @@ Behaviour (all randomness from the simulation's seeded generator):
 - People are moved at 5 Hz, every other 10 Hz control tick (one
   ``resetBasePositionAndOrientation`` per moving person), not at the 240 Hz
   physics rate: at 0.6 m/s a person moves 12 cm an update. Their tracks are
-  still logged at 10 Hz.
+  still logged at 10 Hz. The body of a person out of the sonar's sight (and whose
+  body is out of it too) is left where it stood until they come into it: no ray can
+  tell, and :meth:`People.sync` moves every body when something else looks.
 """
 
 from __future__ import annotations

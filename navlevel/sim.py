@@ -315,7 +315,10 @@ class Simulation:
 
     @property
     def client_id(self) -> int:
-        """The pybullet physics client id of this simulation (for ground-truth checks)."""
+        """The pybullet physics client id of this simulation (for ground-truth checks), with
+        every body where it is: the bodies of people out of the sonar's sight lag behind them
+        between ticks (no ray can tell), so ask again after time has passed."""
+        self.people.sync()
         return self._cid
 
     def body_ids(self) -> dict[str, list[int]]:

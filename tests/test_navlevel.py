@@ -170,6 +170,30 @@ def test_no_physics_is_stepped_and_rays_see_the_people_where_they_walked(irst):
     sim.close()
 
 
+def test_bodies_out_of_the_sonars_sight_may_lag_and_the_run_is_the_same(irst):
+    """People out of the sonar's sight keep their pybullet bodies where they stood; the robot,
+    which drives past them, reads and does exactly what it does when every body is moved."""
+    path = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "x_nw", "north", "x_ne", "east_n"]
+    events = [Crowd(at=0.0, node="lab", people=6, duration=1000.0), Crowd(at=0.0, node="reception", people=3, duration=1000.0)]
+    runs = []
+    for lazy in (True, False):
+        sim = Simulation(irst, "reception", seed=5, events=events)
+        if not lazy:
+            sim._sight = None  # every body moved at every update
+        sim.start_navigation(path)
+        readings, lagged = [], 0
+        while sim.query_state() is NavState.NAVIGATING and sim.sim_time < 120:
+            sim.wait(0.1)
+            readings.append(sim.sonar.ranges.tolist())
+            lagged += bool(sim.people._behind)
+        runs.append((str(sim.query_state()), sim.trajectory, readings, sim.people.tracks, lagged))
+        sim.close()
+    (s1, traj1, read1, tracks1, lagged1), (s2, traj2, read2, tracks2, lagged2) = runs
+    assert lagged1 > 0 and lagged2 == 0  # some bodies did lag behind
+    assert s1 == s2 == "success"
+    assert traj1 == traj2 and read1 == read2 and tracks1 == tracks2
+
+
 def test_the_grids_give_the_answers_of_the_whole_building():
     from navlevel.grid import RectGrid
     from planning.map import node_at

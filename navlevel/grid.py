@@ -26,6 +26,7 @@ import numpy as np
 __all__ = ["RectGrid"]
 
 _MEMO = 4096  # cell ranges whose answers are kept
+_amin = np.minimum.reduce
 
 
 class RectGrid:
@@ -46,7 +47,7 @@ class RectGrid:
         self.rects = np.asarray(rects, dtype=float).reshape(-1, 4)
         self.cell = float(cell)
         self._cells: dict[tuple[int, int], list[int]] = {}
-        self._none = (np.zeros(0, dtype=int), self.rects[:0])
+        self._none = (np.zeros(0, dtype=int), self.rects[:0], _signed(self.rects[:0]))
         if not len(self.rects):
             self._lo = (0, 0)
             return
@@ -91,7 +92,7 @@ class RectGrid:
             ix = self._gather(gx0, gy0, gx1, gy1)
             boxes = self.rects[ix]
             ix.flags.writeable = boxes.flags.writeable = False  # kept: shared by every caller
-            found = self._memo[key] = (ix, boxes)
+            found = self._memo[key] = (ix, boxes, _signed(boxes))
         return found
 
     def _gather(self, gx0: int, gy0: int, gx1: int, gy1: int) -> np.ndarray:
@@ -121,17 +122,29 @@ class RectGrid:
             return math.inf
         reach = self.cell if start is None else start
         while True:
-            ix, boxes = self._near(x - reach, y - reach, x + reach, y + reach)
+            ix, _, signed = self._near(x - reach, y - reach, x + reach, y + reach)
             if len(ix) == n:  # everything: the plain minimum
-                return self._distance(self.rects, x, y)
+                return self._distance(signed, x, y)
             if len(ix):
-                d = self._distance(boxes, x, y)
+                d = self._distance(signed, x, y)
                 if d <= reach:
                     return d
             reach *= 4.0
 
     @staticmethod
-    def _distance(b: np.ndarray, x: float, y: float) -> float:
-        dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
-        dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
-        return float(np.sqrt((dx * dx + dy * dy).min()))
+    def _distance(signed: np.ndarray, x: float, y: float) -> float:
+        """The distance from the point to the nearest rectangle given as :func:`_signed` rows."""
+        # rows: xmin - x, ymin - y, x - xmax, y - ymax (-xmax - -x is x - xmax, exactly)
+        d = signed - np.array((x, y, -x, -y))[:, None]
+        d = np.maximum(d[:2], d[2:])  # the gaps along x and y (negative inside)
+        np.maximum(d, 0.0, out=d)
+        d *= d
+        return math.sqrt(_amin(d[0] + d[1]))
+
+
+def _signed(boxes: np.ndarray) -> np.ndarray:
+    """The rectangles as four rows xmin, ymin, -xmax, -ymax: a point's gaps to all of them in
+    one subtraction (see :meth:`RectGrid._distance`)."""
+    out = np.concatenate((boxes[:, :2], -boxes[:, 2:]), axis=1).T.copy()
+    out.flags.writeable = False
+    return out

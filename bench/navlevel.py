@@ -70,7 +70,7 @@ def drive(sim, *, until: float) -> dict:
         if prev is not None:
             pairs.append((t1 - t0, t3 - t2))
         moved = []  # the bodies the tick moved in pybullet (people out of the sonar's sight lag behind)
-        for i, p in enumerate(ppl.body.tolist()):
+        for i, p in enumerate(ppl.body):
             if before.get(i) != p:
                 moved.append((ppl.ids[i], (p.real, p.imag, PERSON_HEIGHT / 2)))
                 before[i] = p

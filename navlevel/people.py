@@ -94,7 +94,7 @@ class People:
         self._act_list: list[int] = []
         #: where each person's pybullet body stands (x + 1j * y); it lags behind ``z`` while the
         #: person is out of the sonar's sight (see :meth:`update`), :meth:`sync` catches up
-        self.body = np.zeros(0, dtype=complex)
+        self.body: list[complex] = []
         self._behind: set[int] = set()  # the people whose body lags
 
     @property
@@ -157,7 +157,7 @@ class People:
         n = len(placed)
         if n:
             self.z = np.concatenate([self.z, [complex(x, y) for x, y in placed]])
-            self.body = np.concatenate([self.body, self.z[-n:]])
+            self.body.extend(self.z[-n:].tolist())
             tg = [self._random_point(area) for _ in range(n)]
             self.target = np.concatenate([self.target, tg])
             self.speed = np.concatenate([self.speed, self.rng.uniform(0.3, 0.6, n)])
@@ -205,7 +205,7 @@ class People:
                 pybullet.resetBasePositionAndOrientation(
                     self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
                 )
-                self.body[i] = complex(_PARK - 10 * i, _PARK)
+                self.body[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
                 self._behind.discard(int(i))
             self._refresh()
             self._last = self.z[self._act].copy()

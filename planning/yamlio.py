@@ -20,7 +20,12 @@ traceback, and costs bounded time and memory. The limits:
 
 The limits are checked on the parser's event stream, without recursion, before a
 single object is constructed; the document is then built with libyaml's parser
-when PyYAML has it (about 7 times faster), else PyYAML's own.
+when PyYAML has it (about 7 times faster), else PyYAML's own. A document that is
+plain data (mappings, lists and untagged scalars: no anchor, alias, tag or merge
+key, within the depth limit; every map and scenario tacnav ships) is built in that
+same single pass over the events instead, with the same resolver and constructors,
+in less time than PyYAML's own ``yaml.load`` takes: the first sign of anything else,
+an error included, sends the text the careful way, which checks and reports it.
 
 Examples
 --------
@@ -261,6 +266,115 @@ def _check_limits(text: str, fail) -> None:
         loader.dispose()
 
 
+class _Unusual(Exception):
+    """The document is not plain data: :func:`_plain_data` leaves it to the careful path."""
+
+
+_STR_TAG = "tag:yaml.org,2002:str"
+#: The scalar tags :func:`_plain_data` builds itself (with the loader's own constructors).
+_PLAIN_SCALARS = frozenset(
+    "tag:yaml.org,2002:" + t for t in ("int", "float", "bool", "null")
+)
+
+
+def _plain_data(text: str):
+    """The document built in one pass over the parser's events, when it is plain data: one
+    document of mappings, lists and untagged strings, numbers, booleans and nulls, no anchor,
+    alias, tag, merge key, collection as a key, nor nesting deeper than :data:`MAX_DEPTH`.
+
+    It is exactly what :func:`_check_limits` then ``get_single_data`` give (the same resolver
+    and constructors, the same lines and duplicate keys), in about half the time; anything
+    else (including every error) raises :class:`_Unusual`, and the caller takes the careful
+    path, which checks and reports it.
+    """
+    loader = SafeYamlLoader(text)
+    try:
+        return _build_plain(loader)
+    except yaml.YAMLError:
+        raise _Unusual from None
+    finally:
+        loader.dispose()
+
+
+def _build_plain(loader):
+    get, resolve = loader.get_event, loader.resolve
+    constructors = loader.yaml_constructors
+    scalar_event, map_start, seq_start = yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent
+    ends = (yaml.MappingEndEvent, yaml.SequenceEndEvent)
+    scalar_node = yaml.ScalarNode
+    known: dict = {}  # (value, implicit) -> the scalar's object (immutable, so shared)
+    # one frame per open collection: [container, is_mapping, key, key line, keys seen]
+    stack: list = []
+    docs = 0
+    root = None
+    while True:
+        ev = get()
+        kind = type(ev)
+        if kind is scalar_event:
+            if ev.anchor is not None or ev.tag is not None:
+                raise _Unusual
+            token = (ev.value, ev.implicit)
+            value = known.get(token, _Unusual)
+            if value is _Unusual:
+                tag = resolve(scalar_node, ev.value, ev.implicit)
+                if tag == _STR_TAG:
+                    value = ev.value
+                elif tag in _PLAIN_SCALARS:
+                    node = scalar_node(tag, ev.value, ev.start_mark, ev.end_mark, ev.style)
+                    value = constructors[tag](loader, node)
+                else:
+                    raise _Unusual
+                known[token] = value
+        elif kind is map_start or kind is seq_start:
+            if ev.anchor is not None or ev.tag is not None or len(stack) >= MAX_DEPTH:
+                raise _Unusual
+            if stack and stack[-1][1] and stack[-1][2] is _Unusual:
+                raise _Unusual  # a collection as a key
+            if kind is map_start:
+                data = _Located()
+                data.line = ev.start_mark.line + 1
+                stack.append([data, True, _Unusual, 0, set()])
+            else:
+                stack.append([[], False])
+            continue
+        elif kind in ends:
+            value = stack.pop()[0]
+        elif kind is yaml.DocumentStartEvent:
+            docs += 1
+            if docs > 1:
+                raise _Unusual
+            continue
+        elif kind is yaml.StreamEndEvent:
+            if docs != 1:
+                raise _Unusual
+            return root
+        elif kind is yaml.AliasEvent:
+            raise _Unusual
+        else:  # the stream's start, the document's end
+            continue
+        if not stack:
+            root = value
+            continue
+        top = stack[-1]
+        if not top[1]:
+            top[0].append(value)
+        elif top[2] is _Unusual:  # a key
+            try:
+                hash(value)
+            except TypeError:
+                raise _Unusual from None
+            top[2], top[3] = value, ev.start_mark.line + 1
+        else:  # its value, recorded as _construct_located_map does
+            data, key, line, seen = top[0], top[2], top[3], top[4]
+            if key in seen:
+                data.duplicates.append((key, line, data.key_lines[key]))
+            else:
+                data.key_lines[key] = line
+                seen.add(key)
+            data[key] = value
+            top[2] = _Unusual
+
+
 def _refuse_duplicates(data, fail) -> None:
     """Raise for the first mapping (in file order) that writes a key twice; no recursion."""
     todo, seen = [(data, "")], set()
@@ -317,6 +431,14 @@ def load_text(text: str, source: str = "<string>", *, error=MapFormatError, dupl
 
     if len(text) > MAX_BYTES:
         fail(f"the text is longer than {MAX_BYTES} characters")
+    try:
+        data = _plain_data(text)
+    except _Unusual:
+        pass
+    else:
+        if duplicates == "refuse":
+            _refuse_duplicates(data, fail)
+        return data
     try:
         _check_limits(text, fail)
         loader = SafeYamlLoader(text)

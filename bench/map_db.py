@@ -6,14 +6,16 @@ tracking and validation), and a map with no records (for revision).
 
 At 10,000 areas (a generated building written to a file): ``load_map`` against the bare
 libyaml parse as one calls it (garbage collector on) and with the collector off (``load_map``
-pauses it: goal, within 1.2x of the bare parse), and what a run pays for its map now (parsed
-once for the scenario, then copied with ``copy_map``) against before (parsed twice).
+pauses it: goal, within 1.2x of the bare parse), its parse and its validation alone, the
+careful path that files which are not plain data take, and what a run pays for its map now
+(parsed once for the scenario, then copied with ``copy_map``) against before (parsed twice).
 """
 
 from __future__ import annotations
 
 import gc
 import random
+import statistics
 import sys
 import tempfile
 from pathlib import Path
@@ -94,49 +96,93 @@ def main():
     rows += big_map()
     body = "\n".join(rows)
     print(body)
-    record("map_db", body)
+    if "--no-record" not in sys.argv:
+        record("map_db", body)
 
 
-def big_map(n=10_000):
+def careful_load(path):
+    """``load_map`` before the one-pass reader: the limits checked on the events, then PyYAML's
+    construction (what every file that is not plain data still goes through), then validation."""
+    from planning.errors import MapFormatError
+    from planning.yamlio import SafeYamlLoader, _check_limits
+
+    text = path.read_text()
+
+    def fail(message, line=None):
+        raise MapFormatError(f"{path}:{line}: {message}")
+
+    _check_limits(text, fail)
+    loader = SafeYamlLoader(text)
+    try:
+        data = loader.get_single_data()
+    finally:
+        loader.dispose()
+    return map_from_dict(data, source=str(path))
+
+
+def big_map(n=10_000, rounds=5):
     """The rows of the 10,000-area map, medians of interleaved rounds."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "big.yaml"
         path.write_text(building_yaml(n, seed=1))
         text = path.read_text()
         m = load_map(path)
+        data = parse_yaml(text, str(path))
 
-        def bare_nogc():
-            gc.disable()
-            try:
-                yaml.load(text, Loader=PLAIN)
-            finally:
-                gc.enable()
+        def nogc(fn):
+            def run():
+                gc.disable()
+                try:
+                    fn()
+                finally:
+                    gc.enable()
+            return run
 
         fns = {
             "bare": lambda: yaml.load(text, Loader=PLAIN),
-            "bare_nogc": bare_nogc,
+            "bare_nogc": nogc(lambda: yaml.load(text, Loader=PLAIN)),
             "load": lambda: load_map(path),
+            "parse": nogc(lambda: parse_yaml(path.read_text(), str(path))),
+            "validate": nogc(lambda: map_from_dict(data, source=str(path))),
+            "careful": nogc(lambda: careful_load(path)),
             "copy": lambda: copy_map(m),
-            # load_map as landed: the same parse and validation, with the collector on
-            "landed": lambda: map_from_dict(parse_yaml(path.read_text(), str(path)), source=str(path)),
+            # load_map as landed: the careful parse and validation, with the collector on
+            "landed": lambda: careful_load(path),
         }
         times = {k: [] for k in fns}
-        for _ in range(3):
+        for _ in range(rounds):
             for k, fn in fns.items():
                 times[k].append(median_time(fn, repeat=1))
-        t = {k: sorted(v)[1] for k, v in times.items()}
+        t = {k: statistics.median(v) for k, v in times.items()}
     big = f"{n // 1000}k areas"
-    return [
+    goal = t["load"] / t["bare_nogc"]
+    rows = [
         f"| load_map (parse + validate) | {big} | {t['load']:.2f} s | {BASE} {t['bare']:.2f} s "
-        f"| **{t['load'] / t['bare']:.2f}** |",
+        f"| {t['load'] / t['bare']:.2f} |",
         f"| load_map (parse + validate) | {big} | {t['load']:.2f} s | {BASE}, collector off, {t['bare_nogc']:.2f} s "
-        f"| {t['load'] / t['bare_nogc']:.2f} |",
-        f"| load_map (parse + validate) | {big} | {t['load']:.2f} s | as landed (collector on) {t['landed']:.2f} s "
-        f"| {t['load'] / t['landed']:.2f} |",
+        f"| **{goal:.2f}** |",
+        f"| of which: parse (one pass, line tracking) | {big} | {t['parse']:.2f} s | {BASE}, collector off, "
+        f"{t['bare_nogc']:.2f} s | {t['parse'] / t['bare_nogc']:.2f} |",
+        f"| of which: validate (map_from_dict) | {big} | {t['validate']:.2f} s | {BASE}, collector off, "
+        f"{t['bare_nogc']:.2f} s | {t['validate'] / t['bare_nogc']:.2f} |",
+        f"| careful path (limits on the events, PyYAML's construction) + validate, collector off | {big} | "
+        f"{t['careful']:.2f} s | {BASE}, collector off, {t['bare_nogc']:.2f} s | {t['careful'] / t['bare_nogc']:.2f} |",
+        f"| load_map (parse + validate) | {big} | {t['load']:.2f} s | as landed (careful, collector on) "
+        f"{t['landed']:.2f} s | {t['load'] / t['landed']:.2f} |",
         f"| copy_map | {big} | {t['copy']:.2f} s | load_map {t['load']:.2f} s | {t['copy'] / t['load']:.2f} |",
         f"| a run's map: load_map + copy_map | {big} | {t['load'] + t['copy']:.2f} s | as landed: load_map twice "
         f"{2 * t['landed']:.2f} s | {(t['load'] + t['copy']) / (2 * t['landed']):.2f} |",
+        "",
+        f"At 10,000 areas `load_map` takes **{goal:.2f}x** a bare libyaml parse with the collector off "
+        f"(goal <= 1.2x: {'met' if goal <= 1.2 else 'NOT met'}); medians of {rounds} interleaved rounds. "
+        "A map (every map tacnav ships and generates) is plain data: no anchor, alias, tag or merge key, "
+        "so `planning.yamlio` builds it in the one pass over libyaml's events that also checks the "
+        "limits, lines and keys written twice, with PyYAML's own resolver and scalar constructors, and "
+        "skips PyYAML's generic node-by-node construction (most of a bare `yaml.load`); any other "
+        "file, or any error, goes the careful way (the careful path row: the limits on the events, then "
+        "PyYAML's construction), which is what the landed `load_map` did.",
     ]
+    return rows
 
 
 if __name__ == "__main__":

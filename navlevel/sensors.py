@@ -83,13 +83,14 @@ class Sonar:
         #: sensor axis angles relative to the heading
         self.sensor_angles = sensor
         n = self.angles.size
-        self._from = np.empty((n, 3))
-        self._to = np.empty((n, 3))
-        self._from[:, 2] = SONAR_HEIGHT
-        self._to[:, 2] = SONAR_HEIGHT
-        # the (x, y) columns seen as one complex number per ray (x + 1j * y), written in place
-        self._from_c = self._from[:, :2].view(np.complex128)[:, 0]
-        self._to_c = self._to[:, :2].view(np.complex128)[:, 0]
+        # the rays' start and end points, one (n, 3) array each, in one buffer
+        ends = np.empty((2, n, 3))
+        ends[:, :, 2] = SONAR_HEIGHT
+        self._from, self._to = ends[0], ends[1]
+        # their (x, y) columns seen as one complex number per ray (x + 1j * y), written in place
+        self._ends_c = ends[:, :, :2].view(np.complex128)[:, :, 0]  # (2, n)
+        self._from_c, self._to_c = self._ends_c[0], self._ends_c[1]
+        self._reach = np.array([[complex(rim)], [complex(MAX_RANGE)]])  # where each end lies along its ray
         self.ranges = np.full(n, MAX_RANGE)  # per ray, last reading
         self.hit = np.zeros(n, dtype=bool)
         self._unit = np.exp(1j * self.angles)  # ray directions in the robot's frame, as complex numbers
@@ -104,9 +105,8 @@ class Sonar:
         d = self._unit * complex(math.cos(yaw), math.sin(yaw))  # world-frame directions
         self._dirs_c = d
         start, end = self._from_c, self._to_c  # complex views of the (x, y) columns
-        np.multiply(d, self.rim, out=start)
+        np.multiply(d, self._reach, out=self._ends_c)  # d * rim, d * MAX_RANGE
         start += complex(x, y)
-        np.multiply(d, MAX_RANGE, out=end)
         end += start
         return self._from, self._to
 

@@ -1,7 +1,8 @@
 """Speed of the navigation level: a full navigation on the IRST map with 10 people walking,
 against the honest floor of the same run (the same ``rayTestBatch`` casts and the people's
 pybullet updates on the same world, with nothing else: no physics step, since the navigation
-takes none), timed tick by tick, interleaved.
+takes none, and no move of a body the navigation did not move), timed tick by tick,
+interleaved; then where a tick's time goes.
 
 Goal: the navigation runs at least 0.8 times as fast as its floor (the controller, the shell,
 the people and the perception together cost under a quarter of what pybullet itself costs).
@@ -12,6 +13,7 @@ from __future__ import annotations
 import statistics
 import sys
 import time
+import types
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -20,8 +22,9 @@ sys.path.insert(0, str(ROOT))
 from bench._record import record  # noqa: E402
 from planning.map import load_map  # noqa: E402
 
-from navlevel import Crowd, Simulation  # noqa: E402
+from navlevel import Crowd, Simulation, sensors  # noqa: E402
 from navlevel.people import PERSON_HEIGHT  # noqa: E402
+from planning.interface import NavState  # noqa: E402
 from navlevel.world import pybullet  # noqa: E402
 
 PATH = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "x_nw", "north",
@@ -43,7 +46,7 @@ def one_run(m, seed):
 def drive(sim, *, until: float) -> dict:
     """Drive a started navigation tick by tick until it ends or ``until`` simulated seconds;
     before each tick, time the previous tick's floor right there (same world, same moment, so
-    that the machine's load hits both alike): a reset of every person who moved in it
+    that the machine's load hits both alike): a reset of every person's body it moved
     (re-setting the same pose changes nothing) and that tick's ray cast again."""
     cid = sim.client_id
     cast, reset = pybullet.rayTestBatch, pybullet.resetBasePositionAndOrientation
@@ -95,9 +98,59 @@ def drive(sim, *, until: float) -> dict:
                 resets=resets, steps=steps)
 
 
+def breakdown(m, seed=1) -> dict:
+    """Where a tick's time goes: the run of ``seed`` once more, with the main steps of the tick
+    timed (each through a wrapper, about 0.2 µs); trimmed means per tick (calls taking more
+    than 3 times their median, preempted, left out), µs."""
+    sim = Simulation(m, "reception", seed=seed, events=EVENTS)
+    clock = time.perf_counter
+    spent: dict[str, list] = {}
+
+    def timed(owner, name, label):
+        fn = getattr(owner, name)
+        times = spent.setdefault(label, [])
+
+        def run(*a, **k):
+            t0 = clock()
+            out = fn(*a, **k)
+            times.append(clock() - t0)
+            return out
+
+        setattr(owner, name, run)  # on the instance: this simulation only
+
+    timed(sim.people, "update", "people: walking (every other tick)")
+    timed(sim.people, "hold", "people: standing log (the other ticks)")
+    timed(sim.sonar, "read", "sonar: reading (rays, cast, noise)")
+    # the cast itself, inside the reading: through a stand-in for the module the sonar calls
+    cast = types.SimpleNamespace(rayTestBatch=pybullet.rayTestBatch)
+    timed(cast, "rayTestBatch", "of which the ray cast (pybullet; its result is freed after, in the reading)")
+    timed(sim.controller, "aim", "controller: aim")
+    timed(sim.controller, "command", "controller: free direction, speed")
+    timed(sim, "_move", "robot: motion, contacts")
+    timed(sim, "_shell", "shell: areas, progress")
+    timed(sim, "_tick", "the whole tick")
+    sim.start_navigation(PATH)
+    ticks = 0
+    sensors.pybullet = cast
+    try:
+        while sim.query_state() is NavState.NAVIGATING and sim.sim_time < 400.0 - 1e-9:
+            sim._tick()
+            ticks += 1
+    finally:
+        sensors.pybullet = pybullet
+        sim.close()
+    out = {}
+    for label, times in spent.items():
+        md = statistics.median(times)
+        kept = [t for t in times if t <= 3 * md]
+        out[label] = sum(kept) / len(kept) * len(times) / ticks * 1e6
+    return out
+
+
 def main():
     m = load_map(ROOT / "scenarios" / "maps" / "irst.yaml")
     runs = [one_run(m, seed) for seed in (1, 2, 3, 1, 2, 3)]
+    parts = breakdown(m)
     ratios = [r["floor_wall"] / r["nav_wall"] for r in runs]
     nav_speed = [r["sim_time"] / r["nav_wall"] for r in runs]
     floor_speed = [r["sim_time"] / r["floor_wall"] for r in runs]
@@ -118,18 +171,30 @@ def main():
         f"Median ratio navigation / floor: **{ratio:.2f}** (goal >= 0.8: {'met' if ratio >= 0.8 else 'NOT met'}). Median speed: "
         f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x).",
         "The floor is timed between the 0.1 s ticks of the navigation, on the same world: the previous "
-        "tick's 80-ray cast again and one `resetBasePositionAndOrientation` per person who moved (their "
-        "walking, 5 Hz); no `stepSimulation` (the navigation takes none: nothing is dynamic); interleaving tick by tick makes the machine's load hit "
+        "tick's 80-ray cast again and the `resetBasePositionAndOrientation` of every person's body the tick "
+        f"moved ({statistics.median(r['resets'] for r in runs):.0f} a run; people walk at 5 Hz, but the body "
+        "of a person out of the sonar's sight stays where it stood until they come into it: "
+        f"{statistics.median(r['steps'] for r in runs):.0f} steps a run); no `stepSimulation` (the navigation "
+        "takes none: nothing is dynamic); interleaving tick by tick makes the machine's load hit "
         "both alike; ticks during which the process was preempted (either side over 3x its median: "
         f"{sum(r['dropped'] for r in runs)} of {sum(r['ticks'] for r in runs)}) are left out. The difference "
         "is the Python of the controller, shell, people's behaviour and sonar processing.",
         "",
         f"Per tick: {nav_us:.0f} µs, the floor {floor_us:.0f} µs, so the navigation's own work is "
-        f"{nav_us - floor_us:.0f} µs: the controller's free-direction search (about 20 µs), the people's walking "
-        "(about 50 µs every other tick for 10 people), the sonar's noise and echoes, the robot's motion and the "
-        "shell, each a few dozen numpy calls on arrays of 10 to 120 elements. The landed 0.83 counted 24 idle "
-        "`stepSimulation` calls a tick in the floor; with them gone from both sides, 0.8 would need that work "
-        f"under a quarter of one 80-ray cast ({floor_us / 4:.0f} µs), which a numpy controller does not reach.",
+        f"{nav_us - floor_us:.0f} µs. Where a tick goes (seed 1 once more, each step timed; µs per tick, "
+        "trimmed means; the cast is most of the floor):",
+        "",
+        "| step of the tick | µs per tick |",
+        "|---|---:|",
+    ]
+    lines += [f"| {label} | {us:.1f} |" for label, us in parts.items()]
+    lines += [
+        "",
+        "Each of those steps is a few to a few dozen numpy calls on arrays of 10 to 120 elements (about "
+        "0.3-1 µs a call whatever the size) and some plain Python; 0.8 would need all of them together "
+        f"under a quarter of the floor ({floor_us / 4:.0f} µs), less than the people's walking alone costs, "
+        "while keeping every trajectory bit for bit (tests/test_trajectories.py): not reached without "
+        "compiled code.",
     ]
     body = "\n".join(lines)
     print(body)

@@ -754,18 +754,26 @@ class Simulation:
         return (self._x, self._y, self._yaw)
 
     # -- time -------------------------------------------------------------------
-    def wait_navigation(self, timeout: float | None = None) -> NavState:
-        """Advance time until the navigation is no longer ``navigating`` (or ``timeout`` s have passed)."""
+    def wait_navigation(self, timeout: float | None = None, *, stop=None) -> NavState:
+        """Advance time until the navigation is no longer ``navigating`` (or ``timeout`` s have passed).
+
+        ``stop``, a function of no arguments, is asked before every tick; once it
+        returns true the call returns at once (a caller's wall-clock deadline).
+        """
         end = None if timeout is None else self._ticks + max(0, math.ceil(timeout * 10 - 1e-9))
         while self._state is NavState.NAVIGATING and (end is None or self._ticks < end):
+            if stop is not None and stop():
+                break
             self._tick()
         return self._state
 
-    def wait(self, seconds: float) -> None:
-        """Let ``seconds`` of simulated time pass (in 0.1 s ticks)."""
+    def wait(self, seconds: float, *, stop=None) -> None:
+        """Let ``seconds`` of simulated time pass (in 0.1 s ticks); ``stop`` as for :meth:`wait_navigation`."""
         if seconds < 0:
             raise ValueError(f"cannot wait a negative time ({seconds:g} s)")
         for _ in range(math.ceil(seconds * 10 - 1e-9)):
+            if stop is not None and stop():
+                break
             self._tick()
 
     # -- records ----------------------------------------------------------------

@@ -388,7 +388,7 @@ class Engine:
         return self.context
 
     # -- queries ----------------------------------------------------------------------
-    def _solutions(self, goal: str, limit: int | None):
+    def _solutions(self, goal: str, limit: int | None, debug: bool = False):
         from pyswip import Prolog
 
         if threading.get_ident() != self._thread and _PL_thread_self() == -1:
@@ -400,7 +400,8 @@ class Engine:
         args = cv.PL_new_term_refs(3)
         raw = goal.encode("utf-8")
         cv.PL_unify_chars(args, 6 | cv.REP_UTF8, len(raw), raw)  # PL_STRING, UTF-8
-        qid = _PL_open_query(None, _PL_Q_NODEBUG | _PL_Q_CATCH_EXCEPTION, self._query_pred, args)
+        flags = _PL_Q_CATCH_EXCEPTION if debug else _PL_Q_NODEBUG | _PL_Q_CATCH_EXCEPTION
+        qid = _PL_open_query(None, flags, self._query_pred, args)
         self._depth += 1
         was_open = Prolog._queryIsOpen
         Prolog._queryIsOpen = True
@@ -430,15 +431,17 @@ class Engine:
             raise error
         return out
 
-    def query_once(self, goal: str) -> dict | None:
+    def query_once(self, goal: str, *, debug: bool = False) -> dict | None:
         """The bindings of the first solution of ``goal`` (text), or None if it fails.
 
         Values: atoms and strings -> ``str``, numbers, proper lists -> ``list``,
         unbound -> ``None``, compound terms -> their ``writeq`` text. Variables
         whose name starts with ``_`` are left out. A Prolog exception raises
-        :class:`PrologError`.
+        :class:`PrologError`. With ``debug``, the query is opened without
+        ``PL_Q_NODEBUG``, under which SWI-Prolog never calls
+        ``prolog_exception_hook/4`` (a run's inference limit needs the hook).
         """
-        sols = self._solutions(goal, 1)
+        sols = self._solutions(goal, 1, debug)
         return sols[0] if sols else None
 
     def query_all(self, goal: str, limit: int | None = None) -> list[dict]:

@@ -228,6 +228,10 @@ def _install_clock(engine) -> None:
     _CLOCK["registered"] = True
 
 
+#: the exception term (``writeq`` text) of an abort: what a limit of :func:`run_entry` uses
+ABORTED = "'$aborted'"
+
+
 def _limit(value) -> str:
     return "infinite" if value is None else repr(value)
 
@@ -243,10 +247,14 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
     entry_goal_text : str
         The goal, read in ``module``.
     inference_limit : int, optional
-        At most this many Prolog inferences (``call_with_inference_limit/3``).
+        At most this many Prolog inferences (``call_with_inference_limit/3``,
+        whose exception is turned into an abort that the strategy cannot catch).
     wall_limit : float, optional
-        At most this many wall-clock seconds (``call_with_time_limit/2``). A
-        busy Python primitive is not interrupted: the limit fires when it returns.
+        At most this many wall-clock seconds: an alarm aborts the run, and no
+        ``catch/3`` of the strategy can keep the abort. A busy Python primitive
+        is not interrupted: the abort comes when it returns (the navigation
+        level's waits stop at the deadline themselves, see
+        :mod:`reasoner.runner`).
     sim_time_limit : float, optional
         At most this many simulated seconds from the start of the run, checked
         at every tactic application.
@@ -266,6 +274,8 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
     for name, v in (("wall_limit", wall_limit), ("sim_time_limit", sim_time_limit)):
         if v is not None and not (isinstance(v, (int, float)) and v > 0):
             raise ValueError(f"{name} must be a positive number of seconds, not {v!r}")
+    from .engine import PrologError
+
     if sim_clock is not None:
         _install_clock(engine)
     opts = (f"[inference_limit({_limit(inference_limit)}), wall_limit({_limit(wall_limit and float(wall_limit))}), "
@@ -273,7 +283,13 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
     goal = f"tactics:run_entry_text({_pl_string(entry_goal_text)}, {_pl_atom(module)}, {opts}, O, R)"
     _CLOCK["fn"] = sim_clock
     try:
-        res = engine.query_once(goal)
+        try:
+            res = engine.query_once(goal, debug=True)  # prolog_exception_hook/4 turns the inference limit into an abort
+        except PrologError as exc:
+            if exc.term != ABORTED:
+                raise
+            # a limit (or a halt) aborted the run: catch/3 in the strategy cannot keep an abort
+            res = engine.query_once("tactics:run_aborted(O, R)")
     finally:
         _CLOCK["fn"] = None
     return Outcome(str(res["O"]), str(res["R"]), read_trace(engine))

@@ -23,6 +23,7 @@
             % running and vetting strategies
             run_entry/4,                % :Goal, +Options, -Outcome, -ReasonText
             run_entry_text/5,           % +GoalText, +Module, +Options, -Outcome, -ReasonText
+            run_aborted/2,              % -Outcome, -ReasonText
             strategy_entry/5,           % ?File, ?Line, ?Module, ?Name/Arity, ?Doc
             load_strategy/4,            % +File, +Options, -Entries, -Problems
             message_line/2              % +MessageTerm, -Text
@@ -96,10 +97,12 @@ wrapper keeps the current node in the global variable `tacnav_current`,
 restored on exit, failure and exception.
 
 *Limits.*  run_entry/4 runs a goal under an inference limit, a wall-clock
-limit and a simulated-time limit.  The first two use
-call_with_inference_limit/3 and call_with_time_limit/2; the simulated-time
-limit is checked by check_sim_limit/0 at the start of every tactic
-application, which throws `tacnav_timeout(sim_time(Limit, Now))`.
+limit and a simulated-time limit.  The first two abort the run (an alarm,
+and call_with_inference_limit/3 whose exception is turned into an abort),
+which no catch/3 in a strategy can keep; the simulated-time limit is
+checked by check_sim_limit/0 at the start of every tactic application,
+which throws `tacnav_timeout(sim_time(Limit, Now))`.  A halt/0,1 in a
+strategy does not end the process: see run_entry/4.
 */
 
 :- meta_predicate
@@ -501,8 +504,14 @@ sim_now(T) :-
 %
 %   Throw `tacnav_timeout(sim_time(Limit, Now))` if a run's simulated-time
 %   deadline has passed.  Called at the start of every tactic application.
+%   Abort the run if the strategy called halt/0,1 (see run_entry/4).
 
 check_sim_limit :-
+    (   nb_current(tacnav_stop, halt(_)),
+        run_under_way
+    ->  abort
+    ;   true
+    ),
     (   nb_current(tacnav_sim_deadline, deadline(Start, Limit)),
         number(Limit)
     ->  sim_now(Now),
@@ -519,17 +528,28 @@ check_sim_limit :-
 
 %!  run_entry(:Goal, +Options, -Outcome, -Reason) is det.
 %
-%   Run Goal as the root tactic of a fresh trace, under limits, and never
-%   throw.  Options: inference_limit(N), wall_limit(Seconds),
-%   sim_time_limit(Seconds) (each `infinite` by default).  Outcome is one
-%   of:
+%   Run Goal as the root tactic of a fresh trace, under limits.  Options:
+%   inference_limit(N), wall_limit(Seconds), sim_time_limit(Seconds) (each
+%   `infinite` by default).  Outcome is one of:
 %
 %     - `success`: Goal succeeded (Reason is "");
 %     - `failure`: Goal failed; Reason is its failure reason, as text;
 %     - `timeout`: a limit was exceeded (Reason says which); the trace
 %       holds what ran so far;
-%     - `error`: a Prolog error (e.g. an unknown node); Reason is its
-%       one-line message.
+%     - `error`: a Prolog error (e.g. an unknown node), or the strategy
+%       called halt/0,1; Reason is its one-line message.
+%
+%   The wall-clock and inference limits are enforced with an *abort*
+%   (the exception `'$aborted'`), which catch/3 cannot keep: a recovery
+%   goal that catches it runs, then the abort goes on.  The wall-clock limit
+%   is an alarm that aborts the run (and again every second while a
+%   recovery goal keeps it from ending); an exceeded inference limit is
+%   turned into an abort by a prolog_exception_hook/4 clause.  A halt/0,1
+%   reached while the run is under way is cancelled (an at_halt/1 hook:
+%   halt then fails) and the run is aborted at its next tactic application.
+%   An aborted run leaves run_entry/4 with the exception `'$aborted'`;
+%   run_aborted/2 then gives its outcome and closes the trace nodes it left
+%   open.  Otherwise run_entry/4 does not throw.
 
 run_entry(Goal, Options, Outcome, Reason) :-
     trace_reset,
@@ -538,23 +558,29 @@ run_entry(Goal, Options, Outcome, Reason) :-
     option(sim_time_limit(SL), Options, infinite),
     sim_now(Start),
     nb_setval(tacnav_sim_deadline, deadline(Start, SL)),
-    catch(limited(tactics:tactic(Goal), IL, WL, R0), E, R0 = exception(E)),
-    nb_setval(tacnav_sim_deadline, none),
-    nb_setval(tacnav_current, 0),
-    outcome(R0, Goal, IL, WL, Outcome, Reason).
+    nb_setval(tacnav_stop, none),
+    setup_call_cleanup(
+        arm_wall_limit(WL),
+        catch(limited(tactics:tactic(Goal), IL, R0), E, R0 = exception(E)),
+        disarm_wall_limit),
+    end_run(Stop),
+    outcome(R0, Stop, IL, WL, Outcome, Reason).
 
-limited(G, IL, WL, R) :-
-    (   WL == infinite
-    ->  G1 = G
-    ;   G1 = call_with_time_limit(WL, G)
-    ),
+%   limited(:Goal, +InferenceLimit, -Result)
+%
+%   Run Goal once under the inference limit; Result is success or failure.
+%   The limit's exception is turned into an abort (see the hook below).
+
+limited(G, IL, R) :-
+    statistics(inferences, I0),
+    nb_setval(tacnav_run, run(I0, IL)),
     (   IL == infinite
-    ->  (   call(G1)
+    ->  (   call(G)
         ->  R = success
         ;   R = failure
         )
-    ;   (   call_with_inference_limit(G1, IL, IR)
-        ->  (   IR == inference_limit_exceeded
+    ;   (   call_with_inference_limit(G, IL, IR)
+        ->  (   IR == inference_limit_exceeded      % not reached: the hook aborts first
             ->  R = exception(inference_limit_exceeded)
             ;   R = success
             )
@@ -562,6 +588,156 @@ limited(G, IL, WL, R) :-
         )
     ).
 
+%   end_run(-Stop)
+%
+%   The run is over: forget its state; Stop is why it was stopped from
+%   outside the strategy (none, wall_time(WL), inferences(IL), halt(Status)).
+
+end_run(Stop) :-
+    (   nb_current(tacnav_stop, Stop0)
+    ->  Stop = Stop0
+    ;   Stop = none
+    ),
+    nb_setval(tacnav_run, none),
+    nb_setval(tacnav_stop, none),
+    nb_setval(tacnav_sim_deadline, none),
+    nb_setval(tacnav_current, 0).
+
+%   stop_run(+Why)
+%
+%   Record why the run is being stopped; the first reason counts.
+
+stop_run(Why) :-
+    (   nb_current(tacnav_stop, none)
+    ->  nb_setval(tacnav_stop, Why)
+    ;   true
+    ).
+
+run_under_way :-
+    nb_current(tacnav_run, run(_, _)).
+
+%   arm_wall_limit(+Seconds), disarm_wall_limit
+%
+%   The alarm of the run's wall-clock limit (its id in tacnav_alarm).
+
+arm_wall_limit(infinite) :-
+    !,
+    nb_setval(tacnav_alarm, none).
+arm_wall_limit(WL) :-
+    alarm(WL, tactics:wall_limit_reached(WL), Id, [remove(true)]),
+    nb_setval(tacnav_alarm, Id).
+
+disarm_wall_limit :-
+    (   nb_current(tacnav_alarm, Id),
+        Id \== none
+    ->  catch(remove_alarm(Id), _, true)
+    ;   true
+    ),
+    nb_setval(tacnav_alarm, none).
+
+%   wall_limit_reached(+Seconds)
+%
+%   The alarm's goal: abort the run, and arm the alarm again (1 s) in
+%   case a recovery goal of the strategy keeps the abort from ending it.
+
+wall_limit_reached(WL) :-
+    (   run_under_way
+    ->  stop_run(wall_time(WL)),
+        alarm(1, tactics:wall_limit_reached(WL), Id, [remove(true)]),
+        nb_setval(tacnav_alarm, Id),
+        abort
+    ;   true
+    ).
+
+%   inference_limit_reached
+%
+%   True when the run's own inference limit is what was exceeded (not a
+%   smaller limit a strategy set itself with call_with_inference_limit/3).
+
+inference_limit_reached :-
+    nb_current(tacnav_run, run(I0, IL)),
+    integer(IL),
+    statistics(inferences, N),
+    N - I0 >= IL,
+    stop_run(inferences(IL)).
+
+:- multifile user:prolog_exception_hook/4.
+:- dynamic user:prolog_exception_hook/4.
+
+user:prolog_exception_hook(inference_limit_exceeded, '$aborted', _, _) :-
+    tactics:inference_limit_reached.
+
+%   halt_guard
+%
+%   at_halt/1 hook: a halt/0,1 while a run is under way is cancelled and
+%   recorded (the run is aborted at its next tactic application, and ends
+%   as `error`).  While the flag tacnav_halt_guard is `strategies` (the
+%   shell), a halt reached inside the code of a loaded strategy file is
+%   cancelled too, with a warning (halt then fails).
+
+:- at_halt(tactics:halt_guard).
+
+halt_guard :-
+    (   run_under_way
+    ->  halt_status(S),
+        stop_run(halt(S)),
+        cancel_halt(tacnav_halt(S))
+    ;   nb_current(tacnav_halt_guard, strategies),
+        prolog_current_frame(F),
+        frame_in_strategy(F)
+    ->  halt_status(S),
+        print_message(warning, tacnav_halt_cancelled(S)),
+        cancel_halt(tacnav_halt(S))
+    ;   true
+    ).
+
+halt_status(S) :-
+    prolog_current_frame(F),
+    (   frame_goal(F, system:halt(S0))
+    ->  S = S0
+    ;   S = 0
+    ).
+
+frame_goal(F, G) :-
+    prolog_frame_attribute(F, parent, P),
+    (   prolog_frame_attribute(P, predicate_indicator, system:halt/1),
+        prolog_frame_attribute(P, goal, G0)
+    ->  strip_module(G0, _, G1),
+        G = system:G1
+    ;   frame_goal(P, G)
+    ).
+
+frame_in_strategy(F) :-
+    prolog_frame_attribute(F, parent, P),
+    (   prolog_frame_attribute(P, clause, Ref),
+        clause_property(Ref, file(File)),
+        loaded_strategy(File, _)
+    ->  true
+    ;   frame_in_strategy(P)
+    ).
+
+%!  run_aborted(-Outcome, -Reason) is det.
+%
+%   After run_entry/4 ended with `'$aborted'`: the run's outcome and reason
+%   (as run_entry/4 gives them), with the trace nodes still open closed as
+%   `error`, their reason the term that stopped the run.
+
+run_aborted(Outcome, Reason) :-
+    disarm_wall_limit,
+    end_run(Stop),
+    aborted_outcome(Stop, Outcome, Term),
+    message_line(Term, Reason),
+    findall(Id, trace_node(Id, _, _, _, running, _, _, _, _, _), Open),
+    forall(member(Id, Open), close_node(Id, error, '', Term)).
+
+aborted_outcome(wall_time(WL), timeout, tacnav_timeout(wall_time(WL))).
+aborted_outcome(inferences(IL), timeout, tacnav_timeout(inferences(IL))).
+aborted_outcome(halt(S), error, tacnav_halt(S)).
+aborted_outcome(none, error, tacnav_aborted).
+
+outcome(_, halt(S), _, _, error, Text) :-
+    !,
+    message_line(tacnav_halt(S), Text).
 outcome(success, _, _, _, success, "").
 outcome(failure, _, _, _, failure, Text) :-
     (   trace_node(_, 0, _, _, failure, Reason, _, _, _, _)
@@ -577,18 +753,27 @@ outcome(exception(E), _, IL, WL, Outcome, Text) :-
         message_line(E, Text)
     ).
 
-timeout_text(time_limit_exceeded, _, WL, Text) :-
-    format(string(Text), "wall-clock limit of ~w s exceeded", [WL]).
-timeout_text(time_limit_exceeded(_), _, WL, Text) :-     % newer SWI-Prolog versions
-    format(string(Text), "wall-clock limit of ~w s exceeded", [WL]).
 timeout_text(inference_limit_exceeded, IL, _, Text) :-
-    format(string(Text), "inference limit of ~D exceeded", [IL]).
+    message_line(tacnav_timeout(inferences(IL)), Text).
 timeout_text(tacnav_timeout(What), _, _, Text) :-
     message_line(tacnav_timeout(What), Text).
 timeout_text(error(tacnav_error(time_limit, Msg), _), _, _, Text) :-
     format(string(Text), "~w", [Msg]).
 timeout_text(tacnav_error(time_limit, Msg), _, _, Text) :-
     format(string(Text), "~w", [Msg]).
+
+:- multifile prolog:message//1.
+
+prolog:message(tacnav_timeout(wall_time(Limit))) -->
+    [ 'wall-clock limit of ~w s exceeded'-[Limit] ].
+prolog:message(tacnav_timeout(inferences(Limit))) -->
+    [ 'inference limit of ~D exceeded'-[Limit] ].
+prolog:message(tacnav_halt(Status)) -->
+    [ 'the strategy called halt(~w)'-[Status] ].
+prolog:message(tacnav_halt_cancelled(Status)) -->
+    [ 'halt(~w) inside a strategy is cancelled (halt then fails); type halt. at the prompt to leave'-[Status] ].
+prolog:message(tacnav_aborted) -->
+    [ 'the run was aborted (abort/0)' ].
 
 %!  run_entry_text(+GoalText, +Module, +Options, -Outcome, -Reason) is det.
 %

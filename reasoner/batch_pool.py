@@ -35,7 +35,8 @@ from typing import Iterable, Iterator
 
 from .batch_worker import code_version, error_result
 
-__all__ = ["RunProcess", "fork_server", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL", "LOG_TAIL"]
+__all__ = ["RunProcess", "fork_server", "fork_context", "run_isolated", "run_local", "run_dask", "POLL_INTERVAL",
+           "LOG_TAIL"]
 
 #: How often the pool looks at its processes where it cannot wait on them (no pidfd), seconds.
 POLL_INTERVAL = 0.05
@@ -53,11 +54,16 @@ class RunProcess:
     hard_timeout : float
         Wall seconds after which the process is killed and the run recorded as ``timeout``.
     forkserver : multiprocessing context, optional
-        Fork the process from this fork server (:func:`fork_server`); without it, start
+        Fork the process from this fork server (:func:`fork_server`), or from this
+        process with a plain ``fork`` context (:func:`fork_context`); without it, start
         a fresh interpreter.
+    log : bool
+        Send the process's output to ``worker.log`` in the run's folder (the default);
+        with False it goes where this process's own output goes (``tacnav run`` shows
+        the steps on the terminal as they happen).
     """
 
-    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None):
+    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None, log: bool = True):
         self.forkserver = forkserver
         self.original = spec  # as given: what run_local yields back
         self.spec = dict(spec)
@@ -67,8 +73,8 @@ class RunProcess:
         self.result_path = out / "batch_result.json"
         self.spec["result_path"] = str(self.result_path)
         self.spec["parent_pid"] = os.getpid()
-        self.log_path = out / "worker.log"
-        self.spec["log_path"] = str(self.log_path)
+        self.log_path = out / "worker.log" if log else None
+        self.spec["log_path"] = str(self.log_path) if log else None
         self.proc: subprocess.Popen | None = None
         self.child = None  # the multiprocessing.Process, when started from the fork server
         self.started = None
@@ -91,10 +97,10 @@ class RunProcess:
             self.started = time.monotonic()
             return self
         env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
-        with self.log_path.open("wb") as log:
+        with (self.log_path.open("wb") if self.log_path else contextlib.nullcontext()) as log:
             self.proc = subprocess.Popen(
                 [sys.executable, "-m", "reasoner.batch_worker"],
-                stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT,
+                stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT if log else None,
                 start_new_session=True, env=env, cwd=os.getcwd(),
             )
         self.started = time.monotonic()
@@ -149,6 +155,8 @@ class RunProcess:
         self.proc.wait()
 
     def _tail(self) -> str:
+        if self.log_path is None:
+            return ""
         try:
             text = self.log_path.read_text(errors="replace")
         except OSError:
@@ -176,18 +184,21 @@ class RunProcess:
         return result
 
 
-def run_isolated(spec: dict, hard_timeout: float) -> dict:
+def run_isolated(spec: dict, hard_timeout: float, *, context=None, log: bool = True) -> dict:
     """Make one run in a fresh process, wait for it, and return its result.
 
     With ``spec["out_dir"]`` None the run's files go to a temporary folder that is
     removed afterwards (a Dask worker on another machine keeps no files).
+    ``context`` and ``log`` are :class:`RunProcess`'s ``forkserver`` and ``log``
+    (``tacnav run`` and ``tacnav replay``: forked from the command's process, output
+    on the terminal). An interrupt (Ctrl-C) kills the process.
     """
     spec = dict(spec)
     tmp = None
     if not spec.get("out_dir"):
         tmp = tempfile.mkdtemp(prefix=f"tacnav-{spec['run_id']}-")
         spec["out_dir"] = tmp
-    rp = RunProcess(spec, hard_timeout).start()
+    rp = RunProcess(spec, hard_timeout, forkserver=context, log=log).start()
     try:
         while True:
             result = rp.poll()
@@ -199,6 +210,23 @@ def run_isolated(spec: dict, hard_timeout: float) -> dict:
         rp.close()
         if tmp:
             shutil.rmtree(tmp, ignore_errors=True)
+
+
+def fork_context():
+    """The ``multiprocessing`` context that forks run processes straight from this process.
+
+    For a single run (``tacnav run``, ``tacnav replay``) from a process that has
+    never imported pyswip: the child starts with this process's modules loaded and
+    initialises its own Prolog engine. None where there is no ``fork``.
+    """
+    import multiprocessing
+
+    if "pyswip" in sys.modules:  # an engine must never be inherited through a fork
+        return None
+    try:
+        return multiprocessing.get_context("fork")
+    except ValueError:
+        return None
 
 
 @contextlib.contextmanager

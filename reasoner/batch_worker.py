@@ -111,19 +111,36 @@ def _run(spec: dict) -> dict:
         sandbox=bool(spec.get("sandbox")),
         limits=limits,
         pictures=bool(spec.get("pictures")),
+        gui=bool(spec.get("gui")),
+        animate=bool(spec.get("animate")),
+        echo=_echo if spec.get("echo") else None,
     )
     result.pop("out_dir", None)
     return result
 
 
+def _echo(line: str) -> None:
+    print(line, flush=True)
+
+
 def execute(spec: dict) -> None:
-    """Make the run of ``spec`` and write its result file (an error result if it raises)."""
+    """Make the run of ``spec`` and write its result file (an error result if it raises).
+
+    With ``spec["input_errors"]`` (``tacnav run``, ``tacnav replay``), bad input found
+    before the robot moves (a :class:`~planning.errors.TacnavError` from
+    :func:`~reasoner.runner.run_scenario`) also puts its message in the result's
+    ``input_error``, for the command to report as bad input.
+    """
+    from planning.errors import TacnavError
+
     try:
         result = _run(spec)
     except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
         kind = type(exc).__name__
         reason = f"{kind}: {exc}" if str(exc) else kind
         result = error_result(spec, "error", reason, traceback.format_exc())
+        if spec.get("input_errors") and isinstance(exc, TacnavError):
+            result["input_error"] = str(exc)
     write_result(spec["result_path"], result)
     sys.stdout.flush()
     sys.stderr.flush()
@@ -138,20 +155,22 @@ def main() -> int:
 
 
 def run_child(spec: dict) -> None:
-    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch_preload`).
+    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch_preload`),
+    or by ``tacnav run``/``replay`` (:func:`reasoner.runner.run_supervised`).
 
     Like :func:`main`, but the process starts with the heavy modules already imported:
-    it leaves the fork server's session (so a Ctrl-C on the terminal reaches only the
-    batch, which kills its runs), sends its output to the run's log, and dies with the
-    fork server (which ends when the batch does).
+    it leaves the parent's session (so a Ctrl-C on the terminal reaches only the
+    parent, which kills its runs), sends its output to the run's log (when the spec
+    names one), and dies with its parent.
     """
     os.setsid()
     signal.signal(signal.SIGINT, signal.SIG_DFL)
     os.environ.setdefault("MPLBACKEND", "Agg")  # no display needed for trajectory.png
-    fd = os.open(spec["log_path"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
-    os.dup2(fd, 1)
-    os.dup2(fd, 2)
-    os.close(fd)
+    if spec.get("log_path"):  # else the output stays where the parent's goes (tacnav run)
+        fd = os.open(spec["log_path"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        os.dup2(fd, 1)
+        os.dup2(fd, 2)
+        os.close(fd)
     _die_with_parent(None)
     execute(spec)
 

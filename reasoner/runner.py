@@ -20,6 +20,7 @@ node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
 from __future__ import annotations
 
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -28,7 +29,18 @@ from planning.interface import NavState
 
 from .scenario import Scenario, load_scenario
 
-__all__ = ["run_scenario", "RESULT_FIELDS", "SimTimeLimit", "Limits", "DEFAULT_LIMITS"]
+__all__ = [
+    "run_scenario",
+    "run_supervised",
+    "prepare_out_dir",
+    "RESULT_FIELDS",
+    "RUN_FILES",
+    "SimTimeLimit",
+    "WallTimeLimit",
+    "OutDirError",
+    "Limits",
+    "DEFAULT_LIMITS",
+]
 
 RESULT_FIELDS = (
     "scenario", "strategy", "seed", "outcome", "reason", "goal", "goal_node", "final_node",
@@ -37,14 +49,24 @@ RESULT_FIELDS = (
 )
 
 
+#: the files a run writes to its output folder (run.gif only with ``animate``)
+RUN_FILES = ("result.json", "trace.txt", "trace.dot", "steps.txt", "trajectory.png", "run.gif")
+
+
 class SimTimeLimit(TacnavError):
     """The run used up the scenario's simulated-time limit."""
 
     kind = "time_limit"
 
 
+class OutDirError(TacnavError):
+    """A run's output folder cannot be used (checked before the run starts)."""
+
+    kind = "out_dir"
+
+
 class Limits:
-    """The limits of a run besides the scenario's simulated time."""
+    """The limits of a run besides the scenario's simulated time: Prolog inferences and wall-clock seconds."""
 
     def __init__(self, inferences: int = 200_000_000, wall: float = 300.0):
         self.inferences = inferences
@@ -54,21 +76,45 @@ class Limits:
 DEFAULT_LIMITS = Limits()
 
 
-class _Deadline:
-    """The navigation level seen through the scenario's simulated-time limit.
+class WallTimeLimit(TacnavError):
+    """The run used up its wall-clock limit (a primitive called after it fails at once)."""
 
-    ``wait`` and ``wait_navigation`` never run past the limit; reaching it raises
-    :class:`SimTimeLimit`, which ends the run as ``timeout``.
+    kind = "time_limit"
+
+
+class _Deadline:
+    """The navigation level seen through the run's limits: simulated time and wall clock.
+
+    ``wait`` and ``wait_navigation`` never run past the simulated-time limit;
+    reaching it raises :class:`SimTimeLimit`, which ends the run as ``timeout``.
+    With ``wall_deadline`` (a :func:`time.monotonic` instant) they also stop at
+    that instant, even in the middle of a navigation, and raise
+    :class:`WallTimeLimit`; after it, every call of the navigation level raises
+    :class:`WallTimeLimit` at once (the engine's alarm aborts the run as soon as
+    the primitive returns).
     """
 
-    def __init__(self, nav, limit: float):
+    def __init__(self, nav, limit: float, wall_deadline: float | None = None, wall_limit: float | None = None):
         self._nav = nav
         self.limit = limit
+        self._wall_deadline = wall_deadline
+        self._wall_limit = wall_limit
+
+    def _wall_passed(self) -> bool:
+        return self._wall_deadline is not None and time.monotonic() >= self._wall_deadline
+
+    def _check_wall(self) -> None:
+        if self._wall_passed():
+            raise WallTimeLimit(f"wall-clock limit of {self._wall_limit:g} s exceeded")
 
     def __getattr__(self, name):
-        return getattr(self._nav, name)
+        value = getattr(self._nav, name)
+        if callable(value):
+            self._check_wall()
+        return value
 
     def _remaining(self) -> float:
+        self._check_wall()
         left = self.limit - self._nav.sim_time
         if left <= 1e-9:
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached")
@@ -76,14 +122,16 @@ class _Deadline:
 
     def wait(self, seconds: float) -> None:
         left = self._remaining()
-        self._nav.wait(min(float(seconds), left))
+        self._nav.wait(min(float(seconds), left), stop=self._wall_passed)
+        self._check_wall()
         if float(seconds) > left:
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while waiting")
 
     def wait_navigation(self, timeout: float | None = None) -> NavState:
         left = self._remaining()
         budget = left if timeout is None else min(float(timeout), left)
-        state = self._nav.wait_navigation(timeout=budget)
+        state = self._nav.wait_navigation(timeout=budget, stop=self._wall_passed)
+        self._check_wall()
         if state is NavState.NAVIGATING and (timeout is None or float(timeout) > left):
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while navigating")
         return state
@@ -140,7 +188,7 @@ def run_scenario(
         raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
     sim = Simulation(m, sc.start, seed=sc.seed, navlevel=sc.navlevel, gui=gui, events=sc.events)
     try:
-        nav = _Deadline(sim, sc.time_limit)
+        nav = _Deadline(sim, sc.time_limit, time.monotonic() + limits.wall, limits.wall)
         engine.set_context(map=m, nav=nav, log=log)
         log(f"scenario {sc.name}: {sc.start} -> {sc.goal} ({sc.goal_node}), strategy {sc.strategy.name}, "
             f"seed {sc.seed}, {sc.navlevel} navigation level")
@@ -209,3 +257,106 @@ def run_scenario(
     finally:
         engine.set_context(map=None, nav=None, log=None)
         sim.close()
+
+
+def prepare_out_dir(path, *, option: str = "--out") -> Path:
+    """Check, before a run starts, that ``path`` can take the run's files; create the folder.
+
+    Raise :class:`OutDirError` (one line, naming ``option`` and the path) when the
+    path is an existing file, cannot be created, cannot be written to, or holds a
+    folder where a run file (:data:`RUN_FILES`) would go.
+    """
+    import tempfile
+
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise OutDirError(f"{option} {p}: exists and is not a directory")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=p):
+            pass
+    except OSError as exc:
+        raise OutDirError(f"{option} {p}: cannot write there ({exc.strerror or exc})") from None
+    for name in RUN_FILES:
+        if (p / name).is_dir():
+            raise OutDirError(f"{option} {p}: {name} there is a directory")
+    return p
+
+
+def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = None) -> dict:
+    """Make one run in a child process that is killed if it outlives its limits; return its result.
+
+    What ``tacnav run`` and ``tacnav replay`` do. ``spec`` is a run specification
+    as :mod:`reasoner.batch_worker` reads it (the fields of
+    :class:`reasoner.batch.RunSpec`, ``out_dir`` set, and optionally ``gui``,
+    ``animate``, ``echo`` (print the steps as they happen), ``inference_limit``);
+    ``sc`` is the scenario it describes, as loaded here (for a result written
+    here). The child is forked from this process (:func:`reasoner.batch_pool.fork_context`)
+    and prints on this process's terminal; it runs :func:`run_scenario`, whose
+    wall-clock and inference limits abort the run inside the engine. If the child
+    is still there ``hard_timeout`` seconds after it started (default: the wall
+    limit plus :data:`reasoner.batch.HARD_TIMEOUT_GRACE`), for instance in a
+    strategy's cleanup handler that loops, or in a Python primitive busy for
+    minutes, it is killed; then, or when it died without a result (a crash, a
+    halt that escaped the engine's guard), this process writes ``result.json``
+    (outcome ``timeout`` or ``error``, the reason saying what happened) and a
+    ``trace.txt`` that says the trace was lost.
+
+    Bad input found by the child before the robot moves raises a
+    :class:`~planning.errors.TacnavError` here with the child's message.
+    """
+    from .batch import HARD_TIMEOUT_GRACE
+    from .batch_pool import fork_context, run_isolated
+
+    wall = float(spec.get("wall_limit") or DEFAULT_LIMITS.wall)
+    hard = wall + HARD_TIMEOUT_GRACE if hard_timeout is None else float(hard_timeout)
+    out = Path(spec["out_dir"])
+    spec = dict(spec, input_errors=True)
+    spec.setdefault("run_id", f"{sc.name}-{sc.seed}")
+    started = time.time_ns()
+    wall0 = time.perf_counter()
+    for stream in (sys.stdout, sys.stderr):
+        stream.flush()  # a forked child must not print what this process had buffered
+    result = run_isolated(spec, hard, context=fork_context(), log=False)
+    if result.get("input_error"):
+        raise TacnavError(result["input_error"])
+    if result.get("sim_time") is not None:  # the run's own result
+        result["out_dir"] = str(out)
+        return result
+    killed = result["outcome"] == "timeout" and "(hard timeout)" in result["reason"]
+    if killed:
+        reason = (f"killed {hard:g} s into the run: it did not stop at its wall-clock limit "
+                  f"of {wall:g} s (hard timeout)")
+    elif result["reason"].startswith("worker process "):  # it died: a crash, an escaped halt
+        how = result["reason"].removeprefix("worker process ")
+        reason = "the run's process " + ("was " if how.startswith("killed") else "") + how
+    else:  # an exception in the run's process, after the checks of its input
+        reason = result["reason"]
+    own = out / "result.json"
+    try:
+        fresh = own.stat().st_mtime_ns >= started
+    except OSError:
+        fresh = False
+    if fresh:  # it ended after writing its result (e.g. while drawing the pictures): the result stands
+        kept = json.loads(own.read_text())
+        try:
+            kept["trace_text"] = (out / "trace.txt").read_text().rstrip("\n")
+        except OSError:
+            kept["trace_text"] = ""
+        kept["out_dir"] = str(out)
+        kept["note"] = f"after it wrote result.json: {reason}"
+        return kept
+    data = {
+        "scenario": sc.name, "strategy": sc.strategy.name, "seed": sc.seed, "outcome": result["outcome"],
+        "reason": reason, "goal": sc.goal, "goal_node": sc.goal_node, "final_node": None, "sim_time": None,
+        "wall_time": round(time.perf_counter() - wall0, 3), "distance": None, "replans": None,
+        "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
+        "inaccessible_arcs": [],
+    }
+    trace_text = f"(no trace: {reason}; the trace was in the run's process)"
+    if not killed and result.get("trace_text"):
+        trace_text += "\n" + result["trace_text"]
+    out.mkdir(parents=True, exist_ok=True)
+    own.write_text(json.dumps(data, indent=2) + "\n")
+    (out / "trace.txt").write_text(trace_text + "\n")
+    return dict(data, trace_text=trace_text, out_dir=str(out))

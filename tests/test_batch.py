@@ -481,7 +481,7 @@ def test_error_crash_and_hangs_are_recorded_and_the_batch_goes_on(tmp_path):
     assert by["plan_execute"]["outcome"] == "success"
     assert by["raises"]["outcome"] == "error" and "no_such_node" in by["raises"]["reason"]
     assert by["halts"]["outcome"] == "error"
-    assert by["halts"]["reason"] == "worker process exited with code 3 without a result"
+    assert by["halts"]["reason"] == "the strategy called halt(3)"  # the run's guard cancels the halt
     assert by["stalls"]["outcome"] == "timeout" and "hard timeout" in by["stalls"]["reason"]
     assert by["spins"]["outcome"] == "timeout" and by["spins"]["reason"]
     assert by["spins"]["sim_time"] is not None  # ended by the run's own limit, with its figures

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 
 HELP = "run a scenario: a strategy navigates the simulated robot; writes result.json, traces and pictures"
@@ -9,8 +10,24 @@ DESCRIPTION = (
     "Run SCENARIO (a scenario YAML file): its strategy's entry point is called on the goal, "
     "the simulated robot navigates, and one line is printed per tactic step that acts or decides. "
     "Writes result.json, trace.txt, trace.dot, steps.txt and trajectory.png (and run.gif with --animate) "
-    "to --out. Exit code 0 for success, 1 for another outcome, 2 for bad input."
+    "to --out. The run is made in a child process: past its wall-clock limit the run is aborted "
+    "(outcome timeout, with its trace), and a process still there --hard-timeout seconds after it "
+    "started is killed (result.json then says so). Exit code 0 for success, 1 for another outcome, "
+    "2 for bad input."
 )
+
+
+def positive_seconds(text: str) -> float:
+    """An argparse type: a finite number of seconds above zero."""
+    import argparse
+
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not math.isfinite(v) or v <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive, finite number of seconds")
+    return v
 
 
 def add_arguments(p):
@@ -20,23 +37,39 @@ def add_arguments(p):
     p.add_argument("--seed", type=int, metavar="N", help="seed instead of the scenario's")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
     p.add_argument("--animate", action="store_true", help="also write run.gif, the run seen from above")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/<scenario>-<seed>/)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/<scenario>-<seed>/); "
+                   "checked before the run starts")
     p.add_argument("--sandbox", action="store_true",
                    help="load the strategy with SWI-Prolog's library(sandbox): refuse unsafe goals")
+    p.add_argument("--wall-limit", type=positive_seconds, metavar="S",
+                   help="the run's wall-clock limit in seconds: past it the run ends as timeout, "
+                   "with its trace (default 300)")
+    p.add_argument("--hard-timeout", type=positive_seconds, metavar="S",
+                   help="kill the run's process after S wall seconds and record the run as timeout "
+                   "(default: the wall limit + 30)")
     p.add_argument("--quiet", action="store_true", help="print only the summary")
 
 
 def main(args) -> int:
+    from pathlib import Path
+
     from planning.errors import TacnavError
 
-    from ..runner import run_scenario
+    from ..runner import DEFAULT_LIMITS, prepare_out_dir, run_supervised
+    from ..scenario import load_scenario
 
-    echo = None if args.quiet else print
     try:
-        result = run_scenario(
-            args.scenario, strategy=args.strategy, seed=args.seed, out_dir=args.out,
-            gui=args.gui, animate=args.animate, sandbox=args.sandbox, echo=echo,
-        )
+        sc = load_scenario(args.scenario).with_overrides(strategy=args.strategy, seed=args.seed)
+        out = prepare_out_dir(Path(args.out) if args.out else Path("runs") / f"{sc.name}-{sc.seed}",
+                              option="--out" if args.out else "output folder")
+        spec = {
+            "scenario": sc.name, "data": dict(sc.raw), "source": str(args.scenario),
+            "base_dir": str(Path(args.scenario).resolve().parent), "path": str(Path(args.scenario).resolve()),
+            "strategy": str(sc.strategy), "seed": sc.seed, "sandbox": args.sandbox,
+            "wall_limit": args.wall_limit or DEFAULT_LIMITS.wall, "pictures": True, "out_dir": str(out),
+            "gui": args.gui, "animate": args.animate, "echo": not args.quiet,
+        }
+        result = run_supervised(spec, sc, hard_timeout=args.hard_timeout)
     except TacnavError as exc:
         print(f"tacnav run: {exc}", file=sys.stderr)
         return 2
@@ -45,18 +78,29 @@ def main(args) -> int:
     return 0 if result["outcome"] == "success" else 1
 
 
+def _num(value, fmt: str) -> str:
+    return "?" if value is None else format(value, fmt)
+
+
 def summary(r: dict) -> str:
-    """The end-of-run summary, a few lines for people."""
+    """The end-of-run summary, a few lines for people (a result written after a kill has no figures)."""
     lines = [
         f"{r['scenario']} with {r['strategy']} (seed {r['seed']}): {r['outcome'].upper()}"
         + (f" - {r['reason']}" if r.get("reason") else ""),
-        f"  goal {r['goal']} ({r['goal_node']}), robot in {r['final_node']}",
-        f"  {r['sim_time']:.1f} s simulated, {r['wall_time']:.1f} s wall, {r['distance']:.1f} m driven, "
-        f"{r['navigations']} navigations, {r['replans']} replans",
+        f"  goal {r['goal']} ({r['goal_node']}), robot in {r['final_node'] or '?'}",
+        f"  {_num(r['sim_time'], '.1f')} s simulated, {_num(r['wall_time'], '.1f')} s wall, "
+        f"{_num(r['distance'], '.1f')} m driven, {_num(r['navigations'], 'd')} navigations, "
+        f"{_num(r['replans'], 'd')} replans",
     ]
     if r["failures"]:
         fails = ", ".join(f"{f['kind']}({','.join(f['arc'])}) at {f['at']:.0f}s" for f in r["failures"])
         lines.append(f"  failures: {fails}")
-    lines.append(f"  history: {' -> '.join(r['history'])}")
-    lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png)")
+    if r["history"]:
+        lines.append(f"  history: {' -> '.join(r['history'])}")
+    if r.get("note"):
+        lines.append(f"  note: {r['note']}")
+    if r.get("sim_time") is None:
+        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt)")
+    else:
+        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png)")
     return "\n".join(lines)

@@ -1,5 +1,5 @@
 # Batch test data: a scenario with a huge simulated-time limit, so that a strategy
-# waiting inside one long Python call (stalls.pl) is ended only by the hard timeout.
+# that its own limits cannot end (stalls.pl) is ended only by the hard timeout.
 name: stall
 map: ../../../scenarios/maps/irst.yaml
 start: west_s

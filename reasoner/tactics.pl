@@ -671,9 +671,10 @@ user:prolog_exception_hook(inference_limit_exceeded, '$aborted', _, _) :-
 %
 %   at_halt/1 hook: a halt/0,1 while a run is under way is cancelled and
 %   recorded (the run is aborted at its next tactic application, and ends
-%   as `error`).  While the flag tacnav_halt_guard is `strategies` (the
-%   shell), a halt reached inside the code of a loaded strategy file is
-%   cancelled too, with a warning (halt then fails).
+%   as `error`).  While the flag tacnav_halt_guard is `shell` (tacnav
+%   shell, where halt. typed as a query is read as end of input and never
+%   gets here), a halt reached inside a goal is cancelled too, with a
+%   warning: halt then fails.
 
 :- at_halt(tactics:halt_guard).
 
@@ -682,14 +683,16 @@ halt_guard :-
     ->  halt_status(S),
         stop_run(halt(S)),
         cancel_halt(tacnav_halt(S))
-    ;   nb_current(tacnav_halt_guard, strategies),
-        prolog_current_frame(F),
-        frame_in_strategy(F)
+    ;   nb_current(tacnav_halt_guard, shell)
     ->  halt_status(S),
         print_message(warning, tacnav_halt_cancelled(S)),
         cancel_halt(tacnav_halt(S))
     ;   true
     ).
+
+%   halt_status(-Status)
+%
+%   The argument of the halt/1 call being run (halt/0 is halt(0)).
 
 halt_status(S) :-
     prolog_current_frame(F),
@@ -705,15 +708,6 @@ frame_goal(F, G) :-
     ->  strip_module(G0, _, G1),
         G = system:G1
     ;   frame_goal(P, G)
-    ).
-
-frame_in_strategy(F) :-
-    prolog_frame_attribute(F, parent, P),
-    (   prolog_frame_attribute(P, clause, Ref),
-        clause_property(Ref, file(File)),
-        loaded_strategy(File, _)
-    ->  true
-    ;   frame_in_strategy(P)
     ).
 
 %!  run_aborted(-Outcome, -Reason) is det.
@@ -771,7 +765,7 @@ prolog:message(tacnav_timeout(inferences(Limit))) -->
 prolog:message(tacnav_halt(Status)) -->
     [ 'the strategy called halt(~w)'-[Status] ].
 prolog:message(tacnav_halt_cancelled(Status)) -->
-    [ 'halt(~w) inside a strategy is cancelled (halt then fails); type halt. at the prompt to leave'-[Status] ].
+    [ 'halt(~w) inside a goal is cancelled (it fails); type halt. as a query to leave'-[Status] ].
 prolog:message(tacnav_aborted) -->
     [ 'the run was aborted (abort/0)' ].
 

@@ -85,8 +85,10 @@ def test_errors_print_one_readable_line():
     errors = [ln for ln in out.splitlines() if "ERROR" in ln]
     assert len(errors) == 1 and "unknown node 'west_n9' (known: central" in errors[0]
     assert "Traceback" not in out
-    # halt reached inside a goal ends the process the Prolog way, with its status
-    child.sendline("X = 1, halt(4).")
+    # halt reached inside a goal does not end the session: it is cancelled, with a warning, and fails
+    out = ask(child, "X = 1, halt(4).")
+    assert "halt(4) inside a goal is cancelled" in out and "false." in out
+    child.sendline("halt(4).")  # halt(N) typed as the query leaves, with its status
     assert finish(child) == 4
 
 

@@ -6,13 +6,16 @@ import difflib
 import sys
 from pathlib import Path
 
+from .run import positive_seconds
+
 HELP = "re-run one run of a batch (same scenario, strategy, seed) and show its steps and trace"
 DESCRIPTION = (
-    "Look RUN_ID up in DIR/results.sqlite, make the same run again in this process (same scenario, "
-    "strategy, seed and limits), printing one line per tactic step, then the trace tree, and say "
-    "whether the new result matches the stored one (it should: runs are deterministic). Writes the "
-    "run's files, trajectory.png included, to --out (default DIR/replay/RUN_ID/). Exit code 0 for "
-    "success, 1 for another outcome, 2 for bad input."
+    "Look RUN_ID up in DIR/results.sqlite, make the same run again (same scenario, strategy, seed "
+    "and limits) in a child process, as tacnav run does, printing one line per tactic step, then the "
+    "trace tree, and say whether the new result matches the stored one (it should: runs are "
+    "deterministic). Writes the run's files, trajectory.png included, to --out (default "
+    "DIR/replay/RUN_ID/), checked before the run starts. Exit code 0 for success, 1 for another "
+    "outcome, 2 for bad input."
 )
 
 #: Fields that may differ between two makings of the same run.
@@ -25,12 +28,17 @@ def add_arguments(p):
     p.add_argument("--out", metavar="DIR", help="where to write the run's files (default DIR/replay/RUN_ID/)")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
     p.add_argument("--animate", action="store_true", help="also write run.gif")
+    p.add_argument("--wall-limit", type=positive_seconds, metavar="S",
+                   help="the run's wall-clock limit in seconds (default: the stored run's)")
+    p.add_argument("--hard-timeout", type=positive_seconds, metavar="S",
+                   help="kill the run's process after S wall seconds and record the run as timeout "
+                   "(default: the wall limit + 30)")
     p.add_argument("--quiet", action="store_true", help="do not print the steps as they happen")
 
 
 def differences(stored: dict, new: dict) -> list[str]:
     """The result fields whose values differ (ignoring :data:`VOLATILE` ones)."""
-    keys = sorted((set(stored) | set(new)) - set(VOLATILE) - {"trace_text", "out_dir"})
+    keys = sorted((set(stored) | set(new)) - set(VOLATILE) - {"trace_text", "out_dir", "note"})
     return [k for k in keys if stored.get(k) != new.get(k)]
 
 
@@ -39,7 +47,7 @@ def main(args) -> int:
 
     from ..batch import code_version, load_spec
     from ..batch_store import ResultStore, StoreError
-    from ..runner import DEFAULT_LIMITS, Limits, run_scenario
+    from ..runner import prepare_out_dir, run_supervised
     from ..scenario import scenario_from_dict
 
     d = Path(args.directory)
@@ -57,13 +65,13 @@ def main(args) -> int:
             return 2
         spec = load_spec(row)
         sc = scenario_from_dict(spec.data, source=spec.source, base_dir=spec.base_dir, path=spec.path)
-        out = Path(args.out) if args.out else d / "replay" / spec.run_id
-        print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})")
-        result = run_scenario(
-            sc, strategy=spec.strategy, seed=spec.seed, out_dir=out, gui=args.gui, animate=args.animate,
-            sandbox=spec.sandbox, echo=None if args.quiet else print,
-            limits=Limits(inferences=DEFAULT_LIMITS.inferences, wall=spec.wall_limit),
-        )
+        sc = sc.with_overrides(strategy=spec.strategy, seed=spec.seed)
+        out = prepare_out_dir(Path(args.out) if args.out else d / "replay" / spec.run_id,
+                              option="--out" if args.out else "output folder")
+        print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})", flush=True)
+        run = dict(spec.to_dict(), out_dir=str(out.resolve()), gui=args.gui, animate=args.animate,
+                   echo=not args.quiet, pictures=True, wall_limit=args.wall_limit or spec.wall_limit)
+        result = run_supervised(run, sc, hard_timeout=args.hard_timeout)
     except (TacnavError, StoreError) as exc:
         print(f"tacnav replay: {exc}", file=sys.stderr)
         return 2

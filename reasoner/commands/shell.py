@@ -10,8 +10,12 @@ What it gives, and how:
 * **Leaving**: ``halt.`` (or ``halt(N).``) typed at the prompt is rewritten by a
   ``user:expand_query/4`` hook into end-of-file, so it ends the toplevel like
   Ctrl-D does and control returns to Python, which closes the simulation and
-  exits with status N (0). A ``halt`` reached inside a goal ends the process
-  the Prolog way; an ``at_halt/1`` hook closes the simulation first.
+  exits with status N (0). A ``halt`` reached inside a goal (a strategy's
+  ``navigate_to(printer_ux)`` that calls ``halt(0)``, or ``X = 1, halt(4).``)
+  does not end the session: ``reasoner/tactics.pl``'s ``at_halt/1`` hook
+  cancels it with a warning, and ``halt`` fails inside the goal. (Should a
+  goal end the process some other way, an ``at_halt/1`` hook closes the
+  simulation first.)
 * **Ctrl-C**: pyswip starts SWI-Prolog with ``--nosignals``, so by default
   SIGINT would reach Python's handler, which only runs when Python gets
   control again: a pure-Prolog loop (``repeat, fail``) could not be
@@ -193,6 +197,8 @@ def _load_strategy(engine, path) -> list[str]:
 _HOOKS = (
     "retractall(user:'$tacnav_shell_active'), assertz(user:'$tacnav_shell_active'),"
     " nb_setval('$tacnav_shell_status', 0), on_signal(int, Old, debug),"
+    # a halt inside a goal is cancelled (tactics:halt_guard/0)
+    " nb_setval(tacnav_halt_guard, shell),"
     # paths are long lists: show answers whole (the default cuts lists after 10 elements)
     " set_prolog_flag(answer_write_options, [quoted(true), portray(true), max_depth(0), spacing(next_argument)])"
 )
@@ -213,6 +219,7 @@ def run_shell(engine, banner=()) -> int:
         status = engine.query_once("nb_getval('$tacnav_shell_status', S)")["S"]
     finally:
         engine.query_once(f"retractall(user:'$tacnav_shell_active'), on_signal(int, _, {old}),"
+                          " nb_setval(tacnav_halt_guard, none),"
                           f" set_prolog_flag(answer_write_options, {saved})")
         signal.signal(signal.SIGINT, signal.default_int_handler)
     print()

@@ -125,6 +125,18 @@ def test_scenario_session_drives_the_simulated_robot():
     assert finish(child) == 3
 
 
+def test_a_halt_inside_a_strategy_does_not_end_the_session(tmp_path):
+    halts = tmp_path / "halts.pl"
+    halts.write_text(':- strategy(halts/1, "Halt, then say so.").\n'
+                     "halts(X) :- ( halt(0) -> X = halted ; X = still_here ).\n")
+    child = spawn("--scenario", "scenarios/plain.yaml", "--strategy", str(halts), "--quiet", timeout=60)
+    out = ask(child, "halts(X).")
+    assert "halt(0) inside a goal is cancelled" in out and "X = still_here." in out
+    assert "Q = reception." in ask(child, "query_position(Q).")  # the simulation is still there
+    child.sendline("halt.")
+    assert finish(child) == 0
+
+
 def test_bad_input_exits_2_with_one_line():
     out = subprocess.run(TACNAV + ["shell", "--map", "no/such/map.yaml"], cwd=ROOT, capture_output=True,
                          text=True, timeout=60, stdin=subprocess.DEVNULL)

@@ -1,10 +1,11 @@
-/*  halts.pl -- test data for the batch runner: a strategy that ends its whole process.
+/*  halts.pl -- test data for the batch runner: a strategy that tries to end its whole process.
 
-    halt/1 ends the worker process before it can write a result: the batch
-    records the run as error (the worker exited without a result) and goes on.
+    halt/1 in a run is cancelled by the engine's at_halt/1 guard (halt then
+    fails): the run ends as error, "the strategy called halt(3)", with its
+    result written, and the batch goes on.
 */
 
-:- strategy(navigate_to/1, "Halt the process (batch test data: the worker dies).").
+:- strategy(navigate_to/1, "Halt the process (batch test data: an error outcome, not a dead worker).").
 
 %!  navigate_to(+Goal) is det.
 navigate_to(_Goal) :-

@@ -58,6 +58,35 @@ set_clock(T) :-
 
 loop :- loop.
 
+% a strategy that catches everything, and goes on
+swallow :- catch(loop, _, true), swallow.
+
+%   limited_run(:Goal, +Options, -Outcome, -Reason)
+%
+%   run_entry/4 where a limit may abort the run.  The abort goes through
+%   every catch/3; the runner stops it at the boundary of its Python query
+%   and asks run_aborted/2.  Here the run has a thread of its own, whose
+%   exit hook asks run_aborted/2.
+
+limited_run(Goal, Options, Outcome, Reason) :-
+    thread_self(Me),
+    thread_create(limited_run_body(Me, Goal, Options), Id, []),
+    thread_join(Id, _),
+    thread_get_message(Me, ran(Outcome, Reason)).
+
+limited_run_body(Me, Goal, Options) :-
+    thread_at_exit(report_aborted(Me)),
+    run_entry(Goal, Options, O, R),
+    nb_setval(limited_run_ended, true),
+    thread_send_message(Me, ran(O, R)).
+
+report_aborted(Me) :-
+    (   nb_current(limited_run_ended, true)
+    ->  true
+    ;   run_aborted(O, R),
+        thread_send_message(Me, ran(O, R))
+    ).
+
 spin(N) :- N > 0, !, N1 is N - 1, spin(N1).
 spin(_) :- tick(1.0).
 
@@ -407,13 +436,26 @@ test(error_message, [true(O == error)]) :-
     run_entry(tactic(no_such_pred(1)), [], O, R),
     contains(R, "no_such_pred/1").
 
-test(inference_limit, [true(O == timeout)]) :-
-    run_entry(tactic(loop), [inference_limit(100000)], O, R),
-    contains(R, "inference limit").
+test(inference_limit, [true(O-R == timeout-"inference limit of 100,000 exceeded")]) :-
+    limited_run(tactic(loop), [inference_limit(100000)], O, R).
 
-test(wall_limit, [true(O == timeout)]) :-
-    run_entry(tactic(loop), [wall_limit(0.3)], O, R),
-    contains(R, "wall-clock").
+test(wall_limit, [true(O-R == timeout-"wall-clock limit of 0.3 s exceeded")]) :-
+    limited_run(tactic(loop), [wall_limit(0.3)], O, R).
+
+test(limits_cannot_be_caught, [true(Os == [timeout-"inference limit of 100,000 exceeded",
+                                           timeout-"wall-clock limit of 0.3 s exceeded"])]) :-
+    limited_run(tactic(swallow), [inference_limit(100000)], O1, R1),
+    limited_run(tactic(swallow), [wall_limit(0.3)], O2, R2),
+    Os = [O1-R1, O2-R2].
+
+test(aborted_run_closes_its_nodes, [true(Outs == [error-"tacnav_timeout(wall_time(0.3))",
+                                                  error-"tacnav_timeout(wall_time(0.3))"])]) :-
+    limited_run(tactic(swallow) then true, [wall_limit(0.3)], timeout, _),
+    findall(O-R, trace_record(_, _, _, _, O, R, _, _, _, _), Outs).
+
+test(own_smaller_inference_limit_is_the_strategy_s, [true(O == success)]) :-
+    limited_run(tactic((call_with_inference_limit(loop, 10000, IR), IR == inference_limit_exceeded)),
+                [inference_limit(1000000)], O, _).
 
 test(sim_time_limit, [true(O-Outs == timeout-[error, success, success, success])]) :-
     set_clock(0.0),

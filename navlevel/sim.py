@@ -6,12 +6,22 @@ Time advances in control ticks of 0.1 s (10 Hz). A tick: fire the events that
 are due (so events take effect at a 0.1 s resolution); move the people (every
 other tick, 5 Hz); take a sonar reading (one ``rayTestBatch`` of 80 rays); let
 the controller choose wheel speeds (if navigating); move the robot along the 24
-physics steps of the tick, stopping before the first step that would make it
-touch a wall, obstacle or person (the bumper); call ``stepSimulation`` 24 times
-(1/240 s each); update the shell; sample the trajectory. ``sim_time`` is the
-number of ticks / 10, so it is exact. Only :meth:`Simulation.wait`,
-:meth:`Simulation.wait_navigation` and the two perception calls advance time;
-commands and queries return at once.
+physics steps of the tick (1/240 s each), stopping before the first step that
+would make it touch a wall, obstacle or person (the bumper); update the shell;
+sample the trajectory. ``sim_time`` is the number of ticks / 10, so it is exact.
+Only :meth:`Simulation.wait`, :meth:`Simulation.wait_navigation` and the two
+perception calls advance time; commands and queries return at once.
+
+No physics is stepped: nothing in the world is dynamic. The walls and obstacles
+are static, the robot and the people are kinematic (placed with
+``resetBasePositionAndOrientation``, which ray casts see at once), and contacts
+are computed analytically (below), never read from pybullet. 24
+``stepSimulation`` calls a tick over that world changed nothing and cost more
+than everything else at 1,000 areas (they grow with the number of wall
+bodies); :attr:`Simulation.physics_steps` counts the steps taken (none). A
+dynamic body added one day must step the physics in :meth:`Simulation._tick`.
+Bodies created during a run (obstacles, people) get their broadphase boxes from
+one collision detection pass before the next ray cast (see :mod:`navlevel.world`).
 
 The robot model
 ---------------
@@ -87,11 +97,12 @@ from typing import Sequence
 import numpy as np
 
 from planning.interface import AreaSpec, FailureDescription, NavState, path_to_areas
-from planning.map import TopoMap, node_at, rect
+from planning.map import EPS, TopoMap, node_at, rect
 
 from . import perception
 from .controller import Controller
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
+from .grid import RectGrid
 from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
 from .sensors import Sonar
 from .world import TIME_STEP, World, pybullet
@@ -122,6 +133,8 @@ HYSTERESIS = 0.1
 _PEOPLE_EVERY = round(UPDATE_PERIOD / TICK)
 _PEOPLE_REACH = ASIDE_SPEED * UPDATE_PERIOD + 1e-6  # how far a person may come closer in one update
 _OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
+_WALL_CELL = 4.0  # metres: the grid of wall boxes (the robot asks about 0.3-6 m around it)
+_AREA_CELL = 8.0  # metres: the grid of the areas' rectangles
 
 
 def _unicycle(x, y, th, v, w, t):
@@ -219,9 +232,12 @@ class Simulation:
         self.realtime = gui if realtime is None else realtime
         self._cid = self.world.client._client
         self._walls = self.world.wall_array
+        # the per-tick geometry only looks at the walls and areas near the robot (exact: see grid.py)
+        self._wall_grid = RectGrid(self._walls, cell=_WALL_CELL)
+        self._area_ids = list(m.graph.nodes)
+        self._area_grid = RectGrid([rect(a) for _, a in m.graph.nodes(data=True)], cell=_AREA_CELL, grow=EPS)
         self._obstacles: list[dict] = []
         self._obstacle_array = np.zeros((0, 4))
-        self._boxes = self._walls.copy()  # walls + obstacles, for the robot's contacts
         self.robot_id = self.world.add_cylinder(x, y, radius=ROBOT_RADIUS, height=ROBOT_HEIGHT, color=(0.9, 0.6, 0.1, 1))
         # Collision group 0: neither the physics nor the sonar rays see the robot's own body (a ray
         # test starting on the robot's surface costs 4x more); getClosestPoints still works on it.
@@ -239,7 +255,8 @@ class Simulation:
         self._odo_done = 0
         self.distance = 0.0
         self._ticks = 0
-        self._steps = 0
+        #: pybullet physics steps taken: none, nothing in the world is dynamic (see the module doc)
+        self.physics_steps = 0
         self._k = np.arange(1, STEPS_PER_TICK + 1) * TIME_STEP
         self._timed = sorted(
             (e for e in events if not isinstance(e, LandmarkMiss)), key=lambda e: e.at
@@ -260,11 +277,14 @@ class Simulation:
         self._fire_events(0.0)
 
     # -- geometry -----------------------------------------------------------------
-    def _clearance(self, x, y, boxes=None):
-        b = self._boxes if boxes is None else boxes
-        dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
-        dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
-        d = float(np.sqrt((dx * dx + dy * dy).min())) if len(b) else math.inf
+    def _clearance(self, x, y):
+        """The distance from the point to the nearest wall, obstacle or person (their discs)."""
+        d = self._wall_grid.nearest_distance(x, y)
+        b = self._obstacle_array
+        if len(b):
+            dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
+            dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
+            d = min(d, float(np.sqrt((dx * dx + dy * dy).min())))
         if hasattr(self, "people") and self.people.count:
             z = self.people.z[self.people._act]
             d = min(d, float(np.abs(z - complex(x, y)).min()) - PERSON_RADIUS)
@@ -336,7 +356,7 @@ class Simulation:
             py = na["y"] + ev.where * (nb["y"] - na["y"])
             (x1, y1), (x2, y2) = m.graph.edges[a, b]["passage"]
             axis = "y" if abs(y1 - y2) < 1e-6 else "x"  # the arc's direction: the passage's normal
-        node = node_at(m, px, py)
+        node = self._node_at(px, py)
         r = rect(m.graph.nodes[node])
         if ev.size is not None:
             dx, dy = ev.size
@@ -364,7 +384,6 @@ class Simulation:
         bid = self.world.add_box(box, height=ev.height)
         self._obstacles.append({"rect": box, "at": t, "height": ev.height, "id": bid})
         self._obstacle_array = np.array([o["rect"] for o in self._obstacles], dtype=float)
-        self._boxes = np.vstack([self._walls, self._obstacle_array])
         self._free = 0.0
 
     # -- the loop ---------------------------------------------------------------
@@ -383,6 +402,8 @@ class Simulation:
             self._free -= _PEOPLE_REACH
         else:
             self.people.hold(t)
+        if self.world.stale:  # an obstacle or people appeared
+            self.world.refresh()
         self.sonar.read(self._x, self._y, self._yaw)
         if observe is not None:
             observe.append((self.sonar.points(), (self._x, self._y, self._yaw)))
@@ -395,11 +416,6 @@ class Simulation:
             pts, dists = self.sonar.echoes_complex()
             v, w = self.controller.command(self._x, self._y, self._yaw, aim, pts, dists, final=final)
         bumped = self._move(v, w) if (v or w) else False
-        cid = self._cid
-        step = pybullet.stepSimulation
-        for _ in range(STEPS_PER_TICK):
-            step(physicsClientId=cid)
-        self._steps += STEPS_PER_TICK
         self._ticks += 1
         self.trajectory.append((self._ticks / 10, self._x, self._y, self._yaw))
         self._update_node()
@@ -436,7 +452,10 @@ class Simulation:
             th = np.full(k.size, th0)
             xs = x0 + v * math.cos(th0) * k
             ys = y0 + v * math.sin(th0) * k
-        b = self._boxes
+        # the boxes the robot's disc may touch this tick: within its travel plus its radius
+        b = self._walls[self._wall_grid.around(x0, y0, travel + ROBOT_RADIUS + 0.01)]
+        if len(self._obstacle_array):
+            b = np.vstack([b, self._obstacle_array])
         dx = np.maximum(np.maximum(b[None, :, 0] - xs[:, None], xs[:, None] - b[None, :, 2]), 0.0)
         dy = np.maximum(np.maximum(b[None, :, 1] - ys[:, None], ys[:, None] - b[None, :, 3]), 0.0)
         d2 = (dx * dx + dy * dy).min(axis=1)
@@ -475,11 +494,34 @@ class Simulation:
             box = self._node_box = (cur, x0 - h, y0 - h, x1 + h, y1 + h)
         if box[1] <= self._x <= box[3] and box[2] <= self._y <= box[4]:
             return cur
-        new = node_at(self.map, self._x, self._y)
+        new = self._node_at(self._x, self._y)
         if new is not None and new != cur:
             self._node = new
             self._history.append(new)
         return self._node
+
+    def _node_at(self, x, y):
+        """:func:`planning.map.node_at` over the areas near the point only (the same answer)."""
+        best, best_area = None, math.inf
+        ids, rects = self._area_ids, self._area_grid.rects
+        for i in self._area_grid.near(x, y, x, y).tolist():
+            x0, y0, x1, y1 = rects[i].tolist()
+            if x0 - EPS <= x <= x1 + EPS and y0 - EPS <= y <= y1 + EPS:
+                area = (x1 - x0) * (y1 - y0)
+                nid = ids[i]
+                if area < best_area or (area == best_area and nid < best):
+                    best, best_area = nid, area
+        return best
+
+    def _walls_near(self, scans) -> np.ndarray:
+        """The wall boxes that may explain an echo of the scans (within the perception's tolerance)."""
+        pts = [p for p, _ in scans if len(p)]
+        if not pts:
+            return self._walls[:0]
+        p = np.vstack(pts)
+        g = perception.WALL_TOLERANCE + 0.01
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        return self._walls[self._wall_grid.near(lo[0] - g, lo[1] - g, hi[0] + g, hi[1] + g)]
 
     def _arc(self) -> tuple[str, str]:
         nav = self._nav
@@ -711,12 +753,12 @@ class Simulation:
     def perceive_fixed_obstacle(self) -> bool:
         """Observe for 1 s; whether the echoes ahead show something that is not a wall and does not move."""
         scans = self._observe(OBSERVATION_WINDOW)
-        return perception.fixed_obstacle(scans, self._walls, self._ahead())
+        return perception.fixed_obstacle(scans, self._walls_near(scans), self._ahead())
 
     def perceive_crowding(self) -> bool:
         """Observe for 1 s; whether the echoes show several distinct moving obstacles near the robot."""
         scans = self._observe(OBSERVATION_WINDOW)
-        return perception.crowding(scans, self._walls)
+        return perception.crowding(scans, self._walls_near(scans))
 
     # -- queries ----------------------------------------------------------------
     def query_position(self) -> str:

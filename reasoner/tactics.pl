@@ -17,6 +17,9 @@
             trace_node/10,              % ?Id, ?Parent, ?Name, ?Args, ?Outcome, ?Reason,
                                         % ?SimStart, ?SimEnd, ?WallStart, ?WallEnd
             trace_record/10,            % same, with Args and Reason as text
+            trace_elided/1,             % -Count
+            trace_bounds/3,             % ?First, ?Last, ?Ancestors
+            set_trace_bounds/3,         % +First, +Last, +Ancestors
             last_failure/1,             % -Reason
             sim_now/1,                  % -Seconds
             check_sim_limit/0,
@@ -79,16 +82,20 @@ and propagates, so a run ends as `error` with the exception's message.
 on_failure/3 and orelse/2 do not catch errors.
 
 *Trace.*  Every tactic application (a tactical, or a goal given as an
-argument of a tactical, or the entry goal of a run) is recorded in two
-dynamic facts, trace_open/6 when it starts and trace_close/6 when it ends
-(so that the order of the facts is the order of the starts, and an
-interrupted run keeps what ran), read through trace_node/10: id, parent id
+argument of a tactical, or the entry goal of a run) is recorded in
+dynamic facts, one when it starts and one when it ends (so that the order
+of the facts is the order of the starts, and an interrupted run keeps
+what ran), read through trace_node/10: id, parent id
 (0 for a root), tactic name, arguments
 (text, shortened), outcome (`running`, `success`, `failure`, `error`),
 reason, simulated start/end time (from the hook `tacnav:sim_time/1`, 0.0
 when it is not defined) and wall start/end time (get_time/1).  Plain Prolog
 goals inside a clause body are not traced; chains of then/2 (and of
-orelse/2) are flattened into one node with one child per step.
+orelse/2) are flattened into one node with one child per step.  The trace
+is bounded (trace_bounds/3): it keeps the first 2000 nodes of a run, the
+last 2000 to 4000, and up to 1000 ancestors of those; trace_elided/1
+counts the others.  Arguments and reasons are cut to a bounded size, and
+every message text to one line of at most 500 characters.
 
 *Committed choice* is implemented by running each application under
 `( catch(Body, E, true) -> ... ; ... )`: the if-then-else cuts the body's
@@ -386,41 +393,314 @@ current_node(Id) :-
     ;   Id = 0
     ).
 
+                 /*******************************
+                 *         TRACE STORE          *
+                 *******************************/
+
+%   The store keeps, of all the nodes of a run, the first First ones (by
+%   id, that is by start), the last ones (more than Last, at most 2*Last
+%   of them), and the ancestors of the oldest of those last nodes, at most
+%   Ancestors of them (the nearest): a long run costs bounded memory, and
+%   what is kept still reads as a tree.  Why the ancestors of the oldest
+%   last node are all that is needed: an ancestor of a node among the last
+%   ones that started before them was still open when the oldest of them
+%   started, so it is an ancestor of that node too.
+%
+%   Nodes 1..First go to trace_open/6 and trace_close/6, which also hold
+%   the ancestors kept (their ids listed by trace_ancestors/2).  The
+%   others go in blocks of Last ids to two generations, trace_open_0/6 and
+%   trace_close_0/6 for even blocks, trace_open_1/6 and trace_close_1/6
+%   for odd ones.  When block B starts, the generation of block B-2 is
+%   emptied (retractall/1, cheap per node) after the ancestors of block
+%   B-1's first node that it holds are copied to trace_open/6 (in id
+%   order, so that the facts stay in start order).  A kept node whose
+%   parent was dropped to keep Ancestors nearest ancestors is shown under
+%   the deepest of its ancestors among the first nodes, trace_graft(Id).
+%
+%   Arguments and reasons are stored as terms (cut by stored_term/2 when
+%   they are large or cyclic) and written as text only when the trace is
+%   read: a node that is dropped is never formatted.
+
+:- dynamic
+    trace_open_0/6,
+    trace_close_0/6,
+    trace_open_1/6,
+    trace_close_1/6,
+    trace_ancestors/2,
+    trace_graft/1,
+    trace_bounds_/3.
+
+trace_bounds_(2000, 2000, 1000).
+
+%!  trace_bounds(?First, ?Last, ?Ancestors) is det.
+%!  set_trace_bounds(+First, +Last, +Ancestors) is det.
+%
+%   How much of a run the trace keeps: the First nodes that started
+%   first, the last ones (more than Last, at most 2*Last), and at most
+%   Ancestors ancestors of those (default 2000, 2000 and 1000).  The
+%   others are counted (trace_elided/1) and dropped.  set_trace_bounds/3
+%   also resets the trace.
+
+trace_bounds(First, Last, Ancestors) :-
+    trace_bounds_(First, Last, Ancestors).
+
+set_trace_bounds(First, Last, Ancestors) :-
+    must_be(positive_integer, First),
+    must_be(positive_integer, Last),
+    must_be(nonneg, Ancestors),
+    retractall(trace_bounds_(_, _, _)),
+    assertz(trace_bounds_(First, Last, Ancestors)),
+    trace_reset.
+
 open_node(Parent, Name, Shown, Id) :-
-    flag(tacnav_trace_id, Id0, Id0 + 1),
+    (   nb_current(tacnav_trace_blocks, _)
+    ->  nb_getval(tacnav_trace_id, Id0)
+    ;   trace_reset,                            % the first tactic of this thread
+        Id0 = 0
+    ),
     Id is Id0 + 1,
+    nb_setval(tacnav_trace_id, Id),
     sim_now(S),
     get_time(W),
-    args_text(Shown, Args),
-    assertz(trace_open(Id, Parent, Name, Args, S, W)).
+    stored_term(Shown, Stored),
+    nb_getval(tacnav_trace_blocks, Blocks),
+    arg(1, Blocks, Next),
+    (   Id < Next
+    ->  arg(2, Blocks, Where)
+    ;   next_block(Blocks, Where)
+    ),
+    (   Where == main
+    ->  assertz(trace_open(Id, Parent, Name, Stored, S, W))
+    ;   Where == 0
+    ->  assertz(trace_open_0(Id, Parent, Name, Stored, S, W))
+    ;   assertz(trace_open_1(Id, Parent, Name, Stored, S, W))
+    ).
+
+%   The global variable tacnav_trace_blocks holds
+%   blocks(Next, Where, Start, PrevWhere, PrevStart, Block): the next id
+%   that starts a block, where the nodes of the current block go (main,
+%   0 or 1), its first id, the same for the block before, and the current
+%   block's number (-1 for the first nodes).
+
+initial_blocks(blocks(Next, main, 1, main, 1, -1)) :-
+    trace_bounds_(First, _, _),
+    Next is First + 1.
+
+next_block(blocks(Start, Where0, Start0, _, _, Block0), Where) :-
+    trace_bounds_(First, Last, _),
+    Block is Block0 + 1,
+    Where is Block mod 2,
+    Next is Start + Last,
+    nb_setval(tacnav_trace_blocks, blocks(Next, Where, Start, Where0, Start0, Block)),
+    (   Block >= 2
+    ->  new_block(Block, First, Last)
+    ;   true
+    ).
 
 close_node(Id, Outcome, Shown, Reason) :-
     sim_now(S1),
     get_time(W1),
-    (   Outcome == success
-    ->  args_text(Shown, Args)
-    ;   Args = ''
+    nb_getval(tacnav_trace_blocks, blocks(_, Where0, Start, PrevWhere, PrevStart, _)),
+    (   Id >= Start
+    ->  Where = Where0
+    ;   Id >= PrevStart
+    ->  Where = PrevWhere
+    ;   trace_open(Id, _, _, _, _, _)
+    ->  Where = main                            % among the first, or an ancestor kept
+    ;   Where = dropped
     ),
-    assertz(trace_close(Id, Outcome, Reason, Args, S1, W1)).
+    (   Where == dropped
+    ->  true
+    ;   (   Outcome == success
+        ->  stored_term(Shown, Args)
+        ;   Args = ''
+        ),
+        stored_term(Reason, StoredReason),
+        (   Where == main
+        ->  assertz(trace_close(Id, Outcome, StoredReason, Args, S1, W1))
+        ;   Where == 0
+        ->  assertz(trace_close_0(Id, Outcome, StoredReason, Args, S1, W1))
+        ;   assertz(trace_close_1(Id, Outcome, StoredReason, Args, S1, W1))
+        )
+    ).
+
+%   new_block(+Block, +First, +Last)
+%
+%   Block starts: keep the ancestors of block Block-1's first node (the
+%   oldest node kept from now on) found in block Block-2, forget the
+%   ancestors kept before that are not, and empty Block-2's generation.
+%   trace_ancestors(Kept, Stop) lists the ancestors kept (ascending) and
+%   what is above the shallowest: first(G), G a node among the first (or
+%   0), or missing (ancestors dropped, trace_graft/1 says under which node
+%   the kept nodes whose parent is missing are shown).
+
+new_block(Block, First, Last) :-
+    Old is Block mod 2,
+    New is 1 - Old,
+    OldStart is First + (Block - 2) * Last + 1,
+    L0 is OldStart + Last,
+    (   retract(trace_ancestors(Before, Stop0))
+    ->  true
+    ;   Before = [],
+        Stop0 = missing
+    ),
+    (   gen_open(New, L0, P0, _, _, _, _)
+    ->  chain(P0, First, OldStart, Old, Before, Stop0, Chain, Stop)
+    ;   Chain = [],
+        Stop = missing
+    ),
+    trace_bounds_(_, _, Max),
+    length(Chain, Len),
+    (   Len > Max
+    ->  length(Keep, Max),
+        append(Keep, _, Chain),
+        Cut = true,
+        Stop1 = missing
+    ;   Keep = Chain,
+        Cut = false,
+        Stop1 = Stop
+    ),
+    pairs_keys(Keep, KeepIds),
+    sort(KeepIds, Kept),
+    ord_subtract(Before, Kept, Forget),
+    maplist(forget_node, Forget),
+    reverse(Keep, Oldest),
+    forall(member(A-old, Oldest), copy_node(Old, A)),
+    assertz(trace_ancestors(Kept, Stop1)),
+    (   Cut == true,
+        Stop = first(G)
+    ->  retractall(trace_graft(_)),
+        assertz(trace_graft(G))
+    ;   Cut == false,
+        Stop = first(_)
+    ->  retractall(trace_graft(_))              % no ancestor of a kept node is missing
+    ;   true
+    ),
+    empty_gen(Old).
+
+%   chain(+P, +First, +OldStart, +Old, +Before, +Stop0, -Chain, -Stop)
+%
+%   The ancestors P, parent of P, ... with an id above First, nearest
+%   first, as Id-old (in generation Old, from OldStart on) or Id-kept (an
+%   ancestor kept before, of Before; above the first of them, the chain
+%   goes on as Before does, up to Stop0); Stop is first(G) when the chain
+%   reaches G, a node among the first (or 0), or missing when it reaches
+%   an ancestor dropped before.
+
+chain(P, First, _, _, _, _, [], first(P)) :-
+    P =< First,
+    !.
+chain(P, First, OldStart, Old, Before, Stop0, [P-old|Cs], Stop) :-
+    P >= OldStart,
+    gen_open(Old, P, PP, _, _, _, _),
+    !,
+    chain(PP, First, OldStart, Old, Before, Stop0, Cs, Stop).
+chain(P, _, _, _, Before, Stop0, Chain, Stop0) :-
+    memberchk(P, Before),
+    !,
+    findall(A-kept, ( member(A, Before), A =< P ), Up),
+    reverse(Up, Chain).
+chain(_, _, _, _, _, _, [], missing).
+
+copy_node(Gen, Id) :-
+    gen_open(Gen, Id, P, N, St, S, W),
+    assertz(trace_open(Id, P, N, St, S, W)),
+    (   gen_close(Gen, Id, O, R, A, S1, W1)
+    ->  assertz(trace_close(Id, O, R, A, S1, W1))
+    ;   true
+    ).
+
+forget_node(Id) :-
+    retractall(trace_open(Id, _, _, _, _, _)),
+    retractall(trace_close(Id, _, _, _, _, _)).
+
+gen_open(0, Id, P, N, St, S, W) :-
+    trace_open_0(Id, P, N, St, S, W).
+gen_open(1, Id, P, N, St, S, W) :-
+    trace_open_1(Id, P, N, St, S, W).
+
+gen_close(0, Id, O, R, A, S, W) :-
+    trace_close_0(Id, O, R, A, S, W).
+gen_close(1, Id, O, R, A, S, W) :-
+    trace_close_1(Id, O, R, A, S, W).
+
+empty_gen(0) :-
+    retractall(trace_open_0(_, _, _, _, _, _)),
+    retractall(trace_close_0(_, _, _, _, _, _)).
+empty_gen(1) :-
+    retractall(trace_open_1(_, _, _, _, _, _)),
+    retractall(trace_close_1(_, _, _, _, _, _)).
+
+%   node_fact(?Id, ?Parent, ?Name, ?Shown, ?S0, ?W0, -Where)
+%
+%   The start facts of the kept nodes, in id order: Where is main (the
+%   first nodes and the ancestors kept), 0 or 1 (a generation).
+
+node_fact(Id, P, N, St, S, W, Where) :-
+    nonvar(Id),
+    !,
+    (   trace_open(Id, P, N, St, S, W)
+    ->  Where = main
+    ;   trace_open_0(Id, P, N, St, S, W)
+    ->  Where = 0
+    ;   trace_open_1(Id, P, N, St, S, W),
+        Where = 1
+    ).
+node_fact(Id, P, N, St, S, W, Where) :-
+    findall(f(Id, P, N, St, S, W, Where),
+            ( member(Where, [main, 0, 1]),
+              where_open(Where, Id, P, N, St, S, W)
+            ),
+            Facts0),
+    sort(1, @<, Facts0, Facts),         % in id order, each once (a limit may interrupt new_block/3)
+    member(f(Id, P, N, St, S, W, Where), Facts).
+
+where_open(main, Id, P, N, St, S, W) :-
+    trace_open(Id, P, N, St, S, W).
+where_open(0, Id, P, N, St, S, W) :-
+    trace_open_0(Id, P, N, St, S, W).
+where_open(1, Id, P, N, St, S, W) :-
+    trace_open_1(Id, P, N, St, S, W).
+
+close_fact(main, Id, O, R, A, S, W) :-
+    trace_close(Id, O, R, A, S, W).
+close_fact(Gen, Id, O, R, A, S, W) :-
+    integer(Gen),
+    gen_close(Gen, Id, O, R, A, S, W).
 
 %!  trace_node(?Id, ?Parent, ?Name, ?Args, ?Outcome, ?Reason,
 %!             ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
 %
-%   The nodes of the execution trace, in the order they started.  Args is
-%   the text of the goal's arguments (with the bindings of a success);
-%   Outcome is `running` (not finished: a run interrupted by a limit
-%   closes its nodes as `error`), `success`, `failure` or `error`; Reason
-%   is `none` for a success, the failure reason term or the error term.
+%   The kept nodes of the execution trace (see trace_bounds/3), in the
+%   order they started.  Args is the text of the goal's arguments (with
+%   the bindings of a success, shortened); Outcome is `running` (not
+%   finished: a run interrupted by a limit closes its nodes as `error`),
+%   `success`, `failure` or `error`; Reason is `none` for a success, the
+%   failure reason term or the error term (a large one cut down, with
+%   `...` in place of what was left out).
 
 trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1) :-
-    trace_open(Id, Parent, Name, Args0, S0, W0),
-    (   trace_close(Id, Outcome0, Reason0, Args1, S10, W10)
+    node_fact(Id, Parent, Name, Shown0, S0, W0, Where),
+    (   close_fact(Where, Id, Outcome0, Reason0, Shown1, S10, W10)
     ->  Outcome = Outcome0, Reason = Reason0, S1 = S10, W1 = W10,
-        (   Args1 == ''
-        ->  Args = Args0
-        ;   Args = Args1
+        (   Shown1 == ''
+        ->  Shown = Shown0
+        ;   Shown = Shown1
         )
-    ;   Outcome = running, Reason = none, S1 = S0, W1 = W0, Args = Args0
+    ;   Outcome = running, Reason = none, S1 = S0, W1 = W0, Shown = Shown0
+    ),
+    args_text(Shown, Args).
+
+%!  trace_elided(-Count) is det.
+%
+%   How many nodes of the trace were dropped (see trace_bounds/3).
+
+trace_elided(Count) :-
+    aggregate_all(count, node_fact(_, _, _, _, _, _, _), Kept),
+    (   Kept =:= 0
+    ->  Count = 0
+    ;   aggregate_all(max(Id), node_fact(Id, _, _, _, _, _, _), Last),
+        Count is Last - Kept                    % the last node is always kept
     ).
 
 %!  trace_reset is det.
@@ -430,20 +710,176 @@ trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1) :-
 trace_reset :-
     retractall(trace_open(_,_,_,_,_,_)),
     retractall(trace_close(_,_,_,_,_,_)),
-    flag(tacnav_trace_id, _, 0),
+    empty_gen(0),
+    empty_gen(1),
+    retractall(trace_ancestors(_, _)),
+    retractall(trace_graft(_)),
+    nb_setval(tacnav_trace_id, 0),
+    initial_blocks(Blocks),
+    nb_setval(tacnav_trace_blocks, Blocks),
     nb_setval(tacnav_current, 0),
     nb_setval(tacnav_failure, none).
 
 %!  trace_record(?Id, ?Parent, ?Name, -Args, ?Outcome, -Reason,
 %!               ?SimStart, ?SimEnd, ?WallStart, ?WallEnd) is nondet.
 %
-%   A trace node with its reason as text (empty for none), in id order.
+%   A kept trace node with its reason as text (empty for none), in id
+%   order.  Parent is the node's parent, or, when that parent was dropped
+%   (a recursion deeper than the ancestors kept, see trace_bounds/3), its
+%   deepest ancestor among the first nodes: the kept nodes always form a
+%   tree.
 
 trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
-    trace_node(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1),
+    trace_node(Id, Parent0, Name, Args, Outcome, Reason, S0, S1, W0, W1),
+    kept_parent(Parent0, Parent),
     (   Reason == none
     ->  ReasonText = ""
     ;   term_short_text(Reason, ReasonText)
+    ).
+
+kept_parent(P0, P) :-
+    (   P0 =:= 0
+    ->  P = 0
+    ;   node_fact(P0, _, _, _, _, _, _)
+    ->  P = P0
+    ;   trace_graft(G)
+    ->  P = G
+    ;   P = P0
+    ).
+
+%   stored_term(+Term, -Stored)
+%
+%   Term as the trace stores it: itself when it is small and acyclic,
+%   else cut down by bounded_term/2.
+
+stored_term(T, S) :-
+    (   atom(T)
+    ->  S = T
+    ;   small_term(T)
+    ->  S = T
+    ;   bounded_term(T, S)
+    ).
+
+:- if(current_predicate(system:'$term_size'/3)).
+small_term(T) :-
+    '$term_size'(T, 1000, _),           % fails past 1000 cells: never walks a big term
+    acyclic_term(T).
+:- else.
+small_term(_) :-
+    fail.
+:- endif.
+
+%   bounded_term(+Term, -Bounded)
+%
+%   A copy of Term cut to a bounded size, in time bounded by that size
+%   (whatever the size of Term): at most 25 levels deep, 50 elements of
+%   a list, 50 arguments of a compound, 300 characters of an atom or a
+%   string, 2000 subterms in all; what is left out is the atom `...`
+%   (written so, unquoted).  Integers of more than 256 bits become an
+%   atom '<N-bit integer>'.  Variables are shared with Term.  Cyclic
+%   terms are fine.
+
+bounded_term(T, B) :-
+    bounded_(T, 25, B, 2000, _).
+
+bounded_(T, _, B, N0, N) :-
+    var(T),
+    !,
+    B = T,
+    N = N0.
+bounded_(_, D, B, N0, N) :-
+    (   D =< 0
+    ;   N0 =< 0
+    ),
+    !,
+    B = '...',
+    N = N0.
+bounded_(T, D, B, N0, N) :-
+    N1 is N0 - 1,
+    (   atomic(T)
+    ->  bounded_atomic(T, B),
+        N = N1
+    ;   T = [_|_]
+    ->  bounded_list(T, 50, D, B, N1, N)
+    ;   is_dict(T)
+    ->  (   small_term(T)
+        ->  B = T
+        ;   B = '_{...}'
+        ),
+        N = N1
+    ;   compound_name_arity(T, Name, Arity),
+        (   Arity > 50
+        ->  K = 50,
+            Arity1 = 51
+        ;   K = Arity,
+            Arity1 = Arity
+        ),
+        compound_name_arity(B, Name, Arity1),
+        D1 is D - 1,
+        bounded_args(1, K, T, B, D1, N1, N),
+        (   Arity1 > K
+        ->  arg(Arity1, B, '...')
+        ;   true
+        )
+    ).
+
+bounded_args(I, K, _, _, _, N0, N) :-
+    I > K,
+    !,
+    N = N0.
+bounded_args(I, K, T, B, D, N0, N) :-
+    arg(I, T, A),
+    arg(I, B, BA),
+    bounded_(A, D, BA, N0, N1),
+    I1 is I + 1,
+    bounded_args(I1, K, T, B, D, N1, N).
+
+bounded_list(L, _, _, B, N0, N) :-
+    var(L),
+    !,
+    B = L,
+    N = N0.
+bounded_list([], _, _, B, N0, N) :-
+    !,
+    B = [],
+    N = N0.
+bounded_list([H|T], K, D, B, N0, N) :-
+    !,
+    (   (   K =< 0
+        ;   N0 =< 0
+        )
+    ->  B = '...',
+        N = N0
+    ;   B = [BH|BT],
+        D1 is D - 1,
+        bounded_(H, D1, BH, N0, N1),
+        K1 is K - 1,
+        bounded_list(T, K1, D, BT, N1, N)
+    ).
+bounded_list(T, _, D, B, N0, N) :-              % a partial list's tail
+    bounded_(T, D, B, N0, N).
+
+bounded_atomic(T, B) :-
+    (   atom(T),
+        atom_length(T, Len),
+        Len > 300
+    ->  sub_atom(T, 0, 300, _, A0),
+        atom_concat(A0, '...', B)
+    ;   string(T),
+        string_length(T, Len),
+        Len > 300
+    ->  sub_string(T, 0, 300, _, S0),
+        string_concat(S0, "...", B)
+    ;   integer(T),
+        T =\= 0,
+        Bits is msb(abs(T)) + 1,
+        Bits > 256
+    ->  format(atom(B), '<~D-bit integer>', [Bits])
+    ;   rational(T, Num, Den),
+        Den > 1,
+        msb(abs(Num)) + msb(Den) > 256
+    ->  B = '<large rational>'
+    ;   B = T
     ).
 
 %   args_text(+Shown, -Text)
@@ -452,11 +888,12 @@ trace_record(Id, Parent, Name, Args, Outcome, ReasonText, S0, S1, W0, W1) :-
 
 args_text(Shown, Text) :-
     (   compound(Shown)
-    ->  compound_name_arguments(Shown, _, Args),
+    ->  bounded_term(Shown, Bounded),
+        compound_name_arguments(Bounded, _, Args),
         (   Args == []
         ->  Text = ""
         ;   Plain =.. [f|Args],
-            term_full_text(Plain, T0),
+            plain_text(Plain, T0),
             sub_string(T0, 2, _, 1, T1),        % drop "f(" and ")"
             shorten(T1, Text)
         )
@@ -472,16 +909,28 @@ term_short_text(Term, Text) :-
     term_full_text(Term, Full),
     shorten(Full, Text).
 
+%   term_full_text(+Term, -Text)
+%
+%   Term as quoted text, cut by bounded_term/2 first.
+
 term_full_text(Term, Full) :-
+    bounded_term(Term, Bounded),
+    plain_text(Bounded, Full).
+
+plain_text(Term, Full) :-
     copy_term(Term, T),
     numbervars(T, 0, _, [singletons(true)]),
     format(string(Full), "~W", [T, [quoted(true), numbervars(true), max_depth(25), spacing(next_argument)]]).
 
 shorten(Full, Text) :-
+    shorten(120, Full, Text).
+
+shorten(Max, Full, Text) :-
     string_length(Full, Len),
-    (   Len =< 120
+    (   Len =< Max
     ->  Text = Full
-    ;   sub_string(Full, 0, 117, _, Head),
+    ;   Keep is Max - 3,
+        sub_string(Full, 0, Keep, _, Head),
         string_concat(Head, "...", Text)
     ).
 
@@ -809,10 +1258,14 @@ entry_module(Module, _, Module).
 
 %!  message_line(+Term, -Text) is det.
 %
-%   The message print_message/2 shows for Term, as one line.
+%   The message print_message/2 shows for Term, as one line of at most
+%   500 characters.  Term is cut down by bounded_term/2 first, so that a
+%   huge term (a culprit of ten million elements, a deeply nested one)
+%   costs little time and memory.
 
 message_line(Term0, Text) :-
-    copy_term(Term0, Term),
+    bounded_term(Term0, Term1),
+    copy_term(Term1, Term),
     numbervars(Term, 0, _, [singletons(true)]),
     (   catch('$messages':translate_message(Term, Lines, []), _, fail)
     ->  true
@@ -822,7 +1275,8 @@ message_line(Term0, Text) :-
     split_string(S0, "\n", " \t", Parts0),
     exclude(==(""), Parts0, Parts),
     atomic_list_concat(Parts, ' ', A),
-    atom_string(A, Text).
+    atom_string(A, Text0),
+    shorten(500, Text0, Text).
 
 :- multifile prolog:message//1.
 
@@ -889,32 +1343,82 @@ sandbox:safe_meta_predicate(tactics:tactic/1).
 %!  load_strategy(+File, +Options, -Entries, -Problems) is det.
 %
 %   Load and vet a strategy file without running anything.  Options:
-%   sandbox(Bool) (load with library(sandbox) and vet each entry point with
-%   safe_goal/1), module(M) (the module a module-less file is loaded into;
-%   default `user`, or `tacnav_sandbox` with sandbox(true): a sandboxed
-%   file must not be able to define hooks of module user such as
-%   message_hook/3 or portray/1, which the system would call),
-%   exclusive(Bool) (default `false`; `true` first unloads the strategy
-%   files loaded before into the same module, so that no predicate of an
-%   earlier strategy lingers).  Entries is a list of
-%   `entry(Name/Arity, Doc, Line)`;
-%   Problems a list of `problem(Kind, File, Line, Text)`, Kind `error` or
-%   `warning`, in file order: messages printed while loading (syntax
-%   errors, refused directives, ...), declared entry points that are not
-%   defined, calls to undefined predicates, sandbox refusals.  The file is
-%   fine if Problems holds no error.
+%
+%     - sandbox(Bool): load with library(sandbox) into a module of our
+%       own choosing and vet each entry point with safe_goal/1 (below);
+%     - module(M): the module a module-less file is loaded into, for a
+%       trusted file only (default `user`); a sandboxed file has its own;
+%     - exclusive(Bool) (default `false`): `true` first unloads the
+%       strategy files loaded before into the same module (for a
+%       sandboxed file: every sandboxed strategy), so that no predicate of
+%       an earlier strategy lingers.
+%
+%   Entries is a list of `entry(Name/Arity, Doc, Line)`; Problems a list
+%   of `problem(Kind, File, Line, Text)`, Kind `error` or `warning`, in
+%   file order: messages printed while loading (syntax errors, refused
+%   directives, ...), declared entry points that are not defined, calls to
+%   undefined predicates, sandbox refusals.  The file is fine if Problems
+%   holds no error.
+%
+%   *Sandboxed files* are loaded as SWI-Prolog's pengines load untrusted
+%   code: into a module the loader creates fresh (`tacnav_sandbox`, or
+%   `tacnav_sandbox_N` while earlier sandboxed strategies are still
+%   loaded), never into a module the file names, and every term of the
+%   file is vetted where it would land, before it is stored or run (see
+%   sandbox_term_refusal/3):
+%
+%     - a module/2 (or module/3) declaration that names an existing
+%       module (system, user, a library module, tacnav, tactics, prolog,
+%       sandbox, ...) is refused; one that names a new module is ignored
+%       (the file is loaded into the fresh module; the operators of its
+%       export list are declared there, the rest of the list means
+%       nothing);
+%     - a clause whose head is qualified with any other module, at any
+%       depth (`tacnav:sim_time(_) :- ...`, `M:tacnav:p :- ...`, SSU
+%       `=>` and DCG `-->` rules alike), is refused;
+%     - a declaration (dynamic, multifile, discontiguous, table,
+%       meta_predicate, ...) of a predicate of another module is refused;
+%     - term_expansion/2,4 and goal_expansion/2,4 are refused, whether as
+%       clauses or as directives that mention them: they would rewrite the
+%       file after it has been vetted;
+%     - expects_dialect/1 (other than `swi`) is refused: it loads a
+%       dialect library from inside the sandbox;
+%     - the condition of `:- if(G)` and `:- elif(G)` must pass
+%       safe_goal/1 (SWI-Prolog runs it before any term expansion);
+%     - every other directive, initialization/1 goal and expansion is
+%       vetted by library(sandbox) itself.
+%
+%   A clause of the file found outside the fresh module after loading
+%   (which the checks above should make impossible) is an error too, and
+%   the file is unloaded.  The sandboxed_load flag is restored however the
+%   load ends.  A trusted file may be a module file, but may not declare
+%   module `user` or `system` (a module-less file is loaded into user).
 
 load_strategy(File0, Options, Entries, Problems) :-
     absolute_file_name(File0, File, [file_type(prolog), access(read), file_errors(fail)]),
     !,
     option(sandbox(SB), Options, false),
+    option(exclusive(Excl), Options, false),
     (   SB == true
-    ->  option(module(M), Options, tacnav_sandbox)
-    ;   option(module(M), Options, user)
-    ),
-    (   option(exclusive(true), Options, false)
-    ->  unload_other_strategies(File, M)
-    ;   true
+    ->  (   option(module(M0), Options)
+        ->  domain_error(trusted_load_option, module(M0))
+        ;   true
+        ),
+        (   Excl == true
+        ->  unload_sandboxed_strategies
+        ;   loaded_strategy(File, OldM),    % loaded before: its module may be reused
+            sandbox_module(OldM)
+        ->  retractall(loaded_strategy(File, _)),
+            retractall(strategy_entry(File, _, _, _, _)),
+            forget_file(File)
+        ;   true
+        ),
+        fresh_sandbox_module(M)
+    ;   option(module(M), Options, user),
+        (   Excl == true
+        ->  unload_other_strategies(File, M)
+        ;   true
+        )
     ),
     (   source_file_property(File, load_context(OldM, _, _)),
         OldM \== M
@@ -925,12 +1429,13 @@ load_strategy(File0, Options, Entries, Problems) :-
     assertz(loaded_strategy(File, M)),
     retractall(strategy_entry(File, _, _, _, _)),
     retractall(collected(_, _, _, _)),
-    setup_call_cleanup(
-        asserta(collecting(File)),
-        catch(load_files(M:File, [sandboxed(SB), if(true)]), E,
-              collect_exception(File, E)),
-        retractall(collecting(File))),
-    findall(P, collected(P), LoadProblems0),
+    load_vetted(File, M, SB),
+    findall(P, collected(P), LoadProblems1),
+    (   SB == true
+    ->  leak_problems(File, M, Leaks),
+        append(LoadProblems1, Leaks, LoadProblems0)
+    ;   LoadProblems0 = LoadProblems1
+    ),
     exclude(silent_problem(LoadProblems0), LoadProblems0, LoadProblems),
     findall(entry(PI, Doc, Line), strategy_entry(File, Line, _, PI, Doc), Entries),
     (   memberchk(problem(error, _, _, _), LoadProblems)
@@ -950,9 +1455,54 @@ load_strategy(File0, Options, Entries, Problems) :-
 load_strategy(File0, _, [], [problem(error, File0, 0, Text)]) :-
     format(string(Text), "no such strategy file: ~w", [File0]).
 
+%   load_vetted(+File, +Module, +Sandboxed)
+%
+%   Load File into Module, collecting the messages printed meanwhile.  A
+%   sandboxed load is vetted term by term (user:term_expansion/4 and
+%   user:goal_expansion/2 below, while sandbox_loading(Module) holds) and
+%   is given the option module(Module), so that SWI-Prolog itself ignores
+%   any module header that got past the vetting.  The flag sandboxed_load
+%   is restored even when an exception leaves load_files/2 (SWI-Prolog
+%   9.0 leaves it set, which makes every later trusted load fail).
+
+load_vetted(File, M, SB) :-
+    current_prolog_flag(sandboxed_load, OldSB),
+    (   SB == true
+    ->  Opts = [sandboxed(true), if(true), module(M)]
+    ;   Opts = [sandboxed(false), if(true)]
+    ),
+    setup_call_cleanup(
+        ( asserta(collecting(File)),
+          (   SB == true
+          ->  asserta(sandbox_loading(M))
+          ;   true
+          )
+        ),
+        ( b_setval('$term', []),        % what prolog_load_context(term, _) reads
+          catch(@(load_files(M:File, Opts), M), E, collect_exception(File, E))
+        ),
+        ( retractall(sandbox_loading(_)),
+          retractall(collecting(File)),
+          set_prolog_flag(sandboxed_load, OldSB)
+        )).
+
 unload_other_strategies(File, M) :-
     forall(( loaded_strategy(Other, M),
              Other \== File
+           ),
+           ( retractall(loaded_strategy(Other, M)),
+             retractall(strategy_entry(Other, _, _, _, _)),
+             forget_file(Other)
+           )).
+
+%   unload_sandboxed_strategies
+%
+%   Unload every strategy file loaded into a sandbox module, so that the
+%   modules can be destroyed and made afresh.
+
+unload_sandboxed_strategies :-
+    forall(( loaded_strategy(Other, M),
+             sandbox_module(M)
            ),
            ( retractall(loaded_strategy(Other, M)),
              retractall(strategy_entry(Other, _, _, _, _)),
@@ -970,6 +1520,366 @@ forget_file(File) :-
     unload_file(File),
     catch(retractall(system:'$load_context_module'(File, _, _)), _, true).
 
+%   fresh_sandbox_module(-Module)
+%
+%   A module for a sandboxed file, that nothing else uses: the first of
+%   tacnav_sandbox, tacnav_sandbox_2, ... that either does not exist or
+%   is one we made before and that no loaded strategy uses any more (it
+%   is destroyed and made again, so that nothing of an earlier file, no
+%   clause, flag or operator, is left in it).  Reusing the name keeps the
+%   messages that name the module the same from run to run.
+
+fresh_sandbox_module(M) :-
+    between(1, inf, I),
+    sandbox_module_name(I, M),
+    (   sandbox_module(M)
+    ->  \+ loaded_strategy(_, M),
+        destroy_sandbox_module(M)
+    ;   \+ current_module(M)
+    ),
+    !,
+    set_module(M:class(temporary)),     % so that it can be destroyed
+    retractall(sandbox_module(M)),
+    assertz(sandbox_module(M)).
+
+sandbox_module_name(1, tacnav_sandbox) :- !.
+sandbox_module_name(I, M) :-
+    atom_concat(tacnav_sandbox_, I, M).
+
+destroy_sandbox_module(M) :-
+    forall(source_file_property(F, load_context(M, _, _)), forget_file(F)),
+    (   current_module(M)
+    ->  catch('$destroy_module'(M), _, fail)
+    ;   true
+    ),
+    \+ current_module(M).
+
+:- dynamic
+    sandbox_module/1,                   % a module made for sandboxed files
+    sandbox_loading/1.                  % a sandboxed load into it is under way
+
+                 /*******************************
+                 *   VETTING A SANDBOXED FILE   *
+                 *******************************/
+
+%   Every term of a sandboxed file passes through user:term_expansion/4
+%   (the sandboxed module defines no expansion of its own, see below, and
+%   no other module defines user:term_expansion/4), before it is stored
+%   as a clause or run as a directive.  A refused term is replaced by
+%   nothing and an error is printed, which load_strategy/4 collects with
+%   the term's file:line.  The condition of :- if/elif is run by
+%   SWI-Prolog before term expansion, but after goal expansion: it is
+%   vetted by user:goal_expansion/2.
+
+:- multifile user:term_expansion/4, user:goal_expansion/2.
+
+user:term_expansion(Term, Pos, Expanded, Pos) :-
+    nonvar(Term),
+    collecting(_),
+    \+ system_source,
+    prolog_load_context(module, M),
+    (   sandbox_loading(M)
+    ->  sandbox_expansion(Term, M, Expanded)
+    ;   trusted_expansion(Term, Expanded)
+    ).
+
+sandbox_expansion(Term, M, []) :-
+    sandbox_term_refusal(Term, M, Why),
+    !,
+    print_message(error, tacnav_sandbox(Why)).
+sandbox_expansion((:- Header), _, Ops) :-
+    module_header(Header, _, Public),   % naming a new module: ignored
+    header_ops(Public, Ops).
+
+trusted_expansion((:- Header), []) :-
+    module_header(Header, Name, _),
+    reserved_module(Name),
+    print_message(error, tacnav_sandbox(reserved_module(Name))).
+
+user:goal_expansion(G, _) :-
+    prolog_load_context(module, M),
+    sandbox_loading(M),
+    \+ system_source,
+    \+ inside_a_term,                   % the condition of :- if or :- elif
+    catch(safe_goal(M:G), E, true),
+    nonvar(E),
+    message_line(E, Text),
+    throw(tacnav_sandbox(condition(G, Text))).
+
+%   system_source
+%
+%   The term being read comes from a file of SWI-Prolog's own (a library
+%   loaded or autoloaded meanwhile, whose header is read in the load
+%   context of the file that needs it): not the strategy's.
+
+system_source :-
+    source_location(File, _),
+    current_prolog_flag(home, Home),
+    atom_concat(Home, '/', Prefix),
+    sub_atom(File, 0, _, _, Prefix).
+
+inside_a_term :-
+    prolog_load_context(term, T),
+    T \== [].
+
+module_header(module(Name, Public), Name, Public).
+module_header(module(Name, Public, _), Name, Public).
+
+reserved_module(user).
+reserved_module(system).
+
+header_ops(Public, Ops) :-
+    (   is_list(Public)
+    ->  findall((:- op(P, T, N)), member(op(P, T, N), Public), Ops)
+    ;   Ops = []
+    ).
+
+%!  sandbox_term_refusal(+Term, +Module, -Why) is semidet.
+%
+%   Why Term, read from a sandboxed file being loaded into Module, is
+%   refused (see load_strategy/4); fails if the term may go on to
+%   library(sandbox)'s own checks.
+
+sandbox_term_refusal(List, M, Why) :-
+    is_list(List),
+    !,
+    member(T, List),
+    nonvar(T),
+    sandbox_term_refusal(T, M, Why),
+    !.
+sandbox_term_refusal((:- D), M, Why) :-
+    !,
+    directive_refusal(D, M, Why),
+    !.
+sandbox_term_refusal((?- D), M, Why) :-
+    !,
+    directive_refusal(D, M, Why),
+    !.
+sandbox_term_refusal(Clause, M, Why) :-
+    clause_refusal(Clause, M, Why),
+    !.
+
+directive_refusal(D, _, _) :-
+    var(D),
+    !,
+    fail.
+directive_refusal(D, M, Why) :-
+    strip_qualifiers(D, Qs, Core),
+    nonvar(Core),
+    (   module_header(Core, Name, _)
+    ->  (   Qs \== []
+        ->  Why = module_declaration(Core)
+        ;   existing_module(Name, Why)
+        )
+    ;   Core = expects_dialect(Dialect)
+    ->  Dialect \== swi,
+        Why = dialect(Dialect)
+    ;   mentions_expansion(D, PI)
+    ->  Why = expansion_directive(PI)
+    ;   compound(Core),
+        compound_name_arity(Core, Attr, Arity),
+        predicate_attribute(Attr),
+        Arity =< 2,
+        sub_term(Sub, D),
+        nonvar(Sub),
+        Sub = Q:What,
+        Q \== M
+    ->  Why = declaration_elsewhere(Attr, Q:What)
+    ).
+
+%   existing_module(+Name, -Why) is semidet.
+%
+%   A sandboxed file's module declaration names a module that exists (or
+%   a library module): refused.
+
+existing_module(Name, Why) :-
+    (   \+ atom(Name)
+    ->  Why = module_name(Name)
+    ;   current_module(Name)
+    ->  Why = existing_module(Name)
+    ;   absolute_file_name(library(Name), _,
+                           [file_type(prolog), access(read), file_errors(fail)])
+    ->  Why = existing_module(Name)
+    ).
+
+predicate_attribute(dynamic).
+predicate_attribute(multifile).
+predicate_attribute(discontiguous).
+predicate_attribute(public).
+predicate_attribute(meta_predicate).
+predicate_attribute(table).
+predicate_attribute(thread_local).
+predicate_attribute(volatile).
+predicate_attribute(non_terminal).
+predicate_attribute(module_transparent).
+predicate_attribute(det).
+predicate_attribute(noprofile).
+
+clause_refusal(C, _, _) :-
+    var(C),
+    !,
+    fail.
+clause_refusal(Q:C, M, Why) :-
+    !,
+    (   Q == M
+    ->  clause_refusal(C, M, Why)
+    ;   clause_head(C, H, Extra),
+        head_pi(H, Extra, PI),
+        landing_module(H, Q, To),
+        Why = clause_elsewhere(To, PI)
+    ).
+clause_refusal(C, M, Why) :-
+    clause_head(C, H, Extra),
+    head_refusal(H, Extra, M, Why).
+
+%   clause_head(+Clause, -Head, -Extra)
+%
+%   The head of a clause, a DCG rule (Extra = 2, with its pushback list
+%   dropped) or an SSU rule (with its guard dropped).
+
+clause_head((H0 :- _), H, 0) :- !, H = H0.
+clause_head((H0 --> _), H, 2) :- !, first_of_pair(H0, H).
+clause_head((H0 => _), H, 0) :- !, first_of_pair(H0, H).
+clause_head('?=>'(H0, _), H, 0) :- !, H = H0.
+clause_head(H, H, 0).
+
+first_of_pair(H0, H) :-
+    (   nonvar(H0),
+        H0 = (H1, _)
+    ->  H = H1
+    ;   H = H0
+    ).
+
+head_refusal(H, _, _, _) :-
+    var(H),
+    !,
+    fail.
+head_refusal(Q:H, Extra, M, Why) :-
+    !,
+    (   Q == M
+    ->  head_refusal(H, Extra, M, Why)
+    ;   head_pi(H, Extra, PI),
+        landing_module(H, Q, To),
+        Why = clause_elsewhere(To, PI)
+    ).
+head_refusal(H, Extra, _, expansion_rule(Name/Arity)) :-
+    callable(H),
+    functor(H, Name, A0),
+    Arity is A0 + Extra,
+    expansion_hook(Name/Arity).
+
+%   landing_module(+Head, +Outer, -Module)
+%
+%   The module a clause for Head, qualified with Outer, would be added
+%   to: its innermost qualifier.
+
+landing_module(H, Q, To) :-
+    (   nonvar(H),
+        H = Q1:H1
+    ->  landing_module(H1, Q1, To)
+    ;   To = Q
+    ).
+
+expansion_hook(term_expansion/2).
+expansion_hook(term_expansion/4).
+expansion_hook(goal_expansion/2).
+expansion_hook(goal_expansion/4).
+
+head_pi(H, _, '_') :-
+    var(H),
+    !.
+head_pi(_:H, Extra, PI) :-
+    !,
+    head_pi(H, Extra, PI).
+head_pi(H, Extra, Name/Arity) :-
+    callable(H),
+    !,
+    functor(H, Name, A0),
+    Arity is A0 + Extra.
+head_pi(H, _, H).
+
+strip_qualifiers(T, [], T) :-
+    var(T),
+    !.
+strip_qualifiers(Q:T, [Q|Qs], Core) :-
+    !,
+    strip_qualifiers(T, Qs, Core).
+strip_qualifiers(T, [], T).
+
+mentions_expansion(D, Name) :-
+    sub_term(S, D),
+    nonvar(S),
+    (   atom(S)
+    ->  Name = S
+    ;   compound(S),
+        compound_name_arity(S, Name, _)
+    ),
+    memberchk(Name, [term_expansion, goal_expansion]),
+    !.
+
+%   leak_problems(+File, +Module, -Problems)
+%
+%   Clauses of File outside Module after a sandboxed load: an error each
+%   (the term checks above should make this impossible); if there is one,
+%   File is unloaded, which takes its clauses away wherever they are.
+
+leak_problems(File, M, Problems) :-
+    findall(problem(error, File, Line, Text),
+            ( source_file(Q:H, File),
+              Q \== M,
+              \+ predicate_property(Q:H, imported_from(_)),
+              \+ loader_record(Q:H),
+              nth_clause(Q:H, _, Ref),
+              clause_property(Ref, file(File)),
+              ( clause_property(Ref, line_count(Line)) -> true ; Line = 0 ),
+              functor(H, Name, Arity),
+              format(string(Text), "sandbox refuses a clause for ~q: ~w",
+                     [Q:Name/Arity, "a sandboxed strategy may only define predicates of its own module"])
+            ),
+            Problems0),
+    sort(Problems0, Problems),
+    (   Problems == []
+    ->  true
+    ;   forget_file(File)
+    ).
+
+loader_record(system:H) :-             % e.g. '$load_context_module'/3, '$init_goal'/3
+    functor(H, Name, _),
+    sub_atom(Name, 0, _, _, $).
+
+:- multifile prolog:message//1.
+
+prolog:message(tacnav_sandbox(Why)) -->
+    sandbox_why(Why).
+
+sandbox_why(existing_module(Name)) -->
+    [ 'sandbox refuses the module declaration: module ~q exists; '-[Name],
+      'a sandboxed strategy is loaded into a fresh module of its own'-[] ].
+sandbox_why(module_name(Name)) -->
+    [ 'sandbox refuses the module declaration: ~q is not a module name'-[Name] ].
+sandbox_why(module_declaration(D)) -->
+    [ 'sandbox refuses the directive ~q: '-[D],
+      'a sandboxed strategy is loaded into a fresh module of its own'-[] ].
+sandbox_why(reserved_module(Name)) -->
+    [ 'a strategy file cannot declare module ~q: '-[Name],
+      'a module-less file is loaded into user (remove the module/2 declaration)'-[] ].
+sandbox_why(clause_elsewhere(Q, PI)) -->
+    [ 'sandbox refuses a clause for ~q: '-[Q:PI],
+      'a sandboxed strategy may only define predicates of its own module'-[] ].
+sandbox_why(declaration_elsewhere(Attr, What)) -->
+    [ 'sandbox refuses ~w ~q: '-[Attr, What],
+      'a sandboxed strategy may only declare predicates of its own module'-[] ].
+sandbox_why(expansion_rule(PI)) -->
+    [ 'sandbox refuses a clause for ~q: '-[PI],
+      'a sandboxed strategy cannot define expansion rules (they would rewrite code after it is vetted)'-[] ].
+sandbox_why(expansion_directive(Name)) -->
+    [ 'sandbox refuses a directive about ~q: '-[Name],
+      'a sandboxed strategy cannot define expansion rules (they would rewrite code after it is vetted)'-[] ].
+sandbox_why(condition(G, Text)) -->
+    [ 'sandbox refuses the condition ~q: ~w'-[G, Text] ].
+sandbox_why(dialect(D)) -->
+    [ 'sandbox refuses expects_dialect(~q): it would load a dialect library'-[D] ].
+
 collected(problem(Kind, F, L, T)) :-
     collected(Kind, F, L, T).
 
@@ -985,7 +1895,9 @@ sort_problems(Ps, Sorted) :-
 problem_key(problem(_, F, L, T), k(F, L, T)).
 
 collect_exception(File, E) :-
-    (   E = error(_, file(F, L, _, _))
+    (   E = error(_, file(F, L, _, _)),
+        atom(F),
+        integer(L)
     ->  true
     ;   F = File, L = 0
     ),

@@ -11,6 +11,9 @@ writes to the output folder:
 ``trajectory.png``  the map from above with the trajectory, plans, obstacles, crowds, failures;
 ``run.gif``         with ``animate=True``, the run frame by frame.
 
+:func:`run_supervised` makes the same run in a child process of its own, killed
+if it outlives its limits (what ``tacnav run`` and ``tacnav replay`` do).
+
 Outcomes: ``success`` (the strategy succeeded and the robot is in the goal's
 node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
 ``timeout`` (a limit was exceeded: simulated time, inferences or wall clock),

@@ -497,7 +497,7 @@ def _arity_hint(name: str) -> str:
 
 
 @primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
-           "Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.")
+           "Every simple accessible path, cheapest first ([] if none); more than 10,000 is an error (too_many_paths): prefer all_paths/4 with max_paths(N).")
 def all_paths3(ctx, a, b):
     return all_paths4(ctx, a, b, [])
 

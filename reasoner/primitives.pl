@@ -190,7 +190,7 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  all_paths(+From, +To, -Paths) is det.
 %
-%   Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.
+%   Every simple accessible path, cheapest first ([] if none); more than 10,000 is an error (too_many_paths): prefer all_paths/4 with max_paths(N).
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.

@@ -124,6 +124,7 @@ class Controller:
         #: the farthest echo (from the robot's centre) that matters: the longest look-ahead plus
         #: the enlarged radius, or the reach of the slow-down (see :meth:`command`)
         self.reach = max(1.0 + self.rr, _SLOW_REACH)
+        self._ahead_for, self._ahead = None, None  # see _ahead_limits
         self.prev_choice: float | None = None
         self._frames: dict = {}  # id(AreaSpec) -> (spec, passage frame), a cache
         self.blocked = False
@@ -157,12 +158,31 @@ class Controller:
         return (cx + nx * THROUGH, cy + ny * THROUGH)
 
     # -- avoidance ------------------------------------------------------------
-    def command(self, x, y, yaw, aim, dirs, dists, *, final: bool = False):
+    def _ahead_limits(self, bearings):
+        """Per ray, the distance under which its echo may lie in the band ahead that slows the
+        robot down (|lateral| < radius + 2 cm, in front; within :attr:`reach`): nearer than
+        ``(radius + 0.02) / |sin(bearing)|``, and never for a ray pointing backwards, with a
+        margin far above the rounding of the echoes' coordinates (1e-15 m)."""
+        if self._ahead_for is not bearings:
+            b = np.asarray(bearings, dtype=float)
+            side = np.abs(np.sin(b))
+            with np.errstate(divide="ignore"):
+                limit = (math.sqrt(self._slow_r2) + 1e-9) / side
+            limit = np.minimum(limit, self.reach)
+            limit[np.cos(b) < -1e-9] = 0.0
+            self._ahead_for, self._ahead = bearings, limit
+        return self._ahead
+
+
+    def command(self, x, y, yaw, aim, dirs, dists, *, final: bool = False, bearings=None):
         """Wheel command (v, w) towards ``aim`` given the sonar's rays: their world-frame unit
         directions ``dirs`` (complex numbers ``dx + 1j * dy``) and the distance ``dists`` from the
         robot's centre of each ray's echo (a ray with no echo must read farther than
         :attr:`reach`, as the sonar's ``MAX_RANGE`` plus its rim does). Only the echoes within
-        :attr:`reach` matter: beyond it an echo neither blocks a direction nor slows the robot down."""
+        :attr:`reach` matter: beyond it an echo neither blocks a direction nor slows the robot down.
+
+        ``bearings``, the rays' angles from the heading (the same array every call), lets the
+        slow-down test be skipped when no echo lies where it could slow the robot down."""
         ax, ay = aim[0] - x, aim[1] - y
         dist = math.hypot(ax, ay)
         goal_angle = math.atan2(ay, ax)
@@ -222,7 +242,7 @@ class Controller:
         if abs(err) > _STOP_ERROR:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2
-        if seen:
+        if seen and (bearings is None or _count(dists < self._ahead_limits(bearings))):
             local = echoes * complex(math.cos(yaw), -math.sin(yaw))  # robot frame: x ahead
             ta, la = local.real, local.imag
             r2 = self._slow_r2

@@ -442,7 +442,8 @@ class Simulation:
             self._aim = aim = self.controller.aim(self._x, self._y, target, nav.goal)
             sonar = self.sonar
             v, w = self.controller.command(
-                self._x, self._y, self._yaw, aim, sonar.unit_dirs, sonar.centre_distances(), final=final
+                self._x, self._y, self._yaw, aim, sonar.unit_dirs, sonar.centre_distances(),
+                final=final, bearings=sonar.angles,
             )
         bumped = self._move(v, w) if (v or w) else False
         self._ticks += 1

@@ -97,7 +97,9 @@ class RunSpec:
 
     ``data`` is the scenario mapping (as read from the scenario file, or drawn from
     a family), ``source`` and ``base_dir`` what its paths and messages refer to,
-    ``strategy`` the absolute path of the strategy file.
+    ``strategy`` the absolute path of the strategy file. ``memory_limit`` (bytes)
+    and ``cpu_limit`` (seconds) are the run's caps as asked: None for the default
+    of the machine that makes the run, 0 for no cap (:mod:`reasoner.caps`).
     """
 
     run_id: str
@@ -113,6 +115,8 @@ class RunSpec:
     wall_limit: float = DEFAULT_WALL_LIMIT
     pictures: bool = False
     out_dir: str | None = None
+    memory_limit: int | None = None
+    cpu_limit: int | None = None
     fingerprint: str = field(default="", compare=False)
 
     def to_dict(self) -> dict:
@@ -124,10 +128,16 @@ class RunSpec:
         return cls(**{k: v for k, v in d.items() if k in names})
 
     def compute_fingerprint(self) -> str:
-        """A hash of the run's inputs: the scenario mapping, seed, options, strategy and map files."""
+        """A hash of the run's inputs: the scenario mapping, seed, options, strategy and map files.
+
+        The caps count only when given (a run made with the defaults keeps the
+        fingerprint it had before there were caps).
+        """
         h = hashlib.sha256()
-        h.update(json.dumps([self.data, self.seed, self.sandbox, self.wall_limit], sort_keys=True,
-                            default=str).encode())
+        inputs = [self.data, self.seed, self.sandbox, self.wall_limit]
+        if self.memory_limit is not None or self.cpu_limit is not None:
+            inputs.append({"memory_limit": self.memory_limit, "cpu_limit": self.cpu_limit})
+        h.update(json.dumps(inputs, sort_keys=True, default=str).encode())
         for p in (Path(self.strategy), Path(self.base_dir) / str(self.data.get("map", ""))):
             try:
                 h.update(p.read_bytes())
@@ -197,11 +207,14 @@ def plan_runs(
     sandbox: bool = False,
     wall_limit: float = DEFAULT_WALL_LIMIT,
     pictures: bool = False,
+    memory_limit: int | None = None,
+    cpu_limit: int | None = None,
 ) -> list[RunSpec]:
     """The runs of a batch: each scenario (file or family draw) x strategy x seed.
 
     Without ``strategies``, each scenario's own strategy; without ``seeds``, a
     scenario file's own seed and a family's :data:`DEFAULT_FAMILY_SEEDS`.
+    ``memory_limit`` and ``cpu_limit`` are each run's caps (see :class:`RunSpec`).
     Everything is validated here; a mistake raises a ScenarioError naming the
     file and key, a clash of run ids a :class:`BatchError`. So does any other
     failure to load a file (an exception of the YAML reader, a structure the
@@ -209,6 +222,7 @@ def plan_runs(
     line, before anything runs.
     """
     wall_limit = check_seconds(wall_limit, "wall limit")
+    memory_limit, cpu_limit = _check_caps(memory_limit, cpu_limit)
     for seed in seeds or ():
         if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
             raise BatchError(f"seed {seed!r}: a seed is an integer from 0 to {MAX_SEED}")
@@ -227,7 +241,7 @@ def plan_runs(
             spec = RunSpec(
                 run_id=f"{name}-{st.stem}-{seed}", scenario=name, family=family, data=data, source=source,
                 base_dir=str(base_dir), path=path, strategy=str(st), seed=int(seed), sandbox=sandbox,
-                wall_limit=float(wall_limit), pictures=pictures,
+                wall_limit=float(wall_limit), pictures=pictures, memory_limit=memory_limit, cpu_limit=cpu_limit,
             )
             spec.fingerprint = spec.compute_fingerprint()
             json.dumps(spec.to_dict())  # it travels as JSON: a recursive or odd structure fails here
@@ -262,6 +276,28 @@ def plan_runs(
         seen[s.run_id] = s
     specs.sort(key=lambda s: natural_key(s.run_id))
     return specs
+
+
+def _check_caps(memory_limit, cpu_limit) -> tuple[int | None, int | None]:
+    """The caps as :class:`RunSpec` holds them, or BatchError (a size or seconds as text are parsed)."""
+    from .caps import MAX_CPU, MAX_MEMORY, MIN_MEMORY, CapError, parse_cpu, parse_size
+
+    try:
+        if isinstance(memory_limit, str):
+            memory_limit = parse_size(memory_limit, "memory limit")
+        if isinstance(cpu_limit, str):
+            cpu_limit = parse_cpu(cpu_limit, "cpu limit")
+    except CapError as exc:
+        raise BatchError(str(exc)) from None
+    if memory_limit is not None and (isinstance(memory_limit, bool) or not isinstance(memory_limit, int)
+                                     or not (memory_limit == 0 or MIN_MEMORY <= memory_limit <= MAX_MEMORY)):
+        raise BatchError(f"memory limit: {memory_limit!r} is not a number of bytes from {MIN_MEMORY} to "
+                         f"{MAX_MEMORY} (or 0, no cap)")
+    if cpu_limit is not None and (isinstance(cpu_limit, bool) or not isinstance(cpu_limit, int)
+                                  or not 0 <= cpu_limit <= MAX_CPU):
+        raise BatchError(f"cpu limit: {cpu_limit!r} is not a whole number of seconds from 1 to {MAX_CPU} "
+                         "(or 0, no cap)")
+    return memory_limit, cpu_limit
 
 
 @contextlib.contextmanager
@@ -584,7 +620,7 @@ def _in_main_thread() -> bool:
 
 def _public_spec(d: dict) -> dict:
     """The spec as stored: what replay needs, without this batch's process details."""
-    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid", "log_path")}
+    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid", "log_path", "caps")}
 
 
 def load_spec(row: dict) -> RunSpec:

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Iterator
 
+from . import caps
 from .batch_worker import code_version, error_result
 
 __all__ = [
@@ -57,6 +58,7 @@ __all__ = [
     "run_dask",
     "POLL_INTERVAL",
     "LOG_TAIL",
+    "CPU_WATCH",
     "DASK_RETRIES",
     "CONNECT_TIMEOUT",
 ]
@@ -65,6 +67,9 @@ __all__ = [
 POLL_INTERVAL = 0.05
 #: How many characters of a dead worker's log go into its trace.
 LOG_TAIL = 4000
+#: How often the pool looks at the CPU time of processes with a CPU cap, seconds (see
+#: :func:`reasoner.caps.death_reason`: the cap's hard limit kills with SIGKILL).
+CPU_WATCH = 1.0
 #: How many more times a Dask task that failed (its worker lost, the task raised) is
 #: submitted while the scheduler is still there, before its run is left undone.
 DASK_RETRIES = 2
@@ -100,10 +105,16 @@ class RunProcess:
     log : bool
         Send the process's output to ``worker.log`` in the run's folder (the default);
         with False it goes where this process's own output goes (``tacnav run`` shows
-        the steps on the terminal as they happen).
+        the steps on the terminal as they happen), its standard error through this
+        process, which keeps the end of it (it tells a failed ``malloc`` under the
+        memory cap, see :func:`reasoner.caps.death_reason`).
+    workers : int
+        How many runs this machine makes at once: the default memory cap is the
+        machine's memory shared among them (:func:`reasoner.caps.resolve`; the caps
+        travel in ``spec["caps"]``, and the process sets them on itself).
     """
 
-    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None, log: bool = True):
+    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None, log: bool = True, workers: int = 1):
         self.forkserver = forkserver
         self.original = spec  # as given: what run_local yields back
         self.spec = dict(spec)
@@ -113,12 +124,16 @@ class RunProcess:
         self.result_path = out / "batch_result.json"
         self.spec["result_path"] = str(self.result_path)
         self.spec["parent_pid"] = os.getpid()
+        self.caps = self.spec["caps"] = caps.resolve(self.spec, workers)
+        self.cpu_seen: float | None = None  # the most CPU time the process was seen to use
         self.log_path = out / "worker.log" if log else None
         self.spec["log_path"] = str(self.log_path) if log else None
         self.proc: subprocess.Popen | None = None
         self.child = None  # the multiprocessing.Process, when started from the fork server
         self.started = None
         self.pidfd: int | None = None  # readable once the process has ended (Linux >= 5.3)
+        self.relay: int | None = None  # with log=False: the read end of the process's standard error
+        self._relayed = b""  # the end of what came through it
 
     @property
     def run_id(self) -> str:
@@ -128,6 +143,18 @@ class RunProcess:
         """Start the worker process."""
         for stale in (self.result_path, self.result_path.with_name(self.result_path.name + ".tmp")):
             stale.unlink(missing_ok=True)  # a run killed before must not lend its result
+        err = None
+        if self.log_path is None:
+            self.relay, err = os.pipe()
+            os.set_blocking(self.relay, False)
+            self.spec["stderr_fd"] = err
+        try:
+            return self._start(err)
+        finally:
+            if err is not None:
+                os.close(err)  # the child has its own copy
+
+    def _start(self, err: int | None) -> "RunProcess":
         if self.forkserver is not None:
             from .batch_worker import run_child
 
@@ -140,7 +167,7 @@ class RunProcess:
         with (self.log_path.open("wb") if self.log_path else contextlib.nullcontext()) as log:
             self.proc = subprocess.Popen(
                 [sys.executable, "-m", "reasoner.batch_worker"],
-                stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT if log else None,
+                stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT if log else err,
                 start_new_session=True, env=env, cwd=os.getcwd(),
             )
         self.started = time.monotonic()
@@ -166,15 +193,50 @@ class RunProcess:
         return self.hard_timeout - (time.monotonic() - self.started)
 
     def close(self) -> None:
-        """Release the process's pidfd."""
+        """Release the process's pidfd and what relays its standard error."""
         if self.pidfd is not None:
             os.close(self.pidfd)
             self.pidfd = None
+        if self.relay is not None:
+            self._pass_on()
+            os.close(self.relay)
+            self.relay = None
+
+    def _pass_on(self) -> None:
+        """Copy what the process wrote to its standard error so far to this process's."""
+        if self.relay is None:
+            return
+        while True:
+            try:
+                data = os.read(self.relay, 65536)
+            except (BlockingIOError, InterruptedError):
+                return
+            except OSError:
+                return
+            if not data:
+                return
+            self._relayed = (self._relayed + data)[-LOG_TAIL:]
+            try:
+                sys.stderr.flush()
+                os.write(sys.stderr.fileno(), data)
+            except (OSError, ValueError, AttributeError):  # no usable stderr here: keep the tail only
+                pass
 
     def _exitcode(self) -> int | None:
         if self.child is not None:
             return self.child.exitcode
         return self.proc.poll()
+
+    @property
+    def pid(self) -> int | None:
+        return self.child.pid if self.child is not None else (self.proc.pid if self.proc is not None else None)
+
+    def _watch_cpu(self) -> None:
+        """Note the CPU time the process has used (to tell its CPU cap's SIGKILL from another)."""
+        if self.caps.get("cpu") and self.pid is not None:
+            seen = caps.cpu_seconds(self.pid)
+            if seen is not None:
+                self.cpu_seen = max(self.cpu_seen or 0.0, seen)
 
     def kill(self) -> None:
         """Kill the process and its process group (no-op when it has ended)."""
@@ -196,7 +258,8 @@ class RunProcess:
 
     def _tail(self) -> str:
         if self.log_path is None:
-            return ""
+            self._pass_on()
+            return self._relayed.decode(errors="replace")
         try:
             text = self.log_path.read_text(errors="replace")
         except OSError:
@@ -205,6 +268,8 @@ class RunProcess:
 
     def poll(self) -> dict | None:
         """The run's result once it has ended (or been killed), else None."""
+        self._watch_cpu()
+        self._pass_on()
         code = self._exitcode()
         if code is None:
             if self.time_left >= 0:
@@ -219,26 +284,35 @@ class RunProcess:
             result = json.loads(self.result_path.read_text())
         except (OSError, ValueError):
             how = f"killed by signal {-code}" if code < 0 else f"exited with code {code}"
-            return error_result(self.spec, "error", f"worker process {how} without a result", self._tail())
+            tail = self._tail()
+            cap = caps.death_reason(self.caps, code, cpu_seen=self.cpu_seen, log_tail=tail)
+            if cap is not None:  # it reached a cap where it could not write its own result
+                how = f"was killed by {signal.Signals(-code).name}" if code < 0 else how
+                return error_result(self.spec, "error", cap,
+                                    f"(no trace: the run's process {how} at its cap {cap}; its trace "
+                                    f"was lost with it)\n{tail}".rstrip("\n"))
+            return error_result(self.spec, "error", f"worker process {how} without a result", tail)
         self.result_path.unlink(missing_ok=True)  # handed over: result.json and trace.txt stay
         return result
 
 
-def run_isolated(spec: dict, hard_timeout: float, *, context=None, log: bool = True) -> dict:
+def run_isolated(spec: dict, hard_timeout: float, *, context=None, log: bool = True, workers: int = 1) -> dict:
     """Make one run in a fresh process, wait for it, and return its result.
 
     With ``spec["out_dir"]`` None the run's files go to a temporary folder that is
     removed afterwards (a Dask worker on another machine keeps no files).
-    ``context`` and ``log`` are :class:`RunProcess`'s ``forkserver`` and ``log``
-    (``tacnav run`` and ``tacnav replay``: forked from the command's process, output
-    on the terminal). An interrupt (Ctrl-C) kills the process.
+    ``context``, ``log`` and ``workers`` are :class:`RunProcess`'s ``forkserver``,
+    ``log`` and ``workers`` (``tacnav run`` and ``tacnav replay``: forked from the
+    command's process, output on the terminal; on a Dask worker, the default memory
+    cap is the worker's ``memory_limit`` shared among its threads). An interrupt
+    (Ctrl-C) kills the process.
     """
     spec = dict(spec)
     tmp = None
     if not spec.get("out_dir"):
         tmp = tempfile.mkdtemp(prefix=f"tacnav-{spec['run_id']}-")
         spec["out_dir"] = tmp
-    rp = RunProcess(spec, hard_timeout, forkserver=context, log=log).start()
+    rp = RunProcess(spec, hard_timeout, forkserver=context, log=log, workers=workers).start()
     try:
         while True:
             result = rp.poll()
@@ -341,13 +415,14 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
     server = fork_server() if preload else None
     queue = list(specs)
     queue.reverse()
+    share = max(1, min(workers, len(queue)))  # the runs at once: they share the machine's memory
     running: list[RunProcess] = []
     try:
         while queue or running:
             while queue and len(running) < workers:
                 spec = queue.pop()
                 try:
-                    running.append(RunProcess(spec, hard_timeout, forkserver=server).start())
+                    running.append(RunProcess(spec, hard_timeout, forkserver=server, workers=share).start())
                 except OSError as exc:  # no process, no run: not the run's result
                     yield spec, Undone(f"process could not start: {exc.strerror or exc}")
             ended = False
@@ -369,9 +444,11 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
 def _wait_any(running: list[RunProcess]) -> None:
     """Block until one of the processes ends or the nearest hard timeout comes."""
     timeout = max(0.0, min(rp.time_left for rp in running)) + 0.01
+    if any(rp.caps.get("cpu") for rp in running):
+        timeout = min(timeout, CPU_WATCH)  # look at their CPU time now and then (RunProcess._watch_cpu)
     fds = [rp.wait_fd for rp in running if rp.wait_fd is not None]
     if len(fds) == len(running):
-        select.select(fds, [], [], min(timeout, 5.0))
+        select.select(fds + [rp.relay for rp in running if rp.relay is not None], [], [], min(timeout, 5.0))
     else:  # no pidfd (not Linux): poll
         time.sleep(min(timeout, POLL_INTERVAL))
 

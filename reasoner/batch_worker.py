@@ -99,6 +99,11 @@ def _run(spec: dict) -> dict:
     sc = scenario_from_dict(
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
     )
+    if spec.get("caps"):
+        from . import caps
+        from .engine import Engine
+
+        caps.arm_engine(Engine.instance(), spec["caps"])
     limits = Limits(
         inferences=int(spec.get("inference_limit") or DEFAULT_LIMITS.inferences),
         wall=float(spec.get("wall_limit") or DEFAULT_LIMITS.wall),
@@ -126,6 +131,10 @@ def _echo(line: str) -> None:
 def execute(spec: dict) -> None:
     """Make the run of ``spec`` and write its result file (an error result if it raises).
 
+    First the run's process sets its caps, ``spec["caps"]`` (:func:`reasoner.caps.apply`,
+    resolved by the process that started it): a run that reaches one ends as
+    ``error``, the cap as its reason (``memory_limit(2.0 GB)``, ``cpu_limit(30 s)``).
+
     With ``spec["input_errors"]`` (``tacnav run``, ``tacnav replay``), bad input found
     before the robot moves (a :class:`~planning.errors.TacnavError` from
     :func:`~reasoner.runner.run_scenario`) also puts its message in the result's
@@ -133,15 +142,26 @@ def execute(spec: dict) -> None:
     """
     from planning.errors import TacnavError
 
+    from . import caps
+
+    limits = spec.get("caps") or {}
     try:
+        caps.apply(limits)
         result = _run(spec)
+    except caps.CapExceeded as exc:  # over its memory cap before it starts: no run
+        result = error_result(spec, "error", exc.reason, f"(no trace: {exc.detail})")
     except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
         kind = type(exc).__name__
         reason = f"{kind}: {exc}" if str(exc) else kind
+        if isinstance(exc, MemoryError) and limits.get("memory"):
+            reason = caps.memory_reason(limits["memory"])
         result = error_result(spec, "error", reason, traceback.format_exc())
         if spec.get("input_errors") and isinstance(exc, TacnavError):
             result["input_error"] = str(exc)
-    write_result(spec["result_path"], result)
+    try:
+        write_result(spec["result_path"], result)
+    except MemoryError:  # the parent tells the memory cap from this status
+        os._exit(caps.EXIT_MEMORY)
     sys.stdout.flush()
     sys.stderr.flush()
 
@@ -171,6 +191,9 @@ def run_child(spec: dict) -> None:
         os.dup2(fd, 1)
         os.dup2(fd, 2)
         os.close(fd)
+    elif spec.get("stderr_fd") is not None:  # standard error through the parent, which keeps its end
+        os.dup2(spec["stderr_fd"], 2)
+        os.close(spec["stderr_fd"])
     _die_with_parent(None)
     execute(spec)
 

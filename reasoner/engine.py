@@ -189,6 +189,8 @@ def _formal(exc: BaseException) -> str:
         return f"tacnav_error(navigation,{_pl_string(str(exc))})"
     if isinstance(exc, KeyboardInterrupt):
         return f"tacnav_error(interrupted,{_pl_string('interrupted by the user')})"
+    if isinstance(exc, MemoryError):  # the ISO term; under a run's memory cap it aborts the run
+        return "resource_error(memory)"
     return f"tacnav_error(python,{_pl_string(f'{type(exc).__name__}: {exc}')})"
 
 

@@ -314,7 +314,8 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
     What ``tacnav run`` and ``tacnav replay`` do. ``spec`` is a run specification
     as :mod:`reasoner.batch_worker` reads it (the fields of
     :class:`reasoner.batch.RunSpec`, ``out_dir`` set, and optionally ``gui``,
-    ``animate``, ``echo`` (print the steps as they happen), ``inference_limit``);
+    ``animate``, ``echo`` (print the steps as they happen), ``inference_limit``,
+    ``memory_limit`` and ``cpu_limit``, the caps: see :mod:`reasoner.caps`);
     ``sc`` is the scenario it describes, as loaded here (for a result written
     here). The child is forked from this process (:func:`reasoner.batch_pool.fork_context`)
     and prints on this process's terminal; it runs :func:`run_scenario`, whose
@@ -323,15 +324,17 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
     limit plus :data:`reasoner.batch.HARD_TIMEOUT_GRACE`), for instance in a
     strategy's cleanup handler that loops, or in a Python primitive busy for
     minutes, it is killed; then, or when it died without a result (a crash, a
-    halt that escaped the engine's guard), this process writes ``result.json``
-    (outcome ``timeout`` or ``error``, the reason saying what happened) and a
-    ``trace.txt`` that says the trace was lost.
+    halt that escaped the engine's guard, a cap it reached where it could not
+    write its result), this process writes ``result.json`` (outcome ``timeout``
+    or ``error``, the reason saying what happened: ``memory_limit(2.0 GB)`` for
+    a cap) and a ``trace.txt`` that says the trace was lost.
 
     Bad input found by the child before the robot moves raises a
     :class:`~planning.errors.TacnavError` here with the child's message.
     """
     from .batch import HARD_TIMEOUT_GRACE
     from .batch_pool import fork_context, run_isolated
+    from .caps import cap_kind
 
     wall = float(spec.get("wall_limit") or DEFAULT_LIMITS.wall)
     hard = wall + HARD_TIMEOUT_GRACE if hard_timeout is None else float(hard_timeout)
@@ -378,9 +381,12 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
         "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
         "inaccessible_arcs": [],
     }
-    trace_text = f"(no trace: {reason}; the trace was in the run's process)"
-    if not killed and result.get("trace_text"):
-        trace_text += "\n" + result["trace_text"]
+    if cap_kind(reason) and result.get("trace_text", "").startswith("(no trace: "):
+        trace_text = result["trace_text"]  # the cap's own account: its process could not start, or died
+    else:
+        trace_text = f"(no trace: {reason}; the trace was in the run's process)"
+        if not killed and result.get("trace_text"):
+            trace_text += "\n" + result["trace_text"]
     out.mkdir(parents=True, exist_ok=True)
     own.write_text(json.dumps(data, indent=2) + "\n")
     (out / "trace.txt").write_text(trace_text + "\n")

@@ -368,7 +368,10 @@ run_node(Name, Shown, Body, Default) :-
         ->  nb_setval(tacnav_failure, none),
             close_node(Id, success, Shown, none)
         ;   close_node(Id, error, Shown, E),
-            throw(E)
+            (   memory_cap_error(E)
+            ->  abort
+            ;   throw(E)
+            )
         )
     ;   nb_setval(tacnav_current, Parent),
         (   nb_current(tacnav_failure, failure(Id, R))
@@ -1040,7 +1043,8 @@ limited(G, IL, R) :-
 %   end_run(-Stop)
 %
 %   The run is over: forget its state; Stop is why it was stopped from
-%   outside the strategy (none, wall_time(WL), inferences(IL), halt(Status)).
+%   outside the strategy (none, wall_time(WL), inferences(IL), halt(Status),
+%   cap(Reason)).
 
 end_run(Stop) :-
     (   nb_current(tacnav_stop, Stop0)
@@ -1116,6 +1120,38 @@ inference_limit_reached :-
 user:prolog_exception_hook(inference_limit_exceeded, '$aborted', _, _) :-
     tactics:inference_limit_reached.
 
+%   memory_cap_error(+Error), cpu_cap_reached(+Signal)
+%
+%   The caps of the run's process (reasoner/caps.py sets them, and the
+%   global variables tacnav_memory_cap and tacnav_cpu_cap).  A resource
+%   error under the memory cap (Python's MemoryError in a primitive is
+%   resource_error(memory); a stack overflow counts when the stacks were
+%   sized under the cap, cap(Reason, true)) that reaches a tactic node
+%   aborts the run there (run_node/4): the exception hook is not called
+%   for resource errors.  The CPU cap's SIGXCPU (an on_signal/3 handler;
+%   the kernel sends it again every CPU second) aborts the run as the
+%   wall-clock limit does.  Either way the run's reason is the cap, e.g.
+%   memory_limit(2.0 GB).
+
+memory_cap_error(error(resource_error(R), _)) :-
+    run_under_way,
+    nb_current(tacnav_memory_cap, cap(Cap, Sized)),
+    (   R == memory
+    ->  true
+    ;   Sized == true,
+        memberchk(R, [stack, global_stack, local_stack, trail_stack])
+    ),
+    stop_run(cap(Cap)).
+
+cpu_cap_reached(_Signal) :-
+    (   run_under_way,
+        nb_current(tacnav_cpu_cap, Cap),
+        Cap \== none
+    ->  stop_run(cap(Cap)),
+        abort
+    ;   true
+    ).
+
 %   halt_guard
 %
 %   at_halt/1 hook: a halt/0,1 while a run is under way is cancelled and
@@ -1176,6 +1212,7 @@ run_aborted(Outcome, Reason) :-
 aborted_outcome(wall_time(WL), timeout, tacnav_timeout(wall_time(WL))).
 aborted_outcome(inferences(IL), timeout, tacnav_timeout(inferences(IL))).
 aborted_outcome(halt(S), error, tacnav_halt(S)).
+aborted_outcome(cap(Cap), error, tacnav_cap(Cap)).
 aborted_outcome(none, error, tacnav_aborted).
 
 outcome(_, halt(S), _, _, error, Text) :-
@@ -1217,6 +1254,8 @@ prolog:message(tacnav_halt_cancelled(Status)) -->
     [ 'halt(~w) inside a goal is cancelled (it fails); type halt. as a query to leave'-[Status] ].
 prolog:message(tacnav_aborted) -->
     [ 'the run was aborted (abort/0)' ].
+prolog:message(tacnav_cap(Cap)) -->
+    [ '~w'-[Cap] ].
 
 %!  run_entry_text(+GoalText, +Module, +Options, -Outcome, -Reason) is det.
 %

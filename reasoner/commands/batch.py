@@ -47,6 +47,35 @@ def _seconds(limit):
     return check
 
 
+def _memory(text):
+    from ..caps import CapError, parse_size
+
+    try:
+        return parse_size(text, "")
+    except CapError as exc:
+        raise argparse.ArgumentTypeError(str(exc).lstrip(": ")) from None
+
+
+def _cpu(text):
+    from ..caps import CapError, parse_cpu
+
+    try:
+        return parse_cpu(text, "")
+    except CapError as exc:
+        raise argparse.ArgumentTypeError(str(exc).lstrip(": ")) from None
+
+
+def add_cap_arguments(p, *, default_memory: str, default_cpu: str) -> None:
+    """``--memory-limit`` and ``--cpu-limit``, as ``run``, ``batch`` and ``replay`` take them."""
+    p.add_argument("--memory-limit", type=_memory, metavar="SIZE",
+                   help="cap each run's process at SIZE of address space, e.g. 2G, 500M, 1.5GB (powers of "
+                   "1024), or none: a run past it ends as error with reason memory_limit(SIZE) "
+                   f"(default: {default_memory})")
+    p.add_argument("--cpu-limit", type=_cpu, metavar="SECONDS",
+                   help="cap each run's process at SECONDS of CPU time (whole seconds, or none): a run past "
+                   f"it ends as error with reason cpu_limit(SECONDS s) (default: {default_cpu})")
+
+
 def _scheduler(text):
     from ..batch_pool import ClusterError, check_scheduler_address
 
@@ -97,6 +126,9 @@ def add_arguments(p):
                    help="kill a run's process after S wall seconds and record it as timeout "
                    f"(default: the wall limit + {HARD_TIMEOUT_GRACE:g}, at most "
                    f"{MAX_WALL_LIMIT + HARD_TIMEOUT_GRACE:g})")
+    add_cap_arguments(p, default_memory="the machine's memory less 1 GB, shared among the --workers; on a Dask "
+                      "worker, its memory_limit shared among its threads",
+                      default_cpu=f"the wall limit + {HARD_TIMEOUT_GRACE:g}")
     p.add_argument("--sandbox", action="store_true",
                    help="load the strategies with SWI-Prolog's library(sandbox)")
     p.add_argument("--pictures", action="store_true",
@@ -125,6 +157,7 @@ def main(args) -> int:
         specs = plan_runs(
             args.scenarios, families=args.family, strategies=args.strategies, seeds=seeds,
             sandbox=args.sandbox, wall_limit=args.wall_limit or DEFAULT_WALL_LIMIT, pictures=args.pictures,
+            memory_limit=args.memory_limit, cpu_limit=args.cpu_limit,
         )
         vet_strategies(specs, sandbox=args.sandbox)
     except TacnavError as exc:

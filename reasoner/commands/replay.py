@@ -11,7 +11,7 @@ from .run import positive_seconds
 HELP = "re-run one run of a batch (same scenario, strategy, seed) and show its steps and trace"
 DESCRIPTION = (
     "Look RUN_ID up in DIR/results.sqlite, make the same run again (same scenario, strategy, seed "
-    "and limits) in a child process, as tacnav run does, printing one line per tactic step, then the "
+    "and limits, caps included) in a child process, as tacnav run does, printing one line per tactic step, then the "
     "trace tree, and say whether the new result matches the stored one (it should: runs are "
     "deterministic). Writes the run's files, trajectory.png included, to --out (default "
     "DIR/replay/RUN_ID/), checked before the run starts. Exit code 0 for success, 1 for another "
@@ -23,6 +23,9 @@ VOLATILE = ("wall_time",)
 
 
 def add_arguments(p):
+    from .batch import _one_line_errors, add_cap_arguments
+
+    _one_line_errors(p)
     p.add_argument("directory", metavar="DIR", help="a batch directory")
     p.add_argument("run_id", metavar="RUN_ID", help="a run id, as in DIR/results.csv, e.g. irst_printer-reactive-7")
     p.add_argument("--out", metavar="DIR", help="where to write the run's files (default DIR/replay/RUN_ID/)")
@@ -33,6 +36,8 @@ def add_arguments(p):
     p.add_argument("--hard-timeout", type=positive_seconds, metavar="S",
                    help="kill the run's process after S wall seconds and record the run as timeout "
                    "(default: the wall limit + 30)")
+    add_cap_arguments(p, default_memory="the stored run's, else the machine's memory less 1 GB",
+                      default_cpu="the stored run's, else the wall limit + 30")
     p.add_argument("--quiet", action="store_true", help="do not print the steps as they happen")
 
 
@@ -71,6 +76,9 @@ def main(args) -> int:
         print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})", flush=True)
         run = dict(spec.to_dict(), out_dir=str(out.resolve()), gui=args.gui, animate=args.animate,
                    echo=not args.quiet, pictures=True, wall_limit=args.wall_limit or spec.wall_limit)
+        for cap in ("memory_limit", "cpu_limit"):
+            if getattr(args, cap) is not None:
+                run[cap] = getattr(args, cap)
         result = run_supervised(run, sc, hard_timeout=args.hard_timeout)
     except (TacnavError, StoreError) as exc:
         print(f"tacnav replay: {exc}", file=sys.stderr)

@@ -12,8 +12,9 @@ DESCRIPTION = (
     "Writes result.json, trace.txt, trace.dot, steps.txt and trajectory.png (and run.gif with --animate) "
     "to --out. The run is made in a child process: past its wall-clock limit the run is aborted "
     "(outcome timeout, with its trace), and a process still there --hard-timeout seconds after it "
-    "started is killed (result.json then says so). Exit code 0 for success, 1 for another outcome, "
-    "2 for bad input."
+    "started is killed (result.json then says so). The child's memory and CPU time are capped "
+    "(--memory-limit, --cpu-limit): a run past a cap ends as error, the cap as its reason. "
+    "Exit code 0 for success, 1 for another outcome, 2 for bad input."
 )
 
 
@@ -31,6 +32,9 @@ def positive_seconds(text: str) -> float:
 
 
 def add_arguments(p):
+    from .batch import _one_line_errors, add_cap_arguments
+
+    _one_line_errors(p)
     p.add_argument("scenario", metavar="SCENARIO", help="scenario file, e.g. scenarios/irst_printer.yaml")
     p.add_argument("--strategy", metavar="FILE", help="strategy .pl file instead of the scenario's "
                    "(a bare name means a shipped strategy, e.g. plan_execute.pl)")
@@ -47,6 +51,7 @@ def add_arguments(p):
     p.add_argument("--hard-timeout", type=positive_seconds, metavar="S",
                    help="kill the run's process after S wall seconds and record the run as timeout "
                    "(default: the wall limit + 30)")
+    add_cap_arguments(p, default_memory="the machine's memory less 1 GB", default_cpu="the wall limit + 30")
     p.add_argument("--quiet", action="store_true", help="print only the summary")
 
 
@@ -68,6 +73,7 @@ def main(args) -> int:
             "strategy": str(sc.strategy), "seed": sc.seed, "sandbox": args.sandbox,
             "wall_limit": args.wall_limit or DEFAULT_LIMITS.wall, "pictures": True, "out_dir": str(out),
             "gui": args.gui, "animate": args.animate, "echo": not args.quiet,
+            "memory_limit": args.memory_limit, "cpu_limit": args.cpu_limit,
         }
         result = run_supervised(spec, sc, hard_timeout=args.hard_timeout)
     except TacnavError as exc:

@@ -493,6 +493,7 @@ def run_batch(
                 client = connect_dask(scheduler)
             except ClusterError as exc:
                 raise BatchError(str(exc)) from None
+            _check_dask_memory(client, todo, echo)
         store.set_plan((s.run_id, s.fingerprint) for s in specs)
         store.write_csv()
         if skipped:
@@ -589,6 +590,33 @@ def run_batch(
         store.close()
         if lock is not None:
             lock.close()
+
+
+def _check_dask_memory(client, specs: Sequence[RunSpec], echo) -> None:
+    """Say so when a memory cap asked for is above what a Dask worker gives each of its threads.
+
+    A worker's ``memory_limit`` (Dask's own) bounds the worker process, not the run
+    processes it starts: the cap bounds each run, and the runs a worker makes at once
+    (one per thread) together stay within its ``memory_limit`` only if each cap is at
+    most ``memory_limit / nthreads`` (the default cap on a worker, see
+    :func:`reasoner.caps.default_memory_limit`).
+    """
+    from .caps import format_size
+
+    asked = max((s.memory_limit for s in specs if s.memory_limit), default=0)
+    if not asked:
+        return
+    try:
+        workers = client.scheduler_info().get("workers", {})
+    except Exception:  # noqa: BLE001 - only a warning: no information, no warning
+        return
+    for address, w in sorted(workers.items()):
+        limit, threads = w.get("memory_limit") or 0, max(1, int(w.get("nthreads") or 1))
+        if limit and asked > limit // threads:
+            echo(f"note: the memory cap {format_size(asked)} is above what the Dask worker {address} gives each "
+                 f"of its {threads} thread{'s' if threads != 1 else ''} ({format_size(limit)} memory_limit): "
+                 "its runs at once may take more memory than its memory_limit")
+            return
 
 
 def _lock(out_dir: Path):

@@ -13,6 +13,10 @@ For each group:
 - the outcome counts (success, failure, timeout, error) and the navigation
   failures by kind, over every run (a run's ``failures`` list).
 
+The runs that a cap of their process ended (:mod:`reasoner.caps`: reason
+``memory_limit(...)`` or ``cpu_limit(...)``, outcome ``error``) are counted apart
+among the errors: "killed by the memory cap", "killed by the CPU cap".
+
 Examples
 --------
 >>> lo, hi = wilson_interval(8, 10)
@@ -37,9 +41,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from .caps import cap_kind
+
 __all__ = [
     "OUTCOMES",
     "Z95",
+    "CAP_KILLED",
+    "cap_counts",
     "wilson_interval",
     "Stat",
     "GroupStats",
@@ -56,6 +64,8 @@ __all__ = [
 OUTCOMES = ("success", "failure", "timeout", "error")
 #: The standard normal quantile for a two-sided 95% interval.
 Z95 = 1.959963984540054
+#: How the summary names the runs a cap ended (see :func:`reasoner.caps.cap_kind`).
+CAP_KILLED = {"memory": "killed by the memory cap", "cpu": "killed by the CPU cap"}
 
 
 def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
@@ -201,10 +211,15 @@ def reason_kind(reason: str | None) -> str:
 
     >>> reason_kind("navigation(failure, emergency_stop(east_n, x_ne))"), reason_kind("gave_up(6)")
     ('navigation(failure, emergency_stop)', 'gave_up')
+    >>> reason_kind("memory_limit(2.0 GB)"), reason_kind("cpu_limit(30 s)")
+    ('killed by the memory cap', 'killed by the CPU cap')
     """
     text = (reason or "").strip().splitlines()[0] if reason and reason.strip() else "-"
     if text.startswith("killed after"):
         return "killed (hard timeout)"
+    cap = cap_kind(text)
+    if cap is not None:
+        return CAP_KILLED[cap]
     return _ARGS.sub("", text)[:80]  # one pass: only the innermost argument lists go
 
 
@@ -220,6 +235,23 @@ def _reasons(rows) -> list[str]:
         text = ", ".join(f"`{k}` {n}" for k, n in by[label].most_common(6))
         lines.append(f"| {label} | {text} |")
     return lines
+
+
+def cap_counts(rows: Iterable[dict]) -> Counter:
+    """How many of the runs that ended in ``error`` a cap ended: ``{"memory": n, "cpu": m}``.
+
+    >>> dict(cap_counts([{"outcome": "error", "reason": "memory_limit(2.0 GB)"}, {"outcome": "success"}]))
+    {'memory': 1}
+    """
+    return Counter(k for r in rows if r.get("outcome") == "error" and (k := cap_kind(r.get("reason"))))
+
+
+def _caps_text(rows) -> str:
+    counts = cap_counts(rows)
+    if not counts:
+        return ""
+    parts = [f"{counts[k]} {CAP_KILLED[k]}" for k in ("memory", "cpu") if counts.get(k)]
+    return f" (of the errors: {', '.join(parts)})"
 
 
 def _pct(x: float) -> str:
@@ -286,7 +318,7 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary", undo
         f"{len(rows)} runs: {_n(len(families), 'scenario family', 'scenario families')} "
         f"({', '.join(families) or '-'}) x {_n(len(strategies), 'strategy', 'strategies')} "
         f"({', '.join(strategies) or '-'}), {_n(len(seeds), 'seed', 'seeds', count=False)} {_seed_text(seeds)}. "
-        "Outcomes: " + ", ".join(f"{o} {outcomes.get(o, 0)}" for o in OUTCOMES) + ".",
+        "Outcomes: " + ", ".join(f"{o} {outcomes.get(o, 0)}" for o in OUTCOMES) + _caps_text(rows) + ".",
         "",
         *_undone_note(undone),
         *([f"**Note:** {unreadable}; they are not counted here.", ""] if unreadable else []),

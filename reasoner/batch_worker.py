@@ -11,7 +11,9 @@ crash, ``halt/0`` in a strategy, a kill) is recorded as such by the parent
 (:mod:`reasoner.batch_pool`).
 
 One process per run: pyswip holds one Prolog engine per process, and nothing a
-run does (asserted clauses, flags, pybullet clients) can reach the next run.
+run does (asserted clauses, flags, pybullet clients) can reach the next run. The
+process first caps its own memory and CPU time (``spec["caps"]``, see
+:mod:`reasoner.caps`), so that a run that explodes is that run's error.
 The process asks Linux to kill it when its parent dies, so killing a batch does
 not leave runs going on behind it.
 """

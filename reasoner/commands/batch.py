@@ -16,9 +16,10 @@ DESCRIPTION = (
     "end, DIR/summary.md and DIR/summary.png compare the strategies (success rate with 95% CI, "
     "simulated time, distance, replans, navigations, failures by kind). A run that the cluster or the "
     "machine failed to make (a lost Dask scheduler or worker, a process that could not start) is not "
-    "recorded: it is left undone, and the same command again makes it. Exit code 0 when every run "
-    "was recorded and none ended in error, 1 when some run ended in error or was left undone, 2 for "
-    "bad input or a results store that cannot be used (damaged, locked, full), 130 when interrupted."
+    "recorded: it is left undone, and the same command again makes it. Each run's process has a memory "
+    "and a CPU-time cap (--memory-limit, --cpu-limit): a run past one ends as error, the cap as its "
+    "reason, and the others go on. Exit code 0 when every run was recorded and none ended in error, "
+    "1 when some run ended in error or was left undone, 2 for bad input or a results store that cannot be used (damaged, locked, full), 130 when interrupted."
 )
 
 #: The most worker processes at once on this machine.

@@ -11,8 +11,8 @@ from .run import positive_seconds
 HELP = "re-run one run of a batch (same scenario, strategy, seed) and show its steps and trace"
 DESCRIPTION = (
     "Look RUN_ID up in DIR/results.sqlite, make the same run again (same scenario, strategy, seed "
-    "and limits, caps included) in a child process, as tacnav run does, printing one line per tactic step, then the "
-    "trace tree, and say whether the new result matches the stored one (it should: runs are "
+    "and limits, caps included) in a child process, as tacnav run does, printing one line per "
+    "tactic step, then the trace tree, and say whether the new result matches the stored one (it should: runs are "
     "deterministic). Writes the run's files, trajectory.png included, to --out (default "
     "DIR/replay/RUN_ID/), checked before the run starts. Exit code 0 for success, 1 for another "
     "outcome, 2 for bad input."

@@ -10,7 +10,7 @@ not per call):
   the technique the bridge uses (one ``PL_put_term_from_chars`` of the list's
   text, made once).
 * ``bridge``: a primitive made by the engine's own machinery
-  (:func:`reasoner.engine.make_callback`: read two atom arguments, call the Python
+  (:func:`reasoner.bridge.engine.make_callback`: read two atom arguments, call the Python
   function with the context, unify the returned 20-node list, error wrapper
   around it all) whose Python function returns a path computed beforehand.
   This is the bridge's overhead, the figure the goal (at most 2x the floor) is about.
@@ -59,9 +59,9 @@ def main() -> None:
 
     from planning.generate import generate_building
     from planning.planners import shortest_path
-    from reasoner import convert as cv
-    from reasoner import foreign
-    from reasoner.engine import PL_FA_VARARGS, _VARARGS, Engine, _register, make_callback
+    from reasoner.bridge import terms as cv
+    from reasoner.primitives import registry as foreign
+    from reasoner.bridge.engine import PL_FA_VARARGS, _VARARGS, Engine, _register, make_callback
 
     eng = Engine.instance()
     m = generate_building(300, seed=3)

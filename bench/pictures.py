@@ -3,7 +3,7 @@ matplotlib figure of the same rectangles.
 
 Each size: a real simulated run (60 simulated seconds from ``x0_0`` towards the far corner, 5
 people milling next to the start) gives the record, the trajectory and the planned path; then,
-in interleaved rounds, ``reasoner.pictures.trajectory_png`` and the baseline: a 1200x900 Agg
+in interleaved rounds, ``reasoner.run.pictures.trajectory_png`` and the baseline: a 1200x900 Agg
 figure holding one ``PolyCollection`` of the same rectangles (the areas and the wall boxes,
 coloured the same) with equal axes, saved as PNG. Times are medians. Memory: the growth of the
 peak resident set while drawing, measured in a fresh process for each side.
@@ -55,7 +55,7 @@ def bare(png, m, rec):
     from matplotlib.figure import Figure
 
     from planning.map import rect
-    from reasoner.pictures import NODE_COLOURS, WALL_COLOUR
+    from reasoner.run.pictures import NODE_COLOURS, WALL_COLOUR
 
     nodes = sorted(m.graph.nodes)
     boxes = np.array([rect(m.graph.nodes[v]) for v in nodes] + [tuple(w) for w in rec["walls"]], dtype=float)
@@ -74,7 +74,7 @@ def bare(png, m, rec):
 
 
 def ours(png, m, rec, traj, plans):
-    from reasoner.pictures import trajectory_png
+    from reasoner.run.pictures import trajectory_png
 
     trajectory_png(png, m, rec, traj, plans, title="bench")
 
@@ -84,7 +84,7 @@ def child(which, pickled):
     inputs = pickle.loads(Path(pickled).read_bytes())
     import matplotlib  # noqa: F401  (imported before the measure, on both sides)
 
-    import reasoner.pictures  # noqa: F401
+    import reasoner.run.pictures  # noqa: F401
 
     with tempfile.TemporaryDirectory() as tmp:
         png = Path(tmp) / "t.png"

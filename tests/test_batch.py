@@ -26,10 +26,10 @@ import networkx as nx
 import pytest
 import yaml
 
-from reasoner.batch import BatchError, parse_seeds, plan_runs, run_batch
-from reasoner.batch_family import FamilyError, load_family
-from reasoner.batch_store import CSV_COLUMNS, ResultStore, StoreError, row_from_result
-from reasoner.batch_summary import Z95, summarize, summary_markdown, wilson_interval
+from reasoner.batch.plan import BatchError, parse_seeds, plan_runs, run_batch
+from reasoner.batch.family import FamilyError, load_family
+from reasoner.batch.store import CSV_COLUMNS, ResultStore, StoreError, row_from_result
+from reasoner.batch.summary import Z95, summarize, summary_markdown, wilson_interval
 from reasoner.cli import main as cli_main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -41,7 +41,7 @@ PY = sys.executable
 # -- the modules' own examples (reasoner/ is not collected by --doctest-modules) ------
 
 
-@pytest.mark.parametrize("module", ["batch", "batch_family", "batch_pool", "batch_store", "batch_summary"])
+@pytest.mark.parametrize("module", ["batch.plan", "batch.family", "batch.pool", "batch.store", "batch.summary"])
 def test_module_examples(module, monkeypatch):
     monkeypatch.chdir(ROOT)
     mod = importlib.import_module(f"reasoner.{module}")
@@ -371,7 +371,7 @@ def test_rerun_skips_every_recorded_run(small_batch):
 
 def test_a_second_batch_on_the_same_directory_is_refused(small_batch):
     out, specs, _, _ = small_batch
-    holder = subprocess.Popen([PY, "-c", "import sys, time; from reasoner.batch import _lock; "
+    holder = subprocess.Popen([PY, "-c", "import sys, time; from reasoner.batch.plan import _lock; "
                                f"f = _lock(__import__('pathlib').Path({str(out)!r})); print('held', flush=True); "
                                "time.sleep(60)"], stdout=subprocess.PIPE, text=True, cwd=ROOT)
     try:
@@ -508,8 +508,8 @@ def test_no_state_leaks_from_one_run_to_the_next(tmp_path):
 
 
 def test_the_fork_server_never_holds_a_prolog_engine():
-    code = ("import sys, reasoner.batch_preload as p; "
-            "print('pyswip' in sys.modules, 'navlevel' in p.loaded, 'reasoner.runner' in p.loaded)")
+    code = ("import sys, reasoner.batch.preload as p; "
+            "print('pyswip' in sys.modules, 'navlevel' in p.loaded, 'reasoner.run.runner' in p.loaded)")
     out = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60).stdout
     assert out.split() == ["False", "True", "True"]
 
@@ -518,7 +518,7 @@ def test_run_batch_from_a_script_without_a_main_guard(tmp_path):
     # multiprocessing would run such a script again in every run process; tacnav's do not
     script = tmp_path / "experiment.py"
     script.write_text(
-        "from reasoner.batch import plan_runs, run_batch\n"
+        "from reasoner.batch.plan import plan_runs, run_batch\n"
         "print('top-level code ran', flush=True)\n"
         f"specs = plan_runs([{str(SHORT[0])!r}], strategies=['plan_execute.pl'], seeds=[1, 2])\n"
         f"print(run_batch(specs, {str(tmp_path / 'out')!r}, workers=2, progress=False).outcomes)\n"
@@ -533,8 +533,8 @@ def test_run_batch_from_a_script_without_a_main_guard(tmp_path):
 def test_the_fork_server_restarts_when_the_code_changed():
     code = (
         "from multiprocessing import forkserver\n"
-        "from reasoner import batch_pool\n"
-        "from reasoner.batch import plan_runs\n"
+        "from reasoner.batch import pool as batch_pool\n"
+        "from reasoner.batch.plan import plan_runs\n"
         "if __name__ == '__main__':\n"
         f"    spec = dict(plan_runs([{str(SHORT[0])!r}])[0].to_dict(), out_dir='/tmp/tacnav-test-fsr')\n"
         "    pids = []\n"

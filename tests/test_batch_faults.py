@@ -22,8 +22,8 @@ from pathlib import Path
 
 import pytest
 
-from reasoner.batch import plan_runs, run_batch
-from reasoner.batch_store import PRAGMAS, ResultStore, row_from_result
+from reasoner.batch.plan import plan_runs, run_batch
+from reasoner.batch.store import PRAGMAS, ResultStore, row_from_result
 from reasoner.cli import main as cli_main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -328,7 +328,7 @@ def test_report_works_on_a_read_only_store(leave_wal):
     try:
         _fake_rows(out, 6)
         if leave_wal:  # one more row committed by a writer that then died: it is in the WAL only
-            code = (f"import os; from reasoner.batch_store import ResultStore, row_from_result\n"
+            code = (f"import os; from reasoner.batch.store import ResultStore, row_from_result\n"
                     f"s = ResultStore({str(out)!r})\n"
                     "s.put(row_from_result({'scenario': 's', 'strategy': 'a.pl', 'seed': 6, 'outcome': 'success'}, "
                     "run_id='s-a-6'))\nos._exit(0)\n")

@@ -17,8 +17,8 @@ import pytest
 
 from planning import load_map
 from planning.interface import FailureDescription, NavState
-from reasoner import foreign
-from reasoner.engine import Engine, PrologError, doc_blocks
+from reasoner import primitives
+from reasoner.bridge.engine import Engine, PrologError, doc_blocks
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
@@ -329,7 +329,7 @@ def _module_of(key):
 
 
 def test_every_primitive_has_a_call_here():
-    assert set(CALLS) | set(PLANNER_CALLS) == set(foreign.BY_KEY)
+    assert set(CALLS) | set(PLANNER_CALLS) == set(primitives.BY_KEY)
 
 
 @pytest.mark.parametrize("key", sorted(CALLS))
@@ -558,9 +558,9 @@ def test_quoting_of_odd_atoms_in_error_terms(world):
 
 
 def test_primitives_pl_documents_every_registered_primitive():
-    blocks = doc_blocks([ROOT / "reasoner" / "primitives.pl"])
-    text = (ROOT / "reasoner" / "primitives.pl").read_text()
-    for p in foreign.PRIMITIVES:
+    blocks = doc_blocks([ROOT / "reasoner" / "prolog" / "primitives.pl"])
+    text = (ROOT / "reasoner" / "prolog" / "primitives.pl").read_text()
+    for p in primitives.PRIMITIVES:
         assert (p.name, p.arity) in blocks, p.key
         assert blocks[(p.name, p.arity)].startswith(f"{p.head} is {p.det}."), p.key
         assert p.doc in blocks[(p.name, p.arity)]
@@ -585,7 +585,7 @@ def test_tacnav_primitives_command_lists_every_primitive():
     out = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], capture_output=True, text=True,
                          cwd=ROOT, timeout=60)
     assert out.returncode == 0, out.stderr
-    for p in foreign.PRIMITIVES:
+    for p in primitives.PRIMITIVES:
         assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key
 
 
@@ -631,8 +631,8 @@ def test_primitives_are_declared_safe_for_the_sandbox(world):
 
 
 def test_help_reaches_the_tacticals_docs(eng, capfd):
-    if not (ROOT / "reasoner" / "tactics.pl").exists():
-        pytest.fail("reasoner/tactics.pl is not there yet")
+    if not (ROOT / "reasoner" / "prolog" / "tactics.pl").exists():
+        pytest.fail("reasoner/prolog/tactics.pl is not there yet")
     capfd.readouterr()
     eng.query_once("help(on_failure/3)")
     assert capfd.readouterr().out.startswith("on_failure(:T, ?Reason, :Handler) is")
@@ -641,9 +641,9 @@ def test_help_reaches_the_tacticals_docs(eng, capfd):
 def test_a_primitive_may_query_prolog_itself(eng):
     import ctypes
 
-    from reasoner.engine import PL_FA_VARARGS, _register, make_callback
+    from reasoner.bridge.engine import PL_FA_VARARGS, _register, make_callback
 
-    prim = foreign.Primitive("bridge_test_nested", foreign._params("+L:path, -N:number"),
+    prim = primitives.registry.Primitive("bridge_test_nested", primitives.registry._params("+L:path, -N:number"),
                              lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
                              "det", "A primitive that runs a nested query.", "map")
     cb = make_callback(prim, lambda: eng.context)

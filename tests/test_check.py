@@ -113,8 +113,8 @@ SHIPPED = sorted((ROOT / "strategies").glob("*.pl"))
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
 def test_every_shipped_strategy_is_valid_and_sandbox_safe(path):
-    from reasoner.engine import Engine
-    from reasoner.strategy import vet_strategy
+    from reasoner.bridge.engine import Engine
+    from reasoner.run.strategy import vet_strategy
 
     info, problems = vet_strategy(Engine.instance(), path, sandbox=True, exclusive=True)
     assert [str(p) for p in problems if p.kind == "error"] == []

@@ -1,4 +1,4 @@
-"""reasoner.display: text tree and DOT over trace records (pure), and over a real run's trace."""
+"""reasoner.run.display: text tree and DOT over trace records (pure), and over a real run's trace."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ import re
 
 import pytest
 
-from reasoner import display
-from reasoner.display import TraceNode, dot, text_tree, to_dicts
-from reasoner.engine import Engine
-from reasoner.strategy import run_entry
+from reasoner.run import display
+from reasoner.run.display import TraceNode, dot, text_tree, to_dicts
+from reasoner.bridge.engine import Engine
+from reasoner.run.strategy import run_entry
 
 
 def node(i, parent, name, args="", outcome="success", reason="", s=(0.0, 0.0), w=(0.0, 0.0)):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from reasoner.runner import run_scenario
+from reasoner.run.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 SC = ROOT / "scenarios"
@@ -162,7 +162,7 @@ def test_tacnav_run_exit_codes(tmp_path):
 def _variant(name, **changes):
     import yaml
 
-    from reasoner.scenario import scenario_from_dict
+    from reasoner.run.scenario import scenario_from_dict
 
     data = yaml.safe_load((SC / f"{name}.yaml").read_text())
     data.update(changes)

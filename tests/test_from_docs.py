@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from reasoner.runner import run_scenario
+from reasoner.run.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 STRATEGY = ROOT / "tests" / "data" / "strategies" / "from_docs.pl"

@@ -16,8 +16,8 @@ import pytest
 from planning.errors import MapFormatError
 from planning.map import load_map, node_get_geometry
 from planning.yamlio import ALIAS_BUDGET, MAX_BYTES, MAX_DEPTH
-from reasoner.batch_family import FamilyError, load_family
-from reasoner.scenario import ScenarioError, load_scenario
+from reasoner.batch.family import FamilyError, load_family
+from reasoner.run.scenario import ScenarioError, load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = (ROOT / "scenarios/maps/irst.yaml").read_text()

@@ -64,7 +64,7 @@ def test_a_strategy_that_catches_everything_ends_at_the_wall_clock_limit(tmp_pat
 def test_run_scenario_in_process_ends_a_strategy_that_catches_everything(tmp_path, limits, reason, node_reason):
     script = textwrap.dedent(f"""
         import json
-        from reasoner.runner import Limits, run_scenario
+        from reasoner.run.runner import Limits, run_scenario
         r = run_scenario({str(PLAIN)!r}, strategy={str(strategy(tmp_path, "swallow", SWALLOW))!r},
                          out_dir={str(tmp_path / "run")!r}, pictures=False, limits=Limits({limits}))
         print(json.dumps([r["outcome"], r["reason"], r["trace_text"]]))
@@ -142,7 +142,7 @@ def test_a_process_that_dies_without_a_result_still_gets_one(tmp_path):
 
 
 def test_replay_of_a_run_that_halts_is_an_error_outcome(tmp_path):
-    from reasoner.batch import plan_runs, run_batch
+    from reasoner.batch.plan import plan_runs, run_batch
 
     specs = plan_runs([DATA / "short_west.yaml"], strategies=[str(DATA / "halts.pl")], seeds=[1], wall_limit=30)
     run_batch(specs, tmp_path / "b", workers=1, progress=False)
@@ -159,7 +159,7 @@ def test_an_unusable_out_path_is_refused_before_the_run(tmp_path, command):
     if command == "run":
         args = ["run", PLAIN]
     else:
-        from reasoner.batch import plan_runs, run_batch
+        from reasoner.batch.plan import plan_runs, run_batch
 
         specs = plan_runs([DATA / "short_west.yaml"], strategies=[str(DATA / "halts.pl")], seeds=[1])
         run_batch(specs, tmp_path / "b", workers=1, progress=False)

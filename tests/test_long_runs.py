@@ -15,12 +15,12 @@ from pathlib import Path
 
 import pytest
 
-from reasoner import display
-from reasoner.display import TraceNode
-from reasoner.engine import Engine
-from reasoner.runner import Limits, SimTimeLimit, _Deadline, run_scenario
-from reasoner.scenario import load_scenario
-from reasoner.strategy import load_strategy, read_trace, run_entry
+from reasoner.run import display
+from reasoner.run.display import TraceNode
+from reasoner.bridge.engine import Engine
+from reasoner.run.runner import Limits, SimTimeLimit, _Deadline, run_scenario
+from reasoner.run.scenario import load_scenario
+from reasoner.run.strategy import load_strategy, read_trace, run_entry
 
 ROOT = Path(__file__).resolve().parent.parent
 MAP = ROOT / "scenarios" / "maps" / "irst.yaml"

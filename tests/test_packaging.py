@@ -13,10 +13,10 @@ def test_wheel_ships_packages_prolog_files_and_strategies(tmp_path):
                    check=True, capture_output=True)
     (wheel,) = tmp_path.glob("tacnav-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
-    expected = {f"reasoner/commands/{c.name}" for c in (ROOT / "reasoner" / "commands").glob("*.py")}
-    expected |= {f"reasoner/{p.name}" for p in (ROOT / "reasoner").glob("*.pl")}
-    expected |= {f"strategies/{p.name}" for p in (ROOT / "strategies").glob("*.pl")}
-    expected |= {"planning/map.py", "planning/planners.py", "navlevel/sim.py", "reasoner/cli.py"}
+    expected = {p.relative_to(ROOT).as_posix() for pkg in ("reasoner", "planning", "navlevel", "strategies")
+                for p in (ROOT / pkg).rglob("*") if p.suffix in (".py", ".pl") and "__pycache__" not in p.parts}
+    assert {"reasoner/prolog/tactics.pl", "reasoner/cli/__init__.py", "reasoner/cli/__main__.py",
+            "strategies/reactive.pl", "planning/map.py", "navlevel/sim.py"} <= expected
     assert expected <= names, sorted(expected - names)
     entry = next(n for n in names if n.endswith("entry_points.txt"))
     assert "tacnav = reasoner.cli:main" in zipfile.ZipFile(wheel).read(entry).decode()

@@ -20,8 +20,8 @@ from PIL import Image
 
 from planning.errors import UnknownArc, UnknownNode
 from planning.map import load_map, rect
-from reasoner import pictures
-from reasoner.pictures import (
+from reasoner.run import pictures
+from reasoner.run.pictures import (
     DOOR_COLOUR,
     FAILURE_STYLES,
     NODE_COLOURS,
@@ -400,7 +400,7 @@ def test_matplotlib_is_imported_only_to_draw(tmp_path):
 
     code = (
         "import sys\n"
-        "from reasoner.runner import run_scenario\n"
+        "from reasoner.run.runner import run_scenario\n"
         "run_scenario(sys.argv[1], out_dir=sys.argv[2], pictures=sys.argv[3] == 'yes')\n"
         "print(sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib', 'PIL'}))\n"
     )

@@ -333,7 +333,7 @@ def test_all_paths_without_max_paths_stops_at_the_cap_with_an_error():
 
 
 def test_too_many_paths_is_a_prolog_error_term():
-    from reasoner.engine import Engine, PrologError
+    from reasoner.bridge.engine import Engine, PrologError
 
     eng = Engine.instance()
     eng.set_context(map=load_map("scenarios/maps/building300.yaml"), nav=None, log=lambda line: None)

@@ -1,6 +1,6 @@
 """Conformance probes: every registered primitive, called as a careless or hostile strategy would.
 
-Each primitive of ``reasoner.foreign.PRIMITIVES`` is called with a real map and a
+Each primitive of ``reasoner.primitives.PRIMITIVES`` is called with a real map and a
 real, seeded pybullet ``Simulation`` (DIRECT mode) as its navigation level:
 
 * with valid inputs (the baseline: it succeeds or fails, no error);
@@ -29,8 +29,8 @@ import pytest
 
 from navlevel.sim import Simulation
 from planning import load_map
-from reasoner import foreign
-from reasoner.engine import Engine
+from reasoner import primitives
+from reasoner.bridge.engine import Engine
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
@@ -173,10 +173,10 @@ def _check(prim, label, goal, got, want, culprit):
             assert got["C"] == culprit, where
 
 
-@pytest.mark.parametrize("key", [p.key for p in foreign.PRIMITIVES])
+@pytest.mark.parametrize("key", [p.key for p in primitives.PRIMITIVES])
 def test_every_primitive_answers_bad_arguments_with_iso_errors(world, capfd, key):
     eng = world
-    prim = foreign.BY_KEY[key]
+    prim = primitives.BY_KEY[key]
     if prim.inputs:  # the baseline: with valid inputs the call succeeds or fails
         goal = _goal(prim, [_valid(prim, i) for i in range(prim.arity)])
         got = _call(eng, goal)
@@ -189,7 +189,7 @@ def test_every_primitive_answers_bad_arguments_with_iso_errors(world, capfd, key
 
 
 def test_the_probes_cover_every_input_type():
-    types = {prim.params[i].type for prim in foreign.PRIMITIVES for i in prim.inputs}
+    types = {prim.params[i].type for prim in primitives.PRIMITIVES for i in prim.inputs}
     assert types <= set(WRONG), types - set(WRONG)
 
 
@@ -277,7 +277,7 @@ RUN_CYCLIC = f"""
 import json, sys
 from navlevel.sim import Simulation
 from planning import load_map
-from reasoner.engine import Engine
+from reasoner.bridge.engine import Engine
 eng = Engine.instance()
 with Simulation(load_map({str(IRST)!r}), "reception", seed=11) as sim:
     eng.set_context(map=sim.map, nav=sim)
@@ -291,7 +291,7 @@ print(json.dumps(out))
 
 def test_a_cyclic_argument_is_an_error_not_an_endless_loop():
     goals = []
-    for prim in foreign.PRIMITIVES:
+    for prim in primitives.PRIMITIVES:
         for i in prim.inputs:
             if prim.params[i].type in CYCLIC:
                 args = [_valid(prim, j) for j in range(prim.arity)]

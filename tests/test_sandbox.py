@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from reasoner.engine import Engine
-from reasoner.strategy import StrategyError, load_strategy, run_entry, vet_strategy
+from reasoner.bridge.engine import Engine
+from reasoner.run.strategy import StrategyError, load_strategy, run_entry, vet_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data" / "strategies"

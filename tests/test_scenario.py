@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from navlevel.events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss
-from reasoner.scenario import SHIPPED_STRATEGIES, ScenarioError, load_scenario, scenario_from_dict
+from reasoner.run.scenario import SHIPPED_STRATEGIES, ScenarioError, load_scenario, scenario_from_dict
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
@@ -108,7 +108,7 @@ def test_unparsable_yaml_names_the_line(tmp_path):
 
 def test_a_run_parses_its_map_once_and_runs_do_not_share_it(tmp_path, monkeypatch):
     import planning.map as pmap
-    from reasoner.runner import run_scenario
+    from reasoner.run.runner import run_scenario
 
     parsed = []
     build = pmap.map_from_dict   # what load_map parses the file into and validates

@@ -13,8 +13,8 @@ import pytest
 
 from planning import load_map
 from planning.interface import NavState
-from reasoner.engine import Engine
-from reasoner.strategy import Outcome, StrategyError, load_strategy, run_entry, vet_strategy
+from reasoner.bridge.engine import Engine
+from reasoner.run.strategy import Outcome, StrategyError, load_strategy, run_entry, vet_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data" / "strategies"
@@ -313,12 +313,12 @@ def test_outcome_names():
 
 
 def test_reference_page_lists_every_registered_primitive():
-    from reasoner import foreign
-    from reasoner.strategy import DOCS_PAGE, primitives_markdown
+    from reasoner import primitives
+    from reasoner.run.strategy import DOCS_PAGE, primitives_markdown
 
     text = DOCS_PAGE.read_text()
-    assert primitives_markdown() in text, "regenerate with: python -m reasoner.strategy --docs"
-    for prim in foreign.PRIMITIVES:
+    assert primitives_markdown() in text, "regenerate with: python -m reasoner.run.strategy --docs"
+    for prim in primitives.PRIMITIVES:
         assert f"| `{prim.head}` | {prim.det} |" in text, prim.key
     for tactical in ["then(T1, T2)", "orelse(T1, T2)", "try(T)", "repeat(N, T)", "until(T, Cond)",
                      "if_then_else(C, T, E)", "on_failure(T, Reason, H)", "tactic_fail(Reason)"]:
@@ -328,7 +328,7 @@ def test_reference_page_lists_every_registered_primitive():
 
 
 def worked_example(tmp_path) -> Path:
-    from reasoner.strategy import DOCS_PAGE
+    from reasoner.run.strategy import DOCS_PAGE
 
     text = DOCS_PAGE.read_text()
     section = text[text.index("## A worked strategy"):]

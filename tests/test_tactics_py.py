@@ -15,8 +15,8 @@ import pytest
 
 from planning import load_map
 from planning.interface import FailureDescription, NavState
-from reasoner.engine import Engine, PrologError
-from reasoner.strategy import run_entry
+from reasoner.bridge.engine import Engine, PrologError
+from reasoner.run.strategy import run_entry
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
@@ -138,7 +138,7 @@ def test_operators_in_user_code(eng):
 
 def test_tacticals_are_documented_for_help():
     """tactics.pl's PlDoc headers feed help/1 (the bridge reads the %! blocks)."""
-    from reasoner.engine import TACTICS_PL, doc_blocks
+    from reasoner.bridge.engine import TACTICS_PL, doc_blocks
 
     docs = doc_blocks([TACTICS_PL])
     for key in [("then", 2), ("orelse", 2), ("try", 1), ("repeat", 2), ("until", 2), ("until", 3),

@@ -45,8 +45,8 @@ YAW_TOLERANCE = 0.05  # radians
 
 
 def _scenario(case: str):
-    from reasoner.batch_family import load_family
-    from reasoner.scenario import load_scenario
+    from reasoner.batch.family import load_family
+    from reasoner.run.scenario import load_scenario
 
     if case in SCENARIOS:
         return load_scenario(ROOT / "scenarios" / f"{case}.yaml")
@@ -57,7 +57,7 @@ def _scenario(case: str):
 def run_case(case: str) -> dict:
     """Run one case; its result fields (no wall time) and its trajectory [x, y, yaw] per tick."""
     import navlevel
-    from reasoner.runner import run_scenario
+    from reasoner.run.runner import run_scenario
 
     sims = []
     original = navlevel.Simulation

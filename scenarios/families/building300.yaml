@@ -2,7 +2,7 @@
 # with random disturbances: each seed draws a start hall, a goal object and the disturbances
 # of one concrete scenario (numpy default_rng(seed)).
 # Run it with:  tacnav batch --family scenarios/families/building300.yaml --seeds 1-20
-# Format: reasoner/batch_family.py (docs/batch.md).
+# Format: reasoner/batch/family.py (docs/batch.md).
 name: building300
 description: generated 300-node building, a hall to an object, obstacles, crowds, an emergency stop, missed landmarks
 map: ../maps/building300.yaml

@@ -1,7 +1,7 @@
 # The IRST building (the paper's figure 3) with random disturbances: each seed draws
 # a start, a goal and the disturbances of one concrete scenario (numpy default_rng(seed)).
 # Run it with:  tacnav batch --family scenarios/families/irst_disturbed.yaml --seeds 1-20
-# Format: reasoner/batch_family.py (docs/batch.md).
+# Format: reasoner/batch/family.py (docs/batch.md).
 name: irst_disturbed
 description: IRST map, random start and goal; on the shortest route, maybe a fixed obstacle, a crowd, a missed landmark; maybe an emergency stop
 map: ../maps/irst.yaml

@@ -1,11 +1,11 @@
-/*  plunit tests of the strategy loader (reasoner/tactics.pl, "STRATEGY FILES"
+/*  plunit tests of the strategy loader (reasoner/prolog/tactics.pl, "STRATEGY FILES"
     and "VETTING A SANDBOXED FILE"): where a sandboxed file's terms would land,
     and the fresh module it is loaded into.
 
     Run: swipl -q -g run_tests -t halt tests/prolog/test_loader.pl
 */
 
-:- use_module('../../reasoner/tactics').
+:- use_module('../../reasoner/prolog/tactics').
 :- use_module(library(plunit)).
 :- use_module(library(lists)).
 

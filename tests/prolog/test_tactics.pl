@@ -1,4 +1,4 @@
-/*  plunit tests of the tactic language (reasoner/tactics.pl), driven by
+/*  plunit tests of the tactic language (reasoner/prolog/tactics.pl), driven by
     scripted primitives: act(Name) pops the next scripted result (ok, fail
     or throw(E)) and records that it ran, so the tests see exactly which
     side effects happened, and how often.
@@ -6,7 +6,7 @@
     Run: swipl -q -g run_tests -t halt tests/prolog/test_tactics.pl
 */
 
-:- use_module('../../reasoner/tactics').
+:- use_module('../../reasoner/prolog/tactics').
 :- use_module(library(plunit)).
 :- use_module(library(lists)).
 

@@ -55,8 +55,9 @@ def main(args) -> int:
 
     from planning.errors import TacnavError
 
-    from ..runner import DEFAULT_LIMITS, prepare_out_dir, run_supervised
-    from ..scenario import load_scenario
+    from reasoner.batch.supervised import run_supervised
+    from reasoner.run.runner import DEFAULT_LIMITS, prepare_out_dir
+    from reasoner.run.scenario import load_scenario
 
     try:
         sc = load_scenario(args.scenario).with_overrides(strategy=args.strategy, seed=args.seed)

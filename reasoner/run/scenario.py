@@ -52,7 +52,7 @@ __all__ = [
     "EVENT_KINDS",
 ]
 
-SHIPPED_STRATEGIES = Path(__file__).resolve().parent.parent / "strategies"
+SHIPPED_STRATEGIES = Path(__file__).resolve().parents[2] / "strategies"
 _IDENT = re.compile(r"^[a-z][a-zA-Z0-9_]*$")
 _KEYS = {
     "name", "description", "map", "start", "goal", "strategy", "entry",

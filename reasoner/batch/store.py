@@ -87,7 +87,7 @@ _OTHER = [
     ("failures", "TEXT"),  # JSON list of {kind, at, arc|node}
     ("history", "TEXT"),  # JSON list of node ids
     ("result", "TEXT"),  # JSON: the complete result.json, every field
-    ("spec", "TEXT"),  # JSON: what the run was made from (see reasoner.batch.RunSpec)
+    ("spec", "TEXT"),  # JSON: what the run was made from (see reasoner.batch.plan.RunSpec)
     ("fingerprint", "TEXT"),  # hash of the run's inputs
     ("code_version", "TEXT"),  # hash of the tacnav sources that made the run
     ("trace", "TEXT"),  # the tactic trace (trace.txt)

@@ -1,7 +1,7 @@
 """Display of a tactic execution trace: pure functions over its records, like py_trees' display module.
 
 A trace is a list of :class:`TraceNode` in start order (what
-:func:`reasoner.strategy.read_trace` reads from the engine). Nothing here talks
+:func:`reasoner.run.strategy.read_trace` reads from the engine). Nothing here talks
 to Prolog or changes a trace: :func:`text_tree` renders it as an indented tree,
 one line per tactic application with its outcome, reason and times;
 :func:`dot` as a Graphviz digraph; :func:`to_dicts` as plain dicts for JSON.
@@ -147,7 +147,7 @@ def text_tree(trace: Sequence[TraceNode], *, times: bool = True, max_depth: int 
 
     Node ids are given in start order, so a gap in the ids is a run of tactic
     applications the trace did not keep (see ``trace_bounds/3`` in
-    ``reasoner/tactics.pl``): a line ``... N tactic applications elided ...``
+    ``reasoner/prolog/tactics.pl``): a line ``... N tactic applications elided ...``
     stands for them, before the next node kept. Nodes deeper than
     :data:`MAX_INDENT` levels are drawn at that indentation, with
     ``[depth N]`` before them. No recursion: any depth and length will do.

@@ -35,7 +35,7 @@ def _resolve(name: str) -> Path | None:
     if p.is_file():
         return p
     if p.parent == Path("."):
-        shipped = Path(__file__).resolve().parent.parent.parent / "strategies" / p.name
+        shipped = Path(__file__).resolve().parents[2] / "strategies" / p.name
         if shipped.is_file():
             return shipped
     return None
@@ -50,8 +50,8 @@ def main(args) -> int:
             return 2
         paths.append(p)
 
-    from ..engine import Engine, PrologError
-    from ..strategy import Problem, StrategyInfo, vet_strategy
+    from reasoner.bridge.engine import Engine, PrologError
+    from reasoner.run.strategy import Problem, StrategyInfo, vet_strategy
 
     engine = Engine.instance()
     status = 0

@@ -37,7 +37,7 @@ def _workers(text):
 
 def _seconds(limit):
     def check(text):
-        from ..batch import BatchError, check_seconds
+        from reasoner.batch.plan import BatchError, check_seconds
 
         try:
             return check_seconds(text, "", limit=limit)
@@ -48,7 +48,7 @@ def _seconds(limit):
 
 
 def _scheduler(text):
-    from ..batch_pool import ClusterError, check_scheduler_address
+    from reasoner.batch.pool import ClusterError, check_scheduler_address
 
     try:
         return check_scheduler_address(text)
@@ -66,7 +66,7 @@ def _one_line_errors(parser) -> None:
 
 
 def add_arguments(p):
-    from ..batch import MAX_SEED, MAX_SEEDS, MAX_WALL_LIMIT, HARD_TIMEOUT_GRACE
+    from reasoner.batch.plan import MAX_SEED, MAX_SEEDS, MAX_WALL_LIMIT, HARD_TIMEOUT_GRACE
 
     _one_line_errors(p)
     p.add_argument("scenarios", nargs="*", metavar="SCENARIO", help="scenario files, e.g. scenarios/*.yaml")
@@ -114,8 +114,8 @@ def default_out(args) -> Path:
 def main(args) -> int:
     from planning.errors import TacnavError
 
-    from ..batch import DEFAULT_WALL_LIMIT, parse_seeds, plan_runs, run_batch, vet_strategies
-    from ..batch_store import StoreError
+    from reasoner.batch.plan import DEFAULT_WALL_LIMIT, parse_seeds, plan_runs, run_batch, vet_strategies
+    from reasoner.batch.store import StoreError
 
     if not args.scenarios and not args.family:
         print("tacnav batch: give scenario files and/or --family files", file=sys.stderr)

@@ -1,6 +1,6 @@
 """The embedded SWI-Prolog engine: one per process, with every tacnav primitive registered.
 
->>> from reasoner.engine import Engine              # doctest: +SKIP
+>>> from reasoner.bridge.engine import Engine              # doctest: +SKIP
 >>> eng = Engine.instance()                          # doctest: +SKIP
 >>> eng.set_context(map=load_map("scenarios/maps/irst.yaml"))   # doctest: +SKIP
 >>> eng.query_once("shortest_path(reception, x_wc, P)")         # doctest: +SKIP
@@ -10,16 +10,16 @@ Design
 ------
 * The engine is pyswip's (``pyswip.Prolog``): SWI-Prolog initialised once per
   process. Queries do not go through pyswip's generic converter: the engine opens
-  them with ``PL_open_query`` on a helper predicate of ``reasoner/primitives.pl``
+  them with ``PL_open_query`` on a helper predicate of ``reasoner/prolog/primitives.pl``
   (``'$tacnav_query'/3``) that parses the goal text, runs it under ``catch/3`` and
   renders any exception with ``print_message``'s own translation, so that
   :class:`PrologError` carries the error term's text *and* the one line a user
   would read. A query may be opened from inside a foreign predicate (nested
   queries are legal in SWI-Prolog; pyswip's class-wide "query open" flag is
   set while one of ours is open, so that pyswip refuses to interleave with it).
-* Every foreign predicate of :mod:`reasoner.foreign` is registered in module
+* Every foreign predicate of :mod:`reasoner.primitives` is registered in module
   ``user`` as a ``PL_FA_VARARGS`` callback. The callback reads its inputs with
-  direct ``PL_get_*`` calls (:mod:`reasoner.convert`), calls the Python function
+  direct ``PL_get_*`` calls (:mod:`reasoner.bridge.terms`), calls the Python function
   with the current :class:`Context`, and unifies its outputs with direct
   ``PL_unify_*`` calls. Any Python exception is caught there and raised in Prolog
   with ``PL_raise_exception`` as a standard error term (see
@@ -60,26 +60,31 @@ Culprits are never variables: an atom that reads as one (``'__import__'``,
 from __future__ import annotations
 
 import ctypes
+import math
 import re
-import sys
 import threading
 from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from planning.errors import TacnavError
+from planning import map as pmap
+from planning import moves as pmoves
+from planning.errors import NotOnPath, TacnavError, UnknownArc, UnknownNode, UnknownObject, UnknownPlanner
 
-from . import convert as cv
-from . import foreign
-from .convert import ConversionError, quote_atom
+from reasoner.primitives import PRIMITIVES
+from reasoner.primitives.context import Context
+from reasoner.primitives.registry import FAIL, DomainError, Primitive, Raw
 
-__all__ = ["Engine", "PrologError", "Context", "error_term_text", "PRIMITIVES_PL", "TACTICS_PL"]
+from . import terms as cv
+from .terms import ConversionError, quote_atom
 
-HERE = Path(__file__).resolve().parent
-PRIMITIVES_PL = HERE / "primitives.pl"
-TACTICS_PL = HERE / "tactics.pl"
-IDIOMS_PL = HERE / "idioms.pl"
+__all__ = ["Engine", "PrologError", "error_term_text", "PRIMITIVES_PL", "TACTICS_PL", "IDIOMS_PL"]
+
+#: the folder of the Prolog files the engine consults
+PROLOG_DIR = Path(__file__).resolve().parent.parent / "prolog"
+PRIMITIVES_PL = PROLOG_DIR / "primitives.pl"
+TACTICS_PL = PROLOG_DIR / "tactics.pl"
+IDIOMS_PL = PROLOG_DIR / "idioms.pl"
 
 
 class PrologError(Exception):
@@ -99,49 +104,6 @@ class PrologError(Exception):
         return self.message
 
 
-def _new_counters() -> dict:
-    return {"planner_calls": 0, "navigations": 0, "restarts": 0, "failures": [], "planned_paths": []}
-
-
-@dataclass
-class Context:
-    """The world the primitives act on.
-
-    ``map`` (a :class:`planning.map.TopoMap`), ``nav`` (a
-    :class:`planning.interface.NavigationInterface`), ``log`` (a callable that
-    receives one line per step that acts or decides: planner calls, navigation
-    starts and ends, map updates, failures) and ``counters``:
-    ``planner_calls`` (int), ``navigations`` (``start_navigation`` calls),
-    ``restarts``, ``failures`` (one dict per distinct failure the strategy
-    queried: ``kind``, ``at`` (sim s), ``arc`` [a, b] or ``node``/``expected``)
-    and ``planned_paths`` (each path a single-path planner returned).
-    """
-
-    map: object = None
-    nav: object = None
-    log: Callable[[str], None] | None = None
-    counters: dict = field(default_factory=_new_counters)
-    _last_failure: object = None
-    _log_broken: bool = False
-
-    def emit(self, line: str) -> None:
-        """Send one step line to ``log`` (if any).
-
-        A failing ``log`` must not turn a command that already acted (the robot
-        moves) into an error: its exception is reported on stderr, once per
-        context, and the step goes on.
-        """
-        if self.log is None:
-            return
-        try:
-            self.log(line)
-        except Exception as exc:  # noqa: BLE001
-            if not self._log_broken:
-                self._log_broken = True
-                print(f"tacnav: the step log failed ({type(exc).__name__}: {exc}); "
-                      "further failures are not reported", file=sys.stderr)
-
-
 # -- the error translation ----------------------------------------------------------
 
 
@@ -152,20 +114,18 @@ def _pl_string(text: str) -> str:
 
 def _term(text: str) -> str:
     """``text`` if it reads as a ground Prolog term, else the text as a quoted atom."""
-    return text if _parses_ground(text) else quote_atom(text)
+    return text if cv.parses_ground(text) else quote_atom(text)
 
 
 def _culprit(value) -> str:
     """The Prolog text of a DomainError's culprit: a raw term text, else the Python value (str = atom)."""
-    if isinstance(value, foreign._Raw):
+    if isinstance(value, Raw):
         return _term(value)
     return cv.value_text(value)
 
 
 def _formal(exc: BaseException) -> str:
     """The formal part of the error term for a Python exception (Prolog text)."""
-    from planning.errors import NotOnPath, TacnavError, UnknownArc, UnknownNode, UnknownObject, UnknownPlanner
-
     if isinstance(exc, UnknownNode):
         return f"existence_error(node,{cv.value_text(str(exc.node))})"
     if isinstance(exc, UnknownArc):
@@ -177,7 +137,7 @@ def _formal(exc: BaseException) -> str:
         return f"domain_error(planner,{cv.value_text(str(exc.name))})"
     if isinstance(exc, NotOnPath):
         return f"domain_error(oneof({cv.value_text([str(n) for n in exc.path])}),{cv.value_text(str(exc.node))})"
-    if isinstance(exc, foreign.DomainError):
+    if isinstance(exc, DomainError):
         return f"domain_error({_term(exc.domain)},{_culprit(exc.culprit)})"
     if isinstance(exc, cv.Uninstantiated):
         return "instantiation_error"
@@ -190,18 +150,6 @@ def _formal(exc: BaseException) -> str:
     if isinstance(exc, KeyboardInterrupt):
         return f"tacnav_error(interrupted,{_pl_string('interrupted by the user')})"
     return f"tacnav_error(python,{_pl_string(f'{type(exc).__name__}: {exc}')})"
-
-
-def _parses(text: str) -> bool:
-    t = cv.PL_new_term_ref()
-    raw = text.encode("utf-8")
-    return bool(cv.PL_put_term_from_chars(t, cv.REP_UTF8, len(raw), raw))
-
-
-def _parses_ground(text: str) -> bool:
-    t = cv.PL_new_term_ref()
-    raw = text.encode("utf-8")
-    return bool(cv.PL_put_term_from_chars(t, cv.REP_UTF8, len(raw), raw)) and bool(cv.PL_is_ground(t))
 
 
 def error_term_text(exc: BaseException, key: str) -> str:
@@ -222,23 +170,50 @@ def error_term_text(exc: BaseException, key: str) -> str:
 # unbound variable or a value of the wrong type.
 
 
+def check_kind(kind: str) -> str:
+    """A cost kind (``cost_kind`` parameters): ``domain_error(cost_kind, K)`` for another atom."""
+    if kind not in pmap.COST_KINDS:
+        raise DomainError("cost_kind", kind, f"unknown cost kind {kind!r} (known: {', '.join(pmap.COST_KINDS)})")
+    return kind
+
+
+def check_weights(pairs: dict) -> dict:
+    """A cost combination (``pairs`` parameters): known kinds, finite weights >= 0, at least one."""
+    if not pairs:
+        raise DomainError("non_empty_list", [], "a cost combination needs at least one Kind-Weight pair")
+    for k, w in pairs.items():
+        check_kind(k)
+        if not math.isfinite(w):
+            raise DomainError("finite_number", w, f"the weight of {k} must be a finite number, not {w}")
+        if w < 0:
+            raise DomainError("not_less_than_zero", w, f"the weight of {k} must be >= 0, not {w}")
+    return pairs
+
+
+def check_path(path: list) -> list:
+    """A path (``path`` parameters): at least one node."""
+    if not path:
+        raise DomainError("non_empty_list", [], "a path has at least one node, not []")
+    return path
+
+
 def _read_path(t):
-    return foreign.check_path(cv.get_atom_list(t))
+    return check_path(cv.get_atom_list(t))
 
 
 def _read_cost_kind(t):
-    return foreign.check_kind(cv.get_atom(t))
+    return check_kind(cv.get_atom(t))
 
 
 def _read_pairs(t):
-    return foreign.check_weights(cv.get_pairs(t))
+    return check_weights(cv.get_pairs(t))
 
 
 def _read_kind_or_pairs(t):
     tt = cv.PL_term_type(t)
     if tt in (cv.PL_LIST_PAIR, cv.PL_NIL):
         return _read_pairs(t)
-    return foreign.check_kind(cv.get_atom(t, "atom"))
+    return check_kind(cv.get_atom(t, "atom"))
 
 
 def _read_paths(t):
@@ -255,7 +230,7 @@ def _read_paths(t):
             exc.whole, exc.described = cv.term_text(t), "list(list(atom))"
             raise
     if not paths:
-        raise foreign.DomainError("non_empty_list", [], "at least one path is needed, not []")
+        raise DomainError("non_empty_list", [], "at least one path is needed, not []")
     return paths
 
 
@@ -273,7 +248,7 @@ def _read_options(t):
 def _read_term(t):
     text = cv.get_ground_text(t, "callable")
     if not cv.PL_is_acyclic(t):
-        raise foreign.DomainError("acyclic_term", foreign._Raw(text), f"a cyclic term is not a description: {text}")
+        raise DomainError("acyclic_term", Raw(text), f"a cyclic term is not a description: {text}")
     return text
 
 
@@ -294,19 +269,9 @@ def _move_term(t, whole):
         cv.PL_get_arg(i, t, arg)
         out.append(cv.get_value(arg))
     try:
-        return _moves_convert_in(tuple(out))
+        return pmoves.parse_move(tuple(out))
     except TacnavError as exc:  # a move term that planning.moves refuses (an ordinal of 0, an unknown kind)
-        raise foreign.DomainError("move", foreign._Raw(cv.term_text(t)), str(exc)) from None
-
-
-def _moves_convert_in(tup):
-    """Hand a move to planning.moves in its own representation when it has one."""
-    try:
-        mod = foreign.planning_module("moves")
-    except foreign.NoContext:
-        return tup
-    parse = getattr(mod, "move_from_tuple", None) or getattr(mod, "parse_move", None)
-    return parse(tup) if parse is not None else tup
+        raise DomainError("move", Raw(cv.term_text(t)), str(exc)) from None
 
 
 READERS = {
@@ -339,11 +304,21 @@ def _move_text(mv) -> str:
 
 
 def _unify_term(t, v):
+    """A term from its text, or from a tuple ``(name, arg, ...)`` (the arguments as :func:`~.terms.value_text` writes them)."""
+    if isinstance(v, tuple):
+        name, *args = v
+        return cv.unify_text_term(t, f"{quote_atom(str(name))}({','.join(cv.value_text(a) for a in args)})")
     return cv.unify_text_term(t, str(v))
 
 
+def _unify_timed_terms(t, pairs):
+    """``[Time-Term, ...]`` from ``(time, text)`` pairs; a text that does not read as a term is an atom."""
+    items = (f"{float(time)!r}-({text if cv.parses(text) else quote_atom(str(text))})" for time, text in pairs)
+    return cv.unify_text_term(t, "[" + ",".join(items) + "]")
+
+
 def _unify_generic(t, v):
-    if isinstance(v, foreign._Raw):
+    if isinstance(v, Raw):
         return cv.unify_text_term(t, v)
     return cv.unify_value(t, v)
 
@@ -356,6 +331,7 @@ WRITERS = {
     "paths": _unify_paths,
     "number": cv.unify_number,
     "term": _unify_term,
+    "timed_terms": _unify_timed_terms,
     "moves": lambda t, ms: cv.unify_text_term(t, "[" + ",".join(_move_text(m) for m in ms) + "]"),
     "value": _unify_generic,
 }
@@ -372,7 +348,7 @@ def _snake(name: str) -> str:
     return re.sub(r"(?<!^)(?=[A-Z])", "_", name).lower()
 
 
-def _as_domain_error(prim: foreign.Primitive, exc: ValueError, t0: int):
+def _as_domain_error(prim: Primitive, exc: ValueError, t0: int):
     """A ValueError from a map, planner or transform primitive: a domain error on its input.
 
     The culprit is the input argument the error is about: the last input that is
@@ -384,10 +360,10 @@ def _as_domain_error(prim: foreign.Primitive, exc: ValueError, t0: int):
         return None
     others = [i for i in prim.inputs if prim.params[i].type != "node"]
     i = (others or list(prim.inputs))[-1]
-    return foreign.DomainError(_snake(prim.params[i].name), foreign._Raw(cv.term_text(t0 + i)), str(exc))
+    return DomainError(_snake(prim.params[i].name), Raw(cv.term_text(t0 + i)), str(exc))
 
 
-def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
+def make_callback(prim: Primitive, get_context: Callable[[], Context]):
     """The ctypes callback for ``prim``: read inputs, call, unify outputs, raise errors as Prolog terms."""
     readers = [(i, READERS[prim.params[i].type]) for i in prim.inputs]
     writers = [(i, WRITERS[prim.params[i].type]) for i in prim.outputs]
@@ -395,7 +371,6 @@ def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
     key = prim.key
     semidet = prim.det == "semidet"
     n_out = len(writers)
-    FAIL = foreign.FAIL
     checks_inputs = prim.category not in _NAVIGATION
 
     def callback(t0, arity, control):
@@ -404,13 +379,13 @@ def make_callback(prim: foreign.Primitive, get_context: Callable[[], Context]):
             for i, read in readers:
                 try:
                     args.append(read(t0 + i))
-                except (ConversionError, foreign.DomainError) as exc:
+                except (ConversionError, DomainError) as exc:
                     exc.where = f"argument {i + 1} ({prim.params[i].name})"
                     raise
             try:
                 result = fn(get_context(), *args)
             except ValueError as exc:
-                if (not checks_inputs or isinstance(exc, (foreign.DomainError, TacnavError))
+                if (not checks_inputs or isinstance(exc, (DomainError, TacnavError))
                         or (domain := _as_domain_error(prim, exc, t0)) is None):
                     raise
                 raise domain from exc
@@ -461,7 +436,7 @@ class Engine:
         self._callbacks = []  # keep the ctypes callbacks alive
         self._depth = 0
         self._thread = threading.get_ident()
-        for prim in foreign.PRIMITIVES:
+        for prim in PRIMITIVES:
             cb = make_callback(prim, self._get_context)
             self._callbacks.append(cb)
             ok = _register(b"user", prim.name.encode(), prim.arity, ctypes.cast(cb, c_void_p), PL_FA_VARARGS)

@@ -45,10 +45,11 @@ def differences(stored: dict, new: dict) -> list[str]:
 def main(args) -> int:
     from planning.errors import TacnavError
 
-    from ..batch import code_version, load_spec
-    from ..batch_store import ResultStore, StoreError
-    from ..runner import prepare_out_dir, run_supervised
-    from ..scenario import scenario_from_dict
+    from reasoner.batch.plan import code_version, load_spec
+    from reasoner.batch.store import ResultStore, StoreError
+    from reasoner.batch.supervised import run_supervised
+    from reasoner.run.runner import prepare_out_dir
+    from reasoner.run.scenario import scenario_from_dict
 
     d = Path(args.directory)
     if not (d / "results.sqlite").is_file():

@@ -1,6 +1,9 @@
 """The ``tacnav`` command: one entry point, one sub-command per user task.
 
-Each sub-command lives in its own module under :mod:`reasoner.commands`, which
+``tacnav`` (the console script) calls :func:`main`; ``python -m reasoner.cli``
+does the same. Nothing else in tacnav imports this package.
+
+Each sub-command lives in its own module of this package, which
 provides ``HELP`` (one line), ``add_arguments(parser)`` and ``main(args) -> int``.
 Exit codes: 0 success, 1 another outcome, 2 bad input.
 """
@@ -13,7 +16,7 @@ import sys
 
 __all__ = ["COMMANDS", "main", "build_parser"]
 
-#: sub-command name -> module under reasoner.commands
+#: sub-command name -> module of this package
 COMMANDS = {
     "run": "run",
     "check": "check",
@@ -26,7 +29,7 @@ COMMANDS = {
 
 
 def _load(name):
-    return importlib.import_module(f"reasoner.commands.{COMMANDS[name]}")
+    return importlib.import_module(f"reasoner.cli.{COMMANDS[name]}")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -56,6 +59,3 @@ def main(argv=None) -> int:
         print("tacnav: interrupted", file=sys.stderr)
         return 130
 
-
-if __name__ == "__main__":
-    sys.exit(main())

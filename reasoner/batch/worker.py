@@ -1,14 +1,14 @@
-"""The process that makes one run of a batch: ``python -m reasoner.batch_worker``.
+"""The process that makes one run of a batch: ``python -m reasoner.batch.worker``.
 
-It reads a run specification (JSON, see :class:`reasoner.batch.RunSpec`) on
+It reads a run specification (JSON, see :class:`reasoner.batch.plan.RunSpec`) on
 standard input, builds the scenario with
-:func:`reasoner.scenario.scenario_from_dict`, calls
-:func:`reasoner.runner.run_scenario` and writes the result dict, trace text
+:func:`reasoner.run.scenario.scenario_from_dict`, calls
+:func:`reasoner.run.runner.run_scenario` and writes the result dict, trace text
 included, to ``spec["result_path"]`` (atomically: a reader sees the whole file
 or none). Any exception becomes a result with outcome ``error`` and the
 exception as its reason. A process that dies without writing its result (a
 crash, ``halt/0`` in a strategy, a kill) is recorded as such by the parent
-(:mod:`reasoner.batch_pool`).
+(:mod:`reasoner.batch.pool`).
 
 One process per run: pyswip holds one Prolog engine per process, and nothing a
 run does (asserted clauses, flags, pybullet clients) can reach the next run.
@@ -49,7 +49,7 @@ def code_version() -> str:
     made by different versions of the code (a batch resumed after an edit), and
     used to restart a fork server whose preloaded modules are out of date.
     """
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     h = hashlib.sha256()
     for pkg in ("planning", "navlevel", "reasoner", "strategies"):
         for f in sorted((root / pkg).rglob("*")):
@@ -93,8 +93,8 @@ def write_result(path, result: dict) -> None:
 
 
 def _run(spec: dict) -> dict:
-    from .runner import DEFAULT_LIMITS, Limits, run_scenario
-    from .scenario import scenario_from_dict
+    from reasoner.run.runner import DEFAULT_LIMITS, Limits, run_scenario
+    from reasoner.run.scenario import scenario_from_dict
 
     sc = scenario_from_dict(
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
@@ -128,7 +128,7 @@ def execute(spec: dict) -> None:
 
     With ``spec["input_errors"]`` (``tacnav run``, ``tacnav replay``), bad input found
     before the robot moves (a :class:`~planning.errors.TacnavError` from
-    :func:`~reasoner.runner.run_scenario`) also puts its message in the result's
+    :func:`~reasoner.run.runner.run_scenario`) also puts its message in the result's
     ``input_error``, for the command to report as bad input.
     """
     from planning.errors import TacnavError
@@ -147,7 +147,7 @@ def execute(spec: dict) -> None:
 
 
 def main() -> int:
-    """``python -m reasoner.batch_worker``: run the spec read on stdin."""
+    """``python -m reasoner.batch.worker``: run the spec read on stdin."""
     spec = json.loads(sys.stdin.read())
     _die_with_parent(spec.get("parent_pid"))
     execute(spec)
@@ -155,8 +155,8 @@ def main() -> int:
 
 
 def run_child(spec: dict) -> None:
-    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch_preload`),
-    or by ``tacnav run``/``replay`` (:func:`reasoner.runner.run_supervised`).
+    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.preload`),
+    or by ``tacnav run``/``replay`` (:func:`reasoner.batch.supervised.run_supervised`).
 
     Like :func:`main`, but the process starts with the heavy modules already imported:
     it leaves the parent's session (so a Ctrl-C on the terminal reaches only the

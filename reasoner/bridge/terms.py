@@ -57,6 +57,8 @@ __all__ = [
     "unify_value",
     "new_atom",
     "raise_term_text",
+    "parses",
+    "parses_ground",
 ]
 
 term_t = c_size_t
@@ -514,3 +516,17 @@ def raise_term_text(text: str) -> int:
     if not PL_put_term_from_chars(tmp, REP_UTF8, len(raw), raw):
         PL_chars_to_term(b"error(tacnav_error(internal,'unwritable error term'),_)", tmp)
     return PL_raise_exception(tmp)
+
+
+def parses(text: str) -> bool:
+    """Whether ``text`` reads as a Prolog term."""
+    t = PL_new_term_ref()
+    raw = text.encode("utf-8")
+    return bool(PL_put_term_from_chars(t, REP_UTF8, len(raw), raw))
+
+
+def parses_ground(text: str) -> bool:
+    """Whether ``text`` reads as a ground Prolog term."""
+    t = PL_new_term_ref()
+    raw = text.encode("utf-8")
+    return bool(PL_put_term_from_chars(t, REP_UTF8, len(raw), raw)) and bool(PL_is_ground(t))

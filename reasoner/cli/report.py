@@ -26,8 +26,8 @@ def _say(line: str) -> None:
 
 
 def main(args) -> int:
-    from ..batch_store import ResultStore, StoreError
-    from ..batch_summary import summary_markdown, write_summary
+    from reasoner.batch.store import ResultStore, StoreError
+    from reasoner.batch.summary import summary_markdown, write_summary
 
     d = Path(args.directory)
     if not (d / "results.sqlite").is_file():

@@ -3,16 +3,16 @@
 What it gives, and how:
 
 * **The toplevel** is SWI-Prolog's own (``'$toplevel':'$toplevel'`` run as a
-  query of :class:`reasoner.engine.Engine`): line editing and history when the
+  query of :class:`reasoner.bridge.engine.Engine`): line editing and history when the
   terminal is a tty, ``;`` for more answers, ``help(Name)`` for a primitive's
-  documentation (``reasoner/primitives.pl`` defines ``help/1`` for primitives
+  documentation (``reasoner/prolog/primitives.pl`` defines ``help/1`` for primitives
   and tacticals and falls back to SWI-Prolog's own help for the rest).
 * **Leaving**: ``halt.`` (or ``halt(N).``) typed at the prompt is rewritten by a
   ``user:expand_query/4`` hook into end-of-file, so it ends the toplevel like
   Ctrl-D does and control returns to Python, which closes the simulation and
   exits with status N (0). A ``halt`` reached inside a goal (a strategy's
   ``navigate_to(printer_ux)`` that calls ``halt(0)``, or ``X = 1, halt(4).``)
-  does not end the session: ``reasoner/tactics.pl``'s ``at_halt/1`` hook
+  does not end the session: ``reasoner/prolog/tactics.pl``'s ``at_halt/1`` hook
   cancels it with a warning, and ``halt`` fails inside the goal. (Should a
   goal end the process some other way, an ``at_halt/1`` hook closes the
   simulation first.)
@@ -81,7 +81,7 @@ def _error(msg: str) -> int:
 def main(args) -> int:
     from planning.errors import TacnavError
 
-    from ..engine import Engine, PrologError
+    from reasoner.bridge.engine import Engine, PrologError
 
     if args.map and args.scenario:
         return _error("give --map or --scenario, not both (a scenario names its map)")
@@ -92,7 +92,7 @@ def main(args) -> int:
     banner = []
     try:
         if args.scenario:
-            from ..scenario import load_scenario
+            from reasoner.run.scenario import load_scenario
 
             sc = load_scenario(args.scenario)
             if args.seed is not None:
@@ -186,7 +186,7 @@ class _InterruptibleNav:
 
 def _load_strategy(engine, path) -> list[str]:
     try:
-        from ..strategy import load_strategy
+        from reasoner.run.strategy import load_strategy
     except ImportError:  # the strategy loader not there: plain consult
         engine.consult(path)
         return []
@@ -229,7 +229,7 @@ def run_shell(engine, banner=()) -> int:
 def _PL_toplevel() -> int:
     """SWI-Prolog's C entry of the toplevel: '$toplevel' under the C query loop, which prints
     uncaught exceptions and restarts after an abort, as the real ``swipl`` does."""
-    from ..convert import _fn
+    from reasoner.bridge.terms import _fn
 
     f = _fn("PL_toplevel", ctypes.c_int)
     return f()
@@ -242,7 +242,7 @@ def _install_at_halt(engine) -> None:
     """Close the simulation if a goal calls halt/0,1 (the process then ends the Prolog way)."""
     if _AT_HALT["done"]:
         return
-    from ..engine import PL_FA_VARARGS, _VARARGS, _register
+    from reasoner.bridge.engine import PL_FA_VARARGS, _VARARGS, _register
 
     def cleanup(t0, arity, control):
         try:

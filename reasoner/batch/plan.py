@@ -2,12 +2,12 @@
 
 :func:`plan_runs` turns scenario files, scenario families, strategies and seeds
 into :class:`RunSpec` objects (validated up front: a mistake is a one-line
-:class:`~reasoner.scenario.ScenarioError` before anything runs).
+:class:`~reasoner.run.scenario.ScenarioError` before anything runs).
 :func:`run_batch` makes the runs that the results store of the batch directory
-does not hold yet, each in its own process (:mod:`reasoner.batch_pool`), and
-records each one as it ends (:mod:`reasoner.batch_store`); at the end it
+does not hold yet, each in its own process (:mod:`reasoner.batch.pool`), and
+records each one as it ends (:mod:`reasoner.batch.store`); at the end it
 writes ``results.csv``, ``summary.md`` and ``summary.png``
-(:mod:`reasoner.batch_summary`).
+(:mod:`reasoner.batch.summary`).
 
 Run ids are deterministic: ``<scenario>-<strategy>-<seed>``, e.g.
 ``irst_printer-reactive-7`` (a family's scenarios are named
@@ -44,12 +44,13 @@ from typing import Callable, Iterable, Sequence
 
 from planning.errors import TacnavError
 
-from .batch_family import Family, load_family
-from .batch_pool import ClusterError, Undone, close_client, connect_dask, run_dask, run_local
-from .batch_worker import code_version
-from .batch_store import ResultStore, StoreError, natural_key, row_from_result
-from .batch_summary import summary_markdown, write_summary
-from .scenario import ScenarioError, load_scenario, resolve_strategy
+from reasoner.run.scenario import ScenarioError, load_scenario, resolve_strategy
+
+from .family import Family, load_family
+from .pool import ClusterError, Undone, close_client, connect_dask, run_dask, run_local
+from .store import ResultStore, StoreError, natural_key, row_from_result
+from .summary import summary_markdown, write_summary
+from .worker import code_version
 
 __all__ = [
     "BatchError",
@@ -171,7 +172,7 @@ def check_seconds(value, what: str, *, limit: float = MAX_WALL_LIMIT) -> float:
     >>> check_seconds(float("nan"), "--wall-limit")
     Traceback (most recent call last):
     ...
-    reasoner.batch.BatchError: --wall-limit: must be a number of seconds above 0 and at most 86400, not nan
+    reasoner.batch.plan.BatchError: --wall-limit: must be a number of seconds above 0 and at most 86400, not nan
     """
     try:
         v = float(value)
@@ -316,7 +317,7 @@ class BatchReport:
     summary: str
     elapsed: float
     #: Runs of this batch without a result: left undone by the infrastructure (see
-    #: :class:`reasoner.batch_pool.Undone`) or not reached before an interruption.
+    #: :class:`reasoner.batch.pool.Undone`) or not reached before an interruption.
     undone: int = 0
     #: Why the infrastructure left runs undone: reason -> runs.
     undone_reasons: dict = field(default_factory=dict)
@@ -418,7 +419,7 @@ def run_batch(
 
     Ctrl-C or SIGTERM stops the batch: the running runs are killed, every finished
     run is already committed, and the same call later makes only the rest. A run
-    that the infrastructure failed to make (:class:`reasoner.batch_pool.Undone`: its
+    that the infrastructure failed to make (:class:`reasoner.batch.pool.Undone`: its
     process could not start, its Dask task was lost) is not recorded either: it is
     counted in ``undone`` and the same call later makes it.
 

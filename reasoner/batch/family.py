@@ -5,7 +5,7 @@ disturbances; :meth:`Family.draw` turns a seed into a scenario mapping (the
 format of a scenario file) using ``numpy.random.default_rng(seed)``, always in
 the same order, so one family file and one seed always give the same scenario,
 on any machine. :meth:`Family.scenario` validates it with
-:func:`reasoner.scenario.scenario_from_dict`. The drawn scenario is named
+:func:`reasoner.run.scenario.scenario_from_dict`. The drawn scenario is named
 ``<family>_<seed>`` and carries the seed, which the run uses too.
 
 Format (paths relative to the family file)::
@@ -94,7 +94,7 @@ from planning.errors import MapError
 from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
 from planning.yamlio import load_yaml, shown
 
-from .scenario import ScenarioError, scenario_from_dict
+from reasoner.run.scenario import ScenarioError, scenario_from_dict
 
 __all__ = ["FamilyError", "Family", "load_family", "DISTRIBUTIONS", "DISTURBANCES"]
 
@@ -277,11 +277,11 @@ class Family:
         return nx.has_path(g, start, goal_node)
 
     def scenario(self, seed: int):
-        """The validated :class:`~reasoner.scenario.Scenario` drawn for ``seed``."""
+        """The validated :class:`~reasoner.run.scenario.Scenario` drawn for ``seed``."""
         return self.validate(self.draw(seed), seed)
 
     def validate(self, data: dict, seed: int):
-        """Build the :class:`~reasoner.scenario.Scenario` of a drawn mapping (ScenarioError if invalid)."""
+        """Build the :class:`~reasoner.run.scenario.Scenario` of a drawn mapping (ScenarioError if invalid)."""
         return scenario_from_dict(data, source=f"{self.path} (seed {seed})", base_dir=self.base_dir)
 
     def __repr__(self):

@@ -1,7 +1,7 @@
 """What the batch's fork server imports once, so that each run process starts with it loaded.
 
 A local batch starts its run processes from a ``multiprocessing`` fork server
-(:mod:`reasoner.batch_pool`): the server imports this module, then forks one
+(:mod:`reasoner.batch.pool`): the server imports this module, then forks one
 fresh process per run. The modules below (numpy, networkx, PyYAML, pybullet,
 the planning and navigation levels, the scenario loader) are about 0.25 s of
 imports that a run no longer pays.
@@ -24,7 +24,7 @@ __all__ = ["MODULES", "FORBIDDEN", "loaded"]
 #: Imported by the fork server, in this order (a module that fails to import is skipped).
 MODULES = (
     "numpy", "networkx", "yaml", "planning", "planning.planners", "planning.transforms",
-    "navlevel", "reasoner.scenario", "reasoner.runner", "reasoner.batch_worker",
+    "navlevel", "reasoner.run.scenario", "reasoner.run.runner", "reasoner.batch.worker",
 )
 #: Never imported by the fork server.
 FORBIDDEN = ("pyswip",)

@@ -1,7 +1,7 @@
 """``tacnav primitives``: the primitives a strategy can call, with their one-line docs.
 
-Generated from the registry (:mod:`reasoner.foreign`), the same table the engine
-registers and ``reasoner/primitives.pl`` documents.
+Generated from the registry (:mod:`reasoner.primitives.registry`), the same table the
+engine registers and ``reasoner/prolog/primitives.pl`` documents.
 """
 
 from __future__ import annotations
@@ -22,11 +22,11 @@ def add_arguments(parser) -> None:
 
 
 def main(args) -> int:
-    from .. import foreign
+    from reasoner.primitives import PRIMITIVES, registry
 
-    prims = [p for p in foreign.PRIMITIVES if args.category in (None, p.category)]
+    prims = [p for p in PRIMITIVES if args.category in (None, p.category)]
     if args.names:
         print("\n".join(p.key for p in prims))
         return 0
-    print(foreign.listing(prims))
+    print(registry.listing(prims))
     return 0

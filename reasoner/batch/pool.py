@@ -3,9 +3,9 @@
 :class:`RunProcess` starts one run in a process of its own (its own session,
 stdout and stderr in ``worker.log`` next to the run's files): forked from the
 batch's fork server, which has the heavy modules imported but never pyswip
-(:mod:`reasoner.batch_preload`: each run process initialises its own Prolog
+(:mod:`reasoner.batch.preload`: each run process initialises its own Prolog
 engine), or, for a Dask task and where there is no fork server, a fresh
-``python -m reasoner.batch_worker``. Then it watches the process:
+``python -m reasoner.batch.worker``. Then it watches the process:
 :meth:`RunProcess.poll` returns the result once the process has ended, and
 kills it once it passes its hard timeout, which is then the run's result
 (outcome ``timeout``). A process that ends without a result
@@ -41,7 +41,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Iterator
 
-from .batch_worker import code_version, error_result
+from .worker import code_version, error_result
 
 __all__ = [
     "RunProcess",
@@ -90,7 +90,7 @@ class RunProcess:
     Parameters
     ----------
     spec : dict
-        The run specification (:meth:`reasoner.batch.RunSpec.to_dict`), with ``out_dir`` set.
+        The run specification (:meth:`reasoner.batch.plan.RunSpec.to_dict`), with ``out_dir`` set.
     hard_timeout : float
         Wall seconds after which the process is killed and the run recorded as ``timeout``.
     forkserver : multiprocessing context, optional
@@ -129,7 +129,7 @@ class RunProcess:
         for stale in (self.result_path, self.result_path.with_name(self.result_path.name + ".tmp")):
             stale.unlink(missing_ok=True)  # a run killed before must not lend its result
         if self.forkserver is not None:
-            from .batch_worker import run_child
+            from .worker import run_child
 
             self.child = self.forkserver.Process(target=run_child, args=(self.spec,), name=self.run_id)
             with _worker_as_main():
@@ -139,7 +139,7 @@ class RunProcess:
         env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
         with (self.log_path.open("wb") if self.log_path else contextlib.nullcontext()) as log:
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "reasoner.batch_worker"],
+                [sys.executable, "-m", "reasoner.batch.worker"],
                 stdin=subprocess.PIPE, stdout=log, stderr=subprocess.STDOUT if log else None,
                 start_new_session=True, env=env, cwd=os.getcwd(),
             )
@@ -278,7 +278,7 @@ def _worker_as_main():
     nothing importable at all for a script read from stdin. It skips that for a main
     module named ``*.__main__``; for the moment of the start, the parent's main module
     carries such a name (the child needs nothing from it: its target is
-    :func:`reasoner.batch_worker.run_child`).
+    :func:`reasoner.batch.worker.run_child`).
     """
     main = sys.modules["__main__"]
     had = "__spec__" in main.__dict__
@@ -299,7 +299,7 @@ _server_version: str | None = None  # code_version() when this process's fork se
 def fork_server():
     """The ``multiprocessing`` fork-server context that run processes are forked from.
 
-    The server imports :mod:`reasoner.batch_preload` once (never pyswip: each run
+    The server imports :mod:`reasoner.batch.preload` once (never pyswip: each run
     process initialises its own Prolog engine) and lives as long as this process;
     when tacnav's sources have changed since it started (a long session), it is
     restarted, so that runs never use out-of-date modules. None where there is no
@@ -321,7 +321,7 @@ def fork_server():
             return None
         stop()
     _server_version = now
-    ctx.set_forkserver_preload(["reasoner.batch_preload"])
+    ctx.set_forkserver_preload(["reasoner.batch.preload"])
     return ctx
 
 
@@ -331,7 +331,7 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
 
     With ``preload`` (the default), each run process is forked from a fork server that
     has the heavy modules imported (:func:`fork_server`); otherwise each is a fresh
-    interpreter (``python -m reasoner.batch_worker``). Either way, one process per run.
+    interpreter (``python -m reasoner.batch.worker``). Either way, one process per run.
     Closing the generator (or an exception in the consumer, e.g. KeyboardInterrupt)
     kills the processes still running. A run whose process cannot be started
     (OSError: no memory, no space for its folder) is yielded as :class:`Undone`.
@@ -391,7 +391,7 @@ def check_scheduler_address(text: str) -> str:
     >>> check_scheduler_address("notaurl!!")
     Traceback (most recent call last):
     ...
-    reasoner.batch_pool.ClusterError: 'notaurl!!' is not a Dask scheduler address like tcp://HOST:8786
+    reasoner.batch.pool.ClusterError: 'notaurl!!' is not a Dask scheduler address like tcp://HOST:8786
     """
     m = _ADDRESS.fullmatch(str(text))
     if m is None or not 1 <= int(m["port"]) <= 65535:

@@ -1,0 +1,217 @@
+"""The planner primitives: the library of planners of :mod:`planning.planners`, on the context's map.
+
+Each single-path planner is counted (``planner_calls``), logged as a step
+(``plan`` for a run's first call, ``replan`` after) and its path remembered
+(``planned_paths``); it fails (semidet) when the map has no accessible path.
+The path enumerators return a list, empty when nothing qualifies.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import re
+import warnings
+
+from planning import planners
+from planning.errors import NoPath, UnknownPlanner
+
+from .context import fmt_path, need_map
+from .registry import FAIL, PRIMITIVES, DomainError, Raw, primitive
+
+
+def _verb(ctx) -> str:
+    """``plan`` for a run's first planner call, ``replan`` for the later ones."""
+    return "plan" if ctx.counters["planner_calls"] <= 1 else "replan"
+
+
+def _plan(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
+    """Run a single-path planner: count it, log it, remember the path; FAIL (logged) on NoPath."""
+    m = need_map(ctx)
+    ctx.counters["planner_calls"] += 1
+    what = f"{_verb(ctx)} {planner}{detail} {a} -> {b}"
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            path = list(call(m))
+    except NoPath as exc:
+        ctx.emit(f"{what}: no path ({exc})")
+        return FAIL
+    for w in caught:
+        ctx.emit(f"{what}: warning: {w.message}")
+    ctx.counters["planned_paths"].append(path)
+    ctx.emit(f"{what}: {fmt_path(path)}")
+    return path
+
+
+def _plan_many(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
+    """Run a multi-path planner: count and log it; an empty list when nothing qualifies."""
+    m = need_map(ctx)
+    ctx.counters["planner_calls"] += 1
+    try:
+        paths = [list(p) for p in call(m)]
+    except NoPath as exc:
+        paths = []
+        ctx.emit(f"{_verb(ctx)} {planner}{detail} {a} -> {b}: no path ({exc})")
+        return paths
+    first = f", first {fmt_path(paths[0])}" if paths else ""
+    ctx.emit(f"{_verb(ctx)} {planner}{detail} {a} -> {b}: {len(paths)} path{'s' * (len(paths) != 1)}{first}")
+    return paths
+
+
+_OPTION = re.compile(r"^\s*(max_cost_ratio|max_paths)\(\s*([-+]?[0-9.eE+-]+)\s*\)\s*$")
+
+
+def _options(opts: list) -> dict:
+    """``[max_cost_ratio(1.3), max_paths(5)]`` (as texts) -> keyword arguments."""
+    out = {}
+    for o in opts:
+        m = _OPTION.match(str(o))
+        if not m:
+            raise DomainError(
+                "planner_option", Raw(o),
+                f"unknown planner option {o} (known: max_cost_ratio(R), max_paths(N))",
+            )
+        key, raw = m.group(1), m.group(2)
+        try:
+            value = float(raw) if key == "max_cost_ratio" else int(raw)
+        except ValueError:
+            raise DomainError("planner_option", Raw(o), f"bad value in planner option {o}") from None
+        if not math.isfinite(value) or value <= 0 or (key == "max_cost_ratio" and value < 1):
+            raise DomainError("planner_option", Raw(o), f"planner option {o} out of range")
+        out[key] = value
+    return out
+
+
+@primitive("shortest_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
+           "The geometrically shortest accessible path; fails if there is none.")
+def shortest_path(ctx, a, b):
+    return _plan(ctx, "shortest_path", a, b, lambda m: planners.shortest_path(m, a, b))
+
+
+@primitive("shortest_path_avoiding", "+From:node, +To:node, +Avoid:nodes, -Path:path", "semidet", "planner",
+           "The geometrically shortest accessible path through none of the nodes Avoid; fails if there is none.")
+def shortest_path_avoiding(ctx, a, b, avoid):
+    return _plan(ctx, "shortest_path_avoiding", a, b,
+                 lambda m: planners.shortest_path_avoiding(m, a, b, avoid), detail=f"({fmt_path(avoid)})")
+
+
+@primitive("least_crowded_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
+           "The accessible path of least crowding cost (ties: geometric length); fails if there is none.")
+def least_crowded_path(ctx, a, b):
+    return _plan(ctx, "least_crowded_path", a, b, lambda m: planners.least_crowded_path(m, a, b))
+
+
+@primitive("easiest_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
+           "The accessible path of least navigation cost, turns included; fails if there is none.")
+def easiest_path(ctx, a, b):
+    return _plan(ctx, "easiest_path", a, b, lambda m: planners.easiest_path(m, a, b))
+
+
+@primitive("least_cost_path", "+From:node, +To:node, +Pairs:pairs, -Path:path", "semidet", "planner",
+           "The accessible path of least combined cost, Weights like [geometric-1.0, crowding-4.0].")
+def least_cost_path(ctx, a, b, weights):
+    return _plan(ctx, "least_cost_path", a, b, lambda m: planners.least_cost_path(m, a, b, weights))
+
+
+@primitive("plan", "+Planner:atom, +From:node, +To:node, -Path:path", "semidet", "planner",
+           "Run the single-path planner named Planner (e.g. shortest_path); domain_error for an unknown name.")
+def plan(ctx, planner, a, b):
+    try:
+        fn = planners.get_planner(planner)
+    except UnknownPlanner as exc:
+        raise DomainError("planner", planner, str(exc)) from None
+    usable = _from_to_planners()
+    if planner not in usable:
+        raise DomainError(
+            "planner", planner,
+            f"planner {planner!r} does not take just (From, To) to return one path; call {planner}/"
+            f"{_arity_hint(planner)} instead (plan/4 takes: {', '.join(usable)})",
+        )
+    return _plan(ctx, planner, a, b, lambda m: fn(m, a, b))
+
+
+def _from_to_planners() -> list[str]:
+    """The registered planners that take (map, From, To) and return one path."""
+    out = []
+    for name, fn in planners.PLANNERS.items():
+        if name.startswith("all_") or name.endswith("_paths"):
+            continue  # these return lists of paths
+        params = [p for p in inspect.signature(fn).parameters.values()
+                  if p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+        if len(params) == 3:
+            out.append(name)
+    return sorted(out)
+
+
+def _arity_hint(name: str) -> str:
+    arities = sorted(p.arity for p in PRIMITIVES if p.name == name)
+    return "/".join(str(a) for a in arities) or "?"
+
+
+@primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
+           "Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.")
+def all_paths3(ctx, a, b):
+    return all_paths4(ctx, a, b, [])
+
+
+@primitive("all_paths", "+From:node, +To:node, +Options:options, -Paths:paths", "det", "planner",
+           "The simple accessible paths within the bounds [max_cost_ratio(R), max_paths(N)], cheapest first.")
+def all_paths4(ctx, a, b, opts):
+    kw = _options(opts)
+    return _plan_many(ctx, "all_paths", a, b, lambda m: planners.all_paths(m, a, b, **kw), detail=_kw(kw))
+
+
+def _kw(kw):
+    return "" if not kw else "(" + ", ".join(f"{k}={v}" for k, v in kw.items()) + ")"
+
+
+@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
+           "The simple accessible paths through every node of Via in order, cheapest first.")
+def ord_constrained_paths4(ctx, a, b, via):
+    return ord_constrained_paths5(ctx, a, b, via, [])
+
+
+@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
+           "planner", "ord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
+def ord_constrained_paths5(ctx, a, b, via, opts):
+    kw = _options(opts)
+    return _plan_many(ctx, "ord_constrained_paths", a, b,
+                      lambda m: planners.ord_constrained_paths(m, a, b, via, **kw),
+                      detail=f" via {fmt_path(via)}{_kw(kw)}")
+
+
+@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
+           "The accessible paths through every node of Via in any order, cheapest first.")
+def unord_constrained_paths4(ctx, a, b, via):
+    return unord_constrained_paths5(ctx, a, b, via, [])
+
+
+@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
+           "planner", "unord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
+def unord_constrained_paths5(ctx, a, b, via, opts):
+    kw = _options(opts)
+    return _plan_many(ctx, "unord_constrained_paths", a, b,
+                      lambda m: planners.unord_constrained_paths(m, a, b, via, **kw),
+                      detail=f" via {fmt_path(via)}{_kw(kw)}")
+
+
+@primitive("shortest_ord_constrained_path", "+From:node, +To:node, +Via:nodes, -Path:path", "semidet", "planner",
+           "The shortest accessible path through every node of Via in order; fails if there is none.")
+def shortest_ord_constrained_path(ctx, a, b, via):
+    return _plan(ctx, "shortest_ord_constrained_path", a, b,
+                 lambda m: planners.shortest_ord_constrained_path(m, a, b, via), detail=f" via {fmt_path(via)}")
+
+
+@primitive("shortest_unord_constrained_path", "+From:node, +To:node, +Via:nodes, -Path:path", "semidet", "planner",
+           "The shortest accessible path through every node of Via in any order; fails if there is none.")
+def shortest_unord_constrained_path(ctx, a, b, via):
+    return _plan(ctx, "shortest_unord_constrained_path", a, b,
+                 lambda m: planners.shortest_unord_constrained_path(m, a, b, via),
+                 detail=f" via {fmt_path(via)}")
+
+
+@primitive("path_cost", "+Path:path, +KindOrPairs:kind_or_pairs, -Cost:number", "det", "planner",
+           "The cost of the path for a cost kind (geometric, ...) or a list of Kind-Weight pairs.")
+def path_cost(ctx, path, kind):
+    return planners.path_cost(need_map(ctx), path, kind)

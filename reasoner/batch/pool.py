@@ -28,6 +28,7 @@ import contextlib
 import importlib.machinery
 import json
 import logging
+import multiprocessing
 import os
 import re
 import select
@@ -37,11 +38,13 @@ import subprocess
 import sys
 import tempfile
 import time
+import uuid
 from dataclasses import dataclass
+from multiprocessing import forkserver
 from pathlib import Path
 from typing import Iterable, Iterator
 
-from .worker import code_version, error_result
+from .worker import code_version, error_result, run_child
 
 __all__ = [
     "RunProcess",
@@ -129,8 +132,6 @@ class RunProcess:
         for stale in (self.result_path, self.result_path.with_name(self.result_path.name + ".tmp")):
             stale.unlink(missing_ok=True)  # a run killed before must not lend its result
         if self.forkserver is not None:
-            from .worker import run_child
-
             self.child = self.forkserver.Process(target=run_child, args=(self.spec,), name=self.run_id)
             with _worker_as_main():
                 self.child.start()
@@ -259,8 +260,6 @@ def fork_context():
     never imported pyswip: the child starts with this process's modules loaded and
     initialises its own Prolog engine. None where there is no ``fork``.
     """
-    import multiprocessing
-
     if "pyswip" in sys.modules:  # an engine must never be inherited through a fork
         return None
     try:
@@ -307,9 +306,6 @@ def fork_server():
     fresh interpreters.
     """
     global _server_version
-    import multiprocessing
-    from multiprocessing import forkserver
-
     try:
         ctx = multiprocessing.get_context("forkserver")
     except ValueError:
@@ -440,8 +436,6 @@ def run_dask(specs: Iterable[dict], *, address=None, client=None, hard_timeout: 
     :class:`Undone` (every task still pending when the scheduler is lost).
     Closing the generator cancels the tasks not yet done.
     """
-    import uuid
-
     from distributed import as_completed
 
     if client is None:

@@ -27,6 +27,11 @@ import sys
 import traceback
 from pathlib import Path
 
+from planning.errors import TacnavError
+
+from reasoner.run.runner import DEFAULT_LIMITS, Limits, run_scenario
+from reasoner.run.scenario import scenario_from_dict
+
 __all__ = ["main", "execute", "run_child", "error_result", "write_result", "code_version"]
 
 _PR_SET_PDEATHSIG = 1
@@ -93,9 +98,6 @@ def write_result(path, result: dict) -> None:
 
 
 def _run(spec: dict) -> dict:
-    from reasoner.run.runner import DEFAULT_LIMITS, Limits, run_scenario
-    from reasoner.run.scenario import scenario_from_dict
-
     sc = scenario_from_dict(
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
     )
@@ -131,8 +133,6 @@ def execute(spec: dict) -> None:
     :func:`~reasoner.run.runner.run_scenario`) also puts its message in the result's
     ``input_error``, for the command to report as bad input.
     """
-    from planning.errors import TacnavError
-
     try:
         result = _run(spec)
     except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost

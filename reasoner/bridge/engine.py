@@ -67,6 +67,8 @@ from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p
 from pathlib import Path
 from typing import Callable
 
+from pyswip import Prolog
+
 from planning import map as pmap
 from planning import moves as pmoves
 from planning.errors import NotOnPath, TacnavError, UnknownArc, UnknownNode, UnknownObject, UnknownPlanner
@@ -429,8 +431,6 @@ class Engine:
     _lock = threading.Lock()
 
     def __init__(self):
-        from pyswip import Prolog
-
         self.prolog = Prolog()
         self.context = Context()
         self._callbacks = []  # keep the ctypes callbacks alive
@@ -472,8 +472,6 @@ class Engine:
 
     # -- queries ----------------------------------------------------------------------
     def _solutions(self, goal: str, limit: int | None, debug: bool = False):
-        from pyswip import Prolog
-
         if threading.get_ident() != self._thread and _PL_thread_self() == -1:
             raise PrologError("thread", "the tacnav engine can only be used from the thread that created it")
         goal = goal.strip()

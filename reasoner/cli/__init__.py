@@ -3,8 +3,12 @@
 ``tacnav`` (the console script) calls :func:`main`; ``python -m reasoner.cli``
 does the same. Nothing else in tacnav imports this package.
 
-Each sub-command lives in its own module of this package, which
-provides ``HELP`` (one line), ``add_arguments(parser)`` and ``main(args) -> int``.
+Each sub-command is one module of this package, named after it, which provides
+``HELP`` (one line), ``DESCRIPTION`` (optional), ``add_arguments(parser)`` and
+``main(args) -> int``: a new sub-command is a new module, nothing else (the
+modules are found by name, in alphabetical order). A sub-command imports what it
+runs inside its ``main``, so that ``tacnav --help`` and argument errors load
+neither the planning level, the engine nor the simulator.
 Exit codes: 0 success, 1 another outcome, 2 bad input.
 """
 
@@ -12,24 +16,17 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import pkgutil
 import sys
 
 __all__ = ["COMMANDS", "main", "build_parser"]
 
-#: sub-command name -> module of this package
-COMMANDS = {
-    "run": "run",
-    "check": "check",
-    "shell": "shell",
-    "primitives": "primitives",
-    "batch": "batch",
-    "report": "report",
-    "replay": "replay",
-}
+#: the sub-commands: every module of this package but ``__main__`` (and ``_private`` ones)
+COMMANDS = tuple(sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")))
 
 
 def _load(name):
-    return importlib.import_module(f"reasoner.cli.{COMMANDS[name]}")
+    return importlib.import_module(f"{__name__}.{name}")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import argparse
 import math
 import sys
+from pathlib import Path
 
 HELP = "run a scenario: a strategy navigates the simulated robot; writes result.json, traces and pictures"
 DESCRIPTION = (
@@ -19,8 +21,6 @@ DESCRIPTION = (
 
 def positive_seconds(text: str) -> float:
     """An argparse type: a finite number of seconds above zero."""
-    import argparse
-
     try:
         v = float(text)
     except ValueError:
@@ -51,8 +51,6 @@ def add_arguments(p):
 
 
 def main(args) -> int:
-    from pathlib import Path
-
     from planning.errors import TacnavError
 
     from reasoner.batch.supervised import run_supervised

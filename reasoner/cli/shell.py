@@ -97,10 +97,8 @@ def main(args) -> int:
             sc = load_scenario(args.scenario)
             if args.seed is not None:
                 sc = sc.with_overrides(seed=args.seed)
-            from navlevel import Simulation
-
             m = sc.fresh_map()
-            sim = Simulation(m, sc.start, seed=sc.seed, navlevel=sc.navlevel, gui=args.gui, events=sc.events)
+            sim = sc.simulation(m, gui=args.gui)
             banner.append(f"scenario {sc.name}: robot in {sc.start}, goal {sc.goal} ({sc.goal_node}), "
                           f"seed {sc.seed}, {sc.navlevel} navigation level; try {sc.entry}({sc.goal}).")
             strategies.insert(0, str(sc.strategy))

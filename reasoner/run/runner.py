@@ -24,13 +24,16 @@ node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
 from __future__ import annotations
 
 import json
+import tempfile
 import time
 from pathlib import Path
 
 from planning.errors import TacnavError
 from planning.interface import NavState
 
+from . import display
 from .scenario import Scenario, load_scenario
+from .strategy import StrategyError, load_strategy, run_entry
 
 __all__ = [
     "run_scenario",
@@ -181,11 +184,7 @@ def run_scenario(
     step line as it happens. Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
     (or :class:`~reasoner.run.strategy.StrategyError`) before the robot moves.
     """
-    from navlevel import Simulation
-
-    from . import display
-    from reasoner.bridge.engine import Engine
-    from .strategy import load_strategy, run_entry
+    from reasoner.bridge.engine import Engine  # pyswip: not in the batch's fork server (reasoner.batch.preload)
 
     sc: Scenario = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     sc = sc.with_overrides(strategy=strategy, seed=seed)
@@ -206,11 +205,9 @@ def run_scenario(
     info = load_strategy(engine, sc.strategy, sandbox=sandbox, exclusive=True)
     entry_key = f"{sc.entry}/1"
     if entry_key not in info.entries:
-        from .strategy import StrategyError
-
         declared = ", ".join(sorted(info.entries)) or "none"
         raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
-    sim = Simulation(m, sc.start, seed=sc.seed, navlevel=sc.navlevel, gui=gui, events=sc.events)
+    sim = sc.simulation(m, gui=gui)
     try:
         nav = _Deadline(sim, sc.time_limit, time.monotonic() + limits.wall, limits.wall)
         engine.set_context(map=m, nav=nav, log=log)
@@ -290,8 +287,6 @@ def prepare_out_dir(path, *, option: str = "--out") -> Path:
     path is an existing file, cannot be created, cannot be written to, or holds a
     folder where a run file (:data:`RUN_FILES`) would go.
     """
-    import tempfile
-
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise OutDirError(f"{option} {p}: exists and is not a directory")

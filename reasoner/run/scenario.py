@@ -106,6 +106,13 @@ class Scenario:
         one validated with the scenario: the file is parsed once."""
         return copy_map(self.map)
 
+    def simulation(self, m: TopoMap, *, gui: bool = False):
+        """The pybullet simulation of this scenario on the map ``m`` (one of :meth:`fresh_map`'s):
+        the robot in ``start``, the scenario's seed, navigation level and events."""
+        from navlevel import Simulation
+
+        return Simulation(m, self.start, seed=self.seed, navlevel=self.navlevel, gui=gui, events=self.events)
+
     def with_overrides(self, *, strategy=None, seed=None) -> "Scenario":
         """The same scenario with another strategy file or seed."""
         sc = self

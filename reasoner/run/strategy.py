@@ -56,6 +56,8 @@ from typing import Callable
 
 from planning.errors import TacnavError
 
+from reasoner.primitives import PRIMITIVES, registry
+
 from .display import TraceNode, nodes_from_rows
 
 __all__ = [
@@ -337,8 +339,6 @@ def read_trace(engine) -> list[TraceNode]:
 
 def primitives_markdown() -> str:
     """The primitives table of ``docs/strategies.md``, one section per category, from :mod:`reasoner.primitives`'s registry."""
-    from reasoner.primitives import PRIMITIVES, registry
-
     titles = {"map": "Map", "planner": "Planners", "transform": "Path transformations",
               "command": "Navigation commands", "query": "Navigation queries"}
     out = [_DOCS_START, ""]

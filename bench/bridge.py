@@ -10,7 +10,7 @@ not per call):
   the technique the bridge uses (one ``PL_put_term_from_chars`` of the list's
   text, made once).
 * ``bridge``: a primitive made by the engine's own machinery
-  (:func:`reasoner.bridge.engine.make_callback`: read two atom arguments, call the Python
+  (:meth:`reasoner.bridge.engine.Engine.register`: read two atom arguments, call the Python
   function with the context, unify the returned 20-node list, error wrapper
   around it all) whose Python function returns a path computed beforehand.
   This is the bridge's overhead, the figure the goal (at most 2x the floor) is about.
@@ -60,8 +60,8 @@ def main() -> None:
     from planning.generate import generate_building
     from planning.planners import shortest_path
     from reasoner.bridge import terms as cv
-    from reasoner.primitives import registry as foreign
-    from reasoner.bridge.engine import PL_FA_VARARGS, _VARARGS, Engine, _register, make_callback
+    from reasoner.bridge.engine import Engine
+    from reasoner.primitives.registry import foreign
 
     eng = Engine.instance()
     m = generate_building(300, seed=3)
@@ -81,8 +81,7 @@ def main() -> None:
                 return 0
         return unify_nil(lst)
 
-    floor_cb = _VARARGS(floor)
-    _register(b"user", b"bench_floor", 3, ctypes.cast(floor_cb, ctypes.c_void_p), PL_FA_VARARGS)
+    keep = [cv.register_foreign("user", "bench_floor", 3, floor)]  # the callbacks must stay alive
 
     # the text floor: raw ctypes, the list's text made once, one PL_put_term_from_chars
     raw = ("[" + ",".join(cv.quote_atom(n) for n in path) + "]").encode()
@@ -93,15 +92,11 @@ def main() -> None:
         put_chars(tmp, cv.REP_UTF8, len(raw), raw)
         return unify(t0 + 2, tmp)
 
-    text_cb = _VARARGS(text_floor)
-    _register(b"user", b"bench_text_floor", 3, ctypes.cast(text_cb, ctypes.c_void_p), PL_FA_VARARGS)
+    keep.append(cv.register_foreign("user", "bench_text_floor", 3, text_floor))
 
-    # the bridge: the engine's own callback maker, a constant path
+    # the bridge: the engine's own registration, a constant path
     fixed = list(path)
-    prim = foreign.Primitive("bench_bridge", foreign._params("+From:node, +To:node, -Path:path"),
-                             lambda ctx, x, y: fixed, "det", "bench", "map")
-    bridge_cb = make_callback(prim, lambda: eng.context)
-    _register(b"user", b"bench_bridge", 3, ctypes.cast(bridge_cb, ctypes.c_void_p), PL_FA_VARARGS)
+    eng.register(foreign("bench_bridge", "+From:node, +To:node, -Path:path", lambda ctx, x, y: fixed))
 
     # pyswip's generic conversion
     atoms = [Atom(n) for n in path]
@@ -113,16 +108,13 @@ def main() -> None:
     Prolog.register_foreign(bench_pyswip, arity=3)
 
     # receiving a 20-node path: the bridge's reader, the cell-by-cell reader, pyswip's conversion
-    recv = foreign.Primitive("bench_recv", foreign._params("+Path:path"), lambda ctx, p: None, "det", "bench", "map")
-    recv_cb = make_callback(recv, lambda: eng.context)
-    _register(b"user", b"bench_recv", 1, ctypes.cast(recv_cb, ctypes.c_void_p), PL_FA_VARARGS)
+    eng.register(foreign("bench_recv", "+Path:path", lambda ctx, p: None))
     get_cells = cv.CVT_ATOM | cv.BUF_STACK | cv.REP_UTF8
 
     def recv_cells(t0, arity, control):
-        return 1 if [cv._chars(h, get_cells) for h in cv._walk_list(t0, "list(atom)")] else 0
+        return 1 if [cv._chars(h, get_cells) for h in cv.walk_list(t0, "list(atom)")] else 0
 
-    cells_cb = _VARARGS(recv_cells)
-    _register(b"user", b"bench_recv_cells", 1, ctypes.cast(cells_cb, ctypes.c_void_p), PL_FA_VARARGS)
+    keep.append(cv.register_foreign("user", "bench_recv_cells", 1, recv_cells))
 
     def bench_recv_pyswip(p):
         return [a.value for a in p] is not None

@@ -8,7 +8,8 @@ Every module of tacnav is read with :mod:`ast` (nothing is imported). The rules:
 * no import cycle between packages, nor between modules at load time;
 * nothing imports ``reasoner.cli`` but the CLI itself;
 * a heavy third-party library is imported only by its owner (the second table);
-* in ``reasoner/``, an import inside a function is one of :data:`DEFERRED`.
+* in ``reasoner/``, an import inside a function is one of :data:`DEFERRED`;
+* a foreign predicate is registered through the bridge (``Engine.register``) only.
 
 Each rule is checked on the real tree, and on a small tree made to break it
 (so that the check is seen to fail).
@@ -224,6 +225,21 @@ def owner_violations(root: Path) -> list[str]:
     return bad
 
 
+def hand_registrations(root: Path) -> list[str]:
+    """Foreign predicates registered outside the bridge: through libswipl or pyswip, not Engine.register."""
+    bad = []
+    for module, path in source_files(root).items():
+        if _under(module, "reasoner.bridge"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            name = (node.attr if isinstance(node, ast.Attribute) else node.id if isinstance(node, ast.Name)
+                    else node.name if isinstance(node, ast.alias)
+                    else node.value if isinstance(node, ast.Constant) and isinstance(node.value, str) else None)
+            if name and ("register_foreign" in name or name in ("_register", "_VARARGS", "PL_FA_VARARGS")):
+                bad.append(f"{module}:{node.lineno}: {name} (register it with Engine.register)")
+    return bad
+
+
 def inner_import_violations(root: Path, deferred=DEFERRED) -> tuple[list[str], set]:
     """Imports inside functions in reasoner/ that DEFERRED does not allow; and the entries used."""
     bad, used = [], set()
@@ -273,6 +289,10 @@ def test_nothing_imports_the_cli_but_its_entry_points():
     assert cli_importers(ROOT) == []
     assert 'tacnav = "reasoner.cli:main"' in (ROOT / "pyproject.toml").read_text()
     assert (ROOT / "reasoner" / "cli" / "__main__.py").is_file()
+
+
+def test_foreign_predicates_are_registered_through_the_bridge_only():
+    assert hand_registrations(ROOT) == []
 
 
 def test_heavy_libraries_are_imported_by_their_owners_only():
@@ -354,9 +374,14 @@ def test_the_checks_see_an_unlisted_import_inside_a_function_and_a_library_out_o
                 return json, events
             """,
         "reasoner/batch/plan.py": "import pyswip\n",
+        "reasoner/run/strategy.py": "from reasoner.bridge.terms import register_foreign\n"
+                                    "register_foreign('user', 'clock', 1, print)\n",
     })
     bad, used = inner_import_violations(root)
     assert bad == ["reasoner.run.scenario:2: imports json inside a function "
                    "(move it to the top of the module, or list why in DEFERRED)"]
     assert used == {("reasoner.run", "navlevel")}
     assert owner_violations(root) == ["reasoner.batch.plan:1: imports pyswip, which only reasoner.bridge may"]
+    assert hand_registrations(root) == [
+        "reasoner.run.strategy:1: register_foreign (register it with Engine.register)",
+        "reasoner.run.strategy:2: register_foreign (register it with Engine.register)"]

@@ -18,7 +18,8 @@ import pytest
 from planning import load_map
 from planning.interface import FailureDescription, NavState
 from reasoner import primitives
-from reasoner.bridge.engine import Engine, PrologError, doc_blocks
+from reasoner.bridge.docs import doc_blocks
+from reasoner.bridge.engine import Engine, PrologError
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
@@ -639,15 +640,52 @@ def test_help_reaches_the_tacticals_docs(eng, capfd):
 
 
 def test_a_primitive_may_query_prolog_itself(eng):
-    import ctypes
-
-    from reasoner.bridge.engine import PL_FA_VARARGS, _register, make_callback
-
-    prim = primitives.registry.Primitive("bridge_test_nested", primitives.registry._params("+L:path, -N:number"),
-                             lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
-                             "det", "A primitive that runs a nested query.", "map")
-    cb = make_callback(prim, lambda: eng.context)
-    _register(b"user", b"bridge_test_nested", 2, ctypes.cast(cb, ctypes.c_void_p), PL_FA_VARARGS)
-    test_a_primitive_may_query_prolog_itself.keep = cb  # the callback must outlive the test
+    eng.register(primitives.registry.foreign(
+        "bridge_test_nested", "+L:path, -N:number",
+        lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
+        doc="A foreign predicate that runs a nested query."))
     assert eng.query_all("member(X, [1, 2]), bridge_test_nested([a, b, c], N)") == [
         {"X": 1, "N": 3}, {"X": 2, "N": 3}]
+
+
+# -- the one registry ------------------------------------------------------------------------------
+
+
+def test_each_primitive_is_a_python_function_of_its_own_name():
+    assert [p.key for p in primitives.PRIMITIVES if p.fn.__name__ != p.name] == []
+
+
+def test_the_generated_docs_are_up_to_date():
+    from reasoner.bridge.docs import rewrite
+
+    assert rewrite(check=True) == [], "regenerate with: python -m reasoner.bridge.docs"
+
+
+def test_plan_runs_the_planners_whose_registry_entry_reads_from_to_path(world):
+    from reasoner.primitives.planners import single_path_planners
+
+    eng, *_ = world
+    assert single_path_planners() == ["easiest_path", "least_crowded_path", "shortest_path"]
+    with pytest.raises(PrologError, match=r"planner 'least_cost_path' does not take just \(From, To\) to return one "
+                                          r"path; call least_cost_path/4 instead \(plan/4 takes: easiest_path, "
+                                          r"least_crowded_path, shortest_path\)"):
+        eng.query_once("plan(least_cost_path, reception, x_wc, _)")
+
+
+def test_a_parameter_type_the_bridge_does_not_know_is_refused_when_registered(eng):
+    bad = primitives.registry.foreign("bridge_test_bad_type", "+X:nodez", lambda ctx, x: None)
+    with pytest.raises(ValueError, match=r"bridge_test_bad_type/1: parameter X has the unknown type 'nodez'"):
+        eng.register(bad)
+    out = primitives.registry.foreign("bridge_test_bad_mode", "+X:timed_terms", lambda ctx, x: None)
+    with pytest.raises(ValueError, match=r"the type timed_terms cannot be an input"):
+        eng.register(out)
+    assert eng.query_once("catch(bridge_test_bad_type(a), error(existence_error(procedure, _), _), true)") == {}
+
+
+def test_the_engines_own_predicates_are_registered_the_same_way(eng):
+    eng.register(primitives.registry.foreign("bridge_test_raises", "+X:node, -Y:atom",
+                                             lambda ctx, x: 1 / 0))
+    got = eng.query_once("catch(bridge_test_raises(a, _), error(F, context(C, M)), true)")
+    assert got == {"F": 'tacnav_error(python,"ZeroDivisionError: division by zero")', "C": "bridge_test_raises/2",
+                   "M": "ZeroDivisionError: division by zero"}
+    assert "bridge_test_raises" not in {p.name for p in primitives.PRIMITIVES}

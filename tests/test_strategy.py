@@ -314,10 +314,10 @@ def test_outcome_names():
 
 def test_reference_page_lists_every_registered_primitive():
     from reasoner import primitives
-    from reasoner.run.strategy import DOCS_PAGE, primitives_markdown
+    from reasoner.bridge.docs import DOCS_PAGE, primitives_markdown
 
     text = DOCS_PAGE.read_text()
-    assert primitives_markdown() in text, "regenerate with: python -m reasoner.run.strategy --docs"
+    assert primitives_markdown() in text, "regenerate with: python -m reasoner.bridge.docs"
     for prim in primitives.PRIMITIVES:
         assert f"| `{prim.head}` | {prim.det} |" in text, prim.key
     for tactical in ["then(T1, T2)", "orelse(T1, T2)", "try(T)", "repeat(N, T)", "until(T, Cond)",
@@ -328,7 +328,7 @@ def test_reference_page_lists_every_registered_primitive():
 
 
 def worked_example(tmp_path) -> Path:
-    from reasoner.run.strategy import DOCS_PAGE
+    from reasoner.bridge.docs import DOCS_PAGE
 
     text = DOCS_PAGE.read_text()
     section = text[text.index("## A worked strategy"):]

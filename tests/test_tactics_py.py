@@ -138,7 +138,8 @@ def test_operators_in_user_code(eng):
 
 def test_tacticals_are_documented_for_help():
     """tactics.pl's PlDoc headers feed help/1 (the bridge reads the %! blocks)."""
-    from reasoner.bridge.engine import TACTICS_PL, doc_blocks
+    from reasoner.bridge.docs import doc_blocks
+    from reasoner.prolog import TACTICS_PL
 
     docs = doc_blocks([TACTICS_PL])
     for key in [("then", 2), ("orelse", 2), ("try", 1), ("repeat", 2), ("until", 2), ("until", 3),

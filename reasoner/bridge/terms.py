@@ -57,6 +57,13 @@ __all__ = [
     "unify_value",
     "new_atom",
     "raise_term_text",
+    "unify_string",
+    "quote_atom_cached",
+    "walk_list",
+    "compound_name_arity",
+    "c_function",
+    "FOREIGN_CALLBACK",
+    "register_foreign",
     "parses",
     "parses_ground",
 ]
@@ -70,7 +77,7 @@ foreign_t = c_size_t
 LIB = ctypes.CDLL(_pcore._lib._name)
 
 
-def _fn(name, restype, *argtypes):
+def c_function(name, restype, *argtypes):
     f = getattr(LIB, name)
     f.restype = restype
     f.argtypes = list(argtypes)
@@ -85,39 +92,39 @@ BUF_STACK, REP_UTF8 = 0x10000, 0x100000
 _PL_ATOM_FLAG = 2  # PL_unify_chars type PL_ATOM
 _PL_STRING_FLAG = 6
 
-PL_new_term_ref = _fn("PL_new_term_ref", term_t)
-PL_new_term_refs = _fn("PL_new_term_refs", term_t, c_int)
-PL_copy_term_ref = _fn("PL_copy_term_ref", term_t, term_t)
-PL_term_type = _fn("PL_term_type", c_int, term_t)
-PL_get_nchars = _fn("PL_get_nchars", c_int, term_t, POINTER(c_size_t), POINTER(c_char_p), ctypes.c_uint)
-PL_get_float = _fn("PL_get_float", c_int, term_t, POINTER(c_double))
-PL_get_int64 = _fn("PL_get_int64", c_int, term_t, POINTER(c_int64))
-PL_get_list = _fn("PL_get_list", c_int, term_t, term_t, term_t)
-PL_get_nil = _fn("PL_get_nil", c_int, term_t)
-PL_get_name_arity = _fn("PL_get_name_arity_sz", c_int, term_t, POINTER(atom_t), POINTER(c_size_t))
-PL_get_arg = _fn("PL_get_arg_sz", c_int, c_size_t, term_t, term_t)
-PL_atom_nchars = _fn("PL_atom_nchars", c_char_p, atom_t, POINTER(c_size_t))
-PL_new_atom = _fn("PL_new_atom", atom_t, c_char_p)
-PL_new_atom_mbchars = _fn("PL_new_atom_mbchars", atom_t, c_int, c_size_t, c_char_p)
-PL_unify_atom = _fn("PL_unify_atom", c_int, term_t, atom_t)
-PL_unify_list = _fn("PL_unify_list", c_int, term_t, term_t, term_t)
-PL_unify_nil = _fn("PL_unify_nil", c_int, term_t)
-PL_unify_float = _fn("PL_unify_float", c_int, term_t, c_double)
-PL_unify_int64 = _fn("PL_unify_int64", c_int, term_t, c_int64)
-PL_unify_chars = _fn("PL_unify_chars", c_int, term_t, c_int, c_size_t, c_char_p)
-PL_unify = _fn("PL_unify", c_int, term_t, term_t)
-PL_chars_to_term = _fn("PL_chars_to_term", c_int, c_char_p, term_t)
-PL_put_atom = _fn("PL_put_atom", c_int, term_t, atom_t)
-PL_put_nil = _fn("PL_put_nil", c_int, term_t)
-PL_cons_list = _fn("PL_cons_list", c_int, term_t, term_t, term_t)
-PL_put_term_from_chars = _fn("PL_put_term_from_chars", c_int, term_t, c_int, c_size_t, c_char_p)
-PL_raise_exception = _fn("PL_raise_exception", c_int, term_t)
-PL_is_ground = _fn("PL_is_ground", c_int, term_t)
-PL_is_acyclic = _fn("PL_is_acyclic", c_int, term_t)
-PL_skip_list = _fn("PL_skip_list", c_int, term_t, term_t, POINTER(c_size_t))
+PL_new_term_ref = c_function("PL_new_term_ref", term_t)
+PL_new_term_refs = c_function("PL_new_term_refs", term_t, c_int)
+PL_copy_term_ref = c_function("PL_copy_term_ref", term_t, term_t)
+PL_term_type = c_function("PL_term_type", c_int, term_t)
+PL_get_nchars = c_function("PL_get_nchars", c_int, term_t, POINTER(c_size_t), POINTER(c_char_p), ctypes.c_uint)
+PL_get_float = c_function("PL_get_float", c_int, term_t, POINTER(c_double))
+PL_get_int64 = c_function("PL_get_int64", c_int, term_t, POINTER(c_int64))
+PL_get_list = c_function("PL_get_list", c_int, term_t, term_t, term_t)
+PL_get_nil = c_function("PL_get_nil", c_int, term_t)
+PL_get_name_arity = c_function("PL_get_name_arity_sz", c_int, term_t, POINTER(atom_t), POINTER(c_size_t))
+PL_get_arg = c_function("PL_get_arg_sz", c_int, c_size_t, term_t, term_t)
+PL_atom_nchars = c_function("PL_atom_nchars", c_char_p, atom_t, POINTER(c_size_t))
+PL_new_atom = c_function("PL_new_atom", atom_t, c_char_p)
+PL_new_atom_mbchars = c_function("PL_new_atom_mbchars", atom_t, c_int, c_size_t, c_char_p)
+PL_unify_atom = c_function("PL_unify_atom", c_int, term_t, atom_t)
+PL_unify_list = c_function("PL_unify_list", c_int, term_t, term_t, term_t)
+PL_unify_nil = c_function("PL_unify_nil", c_int, term_t)
+PL_unify_float = c_function("PL_unify_float", c_int, term_t, c_double)
+PL_unify_int64 = c_function("PL_unify_int64", c_int, term_t, c_int64)
+PL_unify_chars = c_function("PL_unify_chars", c_int, term_t, c_int, c_size_t, c_char_p)
+PL_unify = c_function("PL_unify", c_int, term_t, term_t)
+PL_chars_to_term = c_function("PL_chars_to_term", c_int, c_char_p, term_t)
+PL_put_atom = c_function("PL_put_atom", c_int, term_t, atom_t)
+PL_put_nil = c_function("PL_put_nil", c_int, term_t)
+PL_cons_list = c_function("PL_cons_list", c_int, term_t, term_t, term_t)
+PL_put_term_from_chars = c_function("PL_put_term_from_chars", c_int, term_t, c_int, c_size_t, c_char_p)
+PL_raise_exception = c_function("PL_raise_exception", c_int, term_t)
+PL_is_ground = c_function("PL_is_ground", c_int, term_t)
+PL_is_acyclic = c_function("PL_is_acyclic", c_int, term_t)
+PL_skip_list = c_function("PL_skip_list", c_int, term_t, term_t, POINTER(c_size_t))
 PL_LIST, PL_PARTIAL_LIST, PL_CYCLIC_TERM, PL_NOT_A_LIST = 12, 41, 42, 43  # PL_skip_list() results
-PL_exception = _fn("PL_exception", term_t, c_void_p)
-PL_clear_exception = _fn("PL_clear_exception", None)
+PL_exception = c_function("PL_exception", term_t, c_void_p)
+PL_clear_exception = c_function("PL_clear_exception", None)
 
 _CVT_TEXT = CVT_ATOM | CVT_STRING | BUF_STACK | REP_UTF8
 _CVT_ANY = CVT_WRITEQ | BUF_STACK | REP_UTF8
@@ -223,8 +230,8 @@ def term_text(t: int) -> str:
     return s
 
 
-PL_get_atom = _fn("PL_get_atom", c_int, term_t, POINTER(atom_t))
-PL_register_atom = _fn("PL_register_atom", None, atom_t)
+PL_get_atom = c_function("PL_get_atom", c_int, term_t, POINTER(atom_t))
+PL_register_atom = c_function("PL_register_atom", None, atom_t)
 _atom_box = atom_t()
 _atom_ref = byref(_atom_box)
 #: atom handle -> text, for atoms read from Prolog; each is registered (pinned) so its handle stays its own
@@ -276,7 +283,7 @@ def get_int(t: int, expected: str = "integer") -> int:
     return get_number(t)
 
 
-def _walk_list(t: int, expected: str):
+def walk_list(t: int, expected: str):
     """Yield the term refs of a proper list's elements (one ref, reused: valid until the next element).
 
     A partial list is an :class:`Uninstantiated`, anything else that is not a
@@ -304,7 +311,7 @@ def list_items(t: int, expected: str) -> list[int]:
     element is looked at.
     """
     out = []
-    for h in _walk_list(t, expected):
+    for h in walk_list(t, expected):
         out.append(PL_copy_term_ref(h))
     return out
 
@@ -335,10 +342,10 @@ def get_atom_list(t: int, expected: str = "list(atom)") -> list[str]:
 
 def get_list(t: int, expected: str = "list") -> list:
     """A proper list, each element converted by :func:`get_value`."""
-    return [get_value(h) for h in _walk_list(t, expected)]
+    return [get_value(h) for h in walk_list(t, expected)]
 
 
-def _compound(t: int):
+def compound_name_arity(t: int):
     name = atom_t()
     arity = c_size_t()
     if not PL_get_name_arity(t, byref(name), byref(arity)):
@@ -359,7 +366,7 @@ def get_pairs(t: int, expected: str = "list(pair)") -> dict[str, float]:
     arg = PL_new_term_ref()
     said = "list(Kind-Weight)"
     for h in list_items(t, expected):
-        if PL_term_type(h) != PL_TERM or _compound(h) != ("-", 2):
+        if PL_term_type(h) != PL_TERM or compound_name_arity(h) != ("-", 2):
             raise _bad("pair", t, h, described=said)
         PL_get_arg(1, h, arg)
         if PL_term_type(arg) != PL_ATOM:
@@ -418,7 +425,8 @@ def unify_atom(t: int, text: str) -> int:
 _quoted: dict[str, str] = {}
 
 
-def _q(text: str) -> str:
+def quote_atom_cached(text: str) -> str:
+    """:func:`quote_atom`, remembered (the same node ids are written again and again)."""
     q = _quoted.get(text)
     if q is None:
         q = _quoted[text] = quote_atom(text)
@@ -434,7 +442,7 @@ def unify_atom_list(t: int, items) -> int:
     costs far more than parsing a short atom. Short lists go cell by cell.
     """
     if len(items) >= 3:
-        raw = ("[" + ",".join([_q(x) for x in items]) + "]").encode("utf-8")
+        raw = ("[" + ",".join([quote_atom_cached(x) for x in items]) + "]").encode("utf-8")
         tmp = PL_new_term_ref()
         if not PL_put_term_from_chars(tmp, REP_UTF8, len(raw), raw):
             raise ValueError(f"not a list of atoms: {items!r}")
@@ -466,6 +474,12 @@ def unify_number(t: int, value) -> int:
     if math.isinf(value) or math.isnan(value):
         return unify_text_term(t, "inf" if value > 0 else ("nan" if math.isnan(value) else "-inf"))
     return PL_unify_float(t, value)
+
+
+def unify_string(t: int, text: str) -> int:
+    """Unify ``t`` with the Prolog string ``text``."""
+    raw = text.encode("utf-8")
+    return PL_unify_chars(t, _PL_STRING_FLAG | REP_UTF8, len(raw), raw)
 
 
 def unify_text_term(t: int, text: str) -> int:
@@ -530,3 +544,28 @@ def parses_ground(text: str) -> bool:
     t = PL_new_term_ref()
     raw = text.encode("utf-8")
     return bool(PL_put_term_from_chars(t, REP_UTF8, len(raw), raw)) and bool(PL_is_ground(t))
+
+
+# -- foreign predicates -----------------------------------------------------------
+
+#: the C type of a foreign predicate's body: ``(t0, arity, control) -> foreign_t`` (``PL_FA_VARARGS``)
+FOREIGN_CALLBACK = ctypes.CFUNCTYPE(foreign_t, term_t, c_int, c_void_p)
+_PL_FA_VARARGS = 0x08
+_PL_register_foreign_in_module = c_function(
+    "PL_register_foreign_in_module", c_int, c_char_p, c_char_p, c_int, c_void_p, c_int)
+
+
+def register_foreign(module: str, name: str, arity: int, body) -> object:
+    """Make ``module:name/arity`` a foreign predicate whose body is the Python callable ``body(t0, arity, control)``.
+
+    ``t0`` is the term ref of the first argument (the others follow it). Returns
+    the C callback, which the caller must keep alive as long as the predicate
+    may be called. Most code wants :meth:`reasoner.bridge.engine.Engine.register`,
+    which reads and builds the arguments by their types and raises Python errors
+    as Prolog error terms; this is the raw layer it stands on.
+    """
+    cb = FOREIGN_CALLBACK(body)
+    if not _PL_register_foreign_in_module(module.encode(), name.encode(), arity, ctypes.cast(cb, c_void_p),
+                                          _PL_FA_VARARGS):
+        raise RuntimeError(f"could not register the foreign predicate {module}:{name}/{arity}")
+    return cb

@@ -1,7 +1,8 @@
 """``tacnav primitives``: the primitives a strategy can call, with their one-line docs.
 
-Generated from the registry (:mod:`reasoner.primitives.registry`), the same table the
-engine registers and ``reasoner/prolog/primitives.pl`` documents.
+Generated from the registry (:mod:`reasoner.primitives.registry`) by
+:mod:`reasoner.bridge.docs`, like ``help/1`` and the PlDoc headers of
+``reasoner/prolog/primitives.pl``.
 """
 
 from __future__ import annotations
@@ -22,11 +23,12 @@ def add_arguments(parser) -> None:
 
 
 def main(args) -> int:
-    from reasoner.primitives import PRIMITIVES, registry
+    from reasoner.bridge.docs import listing
+    from reasoner.primitives import PRIMITIVES
 
     prims = [p for p in PRIMITIVES if args.category in (None, p.category)]
     if args.names:
         print("\n".join(p.key for p in prims))
         return 0
-    print(registry.listing(prims))
+    print(listing(prims))
     return 0

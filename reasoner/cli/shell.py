@@ -213,7 +213,7 @@ def run_shell(engine, banner=()) -> int:
     old = engine.query_once(_HOOKS)["Old"]
     _install_at_halt(engine)
     try:
-        _PL_toplevel()
+        engine.toplevel()
         status = engine.query_once("nb_getval('$tacnav_shell_status', S)")["S"]
     finally:
         engine.query_once(f"retractall(user:'$tacnav_shell_active'), on_signal(int, _, {old}),"
@@ -224,15 +224,6 @@ def run_shell(engine, banner=()) -> int:
     return int(status)
 
 
-def _PL_toplevel() -> int:
-    """SWI-Prolog's C entry of the toplevel: '$toplevel' under the C query loop, which prints
-    uncaught exceptions and restarts after an abort, as the real ``swipl`` does."""
-    from reasoner.bridge.terms import _fn
-
-    f = _fn("PL_toplevel", ctypes.c_int)
-    return f()
-
-
 _AT_HALT = {"done": False}
 
 
@@ -240,20 +231,16 @@ def _install_at_halt(engine) -> None:
     """Close the simulation if a goal calls halt/0,1 (the process then ends the Prolog way)."""
     if _AT_HALT["done"]:
         return
-    from reasoner.bridge.engine import PL_FA_VARARGS, _VARARGS, _register
+    from reasoner.primitives.registry import foreign
 
-    def cleanup(t0, arity, control):
+    def cleanup(ctx):
         try:
-            nav = engine.context.nav
-            if nav is not None:
-                nav.close()
+            if ctx.nav is not None:
+                ctx.nav.close()
             sys.stdout.flush()
         except BaseException:  # noqa: BLE001
             pass
-        return 1
 
-    cb = _VARARGS(cleanup)
-    _AT_HALT["cb"] = cb
-    _register(b"user", b"$tacnav_shell_cleanup", 0, ctypes.cast(cb, ctypes.c_void_p), PL_FA_VARARGS)
+    engine.register(foreign("$tacnav_shell_cleanup", "", cleanup, doc="Close the simulation (an at_halt/1 hook)."))
     engine.query_once("at_halt(user:'$tacnav_shell_cleanup')")
     _AT_HALT["done"] = True

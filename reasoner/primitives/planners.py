@@ -8,7 +8,6 @@ The path enumerators return a list, empty when nothing qualifies.
 
 from __future__ import annotations
 
-import inspect
 import math
 import re
 import warnings
@@ -17,7 +16,7 @@ from planning import planners
 from planning.errors import NoPath, UnknownPlanner
 
 from .context import fmt_path, need_map
-from .registry import FAIL, PRIMITIVES, DomainError, Raw, primitive
+from .registry import BY_KEY, FAIL, PRIMITIVES, DomainError, Raw, primitive
 
 
 def _verb(ctx) -> str:
@@ -118,30 +117,29 @@ def least_cost_path(ctx, a, b, weights):
            "Run the single-path planner named Planner (e.g. shortest_path); domain_error for an unknown name.")
 def plan(ctx, planner, a, b):
     try:
-        fn = planners.get_planner(planner)
+        planners.get_planner(planner)
     except UnknownPlanner as exc:
         raise DomainError("planner", planner, str(exc)) from None
-    usable = _from_to_planners()
+    usable = single_path_planners()
     if planner not in usable:
         raise DomainError(
             "planner", planner,
             f"planner {planner!r} does not take just (From, To) to return one path; call {planner}/"
             f"{_arity_hint(planner)} instead (plan/4 takes: {', '.join(usable)})",
         )
-    return _plan(ctx, planner, a, b, lambda m: fn(m, a, b))
+    return BY_KEY[f"{planner}/3"].fn(ctx, a, b)
 
 
-def _from_to_planners() -> list[str]:
-    """The registered planners that take (map, From, To) and return one path."""
-    out = []
-    for name, fn in planners.PLANNERS.items():
-        if name.startswith("all_") or name.endswith("_paths"):
-            continue  # these return lists of paths
-        params = [p for p in inspect.signature(fn).parameters.values()
-                  if p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
-        if len(params) == 3:
-            out.append(name)
-    return sorted(out)
+#: the shape of the planners plan/4 runs: their registry entry reads (+From:node, +To:node, -Path:path)
+_FROM_TO = (("+", "node"), ("+", "node"), ("-", "path"))
+
+
+def single_path_planners() -> list[str]:
+    """The planners ``plan/4`` runs by name: those of :data:`planning.planners.PLANNERS` whose
+    registry entry here has the shape ``(+From:node, +To:node, -Path:path)``."""
+    return sorted(p.name for p in PRIMITIVES
+                  if p.category == "planner" and p.name in planners.PLANNERS
+                  and tuple((q.mode, q.type) for q in p.params) == _FROM_TO)
 
 
 def _arity_hint(name: str) -> str:
@@ -149,15 +147,15 @@ def _arity_hint(name: str) -> str:
     return "/".join(str(a) for a in arities) or "?"
 
 
-@primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
-           "Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.")
-def all_paths3(ctx, a, b):
-    return all_paths4(ctx, a, b, [])
+# A predicate with two arities is one function whose last argument is optional; its registry
+# entries are stacked, the shorter one (registered first) right above the function.
 
 
 @primitive("all_paths", "+From:node, +To:node, +Options:options, -Paths:paths", "det", "planner",
            "The simple accessible paths within the bounds [max_cost_ratio(R), max_paths(N)], cheapest first.")
-def all_paths4(ctx, a, b, opts):
+@primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
+           "Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.")
+def all_paths(ctx, a, b, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "all_paths", a, b, lambda m: planners.all_paths(m, a, b, **kw), detail=_kw(kw))
 
@@ -166,30 +164,22 @@ def _kw(kw):
     return "" if not kw else "(" + ", ".join(f"{k}={v}" for k, v in kw.items()) + ")"
 
 
-@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
-           "The simple accessible paths through every node of Via in order, cheapest first.")
-def ord_constrained_paths4(ctx, a, b, via):
-    return ord_constrained_paths5(ctx, a, b, via, [])
-
-
 @primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
            "planner", "ord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
-def ord_constrained_paths5(ctx, a, b, via, opts):
+@primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
+           "The simple accessible paths through every node of Via in order, cheapest first.")
+def ord_constrained_paths(ctx, a, b, via, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "ord_constrained_paths", a, b,
                       lambda m: planners.ord_constrained_paths(m, a, b, via, **kw),
                       detail=f" via {fmt_path(via)}{_kw(kw)}")
 
 
-@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
-           "The accessible paths through every node of Via in any order, cheapest first.")
-def unord_constrained_paths4(ctx, a, b, via):
-    return unord_constrained_paths5(ctx, a, b, via, [])
-
-
 @primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
            "planner", "unord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
-def unord_constrained_paths5(ctx, a, b, via, opts):
+@primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
+           "The accessible paths through every node of Via in any order, cheapest first.")
+def unord_constrained_paths(ctx, a, b, via, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "unord_constrained_paths", a, b,
                       lambda m: planners.unord_constrained_paths(m, a, b, via, **kw),

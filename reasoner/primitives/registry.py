@@ -9,32 +9,14 @@ the modules of this package (:mod:`~reasoner.primitives.map`,
 :mod:`~reasoner.primitives.planners`, :mod:`~reasoner.primitives.transforms`,
 :mod:`~reasoner.primitives.navigation`); importing :mod:`reasoner.primitives`
 fills :data:`PRIMITIVES`. The bridge (:mod:`reasoner.bridge.engine`) registers
-every entry; ``tacnav primitives`` and the reference docs are generated from the
-same table; ``reasoner/prolog/primitives.pl`` carries the PlDoc header of each (a
-test checks the two agree).
+every entry; ``tacnav primitives``, ``help/1``, the PlDoc headers of
+``reasoner/prolog/primitives.pl`` and the table of ``docs/strategies.md`` are
+generated from the same table (:mod:`reasoner.bridge.docs`).
 
-Parameter types say how an argument is read from Prolog (mode ``+``) or built
-for it (mode ``-``), and what an input must be; the bridge checks every input
-before the implementation runs, with the ISO error a Prolog programmer expects
-(``must_be/2``'s): ``instantiation_error`` for an unbound argument, element or
-list tail, ``type_error(Type, Culprit)``, ``domain_error(Domain, Culprit)``:
-
-``node``, ``atom``   an atom (a node id, a planner name, ...)
-``cost_kind``        an atom among ``geometric``, ``navigation``, ``crowding`` (``domain_error(cost_kind, K)``)
-``path``             a non-empty proper list of atoms (``domain_error(non_empty_list, [])``)
-``nodes``            a proper list of atoms, possibly empty (waypoints, nodes to avoid)
-``paths``            a non-empty list of paths (lists of atoms)
-``number``           an integer or a float
-``pairs``            a non-empty list of ``Kind-Weight`` pairs (a cost combination), each
-                     ``Kind`` a cost kind, each ``Weight`` a finite number >= 0
-                     (``domain_error(not_less_than_zero, W)``, ``domain_error(finite_number, W)``)
-``kind_or_pairs``    a cost kind or a list of pairs
-``options``          a list of ``max_cost_ratio(R)`` / ``max_paths(N)`` terms (``domain_error(planner_option, O)``)
-``term``             a ground atom or compound term (read as its text; built from text, or from a
-                     tuple ``(name, arg, ...)``)
-``timed_terms``      an output list of ``Time-Term`` pairs, built from ``(time, text)`` pairs
-``moves``            a list of move terms ``follow_to(N,Kind,Side)`` / ``turn_to(Side)`` (``domain_error(move, M)``)
-``value``            any term (read as a Python value); an output built from any Python value
+Parameters are written ``"+From:node, +To:node, -Path:path"``: a mode (``+``
+input, ``-`` output), a name, a type. The types (what an argument must be, how
+it is read and built) are :mod:`reasoner.bridge.types`' table, which checks
+every entry of this registry when the bridge is imported.
 
 Implementation functions take the :class:`~reasoner.primitives.context.Context`
 first, then the input arguments in order, and return the output (a tuple when
@@ -58,7 +40,7 @@ from typing import Callable
 
 __all__ = [
     "CATEGORIES",
-    "PARAM_TYPES",
+    "ENGINE",
     "FAIL",
     "Param",
     "Primitive",
@@ -67,16 +49,13 @@ __all__ = [
     "DomainError",
     "Raw",
     "primitive",
-    "pldoc",
-    "pldoc_section",
-    "listing",
+    "foreign",
 ]
 
+#: the categories of the primitives a strategy calls, in the order of the documentation
 CATEGORIES = ("map", "planner", "transform", "command", "query")
-PARAM_TYPES = (
-    "node", "atom", "cost_kind", "path", "nodes", "paths", "number", "pairs", "kind_or_pairs", "options", "term",
-    "timed_terms", "moves", "value",
-)
+#: the category of the engine's own foreign predicates (see :func:`foreign`), which are not in the registry
+ENGINE = "engine"
 
 
 class _Fail:
@@ -115,7 +94,7 @@ class Param:
     type: str
 
     def __post_init__(self):
-        if self.mode not in "+-" or self.type not in PARAM_TYPES:
+        if self.mode not in ("+", "-"):
             raise ValueError(f"bad parameter {self}")
 
 
@@ -191,81 +170,16 @@ def primitive(name: str, spec: str, det: str, category: str, doc: str):
     return deco
 
 
+def foreign(name: str, spec: str, fn: Callable, *, det: str = "det", doc: str = "") -> Primitive:
+    """A foreign predicate of the engine's own plumbing, not in the registry (strategies do not see it).
+
+    The same shape as a registry entry; the engine registers it with
+    :meth:`reasoner.bridge.engine.Engine.register`.
+    """
+    if det not in ("det", "semidet"):
+        raise ValueError(f"{name}: bad det {det!r}")
+    return Primitive(name, _params(spec), fn, det, doc, ENGINE)
+
+
 class Raw(str):
     """A value already written as Prolog text (a culprit, an output): parsed, not quoted as an atom."""
-
-
-# -- generated documentation -------------------------------------------------------------
-
-_INPUT_ERRORS = (
-    "@error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an "
-    "input of the wrong type; domain_error(Domain, Culprit) for one outside its domain."
-)
-_ERRORS = {
-    "map": "@error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes "
-           "no arc joins; tacnav_error(no_map, _) when no map is loaded.",
-    "planner": "@error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map "
-               "is loaded.",
-    "transform": "@error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a "
-                 "list that is not a path; tacnav_error(move, _) for an impossible move; "
-                 "tacnav_error(no_map, _) when no map is loaded.",
-    "command": "@error tacnav_error(no_navigation, _) without a navigation level; "
-               "tacnav_error(navigation, _) when the command makes no sense in the current state.",
-    "query": "@error tacnav_error(no_navigation, _) without a navigation level.",
-}
-
-
-def pldoc(prim: Primitive) -> str:
-    """The PlDoc header of a primitive, as reasoner/prolog/primitives.pl holds it."""
-    inputs = f"%   {_INPUT_ERRORS}\n" if prim.inputs else ""
-    return (
-        f"%!  {prim.head} is {prim.det}.\n%\n%   {prim.doc}\n%   Category: {prim.category}.\n"
-        f"{inputs}%   {_ERRORS[prim.category]}\n"
-    )
-
-
-def pldoc_section() -> str:
-    """Every primitive's header, then the sandbox declarations, between the generated markers."""
-    out = ["% -- generated by `python -m reasoner.primitives.registry --pldoc`: do not edit by hand --\n"]
-    for prim in PRIMITIVES:
-        out.append(pldoc(prim))
-        out.append("\n")
-    for prim in PRIMITIVES:
-        args = ",".join("_" * prim.arity)
-        head = f"{prim.name}({args})" if prim.arity else prim.name
-        out.append(f"sandbox:safe_primitive(user:{head}).\n")
-    out.append("% -- end of generated section --\n")
-    return "".join(out)
-
-
-def listing(prims=None) -> str:
-    """The table ``tacnav primitives`` prints: by category, each head, determinism and one-line doc."""
-    prims_all = PRIMITIVES if prims is None else list(prims)
-    lines = []
-    for cat in CATEGORIES:
-        prims = [p for p in prims_all if p.category == cat]
-        if not prims:
-            continue
-        lines.append(f"{cat}:")
-        width = max(len(p.head) for p in prims)
-        for p in prims:
-            lines.append(f"  {p.head:<{width}}  {p.det:<7}  {p.doc}")
-    return "\n".join(lines)
-
-
-if __name__ == "__main__":  # pragma: no cover - maintenance entry point
-    import sys
-    from pathlib import Path
-
-    from reasoner import primitives
-    from reasoner.primitives import registry  # this file as imported (filled), not as __main__
-
-    if sys.argv[1:] == ["--pldoc"]:
-        pl = Path(primitives.__file__).resolve().parent.parent / "prolog" / "primitives.pl"
-        text = pl.read_text()
-        start = text.index("% -- generated by")
-        end = text.index("% -- end of generated section --\n") + len("% -- end of generated section --\n")
-        pl.write_text(text[:start] + registry.pldoc_section() + text[end:])
-        print(f"rewrote the generated section of {pl}")
-    else:
-        print(registry.listing())

@@ -39,6 +39,8 @@ DEFERRED = {
     ("reasoner.run", "navlevel"): "pybullet: only where a simulation starts",
     ("reasoner.run", "reasoner.bridge"): "pyswip starts SWI-Prolog when imported; the batch's fork server "
                                          "preloads reasoner.run.runner and must never hold an engine",
+    ("reasoner.batch.worker", "reasoner.bridge"): "the same: the fork server preloads the worker; the run's own "
+                                                  "process arms its engine with the run's caps",
     ("reasoner.cli", "planning"): "a sub-command imports what it runs in main(): tacnav --help stays fast",
     ("reasoner.cli", "reasoner"): "the same",
 }

@@ -47,6 +47,7 @@ from planning.errors import TacnavError
 
 from reasoner.run.scenario import ScenarioError, load_scenario, resolve_strategy
 
+from .caps import HARD_TIMEOUT_GRACE, MAX_CPU, MAX_MEMORY, MIN_MEMORY, CapError, format_size, parse_cpu, parse_size
 from .family import Family, load_family
 from .pool import ClusterError, Undone, close_client, connect_dask, run_dask, run_local
 from .store import ResultStore, StoreError, natural_key, row_from_result
@@ -76,9 +77,6 @@ __all__ = [
 DEFAULT_FAMILY_SEEDS = tuple(range(1, 11))
 #: A run's own wall-clock limit (seconds): past it the run ends as ``timeout`` with its trace.
 DEFAULT_WALL_LIMIT = 300.0
-#: Extra seconds past the wall limit before the run's process is killed (a run stuck
-#: inside Python, where the engine's limits cannot reach it).
-HARD_TIMEOUT_GRACE = 30.0
 #: The largest seed (what an SQLite INTEGER column holds).
 MAX_SEED = 2**63 - 1
 #: The most seeds one batch takes.
@@ -99,7 +97,9 @@ class RunSpec:
 
     ``data`` is the scenario mapping (as read from the scenario file, or drawn from
     a family), ``source`` and ``base_dir`` what its paths and messages refer to,
-    ``strategy`` the absolute path of the strategy file.
+    ``strategy`` the absolute path of the strategy file. ``memory_limit`` (bytes)
+    and ``cpu_limit`` (seconds) are the run's caps as asked: None for the default
+    of the machine that makes the run, 0 for no cap (:mod:`reasoner.batch.caps`).
     """
 
     run_id: str
@@ -115,6 +115,8 @@ class RunSpec:
     wall_limit: float = DEFAULT_WALL_LIMIT
     pictures: bool = False
     out_dir: str | None = None
+    memory_limit: int | None = None
+    cpu_limit: int | None = None
     fingerprint: str = field(default="", compare=False)
 
     def to_dict(self) -> dict:
@@ -126,10 +128,16 @@ class RunSpec:
         return cls(**{k: v for k, v in d.items() if k in names})
 
     def compute_fingerprint(self) -> str:
-        """A hash of the run's inputs: the scenario mapping, seed, options, strategy and map files."""
+        """A hash of the run's inputs: the scenario mapping, seed, options, strategy and map files.
+
+        The caps count only when given (a run made with the defaults keeps the
+        fingerprint it had before there were caps).
+        """
         h = hashlib.sha256()
-        h.update(json.dumps([self.data, self.seed, self.sandbox, self.wall_limit], sort_keys=True,
-                            default=str).encode())
+        inputs = [self.data, self.seed, self.sandbox, self.wall_limit]
+        if self.memory_limit is not None or self.cpu_limit is not None:
+            inputs.append({"memory_limit": self.memory_limit, "cpu_limit": self.cpu_limit})
+        h.update(json.dumps(inputs, sort_keys=True, default=str).encode())
         for p in (Path(self.strategy), Path(self.base_dir) / str(self.data.get("map", ""))):
             try:
                 h.update(p.read_bytes())
@@ -199,11 +207,14 @@ def plan_runs(
     sandbox: bool = False,
     wall_limit: float = DEFAULT_WALL_LIMIT,
     pictures: bool = False,
+    memory_limit: int | None = None,
+    cpu_limit: int | None = None,
 ) -> list[RunSpec]:
     """The runs of a batch: each scenario (file or family draw) x strategy x seed.
 
     Without ``strategies``, each scenario's own strategy; without ``seeds``, a
     scenario file's own seed and a family's :data:`DEFAULT_FAMILY_SEEDS`.
+    ``memory_limit`` and ``cpu_limit`` are each run's caps (see :class:`RunSpec`).
     Everything is validated here; a mistake raises a ScenarioError naming the
     file and key, a clash of run ids a :class:`BatchError`. So does any other
     failure to load a file (an exception of the YAML reader, a structure the
@@ -211,6 +222,7 @@ def plan_runs(
     line, before anything runs.
     """
     wall_limit = check_seconds(wall_limit, "wall limit")
+    memory_limit, cpu_limit = _check_caps(memory_limit, cpu_limit)
     for seed in seeds or ():
         if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
             raise BatchError(f"seed {seed!r}: a seed is an integer from 0 to {MAX_SEED}")
@@ -229,7 +241,7 @@ def plan_runs(
             spec = RunSpec(
                 run_id=f"{name}-{st.stem}-{seed}", scenario=name, family=family, data=data, source=source,
                 base_dir=str(base_dir), path=path, strategy=str(st), seed=int(seed), sandbox=sandbox,
-                wall_limit=float(wall_limit), pictures=pictures,
+                wall_limit=float(wall_limit), pictures=pictures, memory_limit=memory_limit, cpu_limit=cpu_limit,
             )
             spec.fingerprint = spec.compute_fingerprint()
             json.dumps(spec.to_dict())  # it travels as JSON: a recursive or odd structure fails here
@@ -264,6 +276,26 @@ def plan_runs(
         seen[s.run_id] = s
     specs.sort(key=lambda s: natural_key(s.run_id))
     return specs
+
+
+def _check_caps(memory_limit, cpu_limit) -> tuple[int | None, int | None]:
+    """The caps as :class:`RunSpec` holds them, or BatchError (a size or seconds as text are parsed)."""
+    try:
+        if isinstance(memory_limit, str):
+            memory_limit = parse_size(memory_limit, "memory limit")
+        if isinstance(cpu_limit, str):
+            cpu_limit = parse_cpu(cpu_limit, "cpu limit")
+    except CapError as exc:
+        raise BatchError(str(exc)) from None
+    if memory_limit is not None and (isinstance(memory_limit, bool) or not isinstance(memory_limit, int)
+                                     or not (memory_limit == 0 or MIN_MEMORY <= memory_limit <= MAX_MEMORY)):
+        raise BatchError(f"memory limit: {memory_limit!r} is not a number of bytes from {MIN_MEMORY} to "
+                         f"{MAX_MEMORY} (or 0, no cap)")
+    if cpu_limit is not None and (isinstance(cpu_limit, bool) or not isinstance(cpu_limit, int)
+                                  or not 0 <= cpu_limit <= MAX_CPU):
+        raise BatchError(f"cpu limit: {cpu_limit!r} is not a whole number of seconds from 1 to {MAX_CPU} "
+                         "(or 0, no cap)")
+    return memory_limit, cpu_limit
 
 
 @contextlib.contextmanager
@@ -459,6 +491,7 @@ def run_batch(
                 client = connect_dask(scheduler)
             except ClusterError as exc:
                 raise BatchError(str(exc)) from None
+            _check_dask_memory(client, todo, echo)
         store.set_plan((s.run_id, s.fingerprint) for s in specs)
         store.write_csv()
         if skipped:
@@ -557,6 +590,31 @@ def run_batch(
             lock.close()
 
 
+def _check_dask_memory(client, specs: Sequence[RunSpec], echo) -> None:
+    """Say so when a memory cap asked for is above what a Dask worker gives each of its threads.
+
+    A worker's ``memory_limit`` (Dask's own) bounds the worker process, not the run
+    processes it starts: the cap bounds each run, and the runs a worker makes at once
+    (one per thread) together stay within its ``memory_limit`` only if each cap is at
+    most ``memory_limit / nthreads`` (the default cap on a worker, see
+    :func:`reasoner.batch.caps.default_memory_limit`).
+    """
+    asked = max((s.memory_limit for s in specs if s.memory_limit), default=0)
+    if not asked:
+        return
+    try:
+        workers = client.scheduler_info().get("workers", {})
+    except Exception:  # noqa: BLE001 - only a warning: no information, no warning
+        return
+    for address, w in sorted(workers.items()):
+        limit, threads = w.get("memory_limit") or 0, max(1, int(w.get("nthreads") or 1))
+        if limit and asked > limit // threads:
+            echo(f"note: the memory cap {format_size(asked)} is above what the Dask worker {address} gives each "
+                 f"of its {threads} thread{'s' if threads != 1 else ''} ({format_size(limit)} memory_limit): "
+                 "its runs at once may take more memory than its memory_limit")
+            return
+
+
 def _lock(out_dir: Path):
     """Hold ``out_dir/batch.lock`` for the batch: a second batch on the same directory is refused.
 
@@ -584,7 +642,7 @@ def _in_main_thread() -> bool:
 
 def _public_spec(d: dict) -> dict:
     """The spec as stored: what replay needs, without this batch's process details."""
-    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid", "log_path")}
+    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid", "log_path", "caps")}
 
 
 def load_spec(row: dict) -> RunSpec:

@@ -18,6 +18,7 @@ from planning.errors import TacnavError
 from reasoner.run.runner import DEFAULT_LIMITS
 from reasoner.run.scenario import Scenario
 
+from .caps import cap_kind
 from .plan import HARD_TIMEOUT_GRACE
 from .pool import fork_context, run_isolated
 
@@ -30,7 +31,8 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
     What ``tacnav run`` and ``tacnav replay`` do. ``spec`` is a run specification
     as :mod:`reasoner.batch.worker` reads it (the fields of
     :class:`reasoner.batch.plan.RunSpec`, ``out_dir`` set, and optionally ``gui``,
-    ``animate``, ``echo`` (print the steps as they happen), ``inference_limit``);
+    ``animate``, ``echo`` (print the steps as they happen), ``inference_limit``,
+    ``memory_limit`` and ``cpu_limit``, the caps: see :mod:`reasoner.batch.caps`);
     ``sc`` is the scenario it describes, as loaded here (for a result written
     here). The child is forked from this process (:func:`reasoner.batch.pool.fork_context`)
     and prints on this process's terminal; it runs :func:`~reasoner.run.runner.run_scenario`, whose
@@ -39,9 +41,10 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
     limit plus :data:`reasoner.batch.plan.HARD_TIMEOUT_GRACE`), for instance in a
     strategy's cleanup handler that loops, or in a Python primitive busy for
     minutes, it is killed; then, or when it died without a result (a crash, a
-    halt that escaped the engine's guard), this process writes ``result.json``
-    (outcome ``timeout`` or ``error``, the reason saying what happened) and a
-    ``trace.txt`` that says the trace was lost.
+    halt that escaped the engine's guard, a cap it reached where it could not
+    write its result), this process writes ``result.json`` (outcome ``timeout``
+    or ``error``, the reason saying what happened: ``memory_limit(2.0 GB)`` for
+    a cap) and a ``trace.txt`` that says the trace was lost.
 
     Bad input found by the child before the robot moves raises a
     :class:`~planning.errors.TacnavError` here with the child's message.
@@ -91,9 +94,12 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
         "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
         "inaccessible_arcs": [],
     }
-    trace_text = f"(no trace: {reason}; the trace was in the run's process)"
-    if not killed and result.get("trace_text"):
-        trace_text += "\n" + result["trace_text"]
+    if cap_kind(reason) and result.get("trace_text", "").startswith("(no trace: "):
+        trace_text = result["trace_text"]  # the cap's own account: its process could not start, or died
+    else:
+        trace_text = f"(no trace: {reason}; the trace was in the run's process)"
+        if not killed and result.get("trace_text"):
+            trace_text += "\n" + result["trace_text"]
     out.mkdir(parents=True, exist_ok=True)
     own.write_text(json.dumps(data, indent=2) + "\n")
     (out / "trace.txt").write_text(trace_text + "\n")

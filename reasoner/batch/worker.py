@@ -11,7 +11,9 @@ crash, ``halt/0`` in a strategy, a kill) is recorded as such by the parent
 (:mod:`reasoner.batch.pool`).
 
 One process per run: pyswip holds one Prolog engine per process, and nothing a
-run does (asserted clauses, flags, pybullet clients) can reach the next run.
+run does (asserted clauses, flags, pybullet clients) can reach the next run. The
+process first caps its own memory and CPU time (``spec["caps"]``, see
+:mod:`reasoner.batch.caps`), so that a run that explodes is that run's error.
 The process asks Linux to kill it when its parent dies, so killing a batch does
 not leave runs going on behind it.
 """
@@ -31,6 +33,8 @@ from planning.errors import TacnavError
 
 from reasoner.run.runner import DEFAULT_LIMITS, Limits, run_scenario
 from reasoner.run.scenario import scenario_from_dict
+
+from . import caps
 
 __all__ = ["main", "execute", "run_child", "error_result", "write_result", "code_version"]
 
@@ -101,6 +105,10 @@ def _run(spec: dict) -> dict:
     sc = scenario_from_dict(
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
     )
+    if spec.get("caps"):
+        from reasoner.bridge.engine import Engine  # pyswip: never in the fork server, which preloads this module
+
+        caps.arm_engine(Engine.instance(), spec["caps"])
     limits = Limits(
         inferences=int(spec.get("inference_limit") or DEFAULT_LIMITS.inferences),
         wall=float(spec.get("wall_limit") or DEFAULT_LIMITS.wall),
@@ -128,20 +136,33 @@ def _echo(line: str) -> None:
 def execute(spec: dict) -> None:
     """Make the run of ``spec`` and write its result file (an error result if it raises).
 
+    First the run's process sets its caps, ``spec["caps"]`` (:func:`reasoner.batch.caps.apply`,
+    resolved by the process that started it): a run that reaches one ends as
+    ``error``, the cap as its reason (``memory_limit(2.0 GB)``, ``cpu_limit(30 s)``).
+
     With ``spec["input_errors"]`` (``tacnav run``, ``tacnav replay``), bad input found
     before the robot moves (a :class:`~planning.errors.TacnavError` from
     :func:`~reasoner.run.runner.run_scenario`) also puts its message in the result's
     ``input_error``, for the command to report as bad input.
     """
+    limits = spec.get("caps") or {}
     try:
+        caps.apply(limits)
         result = _run(spec)
+    except caps.CapExceeded as exc:  # over its memory cap before it starts: no run
+        result = error_result(spec, "error", exc.reason, f"(no trace: {exc.detail})")
     except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
         kind = type(exc).__name__
         reason = f"{kind}: {exc}" if str(exc) else kind
+        if isinstance(exc, MemoryError) and limits.get("memory"):
+            reason = caps.memory_reason(limits["memory"])
         result = error_result(spec, "error", reason, traceback.format_exc())
         if spec.get("input_errors") and isinstance(exc, TacnavError):
             result["input_error"] = str(exc)
-    write_result(spec["result_path"], result)
+    try:
+        write_result(spec["result_path"], result)
+    except MemoryError:  # the parent tells the memory cap from this status
+        os._exit(caps.EXIT_MEMORY)
     sys.stdout.flush()
     sys.stderr.flush()
 
@@ -171,6 +192,9 @@ def run_child(spec: dict) -> None:
         os.dup2(fd, 1)
         os.dup2(fd, 2)
         os.close(fd)
+    elif spec.get("stderr_fd") is not None:  # standard error through the parent, which keeps its end
+        os.dup2(spec["stderr_fd"], 2)
+        os.close(spec["stderr_fd"])
     _die_with_parent(None)
     execute(spec)
 

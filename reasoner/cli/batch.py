@@ -16,9 +16,10 @@ DESCRIPTION = (
     "end, DIR/summary.md and DIR/summary.png compare the strategies (success rate with 95% CI, "
     "simulated time, distance, replans, navigations, failures by kind). A run that the cluster or the "
     "machine failed to make (a lost Dask scheduler or worker, a process that could not start) is not "
-    "recorded: it is left undone, and the same command again makes it. Exit code 0 when every run "
-    "was recorded and none ended in error, 1 when some run ended in error or was left undone, 2 for "
-    "bad input or a results store that cannot be used (damaged, locked, full), 130 when interrupted."
+    "recorded: it is left undone, and the same command again makes it. Each run's process has a memory "
+    "and a CPU-time cap (--memory-limit, --cpu-limit): a run past one ends as error, the cap as its "
+    "reason, and the others go on. Exit code 0 when every run was recorded and none ended in error, "
+    "1 when some run ended in error or was left undone, 2 for bad input or a results store that cannot be used (damaged, locked, full), 130 when interrupted."
 )
 
 #: The most worker processes at once on this machine.
@@ -45,6 +46,35 @@ def _seconds(limit):
             raise argparse.ArgumentTypeError(str(exc).lstrip(": ")) from None
 
     return check
+
+
+def _memory(text):
+    from reasoner.batch.caps import CapError, parse_size
+
+    try:
+        return parse_size(text, "")
+    except CapError as exc:
+        raise argparse.ArgumentTypeError(str(exc).lstrip(": ")) from None
+
+
+def _cpu(text):
+    from reasoner.batch.caps import CapError, parse_cpu
+
+    try:
+        return parse_cpu(text, "")
+    except CapError as exc:
+        raise argparse.ArgumentTypeError(str(exc).lstrip(": ")) from None
+
+
+def add_cap_arguments(p, *, default_memory: str, default_cpu: str) -> None:
+    """``--memory-limit`` and ``--cpu-limit``, as ``run``, ``batch`` and ``replay`` take them."""
+    p.add_argument("--memory-limit", type=_memory, metavar="SIZE",
+                   help="cap each run's process at SIZE of address space, e.g. 2G, 500M, 1.5GB (powers of "
+                   "1024), or none: a run past it ends as error with reason memory_limit(SIZE) "
+                   f"(default: {default_memory})")
+    p.add_argument("--cpu-limit", type=_cpu, metavar="SECONDS",
+                   help="cap each run's process at SECONDS of CPU time (whole seconds, or none): a run past "
+                   f"it ends as error with reason cpu_limit(SECONDS s) (default: {default_cpu})")
 
 
 def _scheduler(text):
@@ -97,6 +127,9 @@ def add_arguments(p):
                    help="kill a run's process after S wall seconds and record it as timeout "
                    f"(default: the wall limit + {HARD_TIMEOUT_GRACE:g}, at most "
                    f"{MAX_WALL_LIMIT + HARD_TIMEOUT_GRACE:g})")
+    add_cap_arguments(p, default_memory="the machine's memory less 1 GB, shared among the --workers; on a Dask "
+                      "worker, its memory_limit shared among its threads",
+                      default_cpu=f"the wall limit + {HARD_TIMEOUT_GRACE:g}")
     p.add_argument("--sandbox", action="store_true",
                    help="load the strategies with SWI-Prolog's library(sandbox)")
     p.add_argument("--pictures", action="store_true",
@@ -125,6 +158,7 @@ def main(args) -> int:
         specs = plan_runs(
             args.scenarios, families=args.family, strategies=args.strategies, seeds=seeds,
             sandbox=args.sandbox, wall_limit=args.wall_limit or DEFAULT_WALL_LIMIT, pictures=args.pictures,
+            memory_limit=args.memory_limit, cpu_limit=args.cpu_limit,
         )
         vet_strategies(specs, sandbox=args.sandbox)
     except TacnavError as exc:

@@ -154,7 +154,7 @@ def _arity_hint(name: str) -> str:
 @primitive("all_paths", "+From:node, +To:node, +Options:options, -Paths:paths", "det", "planner",
            "The simple accessible paths within the bounds [max_cost_ratio(R), max_paths(N)], cheapest first.")
 @primitive("all_paths", "+From:node, +To:node, -Paths:paths", "det", "planner",
-           "Every simple accessible path, cheapest first ([] if none); beware, unbounded: prefer all_paths/4.")
+           "Every simple accessible path, cheapest first ([] if none); more than 10,000 is an error (too_many_paths): prefer all_paths/4 with max_paths(N).")
 def all_paths(ctx, a, b, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "all_paths", a, b, lambda m: planners.all_paths(m, a, b, **kw), detail=_kw(kw))

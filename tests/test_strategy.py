@@ -145,6 +145,33 @@ go(T) :-
     assert list(info.entries) == ["go/1"]
 
 
+def test_a_strategy_sees_the_tactic_language_not_the_engines_plumbing(engine, tmp_path):
+    p = write(tmp_path, "plumbing.pl", """\
+:- strategy(go/0, "Doc.").
+go :-
+    sim_now(T0), trace_elided(_), last_failure(_) orelse true,
+    message_line(foo, _),
+    run_entry_text("true", user, [], _, _),
+    load_strategy('x.pl', [], _, _),
+    check_sim_limit,
+    T0 >= 0.
+""")
+    _, problems = vet_strategy(engine, p, exclusive=True)
+    assert [(pr.line, pr.message) for pr in problems] == [
+        (4, "call to undefined procedure message_line/2"),
+        (5, "call to undefined procedure run_entry_text/5"),
+        (6, "call to undefined procedure load_strategy/4"),
+        (7, "call to undefined procedure check_sim_limit/0"),
+    ]
+
+
+def test_message_hook_is_defined_once_by_tacnav(engine):
+    got = engine.query_once(
+        "findall(F, (clause(user:message_hook(_, _, _), _, R), clause_property(R, file(F))), Fs)")
+    ours = {Path(f).name for f in got["Fs"] if "/reasoner/" in f}
+    assert ours == {"messages.pl"}
+
+
 def test_entry_declared_but_not_defined(engine, tmp_path):
     p = write(tmp_path, "nodef.pl", ':- strategy(go/1, "Doc.").\n:- strategy(stay/0, "Doc.").\nstay.\n')
     with pytest.raises(StrategyError) as exc:

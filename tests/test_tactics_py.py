@@ -137,11 +137,13 @@ def test_operators_in_user_code(eng):
 
 
 def test_tacticals_are_documented_for_help():
-    """tactics.pl's PlDoc headers feed help/1 (the bridge reads the %! blocks)."""
+    """The PlDoc headers of the Prolog files feed help/1 (the bridge reads the %! blocks): every export of
+    tactics.pl, what a strategy sees, has one."""
     from reasoner.bridge.docs import doc_blocks
-    from reasoner.prolog import TACTICS_PL
 
-    docs = doc_blocks([TACTICS_PL])
+    docs = doc_blocks()
     for key in [("then", 2), ("orelse", 2), ("try", 1), ("repeat", 2), ("until", 2), ("until", 3),
-                ("if_then_else", 3), ("on_failure", 3), ("tactic_fail", 1), ("tactic", 1), ("strategy", 2)]:
+                ("if_then_else", 3), ("on_failure", 3), ("tactic_fail", 1), ("tactic", 1), ("strategy", 2),
+                ("last_failure", 1), ("sim_now", 1), ("trace_reset", 0), ("trace_node", 10), ("trace_elided", 1),
+                ("trace_bounds", 3), ("set_trace_bounds", 3)]:
         assert key in docs, key

@@ -346,7 +346,7 @@ def arm_engine(engine, caps: dict) -> None:
         engine.query_once(f"nb_setval(tacnav_memory_cap, cap({_atom(memory_reason(mem))}, {str(sized).lower()}))")
     if cpu:
         engine.query_once(f"nb_setval(tacnav_cpu_cap, {_atom(cpu_reason(cpu))}), "
-                          "on_signal(xcpu, _, tactics:cpu_cap_reached)")
+                          "on_signal(xcpu, _, tactic_runs:cpu_cap_reached)")
 
 
 def _atom(text: str) -> str:

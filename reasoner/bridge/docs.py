@@ -129,6 +129,18 @@ def _arity(args: str | None) -> int:
     return n
 
 
+def _joined_heads(lines: list[str]) -> list[str]:
+    """The lines, with a ``%!`` head written over several ``%!`` lines joined into one."""
+    out: list[str] = []
+    for line in lines:
+        prev = out[-1] if out else ""
+        if line.startswith("%!") and prev.startswith("%!") and prev.count("(") > prev.count(")"):
+            out[-1] = prev.rstrip() + " " + line[2:].strip()
+        else:
+            out.append(line)
+    return out
+
+
 def doc_blocks(paths=None) -> dict[tuple[str, int], str]:
     """The hand-written PlDoc ``%!`` blocks of Prolog files (default: :data:`reasoner.prolog.FILES`), by (name, arity).
 
@@ -137,7 +149,7 @@ def doc_blocks(paths=None) -> dict[tuple[str, int], str]:
     blocks: dict[tuple[str, int], str] = {}
     for path in paths or prolog.FILES:
         try:
-            lines = Path(path).read_text().splitlines()
+            lines = _joined_heads(Path(path).read_text().splitlines())
         except OSError:
             continue
         i = 0

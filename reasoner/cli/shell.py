@@ -12,7 +12,7 @@ What it gives, and how:
   Ctrl-D does and control returns to Python, which closes the simulation and
   exits with status N (0). A ``halt`` reached inside a goal (a strategy's
   ``navigate_to(printer_ux)`` that calls ``halt(0)``, or ``X = 1, halt(4).``)
-  does not end the session: ``reasoner/prolog/tactics.pl``'s ``at_halt/1`` hook
+  does not end the session: ``reasoner/prolog/runs.pl``'s ``at_halt/1`` hook
   cancels it with a warning, and ``halt`` fails inside the goal. (Should a
   goal end the process some other way, an ``at_halt/1`` hook closes the
   simulation first.)
@@ -195,7 +195,7 @@ def _load_strategy(engine, path) -> list[str]:
 _HOOKS = (
     "retractall(user:'$tacnav_shell_active'), assertz(user:'$tacnav_shell_active'),"
     " nb_setval('$tacnav_shell_status', 0), on_signal(int, Old, debug),"
-    # a halt inside a goal is cancelled (tactics:halt_guard/0)
+    # a halt inside a goal is cancelled (tactic_runs:halt_guard/0)
     " nb_setval(tacnav_halt_guard, shell),"
     # paths are long lists: show answers whole (the default cuts lists after 10 elements)
     " set_prolog_flag(answer_write_options, [quoted(true), portray(true), max_depth(0), spacing(next_argument)])"

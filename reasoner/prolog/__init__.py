@@ -5,8 +5,14 @@
                        declaration of every primitive (generated from the
                        registry), the error messages, ``help/1``, the engine's
                        helpers ``'$tacnav_query'/3`` and ``'$tacnav_consult'/2``
-``tactics.pl``         module ``tactics``: the tactic language, the trace, runs
-                       and limits, the strategy loader and vetter
+``messages.pl``        module ``tacnav_messages``: messages collected instead of
+                       printed while a file loads (the one ``user:message_hook/3``)
+``tactics.pl``         module ``tactics``: the tacticals, what a strategy sees;
+                       it loads the three modules of the engine's plumbing:
+``trace.pl``           module ``tactic_trace``: the trace store, terms as bounded text
+``runs.pl``            module ``tactic_runs``: the wrapper of every tactic
+                       application, runs of an entry point under limits
+``loader.pl``          module ``strategy_loader``: strategy files loaded and vetted
 ``idioms.pl``          module ``idioms``: derived patterns built from the tacticals
 =====================  ============================================================
 """
@@ -19,5 +25,7 @@ DIR = Path(__file__).resolve().parent
 PRIMITIVES_PL = DIR / "primitives.pl"
 TACTICS_PL = DIR / "tactics.pl"
 IDIOMS_PL = DIR / "idioms.pl"
-#: the files with PlDoc headers a user may ask help/1 about, in load order
-FILES = (PRIMITIVES_PL, TACTICS_PL, IDIOMS_PL)
+#: every file, in load order (the engine consults PRIMITIVES_PL, TACTICS_PL and IDIOMS_PL; the others
+#: are loaded by them); help/1 reads their PlDoc headers
+FILES = tuple(DIR / f for f in ("messages.pl", "primitives.pl", "trace.pl", "loader.pl", "runs.pl", "tactics.pl",
+                                "idioms.pl"))

@@ -94,7 +94,7 @@ _ROW_KEYS = ("Id", "Parent", "Name", "Args", "Outcome", "Reason", "S0", "S1", "W
 
 
 def nodes_from_rows(rows: Iterable[Mapping | Sequence]) -> list[TraceNode]:
-    """TraceNodes from the engine's answers for ``tactics:trace_record(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1)``.
+    """TraceNodes from the engine's answers for ``tactic_trace:trace_record(Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1)``.
 
     Each row is a mapping of those variable names, or a sequence of the ten values in that order.
     """
@@ -147,7 +147,7 @@ def text_tree(trace: Sequence[TraceNode], *, times: bool = True, max_depth: int 
 
     Node ids are given in start order, so a gap in the ids is a run of tactic
     applications the trace did not keep (see ``trace_bounds/3`` in
-    ``reasoner/prolog/tactics.pl``): a line ``... N tactic applications elided ...``
+    ``reasoner/prolog/trace.pl``): a line ``... N tactic applications elided ...``
     stands for them, before the next node kept. Nodes deeper than
     :data:`MAX_INDENT` levels are drawn at that indentation, with
     ``[depth N]`` before them. No recursion: any depth and length will do.

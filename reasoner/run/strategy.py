@@ -22,7 +22,7 @@ a library module, ...), a clause or a declaration (``dynamic``,
 rule (``term_expansion/2``, ``goal_expansion/2``), ``expects_dialect/1`` and
 an unsafe ``:- if(Cond)`` condition. A ``module/2`` declaration naming a new
 module is ignored: the file is loaded into the fresh module all the same
-(the operators it exports are declared there). See ``tactics:load_strategy/4``.
+(the operators it exports are declared there). See ``strategy_loader:load_strategy/4`` (``reasoner/prolog/loader.pl``).
 
 :func:`run_entry` runs one entry goal as the root tactic of a fresh trace, under
 an inference limit, a wall-clock limit and a simulated-time limit, and returns
@@ -174,10 +174,10 @@ def vet_strategy(engine, path, *, sandbox: bool = False, module: str | None = No
         opts.append(f"module({_pl_atom(module)})")
     file = _pl_atom(p.resolve())
     goal = (
-        f"tactics:load_strategy({file}, [{', '.join(opts)}], Es, Ps), "
+        f"strategy_loader:load_strategy({file}, [{', '.join(opts)}], Es, Ps), "
         "findall([N, A, D, L], member(entry(N/A, D, L), Es), Entries), "
         "findall([K, F, L2, T], member(problem(K, F, L2, T), Ps), Problems), "
-        f"tactics:loaded_strategy({file}, Module)"
+        f"strategy_loader:loaded_strategy({file}, Module)"
     )
     res = engine.query_once(goal)
     module = str(res["Module"])
@@ -293,7 +293,7 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
         _install_clock(engine)
     opts = (f"[inference_limit({_limit(inference_limit)}), wall_limit({_limit(wall_limit and float(wall_limit))}), "
             f"sim_time_limit({_limit(sim_time_limit and float(sim_time_limit))})]")
-    goal = f"tactics:run_entry_text({_pl_string(entry_goal_text)}, {_pl_atom(module)}, {opts}, O, R)"
+    goal = f"tactic_runs:run_entry_text({_pl_string(entry_goal_text)}, {_pl_atom(module)}, {opts}, O, R)"
     _CLOCK["fn"] = sim_clock
     try:
         try:
@@ -302,7 +302,7 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
             if exc.term != ABORTED:
                 raise
             # a limit (or a halt) aborted the run: catch/3 in the strategy cannot keep an abort
-            res = engine.query_once("tactics:run_aborted(O, R)")
+            res = engine.query_once("tactic_runs:run_aborted(O, R)")
     finally:
         _CLOCK["fn"] = None
     return Outcome(str(res["O"]), str(res["R"]), read_trace(engine))
@@ -311,10 +311,10 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
 def read_trace(engine) -> list[TraceNode]:
     """The execution trace of the last run (or of the tactics applied since ``trace_reset/0``), in start order.
 
-    The nodes the trace kept (``trace_bounds/3`` in ``reasoner/prolog/tactics.pl``: the
+    The nodes the trace kept (``trace_bounds/3`` in ``reasoner/prolog/trace.pl``: the
     first and the last ones of a long run, and their ancestors), as one list
     read in one round trip: a gap in the ids is a run of nodes left out.
     """
     fields = "Id, Parent, Name, Args, Outcome, Reason, S0, S1, W0, W1"
-    res = engine.query_once(f"findall([{fields}], tactics:trace_record({fields}), Rows)")   # one round trip
+    res = engine.query_once(f"findall([{fields}], tactic_trace:trace_record({fields}), Rows)")   # one round trip
     return nodes_from_rows(res["Rows"])

@@ -1,16 +1,17 @@
-/*  plunit tests of the strategy loader (reasoner/prolog/tactics.pl, "STRATEGY FILES"
-    and "VETTING A SANDBOXED FILE"): where a sandboxed file's terms would land,
-    and the fresh module it is loaded into.
+/*  plunit tests of the strategy loader (reasoner/prolog/loader.pl): loading
+    and vetting a file, where a sandboxed file's terms would land, and the
+    fresh module it is loaded into.
 
     Run: swipl -q -g run_tests -t halt tests/prolog/test_loader.pl
 */
 
 :- use_module('../../reasoner/prolog/tactics').
+:- use_module('../../reasoner/prolog/loader').
 :- use_module(library(plunit)).
 :- use_module(library(lists)).
 
 refused(Term, Why) :-
-    tactics:sandbox_term_refusal(Term, sb, Why).
+    strategy_loader:sandbox_term_refusal(Term, sb, Why).
 
 %   strategy_file(+Text, -File)
 %
@@ -24,7 +25,7 @@ strategy_file(Text, File) :-
 load(Text, Options, Problems, Module) :-
     strategy_file(Text, File),
     load_strategy(File, Options, _, Problems),
-    tactics:loaded_strategy(File, Module).
+    strategy_loader:loaded_strategy(File, Module).
 
 :- begin_tests(where_terms_land).
 
@@ -88,9 +89,9 @@ test(another_while_in_use, [M2 == tacnav_sandbox_2]) :-
 test(reloaded_into_the_same, [M1-M2 == tacnav_sandbox-tacnav_sandbox]) :-
     strategy_file(":- strategy(go/0, \"Go.\").\ngo.\n", File),
     load_strategy(File, [sandbox(true), exclusive(true)], _, []),
-    tactics:loaded_strategy(File, M1),
+    strategy_loader:loaded_strategy(File, M1),
     load_strategy(File, [sandbox(true)], _, []),
-    tactics:loaded_strategy(File, M2).
+    strategy_loader:loaded_strategy(File, M2).
 test(made_again, [true(\+ predicate_property(tacnav_sandbox:helper, defined))]) :-
     load(":- strategy(go/0, \"Go.\").\ngo.\nhelper.\n", [sandbox(true), exclusive(true)], [], _),
     load(":- strategy(go/0, \"Go.\").\ngo.\n", [sandbox(true), exclusive(true)], [], _).
@@ -129,7 +130,49 @@ test(reported_and_unloaded, [true(\+ predicate_property(tacnav_test_leak:foo, de
     strategy_file("go.\ntacnav_test_leak:foo.\n", File),
     load_files(user:File, [silent(true)]),
     predicate_property(tacnav_test_leak:foo, number_of_clauses(1)),
-    tactics:leak_problems(File, user, Ps),
+    strategy_loader:leak_problems(File, user, Ps),
     assertion(Ps = [problem(error, File, 2, _)]).
 
 :- end_tests(leaks).
+
+contains(String, Part) :-
+    sub_string(String, _, _, _, Part),
+    !.
+
+:- begin_tests(strategy_files).
+
+data(Name, File) :-
+    source_file(user:tests_marker, This),
+    file_directory_name(This, Dir),
+    atomic_list_concat([Dir, '/../data/strategies/', Name], File0),
+    absolute_file_name(File0, File).
+
+test(good, [true(PIs-Errors == [go_to/1]-[])]) :-
+    data('pure.pl', F),
+    load_strategy(F, [module(t_good)], Entries, Problems),
+    findall(PI, member(entry(PI, _, _), Entries), PIs),
+    findall(P, (member(P, Problems), P = problem(error, _, _, _)), Errors).
+
+test(syntax_error, [true(Line == 6)]) :-
+    data('syntax_error.pl', F),
+    load_strategy(F, [module(t_syntax)], _, Problems),
+    member(problem(error, F1, Line, Text), Problems),
+    contains(Text, "Syntax error"),
+    !,
+    F1 == F.
+
+test(undefined, [true(Line-Text == 7-"call to undefined procedure plan_route/3")]) :-
+    data('undefined.pl', F),
+    load_strategy(F, [module(t_undef)], _, Problems),
+    memberchk(problem(error, _, Line, Text), Problems).
+
+test(missing_file, [true(Kind == error)]) :-
+    load_strategy('/nonexistent/x.pl', [], [], [problem(Kind, _, 0, _)]).
+
+:- end_tests(strategy_files).
+
+tests_marker.
+
+% stand-ins for two primitives, so that only plan_route/3 is undefined
+query_position(reception).
+start_navigation(_).

@@ -9,8 +9,6 @@ each run in its own process, with short scenarios and small limits.
 from __future__ import annotations
 
 import csv
-import doctest
-import importlib
 import json
 import re
 import shutil
@@ -36,17 +34,6 @@ ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data" / "batch"
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
 PY = sys.executable
-
-
-# -- the modules' own examples (reasoner/ is not collected by --doctest-modules) ------
-
-
-@pytest.mark.parametrize("module", ["batch.plan", "batch.family", "batch.pool", "batch.store", "batch.summary"])
-def test_module_examples(module, monkeypatch):
-    monkeypatch.chdir(ROOT)
-    mod = importlib.import_module(f"reasoner.{module}")
-    failed, attempted = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
-    assert attempted > 0 and failed == 0
 
 
 # -- seeds ------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """The bridge: every primitive callable from Prolog with its documented modes, every error case.
 
-The navigation level is a scripted NavigationInterface (below): commands are
+The navigation level is the scripted one of tests/conftest.py: commands are
 recorded, ``wait_navigation`` plays back a queue of outcomes. The map is the
 real IRST map; planners are checked against networkx on the same graph.
 """
@@ -15,8 +15,7 @@ from pathlib import Path
 import networkx as nx
 import pytest
 
-from planning import load_map
-from planning.interface import FailureDescription, NavState
+from planning.interface import FailureDescription
 from reasoner import primitives
 from reasoner.bridge.docs import doc_blocks
 from reasoner.bridge.engine import Engine, PrologError
@@ -25,115 +24,16 @@ ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
 
 
-class ScriptedNav:
-    """A NavigationInterface whose navigations end as scripted: ``outcomes`` is a queue of
-    ``("success", None)`` or ``("failure", FailureDescription)``; each ``wait_navigation``
-    takes 10 simulated seconds and moves the robot to the path's end (success) or to the
-    failing arc's first node."""
-
-    def __init__(self, m, start="reception", outcomes=(), *, fixed=False, crowd=False, raise_on=None):
-        self.map = m
-        self.position = start
-        self.state = NavState.IDLE
-        self.failure = None
-        self.outcomes = list(outcomes)
-        self.commands = []
-        self.history = [start]
-        self.time = 0.0
-        self.path = None
-        self.fixed, self.crowd = fixed, crowd
-        self.raise_on = raise_on or {}
-
-    @property
-    def sim_time(self):
-        return self.time
-
-    def _cmd(self, name, *args):
-        self.commands.append((name, *args))
-        if name in self.raise_on:
-            raise self.raise_on[name]
-
-    def start_navigation(self, path):
-        self._cmd("start_navigation", list(path))
-        if path[0] != self.position:
-            raise ValueError(f"the path starts in {path[0]}, but the robot is in {self.position}")
-        self.path, self.state, self.failure = list(path), NavState.NAVIGATING, None
-
-    def suspend_navigation(self):
-        self._cmd("suspend_navigation")
-        if self.state is not NavState.NAVIGATING:
-            raise ValueError(f"nothing to suspend: the navigation is {self.state}")
-        self.state = NavState.SUSPENDED
-
-    def restart_navigation(self):
-        self._cmd("restart_navigation")
-        if self.state not in (NavState.SUSPENDED, NavState.FAILURE):
-            raise ValueError(f"nothing to restart: the navigation is {self.state}")
-        self.state, self.failure = NavState.NAVIGATING, None
-
-    def kill_navigation(self):
-        self._cmd("kill_navigation")
-        self.state, self.failure = NavState.IDLE, None
-
-    def signal_robot_presence(self):
-        self._cmd("signal_robot_presence")
-
-    def perceive_fixed_obstacle(self):
-        self._cmd("perceive_fixed_obstacle")
-        return self.fixed
-
-    def perceive_crowding(self):
-        self._cmd("perceive_crowding")
-        return self.crowd
-
-    def query_position(self):
-        return self.position
-
-    def query_state(self):
-        return self.state
-
-    def query_failure_description(self):
-        return self.failure if self.state is NavState.FAILURE else None
-
-    def query_navigation_history(self):
-        return list(self.history)
-
-    def wait_navigation(self, timeout=None):
-        self._cmd("wait_navigation")
-        if self.state is NavState.NAVIGATING:
-            self.time += 10.0
-            kind, fd = self.outcomes.pop(0) if self.outcomes else ("success", None)
-            if kind == "success":
-                end = self.path.index(self.path[-1])
-                self.history += self.path[1 : end + 1]
-                self.position, self.state = self.path[-1], NavState.SUCCESS
-            else:
-                i = self.path.index(fd.a) if fd.a in self.path else 0
-                self.history += self.path[1 : i + 1]
-                self.position, self.state, self.failure = self.path[i], NavState.FAILURE, fd
-        return self.state
-
-    def wait(self, seconds):
-        self._cmd("wait", seconds)
-        self.time += seconds
-
-    def close(self):
-        pass
-
-
-@pytest.fixture(scope="module")
-def eng():
-    return Engine.instance()
+@pytest.fixture
+def eng(engine):
+    return engine
 
 
 @pytest.fixture
-def world(eng):
-    m = load_map(IRST)
+def world(engine, scripted):
     lines = []
-    nav = ScriptedNav(m)
-    eng.set_context(map=m, nav=nav, log=lines.append)
-    yield eng, m, nav, lines
-    eng.set_context()
+    nav = scripted(log=lines.append)
+    return engine, nav.map, nav, lines
 
 
 def _graph(m):
@@ -245,7 +145,7 @@ CALLS = {
     "perceive_fixed_obstacle/0": (
         "( perceive_fixed_obstacle -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
     "perceive_crowding/0": ("( perceive_crowding -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
-    "wait/1": ("wait(2.5), wait(1)", lambda b, m, n: n.time == 3.5),
+    "wait/1": ("wait(2.5), wait(1)", lambda b, m, n: n.sim_time == 3.5),
     "wait_navigation/1": (
         "start_navigation([reception, west_s]), wait_navigation(S), query_position(P)",
         lambda b, m, n: b == {"S": "success", "P": "west_s"}),
@@ -359,7 +259,7 @@ def test_planner_primitive_callable(world, key):
 
 def test_failure_description_is_a_compound_term(world):
     eng, m, nav, lines = world
-    nav.outcomes = [("failure", FailureDescription("obstacle", "x_wc", "west_n1"))]
+    nav.outcomes = [FailureDescription("obstacle", "x_wc", "west_n1")]
     got = eng.query_once(
         "start_navigation([reception, west_s, x_wc, west_n1]), wait_navigation(S),"
         " query_failure_description(F), F = obstacle(A, B), functor(F, Name, Arity)")
@@ -374,7 +274,7 @@ def test_failure_description_is_a_compound_term(world):
 
 def test_lost_failure_names_expected_and_actual(world):
     eng, m, nav, _ = world
-    nav.outcomes = [("failure", FailureDescription("lost", "west_s", "reception"))]
+    nav.outcomes = [FailureDescription("lost", "west_s", "reception")]
     got = eng.query_once("start_navigation([reception, west_s]), wait_navigation(_),"
                          " query_failure_description(lost(E, A))")
     assert got == {"E": "west_s", "A": "reception"}
@@ -396,7 +296,7 @@ def test_semidet_primitives_fail_cleanly(world, capfd):
 
 def test_map_clock_follows_the_simulation(world):
     eng, m, nav, _ = world
-    nav.time = 42.0
+    nav.sim_time = 42.0
     eng.query_once("arc_add_failure_description(x_wc, west_n1, crowding(6))")
     assert m.graph.edges["x_wc", "west_n1"]["failures"][-1].time == 42.0
     assert m.now == 42.0
@@ -689,3 +589,14 @@ def test_the_engines_own_predicates_are_registered_the_same_way(eng):
     assert got == {"F": 'tacnav_error(python,"ZeroDivisionError: division by zero")', "C": "bridge_test_raises/2",
                    "M": "ZeroDivisionError: division by zero"}
     assert "bridge_test_raises" not in {p.name for p in primitives.PRIMITIVES}
+
+
+def test_the_scripted_navigation_level_keeps_the_interfaces_contract(world):
+    from planning.interface import NavigationInterface
+
+    _, m, nav, _ = world
+    assert isinstance(nav, NavigationInterface)
+    # every navigation primitive reaches a method of the interface
+    methods = {n for n in dir(NavigationInterface) if not n.startswith("_")}
+    navigation = {p.name for p in primitives.PRIMITIVES if p.category in ("command", "query")}
+    assert navigation - {"query_time"} <= methods

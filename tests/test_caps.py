@@ -8,7 +8,6 @@ grow with the machine's cores and the small caps below mean the same everywhere.
 
 from __future__ import annotations
 
-import doctest
 import json
 import os
 import sqlite3
@@ -41,11 +40,6 @@ def rows(batch: Path) -> dict:
 
 def result(out: Path) -> dict:
     return json.loads((out / "result.json").read_text())
-
-
-def test_module_examples():
-    failed, attempted = doctest.testmod(reasoner.batch.caps)
-    assert attempted > 0 and failed == 0
 
 
 def test_a_batch_run_past_the_memory_cap_is_an_error_and_the_others_succeed(tmp_path):

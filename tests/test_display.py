@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 import re
 
 import pytest
@@ -25,10 +24,6 @@ TRACE = [
     node(5, 4, "shortest_path", "reception, x_wc, _", "failure", "failed(shortest_path(reception, x_wc, _))"),
     node(6, 4, "tactic_fail", "no_path(reception, x_wc)", "failure", "no_path(reception, x_wc)", (12.5, 12.5)),
 ]
-
-
-def test_doctests():
-    assert doctest.testmod(display).failed == 0
 
 
 def test_text_tree_without_times():

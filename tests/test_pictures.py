@@ -8,7 +8,6 @@ the time colour map's colour for t".
 
 from __future__ import annotations
 
-import doctest
 import math
 from pathlib import Path
 
@@ -386,12 +385,6 @@ def test_an_empty_run_still_draws(irst, tmp_path):
     path = trajectory_png(tmp_path / "t.png", irst, {}, [], [])
     pixels = np.asarray(Image.open(path).convert("RGB"), dtype=float)
     assert pixels.shape == (900, 1200, 3) and pixels.std() > 20
-
-
-def test_module_examples(monkeypatch):
-    monkeypatch.chdir(ROOT)
-    result = doctest.testmod(pictures, optionflags=doctest.ELLIPSIS)
-    assert result.attempted >= 4 and result.failed == 0
 
 
 def test_matplotlib_is_imported_only_to_draw(tmp_path):

@@ -6,7 +6,6 @@ from pathlib import Path
 
 import pytest
 
-from reasoner.bridge.engine import Engine
 from reasoner.run.strategy import StrategyError, load_strategy, run_entry, vet_strategy
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -26,11 +25,6 @@ REFUSALS = {
     # an expansion rule would rewrite the file after it is vetted: refused where it is defined
     "sb_term_expansion.pl": (3, ["sandbox refuses a clause for term_expansion/2", "cannot define expansion rules"]),
 }
-
-
-@pytest.fixture(scope="module")
-def engine():
-    return Engine.instance()
 
 
 @pytest.fixture

@@ -1,7 +1,7 @@
 """Strategy files: loading errors with file:line before anything runs, entry points, and runs under limits.
 
 The engine is the real embedded SWI-Prolog with every primitive; the map is the
-IRST map; the navigation level is a small scripted one (navigations succeed
+IRST map; the navigation level is the scripted one of tests/scripted_nav.py (navigations succeed
 after 10 simulated seconds; ``wait`` advances the clock).
 """
 
@@ -11,66 +11,17 @@ from pathlib import Path
 
 import pytest
 
-from planning import load_map
-from planning.interface import NavState
-from reasoner.bridge.engine import Engine
 from reasoner.run.strategy import Outcome, StrategyError, load_strategy, run_entry, vet_strategy
+from scripted_nav import obstacle_on
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data" / "strategies"
-IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
-
-
-class ClockNav:
-    """A navigation level that reaches the end of every path after 10 simulated seconds."""
-
-    def __init__(self, m, start="reception"):
-        self.map = m
-        self.position = start
-        self.state = NavState.IDLE
-        self.sim_time = 0.0
-        self.started = []
-
-    def start_navigation(self, path):
-        self.started.append(list(path))
-        self.path = list(path)
-        self.state = NavState.NAVIGATING
-
-    def wait_navigation(self, timeout=None):
-        if self.state is NavState.NAVIGATING:
-            self.sim_time += 10.0
-            self.position = self.path[-1]
-            self.state = NavState.SUCCESS
-        return self.state
-
-    def wait(self, seconds):
-        self.sim_time += float(seconds)
-
-    def query_position(self):
-        return self.position
-
-    def query_state(self):
-        return self.state
-
-    def query_failure_description(self):
-        return None
-
-    def query_navigation_history(self):
-        return [self.position]
-
-
-@pytest.fixture(scope="module")
-def engine():
-    return Engine.instance()
 
 
 @pytest.fixture
-def world(engine):
-    m = load_map(IRST)
-    nav = ClockNav(m)
-    engine.set_context(map=m, nav=nav)
-    yield nav
-    engine.set_context()
+def world(scripted):
+    """A navigation level that reaches the end of every path after 10 simulated seconds."""
+    return scripted()
 
 
 def write(tmp_path, name, text):
@@ -378,56 +329,20 @@ def test_worked_example_runs(engine, world, tmp_path):
     assert out.outcome == "error" and "west_n9" in out.reason
 
 
-class ObstacleOnceNav(ClockNav):
-    """The first navigation stops on its second arc with an obstacle (fixed or not); later ones succeed."""
-
-    def __init__(self, m, fixed):
-        super().__init__(m)
-        self.fixed = fixed
-        self.failed = False
-        self.beeps = 0
-
-    def wait_navigation(self, timeout=None):
-        if self.state is NavState.NAVIGATING and not self.failed:
-            self.failed = True
-            self.sim_time += 3.0
-            self.position = self.path[1]
-            self.state = NavState.FAILURE
-            return self.state
-        return super().wait_navigation(timeout)
-
-    def query_failure_description(self):
-        from planning.interface import FailureDescription
-
-        if self.state is NavState.FAILURE:
-            return FailureDescription("obstacle", self.path[1], self.path[2])
-        return None
-
-    def perceive_fixed_obstacle(self):
-        return self.fixed
-
-    def signal_robot_presence(self):
-        self.beeps += 1
-
-
 @pytest.mark.parametrize("fixed", [False, True], ids=["crowd", "fixed"])
-def test_worked_example_reacts_to_an_obstacle(engine, tmp_path, fixed):
-    m = load_map(IRST)
-    nav = ObstacleOnceNav(m, fixed)
-    engine.set_context(map=m, nav=nav)
-    try:
-        load_strategy(engine, worked_example(tmp_path), exclusive=True)
-        out = run_entry(engine, "navigate_to(printer_room)")
-        cut = engine.query_once("arc_accessible(west_s, x_wc)") is None
-    finally:
-        engine.set_context()
+def test_worked_example_reacts_to_an_obstacle(engine, scripted, tmp_path, fixed):
+    # the first navigation stops on its second arc, an obstacle there (fixed or not), after 3 s
+    nav = scripted(outcomes=[(obstacle_on(1), 3.0)], fixed=fixed)
+    load_strategy(engine, worked_example(tmp_path), exclusive=True)
+    out = run_entry(engine, "navigate_to(printer_room)")
+    cut = engine.query_once("arc_accessible(west_s, x_wc)") is None
     assert cut == fixed
     if fixed:   # the only way on is cut: no path is left
         assert (out.outcome, out.reason) == ("failure", "failed(shortest_path(west_s, printer_room, _))")
         assert len(nav.started) == 1
     else:       # a crowd: beep, wait 5 s, and go on along a new plan from west_s
         assert out.outcome == "success"
-        assert nav.beeps == 1
+        assert nav.count("signal_robot_presence") == 1
         assert nav.started[1][0] == "west_s" and nav.started[1][-1] == "printer_room"
         assert nav.sim_time == 3.0 + 5.0 + 10.0
 

@@ -9,69 +9,19 @@ user code, and the trace's simulated times from the navigation level's clock.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from planning import load_map
-from planning.interface import FailureDescription, NavState
-from reasoner.bridge.engine import Engine, PrologError
+from reasoner.bridge.engine import PrologError
 from reasoner.run.strategy import run_entry
-
-ROOT = Path(__file__).resolve().parent.parent
-IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
-
-
-class FailingNav:
-    """Every navigation fails on its first arc with an obstacle after 4 simulated seconds."""
-
-    def __init__(self, m, start="reception"):
-        self.map = m
-        self.position = start
-        self.state = NavState.IDLE
-        self.sim_time = 0.0
-        self.started = []
-        self.failure = None
-
-    def start_navigation(self, path):
-        self.started.append(list(path))
-        self.path = list(path)
-        self.state = NavState.NAVIGATING
-
-    def wait_navigation(self, timeout=None):
-        if self.state is NavState.NAVIGATING:
-            self.sim_time += 4.0
-            self.state = NavState.FAILURE
-            self.failure = FailureDescription("obstacle", self.path[0], self.path[1])
-        return self.state
-
-    def wait(self, seconds):
-        self.sim_time += float(seconds)
-
-    def perceive_fixed_obstacle(self):
-        return True
-
-    def query_position(self):
-        return self.position
-
-    def query_state(self):
-        return self.state
-
-    def query_failure_description(self):
-        return self.failure if self.state is NavState.FAILURE else None
-
-    def query_navigation_history(self):
-        return [self.position]
+from scripted_nav import obstacle_on
 
 
 @pytest.fixture
-def eng():
-    e = Engine.instance()
-    m = load_map(IRST)
-    nav = FailingNav(m)
-    e.set_context(map=m, nav=nav)
-    yield e, nav
-    e.set_context()
+def eng(engine, scripted):
+    """Every navigation fails on its first arc with an obstacle after 4 simulated seconds; the
+    obstacle is fixed."""
+    nav = scripted(then=obstacle_on(0), seconds=4.0, fixed=True)
+    return engine, nav
 
 
 NAVIGATE = ("query_position(P) then shortest_path(P, x_wc, Path) then start_navigation(Path) "

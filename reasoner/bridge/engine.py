@@ -1,10 +1,13 @@
 """The embedded SWI-Prolog engine: one per process, with every tacnav primitive registered.
 
->>> from reasoner.bridge.engine import Engine              # doctest: +SKIP
->>> eng = Engine.instance()                          # doctest: +SKIP
->>> eng.set_context(map=load_map("scenarios/maps/irst.yaml"))   # doctest: +SKIP
->>> eng.query_once("shortest_path(reception, x_wc, P)")         # doctest: +SKIP
+>>> from planning import load_map
+>>> eng = Engine.instance()
+>>> ctx = eng.set_context(map=load_map("scenarios/maps/irst.yaml"))
+>>> eng.query_once("shortest_path(reception, x_wc, P)")
 {'P': ['reception', 'west_s', 'x_wc']}
+>>> ctx.counters["planned_paths"]
+[['reception', 'west_s', 'x_wc']]
+>>> ctx = eng.set_context()
 
 Design
 ------

@@ -1,6 +1,6 @@
 """The bridge: every primitive callable from Prolog with its documented modes, every error case.
 
-The navigation level is a scripted NavigationInterface (below): commands are
+The navigation level is the scripted one of tests/conftest.py: commands are
 recorded, ``wait_navigation`` plays back a queue of outcomes. The map is the
 real IRST map; planners are checked against networkx on the same graph.
 """
@@ -15,124 +15,25 @@ from pathlib import Path
 import networkx as nx
 import pytest
 
-from planning import load_map
-from planning.interface import FailureDescription, NavState
-from reasoner import foreign
-from reasoner.engine import Engine, PrologError, doc_blocks
+from planning.interface import FailureDescription
+from reasoner import primitives
+from reasoner.bridge.docs import doc_blocks
+from reasoner.bridge.engine import Engine, PrologError
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
 
 
-class ScriptedNav:
-    """A NavigationInterface whose navigations end as scripted: ``outcomes`` is a queue of
-    ``("success", None)`` or ``("failure", FailureDescription)``; each ``wait_navigation``
-    takes 10 simulated seconds and moves the robot to the path's end (success) or to the
-    failing arc's first node."""
-
-    def __init__(self, m, start="reception", outcomes=(), *, fixed=False, crowd=False, raise_on=None):
-        self.map = m
-        self.position = start
-        self.state = NavState.IDLE
-        self.failure = None
-        self.outcomes = list(outcomes)
-        self.commands = []
-        self.history = [start]
-        self.time = 0.0
-        self.path = None
-        self.fixed, self.crowd = fixed, crowd
-        self.raise_on = raise_on or {}
-
-    @property
-    def sim_time(self):
-        return self.time
-
-    def _cmd(self, name, *args):
-        self.commands.append((name, *args))
-        if name in self.raise_on:
-            raise self.raise_on[name]
-
-    def start_navigation(self, path):
-        self._cmd("start_navigation", list(path))
-        if path[0] != self.position:
-            raise ValueError(f"the path starts in {path[0]}, but the robot is in {self.position}")
-        self.path, self.state, self.failure = list(path), NavState.NAVIGATING, None
-
-    def suspend_navigation(self):
-        self._cmd("suspend_navigation")
-        if self.state is not NavState.NAVIGATING:
-            raise ValueError(f"nothing to suspend: the navigation is {self.state}")
-        self.state = NavState.SUSPENDED
-
-    def restart_navigation(self):
-        self._cmd("restart_navigation")
-        if self.state not in (NavState.SUSPENDED, NavState.FAILURE):
-            raise ValueError(f"nothing to restart: the navigation is {self.state}")
-        self.state, self.failure = NavState.NAVIGATING, None
-
-    def kill_navigation(self):
-        self._cmd("kill_navigation")
-        self.state, self.failure = NavState.IDLE, None
-
-    def signal_robot_presence(self):
-        self._cmd("signal_robot_presence")
-
-    def perceive_fixed_obstacle(self):
-        self._cmd("perceive_fixed_obstacle")
-        return self.fixed
-
-    def perceive_crowding(self):
-        self._cmd("perceive_crowding")
-        return self.crowd
-
-    def query_position(self):
-        return self.position
-
-    def query_state(self):
-        return self.state
-
-    def query_failure_description(self):
-        return self.failure if self.state is NavState.FAILURE else None
-
-    def query_navigation_history(self):
-        return list(self.history)
-
-    def wait_navigation(self, timeout=None):
-        self._cmd("wait_navigation")
-        if self.state is NavState.NAVIGATING:
-            self.time += 10.0
-            kind, fd = self.outcomes.pop(0) if self.outcomes else ("success", None)
-            if kind == "success":
-                end = self.path.index(self.path[-1])
-                self.history += self.path[1 : end + 1]
-                self.position, self.state = self.path[-1], NavState.SUCCESS
-            else:
-                i = self.path.index(fd.a) if fd.a in self.path else 0
-                self.history += self.path[1 : i + 1]
-                self.position, self.state, self.failure = self.path[i], NavState.FAILURE, fd
-        return self.state
-
-    def wait(self, seconds):
-        self._cmd("wait", seconds)
-        self.time += seconds
-
-    def close(self):
-        pass
-
-
-@pytest.fixture(scope="module")
-def eng():
-    return Engine.instance()
+@pytest.fixture
+def eng(engine):
+    return engine
 
 
 @pytest.fixture
-def world(eng):
-    m = load_map(IRST)
+def world(engine, scripted):
     lines = []
-    nav = ScriptedNav(m)
-    eng.set_context(map=m, nav=nav, log=lines.append)
-    yield eng, m, nav, lines
-    eng.set_context()
+    nav = scripted(log=lines.append)
+    return engine, nav.map, nav, lines
 
 
 def _graph(m):
@@ -244,7 +145,7 @@ CALLS = {
     "perceive_fixed_obstacle/0": (
         "( perceive_fixed_obstacle -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
     "perceive_crowding/0": ("( perceive_crowding -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
-    "wait/1": ("wait(2.5), wait(1)", lambda b, m, n: n.time == 3.5),
+    "wait/1": ("wait(2.5), wait(1)", lambda b, m, n: n.sim_time == 3.5),
     "wait_navigation/1": (
         "start_navigation([reception, west_s]), wait_navigation(S), query_position(P)",
         lambda b, m, n: b == {"S": "success", "P": "west_s"}),
@@ -315,21 +216,8 @@ def Ss_ok(subpaths, path):
     return joined == path and all(a[-1] == b[0] for a, b in zip(subpaths, subpaths[1:]))
 
 
-def _planners_ready(module="planners"):
-    return (ROOT / "planning" / f"{module}.py").exists() or (ROOT / "planning" / module / "__init__.py").exists()
-
-
-def _module_of(key):
-    name = key.split("/")[0]
-    if name in ("common_subpath", "rectify_path", "path_to_end"):
-        return "transforms"
-    if name in ("path_to_moves", "moves_to_path"):
-        return "moves"
-    return "planners"
-
-
 def test_every_primitive_has_a_call_here():
-    assert set(CALLS) | set(PLANNER_CALLS) == set(foreign.BY_KEY)
+    assert set(CALLS) | set(PLANNER_CALLS) == set(primitives.BY_KEY)
 
 
 @pytest.mark.parametrize("key", sorted(CALLS))
@@ -345,9 +233,6 @@ def test_primitive_callable_with_documented_modes(world, key):
 def test_planner_primitive_callable(world, key):
     eng, m, nav, _ = world
     goal, check = PLANNER_CALLS[key]
-    for module in {"planners", _module_of(key)}:
-        if not _planners_ready(module):
-            pytest.fail(f"planning.{module} is not there yet")
     got = eng.query_once(goal)
     assert got is not None, goal
     assert check(got, m, nav), (goal, got)
@@ -358,7 +243,7 @@ def test_planner_primitive_callable(world, key):
 
 def test_failure_description_is_a_compound_term(world):
     eng, m, nav, lines = world
-    nav.outcomes = [("failure", FailureDescription("obstacle", "x_wc", "west_n1"))]
+    nav.outcomes = [FailureDescription("obstacle", "x_wc", "west_n1")]
     got = eng.query_once(
         "start_navigation([reception, west_s, x_wc, west_n1]), wait_navigation(S),"
         " query_failure_description(F), F = obstacle(A, B), functor(F, Name, Arity)")
@@ -373,7 +258,7 @@ def test_failure_description_is_a_compound_term(world):
 
 def test_lost_failure_names_expected_and_actual(world):
     eng, m, nav, _ = world
-    nav.outcomes = [("failure", FailureDescription("lost", "west_s", "reception"))]
+    nav.outcomes = [FailureDescription("lost", "west_s", "reception")]
     got = eng.query_once("start_navigation([reception, west_s]), wait_navigation(_),"
                          " query_failure_description(lost(E, A))")
     assert got == {"E": "west_s", "A": "reception"}
@@ -395,7 +280,7 @@ def test_semidet_primitives_fail_cleanly(world, capfd):
 
 def test_map_clock_follows_the_simulation(world):
     eng, m, nav, _ = world
-    nav.time = 42.0
+    nav.sim_time = 42.0
     eng.query_once("arc_add_failure_description(x_wc, west_n1, crowding(6))")
     assert m.graph.edges["x_wc", "west_n1"]["failures"][-1].time == 42.0
     assert m.now == 42.0
@@ -428,8 +313,6 @@ def test_a_broken_log_does_not_undo_a_command(world, capfd):
 
 def test_planner_log_and_counters(world):
     eng, m, nav, lines = world
-    if not _planners_ready():
-        pytest.fail("planning.planners not there yet")
     eng.query_once("shortest_path(reception, printer_room, _), set_arc_inaccessible(x_wc, west_n1),"
                    " shortest_path(x_wc, printer_room, _)")
     assert lines[0] == "plan shortest_path reception -> printer_room: [" + ", ".join(REF_PATH) + "]"
@@ -442,8 +325,6 @@ def test_planner_log_and_counters(world):
 
 def test_planner_fails_when_no_path_and_says_so(world):
     eng, m, nav, lines = world
-    if not _planners_ready():
-        pytest.fail("planning.planners not there yet")
     for nb in list(m.graph.adj["printer_room"]):
         m.graph.edges["printer_room", nb]["accessible"] = False
     assert eng.query_once("shortest_path(reception, printer_room, _)") is None
@@ -495,8 +376,6 @@ def test_errors_are_standard_terms_with_one_line_messages(world, capfd, goal, te
 
 def test_unknown_planner_is_a_domain_error(world):
     eng, *_ = world
-    if not _planners_ready():
-        pytest.fail("planning.planners not there yet")
     e = err(eng, "plan(fastest, reception, printer_room, _)")
     assert e.term.startswith("error(domain_error(planner,fastest),context(plan/4,")
     assert e.message.startswith("plan/4: unknown planner 'fastest' (known: ")
@@ -558,9 +437,9 @@ def test_quoting_of_odd_atoms_in_error_terms(world):
 
 
 def test_primitives_pl_documents_every_registered_primitive():
-    blocks = doc_blocks([ROOT / "reasoner" / "primitives.pl"])
-    text = (ROOT / "reasoner" / "primitives.pl").read_text()
-    for p in foreign.PRIMITIVES:
+    blocks = doc_blocks([ROOT / "reasoner" / "prolog" / "primitives.pl"])
+    text = (ROOT / "reasoner" / "prolog" / "primitives.pl").read_text()
+    for p in primitives.PRIMITIVES:
         assert (p.name, p.arity) in blocks, p.key
         assert blocks[(p.name, p.arity)].startswith(f"{p.head} is {p.det}."), p.key
         assert p.doc in blocks[(p.name, p.arity)]
@@ -585,7 +464,7 @@ def test_tacnav_primitives_command_lists_every_primitive():
     out = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], capture_output=True, text=True,
                          cwd=ROOT, timeout=60)
     assert out.returncode == 0, out.stderr
-    for p in foreign.PRIMITIVES:
+    for p in primitives.PRIMITIVES:
         assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key
 
 
@@ -631,23 +510,71 @@ def test_primitives_are_declared_safe_for_the_sandbox(world):
 
 
 def test_help_reaches_the_tacticals_docs(eng, capfd):
-    if not (ROOT / "reasoner" / "tactics.pl").exists():
-        pytest.fail("reasoner/tactics.pl is not there yet")
+    if not (ROOT / "reasoner" / "prolog" / "tactics.pl").exists():
+        pytest.fail("reasoner/prolog/tactics.pl is not there yet")
     capfd.readouterr()
     eng.query_once("help(on_failure/3)")
     assert capfd.readouterr().out.startswith("on_failure(:T, ?Reason, :Handler) is")
 
 
 def test_a_primitive_may_query_prolog_itself(eng):
-    import ctypes
-
-    from reasoner.engine import PL_FA_VARARGS, _register, make_callback
-
-    prim = foreign.Primitive("bridge_test_nested", foreign._params("+L:path, -N:number"),
-                             lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
-                             "det", "A primitive that runs a nested query.", "map")
-    cb = make_callback(prim, lambda: eng.context)
-    _register(b"user", b"bridge_test_nested", 2, ctypes.cast(cb, ctypes.c_void_p), PL_FA_VARARGS)
-    test_a_primitive_may_query_prolog_itself.keep = cb  # the callback must outlive the test
+    eng.register(primitives.registry.foreign(
+        "bridge_test_nested", "+L:path, -N:number",
+        lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
+        doc="A foreign predicate that runs a nested query."))
     assert eng.query_all("member(X, [1, 2]), bridge_test_nested([a, b, c], N)") == [
         {"X": 1, "N": 3}, {"X": 2, "N": 3}]
+
+
+# -- the one registry ------------------------------------------------------------------------------
+
+
+def test_each_primitive_is_a_python_function_of_its_own_name():
+    assert [p.key for p in primitives.PRIMITIVES if p.fn.__name__ != p.name] == []
+
+
+def test_the_generated_docs_are_up_to_date():
+    from reasoner.bridge.docs import rewrite
+
+    assert rewrite(check=True) == [], "regenerate with: python -m reasoner.bridge.docs"
+
+
+def test_plan_runs_the_planners_whose_registry_entry_reads_from_to_path(world):
+    from reasoner.primitives.planners import single_path_planners
+
+    eng, *_ = world
+    assert single_path_planners() == ["easiest_path", "least_crowded_path", "shortest_path"]
+    with pytest.raises(PrologError, match=r"planner 'least_cost_path' does not take just \(From, To\) to return one "
+                                          r"path; call least_cost_path/4 instead \(plan/4 takes: easiest_path, "
+                                          r"least_crowded_path, shortest_path\)"):
+        eng.query_once("plan(least_cost_path, reception, x_wc, _)")
+
+
+def test_a_parameter_type_the_bridge_does_not_know_is_refused_when_registered(eng):
+    bad = primitives.registry.foreign("bridge_test_bad_type", "+X:nodez", lambda ctx, x: None)
+    with pytest.raises(ValueError, match=r"bridge_test_bad_type/1: parameter X has the unknown type 'nodez'"):
+        eng.register(bad)
+    out = primitives.registry.foreign("bridge_test_bad_mode", "+X:timed_terms", lambda ctx, x: None)
+    with pytest.raises(ValueError, match=r"the type timed_terms cannot be an input"):
+        eng.register(out)
+    assert eng.query_once("catch(bridge_test_bad_type(a), error(existence_error(procedure, _), _), true)") == {}
+
+
+def test_the_engines_own_predicates_are_registered_the_same_way(eng):
+    eng.register(primitives.registry.foreign("bridge_test_raises", "+X:node, -Y:atom",
+                                             lambda ctx, x: 1 / 0))
+    got = eng.query_once("catch(bridge_test_raises(a, _), error(F, context(C, M)), true)")
+    assert got == {"F": 'tacnav_error(python,"ZeroDivisionError: division by zero")', "C": "bridge_test_raises/2",
+                   "M": "ZeroDivisionError: division by zero"}
+    assert "bridge_test_raises" not in {p.name for p in primitives.PRIMITIVES}
+
+
+def test_the_scripted_navigation_level_keeps_the_interfaces_contract(world):
+    from planning.interface import NavigationInterface
+
+    _, m, nav, _ = world
+    assert isinstance(nav, NavigationInterface)
+    # every navigation primitive reaches a method of the interface
+    methods = {n for n in dir(NavigationInterface) if not n.startswith("_")}
+    navigation = {p.name for p in primitives.PRIMITIVES if p.category in ("command", "query")}
+    assert navigation - {"query_time"} <= methods

@@ -8,7 +8,6 @@ grow with the machine's cores and the small caps below mean the same everywhere.
 
 from __future__ import annotations
 
-import doctest
 import json
 import os
 import sqlite3
@@ -18,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-import reasoner.caps
+import reasoner.batch.caps
 from reasoner.cli import main as cli_main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -41,11 +40,6 @@ def rows(batch: Path) -> dict:
 
 def result(out: Path) -> dict:
     return json.loads((out / "result.json").read_text())
-
-
-def test_module_examples():
-    failed, attempted = doctest.testmod(reasoner.caps)
-    assert attempted > 0 and failed == 0
 
 
 def test_a_batch_run_past_the_memory_cap_is_an_error_and_the_others_succeed(tmp_path):
@@ -123,7 +117,7 @@ def test_a_run_the_cpu_signal_cannot_reach_is_killed_at_the_hard_limit_and_named
 def test_the_dask_path_caps_each_run_at_the_workers_share_of_its_memory_limit(tmp_path):
     from distributed import LocalCluster
 
-    from reasoner.batch import plan_runs, run_batch
+    from reasoner.batch.plan import plan_runs, run_batch
 
     specs = plan_runs([SHORT], strategies=[str(DATA / "hogs.pl"), "plan_execute.pl"], seeds=[1], wall_limit=60)
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
@@ -159,9 +153,9 @@ def test_bad_caps_are_one_line_and_exit_2_before_anything_runs(tmp_path, capsys,
 
 def test_the_default_caps_come_from_the_machine_and_the_wall_limit():
     spec = {"wall_limit": 60.0}
-    one, two = reasoner.caps.resolve(spec, workers=1), reasoner.caps.resolve(spec, workers=2)
-    total = reasoner.caps.machine_memory()
+    one, two = reasoner.batch.caps.resolve(spec, workers=1), reasoner.batch.caps.resolve(spec, workers=2)
+    total = reasoner.batch.caps.machine_memory()
     assert one["memory"] == max(1 << 30, total - (1 << 30)) >> 20 << 20
     assert two["memory"] == max(1 << 30, (total - (1 << 30)) // 2) >> 20 << 20
     assert one["cpu"] == 90  # the wall limit + the hard timeout's 30 s of grace
-    assert reasoner.caps.resolve({"memory_limit": 0, "cpu_limit": 0}) == {"memory": None, "cpu": None}
+    assert reasoner.batch.caps.resolve({"memory_limit": 0, "cpu_limit": 0}) == {"memory": None, "cpu": None}

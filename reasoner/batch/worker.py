@@ -1,0 +1,203 @@
+"""The process that makes one run of a batch: ``python -m reasoner.batch.worker``.
+
+It reads a run specification (JSON, see :class:`reasoner.batch.plan.RunSpec`) on
+standard input, builds the scenario with
+:func:`reasoner.run.scenario.scenario_from_dict`, calls
+:func:`reasoner.run.runner.run_scenario` and writes the result dict, trace text
+included, to ``spec["result_path"]`` (atomically: a reader sees the whole file
+or none). Any exception becomes a result with outcome ``error`` and the
+exception as its reason. A process that dies without writing its result (a
+crash, ``halt/0`` in a strategy, a kill) is recorded as such by the parent
+(:mod:`reasoner.batch.pool`).
+
+One process per run: pyswip holds one Prolog engine per process, and nothing a
+run does (asserted clauses, flags, pybullet clients) can reach the next run. The
+process first caps its own memory and CPU time (``spec["caps"]``, see
+:mod:`reasoner.batch.caps`), so that a run that explodes is that run's error.
+The process asks Linux to kill it when its parent dies, so killing a batch does
+not leave runs going on behind it.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import json
+import os
+import signal
+import sys
+import traceback
+from pathlib import Path
+
+from planning.errors import TacnavError
+
+from reasoner.run.runner import DEFAULT_LIMITS, Limits, run_scenario
+from reasoner.run.scenario import scenario_from_dict
+
+from . import caps
+
+__all__ = ["main", "execute", "run_child", "error_result", "write_result", "code_version"]
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent_pid: int | None) -> None:
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):  # not Linux: no parent-death signal
+        return
+    if parent_pid is not None and os.getppid() != parent_pid:
+        os._exit(3)  # the parent died before prctl took effect
+
+
+def code_version() -> str:
+    """A hash of tacnav's own sources (the .py and .pl files of its packages).
+
+    Stored with every run, so that a summary can warn when a directory mixes runs
+    made by different versions of the code (a batch resumed after an edit), and
+    used to restart a fork server whose preloaded modules are out of date.
+    """
+    root = Path(__file__).resolve().parents[2]
+    h = hashlib.sha256()
+    for pkg in ("planning", "navlevel", "reasoner", "strategies"):
+        for f in sorted((root / pkg).rglob("*")):
+            if f.suffix in (".py", ".pl") and f.is_file():
+                h.update(str(f.relative_to(root)).encode())
+                h.update(f.read_bytes())
+    return h.hexdigest()[:12]
+
+
+def error_result(spec: dict, outcome: str, reason: str, trace: str = "") -> dict:
+    """A result dict for a run that produced none of its own (error or killed)."""
+    data = spec.get("data") or {}
+    return {
+        "scenario": spec.get("scenario"),
+        "strategy": Path(spec["strategy"]).name if spec.get("strategy") else data.get("strategy"),
+        "seed": spec.get("seed"),
+        "outcome": outcome,
+        "reason": reason,
+        "goal": data.get("goal"),
+        "goal_node": None,
+        "final_node": None,
+        "sim_time": None,
+        "wall_time": None,
+        "distance": None,
+        "replans": None,
+        "navigations": None,
+        "failures": [],
+        "history": [],
+        "navlevel": data.get("navlevel"),
+        "planned_paths": [],
+        "trace_text": trace,
+    }
+
+
+def write_result(path, result: dict) -> None:
+    """Write ``result`` as JSON to ``path`` atomically."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(result, default=str))
+    os.replace(tmp, path)
+
+
+def _run(spec: dict) -> dict:
+    sc = scenario_from_dict(
+        spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
+    )
+    if spec.get("caps"):
+        from reasoner.bridge.engine import Engine  # pyswip: never in the fork server, which preloads this module
+
+        caps.arm_engine(Engine.instance(), spec["caps"])
+    limits = Limits(
+        inferences=int(spec.get("inference_limit") or DEFAULT_LIMITS.inferences),
+        wall=float(spec.get("wall_limit") or DEFAULT_LIMITS.wall),
+    )
+    result = run_scenario(
+        sc,
+        strategy=spec.get("strategy"),
+        seed=spec.get("seed"),
+        out_dir=spec["out_dir"],
+        sandbox=bool(spec.get("sandbox")),
+        limits=limits,
+        pictures=bool(spec.get("pictures")),
+        gui=bool(spec.get("gui")),
+        animate=bool(spec.get("animate")),
+        echo=_echo if spec.get("echo") else None,
+    )
+    result.pop("out_dir", None)
+    return result
+
+
+def _echo(line: str) -> None:
+    print(line, flush=True)
+
+
+def execute(spec: dict) -> None:
+    """Make the run of ``spec`` and write its result file (an error result if it raises).
+
+    First the run's process sets its caps, ``spec["caps"]`` (:func:`reasoner.batch.caps.apply`,
+    resolved by the process that started it): a run that reaches one ends as
+    ``error``, the cap as its reason (``memory_limit(2.0 GB)``, ``cpu_limit(30 s)``).
+
+    With ``spec["input_errors"]`` (``tacnav run``, ``tacnav replay``), bad input found
+    before the robot moves (a :class:`~planning.errors.TacnavError` from
+    :func:`~reasoner.run.runner.run_scenario`) also puts its message in the result's
+    ``input_error``, for the command to report as bad input.
+    """
+    limits = spec.get("caps") or {}
+    try:
+        caps.apply(limits)
+        result = _run(spec)
+    except caps.CapExceeded as exc:  # over its memory cap before it starts: no run
+        result = error_result(spec, "error", exc.reason, f"(no trace: {exc.detail})")
+    except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
+        kind = type(exc).__name__
+        reason = f"{kind}: {exc}" if str(exc) else kind
+        if isinstance(exc, MemoryError) and limits.get("memory"):
+            reason = caps.memory_reason(limits["memory"])
+        result = error_result(spec, "error", reason, traceback.format_exc())
+        if spec.get("input_errors") and isinstance(exc, TacnavError):
+            result["input_error"] = str(exc)
+    try:
+        write_result(spec["result_path"], result)
+    except MemoryError:  # the parent tells the memory cap from this status
+        os._exit(caps.EXIT_MEMORY)
+    sys.stdout.flush()
+    sys.stderr.flush()
+
+
+def main() -> int:
+    """``python -m reasoner.batch.worker``: run the spec read on stdin."""
+    spec = json.loads(sys.stdin.read())
+    _die_with_parent(spec.get("parent_pid"))
+    execute(spec)
+    return 0
+
+
+def run_child(spec: dict) -> None:
+    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.preload`),
+    or by ``tacnav run``/``replay`` (:func:`reasoner.batch.supervised.run_supervised`).
+
+    Like :func:`main`, but the process starts with the heavy modules already imported:
+    it leaves the parent's session (so a Ctrl-C on the terminal reaches only the
+    parent, which kills its runs), sends its output to the run's log (when the spec
+    names one), and dies with its parent.
+    """
+    os.setsid()
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    os.environ.setdefault("MPLBACKEND", "Agg")  # no display needed for trajectory.png
+    if spec.get("log_path"):  # else the output stays where the parent's goes (tacnav run)
+        fd = os.open(spec["log_path"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        os.dup2(fd, 1)
+        os.dup2(fd, 2)
+        os.close(fd)
+    elif spec.get("stderr_fd") is not None:  # standard error through the parent, which keeps its end
+        os.dup2(spec["stderr_fd"], 2)
+        os.close(spec["stderr_fd"])
+    _die_with_parent(None)
+    execute(spec)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -71,9 +71,14 @@ APPROACH = 0.6
 THROUGH = 0.8
 SHORT_LOOK = 0.45
 _TWO_PI = 2 * math.pi
-_count = np.count_nonzero  # cheaper than ndarray.any() on small arrays
+try:  # the C function itself (np.count_nonzero is a Python wrapper): cheaper than ndarray.any()
+    from numpy._core.multiarray import count_nonzero as _count
+except ImportError:  # numpy < 2
+    _count = np.count_nonzero
 _amin = np.minimum.reduce
 _SLOW_REACH = 1.25  # an echo farther than this from the centre leaves the speed alone
+_STEP = _TWO_PI / N_DIRECTIONS
+_STOP_ERROR = math.pi / 3  # a heading error beyond which the robot turns on the spot
 
 
 def _wrap(a):
@@ -109,10 +114,17 @@ class Controller:
         self.dir_angles = a
         self.dirs = np.stack([np.cos(a), np.sin(a)], axis=1)  # (K, 2)
         self._conj = np.exp(-1j * a)  # conj of the directions as complex numbers: z * conj = frame of d
+        self._conj_g = self._conj.tolist()  # the same, as Python complex numbers
         half = N_DIRECTIONS // 4  # +-90 degrees
         self._window = np.arange(-half, half + 1)
         self._centre = half  # the window's index of the aim's own direction
         self._offsets = self._window * (_TWO_PI / N_DIRECTIONS)
+        self._angles = a.tolist()  # the directions' angles as floats
+        self._slow_r2 = (radius + 0.02) ** 2
+        #: the farthest echo (from the robot's centre) that matters: the longest look-ahead plus
+        #: the enlarged radius, or the reach of the slow-down (see :meth:`command`)
+        self.reach = max(1.0 + self.rr, _SLOW_REACH)
+        self._ahead_for, self._ahead = None, None  # see _ahead_limits
         self.prev_choice: float | None = None
         self._frames: dict = {}  # id(AreaSpec) -> (spec, passage frame), a cache
         self.blocked = False
@@ -146,32 +158,60 @@ class Controller:
         return (cx + nx * THROUGH, cy + ny * THROUGH)
 
     # -- avoidance ------------------------------------------------------------
-    def command(self, x, y, yaw, aim, echoes, dists=None, *, final: bool = False):
-        """Wheel command (v, w) towards ``aim`` given the sonar ``echoes`` relative to the robot
-        (world axes, as complex numbers ``dx + 1j * dy``) and their distances ``dists`` from the
-        robot's centre (computed if None)."""
+    def _ahead_limits(self, bearings):
+        """Per ray, the distance under which its echo may lie in the band ahead that slows the
+        robot down (|lateral| < radius + 2 cm, in front; within :attr:`reach`): nearer than
+        ``(radius + 0.02) / |sin(bearing)|``, and never for a ray pointing backwards, with a
+        margin far above the rounding of the echoes' coordinates (1e-15 m)."""
+        if self._ahead_for is not bearings:
+            b = np.asarray(bearings, dtype=float)
+            side = np.abs(np.sin(b))
+            with np.errstate(divide="ignore"):
+                limit = (math.sqrt(self._slow_r2) + 1e-9) / side
+            limit = np.minimum(limit, self.reach)
+            limit[np.cos(b) < -1e-9] = 0.0
+            self._ahead_for, self._ahead = bearings, limit
+        return self._ahead
+
+
+    def command(self, x, y, yaw, aim, dirs, dists, *, final: bool = False, bearings=None):
+        """Wheel command (v, w) towards ``aim`` given the sonar's rays: their world-frame unit
+        directions ``dirs`` (complex numbers ``dx + 1j * dy``) and the distance ``dists`` from the
+        robot's centre of each ray's echo (a ray with no echo must read farther than
+        :attr:`reach`, as the sonar's ``MAX_RANGE`` plus its rim does). Only the echoes within
+        :attr:`reach` matter: beyond it an echo neither blocks a direction nor slows the robot down.
+
+        ``bearings``, the rays' angles from the heading (the same array every call), lets the
+        slow-down test be skipped when no echo lies where it could slow the robot down."""
         ax, ay = aim[0] - x, aim[1] - y
         dist = math.hypot(ax, ay)
         goal_angle = math.atan2(ay, ax)
         look = min(1.0, max(0.4, dist))
         rr = self.rr
-        step = _TWO_PI / N_DIRECTIONS
+        step = _STEP
         # the candidate directions: within 90 degrees of the aim (a contiguous, wrapped index range)
         g = int(round(goal_angle / step)) % N_DIRECTIONS
-        n = len(echoes)
-        if n and dists is None:
-            dists = np.abs(echoes)
-        sel = dists < look + rr if n else None
+        reach = look + rr  # the echoes that may block a direction
+        # the echoes that may slow it down: within _SLOW_REACH (farther, ``front`` below is over 0.95)
+        wide = reach if reach >= _SLOW_REACH else _SLOW_REACH
+        sel = dists < wide
+        seen = _count(sel)
         fast = True
-        if n and _count(sel):
-            near = echoes[sel]
-            nd = dists[sel]
-            r = min(rr, float(_amin(nd)) - 0.005)
-            r2 = r * r
-            nd2 = nd * nd
-            # the direction nearest the aim is taken whenever it is free: test it alone first
-            tg = (near * self._conj[g]).real
-            fast = not _count((tg > 0.0) & (nd2 - tg * tg < r2))
+        if seen:
+            around = dists[sel]
+            echoes = dirs[sel] * around  # the echoes as points relative to the robot's centre
+            if wide == reach:
+                near, nd = echoes, around
+            else:
+                m = around < reach
+                near, nd = echoes[m], around[m]
+            if len(nd):
+                r = min(rr, float(_amin(nd)) - 0.005)
+                r2 = r * r
+                nd2 = nd * nd
+                # the direction nearest the aim is taken whenever it is free: test it alone first
+                tg = (near * self._conj_g[g]).real  # along the aim's direction
+                fast = not _count((tg > 0.0) & (nd2 - tg * tg < r2))
         if fast:
             best = self._centre
             idx = None
@@ -195,19 +235,17 @@ class Controller:
                 err = _wrap(goal_angle - yaw)
                 return 0.0, max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
         self.blocked = False
-        choice = float(self.dir_angles[g if idx is None else idx[best]])
+        choice = self._angles[g if idx is None else int(idx[best])]
         self.prev_choice = choice
         err = _wrap(choice - yaw)
         w = max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
-        if abs(err) > math.pi / 3:
+        if abs(err) > _STOP_ERROR:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2
-        if n:
-            if look + rr >= _SLOW_REACH and sel is not None:
-                echoes = near if _count(sel) else echoes[:0]  # farther echoes cannot slow it down
+        if seen and (bearings is None or _count(dists < self._ahead_limits(bearings))):
             local = echoes * complex(math.cos(yaw), -math.sin(yaw))  # robot frame: x ahead
             ta, la = local.real, local.imag
-            r2 = (self.radius + 0.02) ** 2
+            r2 = self._slow_r2
             sel = (ta > 0) & (la * la < r2)
             if _count(sel):  # free travel along the heading before the disc (+2 cm) meets an echo
                 front = float(_amin(ta[sel] - np.sqrt(r2 - la[sel] ** 2)))

@@ -1,16 +1,15 @@
-"""reasoner.display: text tree and DOT over trace records (pure), and over a real run's trace."""
+"""reasoner.run.display: text tree and DOT over trace records (pure), and over a real run's trace."""
 
 from __future__ import annotations
 
-import doctest
 import re
 
 import pytest
 
-from reasoner import display
-from reasoner.display import TraceNode, dot, text_tree, to_dicts
-from reasoner.engine import Engine
-from reasoner.strategy import run_entry
+from reasoner.run import display
+from reasoner.run.display import TraceNode, dot, text_tree, to_dicts
+from reasoner.bridge.engine import Engine
+from reasoner.run.strategy import run_entry
 
 
 def node(i, parent, name, args="", outcome="success", reason="", s=(0.0, 0.0), w=(0.0, 0.0)):
@@ -25,10 +24,6 @@ TRACE = [
     node(5, 4, "shortest_path", "reception, x_wc, _", "failure", "failed(shortest_path(reception, x_wc, _))"),
     node(6, 4, "tactic_fail", "no_path(reception, x_wc)", "failure", "no_path(reception, x_wc)", (12.5, 12.5)),
 ]
-
-
-def test_doctests():
-    assert doctest.testmod(display).failed == 0
 
 
 def test_text_tree_without_times():

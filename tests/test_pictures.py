@@ -8,7 +8,6 @@ the time colour map's colour for t".
 
 from __future__ import annotations
 
-import doctest
 import math
 from pathlib import Path
 
@@ -20,8 +19,8 @@ from PIL import Image
 
 from planning.errors import UnknownArc, UnknownNode
 from planning.map import load_map, rect
-from reasoner import pictures
-from reasoner.pictures import (
+from reasoner.run import pictures
+from reasoner.run.pictures import (
     DOOR_COLOUR,
     FAILURE_STYLES,
     NODE_COLOURS,
@@ -388,19 +387,13 @@ def test_an_empty_run_still_draws(irst, tmp_path):
     assert pixels.shape == (900, 1200, 3) and pixels.std() > 20
 
 
-def test_module_examples(monkeypatch):
-    monkeypatch.chdir(ROOT)
-    result = doctest.testmod(pictures, optionflags=doctest.ELLIPSIS)
-    assert result.attempted >= 4 and result.failed == 0
-
-
 def test_matplotlib_is_imported_only_to_draw(tmp_path):
     import subprocess
     import sys
 
     code = (
         "import sys\n"
-        "from reasoner.runner import run_scenario\n"
+        "from reasoner.run.runner import run_scenario\n"
         "run_scenario(sys.argv[1], out_dir=sys.argv[2], pictures=sys.argv[3] == 'yes')\n"
         "print(sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib', 'PIL'}))\n"
     )

@@ -85,8 +85,10 @@ def test_errors_print_one_readable_line():
     errors = [ln for ln in out.splitlines() if "ERROR" in ln]
     assert len(errors) == 1 and "unknown node 'west_n9' (known: central" in errors[0]
     assert "Traceback" not in out
-    # halt reached inside a goal ends the process the Prolog way, with its status
-    child.sendline("X = 1, halt(4).")
+    # halt reached inside a goal does not end the session: it is cancelled, with a warning, and fails
+    out = ask(child, "X = 1, halt(4).")
+    assert "halt(4) inside a goal is cancelled" in out and "false." in out
+    child.sendline("halt(4).")  # halt(N) typed as the query leaves, with its status
     assert finish(child) == 4
 
 
@@ -121,6 +123,18 @@ def test_scenario_session_drives_the_simulated_robot():
     assert "T = " in ask(child, "query_time(T).")
     child.sendline("halt(3).")
     assert finish(child) == 3
+
+
+def test_a_halt_inside_a_strategy_does_not_end_the_session(tmp_path):
+    halts = tmp_path / "halts.pl"
+    halts.write_text(':- strategy(halts/1, "Halt, then say so.").\n'
+                     "halts(X) :- ( halt(0) -> X = halted ; X = still_here ).\n")
+    child = spawn("--scenario", "scenarios/plain.yaml", "--strategy", str(halts), "--quiet", timeout=60)
+    out = ask(child, "halts(X).")
+    assert "halt(0) inside a goal is cancelled" in out and "X = still_here." in out
+    assert "Q = reception." in ask(child, "query_position(Q).")  # the simulation is still there
+    child.sendline("halt.")
+    assert finish(child) == 0
 
 
 def test_bad_input_exits_2_with_one_line():

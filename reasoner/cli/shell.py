@@ -1,0 +1,246 @@
+"""``tacnav shell``: the real SWI-Prolog toplevel, inside the embedded engine, with every primitive.
+
+What it gives, and how:
+
+* **The toplevel** is SWI-Prolog's own (``'$toplevel':'$toplevel'`` run as a
+  query of :class:`reasoner.bridge.engine.Engine`): line editing and history when the
+  terminal is a tty, ``;`` for more answers, ``help(Name)`` for a primitive's
+  documentation (``reasoner/prolog/primitives.pl`` defines ``help/1`` for primitives
+  and tacticals and falls back to SWI-Prolog's own help for the rest).
+* **Leaving**: ``halt.`` (or ``halt(N).``) typed at the prompt is rewritten by a
+  ``user:expand_query/4`` hook into end-of-file, so it ends the toplevel like
+  Ctrl-D does and control returns to Python, which closes the simulation and
+  exits with status N (0). A ``halt`` reached inside a goal (a strategy's
+  ``navigate_to(printer_ux)`` that calls ``halt(0)``, or ``X = 1, halt(4).``)
+  does not end the session: ``reasoner/prolog/runs.pl``'s ``at_halt/1`` hook
+  cancels it with a warning, and ``halt`` fails inside the goal. (Should a
+  goal end the process some other way, an ``at_halt/1`` hook closes the
+  simulation first.)
+* **Ctrl-C**: pyswip starts SWI-Prolog with ``--nosignals``, so by default
+  SIGINT would reach Python's handler, which only runs when Python gets
+  control again: a pure-Prolog loop (``repeat, fail``) could not be
+  interrupted. The shell installs Prolog's own handler for the session,
+  ``on_signal(int, _, debug)``: Ctrl-C stops the running goal at the next
+  inference and shows SWI-Prolog's ``Action (h for help) ?`` menu (``a``
+  aborts back to the prompt, ``c`` continues, ``t`` traces). The toplevel is
+  run through ``PL_toplevel()``, SWI-Prolog's C query loop, which prints
+  uncaught errors and restarts after an abort, as ``swipl`` does. Inside the
+  two long primitives that run the simulator in Python (``wait_navigation/1``,
+  ``wait/1``) SIGINT is handed to Python for the duration of the call: Ctrl-C
+  stops the call at once with ``tacnav_error(interrupted, ...)`` (the robot
+  stays where it is; ``query_state/1`` tells what the navigation is doing).
+  Any other primitive is short; an interrupt arriving during one acts when it
+  returns. Python's SIGINT handler is put back when the session ends.
+* **The world**: ``--map`` loads a map (planners and map primitives work;
+  interface primitives raise ``tacnav_error(no_navigation, ...)``);
+  ``--scenario`` loads a scenario and starts its pybullet simulation (DIRECT
+  mode unless ``--gui``) behind the interface, so that
+  ``query_position(P), shortest_path(P, printer_room, Path),
+  start_navigation(Path), wait_navigation(S).`` drives the robot. Every step
+  that acts or decides is echoed as a ``%`` comment line with the simulated
+  time. The scenario's strategy file is loaded (and vetted), so its entry
+  point can be called at the prompt (``navigate_to(printer_ux).``);
+  ``--strategy FILE`` loads more.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import signal
+import sys
+from pathlib import Path
+
+__all__ = ["HELP", "DESCRIPTION", "add_arguments", "main", "run_shell"]
+
+HELP = "interactive Prolog session with every primitive (and a simulated robot with --scenario)"
+DESCRIPTION = (
+    "Open SWI-Prolog's own toplevel inside the tacnav engine: every primitive is available, "
+    "help(Name) shows a primitive's documentation, halt. or Ctrl-D leaves, Ctrl-C interrupts a "
+    "running goal (SWI-Prolog's Action menu: a = abort). With --scenario, the scenario's pybullet "
+    "simulation runs behind the navigation interface, e.g. "
+    "?- query_position(P), shortest_path(P, printer_room, Path), start_navigation(Path), wait_navigation(S)."
+)
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--map", metavar="MAP", help="a map file (YAML), e.g. scenarios/maps/irst.yaml")
+    parser.add_argument("--scenario", metavar="SCENARIO",
+                        help="a scenario file: its map, and its simulation behind the interface")
+    parser.add_argument("--strategy", metavar="FILE", nargs="+", default=[],
+                        help="strategy files to load (and vet) before the prompt")
+    parser.add_argument("--seed", type=int, default=None, help="the simulation's seed (default: the scenario's)")
+    parser.add_argument("--gui", action="store_true", help="show the pybullet GUI (needs a display)")
+    parser.add_argument("--quiet", action="store_true", help="do not echo the steps as %% lines")
+
+
+def _error(msg: str) -> int:
+    print(f"tacnav shell: {msg}", file=sys.stderr)
+    return 2
+
+
+def main(args) -> int:
+    from planning.errors import TacnavError
+
+    from reasoner.bridge.engine import Engine, PrologError
+
+    if args.map and args.scenario:
+        return _error("give --map or --scenario, not both (a scenario names its map)")
+    engine = Engine.instance()
+    strategies = list(args.strategy)
+    sim = None
+    m = None
+    banner = []
+    try:
+        if args.scenario:
+            from reasoner.run.scenario import load_scenario
+
+            sc = load_scenario(args.scenario)
+            if args.seed is not None:
+                sc = sc.with_overrides(seed=args.seed)
+            m = sc.fresh_map()
+            sim = sc.simulation(m, gui=args.gui)
+            banner.append(f"scenario {sc.name}: robot in {sc.start}, goal {sc.goal} ({sc.goal_node}), "
+                          f"seed {sc.seed}, {sc.navlevel} navigation level; try {sc.entry}({sc.goal}).")
+            strategies.insert(0, str(sc.strategy))
+        elif args.map:
+            from planning.map import load_map
+
+            m = load_map(args.map)
+        if m is not None:
+            banner.insert(0, m.summary().splitlines()[0])
+    except (TacnavError, OSError, ValueError) as exc:
+        if sim is not None:
+            sim.close()
+        return _error(str(exc))
+
+    def log(line: str) -> None:
+        if not args.quiet:
+            stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
+            print(f"% {stamp}{line}", flush=True)
+
+    engine.set_context(map=m, nav=_InterruptibleNav(sim) if sim is not None else None, log=log)
+    try:
+        for f in dict.fromkeys(strategies):
+            try:
+                entries = _load_strategy(engine, f)
+            except (TacnavError, PrologError, OSError) as exc:
+                return _error(str(exc))
+            banner.append(f"strategy {Path(f).name}: entries {', '.join(entries) or 'none'}")
+        return run_shell(engine, banner)
+    finally:
+        engine.set_context()
+        if sim is not None:
+            sim.close()
+
+
+class _PythonSigint:
+    """While active, SIGINT goes to Python's handler (KeyboardInterrupt), then back to Prolog's.
+
+    The handler in force (Prolog's, from ``on_signal(int, _, debug)``) is saved and
+    restored as an opaque ``struct sigaction`` through libc, since Python's
+    ``signal`` module only knows about its own handlers.
+    """
+
+    _libc = None
+
+    def __enter__(self):
+        if _PythonSigint._libc is None:
+            _PythonSigint._libc = ctypes.CDLL(None, use_errno=True)
+        self._saved = ctypes.create_string_buffer(512)  # larger than any struct sigaction
+        self._ok = self._libc.sigaction(signal.SIGINT, None, self._saved) == 0
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self._ok:
+            self._libc.sigaction(signal.SIGINT, self._saved, None)
+        return False
+
+
+class _InterruptibleNav:
+    """The simulation, with Ctrl-C raising KeyboardInterrupt inside the long calls.
+
+    ``wait_navigation`` and ``wait`` run the simulator in Python for as long as
+    simulated time needs; there Prolog's signal handler could only act once they
+    return. Inside them SIGINT goes to Python instead: the call stops, and the
+    bridge turns the KeyboardInterrupt into ``tacnav_error(interrupted, ...)``,
+    which the toplevel prints before the next prompt.
+    """
+
+    def __init__(self, nav):
+        self._nav = nav
+
+    def __getattr__(self, name):
+        return getattr(self._nav, name)
+
+    def wait_navigation(self, timeout=None):
+        with _PythonSigint():
+            return self._nav.wait_navigation(timeout)
+
+    def wait(self, seconds):
+        with _PythonSigint():
+            return self._nav.wait(seconds)
+
+
+def _load_strategy(engine, path) -> list[str]:
+    try:
+        from reasoner.run.strategy import load_strategy
+    except ImportError:  # the strategy loader not there: plain consult
+        engine.consult(path)
+        return []
+    info = load_strategy(engine, path, exclusive=False)
+    return sorted(info.entries)
+
+
+_HOOKS = (
+    "retractall(user:'$tacnav_shell_active'), assertz(user:'$tacnav_shell_active'),"
+    " nb_setval('$tacnav_shell_status', 0), on_signal(int, Old, debug),"
+    # a halt inside a goal is cancelled (tactic_runs:halt_guard/0)
+    " nb_setval(tacnav_halt_guard, shell),"
+    # paths are long lists: show answers whole (the default cuts lists after 10 elements)
+    " set_prolog_flag(answer_write_options, [quoted(true), portray(true), max_depth(0), spacing(next_argument)])"
+)
+
+
+def run_shell(engine, banner=()) -> int:
+    """Run the toplevel until ``halt.`` or end of input; return the exit status ``halt(N)`` asked for."""
+    print("% tacnav shell: SWI-Prolog with every tacnav primitive. help(Name) documents one; "
+          "`tacnav primitives` lists them.")
+    for line in banner:
+        print(f"% {line}")
+    print("% halt. or Ctrl-D to leave; Ctrl-C interrupts a running goal (then a = abort).", flush=True)
+    saved = engine.query_once("current_prolog_flag(answer_write_options, W)")["W"]
+    old = engine.query_once(_HOOKS)["Old"]
+    _install_at_halt(engine)
+    try:
+        engine.toplevel()
+        status = engine.query_once("nb_getval('$tacnav_shell_status', S)")["S"]
+    finally:
+        engine.query_once(f"retractall(user:'$tacnav_shell_active'), on_signal(int, _, {old}),"
+                          " nb_setval(tacnav_halt_guard, none),"
+                          f" set_prolog_flag(answer_write_options, {saved})")
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    print()
+    return int(status)
+
+
+_AT_HALT = {"done": False}
+
+
+def _install_at_halt(engine) -> None:
+    """Close the simulation if a goal calls halt/0,1 (the process then ends the Prolog way)."""
+    if _AT_HALT["done"]:
+        return
+    from reasoner.primitives.registry import foreign
+
+    def cleanup(ctx):
+        try:
+            if ctx.nav is not None:
+                ctx.nav.close()
+            sys.stdout.flush()
+        except BaseException:  # noqa: BLE001
+            pass
+
+    engine.register(foreign("$tacnav_shell_cleanup", "", cleanup, doc="Close the simulation (an at_halt/1 hook)."))
+    engine.query_once("at_halt(user:'$tacnav_shell_cleanup')")
+    _AT_HALT["done"] = True

@@ -252,6 +252,10 @@ def test_the_building300_family_puts_its_disturbances_on_the_route():
     ({"disturbances": {"fixed_obstacle": {"arcs": [["reception", "lab"]]}}},
      "disturbances.fixed_obstacle.arcs: \\['reception', 'lab'\\] is not an arc"),
     ({"disturbances": {"flood": {}}}, "disturbances.flood: unknown disturbance"),
+    ({"disturbances": {"crowd": {"nodes": {"on_route": ["hallway"]}}}},
+     "disturbances.crowd.nodes.on_route: unknown node type 'hallway'"),
+    ({"disturbances": {"fixed_obstacle": {"arcs": {"between": ["room", "hallway"]}}}},
+     "disturbances.fixed_obstacle.arcs.between: unknown node type 'hallway'"),
     ({"navlevel": {"choice": ["smart", "clever"]}}, "navlevel.choice: 'clever' is not one of smart, dumb"),
 ])
 def test_family_errors_name_file_and_key(tmp_path, change, message):

@@ -344,6 +344,14 @@ def _in_range(path, key, v, high):
         _fail(path, f"{key}: must be at most {high:g} in magnitude, not {shown(v)}")
 
 
+def _check_types(path, key, spec):
+    """A one-entry mapping {form: [node types]}: every type known."""
+    (form, types), = spec.items()
+    for t in types:
+        if t not in NODE_TYPES:
+            _fail(path, f"{key}.{form}: unknown node type {shown(t)} (known: {', '.join(NODE_TYPES)})")
+
+
 def _check_nodes(path, key, m: TopoMap, spec):
     if isinstance(spec, list):
         for n in spec:
@@ -353,10 +361,7 @@ def _check_nodes(path, key, m: TopoMap, spec):
             _fail(path, f"{key}: an empty list")
     elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"types", "on_route"} \
             and isinstance(next(iter(spec.values())), list):
-        (form, types), = spec.items()
-        for t in types:
-            if t not in NODE_TYPES:
-                _fail(path, f"{key}.{form}: unknown node type {shown(t)} (known: {', '.join(NODE_TYPES)})")
+        _check_types(path, key, spec)
     else:
         _fail(path, f"{key}: must be a list of nodes, {{types: [...]}} or {{on_route: [...]}}, not {shown(spec)}")
 
@@ -371,10 +376,7 @@ def _check_arcs(path, key, m: TopoMap, spec):
             _fail(path, f"{key}: an empty list")
     elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"between", "on_route"} \
             and isinstance(next(iter(spec.values())), list):
-        (form, types), = spec.items()
-        for t in types:
-            if t not in NODE_TYPES:
-                _fail(path, f"{key}.{form}: unknown node type {shown(t)} (known: {', '.join(NODE_TYPES)})")
+        _check_types(path, key, spec)
     else:
         _fail(path, f"{key}: must be a list of arcs [a, b], {{between: [types]}} or {{on_route: [types]}}, "
               f"not {shown(spec)}")

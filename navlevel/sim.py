@@ -157,6 +157,7 @@ class _Nav:
     ref: tuple = (0.0, 0.0)  # the point progress is measured to (next passage's midpoint, or goal)
     best: tuple = (0, math.inf)
     progress_at: float = 0.0
+    end: tuple | None = None  # the point the path ends at, when one was given (else the last area's centre)
 
 
 def _side_of(r, seg):
@@ -704,18 +705,27 @@ class Simulation:
         return run, goal
 
     # -- commands ---------------------------------------------------------------
-    def start_navigation(self, path: Sequence[str]) -> None:
-        """Start navigating along ``path``; the robot must be in one of its nodes (normally the first)."""
+    def start_navigation(self, path: Sequence[str], end: tuple[float, float] | None = None) -> None:
+        """Start navigating along ``path``; the robot must be in one of its nodes (normally the first).
+
+        The navigation ends at ``end`` (a point inside the last area), or at the last area's centre.
+        """
         path = list(path)
         areas = path_to_areas(self.map, path)
         cur = self._node
         if cur not in path:
             raise ValueError(f"path starts at {path[0]!r} but the robot is in {cur!r}")
+        if end is not None:
+            x0, y0, x1, y1 = areas[-1].rect
+            if not (x0 <= end[0] <= x1 and y0 <= end[1] <= y1):
+                raise ValueError(f"end point {tuple(end)} is outside the area of {path[-1]!r}")
+            end = (float(end[0]), float(end[1]))
         k = path.index(cur)
-        self._begin(path[k:], areas[k:])
+        self._begin(path[k:], areas[k:], end)
 
-    def _begin(self, path, areas):
-        self._nav = _Nav(path=path, areas=areas, goal=areas[-1].centre, best=(1, math.inf), progress_at=self.sim_time)
+    def _begin(self, path, areas, end=None):
+        self._nav = _Nav(path=path, areas=areas, goal=end or areas[-1].centre, best=(1, math.inf),
+                         progress_at=self.sim_time, end=end)
         self._nav.expected = path[min(1, len(path) - 1)]
         self._failure = None
         self.controller.reset()
@@ -747,14 +757,14 @@ class Simulation:
         cur = self._node
         if cur in path:
             k = path.index(cur)
-            self._begin(path[k:], path_to_areas(self.map, path[k:]))
+            self._begin(path[k:], path_to_areas(self.map, path[k:]), nav.end)
             return
         passed = [n for n in self._history if n in path]
         back = passed[-1] if passed else None
         if back is not None and self.map.graph.has_edge(cur, back):
             k = path.index(back)
             new = [cur] + path[k:]
-            self._begin(new, path_to_areas(self.map, new))
+            self._begin(new, path_to_areas(self.map, new), nav.end)
             return
         raise ValueError(f"cannot restart: the robot is in {cur!r}, off the path {path}")
 

@@ -161,8 +161,9 @@ class NavigationInterface(Protocol):
         """Simulated seconds since the start."""
 
     # -- commands -------------------------------------------------------------
-    def start_navigation(self, path: Sequence[str]) -> None:
-        """Start navigating along ``path`` (node ids; the first is where the robot is)."""
+    def start_navigation(self, path: Sequence[str], end: tuple[float, float] | None = None) -> None:
+        """Start navigating along ``path`` (node ids; the first is where the robot is), ending at the
+        point ``end`` inside the last area when given (else at that area's centre)."""
 
     def suspend_navigation(self) -> None:
         """Stop the robot where it is; the navigation can be restarted."""

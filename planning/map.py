@@ -6,7 +6,8 @@ Nodes are areas (axis-aligned rectangles) typed ``corridor``, ``open_space``,
 door's width centred on the shared boundary). The graph is undirected.
 
 Node attributes: ``type``, ``x``, ``y`` (baricenter, metres), ``size`` (dx, dy),
-``objects``, ``landmarks`` (tuples of identifiers).
+``objects``, ``landmarks`` (tuples of identifiers). An object may have a
+position, a point inside its node's area (``TopoMap.object_positions``).
 
 Arc attributes: ``type``, ``width`` (door width, or the shared boundary's length
 for an open arc), ``passage`` (the opening, a pair of end points), the costs
@@ -119,6 +120,8 @@ __all__ = [
     "set_arc_accessible",
     "arc_accessible",
     "object_location",
+    "object_get_position",
+    "object_target",
     "revise_arcs_accessibility",
     "node_at",
 ]
@@ -206,6 +209,9 @@ class TopoMap:
         Where the map came from (a file path), for messages.
     objects : dict
         Object name -> the node that holds it.
+    object_positions : dict
+        Object name -> its position ``(x, y)`` in metres, for the objects the
+        map file gives one (a point inside the object's node).
     crowding_expiry : float
         Simulated seconds a ``crowding`` failure keeps its arc inaccessible.
     learning_rate : float
@@ -225,6 +231,7 @@ class TopoMap:
     graph: nx.Graph
     source: str = "<dict>"
     objects: dict = field(default_factory=dict)  # object -> node
+    object_positions: dict = field(default_factory=dict)  # object -> (x, y), when the file gives one
     crowding_expiry: float = 120.0
     learning_rate: float = 0.5
     default_crowd_observation: float = 5.0
@@ -358,7 +365,8 @@ def copy_map(m: TopoMap) -> TopoMap:
         g.graph.update(m.graph.graph)
         g.add_nodes_from((n, attrs(d)) for n, d in m.graph._node.items())
         g.add_edges_from((u, v, attrs(d)) for u, v, d in m.graph.edges(data=True))
-        return replace(m, graph=g, objects=dict(m.objects), store_marks=dict(m.store_marks))
+        return replace(m, graph=g, objects=dict(m.objects),
+                       object_positions=dict(m.object_positions), store_marks=dict(m.store_marks))
 
 
 class _Where:
@@ -417,6 +425,50 @@ def _ident_list(w, where, value, line):
             w.fail(f"{where}: {shown(v)} is listed twice", line)
         seen.add(v)
     return tuple(value)
+
+
+def _objects(w, nid, value, line, area):
+    """A node's ``objects``: the names in file order and the positions given.
+
+    ``value`` is a list whose items are bare names or one-key mappings
+    ``{name: [x, y]}``, or a mapping of name to ``[x, y]`` (or null: no
+    position). A position must lie inside the node's area.
+    """
+    where = f"node {nid}: objects"
+    if value is None:
+        return (), {}
+    if isinstance(value, dict):
+        _no_duplicates(w, value, f"{where}: object")
+        items = list(value.items())
+    elif isinstance(value, list):
+        items = []
+        for v in value:
+            if isinstance(v, dict):
+                if len(v) != 1:
+                    w.fail(f"{where}: an object with a position is written {{name: [x, y]}}, not {shown(v)}",
+                           _line(v) or line)
+                items.extend(v.items())
+            else:
+                items.append((v, None))
+    else:
+        w.fail(f"{where} must be a list of identifiers (or {{name: [x, y]}} entries), not {shown(value)}", line)
+    names = _ident_list(w, where, [k for k, _ in items], line)
+    x, y, dx, dy = area
+    x0, y0, x1, y1 = x - dx / 2, y - dy / 2, x + dx / 2, y + dy / 2
+    positions = {}
+    for name, pos in items:
+        if pos is None:
+            continue
+        here = f"{where}: {name}"
+        if not isinstance(pos, list) or len(pos) != 2:
+            w.fail(f"{here}: a position is [x, y], not {shown(pos)}", line)
+        px = _number(w, f"{here}: x", pos[0], line, high=MAX_METRES)
+        py = _number(w, f"{here}: y", pos[1], line, high=MAX_METRES)
+        if not (x0 - EPS <= px <= x1 + EPS and y0 - EPS <= py <= y1 + EPS):
+            w.fail(f"{here}: position [{px:g}, {py:g}] is outside the area of {nid} "
+                   f"(x {x0:g} to {x1:g}, y {y0:g} to {y1:g})", line)
+        positions[name] = (px, py)
+    return names, positions
 
 
 def rect(attrs) -> tuple[float, float, float, float]:
@@ -523,6 +575,7 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
     _no_duplicates(w, nodes, "node id")
     g = nx.Graph()
     objects: dict[str, str] = {}
+    object_positions: dict[str, tuple[float, float]] = {}
     for nid, attrs in nodes.items():
         line = _line(nodes, nid)
         if not isinstance(nid, str) or not _IDENT.match(nid):
@@ -547,12 +600,13 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
             w.fail(f"node {nid}: size must be [dx, dy], not {shown(size)}", at("size"))
         dx = _number(w, f"node {nid}: size dx", size[0], at("size"), positive=True, high=MAX_METRES)
         dy = _number(w, f"node {nid}: size dy", size[1], at("size"), positive=True, high=MAX_METRES)
-        objs = _ident_list(w, f"node {nid}: objects", attrs.get("objects"), at("objects"))
+        objs, positions = _objects(w, nid, attrs.get("objects"), at("objects"), (x, y, dx, dy))
         lms = _ident_list(w, f"node {nid}: landmarks", attrs.get("landmarks"), at("landmarks"))
         for o in objs:
             if o in objects:
                 w.fail(f"node {nid}: object {shown(o)} is already in node {objects[o]}", at("objects"))
             objects[o] = nid
+        object_positions.update(positions)
         g.add_node(nid, type=ntype, x=x, y=y, size=(dx, dy), objects=objs, landmarks=lms)
     arcs = data.get("arcs")
     if arcs is None:
@@ -637,7 +691,8 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
                      positive=True, high=MAX_SECONDS)
     rate = _number(w, "learning_rate", data.get("learning_rate", 0.5), _line(data, "learning_rate"),
                    positive=True, high=1.0, bound="in (0, 1]")
-    return TopoMap(name=name, graph=g, source=str(source), objects=objects, crowding_expiry=expiry, learning_rate=rate)
+    return TopoMap(name=name, graph=g, source=str(source), objects=objects, object_positions=object_positions,
+                   crowding_expiry=expiry, learning_rate=rate)
 
 
 # -- primitives of the paper -----------------------------------------------------
@@ -679,6 +734,35 @@ def node_get_geometry(m: TopoMap, node: str) -> tuple[tuple[float, float], tuple
     """
     n = m.check_node(node)
     return (n["x"], n["y"]), n["size"]
+
+
+def object_get_position(m: TopoMap, obj: str) -> tuple[float, float] | None:
+    """The object's position ``(x, y)``, or None when the map gives it none; :class:`UnknownObject` if no node holds it.
+
+    >>> m = map_from_dict({"nodes": {"a": {"type": "room", "x": 0, "y": 0, "size": [4, 4],
+    ...                                    "objects": [{"printer": [1.5, -1]}, "plant"]}}}, "m.yaml")
+    >>> object_get_position(m, "printer"), object_get_position(m, "plant")
+    ((1.5, -1.0), None)
+    """
+    object_location(m, obj)
+    return m.object_positions.get(obj)
+
+
+def object_target(m: TopoMap, obj: str, margin: float = 0.35) -> tuple[float, float]:
+    """Where a navigation to ``obj`` ends: its position (or its node's centre, without one), moved
+    inside its area so that it is at least ``margin`` metres from the area's walls.
+
+    >>> m = map_from_dict({"nodes": {"a": {"type": "room", "x": 0, "y": 0, "size": [4, 4],
+    ...                                    "objects": {"printer": [2, 0.5], "plant": None}}}}, "m.yaml")
+    >>> object_target(m, "printer"), object_target(m, "plant")
+    ((1.65, 0.5), (0.0, 0.0))
+    """
+    node = object_location(m, obj)
+    attrs = m.graph.nodes[node]
+    px, py = m.object_positions.get(obj, (attrs["x"], attrs["y"]))
+    x0, y0, x1, y1 = rect(attrs)
+    mx, my = min(margin, (x1 - x0) / 2), min(margin, (y1 - y0) / 2)
+    return (min(max(px, x0 + mx), x1 - mx), min(max(py, y0 + my), y1 - my))
 
 
 def node_get_accessible_nodes(m: TopoMap, node: str) -> list[str]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 from planning import map as pmap
 
 from .context import need_map
-from .registry import primitive
+from .registry import FAIL, primitive
 
 
 @primitive("node_get_type", "+Node:node, -Type:atom", "det", "map",
@@ -27,6 +27,13 @@ def node_get_objects(ctx, node):
 @primitive("node_get_landmarks", "+Node:node, -Landmarks:nodes", "det", "map", "The landmarks of the node.")
 def node_get_landmarks(ctx, node):
     return pmap.node_get_landmarks(need_map(ctx), node)
+
+
+@primitive("node_get_geometry", "+Node:node, -Area:term", "det", "map",
+           "The node's area as area(X, Y, DX, DY): its centre and its size in metres, as in the map file.")
+def node_get_geometry(ctx, node):
+    (x, y), (dx, dy) = pmap.node_get_geometry(need_map(ctx), node)
+    return ("area", float(x), float(y), float(dx), float(dy))
 
 
 @primitive("node_get_accessible_nodes", "+Node:node, -Nodes:nodes", "det", "map",
@@ -98,3 +105,12 @@ def revise_arcs_accessibility(ctx):
 @primitive("object_location", "+Object:atom, -Node:node", "det", "map", "The node that holds the object.")
 def object_location(ctx, obj):
     return pmap.object_location(need_map(ctx), obj)
+
+
+@primitive("object_get_position", "+Object:atom, -Position:term", "semidet", "map",
+           "The object's position point(X, Y) in metres; fails when the map gives it none.")
+def object_get_position(ctx, obj):
+    pos = pmap.object_get_position(need_map(ctx), obj)
+    if pos is None:
+        return FAIL
+    return ("point", float(pos[0]), float(pos[1]))

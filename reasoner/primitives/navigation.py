@@ -9,17 +9,33 @@ from __future__ import annotations
 
 import math
 
-from .context import fmt_path, need_nav
+from planning import map as pmap
+
+from .context import fmt_path, need_map, need_nav
 from .registry import FAIL, DomainError, primitive
 
 
+@primitive("start_navigation", "+Path:path, +End:atom", "det", "command",
+           "Start navigating along Path to End, an object of its last node (ends within 0.5 m of a point "
+           "inside the area near the object's position) or the last node itself (its centre).")
 @primitive("start_navigation", "+Path:path", "det", "command",
-           "Start navigating along Path (its first node is where the robot is); returns at once.")
-def start_navigation(ctx, path):
+           "Start navigating along Path (its first node is where the robot is); ends at the last area's centre.")
+def start_navigation(ctx, path, end=None):
     nav = need_nav(ctx)
-    nav.start_navigation(path)
+    if end is None or end == path[-1]:
+        nav.start_navigation(path)
+        to = ""
+    else:
+        m = need_map(ctx)
+        holder = pmap.object_location(m, end)
+        if holder != path[-1]:
+            raise DomainError("object_of_last_node", end,
+                              f"start_navigation/2: {end} is in {holder}, not in the path's last node {path[-1]}")
+        point = pmap.object_target(m, end)
+        nav.start_navigation(path, end=point)
+        to = f" to {end} ({point[0]:.2f}, {point[1]:.2f})"
     ctx.counters["navigations"] += 1
-    ctx.emit(f"navigation started along {fmt_path(path)}")
+    ctx.emit(f"navigation started along {fmt_path(path)}{to}")
 
 
 @primitive("suspend_navigation", "", "det", "command", "Stop the robot where it is; the navigation can be restarted.")

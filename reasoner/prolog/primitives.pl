@@ -68,6 +68,13 @@ tacnav:sim_time(T) :- query_time(T).
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
+%!  node_get_geometry(+Node, -Area) is det.
+%
+%   The node's area as area(X, Y, DX, DY): its centre and its size in metres, as in the map file.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
 %!  node_get_accessible_nodes(+Node, -Nodes) is det.
 %
 %   The neighbours reached through arcs believed accessible, sorted by id.
@@ -140,6 +147,13 @@ tacnav:sim_time(T) :- query_time(T).
 %!  object_location(+Object, -Node) is det.
 %
 %   The node that holds the object.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  object_get_position(+Object, -Position) is semidet.
+%
+%   The object's position point(X, Y) in metres; fails when the map gives it none.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
@@ -286,7 +300,14 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  start_navigation(+Path) is det.
 %
-%   Start navigating along Path (its first node is where the robot is); returns at once.
+%   Start navigating along Path (its first node is where the robot is); ends at the last area's centre.
+%   Category: command.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
+
+%!  start_navigation(+Path, +End) is det.
+%
+%   Start navigating along Path to End, an object of its last node (ends within 0.5 m of a point inside the area near the object's position) or the last node itself (its centre).
 %   Category: command.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
@@ -373,6 +394,7 @@ tacnav:sim_time(T) :- query_time(T).
 sandbox:safe_primitive(user:node_get_type(_,_)).
 sandbox:safe_primitive(user:node_get_objects(_,_)).
 sandbox:safe_primitive(user:node_get_landmarks(_,_)).
+sandbox:safe_primitive(user:node_get_geometry(_,_)).
 sandbox:safe_primitive(user:node_get_accessible_nodes(_,_)).
 sandbox:safe_primitive(user:arc_get_type(_,_,_)).
 sandbox:safe_primitive(user:arc_get_cost(_,_,_,_)).
@@ -384,6 +406,7 @@ sandbox:safe_primitive(user:set_arc_accessible(_,_)).
 sandbox:safe_primitive(user:arc_accessible(_,_)).
 sandbox:safe_primitive(user:revise_arcs_accessibility).
 sandbox:safe_primitive(user:object_location(_,_)).
+sandbox:safe_primitive(user:object_get_position(_,_)).
 sandbox:safe_primitive(user:shortest_path(_,_,_)).
 sandbox:safe_primitive(user:shortest_path_avoiding(_,_,_,_)).
 sandbox:safe_primitive(user:least_crowded_path(_,_,_)).
@@ -405,6 +428,7 @@ sandbox:safe_primitive(user:path_to_end(_,_,_)).
 sandbox:safe_primitive(user:path_to_moves(_,_)).
 sandbox:safe_primitive(user:moves_to_path(_,_,_,_)).
 sandbox:safe_primitive(user:start_navigation(_)).
+sandbox:safe_primitive(user:start_navigation(_,_)).
 sandbox:safe_primitive(user:suspend_navigation).
 sandbox:safe_primitive(user:restart_navigation).
 sandbox:safe_primitive(user:kill_navigation).

@@ -52,7 +52,7 @@ from pyswip import Prolog
 from planning.errors import TacnavError
 
 from reasoner import prolog
-from reasoner.primitives import PRIMITIVES
+from reasoner.primitives import PRIMITIVES, navigation
 from reasoner.primitives.context import Context
 from reasoner.primitives.registry import FAIL, DomainError, Primitive, foreign
 
@@ -162,6 +162,8 @@ class Engine:
         self._depth = 0
         self._thread = threading.get_ident()
         for prim in PRIMITIVES:
+            self.register(prim)
+        for prim in navigation.PLUMBING:  # within/2 and say/1,2 (tactics.pl)
             self.register(prim)
         self.register(foreign("$tacnav_doc", "+Name:atom, +Arity:value, -Text:string", _doc, det="semidet",
                               doc="help/1: the PlDoc blocks of Name (of that Arity, or of every arity if unbound)."))

@@ -39,6 +39,12 @@ def add_arguments(p):
     p.add_argument("--strategy", metavar="FILE", help="strategy .pl file instead of the scenario's "
                    "(a bare name means a shipped strategy, e.g. plan_execute.pl)")
     p.add_argument("--seed", type=int, metavar="N", help="seed instead of the scenario's")
+    p.add_argument("--entry", metavar="NAME", help="the entry point to call instead of the scenario's "
+                   "(called as NAME(Goal) or, with the scenario's args, NAME(Goal, Arg1, ...))")
+    p.add_argument("--goal", metavar="G", action="append",
+                   help="the goal instead of the scenario's: a node or an object; repeated, or a comma list "
+                   "(--goal a,b,c), a list of stops: the entry point is called with the list")
+    p.add_argument("--start", metavar="NODE", help="the start node instead of the scenario's")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
     p.add_argument("--animate", action="store_true", help="also write run.gif, the run seen from above")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/<scenario>-<seed>/); "
@@ -63,7 +69,8 @@ def main(args) -> int:
     from reasoner.run.scenario import load_scenario
 
     try:
-        sc = load_scenario(args.scenario).with_overrides(strategy=args.strategy, seed=args.seed)
+        sc = load_scenario(args.scenario).with_overrides(
+            strategy=args.strategy, seed=args.seed, entry=args.entry, goal=goal_option(args.goal), start=args.start)
         out = prepare_out_dir(Path(args.out) if args.out else Path("runs") / f"{sc.name}-{sc.seed}",
                               option="--out" if args.out else "output folder")
         spec = {
@@ -83,8 +90,34 @@ def main(args) -> int:
     return 0 if result["outcome"] == "success" else 1
 
 
+def goal_option(values: list[str] | None):
+    """``--goal`` as the scenario's ``goal``: None (not given), one stop, or a list of stops (the option
+    repeated, or comma lists).
+
+    >>> goal_option(["a"]), goal_option(["a,b", "c"]), goal_option(None)
+    ('a', ['a', 'b', 'c'], None)
+    """
+    if not values:
+        return None
+    stops = [g.strip() for v in values for g in v.split(",") if g.strip()]
+    if len(values) == 1 and "," not in values[0]:
+        return stops[0] if stops else values[0]
+    return stops
+
+
 def _num(value, fmt: str) -> str:
     return "?" if value is None else format(value, fmt)
+
+
+def _goal_text(r: dict) -> str:
+    goal, node = r["goal"], r["goal_node"]
+    if isinstance(goal, list):
+        nodes = node if isinstance(node, list) else [None] * len(goal)
+        return "[" + ", ".join(g if g == n or n is None else f"{g} ({n})" for g, n in zip(goal, nodes)) + "]"
+    text = f"{goal} ({node})"
+    if r.get("goal_distance") is not None:
+        text += f", {r['goal_distance']:.2f} m from it at the end"
+    return text
 
 
 def summary(r: dict) -> str:
@@ -92,11 +125,14 @@ def summary(r: dict) -> str:
     lines = [
         f"{r['scenario']} with {r['strategy']} (seed {r['seed']}): {r['outcome'].upper()}"
         + (f" - {r['reason']}" if r.get("reason") else ""),
-        f"  goal {r['goal']} ({r['goal_node']}), robot in {r['final_node'] or '?'}",
+        f"  goal {_goal_text(r)}, robot in {r['final_node'] or '?'}",
         f"  {_num(r['sim_time'], '.1f')} s simulated, {_num(r['wall_time'], '.1f')} s wall, "
         f"{_num(r['distance'], '.1f')} m driven, {_num(r['navigations'], 'd')} navigations, "
         f"{_num(r['replans'], 'd')} replans",
     ]
+    if r.get("stops"):
+        lines.append("  stops: " + ", ".join(f"{s['goal']} {'reached' if s['reached'] else 'NOT reached'}"
+                                             for s in r["stops"]))
     if r["failures"]:
         fails = ", ".join(f"{f['kind']}({','.join(f['arc'])}) at {f['at']:.0f}s" for f in r["failures"])
         lines.append(f"  failures: {fails}")

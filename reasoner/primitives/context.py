@@ -26,7 +26,8 @@ class NoContext(TacnavError):
 
 
 def _new_counters() -> dict:
-    return {"planner_calls": 0, "navigations": 0, "restarts": 0, "failures": [], "planned_paths": []}
+    return {"planner_calls": 0, "replans": 0, "failed_since_plan": False, "navigations": 0, "restarts": 0,
+            "failures": [], "planned_paths": []}
 
 
 @dataclass
@@ -37,7 +38,8 @@ class Context:
     :class:`planning.interface.NavigationInterface`), ``log`` (a callable that
     receives one line per step that acts or decides: planner calls, navigation
     starts and ends, map updates, failures) and ``counters``:
-    ``planner_calls`` (int), ``navigations`` (``start_navigation`` calls),
+    ``planner_calls`` (int), ``replans`` (planner calls that came first after a navigation
+    failed; ``failed_since_plan`` says one did since the last planner call), ``navigations`` (``start_navigation`` calls),
     ``restarts``, ``failures`` (one dict per distinct failure the strategy
     queried: ``kind``, ``at`` (sim s), ``arc`` [a, b] or ``node``/``expected``)
     and ``planned_paths`` (each path a single-path planner returned).
@@ -50,6 +52,8 @@ class Context:
     log: Callable[[str], None] | None = None
     counters: dict = field(default_factory=_new_counters)
     last_failure: object = None
+    #: the within/2 applications under way, outermost first: their deadline and the navigations before them
+    within: list = field(default_factory=list)
     _log_broken: bool = False
 
     def emit(self, line: str) -> None:

@@ -10,9 +10,23 @@ from __future__ import annotations
 import math
 
 from planning import map as pmap
+from planning.errors import TacnavError
+from planning.interface import NavState
 
 from .context import fmt_path, need_map, need_nav
-from .registry import FAIL, DomainError, primitive
+from .registry import FAIL, DomainError, foreign, primitive
+
+
+class WithinDeadline(TacnavError):
+    """A wait reached the deadline of a ``within/2`` under way: ``tacnav_error(within, Msg)``, which
+    that ``within/2`` turns into its failure ``within_timeout(Seconds)``."""
+
+    kind = "within"
+
+
+def _deadline(ctx):
+    """The earliest deadline of the ``within/2`` applications under way, or None."""
+    return min((d["end"] for d in ctx.within), default=None)
 
 
 @primitive("start_navigation", "+Path:path, +End:atom", "det", "command",
@@ -91,13 +105,27 @@ def wait(ctx, seconds):
         raise DomainError("finite_number", seconds, f"wait/1: cannot wait {seconds} s (not a finite number)")
     if secs < 0:
         raise DomainError("not_less_than_zero", seconds, f"wait/1: cannot wait {seconds} s (negative)")
-    need_nav(ctx).wait(secs)
+    nav = need_nav(ctx)
+    end = _deadline(ctx)
+    if end is not None and float(nav.sim_time) + secs > end:
+        nav.wait(max(0.0, end - float(nav.sim_time)))
+        raise WithinDeadline(f"wait/1: the deadline of within/2 (at {end:.1f} s) came first")
+    nav.wait(secs)
 
 
 @primitive("wait_navigation", "-State:atom", "det", "command",
            "Block (in simulated time) until the navigation is no longer navigating; State is its final state.")
 def wait_navigation(ctx):
-    state = str(need_nav(ctx).wait_navigation())
+    nav = need_nav(ctx)
+    end = _deadline(ctx)
+    if end is None:
+        state = str(nav.wait_navigation())
+    else:
+        state = str(nav.wait_navigation(max(0.0, end - float(nav.sim_time))))
+        if state == str(NavState.NAVIGATING):
+            raise WithinDeadline(f"wait_navigation/1: the deadline of within/2 (at {end:.1f} s) came first")
+    if state == str(NavState.FAILURE):
+        ctx.counters["failed_since_plan"] = True
     ctx.emit(f"navigation ended: {state}")
     return state
 
@@ -113,7 +141,10 @@ def query_position(ctx):
 @primitive("query_state", "-State:atom", "det", "query",
            "The navigation's state: idle, navigating, suspended, success or failure.")
 def query_state(ctx):
-    return str(need_nav(ctx).query_state())
+    state = need_nav(ctx).query_state()
+    if state == NavState.FAILURE:
+        ctx.counters["failed_since_plan"] = True
+    return str(state)
 
 
 @primitive("query_failure_description", "-Description:term", "semidet", "query",
@@ -124,6 +155,7 @@ def query_failure_description(ctx):
     fd = nav.query_failure_description()
     if fd is None:
         return FAIL
+    ctx.counters["failed_since_plan"] = True
     key = (ctx.counters["navigations"], ctx.counters["restarts"], str(fd))
     if ctx.last_failure != key:
         ctx.last_failure = key
@@ -149,3 +181,42 @@ def query_time(ctx):
            "The nodes the robot actually passed through, in order, since the start.")
 def query_navigation_history(ctx):
     return list(need_nav(ctx).query_navigation_history())
+
+
+# -- the engine's own predicates behind within/2 and say/1,2 (tactics.pl); strategies do not call them
+
+
+def _within_begin(ctx, end):
+    """``'$tacnav_within_begin'(+End)``: a within/2 starts; the navigation level's waits stop at End."""
+    ctx.within.append({"end": float(end), "navigations": ctx.counters["navigations"] + ctx.counters["restarts"]})
+
+
+def _within_end(ctx, timed_out):
+    """``'$tacnav_within_end'(+TimedOut)``: the innermost within/2 ends; after a timeout, a navigation it
+    started (or restarted) that is still under way or suspended is killed."""
+    if not ctx.within:
+        return
+    d = ctx.within.pop()
+    if timed_out != "true" or ctx.nav is None:
+        return
+    started = ctx.counters["navigations"] + ctx.counters["restarts"] > d["navigations"]
+    nav = ctx.nav
+    state = nav.navigation_state() if hasattr(nav, "navigation_state") else nav.query_state()
+    if started and state in (NavState.NAVIGATING, NavState.SUSPENDED):
+        nav.kill_navigation()
+        ctx.emit("navigation killed: the time of within/2 is up")
+
+
+def _say(ctx, text):
+    """``'$tacnav_say'(+Text)``: one line of the run's story."""
+    ctx.emit(f"say: {text}")
+
+
+#: the engine's own foreign predicates of this module (the engine registers them)
+PLUMBING = (
+    foreign("$tacnav_within_begin", "+End:number", _within_begin,
+            doc="within/2 starts: the navigation level's waits stop at End (simulated seconds)."),
+    foreign("$tacnav_within_end", "+TimedOut:atom", _within_end,
+            doc="The innermost within/2 ends; after a timeout, a navigation it started is killed."),
+    foreign("$tacnav_say", "+Text:atom", _say, doc="say/1: one line of the run's story."),
+)

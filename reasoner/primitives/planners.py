@@ -1,7 +1,8 @@
 """The planner primitives: the library of planners of :mod:`planning.planners`, on the context's map.
 
 Each single-path planner is counted (``planner_calls``), logged as a step
-(``plan`` for a run's first call, ``replan`` after) and its path remembered
+(``replan`` for the first call after a navigation failed, counted as
+``replans`` too; ``plan`` for any other, a probe or a tour's next leg included) and its path remembered
 (``planned_paths``); it fails (semidet) when the map has no accessible path.
 The path enumerators return a list, empty when nothing qualifies.
 """
@@ -20,8 +21,12 @@ from .registry import BY_KEY, FAIL, PRIMITIVES, DomainError, Raw, primitive
 
 
 def _verb(ctx) -> str:
-    """``plan`` for a run's first planner call, ``replan`` for the later ones."""
-    return "plan" if ctx.counters["planner_calls"] <= 1 else "replan"
+    """``replan`` for the first planner call after a navigation failed (counted as ``replans``), else ``plan``."""
+    if ctx.counters.get("failed_since_plan"):
+        ctx.counters["failed_since_plan"] = False
+        ctx.counters["replans"] = ctx.counters.get("replans", 0) + 1
+        return "replan"
+    return "plan"
 
 
 def _plan(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):

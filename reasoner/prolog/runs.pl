@@ -7,6 +7,8 @@
             run_entry/4,                % :Goal, +Options, -Outcome, -ReasonText
             run_entry_text/5,           % +GoalText, +Module, +Options, -Outcome, -ReasonText
             run_aborted/2,              % -Outcome, -ReasonText
+            last_reason_json/1,         % -Json
+            term_json/2,                % +Term, -Json
             cpu_cap_reached/1           % +Signal
           ]).
 :- use_module(library(lists)).
@@ -151,6 +153,15 @@ check_sim_limit :-
         ;   true
         )
     ;   true
+    ),
+    (   nb_current(tacnav_within, [E|Es])             % the deadlines of within/2 (tactics.pl)
+    ->  min_list([E|Es], End),
+        sim_now(Now1),
+        (   Now1 >= End
+        ->  throw(tacnav_within_deadline(End))
+        ;   true
+        )
+    ;   true
     ).
 
                  /*******************************
@@ -233,6 +244,7 @@ end_run(Stop) :-
     nb_setval(tacnav_run, none),
     nb_setval(tacnav_stop, none),
     nb_setval(tacnav_sim_deadline, none),
+    nb_setval(tacnav_within, []),
     nb_setval(tacnav_current, 0).
 
 %   stop_run(+Why)
@@ -385,6 +397,7 @@ run_aborted(Outcome, Reason) :-
     end_run(Stop),
     aborted_outcome(Stop, Outcome, Term),
     message_line(Term, Reason),
+    keep_reason(Term),
     findall(Id, trace_node(Id, _, _, _, running, _, _, _, _, _), Open),
     forall(member(Id, Open), close_node(Id, error, '', Term)).
 
@@ -396,21 +409,129 @@ aborted_outcome(none, error, tacnav_aborted).
 
 outcome(_, halt(S), _, _, error, Text) :-
     !,
+    keep_reason(tacnav_halt(S)),
     message_line(tacnav_halt(S), Text).
-outcome(success, _, _, _, success, "").
+outcome(success, _, _, _, success, "") :-
+    nb_setval(tacnav_last_reason, none).
 outcome(failure, _, _, _, failure, Text) :-
     (   trace_node(_, 0, _, _, failure, Reason, _, _, _, _)
     ->  true
     ;   Reason = failed
     ),
-    term_short_text(Reason, Text).
+    keep_reason(Reason),
+    term_full_text(Reason, Text).
 outcome(exception(E), _, IL, WL, Outcome, Text) :-
+    keep_reason(E),
     (   timeout_text(E, IL, WL, Text0)
     ->  Outcome = timeout,
         Text = Text0
     ;   Outcome = error,
         message_line(E, Text)
     ).
+
+%   keep_reason(+Term)
+%
+%   Keep the reason of the run that ends (cut by bounded_term/2) for
+%   last_reason_json/1.
+
+keep_reason(Term) :-
+    bounded_term(Term, B),
+    nb_setval(tacnav_last_reason, reason(B)).
+
+%!  last_reason_json(-Json) is det.
+%
+%   The reason of the last run (its failure reason, the error or the
+%   limit that ended it) as JSON text, `{"functor": F, "args": [...]}`
+%   (term_json/2), or `null` after a success.
+
+last_reason_json(Json) :-
+    (   nb_current(tacnav_last_reason, reason(T))
+    ->  term_json(T, Json)
+    ;   Json = "null"
+    ).
+
+%!  term_json(+Term, -Json) is det.
+%
+%   Term as JSON text: a compound or an atom is `{"functor": Name,
+%   "args": [...]}`, and in the arguments an atom or a string is a JSON
+%   string, a number a number (inf and nan as strings), a proper list an
+%   array, a variable the string "_".
+%
+%       ?- term_json(obstacle(a, 1.5, [b]), J).
+%       J = "{\"functor\": \"obstacle\", \"args\": [\"a\", 1.5, [\"b\"]]}".
+
+term_json(Term, Json) :-
+    copy_term(Term, T),
+    with_output_to(string(Json), json_top(T)).
+
+json_top(T) :-
+    (   callable(T)
+    ->  json_compound(T)
+    ;   json_value(T)
+    ).
+
+json_compound(T) :-
+    compound_name_arguments_(T, Name, Args),
+    format("{\"functor\": "),
+    json_string(Name),
+    format(", \"args\": ["),
+    json_items(Args),
+    format("]}").
+
+compound_name_arguments_(T, Name, Args) :-
+    (   atom(T)
+    ->  Name = T,
+        Args = []
+    ;   compound_name_arguments(T, Name, Args)
+    ).
+
+json_items([]).
+json_items([X|Xs]) :-
+    json_value(X),
+    (   Xs == []
+    ->  true
+    ;   format(", "),
+        json_items(Xs)
+    ).
+
+json_value(X) :-
+    (   var(X)
+    ->  json_string('_')
+    ;   number(X)
+    ->  (   float(X),
+            \+ (X =:= X, abs(X) =\= inf)
+        ->  format(atom(A), "~w", [X]),
+            json_string(A)
+        ;   integer(X)
+        ->  format("~d", [X])
+        ;   format("~w", [X])
+        )
+    ;   ( atom(X) ; string(X) )
+    ->  json_string(X)
+    ;   is_list(X)
+    ->  format("["),
+        json_items(X),
+        format("]")
+    ;   callable(X)
+    ->  json_compound(X)
+    ;   format(atom(A), "~q", [X]),
+        json_string(A)
+    ).
+
+json_string(X) :-
+    atom_codes(X, Cs),
+    format("\""),
+    forall(member(C, Cs), json_char(C)),
+    format("\"").
+
+json_char(0'") :- !, format("\\\"").
+json_char(0'\\) :- !, format("\\\\").
+json_char(C) :-
+    C < 0x20,
+    !,
+    format("\\u~|~`0t~16r~4+", [C]).
+json_char(C) :-
+    put_char(C).
 
 timeout_text(inference_limit_exceeded, IL, _, Text) :-
     message_line(tacnav_timeout(inferences(IL)), Text).

@@ -9,6 +9,9 @@
             on_failure/3,               % :T, ?Reason, :Handler
             tactic_fail/1,              % +Reason
             tactic/1,                   % :T
+            within/2,                   % +Seconds, :T
+            say/1,                      % +Text
+            say/2,                      % +Format, +Args
             last_failure/1,             % -Reason
             op(940, xfy, then),
             op(950, xfy, orelse),
@@ -49,6 +52,10 @@ The tacticals, a small closed set:
   | on_failure(T, Reason, H)       | T; if T fails, unify its reason with Reason and run H     |
   | tactic_fail(Reason)            | fail with Reason                                          |
   | tactic(T)                      | T as one traced, committed tactic application             |
+  | within(S, T)                   | T, failing with within_timeout(S) past S simulated seconds |
+
+say/1 and say/2 write a line of the run's story (with the simulated
+time) and a trace node; they are not tacticals.
 
 Operators: `then` is xfy 940 and `orelse` xfy 950, both below 999 so that a
 chain can be written as an argument without extra parentheses, and `then`
@@ -113,7 +120,8 @@ sandbox:safe_meta_predicate/1 and its tactic_runs:self_traced/1 line.
     until(0, 0, +),
     if_then_else(0, 0, 0),
     on_failure(0, ?, 0),
-    tactic(0).
+    tactic(0),
+    within(+, 0).
 
 %!  until_default_bound(-N) is det.
 %
@@ -276,6 +284,107 @@ tactic_fail(Reason) :-
 tactic(T) :-
     apply_tactic(T).
 
+%!  within(+Seconds, :T) is semidet.
+%
+%   Apply T; fail with the reason `within_timeout(Seconds)` when T has
+%   taken more than Seconds of simulated time.  The deadline is checked
+%   at every tactic application inside T, and the navigation level's
+%   waits (wait/1, wait_navigation/1) stop at it; when the time is up, a
+%   navigation that T started (or restarted) and that is still under way
+%   or suspended is killed.  T that ends in time keeps its outcome (and
+%   its failure reason).  within/2 nests: the earliest deadline stops the
+%   waits, and each within/2 fails when its own time is up.  Errors pass
+%   through.
+
+within(Seconds, T) :-
+    must_be(nonneg, Seconds),
+    run_node(within, within(Seconds), within_body(Seconds, T), no_reason).
+
+within_body(Seconds, T) :-
+    sim_now(Start),
+    End is Start + Seconds,
+    (   nb_current(tacnav_within, Ends0)
+    ->  true
+    ;   Ends0 = []
+    ),
+    nb_setval(tacnav_within, [End|Ends0]),
+    plumbing('$tacnav_within_begin'(End)),
+    catch(( apply_tactic(T) -> R = success ; R = failure ), E, R = exception(E)),
+    nb_setval(tacnav_within, Ends0),
+    sim_now(Now),
+    (   R = exception(E),
+        \+ within_deadline_error(E)
+    ->  plumbing('$tacnav_within_end'(false)),
+        throw(E)
+    ;   (   Now - Start > Seconds
+        ;   R = exception(_),
+            Now >= End - 1.0e-9
+        )
+    ->  plumbing('$tacnav_within_end'(true)),
+        fail_with(within_timeout(Seconds))
+    ;   R = exception(E)
+    ->  plumbing('$tacnav_within_end'(false)),   % an outer within/2's deadline
+        throw(E)
+    ;   plumbing('$tacnav_within_end'(false)),
+        R == success
+    ).
+
+%   within_deadline_error(+E)
+%
+%   E is what a within/2's deadline throws: tactic_runs:check_sim_limit/0
+%   at a tactic application, or a wait of the navigation level.
+
+within_deadline_error(tacnav_within_deadline(_)).
+within_deadline_error(error(tacnav_error(within, _), _)).
+
+%   plumbing(:Goal)
+%
+%   Call one of the engine's own predicates (the embedded engine defines
+%   them); without the engine (plunit), do nothing.
+
+plumbing(Goal) :-
+    (   current_predicate(user:_, user:Goal)
+    ->  call(user:Goal)
+    ;   true
+    ).
+
+%!  say(+Text) is det.
+%!  say(+Format, +Args) is det.
+%
+%   Write Text (any term, written as by write/1), or the text of
+%   format(Format, Args), as one line of the run's story: the steps
+%   printed during the run and steps.txt, stamped with the simulated
+%   time, and a trace node `say(Text)`.  Without a run (plunit), the line
+%   goes to user_error.  A format with ~@ (which calls a goal) is refused
+%   with a domain_error.
+
+say(Text) :-
+    (   atom(Text)
+    ->  A = Text
+    ;   format(atom(A), "~w", [Text])
+    ),
+    run_node(say, say(A), say_line(A), no_reason).
+
+say(Format, Args) :-
+    (   catch(text_to_string(Format, F), _, fail),
+        sub_string(F, _, _, _, "~@")
+    ->  domain_error(format_without_goals, Format)
+    ;   true
+    ),
+    (   is_list(Args)
+    ->  As = Args
+    ;   As = [Args]
+    ),
+    format(atom(A), Format, As),
+    say(A).
+
+say_line(A) :-
+    (   current_predicate(user:'$tacnav_say'/1)
+    ->  user:'$tacnav_say'(A)
+    ;   sim_now(T),
+        format(user_error, "[~1f s] say: ~w~n", [T, A])
+    ).
+
 %!  last_failure(-Reason) is semidet.
 %
 %   The reason of the most recent tactic failure, if the most recent
@@ -312,6 +421,9 @@ tactic_runs:self_traced(if_then_else(_,_,_)).
 tactic_runs:self_traced(on_failure(_,_,_)).
 tactic_runs:self_traced(tactic_fail(_)).
 tactic_runs:self_traced(tactic(_)).
+tactic_runs:self_traced(within(_,_)).
+tactic_runs:self_traced(say(_)).
+tactic_runs:self_traced(say(_,_)).
 
 %   What library(sandbox) lets a sandboxed strategy call: the tacticals
 %   (their tactic arguments are vetted as goals), tactic_fail/1,
@@ -322,6 +434,8 @@ tactic_runs:self_traced(tactic(_)).
 sandbox:safe_primitive(tactics:tactic_fail(_)).
 sandbox:safe_primitive(tactics:last_failure(_)).
 sandbox:safe_primitive(tactic_trace:sim_now(_)).
+sandbox:safe_primitive(tactics:say(_)).
+sandbox:safe_primitive(tactics:say(_,_)).
 sandbox:safe_meta_predicate(tactics:then/2).
 sandbox:safe_meta_predicate(tactics:orelse/2).
 sandbox:safe_meta_predicate(tactics:try/1).
@@ -331,3 +445,4 @@ sandbox:safe_meta_predicate(tactics:until/3).
 sandbox:safe_meta_predicate(tactics:if_then_else/3).
 sandbox:safe_meta_predicate(tactics:on_failure/3).
 sandbox:safe_meta_predicate(tactics:tactic/1).
+sandbox:safe_meta_predicate(tactics:within/2).

@@ -11,6 +11,7 @@
             sim_now/1,                  % -Seconds
             bounded_term/2,             % +Term, -Bounded
             term_short_text/2,          % +Term, -Text
+            term_full_text/2,           % +Term, -Text
             message_line/2              % +MessageTerm, -Text
           ]).
 :- use_module(library(lists)).
@@ -585,9 +586,10 @@ term_short_text(Term, Text) :-
     term_full_text(Term, Full),
     shorten(Full, Text).
 
-%   term_full_text(+Term, -Text)
+%!  term_full_text(+Term, -Text) is det.
 %
-%   Term as quoted text, cut by bounded_term/2 first.
+%   Term as quoted text, cut by bounded_term/2 first (not to a number of
+%   characters: a run's whole failure reason).
 
 term_full_text(Term, Full) :-
     bounded_term(Term, Bounded),

@@ -16,7 +16,9 @@ process of its own, killed if it outlives its limits (what ``tacnav run`` and
 ``tacnav replay`` do).
 
 Outcomes: ``success`` (the strategy succeeded and the robot is in the goal's
-node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
+node, within :data:`OBJECT_REACH` of the goal object when the map gives it a
+position; for a goal list, every stop was reached: see :func:`stop_reports`),
+``failure`` (the strategy failed, or succeeded with the robot elsewhere),
 ``timeout`` (a limit was exceeded: simulated time, inferences or wall clock),
 ``error`` (a program error in the strategy, e.g. an unknown node).
 """
@@ -24,6 +26,7 @@ node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
 from __future__ import annotations
 
 import json
+import math
 import tempfile
 import time
 from pathlib import Path
@@ -45,13 +48,21 @@ __all__ = [
     "OutDirError",
     "Limits",
     "DEFAULT_LIMITS",
+    "OBJECT_REACH",
+    "stop_reports",
 ]
 
 RESULT_FIELDS = (
-    "scenario", "strategy", "seed", "outcome", "reason", "goal", "goal_node", "final_node",
-    "sim_time", "wall_time", "distance", "replans", "navigations", "failures", "history",
+    "scenario", "strategy", "seed", "outcome", "reason", "reason_term", "goal", "goal_node", "final_node",
+    "goal_distance", "stops", "entry", "args",
+    "sim_time", "wall_time", "distance", "replans", "planner_calls", "navigations", "failures", "history",
     "navlevel", "planned_paths", "inaccessible_arcs",
 )
+
+#: How close (metres, the robot's centre) the robot must come to a goal object that has a position.
+OBJECT_REACH = 1.0
+#: How far inside a stop's area (metres) the robot's centre must come for a stop without a position.
+INSIDE_MARGIN = 0.3
 
 
 #: the files a run writes to its output folder (run.gif only with ``animate``)
@@ -151,6 +162,10 @@ class _Deadline:
         self.wait(TICK)
         return getattr(self._nav, name)()
 
+    def navigation_state(self) -> NavState:
+        """The navigation's state now, without the sensor tick of :meth:`query_state`."""
+        return self._nav.query_state()
+
     def query_position(self) -> str:
         return self._query("query_position")
 
@@ -203,17 +218,21 @@ def run_scenario(
     engine = Engine.instance()
     # Vet the strategy before anything moves (StrategyError propagates as bad input).
     info = load_strategy(engine, sc.strategy, sandbox=sandbox, exclusive=True)
-    entry_key = f"{sc.entry}/1"
+    entry_key = sc.entry_key
     if entry_key not in info.entries:
         declared = ", ".join(sorted(info.entries)) or "none"
-        raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
+        called = (f" (called as {sc.entry}(Goal{''.join(f', Arg{i + 1}' for i in range(len(sc.args)))}): "
+                  f"the goal and the {len(sc.args)} argument{'s' * (len(sc.args) != 1)} of args)") if sc.args else ""
+        raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared{called} (declared: {declared})")
     sim = sc.simulation(m, gui=gui)
     try:
         nav = _Deadline(sim, sc.time_limit, time.monotonic() + limits.wall, limits.wall)
         engine.set_context(map=m, nav=nav, log=log)
-        log(f"scenario {sc.name}: {sc.start} -> {sc.goal} ({sc.goal_node}), strategy {sc.strategy.name}, "
+        shown_goal = (f"{sc.goal} ({sc.goal_node})" if not isinstance(sc.goal, list)
+                      else "[" + ", ".join(f"{g} ({n})" for g, n in zip(sc.goal, sc.goal_node)) + "]")
+        log(f"scenario {sc.name}: {sc.start} -> {shown_goal}, strategy {sc.strategy.name}, "
             f"seed {sc.seed}, {sc.navlevel} navigation level")
-        goal_text = f"{sc.entry}({sc.goal})"
+        goal_text = sc.entry_goal()
         outcome = run_entry(
             engine,
             goal_text,
@@ -223,10 +242,29 @@ def run_scenario(
             sim_clock=lambda: sim.sim_time,
         )
         final_node = sim.query_position()
-        result_outcome, reason = outcome.outcome, outcome.reason
-        if result_outcome == "success" and final_node != sc.goal_node:
-            result_outcome = "failure"
-            reason = f"the strategy succeeded but the robot is in {final_node}, not in {sc.goal_node}"
+        result_outcome, reason, reason_term = outcome.outcome, outcome.reason, outcome.reason_term
+        stops = stop_reports(m, sc, sim.trajectory)
+        goal_distance = None
+        if isinstance(sc.goal, list):
+            missed = [s["goal"] for s in stops if not s["reached"]]
+            if result_outcome == "success" and missed:
+                result_outcome = "failure"
+                reason_term = {"functor": "stops_not_reached", "args": [missed]}
+                reason = f"the strategy succeeded but the robot did not reach {', '.join(missed)}"
+        else:
+            pos = m.object_positions.get(sc.goal)
+            if pos is not None:
+                _, x, y, _ = sim.trajectory[-1]
+                goal_distance = round(math.hypot(x - pos[0], y - pos[1]), 3)
+            if result_outcome == "success" and final_node != sc.goal_node:
+                result_outcome = "failure"
+                reason = f"the strategy succeeded but the robot is in {final_node}, not in {sc.goal_node}"
+                reason_term = {"functor": "not_in_goal_node", "args": [final_node, sc.goal_node]}
+            elif result_outcome == "success" and goal_distance is not None and goal_distance > OBJECT_REACH:
+                result_outcome = "failure"
+                reason = (f"the strategy succeeded but the robot is {goal_distance:.2f} m from {sc.goal}, "
+                          f"more than {OBJECT_REACH:g} m")
+                reason_term = {"functor": "not_near_goal_object", "args": [sc.goal, goal_distance]}
         counters = engine.context.counters
         record = sim.record()
         result = {
@@ -235,13 +273,19 @@ def run_scenario(
             "seed": sc.seed,
             "outcome": result_outcome,
             "reason": reason or "",
+            "reason_term": reason_term,
             "goal": sc.goal,
             "goal_node": sc.goal_node,
             "final_node": final_node,
+            "goal_distance": goal_distance,
+            "stops": stops if isinstance(sc.goal, list) else None,
+            "entry": sc.entry,
+            "args": list(sc.args),
             "sim_time": round(sim.sim_time, 3),
             "wall_time": round(time.perf_counter() - wall0, 3),
             "distance": round(sim.distance, 3),
-            "replans": max(0, counters.get("planner_calls", 0) - 1),
+            "replans": counters.get("replans", 0),
+            "planner_calls": counters.get("planner_calls", 0),
             "navigations": counters.get("navigations", 0),
             "failures": [
                 {"kind": f["kind"], "at": round(f["at"], 3), "arc": list(f.get("arc") or [])}
@@ -256,7 +300,8 @@ def run_scenario(
         }
         log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
             + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "
-            f"{result['navigations']} navigations, {result['replans']} replans")
+            f"{result['navigations']} navigations, {result['replans']} replans "
+            f"({result['planner_calls']} planner calls)")
         trace_text = display.text_tree(outcome.trace)
         out.mkdir(parents=True, exist_ok=True)
         (out / "result.json").write_text(json.dumps(result, indent=2) + "\n")
@@ -278,6 +323,35 @@ def run_scenario(
     finally:
         engine.set_context(map=None, nav=None, log=None)
         sim.close()
+
+
+def stop_reports(m, sc: Scenario, trajectory) -> list[dict]:
+    """For each stop of the scenario's goal (a list, or the one goal): was it reached during the run?
+
+    A stop that is an object with a position is reached when the robot's centre came within
+    :data:`OBJECT_REACH` of it; any other stop (a node, an object without a position: its node) when
+    the robot's centre came :data:`INSIDE_MARGIN` inside its node's area (or to its centre, for an
+    area too small for that margin): inside the room, not only the nose through the door. Each
+    report is ``{goal, node, reached, distance}``, ``distance`` the closest the robot came to the
+    object's position or to the area's centre (metres).
+    """
+    from planning.map import rect
+
+    pts = [(x, y) for _, x, y, _ in trajectory]
+    out = []
+    for goal, node in zip(sc.stops, sc.goal_node if isinstance(sc.goal_node, list) else [sc.goal_node]):
+        attrs = m.graph.nodes[node]
+        pos = m.object_positions.get(goal)
+        ref = pos if pos is not None else (attrs["x"], attrs["y"])
+        dist = min(math.hypot(x - ref[0], y - ref[1]) for x, y in pts)
+        if pos is not None:
+            reached = dist <= OBJECT_REACH
+        else:
+            x0, y0, x1, y1 = rect(attrs)
+            mx, my = min(INSIDE_MARGIN, (x1 - x0) / 2), min(INSIDE_MARGIN, (y1 - y0) / 2)
+            reached = any(x0 + mx <= x <= x1 - mx and y0 + my <= y <= y1 - my for x, y in pts)
+        out.append({"goal": goal, "node": node, "reached": bool(reached), "distance": round(dist, 3)})
+    return out
 
 
 def prepare_out_dir(path, *, option: str = "--out") -> Path:

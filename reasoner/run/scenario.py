@@ -5,9 +5,10 @@ A scenario is a YAML mapping (format in the README, section "Scenario files")::
     name: irst_printer
     map: maps/irst.yaml            # relative to the scenario file
     start: reception
-    goal: printer_ux               # a node, or an object located in a node
+    goal: printer_ux               # a node, or an object located in a node; or a list of them
     strategy: reactive.pl          # no directory (or strategies/...): a shipped strategy
     entry: navigate_to             # called as navigate_to(Goal)
+    args: []                       # further arguments: navigate_to(Goal, Arg1, ...)
     seed: 7
     time_limit: 600                # simulated seconds
     navlevel: smart                # or dumb
@@ -48,6 +49,7 @@ __all__ = [
     "load_scenario",
     "scenario_from_dict",
     "resolve_strategy",
+    "prolog_text",
     "SHIPPED_STRATEGIES",
     "EVENT_KINDS",
 ]
@@ -55,9 +57,12 @@ __all__ = [
 SHIPPED_STRATEGIES = Path(__file__).resolve().parents[2] / "strategies"
 _IDENT = re.compile(r"^[a-z][a-zA-Z0-9_]*$")
 _KEYS = {
-    "name", "description", "map", "start", "goal", "strategy", "entry",
+    "name", "description", "map", "start", "goal", "strategy", "entry", "args",
     "seed", "time_limit", "navlevel", "events",
 }
+#: The most stops a goal list may have, and the most further arguments (``args``).
+MAX_STOPS = 1000
+MAX_ARGS = 16
 #: event kind -> (required keys, optional keys)
 EVENT_KINDS = {
     "fixed_obstacle": (set(), {"arc", "where", "point", "size", "height"}),
@@ -90,8 +95,8 @@ class Scenario:
     map_path: Path
     map: TopoMap
     start: str
-    goal: str
-    goal_node: str
+    goal: str | list
+    goal_node: str | list
     strategy: Path
     entry: str
     seed: int
@@ -100,6 +105,21 @@ class Scenario:
     events: list = field(default_factory=list)
     description: str = ""
     raw: dict = field(default_factory=dict)
+    args: list = field(default_factory=list)
+
+    @property
+    def stops(self) -> list[str]:
+        """The goal as a list: its stops in order (one for a single goal)."""
+        return list(self.goal) if isinstance(self.goal, list) else [self.goal]
+
+    def entry_goal(self) -> str:
+        """The entry goal as Prolog text: ``Entry(Goal, Arg1, ...)``, a goal list as a list."""
+        return f"{self.entry}({', '.join(prolog_text(v) for v in [self.goal, *self.args])})"
+
+    @property
+    def entry_key(self) -> str:
+        """The entry point called, ``name/arity`` (the goal and the further arguments)."""
+        return f"{self.entry}/{1 + len(self.args)}"
 
     def fresh_map(self) -> TopoMap:
         """A new copy of the map as loaded from its file (runs change their map), made from the
@@ -113,14 +133,27 @@ class Scenario:
 
         return Simulation(m, self.start, seed=self.seed, navlevel=self.navlevel, gui=gui, events=self.events)
 
-    def with_overrides(self, *, strategy=None, seed=None) -> "Scenario":
-        """The same scenario with another strategy file or seed."""
+    def with_overrides(self, *, strategy=None, seed=None, entry=None, goal=None, start=None) -> "Scenario":
+        """The same scenario with another strategy file, seed, entry point, goal (a node or object, or
+        a list of them) or start node; ``raw`` (what a run's own process rebuilds it from) follows."""
         sc = self
+        raw = dict(self.raw)
         if strategy is not None:
             sc = replace(sc, strategy=resolve_strategy(strategy, Path.cwd(), source="--strategy"))
         if seed is not None:
             sc = replace(sc, seed=_num("--seed", None, seed, nonneg=True, integer=True, high=MAX_SEED))
-        return sc
+            raw["seed"] = sc.seed
+        if entry is not None:
+            sc = replace(sc, entry=_entry("--entry", entry))
+            raw["entry"] = sc.entry
+        if goal is not None:
+            g, node = _goal("--goal", sc.map, goal)
+            sc = replace(sc, goal=g, goal_node=node)
+            raw["goal"] = g
+        if start is not None:
+            sc = replace(sc, start=_node("--start", "start", sc.map, start))
+            raw["start"] = sc.start
+        return replace(sc, raw=raw)
 
 
 def resolve_strategy(value: str, base_dir: Path, *, source: str) -> Path:
@@ -174,6 +207,70 @@ def _at(src, mapping, key=None):
     return f"{src}:{line}" if line else src
 
 
+def prolog_text(value) -> str:
+    """A scenario value (a goal, an argument of ``args``) as Prolog text: an identifier is an atom,
+    any other text a quoted atom, numbers and booleans as they are, lists as lists.
+
+    >>> prolog_text(["bed_101", "Ward B", 2, 0.5, True])
+    "[bed_101, 'Ward B', 2, 0.5, true]"
+    """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(prolog_text(v) for v in value) + "]"
+    text = str(value)
+    if _IDENT.match(text):
+        return text
+    return "'" + text.replace("\\", "\\\\").replace("'", "\\'") + "'"
+
+
+def _entry(src, value) -> str:
+    if not isinstance(value, str) or not _IDENT.match(value):
+        raise ScenarioError(f"{src}: entry: {shown(value)} is not a predicate name")
+    return value
+
+
+def _goal(src, m: TopoMap, value):
+    """The goal (a node or an object, or a non-empty list of them) and its node (or list of nodes)."""
+    def one(where, g):
+        if isinstance(g, str) and g in m.graph:
+            return g
+        if isinstance(g, str) and g in m.objects:
+            return m.objects[g]
+        raise ScenarioError(f"{where}: {shown(g)} is neither a node nor an object of map {m.name}")
+
+    if isinstance(value, list):
+        if not value:
+            raise ScenarioError(f"{src}: goal: a goal list needs at least one stop")
+        if len(value) > MAX_STOPS:
+            raise ScenarioError(f"{src}: goal: at most {MAX_STOPS} stops, not {len(value)}")
+        return list(value), [one(f"{src}: goal[{i}]", g) for i, g in enumerate(value)]
+    return value, one(f"{src}: goal", value)
+
+
+def _args(src, value) -> list:
+    """``args``: a list of further arguments, each a number, a boolean, a text or a list of them."""
+    if not isinstance(value, list):
+        raise ScenarioError(f"{src}: args: must be a list of arguments, not {shown(value)}")
+    if len(value) > MAX_ARGS:
+        raise ScenarioError(f"{src}: args: at most {MAX_ARGS} arguments, not {len(value)}")
+
+    def check(where, v):
+        if isinstance(v, list):
+            for j, x in enumerate(v):
+                check(f"{where}[{j}]", x)
+        elif isinstance(v, float) and not math.isfinite(v):
+            raise ScenarioError(f"{where}: must be a finite number, not {shown(v)}")
+        elif not isinstance(v, (str, int, float, bool)):
+            raise ScenarioError(f"{where}: must be a number, a text or a list of them, not {shown(v)}")
+
+    for i, v in enumerate(value):
+        check(f"{src}: args[{i}]", v)
+    return list(value)
+
+
 def _node(src, key, m: TopoMap, value):
     if not isinstance(value, str) or value not in m.graph:
         known = ", ".join(sorted(m.graph.nodes)[:8])
@@ -214,20 +311,13 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
     except MapError as exc:
         raise ScenarioError(f"{at('map')}: map: {exc}") from None
     start = _node(at("start"), "start", m, data["start"])
-    goal = data["goal"]
-    if isinstance(goal, str) and goal in m.graph:
-        goal_node = goal
-    elif isinstance(goal, str) and goal in m.objects:
-        goal_node = m.objects[goal]
-    else:
-        raise ScenarioError(f"{at('goal')}: goal: {shown(goal)} is neither a node nor an object of map {m.name}")
+    goal, goal_node = _goal(at("goal"), m, data["goal"])
     strategy = data.get("strategy", "reactive.pl")
     if not isinstance(strategy, str):
         raise ScenarioError(f"{at('strategy')}: strategy: must be a file path, not {shown(strategy)}")
     strategy = resolve_strategy(strategy, base_dir, source=f"{at('strategy')}: strategy")
-    entry = data.get("entry", "navigate_to")
-    if not isinstance(entry, str) or not _IDENT.match(entry):
-        raise ScenarioError(f"{at('entry')}: entry: {shown(entry)} is not a predicate name")
+    entry = _entry(at("entry"), data.get("entry", "navigate_to"))
+    args = _args(at("args"), data.get("args") or [])
     seed = _num(at("seed"), "seed", data.get("seed", 0), nonneg=True, integer=True, high=MAX_SEED)
     time_limit = _num(at("time_limit"), "time_limit", data.get("time_limit", 600), positive=True, high=MAX_SECONDS)
     navlevel = data.get("navlevel", "smart")
@@ -250,6 +340,7 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
         events=events,
         description=str(data.get("description", "")),
         raw=data,
+        args=args,
     )
 
 

@@ -49,6 +49,7 @@ that way).
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -116,6 +117,8 @@ class Outcome:
     outcome: str
     reason: str
     trace: list[TraceNode]
+    #: the reason as a structured term, ``{"functor": ..., "args": [...]}`` (None after a success)
+    reason_term: dict | None = None
 
     def __post_init__(self):
         if self.outcome not in OUTCOMES:
@@ -305,7 +308,8 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
             res = engine.query_once("tactic_runs:run_aborted(O, R)")
     finally:
         _CLOCK["fn"] = None
-    return Outcome(str(res["O"]), str(res["R"]), read_trace(engine))
+    term = json.loads(str(engine.query_once("tactic_runs:last_reason_json(J)")["J"]))
+    return Outcome(str(res["O"]), str(res["R"]), read_trace(engine), term)
 
 
 def read_trace(engine) -> list[TraceNode]:

@@ -167,10 +167,12 @@ def test_summary_groups_and_counts():
     lo, hi = wilson_interval(3, 5)
     assert f"{100 * lo:.0f}%-{100 * hi:.0f}%" in md
     assert "different versions" not in md
-    assert "| a | `-` 2 |" in md  # a's two timeouts have no reason
+    assert "| a | `-` | 2 | - |" in md  # a's two timeouts have no reason
     rows[5]["reason"] = "navigation(failure, obstacle(x_wc, west_n1))"
     rows[6]["reason"] = "navigation(failure, obstacle(central, x_ec))"
-    assert "| b | `navigation(failure, obstacle)` 2 |" in summary_markdown(rows)
+    # rows without reason_term (a store of an earlier version): grouped by their text's shape
+    assert ("| b | `navigation(failure, obstacle)` | 2 | navigation(failure, obstacle(x_wc, west_n1)) |"
+            in summary_markdown(rows))
     rows[0]["code_version"], rows[1]["code_version"] = "aaa", "bbb"
     assert "made by 2 different versions of the tacnav code" in summary_markdown(rows)
 

@@ -17,6 +17,11 @@ refused for writing (:class:`StoreError`, one line naming the file); for
 reading, :meth:`ResultStore.rows` returns the rows that are intact and counts
 the others in :attr:`ResultStore.unreadable`.
 
+Stores written before a column was added (:data:`ADDED_COLUMNS`: the
+structured failure reason, the planner calls) stay usable: a batch that writes
+to one adds the columns (``ALTER TABLE``), a read-only store reads them as
+empty (``NULL``).
+
 The ``plan`` table holds the run ids (and fingerprints) of the last batch
 made in the directory, so that :meth:`ResultStore.missing` can tell how many
 of its runs have no result yet (left undone, or still running).
@@ -51,6 +56,7 @@ from urllib.parse import quote
 __all__ = [
     "PRAGMAS",
     "COLUMNS",
+    "ADDED_COLUMNS",
     "JSON_COLUMNS",
     "CSV_COLUMNS",
     "StoreError",
@@ -79,11 +85,13 @@ _SCALARS = [
     ("wall_time", "REAL"),
     ("distance", "REAL"),
     ("replans", "INTEGER"),
+    ("planner_calls", "INTEGER"),
     ("navigations", "INTEGER"),
 ]
 #: Columns holding JSON text (decoded by :meth:`ResultStore.get` and :meth:`ResultStore.rows`).
-JSON_COLUMNS = ("failures", "history", "result", "spec")
+JSON_COLUMNS = ("failures", "history", "result", "spec", "reason_term")
 _OTHER = [
+    ("reason_term", "TEXT"),  # JSON: the failure reason as {functor, args}, or null
     ("failures", "TEXT"),  # JSON list of {kind, at, arc|node}
     ("history", "TEXT"),  # JSON list of node ids
     ("result", "TEXT"),  # JSON: the complete result.json, every field
@@ -94,6 +102,9 @@ _OTHER = [
     ("finished_at", "REAL"),  # Unix time the row was written
 ]
 COLUMNS = tuple(name for name, _ in _SCALARS + _OTHER)
+#: Columns that stores written by earlier versions lack: added when such a store is written to,
+#: read as NULL from a read-only one.
+ADDED_COLUMNS = {"planner_calls": "INTEGER", "reason_term": "TEXT"}
 #: The columns of results.csv: everything but the trace, the spec and the full result.
 CSV_COLUMNS = tuple(c for c in COLUMNS if c not in ("trace", "spec", "result"))
 
@@ -128,6 +139,9 @@ def row_from_result(result: dict, *, run_id: str, family: str | None = None, spe
     full = {k: v for k, v in result.items() if k != "trace_text"}
     row = {name: full.get(name) for name, _ in _SCALARS}
     row.update(run_id=run_id, family=family if family is not None else full.get("family"))
+    if isinstance(row["goal"], list):  # a list of stops, as the entry point is called with it
+        row["goal"] = "[" + ", ".join(str(g) for g in row["goal"]) + "]"
+    row["reason_term"] = full.get("reason_term")
     row["failures"] = full.get("failures") or []
     row["history"] = full.get("history") or []
     row["result"] = full
@@ -176,8 +190,12 @@ class ResultStore:
             cols = ", ".join(f"{n} {t}" for n, t in _SCALARS + _OTHER)
             db.execute(f"CREATE TABLE IF NOT EXISTS runs ({cols})")
             db.execute("CREATE TABLE IF NOT EXISTS plan (run_id TEXT PRIMARY KEY, fingerprint TEXT)")
-            db.commit()
             have = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
+            for name, kind in ADDED_COLUMNS.items():  # a store of an earlier version: add what it lacks
+                if name not in have:
+                    db.execute(f"ALTER TABLE runs ADD COLUMN {name} {kind}")
+                    have.add(name)
+            db.commit()
         except sqlite3.DatabaseError as exc:
             if db is not None:
                 db.close()
@@ -191,7 +209,9 @@ class ResultStore:
         self._check_columns(have)
 
     def _check_columns(self, have) -> None:
-        missing = [c for c in COLUMNS if c not in have]
+        #: what each column is read as: itself, or NULL for an added column an old store lacks
+        self._select = ", ".join(c if c in have else f"NULL AS {c}" for c in COLUMNS)
+        missing = [c for c in COLUMNS if c not in have and c not in ADDED_COLUMNS]
         if missing:
             self.db.close()
             raise StoreError(f"{self.path}: results table lacks columns {', '.join(missing)}")
@@ -236,7 +256,9 @@ class ResultStore:
         values = []
         for c in COLUMNS:
             v = row.get(c)
-            if c in JSON_COLUMNS:
+            if c == "reason_term":
+                v = json.dumps(v, sort_keys=True, default=str)
+            elif c in JSON_COLUMNS:
                 v = json.dumps(v if v is not None else ([] if c in ("failures", "history") else {}), sort_keys=True,
                                default=str)
             elif c == "finished_at" and v is None:
@@ -264,7 +286,10 @@ class ResultStore:
     def _decode(self, rec) -> dict:
         row = dict(zip(COLUMNS, rec))
         for c in JSON_COLUMNS:
-            row[c] = json.loads(row[c]) if row[c] else ([] if c in ("failures", "history") else {})
+            if c == "reason_term":
+                row[c] = json.loads(row[c]) if row[c] else None
+            else:
+                row[c] = json.loads(row[c]) if row[c] else ([] if c in ("failures", "history") else {})
         if not isinstance(row["run_id"], str) or not row["run_id"]:
             raise ValueError(f"run_id {row['run_id']!r} is not a run id")
         return row
@@ -277,7 +302,7 @@ class ResultStore:
 
     def get(self, run_id: str) -> dict | None:
         """The row of ``run_id``, decoded, or None."""
-        recs = self._query(f"SELECT {', '.join(COLUMNS)} FROM runs WHERE run_id = ?", (run_id,))
+        recs = self._query(f"SELECT {self._select} FROM runs WHERE run_id = ?", (run_id,))
         if not recs:
             return None
         try:
@@ -293,7 +318,7 @@ class ResultStore:
         left out and counted in :attr:`unreadable` (:attr:`unreadable_reason` says why).
         """
         self.unreadable, self.unreadable_reason = 0, ""
-        select = f"SELECT {', '.join(COLUMNS)} FROM runs"
+        select = f"SELECT {self._select} FROM runs"
         try:
             recs = self.db.execute(select).fetchall()
         except sqlite3.DatabaseError as exc:
@@ -356,7 +381,8 @@ class ResultStore:
     def undecodable(self) -> set[str]:
         """The run ids whose row does not decode (a JSON column that is not JSON): a batch makes them again."""
         bad = set()
-        for rec in self._query(f"SELECT run_id, {', '.join(JSON_COLUMNS)} FROM runs"):
+        cols = [c for c in JSON_COLUMNS if f"NULL AS {c}" not in self._select]
+        for rec in self._query(f"SELECT run_id, {', '.join(cols)} FROM runs"):
             try:
                 for v in rec[1:]:
                     if v:
@@ -390,7 +416,7 @@ class ResultStore:
         out = []
         for c in CSV_COLUMNS:
             v = row.get(c)
-            if c in JSON_COLUMNS:
+            if c in JSON_COLUMNS and not (c == "reason_term" and v is None):
                 v = json.dumps(v if v is not None else [], sort_keys=True)
             out.append("" if v is None else v)
         return out

@@ -13,6 +13,11 @@ For each group:
 - the outcome counts (success, failure, timeout, error) and the navigation
   failures by kind, over every run (a run's ``failures`` list).
 
+The runs that did not succeed are counted by their reason's functor and arity
+(:func:`reason_group`, from the structured ``reason_term`` of the result, so
+that runs whose reasons differ only in their arguments, a time stamp or a
+node, count together), with the whole text of one of them as an example.
+
 The runs that a cap of their process ended (:mod:`reasoner.batch.caps`: reason
 ``memory_limit(...)`` or ``cpu_limit(...)``, outcome ``error``) are counted apart
 among the errors: "killed by the memory cap", "killed by the CPU cap".
@@ -57,6 +62,7 @@ __all__ = [
     "summary_markdown",
     "summary_png",
     "reason_kind",
+    "reason_group",
     "write_summary",
 ]
 
@@ -223,17 +229,59 @@ def reason_kind(reason: str | None) -> str:
     return _ARGS.sub("", text)[:80]  # one pass: only the innermost argument lists go
 
 
+#: the reasons whose first argument says more than their functor: grouped by that argument's functor too
+_WRAPPERS = ("error", "tacnav_timeout", "tacnav_cap")
+
+
+def reason_group(row: dict) -> str:
+    """The group a run's reason counts in: its functor/arity (``no_path/2``), from ``reason_term``;
+    for an error or a limit, with the functor/arity of what it wraps (``error(existence_error/2)``).
+    A row without ``reason_term`` (a store of an earlier version, a killed run) falls back on
+    :func:`reason_kind` of its text; the caps' kills are named as such.
+
+    >>> reason_group({"reason_term": {"functor": "no_path", "args": ["a", "b"]}, "reason": "no_path(a,b)"})
+    'no_path/2'
+    >>> reason_group({"reason_term": {"functor": "error", "args": [
+    ...     {"functor": "existence_error", "args": ["node", "x"]}, "_"]}, "reason": "Unknown node x"})
+    'error(existence_error/2)'
+    >>> reason_group({"reason": "gave_up(6)"})
+    'gave_up'
+    """
+    text = row.get("reason") or ""
+    term = row.get("reason_term")
+    cap = cap_kind(text.strip()) if text.strip() else None
+    if cap is not None:
+        return CAP_KILLED[cap]
+    if not isinstance(term, dict) or "functor" not in term:
+        return reason_kind(text)
+    args = term.get("args") or []
+    key = f"{term['functor']}/{len(args)}"
+    if term["functor"] in _WRAPPERS and args and isinstance(args[0], dict) and "functor" in args[0]:
+        inner = args[0]
+        key = f"{term['functor']}({inner['functor']}/{len(inner.get('args') or [])})"
+    return key
+
+
+def _example(text: str, limit: int = 160) -> str:
+    one = " ".join((text or "-").split())
+    one = one if len(one) <= limit else one[: limit - 3] + "..."
+    return one.replace("|", "\\|").replace("`", "'")
+
+
 def _reasons(rows) -> list[str]:
-    by: dict[str, Counter] = {}
+    by: dict[tuple[str, str], list] = {}
     for r in rows:
         if r.get("outcome") != "success":
-            by.setdefault(strategy_label(r.get("strategy")), Counter())[reason_kind(r.get("reason"))] += 1
+            by.setdefault((strategy_label(r.get("strategy")), reason_group(r)), []).append(r)
     if not by:
         return []
-    lines = ["", "## Why runs did not succeed", "", "| strategy | outcome reasons (runs) |", "|---|---|"]
-    for label in sorted(by):
-        text = ", ".join(f"`{k}` {n}" for k, n in by[label].most_common(6))
-        lines.append(f"| {label} | {text} |")
+    lines = ["", "## Why runs did not succeed", "",
+             "Reasons counted by functor/arity; the example is the whole reason of the first such run.", "",
+             "| strategy | reason | runs | example |", "|---|---|---|---|"]
+    order = sorted(by, key=lambda k: (k[0], -len(by[k]), k[1]))
+    for label, group in order:
+        rs = by[(label, group)]
+        lines.append(f"| {label} | `{group}` | {len(rs)} | {_example(rs[0].get('reason'))} |")
     return lines
 
 

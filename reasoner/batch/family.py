@@ -18,6 +18,9 @@ Format (paths relative to the family file)::
     navlevel: smart                # every value below may be a constant or a distribution
     start: {choice: [reception, lab]}
     goal: {choice: [printer_ux, coffee_machine]}
+    # or a list of stops: a constant list, or drawn:
+    # goal: {stops: {from: [bed_101, bed_102, desk, medicine_cabinet], count: {integers: [2, 3]}}}
+    args: [lobby]                  # passed on to the scenario (the entry's further arguments)
     reachable: true                # default: redraw obstacles that would cut start from goal
     disturbances:
       fixed_obstacle:
@@ -46,6 +49,14 @@ Places: an explicit list; ``{types: [...]}`` (every node of these types) or
 ``{on_route: [...]}``: the nodes, or arcs, of these types on the geometrically
 shortest path from the drawn start to the drawn goal, where a disturbance is
 sure to matter.
+
+A goal list (``goal: [a, b, c]``, or ``goal: {stops: {from: [...], count: N}}``:
+``count`` distinct stops of ``from``, drawn without replacement, in the order
+drawn; ``count`` may be a distribution, and is cut to the stops whose node is
+not the start) makes the entry point be called with the list; the route of
+``on_route`` is then the shortest paths from the start through every stop in
+order, fixed obstacles never touch the start or a stop's node, and
+``reachable`` asks for every stop to be reachable.
 
 Distributions: a constant, ``{choice: [a, b, ...]}`` (uniform over the list),
 ``{uniform: [low, high]}`` (real numbers) or ``{integers: [low, high]}``
@@ -107,9 +118,9 @@ DISTURBANCES = {
     "emergency_stop": (None, ("at", "duration")),
     "landmark_miss": ("nodes", ("probability", "times")),
 }
-_TOP = {"name", "description", "map", "strategy", "entry", "time_limit", "navlevel", "start", "goal",
+_TOP = {"name", "description", "map", "strategy", "entry", "args", "time_limit", "navlevel", "start", "goal",
         "reachable", "disturbances"}
-_PASS = ("strategy", "entry")
+_PASS = ("strategy", "entry", "args")
 _MAX_TRIES = 100
 #: The largest number a family may give (a bound of a distribution, a constant).
 MAX_VALUE = 1e9
@@ -153,7 +164,21 @@ class Family:
         return int(rng.integers(lo, hi + 1))
 
     def _route(self, start, goal_node) -> list[str]:
-        return nx.dijkstra_path(self.map.graph, start, goal_node, weight="geometric")
+        """The shortest route from start to the goal's node, or through every stop's node in order."""
+        route = [start]
+        for node in goal_node if isinstance(goal_node, list) else [goal_node]:
+            if node != route[-1]:
+                route += nx.dijkstra_path(self.map.graph, route[-1], node, weight="geometric")[1:]
+        return route
+
+    def _draw_goal(self, rng, spec, start):
+        """The goal: one drawn as a value, a constant list of stops, or ``{stops: {from, count}}``."""
+        if isinstance(spec, dict) and "stops" in spec:
+            st = spec["stops"]
+            pool = [g for g in st["from"] if self._goal_node(g) != start]
+            count = min(int(self._value(rng, "goal.stops.count", st.get("count", len(st["from"])))), len(pool))
+            return [pool[int(i)] for i in rng.permutation(len(pool))[:count]]
+        return self._value(rng, "goal", spec)
 
     def _nodes(self, spec, route) -> list[str]:
         if isinstance(spec, list):
@@ -213,14 +238,14 @@ class Family:
         navlevel = self._value(rng, "navlevel", d.get("navlevel", "smart"))
         start = self._value(rng, "start", d["start"])
         for _ in range(_MAX_TRIES):
-            goal = self._value(rng, "goal", d["goal"])
-            if self._goal_node(goal) != start:
+            goal = self._draw_goal(rng, d["goal"], start)
+            if isinstance(goal, list) and goal or not isinstance(goal, list) and self._goal_node(goal) != start:
                 break
         else:
             raise FamilyError(f"{self.path}: seed {seed}: cannot draw a goal away from the start {start!r}")
-        goal_node = self._goal_node(goal)
+        goal_node = [self._goal_node(g) for g in goal] if isinstance(goal, list) else self._goal_node(goal)
         dist = d.get("disturbances") or {}
-        ends = {start, goal_node}
+        ends = {start, *(goal_node if isinstance(goal_node, list) else [goal_node])}
         events: list[dict] = []
         route = self._route(start, goal_node)
         for kind in DISTURBANCES:
@@ -274,7 +299,7 @@ class Family:
         if not blocked:
             return True
         g = nx.restricted_view(self.map.graph, [], [tuple(a) for a in blocked])
-        return nx.has_path(g, start, goal_node)
+        return all(nx.has_path(g, start, n) for n in (goal_node if isinstance(goal_node, list) else [goal_node]))
 
     def scenario(self, seed: int):
         """The validated :class:`~reasoner.run.scenario.Scenario` drawn for ``seed``."""
@@ -393,6 +418,30 @@ def _check_place(path, key, m: TopoMap, v, *, goal=False):
         _fail(path, f"{key}: {shown(n)} is {what} of map {m.name}")
 
 
+def _check_goal(path, m: TopoMap, v):
+    """``goal``: a place drawn as a value, a constant list of stops, or ``{stops: {from: [...], count}}``."""
+    if isinstance(v, list):
+        if not v:
+            _fail(path, "goal: a goal list needs at least one stop")
+        for i, g in enumerate(v):
+            _check_place(path, f"goal[{i}]", m, g, goal=True)
+        return
+    if isinstance(v, dict) and "stops" in v:
+        st = v["stops"]
+        if len(v) != 1 or not isinstance(st, dict) or set(st) - {"from", "count"} or "from" not in st:
+            _fail(path, f"goal.stops: must be {{from: [stops], count: N}}, not {shown(st if len(v) == 1 else v)}")
+        if not isinstance(st["from"], list) or not st["from"]:
+            _fail(path, f"goal.stops.from: must be a non-empty list of nodes or objects, not {shown(st['from'])}")
+        if len(set(map(str, st["from"]))) != len(st["from"]):
+            _fail(path, "goal.stops.from: a stop is listed twice")
+        for i, g in enumerate(st["from"]):
+            _check_place(path, f"goal.stops.from[{i}]", m, g, goal=True)
+        _check_value(path, "goal.stops.count", st.get("count", len(st["from"])), numeric=True, integer=True,
+                     nonneg=True, high=MAX_COUNT)
+        return
+    _check_place(path, "goal", m, v, goal=True)
+
+
 def load_family(path) -> Family:
     """Load and validate a family file; raise :class:`FamilyError` naming the file and key."""
     path = Path(path)
@@ -415,7 +464,9 @@ def load_family(path) -> Family:
     except MapError as exc:
         _fail(path, f"map: {exc}")
     _check_place(path, "start", m, data["start"])
-    _check_place(path, "goal", m, data["goal"], goal=True)
+    _check_goal(path, m, data["goal"])
+    if "args" in data and not isinstance(data["args"], list):
+        _fail(path, f"args: must be a list of arguments, not {shown(data['args'])}")
     _check_value(path, "navlevel", data.get("navlevel", "smart"), choices=("smart", "dumb"))
     if not isinstance(data.get("reachable", True), bool):
         _fail(path, f"reachable: must be true or false, not {shown(data['reachable'])}")

@@ -343,7 +343,7 @@ within_deadline_error(error(tacnav_error(within, _), _)).
 %   them); without the engine (plunit), do nothing.
 
 plumbing(Goal) :-
-    (   current_predicate(user:_, user:Goal)
+    (   current_predicate(_, user:Goal)
     ->  call(user:Goal)
     ;   true
     ).

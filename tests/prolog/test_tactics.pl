@@ -271,3 +271,81 @@ test(no_stale_reason, [true(R == failed((try(tactic_fail(old)), 1 > 3)))]) :-
     on_failure(tactic((try(tactic_fail(old)), X > 3)), R, true).
 
 :- end_tests(on_failure).
+
+:- begin_tests(within).
+
+test(in_time_keeps_the_outcome, [true(L == [a, b])]) :-
+    set_clock(0.0),
+    script([ok, ok]),
+    within(5, (act(a) then tick(4) then act(b))),
+    effects(L).
+
+test(late_fails_with_its_reason, [true(R-L == within_timeout(5)-[a])]) :-
+    set_clock(0.0),
+    script([ok, ok]),
+    \+ within(5, (act(a) then tick(6) then act(b))),   % b is never applied: the deadline came first
+    last_failure(R),
+    effects(L).
+
+test(late_plain_body_fails_too, [true(R == within_timeout(5))]) :-
+    set_clock(0.0),
+    script([ok]),
+    \+ within(5, (act(a), tick(6))),
+    last_failure(R).
+
+test(in_time_failure_keeps_its_reason, [true(R == gave_up)]) :-
+    set_clock(0.0),
+    \+ within(5, tactic_fail(gave_up)),
+    last_failure(R).
+
+test(nested_the_outer_deadline_counts, [true(R-L == within_timeout(10)-[a, b])]) :-
+    set_clock(0.0),
+    script([ok, ok, ok]),
+    \+ within(10, within(100, (act(a) then tick(4) then act(b) then tick(7) then act(c)))),
+    last_failure(R),
+    effects(L).
+
+test(nested_the_inner_deadline_counts, [true(R == within_timeout(3))]) :-
+    set_clock(0.0),
+    \+ within(100, (within(3, (tick(2) then tick(2) then true)))),
+    last_failure(R).
+
+test(errors_pass_through, [throws(boom)]) :-
+    set_clock(0.0),
+    script([throw(boom)]),
+    within(5, act(a)).
+
+test(deadlines_are_forgotten, [true(L == [b])]) :-
+    set_clock(0.0),
+    \+ within(1, tick(2) then true),
+    script([ok]),
+    act(b) then true,
+    effects(L).
+
+test(negative_seconds, [throws(error(type_error(nonneg, -1), _))]) :-
+    within(-1, true).
+
+test(traced, [true(Args == "5")]) :-
+    set_clock(0.0),
+    trace_reset,
+    within(5, true),
+    trace_node(_, 0, within, Args, success, _, _, _, _, _).
+
+:- end_tests(within).
+
+:- begin_tests(say).
+
+test(a_trace_node_with_the_text, [true(A == "'x = 1 and b'")]) :-
+    trace_reset,
+    say("x = ~w and ~a", [1, b]),
+    trace_node(_, 0, say, A, success, _, _, _, _, _).
+
+test(any_term, [true(A == "'f(1)'")]) :-
+    trace_reset,
+    say(f(1)),
+    trace_node(_, 0, say, A, success, _, _, _, _, _).
+
+test(no_goals_in_formats, [throws(error(domain_error(format_without_goals, "~@"), _))]) :-
+    say("~@", [true]).
+
+:- end_tests(say).

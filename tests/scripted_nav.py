@@ -56,8 +56,8 @@ class ScriptedNav:
         if name in self.raise_on:
             raise self.raise_on[name]
 
-    def start_navigation(self, path):
-        self._cmd("start_navigation", list(path))
+    def start_navigation(self, path, end=None):
+        self._cmd("start_navigation", list(path), *([] if end is None else [tuple(end)]))
         if path[0] != self.position:
             raise ValueError(f"the path starts in {path[0]}, but the robot is in {self.position}")
         self.path, self.state, self.failure = list(path), NavState.NAVIGATING, None

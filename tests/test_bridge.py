@@ -129,6 +129,12 @@ CALLS = {
         "arc_add_failure_description(x_wc, west_n1, fixed_obstacle), revise_arcs_accessibility,"
         " node_get_accessible_nodes(x_wc, N)", lambda b, m, n: b["N"] == ["central", "west_s"]),
     "object_location/2": ("object_location(printer_ux, N)", lambda b, m, n: b["N"] == "printer_room"),
+    "node_get_geometry/2": ("node_get_geometry(west_s, G)", lambda b, m, n: b["G"] == "area(0.0,6.5,2.0,7.0)"),
+    "object_get_position/2": (  # the IRST map gives its objects no position
+        "( object_get_position(printer_ux, P) -> true ; P = none )", lambda b, m, n: b["P"] == "none"),
+    "start_navigation/2": (
+        "start_navigation([reception], reception_desk)",
+        lambda b, m, n: n.commands[-1] == ("start_navigation", ["reception"], (0.0, 0.0))),
     "start_navigation/1": (
         "start_navigation([reception, west_s])",
         lambda b, m, n: n.commands[-1] == ("start_navigation", ["reception", "west_s"])),
@@ -317,10 +323,11 @@ def test_planner_log_and_counters(world):
                    " shortest_path(x_wc, printer_room, _)")
     assert lines[0] == "plan shortest_path reception -> printer_room: [" + ", ".join(REF_PATH) + "]"
     assert lines[1] == "map: arc x_wc-west_n1 set inaccessible"
-    replan = nx.dijkstra_path(_graph(m), "x_wc", "printer_room")
-    assert lines[2] == "replan shortest_path x_wc -> printer_room: [" + ", ".join(replan) + "]"
-    assert eng.context.counters["planner_calls"] == 2
-    assert eng.context.counters["planned_paths"] == [REF_PATH, replan]
+    second = nx.dijkstra_path(_graph(m), "x_wc", "printer_room")
+    # no navigation failed in between: a plan, not a replan (issue 14: replans count replanning after a failure)
+    assert lines[2] == "plan shortest_path x_wc -> printer_room: [" + ", ".join(second) + "]"
+    assert (eng.context.counters["planner_calls"], eng.context.counters["replans"]) == (2, 0)
+    assert eng.context.counters["planned_paths"] == [REF_PATH, second]
 
 
 def test_planner_fails_when_no_path_and_says_so(world):

@@ -73,7 +73,8 @@ def world(eng):
 
 # -- valid inputs, by parameter name first, then by type --------------------------------------
 
-VALID_BY_NAME = {"Planner": "shortest_path", "Object": "printer_ux", "Facing": "north", "To": "west_s"}
+VALID_BY_NAME = {"Planner": "shortest_path", "Object": "printer_ux", "Facing": "north", "To": "west_s",
+                 "End": "west_s"}  # start_navigation/2: the last node of the valid path
 VALID_BY_TYPE = {
     "node": "reception",
     "atom": "reception",

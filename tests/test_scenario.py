@@ -16,7 +16,8 @@ def test_every_shipped_scenario_loads(path):
     sc = load_scenario(path)
     assert sc.name == path.stem
     assert sc.strategy.is_file() and sc.strategy.parent == SHIPPED_STRATEGIES
-    assert sc.goal_node in sc.map.graph and sc.start in sc.map.graph
+    nodes = sc.goal_node if isinstance(sc.goal_node, list) else [sc.goal_node]  # a goal list: one node per stop
+    assert all(n in sc.map.graph for n in nodes) and sc.start in sc.map.graph
 
 
 def test_irst_printer_fields():

@@ -33,6 +33,7 @@ from pathlib import Path
 
 from planning.errors import TacnavError
 from planning.interface import NavState
+from planning.map import rect
 
 from . import display
 from .scenario import Scenario, load_scenario
@@ -335,8 +336,6 @@ def stop_reports(m, sc: Scenario, trajectory) -> list[dict]:
     report is ``{goal, node, reached, distance}``, ``distance`` the closest the robot came to the
     object's position or to the area's centre (metres).
     """
-    from planning.map import rect
-
     pts = [(x, y) for _, x, y, _ in trajectory]
     out = []
     for goal, node in zip(sc.stops, sc.goal_node if isinstance(sc.goal_node, list) else [sc.goal_node]):

@@ -194,9 +194,12 @@ def test_a_goal_object_must_be_reached_within_1_m(tmp_path):
     r, _, _ = run(ward_scenario(tmp_path, "centre", goal="bed_102", strategy="plan_execute.pl"), tmp_path)
     assert r["final_node"] == "ward_102" and r["goal_distance"] > OBJECT_REACH
     assert r["outcome"] == "failure" and r["reason_term"]["functor"] == "not_near_goal_object"
-    # the tour (start_navigation/2) ends at the bed
-    r, _, _ = run(ward_scenario(tmp_path, "bed", goal=["bed_102"], strategy="tour.pl"), tmp_path)
-    assert r["outcome"] == "success" and r["stops"][0]["distance"] <= OBJECT_REACH
+    # reach_stop/1 (start_navigation/2) ends the navigation at the bed
+    (tmp_path / "reach.pl").write_text(':- strategy(navigate_to/1, "Go to the object.").\n'
+                                       'navigate_to(Goal) :- reach_stop(Goal).\n')
+    r, steps, _ = run(ward_scenario(tmp_path, "bed", goal="bed_102", strategy=str(tmp_path / "reach.pl")), tmp_path)
+    assert r["outcome"] == "success" and r["goal_distance"] <= OBJECT_REACH and r["stops"] is None
+    assert "to bed_102 (20.00, 4.80)" in steps
 
 
 # -- within/2 and whole reasons -------------------------------------------------------------------
@@ -260,6 +263,10 @@ def test_an_old_store_is_read_and_migrated(tmp_path):
     rows = ResultStore(tmp_path, readonly=True).rows()
     assert rows[0]["reason"] == "no_path(a,b)" and rows[0]["reason_term"] is None
     assert "| a | `no_path` | 1 | no_path(a,b) |" in summary_markdown(rows)
+    res = tacnav("report", str(tmp_path))  # read-only: the old store is left as it is
+    assert res.returncode == 0 and "no_path" in res.stdout, res.stderr
+    assert "planner_calls" not in {r[1] for r in sqlite3.connect(tmp_path / "results.sqlite").execute(
+        "PRAGMA table_info(runs)")}
     with ResultStore(tmp_path) as store:  # written to: the columns are added
         store.put(row_from_result({"scenario": "s", "strategy": "a.pl", "seed": 2, "outcome": "success",
                                    "planner_calls": 4, "trace_text": ""}, run_id="s-a-2"))

@@ -297,7 +297,11 @@ tactic(T) :-
 %   through.
 
 within(Seconds, T) :-
-    must_be(nonneg, Seconds),
+    must_be(number, Seconds),
+    (   Seconds >= 0
+    ->  true
+    ;   domain_error(not_less_than_zero, Seconds)
+    ),
     run_node(within, within(Seconds), within_body(Seconds, T), no_reason).
 
 within_body(Seconds, T) :-

@@ -322,8 +322,16 @@ test(deadlines_are_forgotten, [true(L == [b])]) :-
     act(b) then true,
     effects(L).
 
-test(negative_seconds, [throws(error(type_error(nonneg, -1), _))]) :-
+test(negative_seconds, [throws(error(domain_error(not_less_than_zero, -1), _))]) :-
     within(-1, true).
+
+test(not_a_number, [throws(error(type_error(number, soon), _))]) :-
+    within(soon, true).
+
+test(fractions_of_a_second, [true(R == within_timeout(0.5))]) :-
+    set_clock(0.0),
+    \+ within(0.5, tick(0.6) then true),
+    last_failure(R).
 
 test(traced, [true(Args == "5")]) :-
     set_clock(0.0),

@@ -56,7 +56,7 @@ def test_a_batch_run_past_the_memory_cap_is_an_error_and_the_others_succeed(tmp_
     assert trace.startswith("navigate_to(west_n1): error (error(resource_error(")  # the Prolog overflow, kept
     summary = (out / "summary.md").read_text()
     assert "error 1 (of the errors: 1 killed by the memory cap)." in summary
-    assert "| hogs | `killed by the memory cap` 1 |" in summary
+    assert "| hogs | `killed by the memory cap` | 1 | memory_limit(1.0 GB) |" in summary  # the table of issue 14
     report = tacnav("report", out)
     assert report.returncode == 0 and "1 killed by the memory cap" in report.stdout
 

@@ -18,7 +18,8 @@ import pytest
 from reasoner.run import display
 from reasoner.run.display import TraceNode
 from reasoner.bridge.engine import Engine
-from reasoner.run.runner import Limits, SimTimeLimit, _Deadline, run_scenario
+from reasoner.primitives.context import Context
+from reasoner.run.runner import Limits, RunLimits, SimTimeLimit, run_scenario
 from reasoner.run.scenario import load_scenario
 from reasoner.run.strategy import load_strategy, read_trace, run_entry
 
@@ -63,15 +64,18 @@ def test_a_busy_query_loop_ends_by_the_simulated_time_limit_with_a_bounded_trace
 
 def test_each_query_takes_one_sensor_tick(tmp_path):
     from navlevel import Simulation
+    from navlevel.sim import TICK
 
     sc = load_scenario(scenario(tmp_path, "navigate_to(_)."))
     with Simulation(sc.fresh_map(), "west_s", seed=1) as sim:
-        nav = _Deadline(sim, 0.25)
-        assert nav.query_position() == "west_s" and sim.sim_time == pytest.approx(0.1)
-        assert str(nav.query_state()) == "idle" and sim.sim_time == pytest.approx(0.2)
+        ctx = Context(nav=sim, limits=RunLimits(0.25, query_tick=TICK))
+        assert ctx.query("query_position") == "west_s" and sim.sim_time == pytest.approx(0.1)
+        assert str(ctx.query("query_state")) == "idle" and sim.sim_time == pytest.approx(0.2)
         with pytest.raises(SimTimeLimit):
-            nav.query_navigation_history()
+            ctx.query("query_navigation_history")
         assert sim.sim_time <= 0.3 + 1e-9
+        # outside a run (no limits: the shell) a query takes no simulated time
+        assert Context(nav=sim).query("query_position") == "west_s" and sim.sim_time <= 0.3 + 1e-9
 
 
 @pytest.mark.parametrize("body, start", [

@@ -198,11 +198,12 @@ class Engine:
         exceptions and restarts after an abort, as ``swipl`` does); its status when it ends."""
         return _PL_toplevel()
 
-    def set_context(self, *, map=None, nav=None, log=None) -> Context:
-        """Point the primitives at a map, a navigation level and a log; counters start again from zero."""
+    def set_context(self, *, map=None, nav=None, log=None, limits=None) -> Context:
+        """Point the primitives at a map, a navigation level, a log and a run's limits on the navigation
+        level (:class:`~reasoner.primitives.context.NavLimits`); counters start again from zero."""
         if nav is not None and map is None:
             map = getattr(nav, "map", None)
-        self.context = Context(map=map, nav=nav, log=log)
+        self.context = Context(map=map, nav=nav, log=log, limits=limits)
         return self.context
 
     # -- queries ----------------------------------------------------------------------

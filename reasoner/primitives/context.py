@@ -1,20 +1,35 @@
-"""The world the primitives act on: a map, a navigation level, a step log and the run's counters.
+"""The world the primitives act on: a map, a navigation level, a step log, the run's counters, its clock.
 
 The engine (:mod:`reasoner.bridge.engine`) holds one :class:`Context` and hands
 it, first, to every primitive's Python function. :func:`need_map` and
 :func:`need_nav` give a primitive the map or the navigation level, or raise
 :class:`NoContext` (``tacnav_error(no_map, _)``, ``tacnav_error(no_navigation, _)``).
+
+Simulated time
+--------------
+The context owns the simulated clock: :meth:`Context.sim_time` is the
+``clock`` a run was given (a callable, e.g. a test's), else the navigation
+level's ``sim_time``, else none. It is read from Prolog in one place, the
+primitive ``query_time/1``, which is also the one clause of the trace's clock
+hook ``tacnav:sim_time/1`` (``reasoner/prolog/primitives.pl``). A run's
+limits on the navigation level (simulated time, wall clock, the simulated
+time a query takes) are the context's ``limits``, a :class:`NavLimits`: the
+navigation primitives wait, wait for a navigation and query through it
+(:meth:`Context.wait`, :meth:`Context.wait_navigation`, :meth:`Context.query`),
+and nowhere else. Without ``limits`` (the shell, unit tests) a wait is the
+navigation level's own and a query takes no time.
 """
 
 from __future__ import annotations
 
 import sys
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Protocol
 
 from planning.errors import TacnavError
+from planning.interface import NavState
 
-__all__ = ["Context", "NoContext", "need_map", "need_nav", "fmt_path"]
+__all__ = ["Context", "NavLimits", "NoContext", "need_map", "need_nav", "fmt_path"]
 
 
 class NoContext(TacnavError):
@@ -23,6 +38,24 @@ class NoContext(TacnavError):
     def __init__(self, kind: str, message: str):
         self.kind = kind
         super().__init__(message)
+
+
+class NavLimits(Protocol):
+    """What bounds the navigation level's calls during a run (:class:`reasoner.run.runner.RunLimits`).
+
+    ``check()`` raises when a limit has passed (before any call of the
+    navigation level); ``wait(nav, seconds)`` and ``wait_navigation(nav,
+    timeout)`` are the level's, bounded; ``query_tick`` is the simulated time
+    one ``query_*`` takes (waited first, through ``wait``).
+    """
+
+    query_tick: float
+
+    def check(self) -> None: ...
+
+    def wait(self, nav, seconds: float) -> None: ...
+
+    def wait_navigation(self, nav, timeout: float | None = None) -> NavState: ...
 
 
 def _new_counters() -> dict:
@@ -43,6 +76,8 @@ class Context:
     and ``planned_paths`` (each path a single-path planner returned).
     ``last_failure`` is the key of the failure ``query_failure_description/1``
     reported last (so that asking again does not count it twice).
+    ``clock`` (a callable giving simulated seconds) and ``limits`` (a
+    :class:`NavLimits`) are a run's (see the module doc).
     """
 
     map: object = None
@@ -50,7 +85,51 @@ class Context:
     log: Callable[[str], None] | None = None
     counters: dict = field(default_factory=_new_counters)
     last_failure: object = None
+    clock: Callable[[], float] | None = None
+    limits: NavLimits | None = None
     _log_broken: bool = False
+
+    def sim_time(self) -> float | None:
+        """The simulated time: the run's ``clock``, else the navigation level's; None without either.
+
+        A ``clock`` that raises counts as none (the navigation level's is used).
+        """
+        if self.clock is not None:
+            try:
+                return float(self.clock())
+            except Exception:  # noqa: BLE001 - a broken clock counts as no clock
+                pass
+        if self.nav is None:
+            return None
+        try:
+            return float(self.nav.sim_time)
+        except AttributeError:  # a navigation level without a clock
+            return None
+
+    def wait(self, seconds: float) -> None:
+        """Let ``seconds`` of simulated time pass on the navigation level, within the run's limits."""
+        nav = need_nav(self)
+        if self.limits is None:
+            nav.wait(seconds)
+        else:
+            self.limits.wait(nav, seconds)
+
+    def wait_navigation(self, timeout: float | None = None) -> NavState:
+        """Wait until the navigation is no longer navigating, within the run's limits; its state."""
+        nav = need_nav(self)
+        if self.limits is None:
+            return nav.wait_navigation(timeout) if timeout is not None else nav.wait_navigation()
+        return self.limits.wait_navigation(nav, timeout)
+
+    def query(self, name: str):
+        """Call the navigation level's query ``name``; in a run, one ``query_tick`` of simulated time first.
+
+        A strategy that only asks, in a loop, so reaches the simulated-time limit, not the wall clock's.
+        """
+        nav = need_nav(self)
+        if self.limits is not None and self.limits.query_tick:
+            self.limits.wait(nav, self.limits.query_tick)
+        return getattr(nav, name)()
 
     def emit(self, line: str) -> None:
         """Send one step line to ``log`` (if any).
@@ -76,21 +155,22 @@ def need_map(ctx: Context):
     if m is None:
         raise NoContext("no_map", "no map loaded: set one with Engine.set_context(map=...) or tacnav shell --map")
     if ctx.nav is not None:
-        try:
-            m.now = float(ctx.nav.sim_time)
-        except AttributeError:  # a navigation level without a clock: the map keeps its own
-            pass
+        now = ctx.sim_time()
+        if now is not None:  # a navigation level without a clock: the map keeps its own
+            m.now = now
     return m
 
 
 def need_nav(ctx: Context):
-    """The context's navigation level; :class:`NoContext` without one."""
+    """The context's navigation level, once the run's limits are checked; :class:`NoContext` without one."""
     nav = ctx.nav
     if nav is None:
         raise NoContext(
             "no_navigation",
             "no navigation level: set one with Engine.set_context(nav=...) or tacnav shell --scenario",
         )
+    if ctx.limits is not None:
+        ctx.limits.check()
     return nav
 
 

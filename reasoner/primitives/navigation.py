@@ -2,7 +2,11 @@
 
 Each is the method of the same name of the context's navigation level
 (:class:`planning.interface.NavigationInterface`, see
-:func:`~reasoner.primitives.context.need_nav`); the commands log a step.
+:func:`~reasoner.primitives.context.need_nav`); the commands log a step. The
+waits and the queries go through the context (:meth:`Context.wait`,
+:meth:`Context.wait_navigation`, :meth:`Context.query`), which applies a run's
+limits and the simulated time a query takes; ``query_time/1`` is the
+context's clock (:meth:`Context.sim_time`).
 """
 
 from __future__ import annotations
@@ -75,13 +79,13 @@ def wait(ctx, seconds):
         raise DomainError("finite_number", seconds, f"wait/1: cannot wait {seconds} s (not a finite number)")
     if secs < 0:
         raise DomainError("not_less_than_zero", seconds, f"wait/1: cannot wait {seconds} s (negative)")
-    need_nav(ctx).wait(secs)
+    ctx.wait(secs)
 
 
 @primitive("wait_navigation", "-State:atom", "det", "command",
            "Block (in simulated time) until the navigation is no longer navigating; State is its final state.")
 def wait_navigation(ctx):
-    state = str(need_nav(ctx).wait_navigation())
+    state = str(ctx.wait_navigation())
     ctx.emit(f"navigation ended: {state}")
     return state
 
@@ -91,27 +95,26 @@ def wait_navigation(ctx):
 
 @primitive("query_position", "-Node:node", "det", "query", "The node whose area contains the robot.")
 def query_position(ctx):
-    return need_nav(ctx).query_position()
+    return ctx.query("query_position")
 
 
 @primitive("query_state", "-State:atom", "det", "query",
            "The navigation's state: idle, navigating, suspended, success or failure.")
 def query_state(ctx):
-    return str(need_nav(ctx).query_state())
+    return str(ctx.query("query_state"))
 
 
 @primitive("query_failure_description", "-Description:term", "semidet", "query",
            "Why the last navigation failed: obstacle(A,B), bumper(A,B), emergency_stop(A,B) or lost(Expected,Actual);"
            " fails if it did not.")
 def query_failure_description(ctx):
-    nav = need_nav(ctx)
-    fd = nav.query_failure_description()
+    fd = ctx.query("query_failure_description")
     if fd is None:
         return FAIL
     key = (ctx.counters["navigations"], ctx.counters["restarts"], str(fd))
     if ctx.last_failure != key:
         ctx.last_failure = key
-        rec = {"kind": fd.kind, "at": float(nav.sim_time)}
+        rec = {"kind": fd.kind, "at": ctx.sim_time()}
         if fd.kind == "lost":
             rec.update(node=fd.b, expected=fd.a)
         else:
@@ -124,12 +127,11 @@ def query_failure_description(ctx):
 @primitive("query_time", "-Seconds:number", "semidet", "query",
            "The simulated time in seconds since the start; fails when no navigation level is set.")
 def query_time(ctx):
-    if ctx.nav is None:
-        return FAIL
-    return float(ctx.nav.sim_time)
+    now = ctx.sim_time()
+    return FAIL if now is None else now
 
 
 @primitive("query_navigation_history", "-Nodes:nodes", "det", "query",
            "The nodes the robot actually passed through, in order, since the start.")
 def query_navigation_history(ctx):
-    return list(need_nav(ctx).query_navigation_history())
+    return list(ctx.query("query_navigation_history"))

@@ -40,8 +40,11 @@
     prolog:error_message//1,
     sandbox:safe_primitive/1.
 
-%   The simulated clock for the tactic trace (reasoner/prolog/trace.pl): the
-%   navigation level's, when the engine's context has one.
+%   The simulated clock for the tactic trace (reasoner/prolog/trace.pl) and
+%   for the simulated-time limit of a run (runs.pl): the engine's context's
+%   one clock (a run's clock, else the navigation level's; see
+%   reasoner/primitives/context.py), read through query_time/1.  This is the
+%   only clause of the hook in the engine.
 :- multifile tacnav:sim_time/1.
 :- dynamic tacnav:sim_time/1.
 tacnav:sim_time(T) :- query_time(T).

@@ -44,8 +44,9 @@ term as one bounded line.
 
 %!  sim_time(-Seconds) is semidet.
 %
-%   Hook: the simulated clock.  The engine or the runner defines it from
-%   the navigation level; the first solution counts.
+%   Hook: the simulated clock; the first solution counts.  The engine
+%   defines it once (primitives.pl: the context's clock, query_time/1);
+%   the plunit tests define their own (tests/prolog/scripted.pl).
 
 :- multifile tacnav:sim_time/1.
 :- dynamic tacnav:sim_time/1.

@@ -41,6 +41,7 @@ __all__ = [
     "RESULT_FIELDS",
     "RUN_FILES",
     "SimTimeLimit",
+    "RunLimits",
     "WallTimeLimit",
     "OutDirError",
     "Limits",
@@ -87,81 +88,61 @@ class WallTimeLimit(TacnavError):
     kind = "time_limit"
 
 
-class _Deadline:
-    """The navigation level seen through the run's limits: simulated time and wall clock.
+class RunLimits:
+    """The run's limits on the navigation level: simulated time and wall clock (the context's ``limits``).
 
-    ``wait`` and ``wait_navigation`` never run past the simulated-time limit;
-    reaching it raises :class:`SimTimeLimit`, which ends the run as ``timeout``.
-    With ``wall_deadline`` (a :func:`time.monotonic` instant) they also stop at
-    that instant, even in the middle of a navigation, and raise
-    :class:`WallTimeLimit`; after it, every call of the navigation level raises
-    :class:`WallTimeLimit` at once (the engine's alarm aborts the run as soon as
-    the primitive returns). Each ``query_*`` takes one sensor tick (0.1 s) of
-    simulated time first.
+    The primitives reach the navigation level through them
+    (:class:`reasoner.primitives.context.Context`): ``wait`` and
+    ``wait_navigation`` never run past the simulated-time limit ``limit``;
+    reaching it raises :class:`SimTimeLimit`, which ends the run as
+    ``timeout``. With ``wall_deadline`` (a :func:`time.monotonic` instant)
+    they also stop at that instant, even in the middle of a navigation, and
+    raise :class:`WallTimeLimit`; after it, every call of the navigation
+    level raises :class:`WallTimeLimit` at once (:meth:`check`; the engine's
+    alarm aborts the run as soon as the primitive returns). Each ``query_*``
+    takes ``query_tick`` seconds of simulated time first (one sensor tick of
+    the navigation level, answered at its end).
     """
 
-    def __init__(self, nav, limit: float, wall_deadline: float | None = None, wall_limit: float | None = None):
-        self._nav = nav
+    def __init__(self, limit: float, wall_deadline: float | None = None, wall_limit: float | None = None,
+                 *, query_tick: float = 0.0):
         self.limit = limit
+        self.query_tick = query_tick
         self._wall_deadline = wall_deadline
         self._wall_limit = wall_limit
 
     def _wall_passed(self) -> bool:
         return self._wall_deadline is not None and time.monotonic() >= self._wall_deadline
 
-    def _check_wall(self) -> None:
+    def check(self) -> None:
+        """Raise :class:`WallTimeLimit` once the wall-clock deadline has passed."""
         if self._wall_passed():
             raise WallTimeLimit(f"wall-clock limit of {self._wall_limit:g} s exceeded")
 
-    def __getattr__(self, name):
-        value = getattr(self._nav, name)
-        if callable(value):
-            self._check_wall()
-        return value
-
-    def _remaining(self) -> float:
-        self._check_wall()
-        left = self.limit - self._nav.sim_time
+    def _remaining(self, nav) -> float:
+        self.check()
+        left = self.limit - nav.sim_time
         if left <= 1e-9:
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached")
         return left
 
-    def wait(self, seconds: float) -> None:
-        left = self._remaining()
-        self._nav.wait(min(float(seconds), left), stop=self._wall_passed)
-        self._check_wall()
+    def wait(self, nav, seconds: float) -> None:
+        """``nav.wait(seconds)``, stopped at the limits."""
+        left = self._remaining(nav)
+        nav.wait(min(float(seconds), left), stop=self._wall_passed)
+        self.check()
         if float(seconds) > left:
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while waiting")
 
-    def wait_navigation(self, timeout: float | None = None) -> NavState:
-        left = self._remaining()
+    def wait_navigation(self, nav, timeout: float | None = None) -> NavState:
+        """``nav.wait_navigation(timeout)``, stopped at the limits."""
+        left = self._remaining(nav)
         budget = left if timeout is None else min(float(timeout), left)
-        state = self._nav.wait_navigation(timeout=budget, stop=self._wall_passed)
-        self._check_wall()
+        state = nav.wait_navigation(timeout=budget, stop=self._wall_passed)
+        self.check()
         if state is NavState.NAVIGATING and (timeout is None or float(timeout) > left):
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while navigating")
         return state
-
-    # A query takes one sensor tick of simulated time (navlevel's TICK), answered at its end:
-    # a strategy that only asks, in a loop, reaches the simulated-time limit, not the wall clock's.
-
-    def _query(self, name: str):
-        from navlevel.sim import TICK
-
-        self.wait(TICK)
-        return getattr(self._nav, name)()
-
-    def query_position(self) -> str:
-        return self._query("query_position")
-
-    def query_state(self) -> NavState:
-        return self._query("query_state")
-
-    def query_failure_description(self):
-        return self._query("query_failure_description")
-
-    def query_navigation_history(self) -> list[str]:
-        return self._query("query_navigation_history")
 
 
 def run_scenario(
@@ -209,8 +190,10 @@ def run_scenario(
         raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
     sim = sc.simulation(m, gui=gui)
     try:
-        nav = _Deadline(sim, sc.time_limit, time.monotonic() + limits.wall, limits.wall)
-        engine.set_context(map=m, nav=nav, log=log)
+        from navlevel.sim import TICK  # pybullet: where the simulation starts
+
+        engine.set_context(map=m, nav=sim, log=log, limits=RunLimits(
+            sc.time_limit, time.monotonic() + limits.wall, limits.wall, query_tick=TICK))
         log(f"scenario {sc.name}: {sc.start} -> {sc.goal} ({sc.goal_node}), strategy {sc.strategy.name}, "
             f"seed {sc.seed}, {sc.navlevel} navigation level")
         goal_text = f"{sc.entry}({sc.goal})"
@@ -220,7 +203,6 @@ def run_scenario(
             inference_limit=limits.inferences,
             wall_limit=limits.wall,
             sim_time_limit=sc.time_limit,
-            sim_clock=lambda: sim.sim_time,
         )
         final_node = sim.query_position()
         result_outcome, reason = outcome.outcome, outcome.reason

@@ -55,8 +55,6 @@ from typing import Callable
 
 from planning.errors import TacnavError
 
-from reasoner.primitives.registry import FAIL, foreign
-
 from .display import TraceNode, nodes_from_rows
 
 __all__ = [
@@ -215,32 +213,6 @@ def load_strategy(engine, path, sandbox: bool = False, *, module: str | None = N
     return info
 
 
-# -- the simulated clock of a run ----------------------------------------------------------
-
-_CLOCK: dict = {"fn": None, "registered": False}
-
-
-def _run_clock(ctx):
-    """``'$tacnav_run_clock'(-Seconds)``: the clock of the run under way; fails without one."""
-    fn = _CLOCK["fn"]
-    if fn is None:
-        return FAIL
-    try:
-        return float(fn())
-    except BaseException:  # noqa: BLE001 - a broken clock counts as no clock
-        return FAIL
-
-
-def _install_clock(engine) -> None:
-    """Register ``'$tacnav_run_clock'/1`` (the clock of the current run) ahead of the engine's own hook."""
-    if _CLOCK["registered"]:
-        return
-    engine.register(foreign("$tacnav_run_clock", "-Seconds:number", _run_clock, det="semidet",
-                            doc="The simulated clock of the run under way; fails without one."))
-    engine.query_once("asserta((tacnav:sim_time(T) :- user:'$tacnav_run_clock'(T)))")
-    _CLOCK["registered"] = True
-
-
 #: the exception term (``writeq`` text) of an abort: what a limit of :func:`run_entry` uses
 ABORTED = "'$aborted'"
 
@@ -272,8 +244,10 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
         At most this many simulated seconds from the start of the run, checked
         at every tactic application.
     sim_clock : callable, optional
-        The simulated clock (seconds); without it the engine's hook
-        (``tacnav:sim_time/1``, the navigation level's clock) is used.
+        The simulated clock (seconds) of this run: the context's ``clock``
+        while the run lasts (:meth:`reasoner.primitives.context.Context.sim_time`,
+        which ``query_time/1`` and the trace's clock read); without it, the
+        navigation level's clock.
     module : str
         The module the goal is read and run in; a goal for ``user`` that is an
         entry point declared by a loaded strategy runs in that strategy's module.
@@ -289,12 +263,11 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
             raise ValueError(f"{name} must be a positive number of seconds, not {v!r}")
     from reasoner.bridge.engine import PrologError
 
-    if sim_clock is not None:
-        _install_clock(engine)
     opts = (f"[inference_limit({_limit(inference_limit)}), wall_limit({_limit(wall_limit and float(wall_limit))}), "
             f"sim_time_limit({_limit(sim_time_limit and float(sim_time_limit))})]")
     goal = f"tactic_runs:run_entry_text({_pl_string(entry_goal_text)}, {_pl_atom(module)}, {opts}, O, R)"
-    _CLOCK["fn"] = sim_clock
+    ctx = engine.context
+    saved, ctx.clock = ctx.clock, sim_clock
     try:
         try:
             res = engine.query_once(goal, debug=True)  # prolog_exception_hook/4 turns the inference limit into an abort
@@ -304,7 +277,7 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
             # a limit (or a halt) aborted the run: catch/3 in the strategy cannot keep an abort
             res = engine.query_once("tactic_runs:run_aborted(O, R)")
     finally:
-        _CLOCK["fn"] = None
+        ctx.clock = saved
     return Outcome(str(res["O"]), str(res["R"]), read_trace(engine))
 
 

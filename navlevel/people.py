@@ -37,7 +37,7 @@ import numpy as np
 
 from planning.map import rect
 
-from .world import pybullet
+from .world import TICK, pybullet
 
 __all__ = ["PERSON_RADIUS", "PERSON_HEIGHT", "MARGIN", "SIGNAL_RADIUS", "ASIDE_TIME", "UPDATE_PERIOD", "People"]
 
@@ -50,7 +50,6 @@ ASIDE_SPEED = 0.8
 MIN_WALK = 1.0
 RETRIES = 5
 _PARK = -1000.0
-_TICK = 0.1
 _UPRIGHT = (0.0, 0.0, 0.0, 1.0)
 try:  # the C function itself (np.count_nonzero is a Python wrapper)
     from numpy._core.multiarray import count_nonzero as _count
@@ -187,7 +186,7 @@ class People:
     def hold(self, t: float) -> None:
         """A control tick without a people update: log them where they stand."""
         if self._act.size:
-            self._log.append((round(t + _TICK, 6), self._act, self._last))
+            self._log.append((round(t + TICK, 6), self._act, self._last))
 
     def update(
         self, t: float, robot, obstacle_array: np.ndarray, dt: float = UPDATE_PERIOD, *, sight: float | None = None
@@ -318,7 +317,7 @@ class People:
                 behind.discard(i)
         self._pos = None
         self._last = new
-        self._log.append((round(t + _TICK, 6), act, new))
+        self._log.append((round(t + TICK, 6), act, new))
 
     def sync(self) -> None:
         """Move every body that lags behind its person (see :meth:`update`) to where they are."""

@@ -8,7 +8,7 @@ other tick, 5 Hz); take a sonar reading (one ``rayTestBatch`` of 80 rays); let
 the controller choose wheel speeds (if navigating); move the robot along the 24
 physics steps of the tick (1/240 s each), stopping before the first step that
 would make it touch a wall, obstacle or person (the bumper); update the shell;
-sample the trajectory. ``sim_time`` is the number of ticks / 10, so it is exact.
+sample the trajectory. ``sim_time`` is the number of ticks / :data:`TICKS_PER_SECOND`, so it is exact.
 Only :meth:`Simulation.wait`, :meth:`Simulation.wait_navigation` and the two
 perception calls advance time; commands and queries return at once.
 
@@ -96,22 +96,23 @@ from typing import Sequence
 
 import numpy as np
 
-from planning.interface import AreaSpec, FailureDescription, NavState, path_to_areas
+from planning.interface import NAVLEVELS, AreaSpec, FailureDescription, NavState, path_to_areas
 from planning.map import EPS, TopoMap, node_at, rect
 
 from . import perception
 from .controller import MAX_SPEED, Controller
-from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
+from .events import SONAR_HEIGHT, Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
 from .grid import RectGrid
 from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
 from .sensors import MAX_RANGE, Sonar
-from .world import TIME_STEP, World, pybullet
+from .world import TICK, TICKS_PER_SECOND, TIME_STEP, World, pybullet
 
 __all__ = [
     "NAVLEVELS",
     "ROBOT_RADIUS",
     "ROBOT_HEIGHT",
     "TICK",
+    "TICKS_PER_SECOND",
     "STEPS_PER_TICK",
     "GOAL_TOLERANCE",
     "NO_PROGRESS_TIME",
@@ -119,11 +120,8 @@ __all__ = [
     "Simulation",
 ]
 
-#: The kinds of navigation level: whether the shell monitors that the robot stays on its path.
-NAVLEVELS = {"smart": {"monitors": True}, "dumb": {"monitors": False}}
 ROBOT_RADIUS = 0.25
 ROBOT_HEIGHT = 0.5
-TICK = 0.1
 STEPS_PER_TICK = round(TICK / TIME_STEP)
 GOAL_TOLERANCE = 0.5
 NO_PROGRESS_TIME = 6.0
@@ -417,11 +415,11 @@ class Simulation:
     @property
     def sim_time(self) -> float:
         """Simulated seconds since the start."""
-        return self._ticks / 10
+        return self._ticks / TICKS_PER_SECOND
 
     def _tick(self, observe: list | None = None):
         t0 = _time.perf_counter() if self.realtime else 0.0
-        t = self._ticks / 10
+        t = self._ticks / TICKS_PER_SECOND
         if self._timed or self._pending_obstacles:
             self._fire_events(t)
         if self._ticks % _PEOPLE_EVERY == 0:
@@ -447,7 +445,7 @@ class Simulation:
             )
         bumped = self._move(v, w) if (v or w) else False
         self._ticks += 1
-        self.trajectory.append((self._ticks / 10, self._x, self._y, self._yaw))
+        self.trajectory.append((self._ticks / TICKS_PER_SECOND, self._x, self._y, self._yaw))
         self._update_node()
         if self._state is NavState.NAVIGATING:
             if bumped:
@@ -837,7 +835,7 @@ class Simulation:
         ``stop``, a function of no arguments, is asked before every tick; once it
         returns true the call returns at once (a caller's wall-clock deadline).
         """
-        end = None if timeout is None else self._ticks + max(0, math.ceil(timeout * 10 - 1e-9))
+        end = None if timeout is None else self._ticks + max(0, math.ceil(timeout * TICKS_PER_SECOND - 1e-9))
         while self._state is NavState.NAVIGATING and (end is None or self._ticks < end):
             if stop is not None and stop():
                 break
@@ -848,7 +846,7 @@ class Simulation:
         """Let ``seconds`` of simulated time pass (in 0.1 s ticks); ``stop`` as for :meth:`wait_navigation`."""
         if seconds < 0:
             raise ValueError(f"cannot wait a negative time ({seconds:g} s)")
-        for _ in range(math.ceil(seconds * 10 - 1e-9)):
+        for _ in range(math.ceil(seconds * TICKS_PER_SECOND - 1e-9)):
             if stop is not None and stop():
                 break
             self._tick()
@@ -862,6 +860,7 @@ class Simulation:
             "people": {pid: list(tr) for pid, tr in self.people.tracks.items()},
             "person_radius": PERSON_RADIUS,
             "robot_radius": ROBOT_RADIUS,
+            "sonar_height": SONAR_HEIGHT,
             "failures": [dict(f) for f in self._failures],
         }
 
@@ -871,12 +870,12 @@ class Simulation:
             raise ValueError(f"frames: every must be > 0, not {every!r}")
         by_tick = {}
         for t, _, z in self.people._log:
-            by_tick[round(t * 10)] = [(p.real, p.imag) for p in z.tolist()]
+            by_tick[round(t * TICKS_PER_SECOND)] = [(p.real, p.imag) for p in z.tolist()]
         out = []
-        step = max(1, round(every * 10))
+        step = max(1, round(every * TICKS_PER_SECOND))
         for tick in range(0, self._ticks + 1, step):
             _, x, y, yaw = self.trajectory[tick]
-            t = tick / 10
+            t = tick / TICKS_PER_SECOND
             out.append({
                 "t": t,
                 "robot": (x, y, yaw),

@@ -61,6 +61,8 @@ __all__ = [
     "pybullet",
     "bullet_client",
     "TIME_STEP",
+    "TICK",
+    "TICKS_PER_SECOND",
     "WALL_HEIGHT",
     "WALL_THICKNESS",
     "WALL_TILE",
@@ -115,6 +117,10 @@ pybullet, bullet_client = _quiet_import()
 
 #: The fixed physics time step (seconds).
 TIME_STEP = 1.0 / 240.0
+#: The simulation's control tick: sensors, controller, people and the clock advance in ticks of
+#: :data:`TICK` seconds. Simulated time is a count of ticks / :data:`TICKS_PER_SECOND` (exact).
+TICKS_PER_SECOND = 10
+TICK = 1 / TICKS_PER_SECOND
 #: Wall height and thickness (metres).
 WALL_HEIGHT = 2.5
 WALL_THICKNESS = 0.1

@@ -36,6 +36,7 @@ from .map import TopoMap, rect
 __all__ = [
     "NavState",
     "FAILURE_KINDS",
+    "NAVLEVELS",
     "FailureDescription",
     "AreaSpec",
     "NavigationInterface",
@@ -62,6 +63,10 @@ class NavState(str, enum.Enum):
 
 
 FAILURE_KINDS = ("obstacle", "bumper", "emergency_stop", "lost")
+
+#: The kinds of navigation level (the paper's two), by name: whether the level monitors that the
+#: robot stays on its path (``lost``). A scenario's ``navlevel`` is one of these names.
+NAVLEVELS = {"smart": {"monitors": True}, "dumb": {"monitors": False}}
 
 
 @dataclass(frozen=True)

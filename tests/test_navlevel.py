@@ -12,6 +12,7 @@ from planning.interface import FailureDescription, NavigationInterface, NavState
 from planning.map import rect
 from navlevel import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, Simulation
 from navlevel.world import WALL_THICKNESS, pybullet, wall_boxes, wall_segments
+from navlevel.events import SONAR_HEIGHT
 
 PRINTER = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
 TO_C1 = ["reception", "west_s", "x_wc", "central", "office_c1"]
@@ -414,7 +415,8 @@ def test_bad_arguments_are_named(irst):
 def test_record_and_frames(irst):
     sim = run(irst, ["reception", "west_s"], events=[Crowd(at=0.0, node="reception", people=2, duration=3.0)])
     rec = sim.record()
-    assert set(rec) == {"walls", "obstacles", "people", "person_radius", "robot_radius", "failures"}
+    assert set(rec) == {"walls", "obstacles", "people", "person_radius", "robot_radius", "sonar_height", "failures"}
+    assert rec["sonar_height"] == SONAR_HEIGHT  # the pictures hatch what is below it
     assert rec["walls"] == wall_boxes(irst) and rec["robot_radius"] == 0.25
     frames = sim.frames(every=0.5)
     assert frames[0]["t"] == 0.0 and len(frames) == int(sim.sim_time / 0.5) + 1

@@ -368,7 +368,10 @@ def test_bad_input_is_named(irst, tmp_path):
 
 
 def test_a_low_obstacle_is_hatched_and_named(irst):
-    record = {"obstacles": [{"rect": (-1.0, 17.2, 1.0, 17.6), "at": 0.0, "height": 0.2}]}
+    from navlevel.events import SONAR_HEIGHT
+
+    record = {"obstacles": [{"rect": (-1.0, 17.2, 1.0, 17.6), "at": 0.0, "height": 0.2}],
+              "sonar_height": SONAR_HEIGHT}
     fig = trajectory_figure(irst, record, TRAJ[:50], [])
     fig.canvas.draw()
     texts = [t.get_text() for t in fig.legends[0].get_texts()]

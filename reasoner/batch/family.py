@@ -91,6 +91,7 @@ import networkx as nx
 import numpy as np
 
 from planning.errors import MapError
+from planning.interface import NAVLEVELS
 from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
 from planning.yamlio import load_yaml, shown
 
@@ -416,7 +417,7 @@ def load_family(path) -> Family:
         _fail(path, f"map: {exc}")
     _check_place(path, "start", m, data["start"])
     _check_place(path, "goal", m, data["goal"], goal=True)
-    _check_value(path, "navlevel", data.get("navlevel", "smart"), choices=("smart", "dumb"))
+    _check_value(path, "navlevel", data.get("navlevel", "smart"), choices=NAVLEVELS)
     if not isinstance(data.get("reachable", True), bool):
         _fail(path, f"reachable: must be true or false, not {shown(data['reachable'])}")
     tl = data.get("time_limit", 600)

@@ -13,6 +13,7 @@ The record is a mapping with the keys (every one optional)::
     people         {pid: [(t, x, y), ...]}           tracks of the crowds' people
     person_radius  r (metres)
     robot_radius   r (metres)
+    sonar_height   h (metres): an obstacle lower than the sonar plane is drawn hatched
     failures       [{"kind": k, "at": t, "x": x, "y": y, "arc": [a, b]}, ...]
 
 A trajectory is a list of ``(t, x, y, yaw)``; an animation frame is a mapping
@@ -107,7 +108,6 @@ _PLAN_DASHES = ((0, (7, 3)), (0, (2, 2)), (0, (9, 3, 2, 3)), (0, (4, 4)), (0, (1
 _PLAN_SHIFTS = (0.3, -0.3, 0.6, -0.6, 0.0, 0.9, -0.9)
 _DPI = 100
 #: Obstacles lower than the sonar plane (metres) are invisible to the sonar: drawn hatched.
-_SONAR_PLANE = 0.3
 #: The map axes' box (figure fraction) before it is fitted to the map's aspect.
 _MAP_BOX = (0.06, 0.06, 0.62, 0.88)
 
@@ -489,17 +489,17 @@ def trajectory_figure(
     if any(len(t) for t in people.values()):
         handles.append(Line2D([], [], color=PEOPLE_COLOUR, alpha=0.6, linewidth=1.5, label="people (tracks)"))
 
-    # obstacles: filled boxes, hatched when below the sonar plane
-    for ob in obstacles:
+    # obstacles: filled boxes, hatched when below the sonar plane (the record's sonar_height)
+    plane = record.get("sonar_height")
+    low = [plane is not None and ob["height"] is not None and ob["height"] < float(plane) for ob in obstacles]
+    for ob, ob_low in zip(obstacles, low):
         x0, y0, x1, y1 = ob["rect"]
-        low = ob["height"] is not None and ob["height"] < _SONAR_PLANE
         ax.add_patch(
             Rectangle(
-                (x0, y0), x1 - x0, y1 - y0, facecolor="white" if low else OBSTACLE_COLOUR,
-                edgecolor=OBSTACLE_COLOUR, hatch="////" if low else None, linewidth=1.0, zorder=_Z_OBSTACLES,
+                (x0, y0), x1 - x0, y1 - y0, facecolor="white" if ob_low else OBSTACLE_COLOUR,
+                edgecolor=OBSTACLE_COLOUR, hatch="////" if ob_low else None, linewidth=1.0, zorder=_Z_OBSTACLES,
             )
         )
-    low = [ob["height"] is not None and ob["height"] < _SONAR_PLANE for ob in obstacles]
     if not all(low):
         handles.append(Patch(facecolor=OBSTACLE_COLOUR, label="obstacle"))
     if any(low):

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from planning.errors import MapError, TacnavError
+from planning.interface import NAVLEVELS
 from planning.map import MAX_METRES, MAX_SECONDS, TopoMap, copy_map, load_map
 from planning.yamlio import load_yaml, shown
 
@@ -65,7 +66,6 @@ EVENT_KINDS = {
     "emergency_stop": ({"duration"}, set()),
     "landmark_miss": ({"node"}, {"probability", "times"}),
 }
-NAVLEVELS = ("smart", "dumb")
 #: The largest seed: an unsigned 32-bit integer.
 MAX_SEED = 2**32 - 1
 #: The most people in one crowd.

@@ -578,3 +578,28 @@ def test_the_scripted_navigation_level_keeps_the_interfaces_contract(world):
     methods = {n for n in dir(NavigationInterface) if not n.startswith("_")}
     navigation = {p.name for p in primitives.PRIMITIVES if p.category in ("command", "query")}
     assert navigation - {"query_time"} <= methods
+
+
+# -- quoting Python text into Prolog source: one pair of helpers ---------------------------
+
+
+@pytest.mark.parametrize("text", ["west_n1", "Hello world", "it's", "back\\slash", 'say "hi"', "two\nlines",
+                                  "tab\there", "[]", "", "città"],
+                         ids=["plain", "space", "quote", "backslash", "dquote", "newline", "tab", "nil", "empty",
+                              "unicode"])
+def test_quoted_text_reads_back_as_itself(engine, text):
+    from reasoner.bridge.terms import quote_atom, quote_string
+
+    res = engine.query_once(f"A = {quote_atom(text)}, atom(A), atom_string(A, S1), "
+                            f"B = {quote_string(text)}, string(B), string_concat(B, '', S2)")
+    assert (res["S1"], res["S2"]) == (text, text)
+
+
+def test_no_other_module_quotes_prolog_text_by_hand():
+    """reasoner.bridge.terms.quote_atom / quote_string are the only quoting of text into Prolog source."""
+    root = Path(__file__).resolve().parent.parent / "reasoner"
+    hand = ("""replace("'", "\\\\'")""", """replace('"', '\\\\"')""")   # escaping a quote for Prolog
+    found = [f"{p.relative_to(root)}:{i}" for p in sorted(root.rglob("*.py")) if p.name != "terms.py"
+             and p.name != "display.py"   # DOT strings, not Prolog
+             for i, line in enumerate(p.read_text().splitlines(), 1) if any(h in line for h in hand)]
+    assert found == []

@@ -25,7 +25,7 @@ adds a thread with about 40 MB per core, counted by both). Default
 and the system, shared among the runs made at once, at least
 :data:`MIN_DEFAULT_MEMORY`; on a Dask worker, the worker's own
 ``memory_limit`` shared among its threads. The Prolog stacks are sized under
-the cap (:func:`arm_engine`: ``stack_limit`` at most half of what the process
+the cap (:func:`reasoner.batch.worker.arm_engine`: ``stack_limit`` at most half of what the process
 has left when the engine starts, and never above SWI-Prolog's own 1 GB), so
 that a Prolog blow-up is a clean resource error and not a failed ``malloc``.
 
@@ -88,7 +88,6 @@ __all__ = [
     "default_cpu_limit",
     "resolve",
     "apply",
-    "arm_engine",
     "address_space",
     "cpu_seconds",
     "death_reason",
@@ -326,31 +325,6 @@ def _lower(which, soft: int, hard: int) -> None:
         hard = min(hard, old_hard)
         soft = min(soft, hard)
     resource.setrlimit(which, (soft, hard))
-
-
-def arm_engine(engine, caps: dict) -> None:
-    """Make the run's Prolog engine keep to ``caps``.
-
-    The stacks (``stack_limit``) get at most half of the address space left under
-    the memory cap (never more than they had); ``tacnav_memory_cap`` tells the
-    engine's exception hook (``reasoner/prolog/tactics.pl``) to abort the run on a
-    resource error; SIGXCPU aborts it too (``on_signal/3``).
-    """
-    mem, cpu = caps.get("memory"), caps.get("cpu")
-    if mem:
-        limit = int(engine.query_once("current_prolog_flag(stack_limit, L)")["L"])
-        share = max(16 << 20, (mem - address_space()) // 2)
-        sized = share < limit
-        if sized:
-            engine.query_once(f"set_prolog_flag(stack_limit, {share})")
-        engine.query_once(f"nb_setval(tacnav_memory_cap, cap({_atom(memory_reason(mem))}, {str(sized).lower()}))")
-    if cpu:
-        engine.query_once(f"nb_setval(tacnav_cpu_cap, {_atom(cpu_reason(cpu))}), "
-                          "on_signal(xcpu, _, tactic_runs:cpu_cap_reached)")
-
-
-def _atom(text: str) -> str:
-    return "'" + text.replace("\\", "\\\\").replace("'", "\\'") + "'"
 
 
 # -- in the process that started the run -------------------------------------------------

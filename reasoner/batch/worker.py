@@ -36,7 +36,7 @@ from reasoner.run.scenario import scenario_from_dict
 
 from . import caps
 
-__all__ = ["main", "execute", "run_child", "error_result", "write_result", "code_version"]
+__all__ = ["main", "execute", "arm_engine", "run_child", "error_result", "write_result", "code_version"]
 
 _PR_SET_PDEATHSIG = 1
 
@@ -101,6 +101,30 @@ def write_result(path, result: dict) -> None:
     os.replace(tmp, path)
 
 
+def arm_engine(engine, wanted: dict) -> None:
+    """Make the run's Prolog engine keep to its caps, ``wanted`` (``spec["caps"]``).
+
+    The stacks (``stack_limit``) get at most half of the address space left under
+    the memory cap (never more than they had); ``tacnav_memory_cap`` tells the
+    engine's exception hook (``reasoner/prolog/tactics.pl``) to abort the run on a
+    resource error; SIGXCPU aborts it too (``on_signal/3``).
+    """
+    from reasoner.bridge.terms import quote_atom  # pyswip: in the run's own process only
+
+    mem, cpu = wanted.get("memory"), wanted.get("cpu")
+    if mem:
+        limit = int(engine.query_once("current_prolog_flag(stack_limit, L)")["L"])
+        share = max(16 << 20, (mem - caps.address_space()) // 2)
+        sized = share < limit
+        if sized:
+            engine.query_once(f"set_prolog_flag(stack_limit, {share})")
+        reason = quote_atom(caps.memory_reason(mem))
+        engine.query_once(f"nb_setval(tacnav_memory_cap, cap({reason}, {str(sized).lower()}))")
+    if cpu:
+        engine.query_once(f"nb_setval(tacnav_cpu_cap, {quote_atom(caps.cpu_reason(cpu))}), "
+                          "on_signal(xcpu, _, tactic_runs:cpu_cap_reached)")
+
+
 def _run(spec: dict) -> dict:
     sc = scenario_from_dict(
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
@@ -108,7 +132,7 @@ def _run(spec: dict) -> dict:
     if spec.get("caps"):
         from reasoner.bridge.engine import Engine  # pyswip: never in the fork server, which preloads this module
 
-        caps.arm_engine(Engine.instance(), spec["caps"])
+        arm_engine(Engine.instance(), spec["caps"])
     limits = Limits(
         inferences=int(spec.get("inference_limit") or DEFAULT_LIMITS.inferences),
         wall=float(spec.get("wall_limit") or DEFAULT_LIMITS.wall),

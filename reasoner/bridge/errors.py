@@ -45,13 +45,9 @@ from reasoner.primitives.registry import DomainError, Primitive, Raw
 
 from . import terms as cv
 from .terms import ConversionError, quote_atom
+from .terms import quote_string as pl_string
 
 __all__ = ["error_term_text", "as_domain_error", "pl_string", "NAVIGATION"]
-
-
-def pl_string(text: str) -> str:
-    body = text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
-    return f'"{body}"'
 
 
 def _term(text: str) -> str:

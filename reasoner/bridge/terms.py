@@ -39,6 +39,7 @@ __all__ = [
     "atom_t",
     "foreign_t",
     "quote_atom",
+    "quote_string",
     "term_text",
     "get_atom",
     "get_number",
@@ -212,6 +213,19 @@ def quote_atom(text: str) -> str:
         return text
     body = text.replace("\\", "\\\\").replace("'", "\\'").replace("\n", "\\n").replace("\t", "\\t")
     return f"'{body}'"
+
+
+def quote_string(text: str) -> str:
+    """The text of ``text`` as a Prolog string (double quotes).
+
+    These two are the only quoting of Python text into Prolog source: every goal
+    built as text (the engine, the runs, the caps, the error terms) uses them.
+
+    >>> print(quote_string('say "hi"\\n'))
+    "say \\"hi\\"\\n"
+    """
+    body = text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
+    return f'"{body}"'
 
 
 def _chars(t: int, flags: int) -> str | None:

@@ -120,15 +120,6 @@ class Outcome:
             raise ValueError(f"unknown outcome {self.outcome!r} (known: {', '.join(OUTCOMES)})")
 
 
-def _pl_atom(text: str) -> str:
-    return "'" + str(text).replace("\\", "\\\\").replace("'", "\\'") + "'"
-
-
-def _pl_string(text: str) -> str:
-    body = str(text).replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
-    return f'"{body}"'
-
-
 def _text(value, default) -> str:
     """A Prolog answer as text; an unbound one (``None``) is ``default``."""
     return str(default) if value is None else str(value)
@@ -167,10 +158,12 @@ def vet_strategy(engine, path, *, sandbox: bool = False, module: str | None = No
     if not p.is_file():
         return (StrategyInfo(p, {}, (), module or "user"),
                 [Problem("error", str(p), 0, f"no such strategy file: {p}")])
+    from reasoner.bridge.terms import quote_atom  # pyswip: not in the batch's fork server
+
     opts = [f"sandbox({'true' if sandbox else 'false'})", f"exclusive({'true' if exclusive else 'false'})"]
     if module is not None:
-        opts.append(f"module({_pl_atom(module)})")
-    file = _pl_atom(p.resolve())
+        opts.append(f"module({quote_atom(str(module))})")
+    file = quote_atom(str(p.resolve()))
     goal = (
         f"strategy_loader:load_strategy({file}, [{', '.join(opts)}], Es, Ps), "
         "findall([N, A, D, L], member(entry(N/A, D, L), Es), Entries), "
@@ -262,10 +255,11 @@ def run_entry(engine, entry_goal_text: str, *, inference_limit: int | None = Non
         if v is not None and not (isinstance(v, (int, float)) and v > 0):
             raise ValueError(f"{name} must be a positive number of seconds, not {v!r}")
     from reasoner.bridge.engine import PrologError
+    from reasoner.bridge.terms import quote_atom, quote_string
 
     opts = (f"[inference_limit({_limit(inference_limit)}), wall_limit({_limit(wall_limit and float(wall_limit))}), "
             f"sim_time_limit({_limit(sim_time_limit and float(sim_time_limit))})]")
-    goal = f"tactic_runs:run_entry_text({_pl_string(entry_goal_text)}, {_pl_atom(module)}, {opts}, O, R)"
+    goal = f"tactic_runs:run_entry_text({quote_string(str(entry_goal_text))}, {quote_atom(str(module))}, {opts}, O, R)"
     ctx = engine.context
     saved, ctx.clock = ctx.clock, sim_clock
     try:

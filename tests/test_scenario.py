@@ -124,3 +124,47 @@ def test_a_run_parses_its_map_once_and_runs_do_not_share_it(tmp_path, monkeypatc
     drop = ("wall_time", "out_dir", "trace_text")
     assert {k: v for k, v in second.items() if k not in drop} == {k: v for k, v in first.items() if k not in drop}
     assert len(parsed) == 1
+
+
+# -- strategy paths: one rule (reasoner.run.scenario.resolve_strategy) ----------------------
+
+
+def test_a_bare_strategy_name_is_the_shipped_strategy(tmp_path):
+    from reasoner.run.scenario import SHIPPED_STRATEGIES, resolve_strategy
+
+    assert resolve_strategy("reactive.pl", tmp_path, source="--strategy") == SHIPPED_STRATEGIES / "reactive.pl"
+    assert resolve_strategy("strategies/reactive.pl", tmp_path, source="x") == SHIPPED_STRATEGIES / "reactive.pl"
+    mine = tmp_path / "mine.pl"          # not a shipped name: relative to the base folder
+    mine.write_text("")
+    assert resolve_strategy("mine.pl", tmp_path, source="x") == mine.resolve()
+
+
+def test_a_relative_strategy_path_is_relative_to_the_base_folder(tmp_path):
+    from reasoner.run.scenario import resolve_strategy
+
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "s.pl").write_text("")
+    assert resolve_strategy("sub/s.pl", tmp_path, source="x") == (tmp_path / "sub" / "s.pl").resolve()
+    assert resolve_strategy(str(tmp_path / "sub" / "s.pl"), Path("/"), source="x") == (tmp_path / "sub" / "s.pl")
+
+
+def test_a_missing_strategy_file_is_named(tmp_path):
+    from reasoner.run.scenario import ScenarioError, resolve_strategy
+
+    with pytest.raises(ScenarioError, match=r"^--strategy: strategy file 'sub/nosuch\.pl' not found "
+                                            r"\(shipped strategies: .*reactive\.pl"):
+        resolve_strategy("sub/nosuch.pl", tmp_path, source="--strategy")
+
+
+def test_the_cli_commands_resolve_strategies_by_the_same_rule(tmp_path):
+    """tacnav check and tacnav shell --strategy: a bare name is the shipped strategy, whatever the folder."""
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "reasoner.cli", "check", "reactive.pl", "--quiet"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120)
+    assert (proc.returncode, proc.stderr) == (0, "")
+    proc = subprocess.run([sys.executable, "-m", "reasoner.cli", "shell", "--strategy", "reactive.pl", "--quiet"],
+                          cwd=tmp_path, input="halt.\n", capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "strategy reactive.pl: entries navigate_to/1" in proc.stdout

@@ -30,25 +30,18 @@ def add_arguments(p):
     p.add_argument("--quiet", action="store_true", help="print only the problems")
 
 
-def _resolve(name: str) -> Path | None:
-    p = Path(name)
-    if p.is_file():
-        return p
-    if p.parent == Path("."):
-        shipped = Path(__file__).resolve().parents[2] / "strategies" / p.name
-        if shipped.is_file():
-            return shipped
-    return None
-
-
 def main(args) -> int:
+    from reasoner.run.scenario import ScenarioError, resolve_strategy
+
     paths = []
     for name in args.files:
-        p = _resolve(name)
-        if p is None:
+        try:  # the one rule of strategy paths (a bare name: a shipped strategy)
+            found = resolve_strategy(name, Path.cwd(), source="tacnav check")
+            # shown as the user wrote it when it is that file, else (a shipped one) in full
+            paths.append(Path(name) if (Path.cwd() / name).resolve() == found else found)
+        except ScenarioError:
             print(f"tacnav check: no such strategy file: {name}", file=sys.stderr)
             return 2
-        paths.append(p)
 
     from reasoner.bridge.engine import Engine, PrologError
     from reasoner.run.strategy import Problem, StrategyInfo, vet_strategy

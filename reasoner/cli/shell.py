@@ -82,6 +82,7 @@ def main(args) -> int:
     from planning.errors import TacnavError
 
     from reasoner.bridge.engine import Engine, PrologError
+    from reasoner.run.scenario import resolve_strategy
 
     if args.map and args.scenario:
         return _error("give --map or --scenario, not both (a scenario names its map)")
@@ -122,7 +123,7 @@ def main(args) -> int:
     try:
         for f in dict.fromkeys(strategies):
             try:
-                entries = _load_strategy(engine, f)
+                entries = _load_strategy(engine, resolve_strategy(f, Path.cwd(), source="--strategy"))
             except (TacnavError, PrologError, OSError) as exc:
                 return _error(str(exc))
             banner.append(f"strategy {Path(f).name}: entries {', '.join(entries) or 'none'}")
@@ -183,11 +184,8 @@ class _InterruptibleNav:
 
 
 def _load_strategy(engine, path) -> list[str]:
-    try:
-        from reasoner.run.strategy import load_strategy
-    except ImportError:  # the strategy loader not there: plain consult
-        engine.consult(path)
-        return []
+    from reasoner.run.strategy import load_strategy
+
     info = load_strategy(engine, path, exclusive=False)
     return sorted(info.entries)
 

@@ -124,7 +124,23 @@ class Scenario:
 
 
 def resolve_strategy(value: str, base_dir: Path, *, source: str) -> Path:
-    """Find a strategy file: shipped ones by bare name (or ``strategies/NAME``), others relative to ``base_dir``."""
+    """The strategy file ``value`` names (resolved); the one rule for every strategy path tacnav is given.
+
+    An absolute path is taken as it is. A bare file name (``reactive.pl``) or
+    ``strategies/NAME`` names the strategy shipped with tacnav when there is
+    one (``strategies/reactive.pl`` of the installation), else a file relative
+    to ``base_dir``; any other relative path is relative to ``base_dir``: the
+    scenario file's folder for a scenario's ``strategy:``, the current folder
+    for the command line (``tacnav run --strategy``, ``tacnav check``,
+    ``tacnav batch --strategies``, ``tacnav shell --strategy``). A file that
+    is not there is a :class:`ScenarioError` naming ``source`` and ``value``
+    and listing the shipped strategies.
+
+    Examples
+    --------
+    >>> resolve_strategy("reactive.pl", Path("/nowhere"), source="--strategy") == SHIPPED_STRATEGIES / "reactive.pl"
+    True
+    """
     p = Path(value)
     candidates = []
     if p.is_absolute():

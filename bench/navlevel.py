@@ -78,7 +78,7 @@ def drive(sim, *, until: float) -> dict:
                 moved.append((ppl.ids[i], (p.real, p.imag, PERSON_HEIGHT / 2)))
                 before[i] = p
                 resets += 1
-        for i, p in zip(ppl._act.tolist(), ppl.z[ppl._act].tolist()):
+        for i, p in zip(ppl.active_ids, ppl.z[ppl.active_ids].tolist()):
             if walked.get(i) != p:
                 walked[i] = p
                 steps += 1

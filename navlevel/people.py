@@ -37,7 +37,7 @@ import numpy as np
 
 from planning.map import rect
 
-from .world import TICK, pybullet
+from .world import TICK
 
 __all__ = ["PERSON_RADIUS", "PERSON_HEIGHT", "MARGIN", "SIGNAL_RADIUS", "ASIDE_TIME", "UPDATE_PERIOD", "People"]
 
@@ -69,7 +69,7 @@ class People:
 
     def __init__(self, world, rng: np.random.Generator):
         self.world = world
-        self.cid = world.client._client
+        self._reset_pose = world.client.resetBasePositionAndOrientation  # through the world's client
         self.rng = rng
         self.ids: list[int] = []  # body ids
         self.z = np.zeros(0, dtype=complex)
@@ -98,7 +98,19 @@ class People:
 
     @property
     def count(self) -> int:
+        """How many people are about."""
         return int(self._act.size)
+
+    @property
+    def active_ids(self) -> list[int]:
+        """The indices of the people about (into ``ids``, ``z``, ...), in the order of :meth:`positions`."""
+        return list(self._act_list)
+
+    def clearance(self, x: float, y: float) -> float:
+        """The distance from the point to the nearest person's disc (``inf`` when nobody is about)."""
+        if not self._act.size:
+            return math.inf
+        return float(np.abs(self.z[self._act] - complex(x, y)).min()) - PERSON_RADIUS
 
     def positions(self) -> np.ndarray:
         """The active people's positions, (n, 2) (do not modify)."""
@@ -201,9 +213,7 @@ class People:
         if t + 1e-9 >= self._next_end:
             for i in np.flatnonzero(self.active & (self.ends <= t + 1e-9)):
                 self.active[i] = False
-                pybullet.resetBasePositionAndOrientation(
-                    self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
-                )
+                self._reset_pose(self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1))
                 self.body[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
                 self._behind.discard(int(i))
             self._refresh()
@@ -301,8 +311,7 @@ class People:
             z = self.z.copy()
             z[act] = new
             self.z = z
-        reset = pybullet.resetBasePositionAndOrientation
-        cid = self.cid
+        reset = self._reset_pose
         ids, body, behind = self.ids, self.body, self._behind
         h = PERSON_HEIGHT / 2
         rz = complex(rx, ry)
@@ -312,7 +321,7 @@ class People:
                 if sight is not None and abs(q - rz) >= sight and abs(body[i] - rz) >= sight:
                     behind.add(i)
                     continue
-                reset(ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=cid)
+                reset(ids[i], (q.real, q.imag, h), _UPRIGHT)
                 body[i] = q
                 behind.discard(i)
         self._pos = None
@@ -326,7 +335,7 @@ class People:
         h = PERSON_HEIGHT / 2
         for i in sorted(self._behind):
             q = complex(self.z[i])
-            pybullet.resetBasePositionAndOrientation(self.ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=self.cid)
+            self._reset_pose(self.ids[i], (q.real, q.imag, h), _UPRIGHT)
             self.body[i] = q
         self._behind.clear()
 

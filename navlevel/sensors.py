@@ -24,7 +24,6 @@ from operator import itemgetter
 import numpy as np
 
 from .events import SONAR_HEIGHT
-from .world import pybullet
 
 __all__ = [
     "N_SONARS",
@@ -62,16 +61,16 @@ class Sonar:
 
     Parameters
     ----------
-    client_id : int
-        The pybullet physics client id.
+    client : pybullet_utils.bullet_client.BulletClient
+        The world's client (every call goes through it).
     rim : float
         The robot's radius: rays start on the rim.
     rng : numpy.random.Generator
         The source of the range noise.
     """
 
-    def __init__(self, client_id: int, rim: float, rng: np.random.Generator):
-        self.cid = client_id
+    def __init__(self, client, rim: float, rng: np.random.Generator):
+        self._ray_test_batch = client.rayTestBatch
         self.rim = rim
         self.rng = rng
         sensor = np.arange(N_SONARS) * (2 * math.pi / N_SONARS)
@@ -134,7 +133,7 @@ class Sonar:
     def read(self, x: float, y: float, yaw: float) -> np.ndarray:
         """Cast the rays from a pose; update the readings and return the per-ray ranges."""
         fr, to = self.rays(x, y, yaw)
-        res = pybullet.rayTestBatch(fr, to, physicsClientId=self.cid)
+        res = self._ray_test_batch(fr, to)
         self.casts += 1
         n = len(res)
         r = np.fromiter(map(_FRACTION, res), float, n)

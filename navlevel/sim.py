@@ -105,7 +105,7 @@ from .events import SONAR_HEIGHT, Crowd, EmergencyStop, FixedObstacle, LandmarkM
 from .grid import RectGrid
 from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
 from .sensors import MAX_RANGE, Sonar
-from .world import TICK, TICKS_PER_SECOND, TIME_STEP, World, pybullet
+from .world import TICK, TICKS_PER_SECOND, TIME_STEP, World
 
 __all__ = [
     "NAVLEVELS",
@@ -228,7 +228,10 @@ class Simulation:
         self.world = World(m, gui=gui)
         self.gui = gui
         self.realtime = gui if realtime is None else realtime
-        self._cid = self.world.client._client
+        client = self.world.client
+        # every pybullet call goes through the world's client (bound once: the loop runs at 10 Hz)
+        self._reset_pose = client.resetBasePositionAndOrientation
+        self._quaternion = client.getQuaternionFromEuler
         self._walls = self.world.wall_array
         # the per-tick geometry only looks at the walls and areas near the robot (exact: see grid.py)
         self._wall_grid = RectGrid(self._walls, cell=_WALL_CELL)
@@ -239,11 +242,11 @@ class Simulation:
         self.robot_id = self.world.add_cylinder(x, y, radius=ROBOT_RADIUS, height=ROBOT_HEIGHT, color=(0.9, 0.6, 0.1, 1))
         # Collision group 0: neither the physics nor the sonar rays see the robot's own body (a ray
         # test starting on the robot's surface costs 4x more); getClosestPoints still works on it.
-        pybullet.setCollisionFilterGroupMask(self.robot_id, -1, 0, 0, physicsClientId=self._cid)
+        self.world.client.setCollisionFilterGroupMask(self.robot_id, -1, 0, 0)
         if self._clearance(x, y) < ROBOT_RADIUS:
             self.world.close()
             raise ValueError(f"start pose ({x:g}, {y:g}) is inside a wall (the robot's radius is {ROBOT_RADIUS} m)")
-        self.sonar = Sonar(self._cid, ROBOT_RADIUS, self._rng_sonar)
+        self.sonar = Sonar(self.world.client, ROBOT_RADIUS, self._rng_sonar)
         self.controller = Controller(ROBOT_RADIUS)
         # the controller is given every ray, a missed one at MAX_RANGE + rim: beyond its reach
         assert self.controller.reach < MAX_RANGE + ROBOT_RADIUS
@@ -309,7 +312,7 @@ class Simulation:
         """The distance from the point to the nearest person's disc (``inf`` when nobody is about)."""
         if not self.people.count:
             return math.inf
-        return float(np.abs(self.people.z[self.people._act] - complex(x, y)).min()) - PERSON_RADIUS
+        return self.people.clearance(x, y)
 
     @property
     def client_id(self) -> int:
@@ -317,7 +320,7 @@ class Simulation:
         every body where it is: the bodies of people out of the sonar's sight lag behind them
         between ticks (no ray can tell), so ask again after time has passed."""
         self.people.sync()
-        return self._cid
+        return self.world.client_id
 
     def body_ids(self) -> dict[str, list[int]]:
         """The pybullet body ids of the walls, obstacles and people (ground truth for tests and
@@ -336,10 +339,8 @@ class Simulation:
         return self.robot_id
 
     def _place_robot(self):
-        q = pybullet.getQuaternionFromEuler((0, 0, self._yaw))
-        pybullet.resetBasePositionAndOrientation(
-            self.robot_id, (self._x, self._y, ROBOT_HEIGHT / 2), q, physicsClientId=self._cid
-        )
+        q = self._quaternion((0, 0, self._yaw))
+        self._reset_pose(self.robot_id, (self._x, self._y, ROBOT_HEIGHT / 2), q)
 
     # -- events -----------------------------------------------------------------
     def _estop_pressed(self, t=None) -> bool:

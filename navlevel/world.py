@@ -261,6 +261,11 @@ class World:
         self.wall_ids = [self._add_walls([self.walls[i] for i in ix]) for ix in wall_tiles(self.walls)]
         self.refresh()
 
+    @property
+    def client_id(self) -> int:
+        """The pybullet physics client id of this world (what its client passes to every call)."""
+        return self.client._client
+
     def refresh(self) -> None:
         """Give the bodies created since the last call their broadphase boxes (see the module doc)."""
         self.client.performCollisionDetection()

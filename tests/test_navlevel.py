@@ -164,7 +164,7 @@ def test_no_physics_is_stepped_and_rays_see_the_people_where_they_walked(irst):
     assert sim.physics_steps == 0
     now = sim.people.positions()
     assert np.hypot(*(now - before).T).min() > 0.05  # everyone walked
-    for i, (x, y) in zip(sim.people._act.tolist(), now.tolist()):
+    for i, (x, y) in zip(sim.people.active_ids, now.tolist()):
         # straight down onto the person's head (1.7 m)
         hit = pybullet.rayTest((x, y, 2.0), (x, y, 1.0), physicsClientId=sim.client_id)[0]
         assert hit[0] == sim.people.ids[i] and hit[2] == pytest.approx(0.3)

@@ -128,6 +128,10 @@ class People:
                 out.setdefault(i, []).append((t, p.real, p.imag))
         return out
 
+    def snapshots(self):
+        """``(t, positions)`` at 10 Hz while anyone is about, positions a complex array (do not modify)."""
+        return [(t, z) for t, _, z in self._log]
+
     def _refresh(self):
         self._act = np.flatnonzero(self.active)
         self._act_list = self._act.tolist()

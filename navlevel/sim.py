@@ -870,7 +870,7 @@ class Simulation:
         if every <= 0:
             raise ValueError(f"frames: every must be > 0, not {every!r}")
         by_tick = {}
-        for t, _, z in self.people._log:
+        for t, z in self.people.snapshots():
             by_tick[round(t * TICKS_PER_SECOND)] = [(p.real, p.imag) for p in z.tolist()]
         out = []
         step = max(1, round(every * TICKS_PER_SECOND))

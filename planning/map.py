@@ -356,7 +356,7 @@ def copy_map(m: TopoMap) -> TopoMap:
     with _gc_paused():
         g = m.graph.__class__()
         g.graph.update(m.graph.graph)
-        g.add_nodes_from((n, attrs(d)) for n, d in m.graph._node.items())
+        g.add_nodes_from((n, attrs(d)) for n, d in m.graph.nodes(data=True))
         g.add_edges_from((u, v, attrs(d)) for u, v, d in m.graph.edges(data=True))
         return replace(m, graph=g, objects=dict(m.objects), store_marks=dict(m.store_marks))
 

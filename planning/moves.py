@@ -58,13 +58,14 @@ is believed accessible.
 
 Examples
 --------
-The shape of the paper's figure 4: the corridor ``c1`` runs north to the cross
+The shape of the paper's figure 4 (the map of the tests,
+``tests/data/maps/figure4.yaml``): the corridor ``c1`` runs north to the cross
 ``x1``, where a corridor leaves on the left; ``c2`` goes on to ``x2``, where ``c3``
 leaves on the left; ``c3`` has doors. The paper's moves give the path
 ⟨c1, x1, c2, x2, c3⟩ (the paper prints the last node as x3; its figure is lost):
 
->>> from planning.moves import figure4_map
->>> m = figure4_map()
+>>> from planning.map import load_map
+>>> m = load_map("tests/data/maps/figure4.yaml")
 >>> moves = [follow_to(2, "corridor", "left"), turn_to("left"), follow_to(1, "door", "any")]
 >>> moves_to_path(m, "c1", "x1", moves)
 ['c1', 'x1', 'c2', 'x2', 'c3']
@@ -86,7 +87,7 @@ from dataclasses import dataclass
 from typing import Iterator, NamedTuple, Sequence, Union
 
 from .errors import MoveError
-from .map import ARC_TYPES, NODE_TYPES, TopoMap, map_from_dict, rect
+from .map import ARC_TYPES, NODE_TYPES, TopoMap, rect
 
 __all__ = [
     "SIDES",
@@ -101,7 +102,6 @@ __all__ = [
     "moves_to_path",
     "path_to_moves",
     "describe_moves",
-    "figure4_map",
 ]
 
 SIDES = ("left", "right", "ahead", "any")
@@ -515,35 +515,3 @@ def _successors(geo, path, i, st):
         yield j2, nst, mv
     for side in TURN_SIDES:
         yield i, st._replace(h=(st.h + (3 if side == "left" else 1)) % 4), TurnTo(side)
-
-
-def figure4_map() -> TopoMap:
-    """The shape of the paper's figure 4, as a small map (used by the examples and tests).
-
-    ``c1`` (corridor) runs north to the cross ``x1``, where ``w1`` leaves on the
-    left (west); ``c2`` goes on north to the cross ``x2``, where ``c3`` leaves on the
-    left; ``c3`` has the doors of ``r1`` (north side) and ``r2`` (south side).
-    """
-    data = {
-        "name": "figure4",
-        "nodes": {
-            "c1": {"type": "corridor", "x": 0.0, "y": 0.0, "size": [2.0, 10.0]},
-            "x1": {"type": "cross", "x": 0.0, "y": 6.0, "size": [2.0, 2.0]},
-            "w1": {"type": "corridor", "x": -6.0, "y": 6.0, "size": [10.0, 2.0]},
-            "c2": {"type": "corridor", "x": 0.0, "y": 12.0, "size": [2.0, 10.0]},
-            "x2": {"type": "cross", "x": 0.0, "y": 18.0, "size": [2.0, 2.0]},
-            "c3": {"type": "corridor", "x": -6.0, "y": 18.0, "size": [10.0, 2.0]},
-            "r1": {"type": "room", "x": -4.0, "y": 21.0, "size": [4.0, 4.0]},
-            "r2": {"type": "room", "x": -8.0, "y": 15.0, "size": [4.0, 4.0]},
-        },
-        "arcs": [
-            {"from": "c1", "to": "x1", "type": "open"},
-            {"from": "x1", "to": "w1", "type": "open"},
-            {"from": "x1", "to": "c2", "type": "open"},
-            {"from": "c2", "to": "x2", "type": "open"},
-            {"from": "x2", "to": "c3", "type": "open"},
-            {"from": "c3", "to": "r1", "type": "door"},
-            {"from": "c3", "to": "r2", "type": "door"},
-        ],
-    }
-    return map_from_dict(data, source="<figure4>")

@@ -11,7 +11,6 @@ from planning.moves import (
     FollowTo,
     TurnTo,
     describe_moves,
-    figure4_map,
     follow_to,
     moves_to_path,
     parse_move,
@@ -22,7 +21,7 @@ from planning.moves import (
 IRST = load_map("scenarios/maps/irst.yaml")
 MAPS = {
     "irst": IRST,
-    "figure4": figure4_map(),
+    "figure4": load_map("tests/data/maps/figure4.yaml"),   # the shape of the paper's figure 4
     "building100": generate_building(100, seed=2),
     "building300": generate_building(300, seed=8),
     "building1000": generate_building(1000, seed=5),

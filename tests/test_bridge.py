@@ -460,6 +460,25 @@ def test_help_shows_the_primitive_doc(eng, capfd):
     assert eng.query_once("tacnav_help(no_such_thing)") is None
 
 
+def test_help_documents_tacnav_and_leaves_the_rest_to_swi_prolog(eng, capfd):
+    """help/1: a primitive, an idiom, a tactical get tacnav's doc; any other name SWI-Prolog's own help."""
+    capfd.readouterr()
+    for what, start in [("shortest_path", "shortest_path(+From, +To, -Path) is semidet."),
+                        ("resolve_goal", "resolve_goal(+Goal, -Node) is det."),
+                        ("handle_failure/0", "handle_failure is det."),
+                        ("then", "then(:T1, :T2) is semidet.")]:
+        eng.query_once(f"help({what})")
+        assert capfd.readouterr().out.startswith(start), what
+    eng.query_once("help(append/3), flush_output")        # library(lists)' PlDoc, through SWI-Prolog's help
+    out = capfd.readouterr().out
+    assert "lists.pl" in out and "append(?List1, ?List2, ?List1AndList2)" in out
+    eng.query_once("help(no_such_topic_anywhere), flush_output")   # SWI-Prolog's own answer
+    cap = capfd.readouterr()
+    assert "No help for no_such_topic_anywhere" in cap.out + cap.err
+    assert eng.query_once("help, flush_output") == {}     # help/0 is SWI-Prolog's, untouched
+    assert "library/help.pl" in capfd.readouterr().out
+
+
 def test_tacnav_primitives_command_lists_every_primitive():
     out = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], capture_output=True, text=True,
                          cwd=ROOT, timeout=60)

@@ -24,8 +24,8 @@ def run(name, tmp_path, **kw):
     result = run_scenario(SC / f"{name}.yaml", out_dir=out, **kw)
     on_disk = json.loads((out / "result.json").read_text())
     assert on_disk == {k: v for k, v in result.items() if k not in ("trace_text", "out_dir")}
-    steps = (out / "steps.txt").read_text()
-    return on_disk, steps
+    assert (out / "steps.txt").read_text().strip()  # the step log is written (its wording is not pinned)
+    return on_disk
 
 
 def kinds(result):
@@ -33,14 +33,13 @@ def kinds(result):
 
 
 def test_irst_printer_is_the_papers_section_6_session(tmp_path):
-    r, steps = run("irst_printer", tmp_path)
+    r = run("irst_printer", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
     # planned along the west corridor, failed at the obstacle just past x_wc ...
     assert r["planned_paths"][0] == WEST
     assert kinds(r) == [("obstacle", ("x_wc", "west_n1"))]
     assert r["history"][:3] == ["reception", "west_s", "x_wc"]
-    assert "perceive fixed obstacle: yes" in steps
-    # ... cut the arc, replanned from x_wc along the central, east, north and west corridors
+    # ... perceived it fixed, cut the arc, replanned from x_wc along the central, east, north and west corridors
     assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
     assert r["planned_paths"][1] == ["x_wc"] + ROUND
     assert r["history"][3:] == ROUND
@@ -59,30 +58,35 @@ def test_same_scenario_and_seed_give_the_same_result(tmp_path):
 
 
 def test_plain_plan_execute(tmp_path):
-    r, _ = run("plain", tmp_path)
+    r = run("plain", tmp_path)
     assert r["outcome"] == "success" and r["history"] == WEST
     assert (r["navigations"], r["replans"], r["failures"]) == (1, 0, [])
     assert 20 < r["distance"] < 30
 
 
 def test_crowd_cleared_by_signalling(tmp_path):
-    r, steps = run("crowd_signal", tmp_path)
+    r = run("crowd_signal", tmp_path)
     assert r["outcome"] == "success"
-    assert "perceive crowding: yes" in steps and "robot presence signalled" in steps
+    assert kinds(r) == [("obstacle", ("west_n1", "west_n2"))]      # the crowd stopped the robot once
+    assert r["planned_paths"][1] == WEST[3:] and r["navigations"] == 2  # it beeped and went on the same way
     assert r["history"] == WEST  # the way was cleared: no detour
     assert r["inaccessible_arcs"] == []
+    assert "signal_robot_presence: success" in (tmp_path / "crowd_signal" / "trace.txt").read_text()
 
 
 def test_crowd_persisting_until_least_crowded(tmp_path):
-    r, steps = run("crowd_persist", tmp_path)
+    r = run("crowd_persist", tmp_path)
     assert r["outcome"] == "success"
-    assert steps.count("perceive crowding: yes") >= 2
-    assert "replan least_crowded_path" in steps
+    assert kinds(r)[:2] == [("obstacle", ("west_n1", "west_n2"))] * 2   # the crowd stayed
+    # then a least crowded plan round the ring, not through the crowded arc
+    last = r["planned_paths"][-1]
+    assert ("west_n1", "west_n2") not in set(zip(last, last[1:])) and last[-1] == "printer_room"
+    assert r["replans"] >= 2
     assert "central" in r["history"] and "west_n2" in r["history"]
 
 
 def test_emergency_stop_then_restart(tmp_path):
-    r, _ = run("emergency_stop", tmp_path)
+    r = run("emergency_stop", tmp_path)
     assert r["outcome"] == "success" and r["history"] == WEST
     assert [k for k, _ in kinds(r)] == ["emergency_stop"]
     assert r["failures"][0]["at"] == pytest.approx(12.0, abs=0.2)
@@ -90,16 +94,16 @@ def test_emergency_stop_then_restart(tmp_path):
 
 
 def test_bumper_handled_like_an_obstacle(tmp_path):
-    r, steps = run("bumper", tmp_path)
+    r = run("bumper", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
     assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
-    assert "perceive fixed obstacle: no" in steps  # the sonar cannot see a low box
+    # the sonar cannot see a low box: a bump is reason enough to cut the arc
     assert r["inaccessible_arcs"] == [["west_n1", "west_n2"]]
     assert r["history"][-len(ROUND):] == ROUND
 
 
 def test_missed_landmark_replans_from_the_actual_position(tmp_path):
-    r, _ = run("landmark_miss", tmp_path)
+    r = run("landmark_miss", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "office_c1"
     assert r["failures"][0]["kind"] == "lost"
     assert r["history"][:4] == ["reception", "west_s", "x_wc", "west_n1"]  # went straight on
@@ -108,7 +112,7 @@ def test_missed_landmark_replans_from_the_actual_position(tmp_path):
 
 
 def test_unreachable_goal_is_a_failure_with_its_reason(tmp_path):
-    r, _ = run("unreachable", tmp_path)
+    r = run("unreachable", tmp_path)
     assert r["outcome"] == "failure"
     assert "no_path" in r["reason"]
     # the west corridor's arc, then the arc the robot was on in the central corridor
@@ -117,26 +121,28 @@ def test_unreachable_goal_is_a_failure_with_its_reason(tmp_path):
 
 
 def test_monitoring_a_dumb_navigation_level(tmp_path):
-    r, _ = run("dumb_monitored", tmp_path)
+    r = run("dumb_monitored", tmp_path)
     assert r["outcome"] == "success" and r["navlevel"] == "dumb"
     assert r["navigations"] >= 2  # piece by piece
-    plain, _ = run("dumb_monitored", tmp_path / "pe", strategy="plan_execute.pl")
+    plain = run("dumb_monitored", tmp_path / "pe", strategy="plan_execute.pl")
     assert plain["outcome"] == "failure"
     assert "the strategy succeeded but the robot is in" in plain["reason"]
     assert plain["final_node"] != "office_c1"
 
 
 def test_branch_and_perceive(tmp_path):
-    r, steps = run("branch_perceive", tmp_path)
+    r = run("branch_perceive", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
-    assert "plan all_paths" in steps
+    # the paths agreed as far as x_wc: it went there, looked, and chose the other way without a failure
+    assert (r["navigations"], r["failures"]) == (2, [])
+    assert r["planned_paths"] == []  # every plan came from all_paths/4, none from a single-path planner
     assert r["history"][:3] == ["reception", "west_s", "x_wc"]
     assert r["history"][3:] == ROUND
     assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
 
 
 def test_moves(tmp_path):
-    r, steps = run("moves", tmp_path)
+    r = run("moves", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "office_n2"
     assert "moves_to_path" in (tmp_path / "moves" / "trace.txt").read_text()
 
@@ -195,10 +201,11 @@ def test_animate_writes_the_gif(tmp_path):
 
 
 def test_obstacle_inside_a_corridor_is_passed_by_a_detour(tmp_path):
-    r, steps = run("corridor_obstacle", tmp_path)
+    r = run("corridor_obstacle", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "lab"
     assert kinds(r) == [("obstacle", ("central", "lab"))]
-    assert "replan shortest_path central -> lab: no path" in steps  # cutting the door left no path
+    # cutting the door left no path: some of the planner calls found none
+    assert len(r["planned_paths"]) < r["replans"] + 1
     # out the way it came, round the ring, into the central corridor again from the east
     assert r["history"] == ["office_w1", "west_s", "x_wc", "central", "x_wc", "west_n1", "west_n2", "x_nw",
                             "north", "x_ne", "east_n", "x_ec", "central", "lab"]

@@ -266,6 +266,19 @@ def test_sim_clock_callable_drives_the_trace_times(engine, tmp_path):
     assert {n.sim_start for n in out.trace} == {0.0}
 
 
+def test_one_clock_the_trace_and_query_time_read_the_same(engine, tmp_path):
+    """The run's clock is the context's: the hook tacnav:sim_time/1 keeps one clause, query_time/1 reads it too."""
+    p = write(tmp_path, "clock.pl", ':- strategy(clock/1, "Reads the clock.").\n'
+                                    'clock(T) :- query_time(T), T > 40.0.\n')
+    load_strategy(engine, p, exclusive=True)
+    ticks = iter(range(40, 100))
+    out = run_entry(engine, "clock(_)", sim_clock=lambda: float(next(ticks)))
+    assert out.outcome == "success"
+    assert 40.0 <= out.trace[0].sim_start < out.trace[0].sim_end    # the trace's times, from the same clock
+    assert engine.query_once("aggregate_all(count, clause(tacnav:sim_time(_), _), N)") == {"N": 1}
+    assert engine.context.clock is None                    # the run's clock ends with the run
+
+
 def test_sim_clock_limit_without_navigation(engine, tmp_path):
     p = write(tmp_path, "steps.pl", ':- strategy(steps/0, "Many steps.").\nsteps :- repeat(1000, true).\n')
     load_strategy(engine, p, exclusive=True)

@@ -119,7 +119,7 @@ def main(args) -> int:
             stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
             print(f"% {stamp}{line}", flush=True)
 
-    engine.set_context(map=m, nav=_InterruptibleNav(sim) if sim is not None else None, log=log)
+    engine.set_context(map=m, nav=sim, log=log, limits=_Interruptible() if sim is not None else None)
     try:
         for f in dict.fromkeys(strategies):
             try:
@@ -158,29 +158,29 @@ class _PythonSigint:
         return False
 
 
-class _InterruptibleNav:
-    """The simulation, with Ctrl-C raising KeyboardInterrupt inside the long calls.
+class _Interruptible:
+    """The shell's bounds on the navigation level (the context's ``limits``): Ctrl-C stops a long call.
 
     ``wait_navigation`` and ``wait`` run the simulator in Python for as long as
     simulated time needs; there Prolog's signal handler could only act once they
     return. Inside them SIGINT goes to Python instead: the call stops, and the
     bridge turns the KeyboardInterrupt into ``tacnav_error(interrupted, ...)``,
-    which the toplevel prints before the next prompt.
+    which the toplevel prints before the next prompt. No time limit, and a
+    query takes no simulated time (see :mod:`reasoner.primitives.context`).
     """
 
-    def __init__(self, nav):
-        self._nav = nav
+    query_tick = 0.0
 
-    def __getattr__(self, name):
-        return getattr(self._nav, name)
+    def check(self) -> None:
+        pass
 
-    def wait_navigation(self, timeout=None):
+    def wait_navigation(self, nav, timeout=None):
         with _PythonSigint():
-            return self._nav.wait_navigation(timeout)
+            return nav.wait_navigation(timeout)
 
-    def wait(self, seconds):
+    def wait(self, nav, seconds):
         with _PythonSigint():
-            return self._nav.wait(seconds)
+            return nav.wait(seconds)
 
 
 def _load_strategy(engine, path) -> list[str]:

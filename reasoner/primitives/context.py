@@ -13,11 +13,12 @@ level's ``sim_time``, else none. It is read from Prolog in one place, the
 primitive ``query_time/1``, which is also the one clause of the trace's clock
 hook ``tacnav:sim_time/1`` (``reasoner/prolog/primitives.pl``). A run's
 limits on the navigation level (simulated time, wall clock, the simulated
-time a query takes) are the context's ``limits``, a :class:`NavLimits`: the
-navigation primitives wait, wait for a navigation and query through it
-(:meth:`Context.wait`, :meth:`Context.wait_navigation`, :meth:`Context.query`),
-and nowhere else. Without ``limits`` (the shell, unit tests) a wait is the
-navigation level's own and a query takes no time.
+time a query takes) are the context's ``limits``, a :class:`NavLimits` (the
+shell's make Ctrl-C stop a long wait): the navigation primitives wait, wait
+for a navigation and query through it (:meth:`Context.wait`,
+:meth:`Context.wait_navigation`, :meth:`Context.query`), and nowhere else.
+Without ``limits`` (unit tests) a wait is the navigation level's own and a
+query takes no time.
 """
 
 from __future__ import annotations
@@ -41,12 +42,15 @@ class NoContext(TacnavError):
 
 
 class NavLimits(Protocol):
-    """What bounds the navigation level's calls during a run (:class:`reasoner.run.runner.RunLimits`).
+    """What bounds the navigation level's calls: the one way to decorate them.
 
-    ``check()`` raises when a limit has passed (before any call of the
-    navigation level); ``wait(nav, seconds)`` and ``wait_navigation(nav,
-    timeout)`` are the level's, bounded; ``query_tick`` is the simulated time
-    one ``query_*`` takes (waited first, through ``wait``).
+    A run's (:class:`reasoner.run.runner.RunLimits`: simulated time, wall
+    clock, the query tick) or the shell's (Ctrl-C stops a long call).
+    ``check()`` raises when the calls must stop (before any call of the
+    navigation level: a run's wall clock has passed); ``wait(nav, seconds)``
+    and ``wait_navigation(nav, timeout)`` are the level's, bounded;
+    ``query_tick`` is the simulated time one ``query_*`` takes (waited first,
+    through ``wait``).
     """
 
     query_tick: float

@@ -467,6 +467,25 @@ def test_help_shows_the_primitive_doc(eng, capfd):
     assert eng.query_once("tacnav_help(no_such_thing)") is None
 
 
+def test_help_documents_tacnav_and_leaves_the_rest_to_swi_prolog(eng, capfd):
+    """help/1: a primitive, an idiom, a tactical get tacnav's doc; any other name SWI-Prolog's own help."""
+    capfd.readouterr()
+    for what, start in [("shortest_path", "shortest_path(+From, +To, -Path) is semidet."),
+                        ("resolve_goal", "resolve_goal(+Goal, -Node) is det."),
+                        ("handle_failure/0", "handle_failure is det."),
+                        ("then", "then(:T1, :T2) is semidet.")]:
+        eng.query_once(f"help({what})")
+        assert capfd.readouterr().out.startswith(start), what
+    eng.query_once("help(append/3), flush_output")        # library(lists)' PlDoc, through SWI-Prolog's help
+    out = capfd.readouterr().out
+    assert "lists.pl" in out and "append(?List1, ?List2, ?List1AndList2)" in out
+    eng.query_once("help(no_such_topic_anywhere), flush_output")   # SWI-Prolog's own answer
+    cap = capfd.readouterr()
+    assert "No help for no_such_topic_anywhere" in cap.out + cap.err
+    assert eng.query_once("help, flush_output") == {}     # help/0 is SWI-Prolog's, untouched
+    assert "library/help.pl" in capfd.readouterr().out
+
+
 def test_tacnav_primitives_command_lists_every_primitive():
     out = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], capture_output=True, text=True,
                          cwd=ROOT, timeout=60)
@@ -585,3 +604,28 @@ def test_the_scripted_navigation_level_keeps_the_interfaces_contract(world):
     methods = {n for n in dir(NavigationInterface) if not n.startswith("_")}
     navigation = {p.name for p in primitives.PRIMITIVES if p.category in ("command", "query")}
     assert navigation - {"query_time"} <= methods
+
+
+# -- quoting Python text into Prolog source: one pair of helpers ---------------------------
+
+
+@pytest.mark.parametrize("text", ["west_n1", "Hello world", "it's", "back\\slash", 'say "hi"', "two\nlines",
+                                  "tab\there", "[]", "", "città"],
+                         ids=["plain", "space", "quote", "backslash", "dquote", "newline", "tab", "nil", "empty",
+                              "unicode"])
+def test_quoted_text_reads_back_as_itself(engine, text):
+    from reasoner.bridge.terms import quote_atom, quote_string
+
+    res = engine.query_once(f"A = {quote_atom(text)}, atom(A), atom_string(A, S1), "
+                            f"B = {quote_string(text)}, string(B), string_concat(B, '', S2)")
+    assert (res["S1"], res["S2"]) == (text, text)
+
+
+def test_no_other_module_quotes_prolog_text_by_hand():
+    """reasoner.bridge.terms.quote_atom / quote_string are the only quoting of text into Prolog source."""
+    root = Path(__file__).resolve().parent.parent / "reasoner"
+    hand = ("""replace("'", "\\\\'")""", """replace('"', '\\\\"')""")   # escaping a quote for Prolog
+    found = [f"{p.relative_to(root)}:{i}" for p in sorted(root.rglob("*.py")) if p.name != "terms.py"
+             and p.name != "display.py"   # DOT strings, not Prolog
+             for i, line in enumerate(p.read_text().splitlines(), 1) if any(h in line for h in hand)]
+    assert found == []

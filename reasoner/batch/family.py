@@ -102,6 +102,7 @@ import networkx as nx
 import numpy as np
 
 from planning.errors import MapError
+from planning.interface import NAVLEVELS
 from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
 from planning.yamlio import load_yaml, shown
 
@@ -467,7 +468,7 @@ def load_family(path) -> Family:
     _check_goal(path, m, data["goal"])
     if "args" in data and not isinstance(data["args"], list):
         _fail(path, f"args: must be a list of arguments, not {shown(data['args'])}")
-    _check_value(path, "navlevel", data.get("navlevel", "smart"), choices=("smart", "dumb"))
+    _check_value(path, "navlevel", data.get("navlevel", "smart"), choices=NAVLEVELS)
     if not isinstance(data.get("reachable", True), bool):
         _fail(path, f"reachable: must be true or false, not {shown(data['reachable'])}")
     tl = data.get("time_limit", 600)

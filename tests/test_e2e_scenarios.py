@@ -205,7 +205,7 @@ def test_obstacle_inside_a_corridor_is_passed_by_a_detour(tmp_path):
     assert r["outcome"] == "success" and r["final_node"] == "lab"
     assert kinds(r) == [("obstacle", ("central", "lab"))]
     # cutting the door left no path: some of the planner calls found none
-    assert len(r["planned_paths"]) < r["replans"] + 1
+    assert len(r["planned_paths"]) < r["planner_calls"]  # planner_calls: every call (replans: after a failure)
     # out the way it came, round the ring, into the central corridor again from the east
     assert r["history"] == ["office_w1", "west_s", "x_wc", "central", "x_wc", "west_n1", "west_n2", "x_nw",
                             "north", "x_ne", "east_n", "x_ec", "central", "lab"]

@@ -14,7 +14,10 @@ checks it against the geometry). The echoes of those few rays changed, and 7 of 
 trajectories moved: by at most 6 mm and 0.02 rad (while turning on the spot), the distances by
 at most 2 mm over 40-180 m. Re-recorded from the old physics once queries took a sensor tick
 (issue 10): in ``crowd_persist`` a person's path then amplifies the mesh's exact echoes to
-17 mm and 0.015 rad, hence the 2 cm tolerance. Headings are compared modulo a full turn.
+17 mm and 0.015 rad, hence the 2 cm tolerance. Headings are compared modulo a full turn. The
+result fields of issue 14 (``reason_term``, ``planner_calls``, ``replans`` after a failure only, ...)
+were written into the references with their poses and distances kept; ``tour`` and ``rounds`` (the
+ward map) were recorded from the code that added them.
 
 Every ``scenarios/*.yaml`` is run (about 5 s together), plus two seeds of the
 ``building300`` family (a generated 300-area building, several wall meshes).

@@ -89,9 +89,10 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
         return kept
     data = {
         "scenario": sc.name, "strategy": sc.strategy.name, "seed": sc.seed, "outcome": result["outcome"],
-        "reason": reason, "goal": sc.goal, "goal_node": sc.goal_node, "final_node": None, "sim_time": None,
+        "reason": reason, "reason_term": None, "goal": sc.goal, "goal_node": sc.goal_node, "final_node": None,
+        "goal_distance": None, "stops": None, "entry": sc.entry, "args": list(sc.args), "sim_time": None,
         "wall_time": round(time.perf_counter() - wall0, 3), "distance": None, "replans": None,
-        "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
+        "planner_calls": None, "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
         "inaccessible_arcs": [],
     }
     if cap_kind(reason) and result.get("trace_text", "").startswith("(no trace: "):

@@ -136,8 +136,8 @@ def map_problems(data, source: str) -> list[str]:
 
     Each top-level key, each node and each arc is checked on its own (an arc with
     its two nodes), then the nodes together (an object in two nodes) and the arcs
-    together (an arc declared twice); an arc touching a node that has a problem is
-    not checked. ``[]`` when the map is valid.
+    together (an arc declared twice); an arc touching a node that has a problem of
+    its own is not checked. ``[]`` when the map is valid.
 
     >>> for p in map_problems({"nodes": {"a": {"type": "hall", "x": 0, "y": 0, "size": [1, 1]},
     ...         "b": {"type": "room", "x": 0, "y": 1, "size": [1, -1]}}, "colour": 1}, "m.yaml"):
@@ -185,6 +185,7 @@ def map_problems(data, source: str) -> list[str]:
         add(p)
         if p is None:
             good.append(nid)
+    valid = list(good)
     # across nodes: an object in two of them
     while good:
         p = _problem({**name, "nodes": _sub(nodes, good)}, source)
@@ -197,16 +198,24 @@ def map_problems(data, source: str) -> list[str]:
     if arcs is None:
         return problems
     if not isinstance(arcs, list):
-        add(_problem({**name, "nodes": _sub(nodes, good) or stub, "arcs": arcs}, source))
+        add(_problem({**name, "nodes": _sub(nodes, good) or stub, "arcs": arcs}, source))  # its one problem
         return problems
-    ok = set(good)
+    # the arcs: each with its two nodes (those valid on their own; their objects play no part)
+    ok = set(valid)
+    plain = _sub(nodes, valid)
+    for nid in valid:
+        attrs = plain[nid]
+        if isinstance(attrs, dict) and "objects" in attrs:
+            bare = _Located((k, v) for k, v in attrs.items() if k != "objects")
+            bare.line, bare.key_lines = getattr(attrs, "line", None), dict(getattr(attrs, "key_lines", {}))
+            plain[nid] = bare
     checked = []
     for i, arc in enumerate(arcs, 1):
         ends = [arc.get(k) for k in ("from", "to")] if isinstance(arc, dict) else []
         ends = [e for e in ends if isinstance(e, str)]
         if any(e in nodes and e not in ok for e in ends):
             continue  # its node has a problem of its own
-        part = _sub(nodes, [e for e in ends if e in ok]) or stub
+        part = _sub(plain, [e for e in ends if e in ok]) or stub
         p = _problem({**name, "nodes": part, "arcs": [arc]}, source)
         if p is not None:
             add(p.replace(": arc 1: ", f": arc {i}: ", 1))
@@ -214,7 +223,7 @@ def map_problems(data, source: str) -> list[str]:
             checked.append(arc)
     # across arcs: an arc declared twice
     while checked:
-        attempt = lambda part: _problem({**name, "nodes": _sub(nodes, good), "arcs": part}, source)  # noqa: E731
+        attempt = lambda part: _problem({**name, "nodes": plain, "arcs": part}, source)  # noqa: E731
         p = attempt(checked)
         if p is None:
             break

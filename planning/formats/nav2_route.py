@@ -127,6 +127,7 @@ def import_text(text: str, source: str, *, name: str) -> Draft:
             fail(source, f"{where}: properties must be a mapping, not {shown(props)}")
         kind = f["geometry"].get("type")
         if kind not in ("Point", "MultiLineString", "LineString"):
+            draft.notes.append(f"{where}: a {shown(kind)} feature, not a node or an edge: left out")
             continue
         fid = _int_id(source, f"{where}: properties.id", props.get("id"))
         if fid in used:
@@ -154,6 +155,10 @@ def import_text(text: str, source: str, *, name: str) -> Draft:
             fail(source, f"{where}: metadata.name must be a string, not {shown(foreign)}")
         names[fid] = draft.node_id(foreign)
     pairs: dict[frozenset, int] = {}
+    directed = {(s, t) for _, (s, t), _ in edges}
+    for where, (s, t), _ in edges:
+        if (t, s) not in directed:
+            draft.notes.append(f"{where}: one way, from node {s} to node {t}: the arc is two-way")
     nearest = {fid: math.inf for fid in points}
     for where, (s, t), props in edges:
         for end in (s, t):

@@ -7,6 +7,8 @@ import re
 import sys
 from pathlib import Path
 
+import yaml
+
 HELP = "show the scenarios a scenario family draws for some seeds (printed, or written as scenario files)"
 DESCRIPTION = (
     "`tacnav family show FAMILY --seeds 1-5` draws the scenario of each seed as `tacnav batch` would "
@@ -72,8 +74,6 @@ def _rebased(data: dict, fam, base: Path) -> dict:
 
 
 def main(args) -> int:
-    import yaml
-
     from reasoner.batch.family import load_family
     from reasoner.run.scenario import ScenarioError
 

@@ -43,7 +43,7 @@ FixedObstacle(at=0.0, arc=('x_wc', 'west_n1'), where=0.3, size=None, point=None,
 >>> Crowd(at=-1.0, node="central", people=6, duration=90.0)
 Traceback (most recent call last):
 ...
-ValueError: Crowd.at: must be a number >= 0, not -1.0
+planning.errors.EventError: Crowd.at: must be a number >= 0, not -1.0
 """
 
 from __future__ import annotations
@@ -52,6 +52,7 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
+from planning.errors import EventError
 from planning.map import TopoMap, node_at
 
 __all__ = [
@@ -70,17 +71,17 @@ SONAR_HEIGHT = 0.3
 
 def _num(cls, name, value, *, positive=False, nonneg=False):
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{cls}.{name}: must be a number, not {value!r}")
+        raise EventError(f"{cls}.{name}: must be a number, not {value!r}")
     if positive and value <= 0:
-        raise ValueError(f"{cls}.{name}: must be a number > 0, not {value!r}")
+        raise EventError(f"{cls}.{name}: must be a number > 0, not {value!r}")
     if nonneg and value < 0:
-        raise ValueError(f"{cls}.{name}: must be a number >= 0, not {value!r}")
+        raise EventError(f"{cls}.{name}: must be a number >= 0, not {value!r}")
     return float(value)
 
 
 def _pair(cls, name, value, *, positive=False):
     if not isinstance(value, (tuple, list)) or len(value) != 2:
-        raise ValueError(f"{cls}.{name}: must be a pair, not {value!r}")
+        raise EventError(f"{cls}.{name}: must be a pair, not {value!r}")
     return tuple(_num(cls, name, v, positive=positive) for v in value)
 
 
@@ -99,16 +100,16 @@ class FixedObstacle:
         c = "FixedObstacle"
         object.__setattr__(self, "at", _num(c, "at", self.at, nonneg=True))
         if (self.arc is None) == (self.point is None):
-            raise ValueError(f"{c}: give exactly one of arc=(a, b) or point=(x, y)")
+            raise EventError(f"{c}: give exactly one of arc=(a, b) or point=(x, y)")
         if self.arc is not None:
             if not isinstance(self.arc, (tuple, list)) or len(self.arc) != 2 or not all(
                 isinstance(n, str) for n in self.arc
             ):
-                raise ValueError(f"{c}.arc: must be a pair of node ids, not {self.arc!r}")
+                raise EventError(f"{c}.arc: must be a pair of node ids, not {self.arc!r}")
             object.__setattr__(self, "arc", tuple(self.arc))
         where = _num(c, "where", self.where)
         if not 0.0 <= where <= 1.0:
-            raise ValueError(f"{c}.where: must be between 0 and 1, not {where!r}")
+            raise EventError(f"{c}.where: must be between 0 and 1, not {where!r}")
         object.__setattr__(self, "where", where)
         if self.point is not None:
             object.__setattr__(self, "point", _pair(c, "point", self.point))
@@ -140,14 +141,14 @@ class Crowd:
         c = "Crowd"
         object.__setattr__(self, "at", _num(c, "at", self.at, nonneg=True))
         if not isinstance(self.node, str) or not self.node:
-            raise ValueError(f"{c}.node: must be a node id, not {self.node!r}")
+            raise EventError(f"{c}.node: must be a node id, not {self.node!r}")
         n = _num(c, "people", self.people, positive=True)
         if n != int(n):
-            raise ValueError(f"{c}.people: must be a whole number, not {self.people!r}")
+            raise EventError(f"{c}.people: must be a whole number, not {self.people!r}")
         object.__setattr__(self, "people", int(n))
         object.__setattr__(self, "duration", _num(c, "duration", self.duration, positive=True))
         if not isinstance(self.ignores_beeper, bool):
-            raise ValueError(f"{c}.ignores_beeper: must be true or false, not {self.ignores_beeper!r}")
+            raise EventError(f"{c}.ignores_beeper: must be true or false, not {self.ignores_beeper!r}")
 
 
 @dataclass(frozen=True)
@@ -174,15 +175,15 @@ class LandmarkMiss:
     def __post_init__(self):
         c = "LandmarkMiss"
         if not isinstance(self.node, str) or not self.node:
-            raise ValueError(f"{c}.node: must be a node id, not {self.node!r}")
+            raise EventError(f"{c}.node: must be a node id, not {self.node!r}")
         p = _num(c, "probability", self.probability)
         if not 0.0 <= p <= 1.0:
-            raise ValueError(f"{c}.probability: must be between 0 and 1, not {p!r}")
+            raise EventError(f"{c}.probability: must be between 0 and 1, not {p!r}")
         object.__setattr__(self, "probability", p)
         if self.times is not None:
             t = _num(c, "times", self.times, nonneg=True)
             if t != int(t):
-                raise ValueError(f"{c}.times: must be a whole number or None, not {self.times!r}")
+                raise EventError(f"{c}.times: must be a whole number or None, not {self.times!r}")
             object.__setattr__(self, "times", int(t))
 
 
@@ -197,19 +198,19 @@ def validate_events(m: TopoMap, events: Sequence[Event]) -> list[Event]:
     >>> validate_events(m, [LandmarkMiss(node="central")])
     Traceback (most recent call last):
     ...
-    ValueError: events[0]: LandmarkMiss.node: 'central' is a corridor, not a cross
+    planning.errors.EventError: events[0]: LandmarkMiss.node: 'central' is a corridor, not a cross
     """
     out = []
     for i, ev in enumerate(events):
         where = f"events[{i}]"
         name = type(ev).__name__
         if not isinstance(ev, (FixedObstacle, Crowd, EmergencyStop, LandmarkMiss)):
-            raise ValueError(f"{where}: {ev!r} is not a navlevel event")
+            raise EventError(f"{where}: {ev!r} is not a navlevel event")
 
         def node(n, field):
             if n not in m.graph:
                 known = ", ".join(sorted(m.graph.nodes))
-                raise ValueError(f"{where}: {name}.{field}: unknown node {n!r} (known: {known})")
+                raise EventError(f"{where}: {name}.{field}: unknown node {n!r} (known: {known})")
             return m.graph.nodes[n]
 
         if isinstance(ev, FixedObstacle):
@@ -218,20 +219,20 @@ def validate_events(m: TopoMap, events: Sequence[Event]) -> list[Event]:
                 node(a, "arc")
                 node(b, "arc")
                 if not m.graph.has_edge(a, b):
-                    raise ValueError(f"{where}: FixedObstacle.arc: no arc between {a!r} and {b!r}")
+                    raise EventError(f"{where}: FixedObstacle.arc: no arc between {a!r} and {b!r}")
             elif node_at(m, *ev.point) is None:
-                raise ValueError(f"{where}: FixedObstacle.point: {ev.point} is in no area of map {m.name}")
+                raise EventError(f"{where}: FixedObstacle.point: {ev.point} is in no area of map {m.name}")
         elif isinstance(ev, Crowd):
             attrs = node(ev.node, "node")
             dx, dy = attrs["size"]
             capacity = max(1, int((dx - 0.8) * (dy - 0.8) / 0.8))
             if ev.people > capacity:
-                raise ValueError(
+                raise EventError(
                     f"{where}: Crowd.people: {ev.people} people do not fit in {ev.node!r} (at most {capacity})"
                 )
         elif isinstance(ev, LandmarkMiss):
             attrs = node(ev.node, "node")
             if attrs["type"] != "cross":
-                raise ValueError(f"{where}: LandmarkMiss.node: {ev.node!r} is a {attrs['type']}, not a cross")
+                raise EventError(f"{where}: LandmarkMiss.node: {ev.node!r} is a {attrs['type']}, not a cross")
         out.append(ev)
     return out

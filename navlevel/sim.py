@@ -96,6 +96,7 @@ from typing import Sequence
 
 import numpy as np
 
+from planning.errors import NavigationStateError, NavigationValueError
 from planning.interface import AreaSpec, FailureDescription, NavState, path_to_areas
 from planning.map import EPS, TopoMap, node_at, rect
 
@@ -207,7 +208,7 @@ class Simulation:
         realtime: bool | None = None,
     ):
         if navlevel not in NAVLEVELS:
-            raise ValueError(f"unknown navigation level {navlevel!r} (known: {', '.join(NAVLEVELS)})")
+            raise NavigationValueError(f"unknown navigation level {navlevel!r} (known: {', '.join(NAVLEVELS)})")
         self.map = m
         self.navlevel = navlevel
         self._monitors = NAVLEVELS[navlevel]["monitors"]
@@ -218,11 +219,11 @@ class Simulation:
             x, y, yaw = attrs["x"], attrs["y"], math.pi / 2
         else:
             if len(start) not in (2, 3):
-                raise ValueError(f"start must be a node id or (x, y[, yaw]), not {start!r}")
+                raise NavigationValueError(f"start must be a node id or (x, y[, yaw]), not {start!r}")
             x, y = float(start[0]), float(start[1])
             yaw = float(start[2]) if len(start) == 3 else math.pi / 2
             if node_at(m, x, y) is None:
-                raise ValueError(f"start point ({x:g}, {y:g}) is in no area of map {m.name}")
+                raise NavigationValueError(f"start point ({x:g}, {y:g}) is in no area of map {m.name}")
         streams = np.random.SeedSequence(seed).spawn(4)
         self._rng_sonar, self._rng_people, self._rng_landmark, self._rng_odo = (
             np.random.default_rng(s) for s in streams
@@ -244,7 +245,7 @@ class Simulation:
         pybullet.setCollisionFilterGroupMask(self.robot_id, -1, 0, 0, physicsClientId=self._cid)
         if self._clearance(x, y) < ROBOT_RADIUS:
             self.world.close()
-            raise ValueError(f"start pose ({x:g}, {y:g}) is inside a wall (the robot's radius is {ROBOT_RADIUS} m)")
+            raise NavigationValueError(f"start pose ({x:g}, {y:g}) is inside a wall (the robot's radius is {ROBOT_RADIUS} m)")
         self.sonar = Sonar(self._cid, ROBOT_RADIUS, self._rng_sonar)
         self.controller = Controller(ROBOT_RADIUS)
         # the controller is given every ray, a missed one at MAX_RANGE + rim: beyond its reach
@@ -710,7 +711,7 @@ class Simulation:
         areas = path_to_areas(self.map, path)
         cur = self._node
         if cur not in path:
-            raise ValueError(f"path starts at {path[0]!r} but the robot is in {cur!r}")
+            raise NavigationStateError(f"path starts at {path[0]!r} but the robot is in {cur!r}")
         k = path.index(cur)
         self._begin(path[k:], areas[k:])
 
@@ -726,7 +727,7 @@ class Simulation:
     def suspend_navigation(self) -> None:
         """Stop the robot where it is; :meth:`restart_navigation` goes on."""
         if self._state is not NavState.NAVIGATING:
-            raise ValueError(f"cannot suspend: the navigation is {self._state}, not navigating")
+            raise NavigationStateError(f"cannot suspend: the navigation is {self._state}, not navigating")
         self._state = NavState.SUSPENDED
 
     def restart_navigation(self) -> None:
@@ -741,7 +742,7 @@ class Simulation:
                 self._fail("emergency_stop", *self._arc())
             return
         if st is not NavState.FAILURE:
-            raise ValueError(f"cannot restart: the navigation is {st}, neither suspended nor failed")
+            raise NavigationStateError(f"cannot restart: the navigation is {st}, neither suspended nor failed")
         nav = self._nav
         path = nav.path
         cur = self._node
@@ -756,7 +757,7 @@ class Simulation:
             new = [cur] + path[k:]
             self._begin(new, path_to_areas(self.map, new))
             return
-        raise ValueError(f"cannot restart: the robot is in {cur!r}, off the path {path}")
+        raise NavigationStateError(f"cannot restart: the robot is in {cur!r}, off the path {path}")
 
     def kill_navigation(self) -> None:
         """End the current navigation (if any); the state becomes ``idle``."""
@@ -847,7 +848,7 @@ class Simulation:
     def wait(self, seconds: float, *, stop=None) -> None:
         """Let ``seconds`` of simulated time pass (in 0.1 s ticks); ``stop`` as for :meth:`wait_navigation`."""
         if seconds < 0:
-            raise ValueError(f"cannot wait a negative time ({seconds:g} s)")
+            raise NavigationValueError(f"cannot wait a negative time ({seconds:g} s)")
         for _ in range(math.ceil(seconds * 10 - 1e-9)):
             if stop is not None and stop():
                 break
@@ -868,7 +869,7 @@ class Simulation:
     def frames(self, every: float = 0.5) -> list[dict]:
         """Snapshots every ``every`` s: robot pose, people positions, obstacles standing."""
         if every <= 0:
-            raise ValueError(f"frames: every must be > 0, not {every!r}")
+            raise NavigationValueError(f"frames: every must be > 0, not {every!r}")
         by_tick = {}
         for t, _, z in self.people._log:
             by_tick[round(t * 10)] = [(p.real, p.imag) for p in z.tolist()]

@@ -1,29 +1,133 @@
-"""The typed errors of the planning level.
+"""The one error hierarchy of tacnav: every error a user can cause is a :class:`TacnavError`.
 
 Every error names the offending thing in its message, so that it can be shown to
-a user as one line (the reasoner turns them into Prolog error terms).
+a user as one line. The planning level is the bottom layer, so every level
+imports its errors from here (the navigation level, the scenario and strategy
+loaders, the batch system); the bridge (:mod:`reasoner.bridge.errors`) maps
+them to Prolog's ISO error terms by this hierarchy and the error's own fields,
+never by Python's built-in exception types::
+
+    TacnavError                       tacnav_error(Kind, Message)
+    +-- MapError                      the map, or a reference into it
+    |   +-- MapFormatError            a map file (file:line, element)
+    |   +-- UnknownNode, UnknownArc, UnknownObject   (NotFound: existence_error)
+    |   +-- MapValueError             a bad value given to the map (InvalidValue)
+    |   +-- ExperienceError           (planning.experience)
+    +-- PlanningError                 a planner, a transform, a move
+    |   +-- NoPath, TooManyPaths, MoveError
+    |   +-- NotOnPath, UnknownPlanner, PlanningValueError   (InvalidValue)
+    +-- NavigationError               the navigation level
+    |   +-- NavigationStateError      a command its state does not allow
+    |   +-- NavigationValueError      a bad value given to it (InvalidValue)
+    |   +-- EventError                a disturbance (navlevel.events; InvalidValue)
+    +-- ScenarioError                 a scenario file (reasoner.run.scenario)
+    +-- StrategyError                 a strategy file (reasoner.run.strategy)
+    +-- RunError                      a run cannot go on: a limit, its output folder (reasoner.run.runner)
+    +-- BatchError                    a batch, a family file, the store, the caps, the cluster (reasoner.batch)
+
+Orthogonal to the categories, three kinds say what is wrong; each carries what
+its ISO term needs and is mixed into the category (``class
+PlanningValueError(PlanningError, InvalidValue)``):
+
+* :class:`InvalidValue` (a ``ValueError``): ``domain_error(Domain, Culprit)``;
+* :class:`WrongType` (a ``TypeError``): ``type_error(Type, Culprit)``;
+* :class:`NotFound`: ``existence_error(What, Culprit)``.
+
+``element`` names where the value was (``Crowd.people``, ``events[2].at``) and
+starts the message.
+
+>>> err = PlanningValueError("must be a number >= 1, not 0.5", domain="not_less_than_one", culprit=0.5,
+...                          element="max_cost_ratio")
+>>> str(err), err.kind, isinstance(err, ValueError)
+('max_cost_ratio: must be a number >= 1, not 0.5', 'planning', True)
 """
 
 __all__ = [
     "TacnavError",
+    "InvalidValue",
+    "WrongType",
+    "NotFound",
     "MapError",
     "MapFormatError",
+    "MapValueError",
     "UnknownNode",
     "UnknownArc",
     "UnknownObject",
     "PlanningError",
+    "PlanningValueError",
     "NoPath",
     "NotOnPath",
     "TooManyPaths",
     "UnknownPlanner",
     "MoveError",
+    "NavigationError",
+    "NavigationStateError",
+    "NavigationValueError",
+    "EventError",
+    "ScenarioError",
+    "StrategyError",
+    "RunError",
+    "BatchError",
 ]
 
 
 class TacnavError(Exception):
-    """Base class of every tacnav error."""
+    """Base class of every tacnav error; ``kind`` is its class's name in ``tacnav_error(Kind, Message)``."""
 
     kind = "tacnav"
+
+
+class _Located(TacnavError):
+    """An error about one value: ``element`` (where it was) starts the message; ``culprit`` is the value.
+
+    ``where`` is set by the bridge when the value is a predicate's argument
+    (``argument 3 (Pairs)``) and comes first.
+    """
+
+    def __init__(self, message: str, *, culprit=None, element: str = ""):
+        self.culprit = culprit
+        self.element = element
+        self.where = ""
+        super().__init__(message)
+
+    def __str__(self):
+        return ": ".join(p for p in (self.where, self.element, BaseException.__str__(self)) if p)
+
+
+class InvalidValue(_Located, ValueError):
+    """A value of the right type outside what is accepted: ``domain_error(Domain, Culprit)``.
+
+    ``domain`` is the Prolog name of the accepted set (``not_less_than_zero``,
+    ``cost_kind``), or a ``(name, arg)`` pair (``("oneof", path)``); None
+    leaves it to the bridge (the argument's name). ``culprit`` None: the
+    argument the value was in.
+    """
+
+    kind = "invalid_value"
+
+    def __init__(self, message: str, *, domain=None, culprit=None, element: str = ""):
+        self.domain = domain
+        super().__init__(message, culprit=culprit, element=element)
+
+
+class WrongType(_Located, TypeError):
+    """A value of the wrong type: ``type_error(Expected, Culprit)``; ``expected`` is the Prolog type name."""
+
+    kind = "wrong_type"
+
+    def __init__(self, message: str, *, expected: str, culprit=None, element: str = ""):
+        self.expected = expected
+        super().__init__(message, culprit=culprit, element=element)
+
+
+class NotFound(TacnavError):
+    """A reference to something that does not exist: ``existence_error(What, Culprit)``.
+
+    ``culprit`` is the missing thing (a pair for an arc: ``A-B``).
+    """
+
+    what = "thing"
+    culprit = None
 
 
 class MapError(TacnavError):
@@ -44,36 +148,43 @@ def _known(names, limit=8):
     return shown + (", ..." if len(names) > limit else "")
 
 
-class UnknownNode(MapError):
+class MapValueError(MapError, InvalidValue):
+    """A value the map does not accept (a failure description, an observation, a cost kind)."""
+
+
+class UnknownNode(MapError, NotFound):
     """A node id that the map does not have."""
 
     kind = "unknown_node"
+    what = "node"
 
     def __init__(self, node, known=()):
-        self.node = node
+        self.node = self.culprit = node
         msg = f"unknown node {node!r}"
         if known:
             msg += f" (known: {_known(known)})"
         super().__init__(msg)
 
 
-class UnknownArc(MapError):
+class UnknownArc(MapError, NotFound):
     """Two nodes that no arc joins."""
 
     kind = "unknown_arc"
+    what = "arc"
 
     def __init__(self, a, b):
-        self.arc = (a, b)
+        self.arc = self.culprit = (a, b)
         super().__init__(f"no arc between {a!r} and {b!r}")
 
 
-class UnknownObject(MapError):
+class UnknownObject(MapError, NotFound):
     """An object that no node of the map holds."""
 
     kind = "unknown_object"
+    what = "object"
 
     def __init__(self, obj, known=()):
-        self.object = obj
+        self.object = self.culprit = obj
         msg = f"unknown object {obj!r}"
         if known:
             msg += f" (known: {_known(known)})"
@@ -84,6 +195,10 @@ class PlanningError(TacnavError):
     """A planner could not do what it was asked."""
 
     kind = "planning"
+
+
+class PlanningValueError(PlanningError, InvalidValue):
+    """A value a planner, a transform or a move does not accept (a weight, an option, a waypoint)."""
 
 
 class NoPath(PlanningError):
@@ -99,14 +214,15 @@ class NoPath(PlanningError):
         super().__init__(msg)
 
 
-class NotOnPath(PlanningError):
-    """A node that should be on a path and is not."""
+class NotOnPath(PlanningError, InvalidValue):
+    """A node that should be on a path and is not: ``domain_error(oneof(Path), Node)``."""
 
     kind = "not_on_path"
 
     def __init__(self, node, path):
         self.node, self.path = node, list(path)
-        super().__init__(f"node {node!r} is not on the path {', '.join(map(str, self.path))}")
+        super().__init__(f"node {node!r} is not on the path {', '.join(map(str, self.path))}",
+                         domain=("oneof", self.path), culprit=node)
 
 
 class TooManyPaths(PlanningError):
@@ -122,20 +238,69 @@ class TooManyPaths(PlanningError):
         )
 
 
-class UnknownPlanner(PlanningError, KeyError):
-    """A planner name that the registry does not hold."""
+class UnknownPlanner(PlanningError, InvalidValue, KeyError):
+    """A planner name that the registry does not hold: ``domain_error(planner, Name)``."""
 
     kind = "unknown_planner"
 
     def __init__(self, name, known=()):
         self.name = name
-        Exception.__init__(self, f"unknown planner {name!r} (known: {_known(known, 20)})")
-
-    def __str__(self):
-        return self.args[0]
+        super().__init__(f"unknown planner {name!r} (known: {_known(known, 20)})", domain="planner", culprit=name)
 
 
 class MoveError(PlanningError):
     """A move operation that cannot be carried out on the map."""
 
     kind = "move"
+
+
+class NavigationError(TacnavError):
+    """The navigation level cannot do what it was asked."""
+
+    kind = "navigation"
+
+
+class NavigationStateError(NavigationError, ValueError):
+    """A command that the navigation's state does not allow (suspend while idle, a path starting elsewhere)."""
+
+
+class NavigationValueError(NavigationError, InvalidValue):
+    """A value the navigation level does not accept (a start, a time to wait, a navigation level's name)."""
+
+
+class EventError(NavigationError, InvalidValue):
+    """A disturbance that cannot happen as described; ``key`` is its field at fault (None: the event)."""
+
+    kind = "event"
+
+    def __init__(self, message: str, *, key=None, **fields):
+        self.key = key
+        super().__init__(message, **fields)
+
+
+class ScenarioError(TacnavError):
+    """A scenario file is malformed; the message names the file and the key."""
+
+    kind = "scenario"
+
+
+class StrategyError(TacnavError):
+    """A strategy file that cannot be run; ``problems`` lists each error with file:line."""
+
+    kind = "strategy"
+
+    def __init__(self, message: str, problems=()):
+        self.problems = tuple(problems)
+        super().__init__(message)
+
+
+class RunError(TacnavError):
+    """A run cannot go on: a limit is used up, its output folder cannot be used."""
+
+    kind = "run"
+
+
+class BatchError(TacnavError):
+    """A batch cannot be made as asked (bad seeds, clashing run ids, no runs, a family file, the store)."""
+
+    kind = "batch"

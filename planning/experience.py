@@ -88,7 +88,7 @@ from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from typing import Any, Mapping
 
-from .errors import MapError
+from .errors import MapError, MapValueError, WrongType
 from .map import (
     OVERRIDE_KINDS,
     Failure,
@@ -373,7 +373,7 @@ class ExperienceStore:
     def _gap(self, m: TopoMap, elapsed) -> float:
         gap = m.crowding_expiry if elapsed is None else elapsed
         if isinstance(gap, bool) or not isinstance(gap, (int, float)) or not gap >= 0 or math.isinf(gap):
-            raise ValueError(f"elapsed must be a finite number of seconds >= 0, not {elapsed!r}")
+            raise MapValueError(f"elapsed must be a finite number of seconds >= 0, not {elapsed!r}")
         return float(gap)
 
     # -- reading --------------------------------------------------------------
@@ -539,25 +539,26 @@ class ExperienceStore:
         if isinstance(session, Mapping):
             unknown = set(session) - {"start", "path", "outcome", "details"}
             if unknown:
-                raise ValueError(f"session: unknown keys {sorted(unknown)} (known: start, path, outcome, details)")
+                raise MapValueError(f"session: unknown keys {sorted(unknown)} (known: start, path, outcome, details)")
             try:
                 session = Session(
                     session["start"], tuple(session["path"]), session["outcome"], dict(session.get("details") or {})
                 )
             except KeyError as exc:
-                raise ValueError(f"session: missing key {exc.args[0]!r}") from None
+                raise MapValueError(f"session: missing key {exc.args[0]!r}") from None
         if not isinstance(session, Session):
-            raise TypeError(f"session must be a Session or a mapping, not {type(session).__name__}")
+            raise WrongType(f"session must be a Session or a mapping, not {type(session).__name__}",
+                            expected="session", culprit=session)
         if isinstance(session.start, bool) or not isinstance(session.start, (int, float)):
-            raise ValueError(f"session start must be a simulated time in seconds, not {session.start!r}")
+            raise MapValueError(f"session start must be a simulated time in seconds, not {session.start!r}")
         if not isinstance(session.outcome, str) or not session.outcome:
-            raise ValueError(f"session outcome must be a non-empty string, not {session.outcome!r}")
+            raise MapValueError(f"session outcome must be a non-empty string, not {session.outcome!r}")
         for node in session.path:
             m.check_node(node)
         try:
             json.dumps(session.details)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"session details must be JSON-serialisable ({exc})") from None
+            raise MapValueError(f"session details must be JSON-serialisable ({exc})") from None
         return session
 
     # -- loading --------------------------------------------------------------

@@ -43,6 +43,7 @@ from pathlib import Path
 
 import yaml
 
+from .errors import MapValueError
 from .map import TopoMap, map_from_dict
 
 __all__ = ["MIN_NODES", "SPACING", "generate_building", "building_dict", "building_yaml"]
@@ -167,10 +168,10 @@ def building_dict(
 ) -> dict:
     """The map-file structure of a generated building (see :func:`generate_building`)."""
     if isinstance(n_nodes, bool) or not isinstance(n_nodes, int) or n_nodes < MIN_NODES:
-        raise ValueError(f"n_nodes must be an integer of at least {MIN_NODES}, not {n_nodes!r}")
+        raise MapValueError(f"n_nodes must be an integer of at least {MIN_NODES}, not {n_nodes!r}")
     for label, p in (("extra_corridors", extra_corridors), ("split_corridors", split_corridors), ("halls", halls)):
         if not 0 <= p <= 1:
-            raise ValueError(f"{label} must be a probability in [0, 1], not {p!r}")
+            raise MapValueError(f"{label} must be a probability in [0, 1], not {p!r}")
     # Smallest grid (square or one column wider) whose capacity reaches n_nodes.
     side = max(2, int(math.sqrt(n_nodes / 7.5)))
     while True:

@@ -30,7 +30,7 @@ import enum
 from dataclasses import dataclass
 from typing import Protocol, Sequence, runtime_checkable
 
-from .errors import UnknownArc
+from .errors import NavigationValueError, PlanningValueError, UnknownArc
 from .map import TopoMap, rect
 
 __all__ = [
@@ -82,7 +82,7 @@ class FailureDescription:
 
     def __post_init__(self):
         if self.kind not in FAILURE_KINDS:
-            raise ValueError(f"unknown failure kind {self.kind!r} (known: {', '.join(FAILURE_KINDS)})")
+            raise NavigationValueError(f"unknown failure kind {self.kind!r} (known: {', '.join(FAILURE_KINDS)})")
 
     def __str__(self):
         return f"{self.kind}({self.a},{self.b})"
@@ -127,7 +127,7 @@ def path_to_areas(m: TopoMap, path: Sequence[str]) -> list[AreaSpec]:
     (((-1.0, 21.5), (-1.0, 22.5)), 'door')
     """
     if not path:
-        raise ValueError("an empty path has no areas")
+        raise PlanningValueError("an empty path has no areas")
     areas = []
     prev = None
     for node in path:

@@ -78,7 +78,7 @@ from typing import Any
 
 import networkx as nx
 
-from .errors import MapFormatError, UnknownArc, UnknownNode, UnknownObject
+from .errors import MapFormatError, MapValueError, UnknownArc, UnknownNode, UnknownObject
 from .yamlio import _Located, load_text, load_yaml, shown
 
 __all__ = [
@@ -188,7 +188,7 @@ def description_kind(description: Any) -> str:
         return str(description[0])
     m = _FUNCTOR.match(str(description))
     if not m:
-        raise ValueError(f"failure description {description!r} has no functor")
+        raise MapValueError(f"failure description {description!r} has no functor")
     return m.group(1)
 
 
@@ -709,7 +709,7 @@ def arc_get_cost(m: TopoMap, a: str, b: str, kind: str) -> float:
     """
     e = m.check_arc(a, b)
     if kind not in COST_KINDS:
-        raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
+        raise MapValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
     return e[kind]
 
 
@@ -751,7 +751,7 @@ def learn_crowding(m: TopoMap, a: str, b: str, observed: float) -> float:
     e = m.check_arc(a, b)
     observed = float(observed)
     if not observed >= 0 or math.isinf(observed):
-        raise ValueError(f"arc {a}-{b}: a crowding observation is a finite number >= 0, not {observed!r}")
+        raise MapValueError(f"arc {a}-{b}: a crowding observation is a finite number >= 0, not {observed!r}")
     e["learned_crowding"] += m.learning_rate * (observed - e["learned_crowding"])
     e["crowding"] = e["prior_crowding"] + e["learned_crowding"]
     return e["learned_crowding"]
@@ -784,7 +784,7 @@ def arc_add_failure_description(m: TopoMap, a: str, b: str, description, *, time
     if isinstance(description, Failure):
         rec = replace(description, seq=m.next_seq())
     elif time is not None and (isinstance(time, bool) or not math.isfinite(float(time))):
-        raise ValueError(f"arc {a}-{b}: a failure's time is a finite number of seconds, not {time!r}")
+        raise MapValueError(f"arc {a}-{b}: a failure's time is a finite number of seconds, not {time!r}")
     else:
         kind = description_kind(description)
         t = m.now if time is None else float(time)

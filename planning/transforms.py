@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from typing import Sequence
 
-from .errors import NotOnPath
+from .errors import NotOnPath, PlanningValueError
 from .map import TopoMap
 
 __all__ = ["TURN_ANGLE", "turn_angle", "common_subpath", "rectify_path", "path_to_end"]
@@ -74,7 +74,7 @@ def common_subpath(paths: Sequence[Sequence[str]]) -> list[str]:
     """
     paths = [list(p) for p in paths]
     if not paths:
-        raise ValueError("common_subpath needs at least one path")
+        raise PlanningValueError("common_subpath needs at least one path")
     first = paths[0]
     n = min(len(p) for p in paths)
     i = 0
@@ -103,7 +103,7 @@ def rectify_path(m: TopoMap, path: Sequence[str], *, max_angle: float = TURN_ANG
     """
     path = list(path)
     if not path:
-        raise ValueError("rectify_path: the path is empty")
+        raise PlanningValueError("rectify_path: the path is empty")
     for n in path:
         m.check_node(n)
     for a, b in zip(path, path[1:]):

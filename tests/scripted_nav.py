@@ -7,6 +7,7 @@ scripted. The strategies themselves are tested against the real simulator.
 
 from __future__ import annotations
 
+from planning.errors import NavigationStateError
 from planning.interface import FailureDescription, NavState
 
 __all__ = ["ScriptedNav", "obstacle_on"]
@@ -59,19 +60,19 @@ class ScriptedNav:
     def start_navigation(self, path):
         self._cmd("start_navigation", list(path))
         if path[0] != self.position:
-            raise ValueError(f"the path starts in {path[0]}, but the robot is in {self.position}")
+            raise NavigationStateError(f"the path starts in {path[0]}, but the robot is in {self.position}")
         self.path, self.state, self.failure = list(path), NavState.NAVIGATING, None
 
     def suspend_navigation(self):
         self._cmd("suspend_navigation")
         if self.state is not NavState.NAVIGATING:
-            raise ValueError(f"nothing to suspend: the navigation is {self.state}")
+            raise NavigationStateError(f"nothing to suspend: the navigation is {self.state}")
         self.state = NavState.SUSPENDED
 
     def restart_navigation(self):
         self._cmd("restart_navigation")
         if self.state not in (NavState.SUSPENDED, NavState.FAILURE):
-            raise ValueError(f"nothing to restart: the navigation is {self.state}")
+            raise NavigationStateError(f"nothing to restart: the navigation is {self.state}")
         self.state, self.failure = NavState.NAVIGATING, None
 
     def kill_navigation(self):

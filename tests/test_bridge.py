@@ -400,11 +400,11 @@ def test_any_python_exception_becomes_a_tacnav_error(world, capfd):
     eng, m, nav, _ = world
     nav.raise_on = {"signal_robot_presence": RuntimeError("speaker broken"), "kill_navigation": KeyError("k")}
     e = err(eng, "signal_robot_presence")
-    assert e.term.startswith('error(tacnav_error(python,"RuntimeError: speaker broken"),'
+    assert e.term.startswith('error(tacnav_error(internal,"RuntimeError: speaker broken"),'
                              "context(signal_robot_presence/0,")
     assert e.message == "signal_robot_presence/0: RuntimeError: speaker broken"
     e = err(eng, "kill_navigation")
-    assert "tacnav_error(python" in e.term
+    assert "tacnav_error(internal" in e.term
     out = capfd.readouterr()
     assert "Traceback" not in out.err and "Exception ignored" not in out.err
 
@@ -564,7 +564,7 @@ def test_the_engines_own_predicates_are_registered_the_same_way(eng):
     eng.register(primitives.registry.foreign("bridge_test_raises", "+X:node, -Y:atom",
                                              lambda ctx, x: 1 / 0))
     got = eng.query_once("catch(bridge_test_raises(a, _), error(F, context(C, M)), true)")
-    assert got == {"F": 'tacnav_error(python,"ZeroDivisionError: division by zero")', "C": "bridge_test_raises/2",
+    assert got == {"F": 'tacnav_error(internal,"ZeroDivisionError: division by zero")', "C": "bridge_test_raises/2",
                    "M": "ZeroDivisionError: division by zero"}
     assert "bridge_test_raises" not in {p.name for p in primitives.PRIMITIVES}
 

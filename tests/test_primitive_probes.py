@@ -12,7 +12,7 @@ real, seeded pybullet ``Simulation`` (DIRECT mode) as its navigation level:
 Every call must either succeed, fail, or raise an ISO error term a Prolog
 programmer can catch: ``instantiation_error``, ``type_error(Type, Culprit)``,
 ``domain_error(Domain, Culprit)`` or ``existence_error(Kind, Culprit)`` with a
-ground ``Type`` and a non-variable ``Culprit``; never ``tacnav_error(python, _)``,
+ground ``Type`` and a non-variable ``Culprit``; never ``tacnav_error(internal, _)``,
 never a traceback. Primitives without inputs (commands in the wrong state, such
 as ``suspend_navigation`` while idle) may also raise ``tacnav_error(navigation, _)``.
 No primitive is left out.
@@ -157,7 +157,7 @@ def _probes(prim):
 def _check(prim, label, goal, got, want, culprit):
     kind = got["K"]
     where = f"{prim.key} with {label}: {goal} gave {kind} {got['Text']}"
-    assert "tacnav_error(python" not in got["Text"], where
+    assert "tacnav_error(internal" not in got["Text"], where
     if want is None:
         allowed = {"succeeded", "failed"} | ISO
         if kind == "other" and not prim.inputs and prim.category in ("command", "query"):

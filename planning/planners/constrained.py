@@ -19,7 +19,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import NoPath
+from ..errors import NoPath, PlanningValueError
 from ..map import TopoMap
 from .core import adjacency, check_ends, walk_back, WeightedAdjacency
 from .paths import check_bounds, limit
@@ -135,7 +135,7 @@ def _check_via(m, via):
     seen = set()
     for n in via:
         if n in seen:
-            raise ValueError(f"waypoint {n!r} is listed twice in {via}")
+            raise PlanningValueError(f"waypoint {n!r} is listed twice in {via}")
         seen.add(n)
     return via
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from heapq import heappop, heappush
 
-from ..errors import NoPath, TooManyPaths
+from ..errors import NoPath, PlanningValueError, TooManyPaths
 from ..map import TopoMap
 from .core import WeightedAdjacency, adjacency, check_ends, dijkstra, search, walk_back
 from .weights import GivenCost, avoiding, cost_weight
@@ -28,10 +28,10 @@ def check_bounds(max_cost_ratio, max_paths) -> None:
     """Raise ``ValueError`` unless ``max_cost_ratio`` is None or >= 1 and ``max_paths`` None or a positive int."""
     if max_cost_ratio is not None:
         if isinstance(max_cost_ratio, bool) or not isinstance(max_cost_ratio, (int, float)) or not max_cost_ratio >= 1:
-            raise ValueError(f"max_cost_ratio must be a number >= 1, not {max_cost_ratio!r}")
+            raise PlanningValueError(f"max_cost_ratio must be a number >= 1, not {max_cost_ratio!r}")
     if max_paths is not None:
         if isinstance(max_paths, bool) or not isinstance(max_paths, int) or max_paths < 1:
-            raise ValueError(f"max_paths must be a positive integer, not {max_paths!r}")
+            raise PlanningValueError(f"max_paths must be a positive integer, not {max_paths!r}")
 
 
 def limit(bound: float) -> float:

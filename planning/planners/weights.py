@@ -44,6 +44,7 @@ from __future__ import annotations
 import math
 from typing import Callable, Collection, Mapping, Sequence
 
+from ..errors import PlanningValueError
 from ..map import COST_KINDS, TopoMap
 from ..transforms import turn_angle
 
@@ -84,7 +85,7 @@ def cost_terms(cost) -> list[tuple[str, float]]:
     >>> cost_terms([("speed", 1.0)])
     Traceback (most recent call last):
     ...
-    ValueError: unknown cost kind 'speed' (known: geometric, navigation, crowding)
+    planning.errors.PlanningValueError: unknown cost kind 'speed' (known: geometric, navigation, crowding)
     """
     if isinstance(cost, str):
         items = [(cost, 1.0)]
@@ -94,18 +95,18 @@ def cost_terms(cost) -> list[tuple[str, float]]:
         try:
             items = [tuple(t) for t in cost]
         except TypeError:
-            raise ValueError(f"cost {cost!r} is neither a cost kind nor a {{kind: weight}} mapping") from None
+            raise PlanningValueError(f"cost {cost!r} is neither a cost kind nor a {{kind: weight}} mapping") from None
     if not items:
-        raise ValueError("a cost combination needs at least one kind")
+        raise PlanningValueError("a cost combination needs at least one kind")
     terms = []
     for item in items:
         if len(item) != 2:
-            raise ValueError(f"cost term {item!r} is not a (kind, weight) pair")
+            raise PlanningValueError(f"cost term {item!r} is not a (kind, weight) pair")
         kind, w = item
         if kind not in COST_KINDS:
-            raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
+            raise PlanningValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
         if isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w) or w < 0:
-            raise ValueError(f"cost weight for {kind} must be a non-negative number, not {w!r}")
+            raise PlanningValueError(f"cost weight for {kind} must be a non-negative number, not {w!r}")
         terms.append((kind, float(w)))
     return terms
 
@@ -141,7 +142,7 @@ class ArcCost:
 
     def __init__(self, kind: str, *, nodes: Collection = frozenset(), arcs: Collection = frozenset()):
         if kind not in COST_KINDS:
-            raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
+            raise PlanningValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
         self.kind = kind
         self.nodes = nodes
         self.arcs = arcs
@@ -356,7 +357,7 @@ def path_cost(m: TopoMap, path: Sequence[str], kind="geometric") -> float:
     """
     path = list(path)
     if not path:
-        raise ValueError("path_cost: the path is empty")
+        raise PlanningValueError("path_cost: the path is empty")
     fn = arc_cost(kind)
     m.check_node(path[0])
     total = 0.0

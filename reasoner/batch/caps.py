@@ -69,7 +69,7 @@ import signal
 import sys
 from pathlib import Path
 
-from planning.errors import TacnavError
+from planning.errors import RunError
 
 from reasoner.run.runner import DEFAULT_LIMITS
 
@@ -130,13 +130,13 @@ _OUT_OF_MEMORY = ("MemoryError", "std::bad_alloc", "Cannot allocate memory", "Co
                   "out of memory")
 
 
-class CapError(TacnavError):
+class CapError(RunError):
     """A cap given as an option or in a specification is not one (bad input)."""
 
     kind = "cap"
 
 
-class CapExceeded(TacnavError):
+class CapExceeded(RunError):
     """A run process is over its cap before its run starts: ``reason`` is the cap, ``detail`` says why."""
 
     kind = "cap"

@@ -90,7 +90,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from planning.errors import MapError
+from planning.errors import BatchError, MapError
 from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
 from planning.yamlio import load_yaml, shown
 
@@ -117,7 +117,7 @@ MAX_VALUE = 1e9
 MAX_COUNT = 1000
 
 
-class FamilyError(ScenarioError):
+class FamilyError(BatchError):
     """A family file is malformed, or a seed cannot be drawn; the message names the file and key."""
 
     kind = "family"

@@ -43,7 +43,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
-from planning.errors import TacnavError
+from planning.errors import BatchError, TacnavError
 
 from reasoner.run.scenario import ScenarioError, load_scenario, resolve_strategy
 
@@ -83,12 +83,6 @@ MAX_SEED = 2**63 - 1
 MAX_SEEDS = 100_000
 #: The longest wall-clock limit or hard timeout of a run, seconds (a day).
 MAX_WALL_LIMIT = 86_400.0
-
-
-class BatchError(ScenarioError):
-    """A batch cannot be made as asked (bad seeds, clashing run ids, no runs)."""
-
-    kind = "batch"
 
 
 @dataclass

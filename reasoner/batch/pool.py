@@ -44,6 +44,8 @@ from multiprocessing import forkserver
 from pathlib import Path
 from typing import Iterable, Iterator
 
+from planning.errors import BatchError
+
 from . import caps
 from .worker import code_version, error_result, run_child
 
@@ -88,7 +90,7 @@ class Undone:
     reason: str
 
 
-class ClusterError(RuntimeError):
+class ClusterError(BatchError, RuntimeError):
     """The Dask scheduler cannot be reached."""
 
 

@@ -48,6 +48,8 @@ from pathlib import Path
 from typing import Iterable
 from urllib.parse import quote
 
+from planning.errors import BatchError
+
 __all__ = [
     "PRAGMAS",
     "COLUMNS",
@@ -107,7 +109,7 @@ def natural_key(run_id: str) -> list:
     return [(0, int(t), "") if t.isdigit() else (1, 0, t) for t in re.split(r"(\d+)", run_id)]
 
 
-class StoreError(Exception):
+class StoreError(BatchError):
     """The results directory cannot be used (not writable, not a tacnav store, damaged, full)."""
 
 

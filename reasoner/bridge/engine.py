@@ -49,17 +49,17 @@ from typing import Callable
 
 from pyswip import Prolog
 
-from planning.errors import TacnavError
+from planning.errors import InvalidValue, WrongType
 
 from reasoner import prolog
 from reasoner.primitives import PRIMITIVES
 from reasoner.primitives.context import Context
-from reasoner.primitives.registry import FAIL, DomainError, Primitive, foreign
+from reasoner.primitives.registry import FAIL, Primitive, foreign
 
 from . import docs
 from . import terms as cv
-from .errors import NAVIGATION, as_domain_error, error_term_text, pl_string
-from .terms import ConversionError, quote_atom
+from .errors import error_term_text, located, pl_string
+from .terms import quote_atom
 from .types import TYPES, check_primitive
 
 __all__ = ["Engine", "PrologError", "make_callback"]
@@ -97,7 +97,6 @@ def make_callback(prim: Primitive, get_context: Callable[[], Context]):
     key = prim.key
     semidet = prim.det == "semidet"
     n_out = len(writers)
-    checks_inputs = prim.category not in NAVIGATION
 
     def callback(t0, arity, control):
         try:
@@ -105,16 +104,13 @@ def make_callback(prim: Primitive, get_context: Callable[[], Context]):
             for i, read in readers:
                 try:
                     args.append(read(t0 + i))
-                except (ConversionError, DomainError) as exc:
+                except (WrongType, InvalidValue) as exc:
                     exc.where = f"argument {i + 1} ({prim.params[i].name})"
                     raise
             try:
                 result = fn(get_context(), *args)
-            except ValueError as exc:
-                if (not checks_inputs or isinstance(exc, (DomainError, TacnavError))
-                        or (domain := as_domain_error(prim, exc, t0)) is None):
-                    raise
-                raise domain from exc
+            except InvalidValue as exc:
+                raise located(prim, exc, t0)
             if result is FAIL:
                 return 0
             if n_out == 0:

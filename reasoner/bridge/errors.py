@@ -7,27 +7,30 @@ every exception of its Python function and raises, in Prolog, the term
 Error terms
 -----------
 Every error raised by a primitive has the ISO shape ``error(Formal, context(Name/Arity, Message))``
-with ``Message`` a string holding the readable explanation:
+with ``Message`` a string holding the readable explanation. ``Formal`` follows the
+error hierarchy of :mod:`planning.errors` and the error's own fields, never
+Python's built-in exception type:
 
-=========================================  ==============================================
-Python exception                           ``Formal``
-=========================================  ==============================================
-unbound input argument (or part of it)     ``instantiation_error``
-argument of the wrong type                 ``type_error(Type, Culprit)`` (``type_error(atom, 3)``,
-                                           ``type_error(list(atom), foo)``), as ``must_be/2``
-``UnknownNode(n)``                         ``existence_error(node, n)``
-``UnknownArc(a, b)``                       ``existence_error(arc, a-b)``
-``UnknownObject(o)``                       ``existence_error(object, o)``
-``UnknownPlanner(p)``, bad option/kind     ``domain_error(planner, p)``, ``domain_error(cost_kind, k)``, ...
-``NotOnPath(n, path)``                     ``domain_error(oneof(Path), n)``
-``ValueError`` from a map, planner or      ``domain_error(Param, Culprit)``: ``Culprit`` the input
-transform primitive                        argument it is about (the last one that is not a node),
-                                           ``Param`` that argument's name (``via``, ``description``)
-no map / no navigation level               ``tacnav_error(no_map, Msg)``, ``tacnav_error(no_navigation, Msg)``
-any other tacnav error                     ``tacnav_error(Kind, Msg)`` (``Kind`` = the error class's ``kind``)
-``ValueError`` from a command or query     ``tacnav_error(navigation, Msg)``
-anything else                              ``tacnav_error(python, Msg)``
-=========================================  ==============================================
+==========================================  =============================================
+Python exception                            ``Formal``
+==========================================  =============================================
+unbound input argument (or part of it)      ``instantiation_error``
+``WrongType`` (an argument of the wrong     ``type_error(Type, Culprit)`` (``type_error(atom, 3)``,
+type, as ``must_be/2``)                     ``type_error(list(atom), foo)``)
+``NotFound``: ``UnknownNode(n)``,           ``existence_error(node, n)``, ``existence_error(arc, a-b)``,
+``UnknownArc(a, b)``, ``UnknownObject(o)``  ``existence_error(object, o)``
+``InvalidValue``: ``UnknownPlanner(p)``,    ``domain_error(planner, p)``, ``domain_error(oneof(Path), n)``,
+``NotOnPath(n, path)``, a bad weight, ...   ``domain_error(not_less_than_zero, -1)``, ...
+``InvalidValue`` without its own domain     ``domain_error(Param, Culprit)``: ``Culprit`` the input
+or culprit                                  argument it is about (the last one that is not a node),
+                                            ``Param`` that argument's name (``via``, ``description``)
+no map / no navigation level                ``tacnav_error(no_map, Msg)``, ``tacnav_error(no_navigation, Msg)``
+any other tacnav error                      ``tacnav_error(Kind, Msg)`` (``Kind`` = the error class's ``kind``:
+                                            ``navigation``, ``move``, ``time_limit``, ...)
+``MemoryError``                             ``resource_error(memory)``
+Ctrl-C                                      ``tacnav_error(interrupted, Msg)``
+anything else (a bug in tacnav)             ``tacnav_error(internal, "ValueError: ...")``
+==========================================  =============================================
 
 Culprits are never variables: an atom that reads as one (``'__import__'``,
 ``'Foo'``) is quoted in the term.
@@ -39,14 +42,17 @@ from __future__ import annotations
 
 import re
 
-from planning.errors import NotOnPath, TacnavError, UnknownArc, UnknownNode, UnknownObject, UnknownPlanner
+from planning.errors import InvalidValue, NotFound, TacnavError, WrongType
 
-from reasoner.primitives.registry import DomainError, Primitive, Raw
+from reasoner.primitives.registry import Primitive, Raw
 
 from . import terms as cv
-from .terms import ConversionError, quote_atom
+from .terms import quote_atom
 
-__all__ = ["error_term_text", "as_domain_error", "pl_string", "NAVIGATION"]
+__all__ = ["error_term_text", "located", "pl_string", "INTERNAL"]
+
+#: the kind of ``tacnav_error(Kind, Msg)`` for an exception that is not a tacnav error (a bug)
+INTERNAL = "internal"
 
 
 def pl_string(text: str) -> str:
@@ -60,71 +66,76 @@ def _term(text: str) -> str:
 
 
 def _culprit(value) -> str:
-    """The Prolog text of a DomainError's culprit: a raw term text, else the Python value (str = atom)."""
+    """The Prolog text of a culprit: a raw term text, a pair (an arc) as ``A-B``, else the Python value."""
     if isinstance(value, Raw):
         return _term(value)
+    if isinstance(value, tuple) and len(value) == 2:
+        return f"{_culprit(value[0])}-{_culprit(value[1])}"
     return cv.value_text(value)
+
+
+def _domain(domain) -> str:
+    """A domain's Prolog text: a name, or ``(name, arg)`` as ``name(Arg)``."""
+    if isinstance(domain, tuple):
+        name, *args = domain
+        return f"{quote_atom(name)}({','.join(cv.value_text(a) for a in args)})"
+    return _term(domain)
 
 
 def _formal(exc: BaseException) -> str:
     """The formal part of the error term for a Python exception (Prolog text)."""
-    if isinstance(exc, UnknownNode):
-        return f"existence_error(node,{cv.value_text(str(exc.node))})"
-    if isinstance(exc, UnknownArc):
-        a, b = exc.arc
-        return f"existence_error(arc,{cv.value_text(str(a))}-{cv.value_text(str(b))})"
-    if isinstance(exc, UnknownObject):
-        return f"existence_error(object,{cv.value_text(str(exc.object))})"
-    if isinstance(exc, UnknownPlanner):
-        return f"domain_error(planner,{cv.value_text(str(exc.name))})"
-    if isinstance(exc, NotOnPath):
-        return f"domain_error(oneof({cv.value_text([str(n) for n in exc.path])}),{cv.value_text(str(exc.node))})"
-    if isinstance(exc, DomainError):
-        return f"domain_error({_term(exc.domain)},{_culprit(exc.culprit)})"
     if isinstance(exc, cv.Uninstantiated):
         return "instantiation_error"
-    if isinstance(exc, ConversionError):
-        return f"type_error({_term(exc.expected)},{_term(exc.culprit)})"
+    if isinstance(exc, WrongType):
+        return f"type_error({_term(exc.expected)},{_culprit(exc.culprit)})"
+    if isinstance(exc, NotFound):
+        return f"existence_error({quote_atom(exc.what)},{_culprit(exc.culprit)})"
+    if isinstance(exc, InvalidValue) and exc.domain is not None and exc.culprit is not None:
+        return f"domain_error({_domain(exc.domain)},{_culprit(exc.culprit)})"
     if isinstance(exc, TacnavError):
         return f"tacnav_error({quote_atom(exc.kind)},{pl_string(str(exc))})"
-    if isinstance(exc, ValueError):
-        return f"tacnav_error(navigation,{pl_string(str(exc))})"
     if isinstance(exc, KeyboardInterrupt):
         return f"tacnav_error(interrupted,{pl_string('interrupted by the user')})"
     if isinstance(exc, MemoryError):  # the ISO term; under a run's memory cap it aborts the run
         return "resource_error(memory)"
-    return f"tacnav_error(python,{pl_string(f'{type(exc).__name__}: {exc}')})"
+    return f"tacnav_error({INTERNAL},{pl_string(_internal(exc))})"
+
+
+def _internal(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {exc}"
 
 
 def error_term_text(exc: BaseException, key: str) -> str:
     """The Prolog text of the error term a primitive ``key`` (``name/arity``) raises for ``exc``."""
     name, arity = key.rsplit("/", 1)
-    msg = str(exc)
     if isinstance(exc, KeyboardInterrupt):
         msg = "interrupted by the user"
-    elif _formal(exc).startswith("tacnav_error(python,"):
-        msg = f"{type(exc).__name__}: {exc}"
+    elif isinstance(exc, (TacnavError, MemoryError)):
+        msg = str(exc)
+    else:
+        msg = _internal(exc)
     return f"error({_formal(exc)},context({quote_atom(name)}/{arity},{pl_string(msg)}))"
-
-
-#: the categories whose ValueErrors are about the navigation level's state, not an argument
-NAVIGATION = ("command", "query")
 
 
 def _snake(name: str) -> str:
     return re.sub(r"(?<!^)(?=[A-Z])", "_", name).lower()
 
 
-def as_domain_error(prim: Primitive, exc: ValueError, t0: int):
-    """A ValueError from a map, planner or transform primitive: a domain error on its input.
+def located(prim: Primitive, exc: InvalidValue, t0: int) -> InvalidValue:
+    """An :class:`~planning.errors.InvalidValue` that does not name its domain or culprit: about an input.
 
     The culprit is the input argument the error is about: the last input that is
     not a node (nodes have their own existence errors), else the last input; the
-    domain is that parameter's name (``Via`` -> ``via``). None when the primitive
-    takes no input (the error is then not about an argument).
+    domain is that parameter's name (``Via`` -> ``via``). ``exc`` unchanged when
+    the primitive takes no input (the error is then not about an argument: a
+    ``tacnav_error`` of its kind).
     """
-    if not prim.inputs:
-        return None
+    if not prim.inputs or (exc.domain is not None and exc.culprit is not None):
+        return exc
     others = [i for i in prim.inputs if prim.params[i].type != "node"]
     i = (others or list(prim.inputs))[-1]
-    return DomainError(_snake(prim.params[i].name), Raw(cv.term_text(t0 + i)), str(exc))
+    if exc.domain is None:
+        exc.domain = _snake(prim.params[i].name)
+    if exc.culprit is None:
+        exc.culprit = Raw(cv.term_text(t0 + i))
+    return exc

@@ -31,6 +31,10 @@ from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_int64, c_size_t,
 import pyswip  # noqa: F401  (initialises the engine: must come first)
 from pyswip import core as _pcore
 
+from planning.errors import WrongType
+
+from reasoner.primitives.registry import Raw
+
 __all__ = [
     "LIB",
     "ConversionError",
@@ -132,7 +136,7 @@ _CVT_ANY = CVT_WRITEQ | BUF_STACK | REP_UTF8
 _atoms: dict[str, int] = {}
 
 
-class ConversionError(TypeError):
+class ConversionError(WrongType):
     """A Prolog argument of the wrong type: ``type_error(expected, culprit)``.
 
     ``expected`` is the type as Prolog text (a ground term: ``atom``,
@@ -144,12 +148,9 @@ class ConversionError(TypeError):
     """
 
     def __init__(self, expected: str, culprit: str, *, whole: str | None = None, described: str | None = None):
-        self.expected = expected
-        self.culprit = culprit
+        super().__init__(expected, expected=expected, culprit=Raw(culprit))
         self.whole = whole
         self.described = described or expected
-        self.where = ""
-        super().__init__(expected, culprit)
 
     def __str__(self):
         where = f"{self.where}: " if self.where else ""

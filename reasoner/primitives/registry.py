@@ -23,10 +23,11 @@ first, then the input arguments in order, and return the output (a tuple when
 there are several); a ``semidet`` predicate without outputs returns a bool, and
 any ``semidet`` predicate returns :data:`FAIL` to fail. Planners fail (semidet)
 when no accessible path exists, and log it; every other Python error becomes a
-Prolog error term (see :func:`reasoner.bridge.engine.error_term_text`): a
-``ValueError`` from a map, planner or transform primitive is a ``domain_error``
-on its input (see :func:`reasoner.bridge.engine.make_callback`), one from a
-command or query a ``tacnav_error(navigation, Msg)``.
+Prolog error term, by the error hierarchy of :mod:`planning.errors` (see
+:mod:`reasoner.bridge.errors`): an :class:`~planning.errors.InvalidValue` is a
+``domain_error`` (on the input it is about when it does not name its own
+culprit), a :class:`~planning.errors.NavigationError` a ``tacnav_error(navigation,
+Msg)``, an exception outside the hierarchy (a bug) a ``tacnav_error(internal, Msg)``.
 
 Nothing here (nor anywhere in this package) talks to SWI-Prolog: the
 primitives are plain Python over a map and a navigation interface.
@@ -37,6 +38,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from typing import Callable
+
+from planning.errors import InvalidValue
 
 __all__ = [
     "CATEGORIES",
@@ -67,24 +70,18 @@ class _Fail:
 FAIL = _Fail()
 
 
-class DomainError(ValueError):
+class DomainError(InvalidValue):
     """An argument of the right type but outside the accepted set: ``domain_error(Domain, Culprit)``.
 
-    ``domain`` is Prolog text (``cost_kind``, ``non_empty_list``, ...);
-    ``culprit`` a Python value (a ``str`` is an atom, see
-    :func:`reasoner.bridge.terms.value_text`) or a :class:`Raw` term text.
-    ``where`` (set by the bridge for an input it checked) names the argument.
+    :class:`planning.errors.InvalidValue` with the fields first: ``domain`` is
+    Prolog text (``cost_kind``, ``non_empty_list``, ...); ``culprit`` a Python
+    value (a ``str`` is an atom, see :func:`reasoner.bridge.terms.value_text`)
+    or a :class:`Raw` term text. ``where`` (set by the bridge for an input it
+    checked) names the argument.
     """
 
     def __init__(self, domain: str, culprit, message: str):
-        self.domain = domain
-        self.culprit = culprit
-        self.where = ""
-        super().__init__(message)
-
-    def __str__(self):
-        msg = super().__str__()
-        return f"{self.where}: {msg}" if self.where else msg
+        super().__init__(message, domain=domain, culprit=culprit)
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from planning.errors import TacnavError
+from planning.errors import RunError
 from planning.interface import NavState
 
 from . import display
@@ -58,13 +58,13 @@ RESULT_FIELDS = (
 RUN_FILES = ("result.json", "trace.txt", "trace.dot", "steps.txt", "trajectory.png", "run.gif")
 
 
-class SimTimeLimit(TacnavError):
+class SimTimeLimit(RunError):
     """The run used up the scenario's simulated-time limit."""
 
     kind = "time_limit"
 
 
-class OutDirError(TacnavError):
+class OutDirError(RunError):
     """A run's output folder cannot be used (checked before the run starts)."""
 
     kind = "out_dir"
@@ -81,7 +81,7 @@ class Limits:
 DEFAULT_LIMITS = Limits()
 
 
-class WallTimeLimit(TacnavError):
+class WallTimeLimit(RunError):
     """The run used up its wall-clock limit (a primitive called after it fails at once)."""
 
     kind = "time_limit"

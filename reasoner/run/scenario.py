@@ -38,7 +38,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from planning.errors import MapError, TacnavError
+from planning.errors import MapError, ScenarioError
 from planning.map import MAX_METRES, MAX_SECONDS, TopoMap, copy_map, load_map
 from planning.yamlio import load_yaml, shown
 
@@ -72,12 +72,6 @@ MAX_SEED = 2**32 - 1
 MAX_PEOPLE = 1000
 #: The most landmark misses one ``landmark_miss`` event may cause.
 MAX_TIMES = 1_000_000
-
-
-class ScenarioError(TacnavError):
-    """A scenario file is malformed; the message names the file and the key."""
-
-    kind = "scenario"
 
 
 @dataclass

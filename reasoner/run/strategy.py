@@ -53,7 +53,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from planning.errors import TacnavError
+from planning.errors import StrategyError
 
 from reasoner.primitives.registry import FAIL, foreign
 
@@ -97,16 +97,6 @@ class StrategyInfo:
     warnings: tuple[Problem, ...] = ()
     module: str = "user"
     lines: dict[str, int] = field(default_factory=dict)
-
-
-class StrategyError(TacnavError):
-    """A strategy file that cannot be run; ``problems`` lists each error with file:line."""
-
-    kind = "strategy"
-
-    def __init__(self, message: str, problems: tuple[Problem, ...] = ()):
-        self.problems = tuple(problems)
-        super().__init__(message)
 
 
 @dataclass(frozen=True)

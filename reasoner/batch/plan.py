@@ -35,17 +35,16 @@ import json
 import math
 import os
 import signal
-import subprocess
-import sys
 import threading
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
-from planning.errors import BatchError, TacnavError
+from planning.errors import BatchError, StrategyError, TacnavError
 
 from reasoner.run.scenario import ScenarioError, load_scenario, resolve_strategy
+from reasoner.run.vet import vet_files_apart
 
 from .caps import HARD_TIMEOUT_GRACE, MAX_CPU, MAX_MEMORY, MIN_MEMORY, CapError, format_size, parse_cpu, parse_size
 from .family import Family, load_family
@@ -316,18 +315,19 @@ def _first_line(exc: BaseException) -> str:
 
 
 def vet_strategies(specs: Sequence[RunSpec], *, sandbox: bool = False) -> None:
-    """Load every distinct strategy file of the batch once, as ``tacnav check`` does, in a
-    separate process; raise :class:`BatchError` with the file:line problems if one has an error.
+    """Vet every distinct strategy file of the batch once, as ``tacnav check`` does, in a child
+    process (the batch's parent never holds an engine: :func:`reasoner.run.vet.vet_files_apart`);
+    raise :class:`BatchError` with the file:line problems if one has an error.
 
     Without this, a strategy with a syntax error would give one ``error`` row per run.
     """
     files = sorted({s.strategy for s in specs})
-    cmd = [sys.executable, "-m", "reasoner.cli", "check", "--quiet", *(["--sandbox"] if sandbox else []), *files]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        problems = [ln for ln in proc.stderr.splitlines() if ": error: " in ln or "no such" in ln]
-        detail = "; ".join(problems[:5]) or proc.stderr.strip()[-500:]
-        raise BatchError(f"a strategy file does not load: {detail}")
+    try:
+        problems = vet_files_apart(files, sandbox=sandbox)
+    except StrategyError as exc:
+        raise BatchError(str(exc)) from None
+    if problems:
+        raise BatchError(f"a strategy file does not load: {'; '.join(map(str, problems[:5]))}")
 
 
 @dataclass

@@ -43,6 +43,7 @@ from pathlib import Path
 
 import yaml
 
+from . import validate
 from .errors import MapValueError
 from .map import TopoMap, map_from_dict
 
@@ -170,8 +171,8 @@ def building_dict(
     if isinstance(n_nodes, bool) or not isinstance(n_nodes, int) or n_nodes < MIN_NODES:
         raise MapValueError(f"n_nodes must be an integer of at least {MIN_NODES}, not {n_nodes!r}")
     for label, p in (("extra_corridors", extra_corridors), ("split_corridors", split_corridors), ("halls", halls)):
-        if not 0 <= p <= 1:
-            raise MapValueError(f"{label} must be a probability in [0, 1], not {p!r}")
+        validate.number(p, label, low=0, high=1, what="a probability in [0, 1]", bound="a probability in [0, 1]",
+                        sep=" ", error=MapValueError)
     # Smallest grid (square or one column wider) whose capacity reaches n_nodes.
     side = max(2, int(math.sqrt(n_nodes / 7.5)))
     while True:

@@ -79,6 +79,7 @@ from typing import Any
 import networkx as nx
 
 from .errors import MapFormatError, MapValueError, UnknownArc, UnknownNode, UnknownObject
+from . import validate
 from .yamlio import _Located, load_text, load_yaml, shown
 
 __all__ = [
@@ -388,19 +389,8 @@ def _no_duplicates(w: _Where, mapping, what: str):
 
 def _number(w, where, value, line, *, positive=False, nonneg=False, high, bound=None):
     """A finite number with ``abs(value) <= high`` (and > 0 or >= 0 if asked), as a float."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or (
-        isinstance(value, float) and not math.isfinite(value)
-    ):
-        w.fail(f"{where} must be a number, not {shown(value)}", line)
-    if positive and value <= 0:
-        w.fail(f"{where} must be positive, not {shown(value)}", line)
-    if nonneg and value < 0:
-        w.fail(f"{where} must not be negative, not {shown(value)}", line)
-    if abs(value) > high:
-        if bound is None:
-            bound = f"at most {high:g}" if positive or nonneg else f"between {-high:g} and {high:g}"
-        w.fail(f"{where} must be {bound}, not {shown(value)}", line)
-    return float(value)
+    return validate.number(value, where, positive=positive, nonneg=nonneg, high=high, bound=bound, sep=" ",
+                           error=lambda msg: w.fail(msg, line))
 
 
 def _ident_list(w, where, value, line):

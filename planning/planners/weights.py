@@ -44,6 +44,7 @@ from __future__ import annotations
 import math
 from typing import Callable, Collection, Mapping, Sequence
 
+from .. import validate
 from ..errors import PlanningValueError
 from ..map import COST_KINDS, TopoMap
 from ..transforms import turn_angle
@@ -105,9 +106,9 @@ def cost_terms(cost) -> list[tuple[str, float]]:
         kind, w = item
         if kind not in COST_KINDS:
             raise PlanningValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
-        if isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w) or w < 0:
-            raise PlanningValueError(f"cost weight for {kind} must be a non-negative number, not {w!r}")
-        terms.append((kind, float(w)))
+        w = validate.number(w, f"cost weight for {kind}", low=0, what="a non-negative number",
+                            bound="a non-negative number", sep=" ", error=PlanningValueError)
+        terms.append((kind, w))
     return terms
 
 

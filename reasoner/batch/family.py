@@ -82,7 +82,6 @@ True
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -92,6 +91,7 @@ import numpy as np
 
 from planning.errors import BatchError, MapError
 from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
+from planning import validate
 from planning.yamlio import load_yaml, shown
 
 from reasoner.run.scenario import ScenarioError, scenario_from_dict
@@ -331,17 +331,15 @@ def _check_value(path, key, v, *, numeric=False, integer=False, choices=None, no
         _fail(path, f"{key}: must be an integer, not {shown(v)}")
     if nonneg and _isnum(v) and v < 0:
         _fail(path, f"{key}: must not be negative, not {shown(v)}")
-    if choices is not None and (not isinstance(v, (str, int, float)) or v not in choices):
-        _fail(path, f"{key}: {shown(v)} is not one of {', '.join(map(str, choices))}")
+    if choices is not None:
+        validate.one_of(v, choices, key, error=lambda msg: _fail(path, msg))
 
 
-def _isnum(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v))
+_isnum = validate.is_number
 
 
 def _in_range(path, key, v, high):
-    if abs(v) > high:
-        _fail(path, f"{key}: must be at most {high:g} in magnitude, not {shown(v)}")
+    validate.number(v, key, high=high, bound=f"at most {high:g} in magnitude", error=lambda msg: _fail(path, msg))
 
 
 def _check_types(path, key, spec):

@@ -40,6 +40,7 @@ from typing import Any
 
 from planning.errors import MapError, ScenarioError
 from planning.map import MAX_METRES, MAX_SECONDS, TopoMap, copy_map, load_map
+from planning import validate
 from planning.yamlio import load_yaml, shown
 
 __all__ = [
@@ -143,22 +144,8 @@ def load_scenario(path) -> Scenario:
 
 def _num(src, key, value, *, positive=False, nonneg=False, integer=False, high, bound=None):
     """A finite number with ``abs(value) <= high`` (> 0 or >= 0 if asked), as an int or a float."""
-    where = f"{src}: {key}" if key else src
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-    if ok and isinstance(value, float):
-        ok = math.isfinite(value) and (value.is_integer() or not integer)
-    if not ok:
-        what = "an integer" if integer else "a number"
-        raise ScenarioError(f"{where}: must be {what}, not {shown(value)}")
-    if positive and value <= 0:
-        raise ScenarioError(f"{where}: must be positive, not {shown(value)}")
-    if nonneg and value < 0:
-        raise ScenarioError(f"{where}: must not be negative, not {shown(value)}")
-    if abs(value) > high:
-        top = high if isinstance(high, int) else f"{high:g}"
-        bound = bound or (f"at most {top}" if positive or nonneg else f"between -{top} and {top}")
-        raise ScenarioError(f"{where}: must be {bound}, not {shown(value)}")
-    return int(value) if integer else float(value)
+    return validate.number(value, f"{src}: {key}" if key else src, positive=positive, nonneg=nonneg,
+                           integer=integer, high=high, bound=bound, error=ScenarioError)
 
 
 def _at(src, mapping, key=None):

@@ -2,8 +2,12 @@
 
 Each event is a frozen dataclass. Construction checks what can be checked
 without a map (ranges, types); :func:`validate_events` checks the rest against
-the map when a :class:`~navlevel.sim.Simulation` is built, raising
-``ValueError`` with a message naming the offending element.
+the map when a :class:`~navlevel.sim.Simulation` is built. This module owns the
+event kinds and their schema (:data:`EVENT_KINDS`): :func:`event_from_spec`
+builds an event from a scenario file's mapping (``{node: central, people: 6,
+duration: 90}``) with the same checks, once; the scenario loader only adds the
+file and line. Every mistake is a :class:`~planning.errors.EventError` (a
+``ValueError``) naming the element, with ``key`` the field at fault.
 
 Event times are simulated seconds; the simulation handles them at its 10 Hz
 control tick, so an event takes effect at the first tick at or after its time.
@@ -43,17 +47,18 @@ FixedObstacle(at=0.0, arc=('x_wc', 'west_n1'), where=0.3, size=None, point=None,
 >>> Crowd(at=-1.0, node="central", people=6, duration=90.0)
 Traceback (most recent call last):
 ...
-planning.errors.EventError: Crowd.at: must be a number >= 0, not -1.0
+planning.errors.EventError: Crowd.at: must not be negative, not -1.0
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Mapping, Sequence
 
+from planning import validate
 from planning.errors import EventError
-from planning.map import TopoMap, node_at
+from planning.map import MAX_METRES, MAX_SECONDS, TopoMap, node_at
+from planning.yamlio import shown
 
 __all__ = [
     "SONAR_HEIGHT",
@@ -62,27 +67,92 @@ __all__ = [
     "EmergencyStop",
     "LandmarkMiss",
     "Event",
+    "EVENT_KINDS",
+    "MAX_PEOPLE",
+    "MAX_TIMES",
+    "event_from_spec",
     "validate_events",
 ]
 
 #: Height of the ultrasound ring above the floor (metres); a lower obstacle is invisible to it.
 SONAR_HEIGHT = 0.3
+#: The most people in one crowd.
+MAX_PEOPLE = 1000
+#: The most landmark misses one ``landmark_miss`` event may cause.
+MAX_TIMES = 1_000_000
+
+Name = Callable[[str], str]  # a field's name -> the element it is in a message
 
 
-def _num(cls, name, value, *, positive=False, nonneg=False):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise EventError(f"{cls}.{name}: must be a number, not {value!r}")
-    if positive and value <= 0:
-        raise EventError(f"{cls}.{name}: must be a number > 0, not {value!r}")
-    if nonneg and value < 0:
-        raise EventError(f"{cls}.{name}: must be a number >= 0, not {value!r}")
-    return float(value)
+def _error(key):
+    return lambda msg: EventError(msg, key=key)
 
 
-def _pair(cls, name, value, *, positive=False):
-    if not isinstance(value, (tuple, list)) or len(value) != 2:
-        raise EventError(f"{cls}.{name}: must be a pair, not {value!r}")
-    return tuple(_num(cls, name, v, positive=positive) for v in value)
+def _num(name: Name, key, value, **kw):
+    return validate.number(value, name(key), error=_error(key), **kw)
+
+
+def _pair(name: Name, key, value, what, **kw):
+    items = validate.pair(value, name(key), what=what, error=_error(key))
+    return tuple(_num(name, key, v, **kw) for v in items)
+
+
+def _node_id(name: Name, key, value):
+    return validate.non_empty_string(value, name(key), what="a node id", error=_error(key))
+
+
+def _fixed_obstacle(v: dict, name: Name) -> dict:
+    if (v.get("arc") is None) == (v.get("point") is None):
+        raise EventError(f"{name('')[:-1]}: give either arc: [a, b] or point: [x, y]")
+    if v.get("arc") is not None:
+        v["arc"] = validate.pair(v["arc"], name("arc"), what="[a, b]", error=_error("arc"))
+        for n in v["arc"]:
+            _node_id(name, "arc", n)
+        v["where"] = _num(name, "where", v.get("where", 0.5), low=0, high=1, bound="between 0 and 1")
+    else:
+        v["point"] = _pair(name, "point", v["point"], "[x, y]", high=MAX_METRES)
+    if v.get("size") is not None:
+        v["size"] = _pair(name, "size", v["size"], "[dx, dy]", positive=True, high=MAX_METRES)
+    if "height" in v:
+        v["height"] = _num(name, "height", v["height"], positive=True, high=MAX_METRES)
+    return v
+
+
+def _crowd(v: dict, name: Name) -> dict:
+    v["node"] = _node_id(name, "node", v.get("node"))
+    if "people" in v:
+        v["people"] = _num(name, "people", v["people"], positive=True, integer=True, high=MAX_PEOPLE)
+    if "duration" in v:
+        v["duration"] = _num(name, "duration", v["duration"], positive=True, high=MAX_SECONDS)
+    if "ignores_beeper" in v and not isinstance(v["ignores_beeper"], bool):
+        raise EventError(f"{name('ignores_beeper')}: must be true or false, not {shown(v['ignores_beeper'])}",
+                         key="ignores_beeper")
+    return v
+
+
+def _emergency_stop(v: dict, name: Name) -> dict:
+    if "duration" in v:
+        v["duration"] = _num(name, "duration", v["duration"], positive=True, high=MAX_SECONDS)
+    return v
+
+
+def _landmark_miss(v: dict, name: Name) -> dict:
+    v["node"] = _node_id(name, "node", v.get("node"))
+    if "probability" in v:
+        v["probability"] = _num(name, "probability", v["probability"], low=0, high=1, bound="between 0 and 1")
+    if v.get("times") is not None:
+        v["times"] = _num(name, "times", v["times"], positive=True, integer=True, high=MAX_TIMES)
+    return v
+
+
+def _checked(ev, check) -> None:
+    """``__post_init__``: the fields through the kind's checks, named ``Class.field``."""
+    cls = type(ev).__name__
+    values = check(dict(vars(ev)), lambda key: f"{cls}.{key}")
+    if "at" in values:
+        values["at"] = _num(lambda key: f"{cls}.{key}", "at", values["at"], nonneg=True, high=MAX_SECONDS)
+    for k, v in values.items():
+        object.__setattr__(ev, k, v)
 
 
 @dataclass(frozen=True)
@@ -97,25 +167,7 @@ class FixedObstacle:
     height: float = 1.0
 
     def __post_init__(self):
-        c = "FixedObstacle"
-        object.__setattr__(self, "at", _num(c, "at", self.at, nonneg=True))
-        if (self.arc is None) == (self.point is None):
-            raise EventError(f"{c}: give exactly one of arc=(a, b) or point=(x, y)")
-        if self.arc is not None:
-            if not isinstance(self.arc, (tuple, list)) or len(self.arc) != 2 or not all(
-                isinstance(n, str) for n in self.arc
-            ):
-                raise EventError(f"{c}.arc: must be a pair of node ids, not {self.arc!r}")
-            object.__setattr__(self, "arc", tuple(self.arc))
-        where = _num(c, "where", self.where)
-        if not 0.0 <= where <= 1.0:
-            raise EventError(f"{c}.where: must be between 0 and 1, not {where!r}")
-        object.__setattr__(self, "where", where)
-        if self.point is not None:
-            object.__setattr__(self, "point", _pair(c, "point", self.point))
-        if self.size is not None:
-            object.__setattr__(self, "size", _pair(c, "size", self.size, positive=True))
-        object.__setattr__(self, "height", _num(c, "height", self.height, positive=True))
+        _checked(self, _fixed_obstacle)
 
     @property
     def visible(self) -> bool:
@@ -138,17 +190,7 @@ class Crowd:
     ignores_beeper: bool = False
 
     def __post_init__(self):
-        c = "Crowd"
-        object.__setattr__(self, "at", _num(c, "at", self.at, nonneg=True))
-        if not isinstance(self.node, str) or not self.node:
-            raise EventError(f"{c}.node: must be a node id, not {self.node!r}")
-        n = _num(c, "people", self.people, positive=True)
-        if n != int(n):
-            raise EventError(f"{c}.people: must be a whole number, not {self.people!r}")
-        object.__setattr__(self, "people", int(n))
-        object.__setattr__(self, "duration", _num(c, "duration", self.duration, positive=True))
-        if not isinstance(self.ignores_beeper, bool):
-            raise EventError(f"{c}.ignores_beeper: must be true or false, not {self.ignores_beeper!r}")
+        _checked(self, _crowd)
 
 
 @dataclass(frozen=True)
@@ -159,9 +201,7 @@ class EmergencyStop:
     duration: float = 5.0
 
     def __post_init__(self):
-        c = "EmergencyStop"
-        object.__setattr__(self, "at", _num(c, "at", self.at, nonneg=True))
-        object.__setattr__(self, "duration", _num(c, "duration", self.duration, positive=True))
+        _checked(self, _emergency_stop)
 
 
 @dataclass(frozen=True)
@@ -173,25 +213,97 @@ class LandmarkMiss:
     times: int | None = None
 
     def __post_init__(self):
-        c = "LandmarkMiss"
-        if not isinstance(self.node, str) or not self.node:
-            raise EventError(f"{c}.node: must be a node id, not {self.node!r}")
-        p = _num(c, "probability", self.probability)
-        if not 0.0 <= p <= 1.0:
-            raise EventError(f"{c}.probability: must be between 0 and 1, not {p!r}")
-        object.__setattr__(self, "probability", p)
-        if self.times is not None:
-            t = _num(c, "times", self.times, nonneg=True)
-            if t != int(t):
-                raise EventError(f"{c}.times: must be a whole number or None, not {self.times!r}")
-            object.__setattr__(self, "times", int(t))
+        _checked(self, _landmark_miss)
 
 
 Event = FixedObstacle | Crowd | EmergencyStop | LandmarkMiss
 
+#: the event kinds of scenario files: kind -> (class, the checks of its fields, required keys, optional keys)
+EVENT_KINDS: dict[str, tuple[type, Callable, frozenset, frozenset]] = {
+    "fixed_obstacle": (FixedObstacle, _fixed_obstacle, frozenset(), frozenset({"arc", "where", "point", "size",
+                                                                               "height"})),
+    "crowd": (Crowd, _crowd, frozenset({"node", "people", "duration"}), frozenset({"ignores_beeper"})),
+    "emergency_stop": (EmergencyStop, _emergency_stop, frozenset({"duration"}), frozenset()),
+    "landmark_miss": (LandmarkMiss, _landmark_miss, frozenset({"node"}), frozenset({"probability", "times"})),
+}
+
+
+def event_from_spec(kind: str, spec: Mapping, m: TopoMap, *, at: float = 0.0, element: str = "") -> Event:
+    """The event of kind ``kind`` that a scenario file's mapping ``spec`` describes, checked against ``m``.
+
+    ``element`` names the mapping in messages (``events[2].crowd``); an
+    :class:`~planning.errors.EventError`'s ``key`` is the key at fault (None:
+    the mapping), for the caller to add the line.
+
+    >>> from planning import load_map
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> event_from_spec("crowd", {"node": "central", "people": 6, "duration": 90}, m, at=40)
+    Crowd(at=40.0, node='central', people=6, duration=90.0, ignores_beeper=False)
+    >>> event_from_spec("crowd", {"node": "central", "people": 0, "duration": 90}, m, element="events[1].crowd")
+    Traceback (most recent call last):
+    ...
+    planning.errors.EventError: events[1].crowd.people: must be positive, not 0
+    """
+    if kind not in EVENT_KINDS:
+        raise EventError(f"{element}: unknown event kind {shown(kind)} (known: {', '.join(EVENT_KINDS)})")
+    cls, check, required, optional = EVENT_KINDS[kind]
+    if not isinstance(spec, Mapping):
+        raise EventError(f"{element}: must be a mapping")
+    for k in spec:
+        if k not in required | optional:
+            raise EventError(f"{element}: unknown key {shown(k)} (known: {', '.join(sorted(required | optional))})",
+                             key=k)
+    for k in sorted(required):
+        if k not in spec:
+            raise EventError(f"{element}: missing key {k!r}")
+
+    def name(key):
+        return f"{element}.{key}"
+
+    values = check(dict(spec), name)
+    _on_map(m, values, cls, element, name)
+    if cls is not LandmarkMiss:
+        values["at"] = at
+    event = cls(**values)
+    _fits(m, event, element)
+    return event
+
+
+def _on_map(m: TopoMap, values: dict, cls: type, where: str, name: Name) -> None:
+    """The nodes and the arc of an event's fields exist in ``m``, and its point is in an area."""
+    def node(n, key):
+        if n not in m.graph:
+            known = ", ".join(sorted(m.graph.nodes)[:8])
+            raise EventError(f"{name(key)}: unknown node {shown(n)} (known: {known}, ...)", key=key)
+
+    if cls is FixedObstacle:
+        if values.get("arc") is not None:
+            a, b = values["arc"]
+            node(a, "arc")
+            node(b, "arc")
+            if not m.graph.has_edge(a, b):
+                raise EventError(f"{name('arc')}: no arc between {a!r} and {b!r}", key="arc")
+        elif node_at(m, *values["point"]) is None:
+            raise EventError(f"{where}: FixedObstacle.point: {values['point']} is in no area of map {m.name}")
+    elif cls in (Crowd, LandmarkMiss):
+        node(values["node"], "node")
+
+
+def _fits(m: TopoMap, ev: Event, where: str) -> None:
+    """What only the map's areas tell: a crowd fits in its area, a landmark miss is at a cross."""
+    if isinstance(ev, Crowd):
+        dx, dy = m.graph.nodes[ev.node]["size"]
+        capacity = max(1, int((dx - 0.8) * (dy - 0.8) / 0.8))
+        if ev.people > capacity:
+            raise EventError(f"{where}: Crowd.people: {ev.people} people do not fit in {ev.node!r} (at most {capacity})")
+    elif isinstance(ev, LandmarkMiss):
+        kind = m.graph.nodes[ev.node]["type"]
+        if kind != "cross":
+            raise EventError(f"{where}: LandmarkMiss.node: {ev.node!r} is a {kind}, not a cross")
+
 
 def validate_events(m: TopoMap, events: Sequence[Event]) -> list[Event]:
-    """Check every event against the map; raise ``ValueError`` naming the element.
+    """Check every event against the map; raise :class:`~planning.errors.EventError` naming the element.
 
     >>> from planning import load_map
     >>> m = load_map("scenarios/maps/irst.yaml")
@@ -203,36 +315,10 @@ def validate_events(m: TopoMap, events: Sequence[Event]) -> list[Event]:
     out = []
     for i, ev in enumerate(events):
         where = f"events[{i}]"
-        name = type(ev).__name__
         if not isinstance(ev, (FixedObstacle, Crowd, EmergencyStop, LandmarkMiss)):
             raise EventError(f"{where}: {ev!r} is not a navlevel event")
-
-        def node(n, field):
-            if n not in m.graph:
-                known = ", ".join(sorted(m.graph.nodes))
-                raise EventError(f"{where}: {name}.{field}: unknown node {n!r} (known: {known})")
-            return m.graph.nodes[n]
-
-        if isinstance(ev, FixedObstacle):
-            if ev.arc is not None:
-                a, b = ev.arc
-                node(a, "arc")
-                node(b, "arc")
-                if not m.graph.has_edge(a, b):
-                    raise EventError(f"{where}: FixedObstacle.arc: no arc between {a!r} and {b!r}")
-            elif node_at(m, *ev.point) is None:
-                raise EventError(f"{where}: FixedObstacle.point: {ev.point} is in no area of map {m.name}")
-        elif isinstance(ev, Crowd):
-            attrs = node(ev.node, "node")
-            dx, dy = attrs["size"]
-            capacity = max(1, int((dx - 0.8) * (dy - 0.8) / 0.8))
-            if ev.people > capacity:
-                raise EventError(
-                    f"{where}: Crowd.people: {ev.people} people do not fit in {ev.node!r} (at most {capacity})"
-                )
-        elif isinstance(ev, LandmarkMiss):
-            attrs = node(ev.node, "node")
-            if attrs["type"] != "cross":
-                raise EventError(f"{where}: LandmarkMiss.node: {ev.node!r} is a {attrs['type']}, not a cross")
+        cls = type(ev)
+        _on_map(m, dict(vars(ev)), cls, where, lambda key: f"{where}: {cls.__name__}.{key}")
+        _fits(m, ev, where)
         out.append(ev)
     return out

@@ -21,9 +21,9 @@ Every mistake is a :class:`ScenarioError` whose one-line message names the file,
 the line when the scenario came from a file, and the key
 (``scenarios/x.yaml:12: events[2].crowd.node: unknown node 'centrl'``). The file is
 read by :func:`planning.yamlio.load_yaml` (size, nesting and alias limits, UTF-8,
-no key written twice); every number has a finite range (:data:`MAX_SEED`,
-:data:`MAX_PEOPLE`, :data:`MAX_TIMES`, and the map's ``MAX_SECONDS`` for times and
-``MAX_METRES`` for lengths).
+no key written twice); every number has a finite range (:data:`MAX_SEED`, the map's ``MAX_SECONDS``
+for times; the events' ranges are the navigation level's, which checks each
+event's mapping: :func:`navlevel.events.event_from_spec`).
 
 Strategy paths: a bare file name, or one under ``strategies/``, names a strategy
 shipped with tacnav (``strategies/reactive.pl``); any other path is relative to
@@ -32,14 +32,13 @@ the scenario file (absolute paths are taken as they are).
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from planning.errors import MapError, ScenarioError
-from planning.map import MAX_METRES, MAX_SECONDS, TopoMap, copy_map, load_map
+from planning.errors import EventError, MapError, ScenarioError
+from planning.map import MAX_SECONDS, TopoMap, copy_map, load_map
 from planning import validate
 from planning.yamlio import load_yaml, shown
 
@@ -50,7 +49,6 @@ __all__ = [
     "scenario_from_dict",
     "resolve_strategy",
     "SHIPPED_STRATEGIES",
-    "EVENT_KINDS",
 ]
 
 SHIPPED_STRATEGIES = Path(__file__).resolve().parents[2] / "strategies"
@@ -59,20 +57,9 @@ _KEYS = {
     "name", "description", "map", "start", "goal", "strategy", "entry",
     "seed", "time_limit", "navlevel", "events",
 }
-#: event kind -> (required keys, optional keys)
-EVENT_KINDS = {
-    "fixed_obstacle": (set(), {"arc", "where", "point", "size", "height"}),
-    "crowd": ({"node", "people", "duration"}, {"ignores_beeper"}),
-    "emergency_stop": ({"duration"}, set()),
-    "landmark_miss": ({"node"}, {"probability", "times"}),
-}
 NAVLEVELS = ("smart", "dumb")
 #: The largest seed: an unsigned 32-bit integer.
 MAX_SEED = 2**32 - 1
-#: The most people in one crowd.
-MAX_PEOPLE = 1000
-#: The most landmark misses one ``landmark_miss`` event may cause.
-MAX_TIMES = 1_000_000
 
 
 @dataclass
@@ -246,23 +233,15 @@ def _events(src, m: TopoMap, items, time_limit, where):
             raise ScenarioError(f"{where}: {key}: must be a mapping like {{at: 0, crowd: {{...}}}}")
         here = _at(src, item)
         kinds = [k for k in item if k != "at"]
-        if len(kinds) != 1 or kinds[0] not in EVENT_KINDS:
+        if len(kinds) != 1 or kinds[0] not in ev.EVENT_KINDS:
             raise ScenarioError(
-                f"{here}: {key}: needs exactly one event kind (known: {', '.join(EVENT_KINDS)}), got {shown(kinds)}"
+                f"{here}: {key}: needs exactly one event kind (known: {', '.join(ev.EVENT_KINDS)}), got {shown(kinds)}"
             )
         kind = kinds[0]
         spec = item[kind]
         key = f"{key}.{kind}"
         if not isinstance(spec, dict):
             raise ScenarioError(f"{_at(src, item, kind)}: {key}: must be a mapping")
-        required, optional = EVENT_KINDS[kind]
-        for k in spec:
-            if k not in required | optional:
-                raise ScenarioError(f"{_at(src, spec, k)}: {key}: unknown key {shown(k)} "
-                                    f"(known: {', '.join(sorted(required | optional))})")
-        for k in required:
-            if k not in spec:
-                raise ScenarioError(f"{_at(src, spec)}: {key}: missing key {k!r}")
         if kind == "landmark_miss":
             if "at" in item:
                 raise ScenarioError(f"{_at(src, item, 'at')}: events[{i}].at: a landmark_miss holds for the whole "
@@ -273,77 +252,8 @@ def _events(src, m: TopoMap, items, time_limit, where):
             if t >= time_limit:
                 raise ScenarioError(f"{_at(src, item, 'at')}: events[{i}].at: {t:g} s is outside the time limit "
                                     f"({time_limit:g} s)")
-        out.append(_event(src, key, m, kind, t, spec, ev))
+        try:
+            out.append(ev.event_from_spec(kind, spec, m, at=t, element=key))  # the navigation level's checks
+        except EventError as exc:
+            raise ScenarioError(f"{_at(src, spec, exc.key)}: {exc}") from None
     return out
-
-
-def _event(src, key, m, kind, t, spec, ev):
-    def at(k=None):
-        return _at(src, spec, k)
-
-    def num(k, value, **kw):
-        return _num(at(k), f"{key}.{k}", value, **kw)
-
-    if kind == "fixed_obstacle":
-        has_arc, has_point = "arc" in spec, "point" in spec
-        if has_arc == has_point:
-            raise ScenarioError(f"{at()}: {key}: give either arc: [a, b] or point: [x, y]")
-        kw = {"at": t}
-        if has_arc:
-            arc = spec["arc"]
-            if not (isinstance(arc, list) and len(arc) == 2):
-                raise ScenarioError(f"{at('arc')}: {key}.arc: must be [a, b], not {shown(arc)}")
-            a = _node(at("arc"), f"{key}.arc", m, arc[0])
-            b = _node(at("arc"), f"{key}.arc", m, arc[1])
-            if not m.graph.has_edge(a, b):
-                raise ScenarioError(f"{at('arc')}: {key}.arc: no arc between {a!r} and {b!r}")
-            where = num("where", spec.get("where", 0.5), high=1.0, bound="between 0 and 1")
-            if not 0.0 <= where <= 1.0:
-                raise ScenarioError(f"{at('where')}: {key}.where: must be between 0 and 1, not {where:g}")
-            kw.update(arc=(a, b), where=where)
-        else:
-            pt = spec["point"]
-            if not (isinstance(pt, list) and len(pt) == 2):
-                raise ScenarioError(f"{at('point')}: {key}.point: must be [x, y], not {shown(pt)}")
-            kw["point"] = tuple(num("point", c, high=MAX_METRES) for c in pt)
-        if "size" in spec:
-            size = spec["size"]
-            if not (isinstance(size, list) and len(size) == 2):
-                raise ScenarioError(f"{at('size')}: {key}.size: must be [dx, dy], not {shown(size)}")
-            kw["size"] = tuple(num("size", s, positive=True, high=MAX_METRES) for s in size)
-        if "height" in spec:
-            kw["height"] = num("height", spec["height"], positive=True, high=MAX_METRES)
-        cls = ev.FixedObstacle
-    elif kind == "crowd":
-        kw = dict(
-            at=t,
-            node=_node(at("node"), f"{key}.node", m, spec["node"]),
-            people=num("people", spec["people"], positive=True, integer=True, high=MAX_PEOPLE),
-            duration=num("duration", spec["duration"], positive=True, high=MAX_SECONDS),
-        )
-        if "ignores_beeper" in spec:
-            if not isinstance(spec["ignores_beeper"], bool):
-                raise ScenarioError(f"{at('ignores_beeper')}: {key}.ignores_beeper: must be true or false, "
-                                    f"not {shown(spec['ignores_beeper'])}")
-            kw["ignores_beeper"] = spec["ignores_beeper"]
-        cls = ev.Crowd
-    elif kind == "emergency_stop":
-        kw = dict(at=t, duration=num("duration", spec["duration"], positive=True, high=MAX_SECONDS))
-        cls = ev.EmergencyStop
-    else:  # landmark_miss
-        node = _node(at("node"), f"{key}.node", m, spec["node"])
-        prob = num("probability", spec.get("probability", 1.0), high=1.0, bound="between 0 and 1")
-        if not 0.0 <= prob <= 1.0:
-            raise ScenarioError(f"{at('probability')}: {key}.probability: must be between 0 and 1, not {prob:g}")
-        times = spec.get("times")
-        if times is not None:
-            times = num("times", times, positive=True, integer=True, high=MAX_TIMES)
-        kw = dict(node=node, probability=prob, times=times)
-        cls = ev.LandmarkMiss
-    try:
-        event = cls(**kw)
-        ev.validate_events(m, [event])  # what only the map can tell (e.g. a crowd too big for its area)
-    except (ValueError, TypeError) as exc:
-        detail = re.sub(r"^events\[0\]: ", "", str(exc))
-        raise ScenarioError(f"{_at(src, spec)}: {key}: {detail}") from None
-    return event

@@ -88,6 +88,7 @@ from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from typing import Any, Mapping
 
+from . import validate
 from .errors import MapError, MapValueError, WrongType
 from .map import (
     OVERRIDE_KINDS,
@@ -372,9 +373,8 @@ class ExperienceStore:
 
     def _gap(self, m: TopoMap, elapsed) -> float:
         gap = m.crowding_expiry if elapsed is None else elapsed
-        if isinstance(gap, bool) or not isinstance(gap, (int, float)) or not gap >= 0 or math.isinf(gap):
-            raise MapValueError(f"elapsed must be a finite number of seconds >= 0, not {elapsed!r}")
-        return float(gap)
+        what = "a finite number of seconds >= 0"
+        return validate.number(gap, "elapsed", low=0, what=what, bound=what, sep=" ", error=MapValueError)
 
     # -- reading --------------------------------------------------------------
     def sessions(self) -> list[Session]:

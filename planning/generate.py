@@ -168,8 +168,9 @@ def building_dict(
     name: str | None = None,
 ) -> dict:
     """The map-file structure of a generated building (see :func:`generate_building`)."""
-    if isinstance(n_nodes, bool) or not isinstance(n_nodes, int) or n_nodes < MIN_NODES:
-        raise MapValueError(f"n_nodes must be an integer of at least {MIN_NODES}, not {n_nodes!r}")
+    what = f"an integer of at least {MIN_NODES}"
+    n_nodes = validate.number(n_nodes, "n_nodes", integer=True, low=MIN_NODES, what=what, bound=what, sep=" ",
+                              error=MapValueError)
     for label, p in (("extra_corridors", extra_corridors), ("split_corridors", split_corridors), ("halls", halls)):
         validate.number(p, label, low=0, high=1, what="a probability in [0, 1]", bound="a probability in [0, 1]",
                         sep=" ", error=MapValueError)

@@ -174,7 +174,7 @@ def check_seconds(value, what: str, *, limit: float = MAX_WALL_LIMIT) -> float:
     >>> check_seconds(float("nan"), "--wall-limit")
     Traceback (most recent call last):
     ...
-    reasoner.batch.plan.BatchError: --wall-limit: must be a number of seconds above 0 and at most 86400, not nan
+    planning.errors.BatchError: --wall-limit: must be a number of seconds above 0 and at most 86400, not nan
     """
     try:
         v = float(value)

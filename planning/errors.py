@@ -115,7 +115,7 @@ class WrongType(_Located, TypeError):
 
     kind = "wrong_type"
 
-    def __init__(self, message: str, *, expected: str, culprit=None, element: str = ""):
+    def __init__(self, message: str, *, expected: str = "", culprit=None, element: str = ""):
         self.expected = expected
         super().__init__(message, culprit=culprit, element=element)
 

@@ -56,7 +56,7 @@ from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 from planning import validate
-from planning.errors import EventError
+from planning.errors import EventError, unknown_text
 from planning.map import MAX_METRES, MAX_SECONDS, TopoMap, node_at
 from planning.yamlio import shown
 
@@ -273,8 +273,9 @@ def _on_map(m: TopoMap, values: dict, cls: type, where: str, name: Name) -> None
     """The nodes and the arc of an event's fields exist in ``m``, and its point is in an area."""
     def node(n, key):
         if n not in m.graph:
-            known = ", ".join(sorted(m.graph.nodes)[:8])
-            raise EventError(f"{name(key)}: unknown node {shown(n)} (known: {known}, ...)", key=key)
+            text = unknown_text("node", n, m.graph.nodes, objects=m.objects) if isinstance(n, str) else \
+                f"unknown node {shown(n)}"
+            raise EventError(f"{name(key)}: {text}", key=key)
 
     if cls is FixedObstacle:
         if values.get("arc") is not None:

@@ -42,7 +42,11 @@ starts the message.
 ('max_cost_ratio: must be a number >= 1, not 0.5', 'planning', True)
 """
 
+import difflib
+
 __all__ = [
+    "suggestion",
+    "unknown_text",
     "TacnavError",
     "InvalidValue",
     "WrongType",
@@ -152,18 +156,50 @@ class MapValueError(MapError, InvalidValue):
     """A value the map does not accept (a failure description, an observation, a cost kind)."""
 
 
+def suggestion(name, names, *, objects=None, nodes=None) -> str:
+    """What to say of a name that is not known: the object it is (``objects``: object -> its
+    node), the node it is (``nodes``), or the closest of ``names`` (difflib); else ``""``.
+    The one wording of the hint every "unknown node" or "unknown object" message ends with.
+
+    >>> suggestion("wing_w", ["wing_ww", "chapel"]), suggestion("altar", ["chapel"], objects={"altar": "chapel"})
+    ("did you mean 'wing_ww'?", "'altar' is an object, in 'chapel'")
+    >>> suggestion("zzz", ["chapel"])
+    ''
+    """
+    if not isinstance(name, str):
+        return ""
+    if objects and name in objects:
+        return f"{name!r} is an object, in {objects[name]!r}"
+    if nodes is not None and name in nodes:
+        return f"{name!r} is a node"
+    close = difflib.get_close_matches(name, [n for n in names if isinstance(n, str)], n=1, cutoff=0.75)
+    return f"did you mean {close[0]!r}?" if close else ""
+
+
+def unknown_text(what: str, name, known=(), *, objects=None, nodes=None) -> str:
+    """``unknown node 'x' (known: a, b, ...; did you mean 'y'?)``: the one wording of an unknown name.
+
+    >>> unknown_text("node", "altar", ["chapel", "nave"], objects={"altar": "chapel"})
+    "unknown node 'altar' ('altar' is an object, in 'chapel')"
+    """
+    hint = suggestion(name, known, objects=objects, nodes=nodes)
+    msg = f"unknown {what} {name!r}"
+    if hint and (objects and name in objects or nodes is not None and name in nodes):
+        return f"{msg} ({hint})"
+    parts = [p for p in (f"known: {_known(known)}" if known else "", hint) if p]
+    return f"{msg} ({'; '.join(parts)})" if parts else msg
+
+
 class UnknownNode(MapError, NotFound):
-    """A node id that the map does not have."""
+    """A node id that the map does not have (``objects``, object -> node, lets the message say
+    that the name is an object's)."""
 
     kind = "unknown_node"
     what = "node"
 
-    def __init__(self, node, known=()):
+    def __init__(self, node, known=(), *, objects=None):
         self.node = self.culprit = node
-        msg = f"unknown node {node!r}"
-        if known:
-            msg += f" (known: {_known(known)})"
-        super().__init__(msg)
+        super().__init__(unknown_text("node", node, known, objects=objects))
 
 
 class UnknownArc(MapError, NotFound):
@@ -183,12 +219,9 @@ class UnknownObject(MapError, NotFound):
     kind = "unknown_object"
     what = "object"
 
-    def __init__(self, obj, known=()):
+    def __init__(self, obj, known=(), *, nodes=None):
         self.object = self.culprit = obj
-        msg = f"unknown object {obj!r}"
-        if known:
-            msg += f" (known: {_known(known)})"
-        super().__init__(msg)
+        super().__init__(unknown_text("object", obj, known, nodes=nodes))
 
 
 class PlanningError(TacnavError):

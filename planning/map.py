@@ -78,7 +78,7 @@ from typing import Any
 
 import networkx as nx
 
-from .errors import MapFormatError, MapValueError, UnknownArc, UnknownNode, UnknownObject
+from .errors import MapFormatError, MapValueError, UnknownArc, UnknownNode, UnknownObject, suggestion
 from . import validate
 from .yamlio import _Located, load_text, load_yaml, shown
 
@@ -251,7 +251,7 @@ class TopoMap:
         try:
             return self.graph.nodes[node]
         except (KeyError, TypeError):
-            raise UnknownNode(node, self.graph.nodes) from None
+            raise UnknownNode(node, self.graph.nodes, objects=self.objects) from None
 
     def check_arc(self, a: str, b: str) -> dict:
         self.check_node(a)
@@ -565,7 +565,8 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
                 w.fail(f"{where}: unknown key {shown(key)} (known: {_known(_ARC_KEYS)})", line)
         for end in (a, b):
             if not isinstance(end, str) or end not in g:
-                w.fail(f"{where}: node {shown(end)} does not exist", line)
+                hint = suggestion(end, g, objects=objects)
+                w.fail(f"{where}: node {shown(end)} does not exist{f' ({hint})' if hint else ''}", line)
         if a == b:
             w.fail(f"{where}: an arc must join two different nodes", line)
         if g.has_edge(a, b):
@@ -823,7 +824,7 @@ def object_location(m: TopoMap, obj: str) -> str:
     try:
         return m.objects[obj]
     except (KeyError, TypeError):
-        raise UnknownObject(obj, m.objects) from None
+        raise UnknownObject(obj, m.objects, nodes=m.graph) from None
 
 
 def arc_records(e: dict) -> list:

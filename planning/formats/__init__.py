@@ -215,7 +215,10 @@ def map_problems(data, source: str) -> list[str]:
         ends = [e for e in ends if isinstance(e, str)]
         if any(e in nodes and e not in ok for e in ends):
             continue  # its node has a problem of its own
-        part = _sub(plain, [e for e in ends if e in ok]) or stub
+        if len(ends) == 2 and all(e in ok for e in ends):
+            part = _sub(plain, ends)
+        else:  # an end that is no node: every node (and object) is there for the suggestion
+            part = _sub(nodes, good) or stub
         p = _problem({**name, "nodes": part, "arcs": [arc]}, source)
         if p is not None:
             add(p.replace(": arc 1: ", f": arc {i}: ", 1))

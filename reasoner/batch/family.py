@@ -89,7 +89,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from planning.errors import BatchError, MapError
+from planning.errors import BatchError, MapError, suggestion, unknown_text
 from planning.interface import NAVLEVELS
 from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
 from planning import validate
@@ -355,7 +355,8 @@ def _check_nodes(path, key, m: TopoMap, spec):
     if isinstance(spec, list):
         for n in spec:
             if n not in m.graph:
-                _fail(path, f"{key}: unknown node {shown(n)}")
+                _fail(path, f"{key}: " + (unknown_text("node", n, m.graph.nodes, objects=m.objects)
+                                          if isinstance(n, str) else f"unknown node {shown(n)}"))
         if not spec:
             _fail(path, f"{key}: an empty list")
     elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"types", "on_route"} \
@@ -389,7 +390,9 @@ def _check_place(path, key, m: TopoMap, v, *, goal=False):
         if isinstance(n, str) and (n in m.graph or (goal and n in m.objects)):
             continue
         what = "neither a node nor an object" if goal else "not a node"
-        _fail(path, f"{key}: {shown(n)} is {what} of map {m.name}")
+        hint = suggestion(n, [*m.graph.nodes, *m.objects] if goal else m.graph.nodes,
+                          objects=None if goal else m.objects)
+        _fail(path, f"{key}: {shown(n)} is {what} of map {m.name}" + (f" ({hint})" if hint else ""))
 
 
 def load_family(path) -> Family:

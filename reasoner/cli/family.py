@@ -74,8 +74,8 @@ def _rebased(data: dict, fam, base: Path) -> dict:
 
 
 def main(args) -> int:
+    from planning.errors import TacnavError
     from reasoner.batch.family import load_family
-    from reasoner.run.scenario import ScenarioError
 
     if getattr(args, "family_command", None) is None:
         args._family_parser.print_help()
@@ -93,7 +93,7 @@ def main(args) -> int:
             data = fam.draw(seed)
             fam.validate(data, seed)
             drawn.append(_rebased(data, fam, out if out is not None else Path.cwd()))
-    except ScenarioError as exc:
+    except TacnavError as exc:  # a family file (BatchError), a drawn scenario (ScenarioError)
         print(f"tacnav family show: {exc}", file=sys.stderr)
         return 2
     texts = [yaml.safe_dump(d, sort_keys=False, default_flow_style=None) for d in drawn]

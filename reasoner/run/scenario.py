@@ -37,7 +37,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from planning.errors import EventError, MapError, ScenarioError
+from planning.errors import EventError, MapError, ScenarioError, suggestion, unknown_text
 from planning.interface import NAVLEVELS
 from planning.map import MAX_SECONDS, TopoMap, copy_map, load_map
 from planning import validate
@@ -160,8 +160,9 @@ def _at(src, mapping, key=None):
 
 def _node(src, key, m: TopoMap, value):
     if not isinstance(value, str) or value not in m.graph:
-        known = ", ".join(sorted(m.graph.nodes)[:8])
-        raise ScenarioError(f"{src}: {key}: unknown node {shown(value)} (known: {known}, ...)")
+        text = unknown_text("node", value, m.graph.nodes, objects=m.objects) if isinstance(value, str) else \
+            f"unknown node {shown(value)}"
+        raise ScenarioError(f"{src}: {key}: {text}")
     return value
 
 
@@ -204,7 +205,9 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
     elif isinstance(goal, str) and goal in m.objects:
         goal_node = m.objects[goal]
     else:
-        raise ScenarioError(f"{at('goal')}: goal: {shown(goal)} is neither a node nor an object of map {m.name}")
+        hint = suggestion(goal, [*m.graph.nodes, *m.objects])
+        raise ScenarioError(f"{at('goal')}: goal: {shown(goal)} is neither a node nor an object of map {m.name}"
+                            + (f" ({hint})" if hint else ""))
     strategy = data.get("strategy", "reactive.pl")
     if not isinstance(strategy, str):
         raise ScenarioError(f"{at('strategy')}: strategy: must be a file path, not {shown(strategy)}")

@@ -285,3 +285,31 @@ arcs:
 
 def test_map_problems_of_a_valid_map_is_empty():
     assert map_problems(load_text(MAPS[0].read_text(), str(MAPS[0]), duplicates="keep"), str(MAPS[0])) == []
+
+
+@pytest.mark.parametrize("text, message", [
+    ('{"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": {"type": "Point", '
+     '"coordinates": [1' + "0" * 400 + ', 0]}, "properties": {"id": 0}}]}', r"feature 0 \(node 0\): x must be a number"),
+    ('{"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": {"type": "Point", '
+     '"coordinates": [0, 0]}, "properties": {"id": 1' + "0" * 5000 + '}}]}', r"not JSON tacnav reads: Exceeds the limit"),
+    ("[" * 100_000 + "]" * 100_000, r"not JSON: nested too deep"),
+    ('{"type": "FeatureCollection", "features": [null]}', r"feature 0: a feature is a mapping with a geometry"),
+])
+def test_hostile_route_graphs_get_one_line_not_a_traceback(text, message):
+    with pytest.raises(MapFormatError, match=message):
+        import_text(text, "nav2-route", source="h.geojson")
+
+
+@pytest.mark.parametrize("text, message", [
+    ("rooms: [{name: a, footprint: {type: circle, radius: 1}}]\n",
+     r"h_world.yaml:1: room 'a': footprint type 'circle' is not read \(known: box, polygon\)"),
+    ("rooms: [{name: a, footprint: {type: box, dims: [1, 1]}, pose: {position: {x: 0, y: 0}, "
+     "rotation_eul: {yaw: 0.3}}}]\n", r"room 'a': turned by 17.1887 degrees; a tacnav area is an axis-aligned"),
+    ("rooms: [{name: a, footprint: {type: box, dims: [1, 1]}}]\nhallways: [{room_start: a, room_end: b, width: 1}]\n",
+     r"h_world.yaml:2: hallways\[0\]: room_end 'b' is not a room of the world"),
+    ("rooms: [{name: a, footprint: {type: box, dims: [1, 1]}}]\nlocations: [{name: t, parent: kitchen}]\n",
+     r"location 't': parent 'kitchen' is not a room of the world"),
+])
+def test_bad_pyrobosim_worlds_get_one_line_naming_the_room_or_hallway(text, message):
+    with pytest.raises(MapFormatError, match=message):
+        import_text(text, "pyrobosim", source="h_world.yaml")

@@ -31,7 +31,11 @@ def fail(source, message, line=None):
 
 def number(source, where, value, line=None) -> float:
     """A finite number (not a boolean), as a float; else a one-line error naming ``where``."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    try:
+        ok = not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
+    except OverflowError:  # an int too large for a float
+        ok = False
+    if not ok:
         fail(source, f"{where} must be a number, not {shown(value)}", line)
     return float(value)
 

@@ -105,6 +105,8 @@ def import_text(text: str, source: str, *, name: str) -> Draft:
         fail(source, f"not JSON: {exc.msg} (column {exc.colno})", exc.lineno)
     except RecursionError:
         fail(source, "not JSON: nested too deep")
+    except ValueError as exc:  # an integer of more than 4300 digits
+        fail(source, f"not JSON tacnav reads: {str(exc).split(';')[0]}")
     if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
         fail(source, "a Nav2 route graph is a GeoJSON FeatureCollection (\"type\": \"FeatureCollection\")")
     features = data.get("features")

@@ -313,3 +313,18 @@ def test_hostile_route_graphs_get_one_line_not_a_traceback(text, message):
 def test_bad_pyrobosim_worlds_get_one_line_naming_the_room_or_hallway(text, message):
     with pytest.raises(MapFormatError, match=message):
         import_text(text, "pyrobosim", source="h_world.yaml")
+
+
+def test_map_problems_when_nodes_is_not_a_mapping_names_its_line_and_the_other_keys():
+    data = load_text("name: Bad Name\nnodes: [a, b]\narcs: []\n", "n.yaml", duplicates="keep")
+    assert map_problems(data, "n.yaml") == [
+        "n.yaml:1: map name 'Bad Name' is not an identifier",
+        "n.yaml:2: nodes: must be a non-empty mapping of node id to attributes",
+    ]
+
+
+def test_map_problems_an_arc_to_a_node_named_like_the_checks_stub_is_still_missing():
+    data = load_text("name: s\nnodes:\n  a: {type: room, x: 0, y: 0, size: [2, 2]}\n  b: {type: hall, x: 2, y: 0, "
+                     "size: [2, 2]}\narcs:\n  - {from: stub0, to: stub1, type: open}\n", "s.yaml", duplicates="keep")
+    problems = map_problems(data, "s.yaml")
+    assert problems[1] == "s.yaml:6: arc stub0-stub1: node 'stub0' does not exist"

@@ -27,6 +27,7 @@ True
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 from ..errors import MapFormatError
@@ -152,7 +153,11 @@ def map_problems(data, source: str) -> list[str]:
     if not isinstance(data, dict):
         return [first]
     problems: list[str] = []
-    stub_id = "tacnav_stub"
+    named = set(data.get("nodes") or ()) if isinstance(data.get("nodes"), dict) else set()
+    for arc in data.get("arcs") if isinstance(data.get("arcs"), list) else ():
+        if isinstance(arc, dict):
+            named |= {v for v in (arc.get("from"), arc.get("to")) if isinstance(v, str)}
+    stub_id = next(f"stub{i}" for i in itertools.count() if f"stub{i}" not in named)  # a node no one names
     stub = {stub_id: {"type": "room", "x": 0, "y": 0, "size": [1, 1]}}
     name = {"name": "stub"}
 
@@ -174,10 +179,10 @@ def map_problems(data, source: str) -> list[str]:
         if key in ("nodes", "arcs"):
             add(f"{source}:{line}: top-level key {key!r} is written twice (first at line {firstline})")
     nodes = data.get("nodes")
-    bad_nodes = _problem({**name, "nodes": _sub(data, ["nodes"])["nodes"]} if "nodes" in data else {**name}, source) \
-        if not isinstance(nodes, dict) or not nodes else None
-    if bad_nodes is not None:
-        add(_problem({**_sub(data, ["nodes"]), **name}, source))
+    if not isinstance(nodes, dict) or not nodes:
+        top = _sub(data, ["nodes"])
+        top["name"] = "stub"
+        add(_problem(top, source))
         return problems or [first]
     good = []
     for nid in nodes:

@@ -79,7 +79,8 @@ from typing import Any
 
 import networkx as nx
 
-from .errors import MapFormatError, UnknownArc, UnknownNode, UnknownObject
+from .errors import MapFormatError, MapValueError, UnknownArc, UnknownNode, UnknownObject, suggestion
+from . import validate
 from .yamlio import _Located, load_text, load_yaml, shown
 
 __all__ = [
@@ -191,7 +192,7 @@ def description_kind(description: Any) -> str:
         return str(description[0])
     m = _FUNCTOR.match(str(description))
     if not m:
-        raise ValueError(f"failure description {description!r} has no functor")
+        raise MapValueError(f"failure description {description!r} has no functor")
     return m.group(1)
 
 
@@ -257,7 +258,7 @@ class TopoMap:
         try:
             return self.graph.nodes[node]
         except (KeyError, TypeError):
-            raise UnknownNode(node, self.graph.nodes) from None
+            raise UnknownNode(node, self.graph.nodes, objects=self.objects) from None
 
     def check_arc(self, a: str, b: str) -> dict:
         self.check_node(a)
@@ -396,19 +397,8 @@ def _no_duplicates(w: _Where, mapping, what: str):
 
 def _number(w, where, value, line, *, positive=False, nonneg=False, high, bound=None):
     """A finite number with ``abs(value) <= high`` (and > 0 or >= 0 if asked), as a float."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or (
-        isinstance(value, float) and not math.isfinite(value)
-    ):
-        w.fail(f"{where} must be a number, not {shown(value)}", line)
-    if positive and value <= 0:
-        w.fail(f"{where} must be positive, not {shown(value)}", line)
-    if nonneg and value < 0:
-        w.fail(f"{where} must not be negative, not {shown(value)}", line)
-    if abs(value) > high:
-        if bound is None:
-            bound = f"at most {high:g}" if positive or nonneg else f"between {-high:g} and {high:g}"
-        w.fail(f"{where} must be {bound}, not {shown(value)}", line)
-    return float(value)
+    return validate.number(value, where, positive=positive, nonneg=nonneg, high=high, bound=bound, sep=" ",
+                           error=lambda msg: w.fail(msg, line))
 
 
 def _ident_list(w, where, value, line):
@@ -629,7 +619,8 @@ def map_from_dict(data, source="<dict>") -> TopoMap:
                 w.fail(f"{where}: unknown key {shown(key)} (known: {_known(_ARC_KEYS)})", line)
         for end in (a, b):
             if not isinstance(end, str) or end not in g:
-                w.fail(f"{where}: node {shown(end)} does not exist", line)
+                hint = suggestion(end, g, objects=objects)
+                w.fail(f"{where}: node {shown(end)} does not exist{f' ({hint})' if hint else ''}", line)
         if a == b:
             w.fail(f"{where}: an arc must join two different nodes", line)
         if g.has_edge(a, b):
@@ -793,7 +784,7 @@ def arc_get_cost(m: TopoMap, a: str, b: str, kind: str) -> float:
     """
     e = m.check_arc(a, b)
     if kind not in COST_KINDS:
-        raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
+        raise MapValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
     return e[kind]
 
 
@@ -835,7 +826,7 @@ def learn_crowding(m: TopoMap, a: str, b: str, observed: float) -> float:
     e = m.check_arc(a, b)
     observed = float(observed)
     if not observed >= 0 or math.isinf(observed):
-        raise ValueError(f"arc {a}-{b}: a crowding observation is a finite number >= 0, not {observed!r}")
+        raise MapValueError(f"arc {a}-{b}: a crowding observation is a finite number >= 0, not {observed!r}")
     e["learned_crowding"] += m.learning_rate * (observed - e["learned_crowding"])
     e["crowding"] = e["prior_crowding"] + e["learned_crowding"]
     return e["learned_crowding"]
@@ -868,7 +859,7 @@ def arc_add_failure_description(m: TopoMap, a: str, b: str, description, *, time
     if isinstance(description, Failure):
         rec = replace(description, seq=m.next_seq())
     elif time is not None and (isinstance(time, bool) or not math.isfinite(float(time))):
-        raise ValueError(f"arc {a}-{b}: a failure's time is a finite number of seconds, not {time!r}")
+        raise MapValueError(f"arc {a}-{b}: a failure's time is a finite number of seconds, not {time!r}")
     else:
         kind = description_kind(description)
         t = m.now if time is None else float(time)
@@ -917,7 +908,7 @@ def object_location(m: TopoMap, obj: str) -> str:
     try:
         return m.objects[obj]
     except (KeyError, TypeError):
-        raise UnknownObject(obj, m.objects) from None
+        raise UnknownObject(obj, m.objects, nodes=m.graph) from None
 
 
 def arc_records(e: dict) -> list:

@@ -19,7 +19,7 @@ import pytest
 
 from planning import load_map, map_from_dict
 from planning.errors import MapFormatError
-from reasoner.batch.family import load_family
+from reasoner.batch.family import FamilyError, load_family
 from reasoner.batch.store import ResultStore, row_from_result
 from reasoner.batch.summary import summary_markdown
 from reasoner.run.runner import OBJECT_REACH, run_scenario
@@ -292,5 +292,5 @@ def test_a_family_draws_a_list_of_goals(tmp_path):
     assert len({tuple(sc.goal) for sc in drawn}) > 1 and f.draw(3) == f.draw(3)
     assert all(sc.entry_goal().endswith(", lobby)") for sc in drawn)
     fam.write_text(fam.read_text().replace('"count"', '"cnt"'))
-    with pytest.raises(ScenarioError, match=r"goal\.stops: must be \{from: \[stops\], count: N\}"):
+    with pytest.raises(FamilyError, match=r"goal\.stops: must be \{from: \[stops\], count: N\}"):
         load_family(fam)

@@ -31,7 +31,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from planning.errors import TacnavError
+from planning.errors import RunError
 from planning.interface import NavState
 from planning.map import rect
 
@@ -71,13 +71,13 @@ INSIDE_MARGIN = 0.3
 RUN_FILES = ("result.json", "trace.txt", "trace.dot", "steps.txt", "trajectory.png", "run.gif")
 
 
-class SimTimeLimit(TacnavError):
+class SimTimeLimit(RunError):
     """The run used up the scenario's simulated-time limit."""
 
     kind = "time_limit"
 
 
-class OutDirError(TacnavError):
+class OutDirError(RunError):
     """A run's output folder cannot be used (checked before the run starts)."""
 
     kind = "out_dir"
@@ -94,7 +94,7 @@ class Limits:
 DEFAULT_LIMITS = Limits()
 
 
-class WallTimeLimit(TacnavError):
+class WallTimeLimit(RunError):
     """The run used up its wall-clock limit (a primitive called after it fails at once)."""
 
     kind = "time_limit"

@@ -830,6 +830,16 @@ class Simulation:
         """The robot's true pose (x, y, yaw)."""
         return (self._x, self._y, self._yaw)
 
+    @property
+    def failures(self) -> list[dict]:
+        """The navigation failures so far, oldest first, as in :meth:`record` (do not modify)."""
+        return self._failures
+
+    @property
+    def obstacles(self) -> list[dict]:
+        """The fixed obstacles standing so far (``rect``, ``at``, ``height``), as in :meth:`record` (do not modify)."""
+        return self._obstacles
+
     # -- time -------------------------------------------------------------------
     def wait_navigation(self, timeout: float | None = None, *, stop=None) -> NavState:
         """Advance time until the navigation is no longer ``navigating`` (or ``timeout`` s have passed).

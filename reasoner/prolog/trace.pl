@@ -131,6 +131,10 @@ open_node(Parent, Name, Shown, Id) :-
     ;   Where == 0
     ->  assertz(trace_open_0(Id, Parent, Name, Stored, S, W))
     ;   assertz(trace_open_1(Id, Parent, Name, Stored, S, W))
+    ),
+    (   nb_current(tacnav_trace_watch, true)
+    ->  watch_open(Id, Parent, Name, Stored, S)
+    ;   true
     ).
 
 %   The global variable tacnav_trace_blocks holds
@@ -179,7 +183,42 @@ close_node(Id, Outcome, Shown, Reason) :-
         ->  assertz(trace_close_0(Id, Outcome, StoredReason, Args, S1, W1))
         ;   assertz(trace_close_1(Id, Outcome, StoredReason, Args, S1, W1))
         )
+    ),
+    (   nb_current(tacnav_trace_watch, true)
+    ->  watch_close(Id, Outcome, Shown, Reason, S1)
+    ;   true
     ).
+
+%   watch_open(+Id, +Parent, +Name, +Stored, +SimStart)
+%   watch_close(+Id, +Outcome, +Shown, +Reason, +SimEnd)
+%
+%   While the global variable tacnav_trace_watch is `true` (a live view of
+%   the run), every node is told to the hook tacnav:trace_watch/1 as it
+%   opens, [open, Id, Parent, Name, ArgsText, SimStart], and as it closes,
+%   [close, Id, Outcome, ArgsText, ReasonText, SimEnd] (texts as in
+%   trace_record/10).  An error of the hook is ignored: watching never
+%   changes the run.
+
+:- multifile tacnav:trace_watch/1.
+:- dynamic tacnav:trace_watch/1.
+
+watch_open(Id, Parent, Name, Stored, S) :-
+    args_text(Stored, Args),
+    watch([open, Id, Parent, Name, Args, S]).
+
+watch_close(Id, Outcome, Shown, Reason, S1) :-
+    (   Outcome == success
+    ->  args_text(Shown, Args)
+    ;   Args = ""
+    ),
+    (   Reason == none
+    ->  ReasonText = ""
+    ;   term_short_text(Reason, ReasonText)
+    ),
+    watch([close, Id, Outcome, Args, ReasonText, S1]).
+
+watch(Event) :-
+    catch(ignore(tacnav:trace_watch(Event)), error(_, _), true).
 
 %   new_block(+Block, +First, +Last)
 %

@@ -9,7 +9,11 @@ writes to the output folder:
 ``trace.txt``       the tactic trace tree, indented; ``trace.dot`` the same in DOT;
 ``steps.txt``       the lines printed as the run went (one per step that acts or decides);
 ``trajectory.png``  the map from above with the trajectory, plans, obstacles, crowds, failures;
-``run.gif``         with ``animate=True``, the run frame by frame.
+``run.gif``         with ``animate=True``, the run frame by frame;
+``run.html``        with the pictures, the run in a browser (:mod:`reasoner.run.viewer`).
+
+With ``emit``, every change of the run is also given as an event as it happens
+(a live view, :mod:`reasoner.run.recording` and :mod:`reasoner.run.live`).
 
 :func:`reasoner.batch.supervised.run_supervised` makes the same run in a child
 process of its own, killed if it outlives its limits (what ``tacnav run`` and
@@ -23,6 +27,7 @@ node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
 
 from __future__ import annotations
 
+import contextlib
 import json
 import tempfile
 import time
@@ -31,7 +36,8 @@ from pathlib import Path
 from planning.errors import TacnavError
 from planning.interface import NavState
 
-from . import display
+from . import display, viewer
+from .recording import Recorder, sonar_geometry, watch_trace
 from .scenario import Scenario, load_scenario
 from .strategy import StrategyError, load_strategy, run_entry
 
@@ -55,7 +61,7 @@ RESULT_FIELDS = (
 
 
 #: the files a run writes to its output folder (run.gif only with ``animate``)
-RUN_FILES = ("result.json", "trace.txt", "trace.dot", "steps.txt", "trajectory.png", "run.gif")
+RUN_FILES = ("result.json", "trace.txt", "trace.dot", "steps.txt", "trajectory.png", "run.gif", "run.html")
 
 
 class SimTimeLimit(TacnavError):
@@ -100,11 +106,18 @@ class _Deadline:
     simulated time first.
     """
 
-    def __init__(self, nav, limit: float, wall_deadline: float | None = None, wall_limit: float | None = None):
+    def __init__(self, nav, limit: float, wall_deadline: float | None = None, wall_limit: float | None = None,
+                 on_tick=None):
         self._nav = nav
         self.limit = limit
         self._wall_deadline = wall_deadline
         self._wall_limit = wall_limit
+        self._on_tick = on_tick  # called before every tick (a Recorder's poll): it only reads
+
+    def _stop(self) -> bool:
+        if self._on_tick is not None:
+            self._on_tick()
+        return self._wall_passed()
 
     def _wall_passed(self) -> bool:
         return self._wall_deadline is not None and time.monotonic() >= self._wall_deadline
@@ -128,7 +141,7 @@ class _Deadline:
 
     def wait(self, seconds: float) -> None:
         left = self._remaining()
-        self._nav.wait(min(float(seconds), left), stop=self._wall_passed)
+        self._nav.wait(min(float(seconds), left), stop=self._stop)
         self._check_wall()
         if float(seconds) > left:
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while waiting")
@@ -136,7 +149,7 @@ class _Deadline:
     def wait_navigation(self, timeout: float | None = None) -> NavState:
         left = self._remaining()
         budget = left if timeout is None else min(float(timeout), left)
-        state = self._nav.wait_navigation(timeout=budget, stop=self._wall_passed)
+        state = self._nav.wait_navigation(timeout=budget, stop=self._stop)
         self._check_wall()
         if state is NavState.NAVIGATING and (timeout is None or float(timeout) > left):
             raise SimTimeLimit(f"simulated time limit of {self.limit:g} s reached while navigating")
@@ -176,12 +189,14 @@ def run_scenario(
     echo=None,
     limits: Limits = DEFAULT_LIMITS,
     pictures: bool = True,
+    emit=None,
 ) -> dict:
     """Run one scenario; return the result dict (also written to ``out_dir/result.json``).
 
     ``scenario`` is a :class:`~reasoner.run.scenario.Scenario` or a path to a scenario
     file; ``strategy`` and ``seed`` override the file's. ``echo`` receives each
-    step line as it happens. Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
+    step line as it happens; ``emit`` each event of the run as it happens
+    (:mod:`reasoner.run.recording`), ending with ``{"k": "end", "result": ...}``. Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
     (or :class:`~reasoner.run.strategy.StrategyError`) before the robot moves.
     """
     from reasoner.bridge.engine import Engine  # pyswip: not in the batch's fork server (reasoner.batch.preload)
@@ -190,12 +205,15 @@ def run_scenario(
     sc = sc.with_overrides(strategy=strategy, seed=seed)
     out = Path(out_dir) if out_dir is not None else Path("runs") / f"{sc.name}-{sc.seed}"
     steps: list[str] = []
+    rec = None
 
     def log(line: str) -> None:
         stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
         steps.append(stamp + line)
         if echo is not None:
             echo(stamp + line)
+        if rec is not None:
+            rec.step(sim.sim_time, line)
 
     wall0 = time.perf_counter()
     m = sc.fresh_map()
@@ -209,19 +227,27 @@ def run_scenario(
         raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
     sim = sc.simulation(m, gui=gui)
     try:
-        nav = _Deadline(sim, sc.time_limit, time.monotonic() + limits.wall, limits.wall)
+        title = f"{sc.name}, {sc.strategy.name}, seed {sc.seed}"
+        if pictures or emit is not None:
+            page = viewer.static_data(m, sim.record(), title=title, sonar=sonar_geometry(sim))
+            if emit is not None:
+                emit({"k": "init", "data": page})
+            rec = Recorder(sim, lambda: engine.context.counters.get("planned_paths", []), emit=emit)
+        nav = _Deadline(sim, sc.time_limit, time.monotonic() + limits.wall, limits.wall,
+                        on_tick=rec.poll if rec is not None else None)
         engine.set_context(map=m, nav=nav, log=log)
         log(f"scenario {sc.name}: {sc.start} -> {sc.goal} ({sc.goal_node}), strategy {sc.strategy.name}, "
             f"seed {sc.seed}, {sc.navlevel} navigation level")
         goal_text = f"{sc.entry}({sc.goal})"
-        outcome = run_entry(
-            engine,
-            goal_text,
-            inference_limit=limits.inferences,
-            wall_limit=limits.wall,
-            sim_time_limit=sc.time_limit,
-            sim_clock=lambda: sim.sim_time,
-        )
+        with watch_trace(engine, emit) if emit is not None else _no_watch():
+            outcome = run_entry(
+                engine,
+                goal_text,
+                inference_limit=limits.inferences,
+                wall_limit=limits.wall,
+                sim_time_limit=sc.time_limit,
+                sim_clock=lambda: sim.sim_time,
+            )
         final_node = sim.query_position()
         result_outcome, reason = outcome.outcome, outcome.reason
         if result_outcome == "success" and final_node != sc.goal_node:
@@ -263,8 +289,15 @@ def run_scenario(
         (out / "trace.txt").write_text(trace_text + "\n")
         (out / "trace.dot").write_text(display.dot(outcome.trace) + "\n")
         (out / "steps.txt").write_text("\n".join(steps) + "\n")
+        if rec is not None:
+            rec.finish()
         if pictures:
             from . import pictures as pics
+
+            viewer.write_run_html(out / "run.html", viewer.run_data(
+                page, trajectory=sim.trajectory, samples=rec.samples, plans=rec.plans, record=record,
+                trace=outcome.trace, steps=steps, result=result,
+            ))
 
             pics.trajectory_png(
                 out / "trajectory.png", m, record, sim.trajectory, result["planned_paths"],
@@ -272,12 +305,19 @@ def run_scenario(
             )
             if animate:
                 pics.run_gif(out / "run.gif", m, record, sim.frames(every=0.5))
+        if emit is not None:
+            emit({"k": "end", "result": dict(result)})
         result["trace_text"] = trace_text
         result["out_dir"] = str(out)
         return result
     finally:
         engine.set_context(map=None, nav=None, log=None)
         sim.close()
+
+
+@contextlib.contextmanager
+def _no_watch():
+    yield
 
 
 def prepare_out_dir(path, *, option: str = "--out") -> Path:

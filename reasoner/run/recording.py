@@ -1,0 +1,214 @@
+"""What a run records for its page (``run.html``) and its live view, beyond the navigation level's record.
+
+The navigation level keeps the robot's pose at every 0.1 s tick
+(``Simulation.trajectory``), the people's tracks, the obstacles and the
+failures (``Simulation.record()``). A :class:`Recorder` adds, while the run
+goes on:
+
+* every :data:`SAMPLE_EVERY` seconds of simulated time, a **sample**: the last
+  sonar reading (16 ranges, one per sensor, with the pose it was taken from)
+  and the people's positions;
+* each **planned path** with the simulated time it was planned at;
+* with ``emit``, the run as a stream of **events** for a live view
+  (:mod:`reasoner.run.live`): new poses, samples, plans, failures, obstacles,
+  step lines and trace nodes as they open and close.
+
+It only reads: :meth:`Recorder.poll` is called before every tick (the
+``stop`` callback the navigation level's waits already take) and with every
+step line, and never changes the simulation, the map or the engine; a run
+makes the same trajectory and result with or without it. The trace nodes of
+a live view come from the hook ``tacnav:trace_watch/1`` of
+``reasoner/prolog/trace.pl`` (:func:`watch_trace`), told of each node as it
+opens and closes: no query is made while the run goes on.
+
+An event is a dict with a kind ``k``::
+
+    {"k": "traj", "rows": [[t, x, y, yaw], ...]}           new poses (every tick)
+    {"k": "sample", "s": [t, x, y, yaw, [r0..r15], [px, py, ...]]}
+    {"k": "plan", "at": t, "path": [node, ...]}
+    {"k": "failure", "f": {"kind", "at", "x", "y", "arc"}}
+    {"k": "obstacle", "o": {"rect", "at", "height"}}
+    {"k": "step", "t": t, "text": line}
+    {"k": "open", "n": {"id", "parent", "name", "args", "s0"}}
+    {"k": "close", "n": {"id", "outcome", "args", "reason", "s1"}}
+    {"k": "end", "result": {...}}                          the run's result (no trace)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import threading
+from typing import Callable
+
+from reasoner.primitives.registry import foreign
+
+__all__ = ["SAMPLE_EVERY", "DIGITS", "Recorder", "sonar_geometry", "file_sink", "watch_trace"]
+
+#: Seconds of simulated time between two samples of the sonar and the people.
+SAMPLE_EVERY = 0.5
+#: Decimals kept of coordinates, ranges and headings (1 mm, 1 mrad).
+DIGITS = 3
+
+
+def _r(v: float) -> float:
+    return round(float(v), DIGITS)
+
+
+class Recorder:
+    """Samples of a run as it goes (see the module doc).
+
+    Parameters
+    ----------
+    sim : navlevel.Simulation
+        The navigation level (only read).
+    planned : callable
+        Returns the list of the paths planned so far (the engine context's
+        ``counters["planned_paths"]``); a new entry is recorded with the
+        simulated time it was first seen at.
+    every : float
+        Seconds of simulated time between samples.
+    emit : callable, optional
+        Receives each event (a live view).
+    """
+
+    def __init__(self, sim, planned: Callable[[], list], *, every: float = SAMPLE_EVERY,
+                 emit: Callable[[dict], None] | None = None):
+        if not every > 0:
+            raise ValueError(f"Recorder: every must be > 0, not {every!r}")
+        self.sim = sim
+        self._planned = planned
+        self.every = float(every)
+        self.emit = emit
+        self.samples: list[list] = []
+        self.plans: list[dict] = []
+        self._next = 0.0
+        self._sent = {"traj": 0, "failures": 0, "obstacles": 0}
+
+    def poll(self) -> None:
+        """Record what is due: a sample every :attr:`every` s, new plans; emit what is new."""
+        t = self.sim.sim_time
+        planned = self._planned() or []
+        for path in planned[len(self.plans):]:
+            plan = {"at": _r(t), "path": list(path)}
+            self.plans.append(plan)
+            self._send({"k": "plan", **plan})
+        if t + 1e-9 >= self._next:
+            self._sample(t)
+            self._next = (math.floor(t / self.every + 1e-9) + 1) * self.every
+        if self.emit is not None:
+            self._flush()
+
+    def step(self, t: float, text: str) -> None:
+        """A step line was printed at simulated time ``t``."""
+        self.poll()
+        self._send({"k": "step", "t": _r(t), "text": text})
+
+    def finish(self) -> None:
+        """The run ended: a last sample, and what is new."""
+        self._next = 0.0
+        self.poll()
+
+    def _sample(self, t: float) -> None:
+        sim = self.sim
+        traj = sim.trajectory
+        # the last reading was cast at the start of the last tick, from the pose before it
+        pose = traj[-2] if len(traj) >= 2 else traj[-1]
+        readings = [_r(r) for r in sim.sonar.readings.tolist()]
+        people = [_r(v) for v in sim.people.positions().ravel().tolist()]
+        s = [_r(t), _r(pose[1]), _r(pose[2]), _r(pose[3]), readings, people]
+        self.samples.append(s)
+        self._send({"k": "sample", "s": s})
+
+    def _flush(self) -> None:
+        sim = self.sim
+        traj = sim.trajectory
+        sent = self._sent
+        if len(traj) > sent["traj"]:
+            rows = [[_r(v) for v in pose] for pose in traj[sent["traj"]:]]
+            sent["traj"] = len(traj)
+            self._send({"k": "traj", "rows": rows})
+        for key, kind, field in (("failures", "failure", "f"), ("obstacles", "obstacle", "o")):
+            have = getattr(sim, key)
+            for item in have[sent[key]:]:
+                if kind == "failure":
+                    value = {"kind": item["kind"], "at": _r(item["at"]), "x": _r(item["x"]), "y": _r(item["y"]),
+                             "arc": list(item.get("arc") or [])}
+                else:
+                    value = {"rect": [_r(v) for v in item["rect"]], "at": _r(item["at"]), "height": item.get("height")}
+                self._send({"k": kind, field: value})
+            sent[key] = len(have)
+
+    def _send(self, event: dict) -> None:
+        if self.emit is not None:
+            self.emit(event)
+
+
+def sonar_geometry(sim) -> dict:
+    """The sonar ring of ``sim`` as the page draws it: sensor angles (rad, from the heading), cone, rim, range."""
+    from navlevel.sensors import CONE, MAX_RANGE  # pybullet: only where a simulation runs
+
+    sonar = sim.sonar
+    return {"angles": [_r(a) for a in sonar.sensor_angles.tolist()], "cone": _r(CONE), "rim": _r(sonar.rim),
+            "max_range": _r(MAX_RANGE)}
+
+
+def file_sink(path) -> Callable[[dict], None]:
+    """An ``emit`` that appends each event as one JSON line to ``path`` (a live view in another process).
+
+    The file is opened for appending, line-buffered, so that a reader sees whole lines.
+    """
+    f = open(path, "a", buffering=1, encoding="utf-8")  # noqa: SIM115 - it lives as long as the run
+    lock = threading.Lock()
+
+    def emit(event: dict) -> None:
+        line = json.dumps(event, separators=(",", ":"))
+        with lock:
+            f.write(line + "\n")
+
+    emit.close = f.close  # type: ignore[attr-defined]
+    return emit
+
+
+_WATCH: dict = {"fn": None, "registered": False}
+
+
+def _trace_event(ctx, event):
+    fn = _WATCH["fn"]
+    if fn is None:
+        return None
+    try:
+        if event[0] == "open":
+            _, nid, parent, name, args, s0 = event
+            fn({"k": "open", "n": {"id": int(nid), "parent": int(parent), "name": str(name), "args": str(args or ""),
+                                   "s0": _r(s0)}})
+        else:
+            _, nid, outcome, args, reason, s1 = event
+            fn({"k": "close", "n": {"id": int(nid), "outcome": str(outcome), "args": str(args or ""),
+                                    "reason": str(reason or ""), "s1": _r(s1)}})
+    except Exception:  # noqa: BLE001 - a live view never changes the run
+        pass
+    return None
+
+
+@contextlib.contextmanager
+def watch_trace(engine, fn: Callable[[dict], None]):
+    """While in the block, ``fn`` receives an ``open`` and a ``close`` event for every trace node.
+
+    Registers ``'$tacnav_trace_event'/1`` and the hook clause of
+    ``tacnav:trace_watch/1`` once per engine, and sets the global variable
+    ``tacnav_trace_watch`` for the block.
+    """
+    if not _WATCH["registered"]:
+        engine.register(foreign("$tacnav_trace_event", "+Event:value", _trace_event,
+                                doc="A trace node opened or closed (a live view)."))
+        engine.query_once("assertz((tacnav:trace_watch(E) :- user:'$tacnav_trace_event'(E)))")
+        _WATCH["registered"] = True
+    _WATCH["fn"] = fn
+    engine.query_once("nb_setval(tacnav_trace_watch, true)")
+    try:
+        yield
+    finally:
+        engine.query_once("nb_setval(tacnav_trace_watch, false)")
+        _WATCH["fn"] = None

@@ -14,6 +14,9 @@ $(STAMP): pyproject.toml
 	@command -v swipl >/dev/null 2>&1 || { \
 	  echo "swipl not found: installing Debian's swi-prolog-nox"; \
 	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq swi-prolog-nox; }
+	@command -v chromium >/dev/null 2>&1 || { \
+	  echo "chromium not found: installing Debian's chromium (the browser tests of run.html drive it headless)"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq chromium; }
 	@test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[test]'

@@ -1,4 +1,4 @@
-"""Summary statistics of a batch, as a table (``summary.md``) and plots (``summary.png``).
+"""Summary statistics of a batch, as a table (``summary.md``), plots (``summary.png``) and a page (``index.html``).
 
 Runs are grouped per strategy, and per scenario family and strategy (a run made
 from a plain scenario file counts as its own family, named after the scenario).
@@ -16,6 +16,11 @@ For each group:
 The runs that a cap of their process ended (:mod:`reasoner.batch.caps`: reason
 ``memory_limit(...)`` or ``cpu_limit(...)``, outcome ``error``) are counted apart
 among the errors: "killed by the memory cap", "killed by the CPU cap".
+
+``index.html`` (:func:`write_index`) is the summary and every run, with its
+outcome, reason and a link to its ``run.html`` where the run's pictures were
+made (``tacnav batch --pictures``: ``runs/RUN_ID/``; ``tacnav replay``:
+``replay/RUN_ID/``), sortable and filterable by strategy, outcome and reason.
 
 Examples
 --------
@@ -41,7 +46,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from reasoner.run import viewer
+
 from .caps import cap_kind
+from .store import natural_key
 
 __all__ = [
     "OUTCOMES",
@@ -58,7 +66,13 @@ __all__ = [
     "summary_png",
     "reason_kind",
     "write_summary",
+    "index_runs",
+    "write_index",
+    "RUN_PAGE_DIRS",
 ]
+
+#: Where a batch directory holds the runs' files (and so their run.html), in the order looked at.
+RUN_PAGE_DIRS = ("runs", "replay")
 
 #: The outcomes of a run, in display order.
 OUTCOMES = ("success", "failure", "timeout", "error")
@@ -411,9 +425,43 @@ def summary_png(rows: Sequence[dict], path) -> Path:
 
 
 def write_summary(directory, rows: Sequence[dict], *, undone: int = 0, unreadable: str = "") -> tuple[Path, Path]:
-    """Write ``directory/summary.md`` and ``directory/summary.png``; return their paths."""
+    """Write ``directory/summary.md``, ``directory/summary.png`` and ``directory/index.html``; return the first two."""
     directory = Path(directory)
     md = directory / "summary.md"
     md.write_text(summary_markdown(rows, undone=undone, unreadable=unreadable))
     png = summary_png(rows, directory / "summary.png")
+    write_index(directory, rows, undone=undone, unreadable=unreadable)
     return md, png
+
+
+def index_runs(directory, rows: Iterable[dict]) -> list[dict]:
+    """The runs as ``index.html`` lists them, in run id order, each with the link to its run.html if there is one.
+
+    >>> [r["link"] for r in index_runs("/nonexistent", [{"run_id": "a-1", "outcome": "success"}])]
+    ['']
+    """
+    directory = Path(directory)
+    out = []
+    for r in sorted(rows, key=lambda r: natural_key(str(r.get("run_id") or ""))):
+        rid = str(r.get("run_id") or "")
+        link = next((f"{d}/{rid}/run.html" for d in RUN_PAGE_DIRS
+                     if rid and (directory / d / rid / "run.html").is_file()), "")
+        out.append({
+            "run_id": rid, "family": family_of(r), "strategy": strategy_label(r.get("strategy")),
+            "seed": r.get("seed"), "outcome": r.get("outcome") or "error", "reason": r.get("reason") or "",
+            "reason_kind": reason_kind(r.get("reason")) if r.get("outcome") != "success" else "-",
+            "sim_time": r.get("sim_time"), "distance": r.get("distance"), "link": link,
+        })
+    return out
+
+
+def write_index(directory, rows: Sequence[dict], *, undone: int = 0, unreadable: str = "") -> Path:
+    """Write ``directory/index.html``: the summary and every run (see the module doc); return its path."""
+    directory = Path(directory)
+    rows = list(rows)
+    page = viewer.index_html(index_runs(directory, rows),
+                             summary_markdown=summary_markdown(rows, undone=undone, unreadable=unreadable),
+                             title=f"tacnav batch {directory.resolve().name}")
+    path = directory / "index.html"
+    path.write_text(page, encoding="utf-8")
+    return path

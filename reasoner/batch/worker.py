@@ -31,6 +31,7 @@ from pathlib import Path
 
 from planning.errors import TacnavError
 
+from reasoner.run.recording import file_sink
 from reasoner.run.runner import DEFAULT_LIMITS, Limits, run_scenario
 from reasoner.run.scenario import scenario_from_dict
 
@@ -124,6 +125,7 @@ def _run(spec: dict) -> dict:
         gui=bool(spec.get("gui")),
         animate=bool(spec.get("animate")),
         echo=_echo if spec.get("echo") else None,
+        emit=file_sink(spec["live"]) if spec.get("live") else None,  # tacnav run --view
     )
     result.pop("out_dir", None)
     return result

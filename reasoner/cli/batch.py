@@ -185,7 +185,7 @@ def main(args) -> int:
     if report.summary:
         print(report.summary)
     undone = f", {report.undone} left undone (the same command again makes them)" if report.undone else ""
-    print(f"wrote {out}/results.sqlite, results.csv, summary.md, summary.png "
+    print(f"wrote {out}/results.sqlite, results.csv, summary.md, summary.png, index.html "
           f"({report.made} runs made, {report.skipped} already done{undone}, {report.elapsed:.0f} s)",
           file=sys.stderr)
     if report.interrupted:

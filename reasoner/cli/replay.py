@@ -13,8 +13,8 @@ DESCRIPTION = (
     "Look RUN_ID up in DIR/results.sqlite, make the same run again (same scenario, strategy, seed "
     "and limits, caps included) in a child process, as tacnav run does, printing one line per "
     "tactic step, then the trace tree, and say whether the new result matches the stored one (it should: runs are "
-    "deterministic). Writes the run's files, trajectory.png included, to --out (default "
-    "DIR/replay/RUN_ID/), checked before the run starts. Exit code 0 for success, 1 for another "
+    "deterministic). Writes the run's files, trajectory.png and run.html included, to --out (default "
+    "DIR/replay/RUN_ID/), checked before the run starts; DIR/index.html then links the run to its run.html. Exit code 0 for success, 1 for another "
     "outcome, 2 for bad input."
 )
 
@@ -101,4 +101,18 @@ def main(args) -> int:
         print(f"\nsame result as the stored run ({result['outcome']}; only wall_time may differ)")
     print(f"outcome {result['outcome']}" + (f": {result['reason']}" if result.get("reason") else "")
           + f"; wrote {out}/")
+    _refresh_index(d)
     return 0 if result["outcome"] == "success" else 1
+
+
+def _refresh_index(d: Path) -> None:
+    """Write DIR/index.html again, so that it links the replayed run's run.html (a failure only says so)."""
+    from reasoner.batch.store import ResultStore, StoreError
+    from reasoner.batch.summary import write_index
+
+    try:
+        with ResultStore(d, readonly=True) as store:
+            rows = store.rows()
+        write_index(d, rows)
+    except (StoreError, OSError) as exc:
+        print(f"tacnav replay: could not write {d / 'index.html'} ({exc})", file=sys.stderr)

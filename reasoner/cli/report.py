@@ -5,11 +5,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-HELP = "rebuild a batch's summary.md and summary.png from DIR/results.sqlite and print it"
+HELP = "rebuild a batch's summary.md, summary.png and index.html from DIR/results.sqlite and print it"
 DESCRIPTION = (
     "Read the runs recorded in DIR/results.sqlite (by tacnav batch, even one still going or "
     "interrupted), print the summary table per strategy and per scenario family, and rewrite "
-    "DIR/summary.md, DIR/summary.png and DIR/results.csv. The store is only read (a read-only "
+    "DIR/summary.md, DIR/summary.png, DIR/index.html (the summary and every run, with a link to its run.html "
+    "where its pictures were made; sortable and filterable) and DIR/results.csv. The store is only read (a read-only "
     "directory or copy works: the summary is printed, and the files that cannot be written are "
     "named). When rows of a damaged store cannot be read, the summary is made from the others and "
     "says how many were left out. Exit code 0; 1 when some rows could not be read; 2 when DIR holds "
@@ -52,7 +53,7 @@ def main(args) -> int:
     try:
         md, png = write_summary(d, rows, undone=missing, unreadable=problem)
     except OSError as exc:
-        unwritten.append(f"summary.md, summary.png ({exc.strerror or exc})")
+        unwritten.append(f"summary.md, summary.png, index.html ({exc.strerror or exc})")
     try:
         ResultStore.write_csv_rows(d / "results.csv", rows)
     except StoreError as exc:
@@ -60,7 +61,7 @@ def main(args) -> int:
     if unwritten:
         _say(f"{d}: the summary is printed above, but could not write {'; '.join(unwritten)}")
     else:
-        print(f"wrote {md}, {png}, {d / 'results.csv'}", file=sys.stderr)
+        print(f"wrote {md}, {png}, {d / 'index.html'}, {d / 'results.csv'}", file=sys.stderr)
     if problem:
         _say(problem)
         return 1

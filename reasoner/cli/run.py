@@ -3,16 +3,20 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
+import tempfile
+import threading
 from pathlib import Path
 
 HELP = "run a scenario: a strategy navigates the simulated robot; writes result.json, traces and pictures"
 DESCRIPTION = (
     "Run SCENARIO (a scenario YAML file): its strategy's entry point is called on the goal, "
     "the simulated robot navigates, and one line is printed per tactic step that acts or decides. "
-    "Writes result.json, trace.txt, trace.dot, steps.txt and trajectory.png (and run.gif with --animate) "
-    "to --out. The run is made in a child process: past its wall-clock limit the run is aborted "
+    "Writes result.json, trace.txt, trace.dot, steps.txt, trajectory.png and run.html (the run in a browser; "
+    "run.gif with --animate) to --out. With --view the same page is served on 127.0.0.1 while the run "
+    "goes on, and follows it live. The run is made in a child process: past its wall-clock limit the run is aborted "
     "(outcome timeout, with its trace), and a process still there --hard-timeout seconds after it "
     "started is killed (result.json then says so). The child's memory and CPU time are capped "
     "(--memory-limit, --cpu-limit): a run past a cap ends as error, the cap as its reason. "
@@ -31,6 +35,17 @@ def positive_seconds(text: str) -> float:
     return v
 
 
+def non_negative_seconds(text: str) -> float:
+    """An argparse type: a finite number of seconds, zero or more."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not math.isfinite(v) or v < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number of seconds, zero or more")
+    return v
+
+
 def add_arguments(p):
     from .batch import _one_line_errors, add_cap_arguments
 
@@ -41,6 +56,12 @@ def add_arguments(p):
     p.add_argument("--seed", type=int, metavar="N", help="seed instead of the scenario's")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
     p.add_argument("--animate", action="store_true", help="also write run.gif, the run seen from above")
+    p.add_argument("--view", action="store_true",
+                   help="serve the run's page on http://127.0.0.1:PORT/ (a free port, printed) and stream the run "
+                   "to it live; loopback only, the page changes nothing in the run, the server stops when it ends")
+    p.add_argument("--view-wait", type=non_negative_seconds, default=60.0, metavar="S",
+                   help="with --view, start the run once a page follows it, or after S wall seconds (default 60; "
+                   "0: at once)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/<scenario>-<seed>/); "
                    "checked before the run starts")
     p.add_argument("--sandbox", action="store_true",
@@ -74,13 +95,40 @@ def main(args) -> int:
             "gui": args.gui, "animate": args.animate, "echo": not args.quiet,
             "memory_limit": args.memory_limit, "cpu_limit": args.cpu_limit,
         }
-        result = run_supervised(spec, sc, hard_timeout=args.hard_timeout)
+        with _live_view(spec, f"{sc.name}, {sc.strategy.name}, seed {sc.seed} (live)", args.view_wait) if args.view \
+                else contextlib.nullcontext():
+            result = run_supervised(spec, sc, hard_timeout=args.hard_timeout)
     except TacnavError as exc:
         print(f"tacnav run: {exc}", file=sys.stderr)
         return 2
     print()
     print(summary(result))
     return 0 if result["outcome"] == "success" else 1
+
+
+@contextlib.contextmanager
+def _live_view(spec: dict, title: str, wait: float):
+    """Serve the live view while the run (in its child process) writes its events to a file the server reads."""
+    from reasoner.run.live import Feed, LiveServer, follow_file
+
+    with tempfile.TemporaryDirectory(prefix="tacnav-live-") as tmp:
+        events = Path(tmp) / "events.jsonl"
+        events.touch()
+        spec["live"] = str(events)
+        feed = Feed()
+        server = LiveServer(feed, title=title)
+        done = threading.Event()
+        reader = follow_file(events, feed, done=done)
+        print(f"live view: {server.url} (loopback only)", flush=True)
+        if wait > 0:
+            print(f"waiting for a page to open it (at most {wait:g} s) before the run starts", flush=True)
+            server.wait_for_page(wait)
+        try:
+            yield server
+        finally:
+            done.set()
+            reader.join(10)
+            server.close()
 
 
 def _num(value, fmt: str) -> str:
@@ -107,5 +155,6 @@ def summary(r: dict) -> str:
     if r.get("sim_time") is None:
         lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt)")
     else:
-        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png)")
+        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png, "
+                     "run.html)")
     return "\n".join(lines)

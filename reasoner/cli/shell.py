@@ -41,6 +41,11 @@ What it gives, and how:
   time. The scenario's strategy file is loaded (and vetted), so its entry
   point can be called at the prompt (``navigate_to(printer_ux).``);
   ``--strategy FILE`` loads more.
+* **The live view**: with ``--scenario`` and ``--view``, the run's page
+  (:mod:`reasoner.run.viewer`) is served on ``127.0.0.1`` (a free port,
+  printed) and follows the session (:mod:`reasoner.run.live`): the robot
+  moving, the trace growing, the steps, as the queries typed at the prompt
+  make them. The page only reads; the server stops when the session ends.
 """
 
 from __future__ import annotations
@@ -71,6 +76,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--seed", type=int, default=None, help="the simulation's seed (default: the scenario's)")
     parser.add_argument("--gui", action="store_true", help="show the pybullet GUI (needs a display)")
     parser.add_argument("--quiet", action="store_true", help="do not echo the steps as %% lines")
+    parser.add_argument("--view", action="store_true",
+                        help="with --scenario: serve the run's page on http://127.0.0.1:PORT/ (a free port, printed) "
+                        "and stream the session to it live (loopback only; the page changes nothing)")
 
 
 def _error(msg: str) -> int:
@@ -85,6 +93,8 @@ def main(args) -> int:
 
     if args.map and args.scenario:
         return _error("give --map or --scenario, not both (a scenario names its map)")
+    if args.view and not args.scenario:
+        return _error("--view needs --scenario (it shows the simulated robot)")
     engine = Engine.instance()
     strategies = list(args.strategy)
     sim = None
@@ -113,12 +123,20 @@ def main(args) -> int:
             sim.close()
         return _error(str(exc))
 
+    view = None
+    if args.view:
+        view = _LiveView(engine, sim, m, f"{sc.name}, shell session, seed {sc.seed} (live)")
+        banner.append(f"live view: {view.server.url} (loopback only)")
+
     def log(line: str) -> None:
         if not args.quiet:
             stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
             print(f"% {stamp}{line}", flush=True)
+        if view is not None:
+            view.recorder.step(sim.sim_time, line)
 
-    engine.set_context(map=m, nav=_InterruptibleNav(sim) if sim is not None else None, log=log)
+    nav = _InterruptibleNav(sim, on_tick=view.recorder.poll if view else None) if sim is not None else None
+    engine.set_context(map=m, nav=nav, log=log)
     try:
         for f in dict.fromkeys(strategies):
             try:
@@ -126,11 +144,44 @@ def main(args) -> int:
             except (TacnavError, PrologError, OSError) as exc:
                 return _error(str(exc))
             banner.append(f"strategy {Path(f).name}: entries {', '.join(entries) or 'none'}")
-        return run_shell(engine, banner)
+        if view is None:
+            return run_shell(engine, banner)
+        with view.watching():
+            return run_shell(engine, banner)
     finally:
         engine.set_context()
+        if view is not None:
+            view.close()
         if sim is not None:
             sim.close()
+
+
+class _LiveView:
+    """The session's live view: a recorder of the simulation that feeds the page's server."""
+
+    def __init__(self, engine, sim, m, title: str):
+        from reasoner.run import viewer
+        from reasoner.run.live import Feed, LiveServer
+        from reasoner.run.recording import Recorder, sonar_geometry
+
+        self.engine = engine
+        self.feed = Feed()
+        self.feed.publish({"k": "init", "data": viewer.static_data(m, sim.record(), title=title,
+                                                                   sonar=sonar_geometry(sim))})
+        self.recorder = Recorder(sim, lambda: engine.context.counters.get("planned_paths", []),
+                                 emit=self.feed.publish)
+        self.recorder.poll()
+        self.server = LiveServer(self.feed, title=title)
+
+    def watching(self):
+        from reasoner.run.recording import watch_trace
+
+        return watch_trace(self.engine, self.feed.publish)
+
+    def close(self) -> None:
+        self.recorder.finish()
+        self.feed.publish({"k": "end", "result": {}})
+        self.server.close()
 
 
 class _PythonSigint:
@@ -167,19 +218,26 @@ class _InterruptibleNav:
     which the toplevel prints before the next prompt.
     """
 
-    def __init__(self, nav):
+    def __init__(self, nav, on_tick=None):
         self._nav = nav
+        self._on_tick = on_tick  # before every tick (the live view's recorder): it only reads
 
     def __getattr__(self, name):
         return getattr(self._nav, name)
 
+    def _stop(self) -> bool:
+        self._on_tick()
+        return False
+
     def wait_navigation(self, timeout=None):
+        stop = self._stop if self._on_tick is not None else None
         with _PythonSigint():
-            return self._nav.wait_navigation(timeout)
+            return self._nav.wait_navigation(timeout, stop=stop)
 
     def wait(self, seconds):
+        stop = self._stop if self._on_tick is not None else None
         with _PythonSigint():
-            return self._nav.wait(seconds)
+            return self._nav.wait(seconds, stop=stop)
 
 
 def _load_strategy(engine, path) -> list[str]:

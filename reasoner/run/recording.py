@@ -86,29 +86,30 @@ class Recorder:
         self._next = 0.0
         self._sent = {"traj": 0, "failures": 0, "obstacles": 0}
 
-    def poll(self) -> None:
-        """Record what is due: a sample every :attr:`every` s, new plans; emit what is new."""
+    def poll(self, *, flush: bool = False) -> None:
+        """Record what is due: new plans, a sample every :attr:`every` s; then (or with ``flush``) emit what is new."""
         t = self.sim.sim_time
         planned = self._planned() or []
         for path in planned[len(self.plans):]:
             plan = {"at": _r(t), "path": list(path)}
             self.plans.append(plan)
             self._send({"k": "plan", **plan})
-        if t + 1e-9 >= self._next:
+        due = t + 1e-9 >= self._next
+        if due:
             self._sample(t)
             self._next = (math.floor(t / self.every + 1e-9) + 1) * self.every
-        if self.emit is not None:
+        if self.emit is not None and (due or flush):
             self._flush()
 
     def step(self, t: float, text: str) -> None:
         """A step line was printed at simulated time ``t``."""
-        self.poll()
+        self.poll(flush=True)
         self._send({"k": "step", "t": _r(t), "text": text})
 
     def finish(self) -> None:
         """The run ended: a last sample, and what is new."""
         self._next = 0.0
-        self.poll()
+        self.poll(flush=True)
 
     def _sample(self, t: float) -> None:
         sim = self.sim

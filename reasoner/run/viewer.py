@@ -33,8 +33,8 @@ Examples
 --------
 >>> parse_steps(["[   25.9s] navigation ended: failure", "no stamp"])
 [[25.9, 'navigation ended: failure'], [0.0, 'no stamp']]
->>> "</script" in run_html({"title": "</script><b>x</b>", "traj": []})
-False
+>>> run_html({"title": "</script><b>x</b>", "traj": []}).count("</script")  # the page's own two
+2
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def map_data(m: TopoMap, walls: Sequence = ()) -> dict:
     >>> from planning import load_map
     >>> d = map_data(load_map("scenarios/maps/irst.yaml"))
     >>> d["nodes"][0]["id"], d["nodes"][0]["rect"], len(d["arcs"])
-    ('central', [6.0, 10.0, 10.0, 12.0], 19)
+    ('central', [1.0, 10.0, 19.0, 12.0], 18)
     """
     nodes = [{"id": n, "type": a["type"], "rect": [_r(v) for v in rect(a)]}
              for n, a in sorted(m.graph.nodes(data=True))]

@@ -240,6 +240,7 @@
   }
   function showResult(r) {
     run.result = r;
+    if (!r.outcome) { return; }
     el.outcome.textContent = r.outcome + (r.reason ? ': ' + r.reason : '');
     el.outcome.className = 'badge ' + r.outcome;
   }
@@ -377,7 +378,7 @@
       var next = state.t + (now - state.lastFrame) / 1000 * state.speed;
       if (next >= run.end) {
         next = run.end;
-        if (!D.live || (run.result && run.result.outcome)) { state.t = next; render(); setPlaying(false); return; }
+        if (!D.live || run.result) { state.t = next; render(); setPlaying(false); return; }
       }
       state.t = next;
       render();
@@ -424,7 +425,7 @@
       if (ev.k === 'end') { es.close(); el.live.textContent = 'live: the run ended'; }
     };
     es.onerror = function () {
-      if (run.result && run.result.outcome) { es.close(); return; }
+      if (run.result) { es.close(); return; }
       el.live.textContent = 'live: reconnecting';
     };
   }

@@ -86,6 +86,9 @@ class _Handler(BaseHTTPRequestHandler):
             self.wfile.write(body)
         elif path == "/events":
             self._events()
+        elif path == "/favicon.ico":  # asked for by every browser: none, and no error
+            self.send_response(204)
+            self.end_headers()
         else:
             self.send_error(404, "not found")
 

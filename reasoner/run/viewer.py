@@ -26,8 +26,10 @@ What the data holds (:func:`run_data`), and how much of it:
               about 5,000 of a long run), with their simulated start and end;
 ``steps``     ``[t, text]``, the printed story.
 
-A 10-minute run with 10 people is about 1 MB (a tick's pose is ~35 bytes,
-6,000 of them; a sample with 10 people ~200 bytes, 1,200 of them).
+A 10-minute run with 10 people is about 0.55 MB of poses and samples (a
+tick's pose is ~32 bytes, 6,000 of them; a sample with 10 people ~290 bytes,
+1,200 of them), and under 2 MB with a trace at its bounds (5,000 nodes with
+long arguments, ~1.4 MB); ``tests/test_viewer_data.py`` checks the bound.
 
 Examples
 --------

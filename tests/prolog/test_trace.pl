@@ -70,6 +70,43 @@ test(long_args_shortened, [true(Len =< 120)]) :-
     trace_node(_, 0, length, A, _, _, _, _, _, _),
     string_length(A, Len).
 
+%   The watch hook of a live view (tacnav:trace_watch/1): every node told as
+%   it opens and closes, with its texts and simulated times; not told when
+%   the watch is off; a hook that throws changes nothing in the run.
+
+:- dynamic watched/1.
+
+tacnav:trace_watch(E) :-
+    (   nb_current(test_watch, throw)
+    ->  type_error(test, E)
+    ;   assertz(watched(E))
+    ).
+
+test(watch, [ true(Es == [ [open, 1, 0, then, "", 5.0],
+                            [open, 2, 1, act, "a", 5.0],
+                            [close, 2, success, "a", "", 5.0],
+                            [open, 3, 1, act, "b", 5.0],
+                            [close, 3, failure, "", "failed(act(b))", 5.0],
+                            [close, 1, failure, "", "failed(act(b))", 5.0] ]),
+              cleanup(( nb_setval(tacnav_trace_watch, false), retractall(watched(_)), set_clock(0.0) )) ]) :-
+    script([ok, fail]),
+    set_clock(5.0),
+    retractall(watched(_)),
+    nb_setval(tacnav_trace_watch, true),
+    run_entry(act(a) then act(b), [], failure, _),
+    findall(E, watched(E), Es).
+
+test(watch_off_and_failing_hook, [ true(N-O == 0-success),
+              cleanup(( nb_setval(tacnav_trace_watch, false), nb_setval(test_watch, none), retractall(watched(_)) )) ]) :-
+    script([ok, ok]),
+    retractall(watched(_)),
+    nb_setval(tacnav_trace_watch, false),
+    run_entry(act(a), [], success, _),
+    aggregate_all(count, watched(_), N),
+    nb_setval(tacnav_trace_watch, true),
+    nb_setval(test_watch, throw),
+    run_entry(act(b), [], O, _).
+
 :- end_tests(trace).
 
 /*  The bounded trace (trace_bounds/3): random trees of tactic applications,

@@ -1,0 +1,161 @@
+"""What run.html is made of, without a browser: the recording leaves the run as it was, the events of a
+live view tell the whole trace, the page stays small, the live server only listens on loopback and stops."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import threading
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from reasoner.run import viewer
+from reasoner.run.display import TraceNode
+from reasoner.run.live import HOST, Feed, LiveServer, follow_file
+
+ROOT = Path(__file__).resolve().parent.parent
+REF = json.loads((ROOT / "tests" / "data" / "trajectories" / "irst_printer.json").read_text())
+
+
+def test_a_recorded_run_with_live_events_is_the_run_without_them(tmp_path):
+    """The recorder and the trace watch only read: same result as the reference, same poses, whole trace."""
+    from reasoner.run.runner import run_scenario
+
+    events = []
+    result = run_scenario(ROOT / "scenarios" / "irst_printer.yaml", out_dir=tmp_path, emit=events.append)
+    want = REF["result"]
+    got = {k: v for k, v in result.items() if k not in ("wall_time", "trace_text", "out_dir")}
+    assert {k: v for k, v in got.items() if k != "distance"} == {k: v for k, v in want.items() if k != "distance"}
+    assert events[0]["k"] == "init" and events[-1] == {"k": "end", "result": json.loads(json.dumps(
+        {k: v for k, v in result.items() if k not in ("trace_text", "out_dir")}))}
+    poses = [row[1:] for e in events if e["k"] == "traj" for row in e["rows"]]
+    assert len(poses) == len(REF["trajectory"])
+    assert max(abs(a - b) for p, q in zip(poses, REF["trajectory"]) for a, b in zip(p[:2], q[:2])) <= 0.021
+    # the trace as the live view saw it is the run's trace
+    seen = {}
+    for e in events:
+        if e["k"] == "open":
+            seen[e["n"]["id"]] = {"outcome": "running", "s0": e["n"]["s0"], "s1": None, "name": e["n"]["name"]}
+        elif e["k"] == "close":
+            seen[e["n"]["id"]].update(outcome=e["n"]["outcome"], s1=e["n"]["s1"])
+    page = json.loads(_data_of((tmp_path / "run.html").read_text()))
+    assert [(i, n["outcome"], n["s0"], n["s1"]) for i, n in sorted(seen.items())] == \
+        [(n["id"], n["outcome"], n["s0"], n["s1"]) for n in page["trace"]]
+    # plans with the time they were made at; the steps with theirs
+    assert [(p["at"], p["path"]) for p in page["plans"]] == [(0.1, want["planned_paths"][0]),
+                                                              (27.2, want["planned_paths"][1])]
+    assert [e["text"] for e in events if e["k"] == "step"] == [s[1] for s in page["steps"]]
+    assert page["failures"][0]["kind"] == "obstacle" and page["failures"][0]["at"] == 25.9
+    # samples every 0.5 s: the sonar ranges with the pose they were cast from, people (none here)
+    ts = [s[0] for s in page["samples"]]
+    assert ts[:3] == [0.0, 0.5, 1.0] and ts[-1] == result["sim_time"]
+    assert all(len(s[4]) == 16 and s[5] == [] for s in page["samples"])
+    near_obstacle = next(s for s in page["samples"] if s[0] == 25.5)
+    assert min(near_obstacle[4]) < 1.0  # the obstacle ahead, seen by the sonar
+
+
+def _data_of(html: str) -> str:
+    start = html.index('<script type="application/json" id="tacnav-data">') + len(
+        '<script type="application/json" id="tacnav-data">')
+    return html[start:html.index("</script>", start)]
+
+
+def test_a_ten_minute_run_page_stays_under_a_few_megabytes():
+    """At the recording rates (a pose per tick, a sample per 0.5 s) and the trace's bounds (about 5,000 nodes)."""
+    from planning import load_map
+
+    m = load_map(ROOT / "scenarios" / "maps" / "irst.yaml")
+    static = {"title": "t", "map": viewer.map_data(m), "colours": {}, "sonar": {}}
+    traj = [(i / 10, 12.345678 + i * 1e-3, -3.456789, 1.234567) for i in range(6001)]
+    samples = [[i / 2, 12.345, -3.456, 1.234, [4.321] * 16, [10.123, -5.432] * 10] for i in range(1201)]
+    trace = [TraceNode(i, max(0, i - 1) if i % 7 else 1, "wait_navigation", "success" + ", node_name" * 12,
+                       "failure", "obstacle(x_wc, west_n1)", i * 0.12, i * 0.12 + 0.1, 0.0, 0.0)
+             for i in range(1, 5001)]
+    steps = [f"[{i:7.1f}s] navigation started along [x_wc, central, x_ec, east_n, x_ne, north]" for i in range(600)]
+    data = viewer.run_data(static, trajectory=traj, samples=samples, trace=trace, steps=steps,
+                           record={"failures": [{"kind": "obstacle", "at": 1.0, "x": 0, "y": 0}] * 50})
+    size = len(viewer.run_html(data).encode("utf-8"))
+    assert size < 3_000_000, size
+
+
+def test_page_data_cannot_end_its_script_element():
+    html = viewer.run_html({"title": "x", "steps": [[0.0, "</script><script>alert(1)</script>"]]})
+    assert html.count("</script>") == 2  # the page's own two elements
+    assert json.loads(_data_of(html))["steps"][0][1] == "</script><script>alert(1)</script>"
+
+
+def _get(url, headers=None, timeout=5):
+    req = urllib.request.Request(url, headers=headers or {})
+    with urllib.request.urlopen(req, timeout=timeout) as r:
+        return r.status, r.headers.get("Content-Type"), r.read().decode()
+
+
+def test_live_server_serves_the_page_and_every_event_on_loopback_then_stops():
+    feed = Feed()
+    server = LiveServer(feed, title="a live run")
+    try:
+        assert server._httpd.server_address[0] == HOST == "127.0.0.1"
+        status, kind, page = _get(server.url)
+        assert status == 200 and kind.startswith("text/html") and "<title>a live run</title>" in page
+        for i in range(3):
+            feed.publish({"k": "step", "t": float(i), "text": f"step {i}"})
+        got = []
+
+        def read():
+            with urllib.request.urlopen(server.url + "events", timeout=10) as r:
+                got.append(r.read().decode())
+
+        reader = threading.Thread(target=read)
+        reader.start()
+        assert server.wait_for_page(10)
+        feed.publish({"k": "end", "result": {}})
+        server.close()
+        reader.join(10)
+        text = got[0]
+        assert [ln for ln in text.splitlines() if ln.startswith("id: ")] == ["id: 0", "id: 1", "id: 2", "id: 3"]
+        assert '"text":"step 2"' in text and text.rstrip().endswith('data: {"k":"end","result":{}}')
+        with pytest.raises(urllib.error.URLError):
+            _get(server.url, timeout=2)
+    finally:
+        server.close()
+
+
+def test_a_reconnecting_page_gets_the_events_after_the_last_it_saw():
+    feed = Feed()
+    for i in range(5):
+        feed.publish({"k": "step", "t": float(i), "text": str(i)})
+    feed.close()
+    with LiveServer(feed) as server:
+        _, _, text = _get(server.url + "events", headers={"Last-Event-ID": "2"})
+    assert [ln for ln in text.splitlines() if ln.startswith("id: ")] == ["id: 3", "id: 4"]
+
+
+def test_follow_file_reads_whole_lines_only(tmp_path):
+    path = tmp_path / "events.jsonl"
+    path.write_text('{"k": "step", "t": 0, "text": "a"}\nnot json\n{"k": "st')
+    feed = Feed()
+    done = threading.Event()
+    thread = follow_file(path, feed, done=done)
+    with open(path, "a") as f:
+        f.write('ep", "t": 1, "text": "b"}\n')
+    done.set()
+    thread.join(10)
+    events, _ = feed.read(0, 0)
+    assert [json.loads(e)["text"] for e in events] == ["a", "b"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["shell", "--map", "scenarios/maps/irst.yaml", "--view"], "tacnav shell: --view needs --scenario"),
+    (["run", "scenarios/plain.yaml", "--view", "--view-wait", "-1"], "'-1' is not a finite number of seconds"),
+], ids=["shell-view-without-scenario", "negative-view-wait"])
+def test_view_options_refuse_bad_input_in_one_line(argv, message):
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.run([sys.executable, "-m", "reasoner.cli", *argv], cwd=ROOT, env=env, capture_output=True,
+                          text=True, timeout=60, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 2
+    assert message in proc.stderr and len(proc.stderr.strip().splitlines()) == 1, proc.stderr

@@ -27,7 +27,8 @@ import pexpect
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-REF = json.loads((ROOT / "tests" / "data" / "trajectories" / "irst_printer.json").read_text())["trajectory"]
+_REF = json.loads((ROOT / "tests" / "data" / "trajectories" / "irst_printer.json").read_text())
+REF, REF_RESULT = _REF["trajectory"], _REF["result"]
 TACNAV = [sys.executable, "-m", "reasoner.cli"]
 PROMPT = r"\?- "
 #: 2 cm, the tolerance of tests/test_trajectories.py, plus the page's 1 mm rounding
@@ -167,6 +168,32 @@ def test_clicking_a_trace_node_moves_the_slider_to_its_start(run_page, run_dir):
     _wait_render(run_page)
     assert run_page.slider() == pytest.approx(110.2)
     assert "success" in node.get_attribute("class").split()
+    assert run_page.errors == []
+
+
+def test_plans_and_failures_are_shown_from_when_they_happened(run_page, run_dir):
+    p = run_page.page
+    steps = (run_dir / "steps.txt").read_text().splitlines()
+    replan = float(re.match(r"\[\s*([0-9.]+)s\] replan", next(s for s in steps if "] replan " in s)).group(1))
+    failed_at = REF_RESULT["failures"][0]["at"]
+    assert failed_at < replan
+
+    def shown(selector):
+        return [e.get_attribute("visibility") for e in p.locator(selector).all()]
+
+    p.evaluate(f"tacnavView.setTime({failed_at - 1})")
+    _wait_render(run_page)
+    assert shown("#plans .plan") == ["visible", "hidden"] and shown("#failures .failure") == ["hidden"]
+    p.locator("#marks span", has_text="\u2715").click()  # the failure's mark under the slider
+    _wait_render(run_page)
+    assert run_page.slider() == pytest.approx(failed_at)
+    assert shown("#plans .plan") == ["visible", "hidden"] and shown("#failures .failure") == ["visible"]
+    p.evaluate(f"tacnavView.setTime({replan})")
+    _wait_render(run_page)
+    assert shown("#plans .plan") == ["visible", "visible"]
+    x, y = (float(v) for v in p.locator("#failures .failure").get_attribute("transform")[10:-1].split(","))
+    fx, fy, _ = REF[round(failed_at * 10)]
+    assert abs(x - fx) <= TOLERANCE and abs(y - fy) <= TOLERANCE  # where the robot was when it failed
     assert run_page.errors == []
 
 
@@ -316,7 +343,7 @@ def test_run_view_streams_the_run_and_changes_nothing_in_it(browser, tmp_path):
         out, _ = proc.communicate(timeout=60)
         assert proc.returncode == 0
         result = json.loads((tmp_path / "result.json").read_text())
-        ref = json.loads((ROOT / "tests" / "data" / "trajectories" / "irst_printer.json").read_text())["result"]
+        ref = REF_RESULT
         assert {k: v for k, v in result.items() if k not in ("wall_time", "distance")} == \
             {k: v for k, v in ref.items() if k != "distance"}
         n = page.page.evaluate("tacnavView.run.traj.length")

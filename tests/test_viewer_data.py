@@ -159,3 +159,28 @@ def test_view_options_refuse_bad_input_in_one_line(argv, message):
                           text=True, timeout=60, stdin=subprocess.DEVNULL)
     assert proc.returncode == 2
     assert message in proc.stderr and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+
+
+def test_report_writes_the_index_linking_each_run_page_made(tmp_path):
+    from reasoner.batch.store import ResultStore
+
+    with ResultStore(tmp_path) as store:
+        for i, outcome in enumerate(["success", "failure", "success"], start=1):
+            store.put({"run_id": f"plain-reactive-{i}", "scenario": "plain", "strategy": "strategies/reactive.pl",
+                       "seed": i, "outcome": outcome, "reason": "no_path(a, b)" if outcome == "failure" else "",
+                       "sim_time": 30.0 + i, "distance": 20.0, "replans": 0, "navigations": 1, "failures": []})
+    for sub, rid in (("runs", "plain-reactive-1"), ("replay", "plain-reactive-2")):
+        (tmp_path / sub / rid).mkdir(parents=True)
+        (tmp_path / sub / rid / "run.html").write_text("<!DOCTYPE html>")
+    proc = subprocess.run([sys.executable, "-m", "reasoner.cli", "report", str(tmp_path)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert f"{tmp_path / 'index.html'}" in proc.stderr
+    page = (tmp_path / "index.html").read_text()
+    runs = json.loads(_data_of(page))["runs"]
+    assert [(r["run_id"], r["outcome"], r["reason_kind"], r["link"]) for r in runs] == [
+        ("plain-reactive-1", "success", "-", "runs/plain-reactive-1/run.html"),
+        ("plain-reactive-2", "failure", "no_path", "replay/plain-reactive-2/run.html"),
+        ("plain-reactive-3", "success", "-", ""),
+    ]
+    assert "<h2>Per strategy</h2>" in page and "<td>reactive</td>" in page

@@ -128,6 +128,7 @@ def _live_view(spec: dict, title: str, wait: float):
         finally:
             done.set()
             reader.join(10)
+            feed.publish({"k": "end", "result": {}})  # for a run killed before it said it ended
             server.close()
 
 

@@ -18,7 +18,8 @@
     speed: document.getElementById('speed'), time: document.getElementById('time'),
     clock: document.getElementById('clock'), svg: document.getElementById('map'),
     pose: document.getElementById('pose'), legend: document.getElementById('legend'),
-    trace: document.getElementById('trace'), steps: document.getElementById('steps')
+    trace: document.getElementById('trace'), steps: document.getElementById('steps'),
+    marks: document.getElementById('marks')
   };
   var layers = {};
   var colours = {};
@@ -270,11 +271,36 @@
     return best;
   }
 
+  // the plans (triangles) and the failures (crosses) under the slider, where they happened in time
+  function marks() {
+    state.marksEnd = run.end;
+    state.marksCount = run.plans.length + run.failures.length;
+    el.marks.innerHTML = '';
+    var span = run.end > 0 ? run.end : 1;
+    function mark(at, text, colour, title) {
+      var m = document.createElement('span');
+      m.textContent = text;
+      m.style.color = colour;
+      m.style.left = (100 * at / span) + '%';
+      m.title = title;
+      m.addEventListener('click', function () { select(null); setTime(at); });
+      el.marks.appendChild(m);
+    }
+    run.plans.forEach(function (p, i) {
+      mark(p.at, '\u25b2', p.el.getAttribute('stroke'), 'plan ' + (i + 1) + ' at ' + fmt(p.at) + ' s');
+    });
+    run.failures.forEach(function (f) {
+      var c = (colours.failures || {})[f.kind] || (colours.failures || {}).other || '#e41a1c';
+      mark(f.at, '\u2715', c, f.kind + ' at ' + fmt(f.at) + ' s');
+    });
+  }
+
   function render() {
     dirty = false;
     if (!run.ready) { return; }
     var t = state.t;
     el.time.max = fmt(run.end);
+    if (state.marksEnd !== run.end || state.marksCount !== run.plans.length + run.failures.length) { marks(); }
     if (Math.abs(Number(el.time.value) - t) > EPS) { el.time.value = fmt(t); }
     el.clock.textContent = 't = ' + fmt(t) + ' s';
     var i = lastAtOrBefore(run.traj, t, function (p) { return p[0]; });
@@ -331,14 +357,20 @@
       el.pose.textContent = 'robot at (' + fmt(p[1], 2) + ', ' + fmt(p[2], 2) + ') m, heading ' +
         fmt(p[3] * 180 / Math.PI, 0) + '\u00b0, in ' + (nodeAt(p[1], p[2]) || '?') + sonarText;
     }
-    // the trace: each node's outcome at t
+    // the trace: each node's outcome at t; while playing, the newest running node is kept in sight
+    var newest = null;
     run.nodes.forEach(function (n, id) {
       var row = nodeEls.get(id).row;
       var done = n.s1 !== null && n.s1 !== undefined && n.outcome && n.outcome !== 'running' && t + EPS >= n.s1;
       var cls = done ? n.outcome : (t + EPS >= n.s0 ? 'running' : 'pending');
+      if (cls === 'running') { newest = id; }
       var want = 'tn ' + cls + (state.selected === id ? ' selected' : '');
       if (row.className !== want) { row.className = want; }
     });
+    if (state.playing && newest !== null && newest !== state.shownNode) {
+      state.shownNode = newest;
+      keepInSight(el.trace.parentNode, nodeEls.get(newest).row);
+    }
     // the steps: those after t faded, the last one at or before t marked
     var cur = lastAtOrBefore(stepEls, t, function (s) { return s.t; });
     stepEls.forEach(function (s, j) {
@@ -347,10 +379,13 @@
     });
     if (cur >= 0 && cur !== state.shownStep) {
       state.shownStep = cur;
-      var box = el.steps.parentNode, li = stepEls[cur].el;
-      if (li.offsetTop < box.scrollTop || li.offsetTop + li.offsetHeight > box.scrollTop + box.clientHeight) {
-        box.scrollTop = li.offsetTop - box.clientHeight / 2;
-      }
+      keepInSight(el.steps.parentNode, stepEls[cur].el);
+    }
+  }
+  function keepInSight(box, item) {
+    var top = item.getBoundingClientRect().top - box.getBoundingClientRect().top + box.scrollTop;
+    if (top < box.scrollTop || top + item.offsetHeight > box.scrollTop + box.clientHeight) {
+      box.scrollTop = top - box.clientHeight / 2;
     }
   }
   function schedule() {

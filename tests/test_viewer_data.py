@@ -102,6 +102,9 @@ def test_live_server_serves_the_page_and_every_event_on_loopback_then_stops():
         assert server._httpd.server_address[0] == HOST == "127.0.0.1"
         status, kind, page = _get(server.url)
         assert status == 200 and kind.startswith("text/html") and "<title>a live run</title>" in page
+        with pytest.raises(urllib.error.HTTPError) as refused:  # a name rebound to 127.0.0.1 by a web page
+            _get(server.url + "events", headers={"Host": f"example.org:{server.port}"})
+        assert refused.value.code == 403
         for i in range(3):
             feed.publish({"k": "step", "t": float(i), "text": f"step {i}"})
         got = []

@@ -14,7 +14,10 @@ connects late gets them all, a page that is closed (or never opened) changes
 nothing in the run, and the run never waits for a page. A run made in another
 process (``tacnav run`` makes its run in a child) writes its events to a file
 (:func:`reasoner.run.recording.file_sink`) that :func:`follow_file` reads into
-the feed. :meth:`LiveServer.close` ends the feed (the pages get the last events
+the feed. Requests naming another host than ``127.0.0.1`` or ``localhost`` (a
+name rebound to this machine by a web page) are refused; the events carry no
+CORS header, so that no page of another origin reads them.
+:meth:`LiveServer.close` ends the feed (the pages get the last events
 and their streams end), stops the server and joins its threads.
 """
 
@@ -75,6 +78,10 @@ class _Handler(BaseHTTPRequestHandler):
         pass
 
     def do_GET(self):  # noqa: N802 - the base class's name
+        port = self.server.server_address[1]
+        if self.headers.get("Host") not in (f"{HOST}:{port}", f"localhost:{port}"):
+            self.send_error(403, "the live view answers requests for 127.0.0.1 only")  # a name rebound to 127.0.0.1
+            return
         path = self.path.split("?", 1)[0]
         if path in ("/", "/index.html", "/run.html"):
             body = self.server.page().encode("utf-8")

@@ -44,7 +44,8 @@ from typing import Callable
 
 from reasoner.primitives.registry import foreign
 
-__all__ = ["SAMPLE_EVERY", "DIGITS", "Recorder", "sonar_geometry", "file_sink", "watch_trace"]
+__all__ = ["SAMPLE_EVERY", "DIGITS", "Recorder", "sonar_geometry", "file_sink", "start_watch", "stop_watch",
+           "watch_trace"]
 
 #: Seconds of simulated time between two samples of the sonar and the people.
 SAMPLE_EVERY = 0.5
@@ -193,13 +194,12 @@ def _trace_event(ctx, event):
     return None
 
 
-@contextlib.contextmanager
-def watch_trace(engine, fn: Callable[[dict], None]):
-    """While in the block, ``fn`` receives an ``open`` and a ``close`` event for every trace node.
+def start_watch(engine, fn: Callable[[dict], None]) -> None:
+    """From now on, ``fn`` receives an ``open`` and a ``close`` event for every trace node (until :func:`stop_watch`).
 
     Registers ``'$tacnav_trace_event'/1`` and the hook clause of
     ``tacnav:trace_watch/1`` once per engine, and sets the global variable
-    ``tacnav_trace_watch`` for the block.
+    ``tacnav_trace_watch``.
     """
     if not _WATCH["registered"]:
         engine.register(foreign("$tacnav_trace_event", "+Event:value", _trace_event,
@@ -208,8 +208,19 @@ def watch_trace(engine, fn: Callable[[dict], None]):
         _WATCH["registered"] = True
     _WATCH["fn"] = fn
     engine.query_once("nb_setval(tacnav_trace_watch, true)")
+
+
+def stop_watch(engine) -> None:
+    """No more trace events (see :func:`start_watch`)."""
+    engine.query_once("nb_setval(tacnav_trace_watch, false)")
+    _WATCH["fn"] = None
+
+
+@contextlib.contextmanager
+def watch_trace(engine, fn: Callable[[dict], None]):
+    """While in the block, ``fn`` receives an ``open`` and a ``close`` event for every trace node."""
+    start_watch(engine, fn)
     try:
         yield
     finally:
-        engine.query_once("nb_setval(tacnav_trace_watch, false)")
-        _WATCH["fn"] = None
+        stop_watch(engine)

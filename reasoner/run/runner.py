@@ -27,7 +27,6 @@ node), ``failure`` (the strategy failed, or succeeded with the robot elsewhere),
 
 from __future__ import annotations
 
-import contextlib
 import json
 import tempfile
 import time
@@ -37,7 +36,7 @@ from planning.errors import TacnavError
 from planning.interface import NavState
 
 from . import display, viewer
-from .recording import Recorder, sonar_geometry, watch_trace
+from .recording import Recorder, sonar_geometry, start_watch, stop_watch
 from .scenario import Scenario, load_scenario
 from .strategy import StrategyError, load_strategy, run_entry
 
@@ -232,6 +231,7 @@ def run_scenario(
             page = viewer.static_data(m, sim.record(), title=title, sonar=sonar_geometry(sim))
             if emit is not None:
                 emit({"k": "init", "data": page})
+                start_watch(engine, emit)
             rec = Recorder(sim, lambda: engine.context.counters.get("planned_paths", []), emit=emit)
         nav = _Deadline(sim, sc.time_limit, time.monotonic() + limits.wall, limits.wall,
                         on_tick=rec.poll if rec is not None else None)
@@ -239,15 +239,14 @@ def run_scenario(
         log(f"scenario {sc.name}: {sc.start} -> {sc.goal} ({sc.goal_node}), strategy {sc.strategy.name}, "
             f"seed {sc.seed}, {sc.navlevel} navigation level")
         goal_text = f"{sc.entry}({sc.goal})"
-        with watch_trace(engine, emit) if emit is not None else _no_watch():
-            outcome = run_entry(
-                engine,
-                goal_text,
-                inference_limit=limits.inferences,
-                wall_limit=limits.wall,
-                sim_time_limit=sc.time_limit,
-                sim_clock=lambda: sim.sim_time,
-            )
+        outcome = run_entry(
+            engine,
+            goal_text,
+            inference_limit=limits.inferences,
+            wall_limit=limits.wall,
+            sim_time_limit=sc.time_limit,
+            sim_clock=lambda: sim.sim_time,
+        )
         final_node = sim.query_position()
         result_outcome, reason = outcome.outcome, outcome.reason
         if result_outcome == "success" and final_node != sc.goal_node:
@@ -311,13 +310,10 @@ def run_scenario(
         result["out_dir"] = str(out)
         return result
     finally:
+        if emit is not None:
+            stop_watch(engine)
         engine.set_context(map=None, nav=None, log=None)
         sim.close()
-
-
-@contextlib.contextmanager
-def _no_watch():
-    yield
 
 
 def prepare_out_dir(path, *, option: str = "--out") -> Path:

@@ -187,3 +187,19 @@ def test_report_writes_the_index_linking_each_run_page_made(tmp_path):
         ("plain-reactive-3", "success", "-", ""),
     ]
     assert "<h2>Per strategy</h2>" in page and "<td>reactive</td>" in page
+
+
+def test_a_live_view_is_told_a_bounded_number_of_trace_nodes(engine, monkeypatch):
+    from reasoner.run import recording
+
+    monkeypatch.setattr(recording, "LIVE_NODES", 4)
+    events = []
+    with recording.watch_trace(engine, events.append):
+        engine.query_once("tactic_trace:trace_reset, forall(between(1, 5, _), (tactic(true) then tactic(true)))")
+    opens = [e["n"]["id"] for e in events if e["k"] == "open"]
+    closes = [e["n"]["id"] for e in events if e["k"] == "close"]
+    assert opens == [1, 2, 3, 4] and sorted(closes) == [1, 2, 3, 4]
+    assert [e for e in events if e["k"] == "trace_cut"] == [{"k": "trace_cut", "after": 4}]
+    events.clear()
+    engine.query_once("tactic(true) then tactic(true)")  # not watched any more
+    assert events == []

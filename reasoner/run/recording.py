@@ -31,6 +31,7 @@ An event is a dict with a kind ``k``::
     {"k": "step", "t": t, "text": line}
     {"k": "open", "n": {"id", "parent", "name", "args", "s0"}}
     {"k": "close", "n": {"id", "outcome", "args", "reason", "s1"}}
+    {"k": "trace_cut", "after": n}                         no more nodes told (:data:`LIVE_NODES`)
     {"k": "end", "result": {...}}                          the run's result (no trace)
 """
 
@@ -44,7 +45,7 @@ from typing import Callable
 
 from reasoner.primitives.registry import foreign
 
-__all__ = ["SAMPLE_EVERY", "DIGITS", "Recorder", "sonar_geometry", "file_sink", "start_watch", "stop_watch",
+__all__ = ["SAMPLE_EVERY", "DIGITS", "LIVE_NODES", "Recorder", "sonar_geometry", "file_sink", "start_watch", "stop_watch",
            "watch_trace"]
 
 #: Seconds of simulated time between two samples of the sonar and the people.
@@ -173,7 +174,11 @@ def file_sink(path) -> Callable[[dict], None]:
     return emit
 
 
-_WATCH: dict = {"fn": None, "registered": False}
+#: At most this many trace nodes are told to a live view (then one ``trace_cut`` event): a strategy that
+#: applies millions of tactics costs the page and the server bounded memory; run.html has the trace as kept.
+LIVE_NODES = 5000
+
+_WATCH: dict = {"fn": None, "registered": False, "told": 0, "last": 0}
 
 
 def _trace_event(ctx, event):
@@ -181,13 +186,23 @@ def _trace_event(ctx, event):
     if fn is None:
         return None
     try:
+        nid = int(event[1])
         if event[0] == "open":
-            _, nid, parent, name, args, s0 = event
-            fn({"k": "open", "n": {"id": int(nid), "parent": int(parent), "name": str(name), "args": str(args or ""),
+            if nid <= _WATCH["last"]:  # the trace started again: ids from 1
+                _WATCH["told"] = 0
+            if _WATCH["told"] >= LIVE_NODES:
+                if _WATCH["told"] == LIVE_NODES:
+                    fn({"k": "trace_cut", "after": LIVE_NODES})
+                    _WATCH["told"] += 1
+                return None
+            _, _, parent, name, args, s0 = event
+            _WATCH["told"] += 1
+            _WATCH["last"] = nid
+            fn({"k": "open", "n": {"id": nid, "parent": int(parent), "name": str(name), "args": str(args or ""),
                                    "s0": _r(s0)}})
-        else:
-            _, nid, outcome, args, reason, s1 = event
-            fn({"k": "close", "n": {"id": int(nid), "outcome": str(outcome), "args": str(args or ""),
+        elif nid <= _WATCH["last"]:
+            _, _, outcome, args, reason, s1 = event
+            fn({"k": "close", "n": {"id": nid, "outcome": str(outcome), "args": str(args or ""),
                                     "reason": str(reason or ""), "s1": _r(s1)}})
     except Exception:  # noqa: BLE001 - a live view never changes the run
         pass
@@ -206,7 +221,7 @@ def start_watch(engine, fn: Callable[[dict], None]) -> None:
                                 doc="A trace node opened or closed (a live view)."))
         engine.query_once("assertz((tacnav:trace_watch(E) :- user:'$tacnav_trace_event'(E)))")
         _WATCH["registered"] = True
-    _WATCH["fn"] = fn
+    _WATCH.update(fn=fn, told=0, last=0)
     engine.query_once("nb_setval(tacnav_trace_watch, true)")
 
 

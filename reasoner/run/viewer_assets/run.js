@@ -219,6 +219,12 @@
     row.appendChild(document.createTextNode(times));
     row.title = text;
   }
+  function resetTrace() {
+    run.nodes.clear();
+    nodeEls.clear();
+    run.lastId = 0;
+    el.trace.innerHTML = '';
+  }
   function closeNode(c) {
     var n = run.nodes.get(c.id);
     if (!n) { return; }
@@ -441,9 +447,18 @@
       case 'failure': addFailure(ev.f); break;
       case 'obstacle': addObstacle(ev.o); break;
       case 'step': addStep(ev.t, ev.text); break;
-      case 'open': addNode({ id: ev.n.id, parent: ev.n.parent, name: ev.n.name, args: ev.n.args, outcome: 'running',
+      case 'open':
+        if (ev.n.id <= (run.lastId || 0)) { resetTrace(); }  // the trace started again (a new run in the session)
+        addNode({ id: ev.n.id, parent: ev.n.parent, name: ev.n.name, args: ev.n.args, outcome: 'running',
         reason: '', s0: ev.n.s0, s1: null }); break;
       case 'close': closeNode(ev.n); break;
+      case 'trace_cut':
+        var cut = document.createElement('div');
+        cut.className = 'elided';
+        cut.textContent = '\u2026 the live view shows the first ' + ev.after +
+          ' tactic applications; run.html has the trace as the run kept it \u2026';
+        el.trace.appendChild(cut);
+        break;
       case 'end': showResult(ev.result || {}); break;
       default: break;
     }

@@ -99,13 +99,12 @@ def _move_slider(page: Page, t: float) -> None:
     page.page.keyboard.press("Home")
     steps = round(t * 10)
     for _ in range(steps // 100):
-        page.page.keyboard.press("PageUp")  # a range input's page step: a tenth of its span at most
+        page.page.keyboard.press("PageUp")  # a bigger step (in Chromium, a tenth of the span)
     now = page.slider()
-    while round(now * 10) < steps:
-        page.page.keyboard.press("ArrowRight")
-        now = page.slider()
-    while round(now * 10) > steps:
-        page.page.keyboard.press("ArrowLeft")
+    for _ in range(200):  # a bound: a slider that does not move fails the test below, never hangs it
+        if round(now * 10) == steps:
+            break
+        page.page.keyboard.press("ArrowRight" if round(now * 10) < steps else "ArrowLeft")
         now = page.slider()
 
 

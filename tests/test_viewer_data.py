@@ -203,3 +203,19 @@ def test_a_live_view_is_told_a_bounded_number_of_trace_nodes(engine, monkeypatch
     events.clear()
     engine.query_once("tactic(true) then tactic(true)")  # not watched any more
     assert events == []
+
+
+def test_a_replayed_run_gets_its_page_linked_from_the_batch_index(tmp_path):
+    from reasoner.batch.plan import plan_runs, run_batch
+
+    specs = plan_runs([str(ROOT / "scenarios" / "plain.yaml")], seeds=[1], wall_limit=60)
+    run_batch(specs, tmp_path, workers=1, progress=False, echo=lambda line: None)
+    (run_id,) = [s.run_id for s in specs]
+    before = json.loads(_data_of((tmp_path / "index.html").read_text()))["runs"]
+    assert [(r["run_id"], r["outcome"], r["link"]) for r in before] == [(run_id, "success", "")]  # no pictures
+    proc = subprocess.run([sys.executable, "-m", "reasoner.cli", "replay", str(tmp_path), run_id, "--quiet"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=180, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "replay" / run_id / "run.html").is_file()
+    after = json.loads(_data_of((tmp_path / "index.html").read_text()))["runs"]
+    assert [r["link"] for r in after] == [f"replay/{run_id}/run.html"]

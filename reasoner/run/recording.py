@@ -10,20 +10,21 @@ goes on:
   and the people's positions;
 * each **planned path** with the simulated time it was planned at;
 * with ``emit``, the run as a stream of **events** for a live view
-  (:mod:`reasoner.run.live`): new poses, samples, plans, failures, obstacles,
-  step lines and trace nodes as they open and close.
+  (:mod:`reasoner.run.live`): plans, step lines and trace nodes as they
+  happen; the new poses, failures and obstacles with each sample and each
+  step (so a few events per simulated second, not one per tick).
 
 It only reads: :meth:`Recorder.poll` is called before every tick (the
 ``stop`` callback the navigation level's waits already take) and with every
 step line, and never changes the simulation, the map or the engine; a run
 makes the same trajectory and result with or without it. The trace nodes of
 a live view come from the hook ``tacnav:trace_watch/1`` of
-``reasoner/prolog/trace.pl`` (:func:`watch_trace`), told of each node as it
+``reasoner/prolog/trace.pl`` (:func:`start_watch`), told of each node as it
 opens and closes: no query is made while the run goes on.
 
 An event is a dict with a kind ``k``::
 
-    {"k": "traj", "rows": [[t, x, y, yaw], ...]}           new poses (every tick)
+    {"k": "traj", "rows": [[t, x, y, yaw], ...]}           the poses of the ticks since the last one
     {"k": "sample", "s": [t, x, y, yaw, [r0..r15], [px, py, ...]]}
     {"k": "plan", "at": t, "path": [node, ...]}
     {"k": "failure", "f": {"kind", "at", "x", "y", "arc"}}

@@ -53,7 +53,7 @@ def test_a_recorded_run_with_live_events_is_the_run_without_them(tmp_path):
     assert page["failures"][0]["kind"] == "obstacle" and page["failures"][0]["at"] == 25.9
     # samples every 0.5 s: the sonar ranges with the pose they were cast from, people (none here)
     ts = [s[0] for s in page["samples"]]
-    assert ts[:3] == [0.0, 0.5, 1.0] and ts[-1] == result["sim_time"]
+    assert ts[:3] == [0.1, 0.5, 1.0] and ts[-1] == result["sim_time"]  # from the first reading, at the first tick
     assert all(len(s[4]) == 16 and s[5] == [] for s in page["samples"])
     near_obstacle = next(s for s in page["samples"] if s[0] == 25.5)
     assert min(near_obstacle[4]) < 1.0  # the obstacle ahead, seen by the sonar

@@ -171,7 +171,7 @@ class _LiveView:
                                                                    sonar=sonar_geometry(sim))})
         self.recorder = Recorder(sim, lambda: engine.context.counters.get("planned_paths", []),
                                  emit=self.feed.publish)
-        self.recorder.poll()
+        self.recorder.poll(flush=True)  # the robot where it starts
         self.server = LiveServer(self.feed, title=title)
 
     def watching(self):

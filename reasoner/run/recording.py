@@ -97,7 +97,7 @@ class Recorder:
             plan = {"at": _r(t), "path": list(path)}
             self.plans.append(plan)
             self._send({"k": "plan", **plan})
-        due = t + 1e-9 >= self._next
+        due = t + 1e-9 >= self._next and len(self.sim.trajectory) >= 2  # no sonar reading before the first tick
         if due:
             self._sample(t)
             self._next = (math.floor(t / self.every + 1e-9) + 1) * self.every
@@ -116,9 +116,8 @@ class Recorder:
 
     def _sample(self, t: float) -> None:
         sim = self.sim
-        traj = sim.trajectory
         # the last reading was cast at the start of the last tick, from the pose before it
-        pose = traj[-2] if len(traj) >= 2 else traj[-1]
+        pose = sim.trajectory[-2]
         readings = [_r(r) for r in sim.sonar.readings.tolist()]
         people = [_r(v) for v in sim.people.positions().ravel().tolist()]
         s = [_r(t), _r(pose[1]), _r(pose[2]), _r(pose[3]), readings, people]

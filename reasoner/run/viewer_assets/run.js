@@ -50,7 +50,8 @@
     if (!isFinite(x0)) { x0 = 0; y0 = 0; x1 = 10; y1 = 10; }
     var pad = 1.0;
     el.svg.innerHTML = '';
-    el.svg.setAttribute('viewBox', [x0 - pad, -(y1 + pad), (x1 - x0) + 2 * pad, (y1 - y0) + 2 * pad].join(' '));
+    layers.home = [x0 - pad, -(y1 + pad), (x1 - x0) + 2 * pad, (y1 - y0) + 2 * pad];
+    el.svg.setAttribute('viewBox', layers.home.join(' '));
     el.svg.setAttribute('preserveAspectRatio', 'xMidYMid meet');
     var world = svg('g', { id: 'world', transform: 'scale(1,-1)' }, el.svg);
     layers.world = world;
@@ -100,6 +101,30 @@
     run.ready = true;
   }
 
+  // zoom (the wheel, about the pointer), pan (drag), back to the whole map (double-click)
+  function view() { return el.svg.getAttribute('viewBox').split(' ').map(Number); }
+  function toWorld(ev) {
+    var p = new DOMPoint(ev.clientX, ev.clientY).matrixTransform(el.svg.getScreenCTM().inverse());
+    return [p.x, p.y];
+  }
+  el.svg.addEventListener('wheel', function (ev) {
+    if (!layers.home) { return; }
+    ev.preventDefault();
+    var v = view(), at = toWorld(ev), k = Math.pow(1.0015, ev.deltaY);
+    var w = Math.min(Math.max(v[2] * k, layers.home[2] / 50), layers.home[2] * 2);
+    k = w / v[2];
+    el.svg.setAttribute('viewBox', [at[0] - (at[0] - v[0]) * k, at[1] - (at[1] - v[1]) * k, v[2] * k, v[3] * k].join(' '));
+  }, { passive: false });
+  var drag = null;
+  el.svg.addEventListener('pointerdown', function (ev) { drag = toWorld(ev); el.svg.setPointerCapture(ev.pointerId); });
+  el.svg.addEventListener('pointermove', function (ev) {
+    if (!drag) { return; }
+    var v = view(), at = toWorld(ev);
+    el.svg.setAttribute('viewBox', [v[0] - (at[0] - drag[0]), v[1] - (at[1] - drag[1]), v[2], v[3]].join(' '));
+  });
+  el.svg.addEventListener('pointerup', function () { drag = null; });
+  el.svg.addEventListener('dblclick', function () { if (layers.home) { el.svg.setAttribute('viewBox', layers.home.join(' ')); } });
+
   function legend() {
     var items = [];
     var nodeFill = colours.nodes || {};
@@ -115,6 +140,10 @@
       s.appendChild(document.createTextNode(it[1]));
       el.legend.appendChild(s);
     });
+    var hint = document.createElement('span');
+    hint.className = 'hint';
+    hint.textContent = 'map: wheel to zoom, drag to move, double-click for the whole map';
+    el.legend.appendChild(hint);
   }
 
   // -- what happened ---------------------------------------------------------------------

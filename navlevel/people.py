@@ -57,6 +57,10 @@ try:  # the C function itself (np.count_nonzero is a Python wrapper)
 except ImportError:  # numpy < 2
     _count = np.count_nonzero
 _amin = np.minimum.reduce
+# constants as 0-d arrays: an array operand costs numpy less than a Python float (the same values)
+_TINY = np.array(1e-12)
+_ZERO = np.array(0.0)
+_ARRIVED = np.array(1e-9)
 #: People are moved every other control tick (5 Hz): at 0.6 m/s a person moves 12 cm an update.
 UPDATE_PERIOD = 0.2
 
@@ -89,12 +93,13 @@ class People:
         self._pos = np.zeros((0, 2))
         self._log: list = []  # (t, active indices, positions) per tick, for the tracks
         self._last = np.zeros(0, dtype=complex)
-        self._others_n, self._others_mask = -1, None
+        self._limits_for, self._limits_arr, self._limit_robot = None, None, math.inf
         self._walk_for, self._walk_len = None, None
         self._act_list: list[int] = []
         #: where each person's pybullet body stands (x + 1j * y); it lags behind ``z`` while the
         #: person is out of the sonar's sight (see :meth:`update`), :meth:`sync` catches up
         self.body: list[complex] = []
+        self._body_z = np.zeros(0, dtype=complex)  # the same, as an array
         self._behind: set[int] = set()  # the people whose body lags
 
     @property
@@ -158,6 +163,7 @@ class People:
         if n:
             self.z = np.concatenate([self.z, [complex(x, y) for x, y in placed]])
             self.body.extend(self.z[-n:].tolist())
+            self._body_z = np.array(self.body)
             tg = [self._random_point(area) for _ in range(n)]
             self.target = np.concatenate([self.target, tg])
             self.speed = np.concatenate([self.speed, self.rng.uniform(0.3, 0.6, n)])
@@ -205,7 +211,7 @@ class People:
                 pybullet.resetBasePositionAndOrientation(
                     self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
                 )
-                self.body[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
+                self.body[i] = self._body_z[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
                 self._behind.discard(int(i))
             self._refresh()
             self._last = self.z[self._act].copy()
@@ -228,16 +234,16 @@ class People:
         d = tgt - pos
         dist = np.abs(d)
         step = np.minimum(reach, dist)
-        prop = pos + d * (step / np.maximum(dist, 1e-12))
-        # collisions: others (current and proposed places), robot, obstacles
-        lim = 2 * PERSON_RADIUS + 0.02
-        if n > 1:
-            dd = np.abs(prop[:, None] - np.concatenate((pos, prop))[None, :])  # (n, 2n)
-            ok = _amin(dd, axis=1, where=self._others(n), initial=math.inf) >= lim  # not oneself, before or after
-        else:
-            ok = np.ones(1, dtype=bool)
+        prop = pos + d * (step / np.maximum(dist, _TINY))
+        # collisions with the others (their current and proposed places) and the robot, in one
+        # (n, 2n + 1) matrix of distances less the least allowed (a - b >= 0 exactly when a >= b;
+        # a person's own places are allowed at any distance: their limit is -inf)
         rx, ry, rr = robot
-        ok &= np.abs(prop - complex(rx, ry)) >= PERSON_RADIUS + rr + 0.05
+        rz = complex(rx, ry)
+        others = np.concatenate((pos, prop, (rz,)))
+        gap = np.abs(prop[:, None] - others)
+        gap -= self._limits(n, rr)
+        ok = _amin(gap, axis=1) >= _ZERO
         if len(obstacle_array):
             b = obstacle_array
             px, py = prop.real[:, None], prop.imag[:, None]
@@ -246,12 +252,13 @@ class People:
             ok &= (dx * dx + dy * dy).min(axis=1) >= (PERSON_RADIUS + 0.02) ** 2
         # new targets for the millers who arrived; the blocked ones try up to three other
         # directions at once (so that a crowd keeps milling instead of jamming)
-        if _count(ok) == n:
+        free = _count(ok) == n
+        if free:
             new = prop
-            redo = dist <= step + 1e-9
+            redo = dist <= step + _ARRIVED
         else:
             new = np.where(ok, prop, pos)
-            redo = ~ok | (dist <= step + 1e-9)
+            redo = ~ok | (dist <= step + _ARRIVED)
         if any_aside:
             redo &= ~aside
         actl = self._act_list
@@ -302,11 +309,24 @@ class People:
             z = self.z.copy()
             z[act] = new
             self.z = z
+        self._pos = None
+        self._last = new
+        self._log.append((round(t + _TICK, 6), act, new))
+        behind = self._behind
+        if (
+            free and sight is not None
+            and _amin(gap[:, -1]) >= sight - self._limit_robot + 1e-6
+            and _amin(np.abs(self._body_z - rz)) >= sight
+        ):
+            # everyone walked (to ``prop``) out of sight, where every body stands too: no ray
+            # can tell, the bodies may lag (|prop - robot| less its limit is the last column of
+            # ``gap``; the margin covers the rounding of that difference)
+            behind.update(actl)
+            return
         reset = pybullet.resetBasePositionAndOrientation
         cid = self.cid
-        ids, body, behind = self.ids, self.body, self._behind
+        ids, body, body_z = self.ids, self.body, self._body_z
         h = PERSON_HEIGHT / 2
-        rz = complex(rx, ry)
         for i, q, p in zip(actl, new.tolist(), pos.tolist()):
             if q != p:
                 # out of sight, where the body stands too: no ray can tell, the body may lag
@@ -314,11 +334,19 @@ class People:
                     behind.add(i)
                     continue
                 reset(ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=cid)
-                body[i] = q
+                body[i] = body_z[i] = q
                 behind.discard(i)
-        self._pos = None
-        self._last = new
-        self._log.append((round(t + _TICK, 6), act, new))
+
+    def _limits(self, n, rr):
+        """The (n, 2n + 1) least distances from each person's proposed place to the others'
+        places, current and proposed, and to the robot (radius ``rr``): -inf to their own."""
+        if self._limits_for != (n, rr):
+            lim = np.full((n, 2 * n + 1), 2 * PERSON_RADIUS + 0.02)
+            r = np.arange(n)
+            lim[r, r] = lim[r, r + n] = -math.inf
+            self._limit_robot = lim[:, -1] = PERSON_RADIUS + rr + 0.05
+            self._limits_for, self._limits_arr = (n, rr), lim
+        return self._limits_arr
 
     def sync(self) -> None:
         """Move every body that lags behind its person (see :meth:`update`) to where they are."""
@@ -328,17 +356,8 @@ class People:
         for i in sorted(self._behind):
             q = complex(self.z[i])
             pybullet.resetBasePositionAndOrientation(self.ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=self.cid)
-            self.body[i] = q
+            self.body[i] = self._body_z[i] = q
         self._behind.clear()
-
-    def _others(self, n):
-        """The (n, 2n) mask of the pairs (person, place) that are not a person's own places."""
-        if self._others_n != n:
-            mask = np.ones((n, 2 * n), dtype=bool)
-            r = np.arange(n)
-            mask[r, r] = mask[r, r + n] = False
-            self._others_n, self._others_mask = n, mask
-        return self._others_mask
 
     def _walk(self, dt):
         """How far each person walks in ``dt`` at their milling speed (``speed * dt``, kept)."""

@@ -76,6 +76,7 @@ try:  # the C function itself (np.count_nonzero is a Python wrapper): cheaper th
 except ImportError:  # numpy < 2
     _count = np.count_nonzero
 _amin = np.minimum.reduce
+_ZERO = np.array(0.0)  # an array operand costs numpy about half what a Python float does
 _SLOW_REACH = 1.25  # an echo farther than this from the centre leaves the speed alone
 _STEP = _TWO_PI / N_DIRECTIONS
 _STOP_ERROR = math.pi / 3  # a heading error beyond which the robot turns on the spot
@@ -114,7 +115,9 @@ class Controller:
         self.dir_angles = a
         self.dirs = np.stack([np.cos(a), np.sin(a)], axis=1)  # (K, 2)
         self._conj = np.exp(-1j * a)  # conj of the directions as complex numbers: z * conj = frame of d
-        self._conj_g = self._conj.tolist()  # the same, as Python complex numbers
+        self._conj_g = [np.array(c) for c in self._conj.tolist()]  # the same, one 0-d array each
+        # this command's bounds as 0-d arrays (written, then used as operands: see _ZERO)
+        self._wide, self._reach, self._r2 = np.array(0.0), np.array(0.0), np.array(0.0)
         half = N_DIRECTIONS // 4  # +-90 degrees
         self._window = np.arange(-half, half + 1)
         self._centre = half  # the window's index of the aim's own direction
@@ -194,28 +197,28 @@ class Controller:
         reach = look + rr  # the echoes that may block a direction
         # the echoes that may slow it down: within _SLOW_REACH (farther, ``front`` below is over 0.95)
         wide = reach if reach >= _SLOW_REACH else _SLOW_REACH
-        sel = dists < wide
-        seen = _count(sel)
+        nearest = float(_amin(dists))
+        seen = nearest < wide
         fast = True
-        if seen:
-            around = dists[sel]
-            echoes = dirs[sel] * around  # the echoes as points relative to the robot's centre
-            if wide == reach:
-                near, nd = echoes, around
-            else:
-                m = around < reach
-                near, nd = echoes[m], around[m]
-            if len(nd):
-                r = min(rr, float(_amin(nd)) - 0.005)
-                r2 = r * r
-                nd2 = nd * nd
-                # the direction nearest the aim is taken whenever it is free: test it alone first
-                tg = (near * self._conj_g[g]).real  # along the aim's direction
-                fast = not _count((tg > 0.0) & (nd2 - tg * tg < r2))
+        if nearest < reach:
+            # the direction nearest the aim is taken whenever it is free: test it alone first,
+            # over every ray (the same numbers as over the echoes within reach, masked by
+            # ``dists < reach``, in fewer array operations than selecting them first)
+            r = min(rr, nearest - 0.005)
+            r2 = r * r
+            self._r2[()] = r2
+            self._reach[()] = reach
+            tg = (dirs * dists * self._conj_g[g]).real  # along the aim's direction
+            fast = not _count((tg > _ZERO) & (dists * dists - tg * tg < self._r2) & (dists < self._reach))
         if fast:
             best = self._centre
             idx = None
         else:
+            self._reach[()] = reach
+            m = dists < self._reach
+            nd = dists[m]
+            near = dirs[m] * nd  # the echoes within reach, as points relative to the robot's centre
+            nd2 = nd * nd
             idx = (self._window + g) % N_DIRECTIONS
             cost = np.abs(self._offsets - _wrap(goal_angle - g * step))
             if self.prev_choice is not None:
@@ -243,6 +246,9 @@ class Controller:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2
         if seen and (bearings is None or _count(dists < self._ahead_limits(bearings))):
+            self._wide[()] = wide
+            sel = dists < self._wide
+            echoes = dirs[sel] * dists[sel]  # the echoes within reach of the slow-down
             local = echoes * complex(math.cos(yaw), -math.sin(yaw))  # robot frame: x ahead
             ta, la = local.real, local.imag
             r2 = self._slow_r2

@@ -27,6 +27,7 @@ __all__ = ["RectGrid"]
 
 _MEMO = 4096  # cell ranges whose answers are kept
 _amin = np.minimum.reduce
+_ZERO = np.array(0.0)  # an array operand costs numpy about half what a Python float does
 
 
 class RectGrid:
@@ -47,6 +48,7 @@ class RectGrid:
         self.rects = np.asarray(rects, dtype=float).reshape(-1, 4)
         self.cell = float(cell)
         self._cells: dict[tuple[int, int], list[int]] = {}
+        self._point = np.zeros((4, 1))  # see _distance
         self._none = (np.zeros(0, dtype=int), self.rects[:0], _signed(self.rects[:0]))
         if not len(self.rects):
             self._lo = (0, 0)
@@ -131,13 +133,14 @@ class RectGrid:
                     return d
             reach *= 4.0
 
-    @staticmethod
-    def _distance(signed: np.ndarray, x: float, y: float) -> float:
+    def _distance(self, signed: np.ndarray, x: float, y: float) -> float:
         """The distance from the point to the nearest rectangle given as :func:`_signed` rows."""
         # rows: xmin - x, ymin - y, x - xmax, y - ymax (-xmax - -x is x - xmax, exactly)
-        d = signed - np.array((x, y, -x, -y))[:, None]
+        pt = self._point  # (x, y, -x, -y) as a column, written in place: no array made per call
+        pt[0, 0], pt[1, 0], pt[2, 0], pt[3, 0] = x, y, -x, -y
+        d = signed - pt
         d = np.maximum(d[:2], d[2:])  # the gaps along x and y (negative inside)
-        np.maximum(d, 0.0, out=d)
+        np.maximum(d, _ZERO, d)
         d *= d
         return math.sqrt(_amin(d[0] + d[1]))
 

@@ -100,6 +100,7 @@ class People:
         #: person is out of the sonar's sight (see :meth:`update`), :meth:`sync` catches up
         self.body: list[complex] = []
         self._body_z = np.zeros(0, dtype=complex)  # the same, as an array
+        self._robot_z = np.zeros(1, dtype=complex)  # where the robot is, at an update
         self._behind: set[int] = set()  # the people whose body lags
 
     @property
@@ -240,7 +241,9 @@ class People:
         # a person's own places are allowed at any distance: their limit is -inf)
         rx, ry, rr = robot
         rz = complex(rx, ry)
-        others = np.concatenate((pos, prop, (rz,)))
+        robot_z = self._robot_z
+        robot_z[0] = rz
+        others = np.concatenate((pos, prop, robot_z))
         gap = np.abs(prop[:, None] - others)
         gap -= self._limits(n, rr)
         ok = _amin(gap, axis=1) >= _ZERO
@@ -316,7 +319,7 @@ class People:
         if (
             free and sight is not None
             and _amin(gap[:, -1]) >= sight - self._limit_robot + 1e-6
-            and _amin(np.abs(self._body_z - rz)) >= sight
+            and _amin(np.abs(self._body_z - robot_z)) >= sight
         ):
             # everyone walked (to ``prop``) out of sight, where every body stands too: no ray
             # can tell, the bodies may lag (|prop - robot| less its limit is the last column of

@@ -50,6 +50,12 @@ try:  # the ufunc itself, without np.clip's Python wrapper
     from numpy._core.umath import clip as _clip
 except ImportError:  # numpy < 2
     _clip = np.clip  # of a rayTestBatch result: (body, link, hit fraction, position, normal)
+# Operands of the per-reading array operations as 0-d arrays: numpy takes an array operand in
+# about half the time it takes a Python float (the same values, so the same results).
+_ONE = np.array(1.0)
+_RANGE = np.array(MAX_RANGE)
+_LEAST = np.array(MIN_RANGE)
+_PERCENT = np.array(0.01)  # the noise's 1 cm, and its 1 % of the range
 
 
 def noise_sigma(r):
@@ -99,14 +105,20 @@ class Sonar:
         self.casts = 0
         self._pool = np.zeros(0)  # standard normal draws, taken from ``rng`` a block at a time
         self._used = 0
+        self._rot = np.array(0j)  # this reading's rotation and position, as 0-d arrays (see above)
+        self._at = np.array(0j)
+        self._rim = np.array(float(rim))
+        self._dists = np.full(n, MAX_RANGE + rim)
 
     def rays(self, x: float, y: float, yaw: float):
         """The ray start and end points (two (80, 3) arrays) for a robot pose."""
-        d = self._unit * complex(math.cos(yaw), math.sin(yaw))  # world-frame directions
+        self._rot[()] = complex(math.cos(yaw), math.sin(yaw))
+        d = self._unit * self._rot  # world-frame directions
         self._dirs_c = d
         start, end = self._from_c, self._to_c  # complex views of the (x, y) columns
-        np.multiply(d, self._reach, out=self._ends_c)  # d * rim, d * MAX_RANGE
-        start += complex(x, y)
+        np.multiply(d, self._reach, self._ends_c)  # d * rim, d * MAX_RANGE
+        self._at[()] = complex(x, y)
+        start += self._at
         end += start
         return self._from, self._to
 
@@ -138,17 +150,18 @@ class Sonar:
         self.casts += 1
         n = len(res)
         r = np.fromiter(map(_FRACTION, res), float, n)
-        hit = r < 1.0
-        r *= MAX_RANGE
-        sigma = r * 0.01
-        sigma += 0.01
+        hit = r < _ONE
+        r *= _RANGE
+        sigma = r * _PERCENT
+        sigma += _PERCENT
         sigma *= hit  # no noise where nothing was hit: those rays read MAX_RANGE exactly
         noise = self._noise(n)
         noise *= sigma
         r += noise
-        _clip(r, MIN_RANGE, MAX_RANGE, out=r)
+        _clip(r, _LEAST, _RANGE, r)
         self.hit = hit
         self.ranges = r
+        self._dists = r + self._rim
         self.origin = (x, y)
         return r
 
@@ -159,8 +172,8 @@ class Sonar:
 
     def centre_distances(self) -> np.ndarray:
         """Per ray, the distance of the last reading's echo from the robot's centre, (80,); a
-        ray with no echo reads ``MAX_RANGE`` plus the rim."""
-        return self.ranges + self.rim
+        ray with no echo reads ``MAX_RANGE`` plus the rim (do not modify)."""
+        return self._dists
 
     def relative_points(self) -> np.ndarray:
         """The echoes of the last reading as points relative to the robot's centre, world axes, (k, 2)."""

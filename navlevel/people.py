@@ -52,6 +52,7 @@ RETRIES = 5
 _PARK = -1000.0
 _TICK = 0.1
 _UPRIGHT = (0.0, 0.0, 0.0, 1.0)
+_DRAWS = 256  # the people's random draws taken at once
 try:  # the C function itself (np.count_nonzero is a Python wrapper)
     from numpy._core.multiarray import count_nonzero as _count
 except ImportError:  # numpy < 2
@@ -65,6 +66,13 @@ _ARRIVED = np.array(1e-9)
 UPDATE_PERIOD = 0.2
 
 
+def _uniforms(rng: np.random.Generator):
+    """The draws of ``rng.random()``, taken :data:`_DRAWS` at a time: the same numbers in the same
+    order as one call per draw (numpy's ``uniform(a, b)`` is ``a + (b - a) * random()``)."""
+    while True:
+        yield from rng.random(_DRAWS).tolist()
+
+
 class People:
     """Every person of a simulation, as arrays; bodies are created when a crowd starts.
 
@@ -76,6 +84,7 @@ class People:
         self.world = world
         self.cid = world.client._client
         self.rng = rng
+        self._u = _uniforms(rng).__next__  # every draw of ``rng`` goes through it, in order
         self.ids: list[int] = []  # body ids
         self.z = np.zeros(0, dtype=complex)
         self.target = np.zeros(0, dtype=complex)
@@ -154,7 +163,8 @@ class People:
         others = [tuple(p) for p in self.positions()]
         for _ in range(crowd.people):
             for _try in range(200):
-                p = (self.rng.uniform(area[0], area[2]), self.rng.uniform(area[1], area[3]))
+                # rng.uniform(a, b) is a + (b - a) * (a draw in [0, 1)), the same numbers
+                p = (area[0] + (area[2] - area[0]) * self._u(), area[1] + (area[3] - area[1]) * self._u())
                 if self._free(p, robot, obstacles, others + placed):
                     placed.append(p)
                     break
@@ -167,7 +177,7 @@ class People:
             self._body_z = np.array(self.body)
             tg = [self._random_point(area) for _ in range(n)]
             self.target = np.concatenate([self.target, tg])
-            self.speed = np.concatenate([self.speed, self.rng.uniform(0.3, 0.6, n)])
+            self.speed = np.concatenate([self.speed, [0.3 + (0.6 - 0.3) * self._u() for _ in range(n)]])
             self.active = np.concatenate([self.active, np.ones(n, dtype=bool)])
             self.area = np.vstack([self.area, np.tile(area, (n, 1))])
             self.aside_until = np.concatenate([self.aside_until, np.full(n, -1.0)])
@@ -183,9 +193,10 @@ class People:
 
     def _random_point(self, a, near: complex | None = None) -> complex:
         """A random point of the area; at least MIN_WALK from ``near`` if that takes few draws."""
-        u = self.rng.random((4, 2))
+        u = self._u
+        draws = [(u(), u()) for _ in range(4)]  # always four: the stream stays the same
         x0, y0, x1, y1 = a
-        for ux, uy in u.tolist():
+        for ux, uy in draws:
             z = complex(x0 + (x1 - x0) * ux, y0 + (y1 - y0) * uy)
             if near is None or abs(z - near) >= MIN_WALK:
                 break
@@ -272,7 +283,7 @@ class People:
                 if ok[j]:
                     tz = self._random_point(a, pos[j])
                 else:  # blocked: a random direction, walked up to 1.5 m (inside the area)
-                    ang = self.rng.uniform(-math.pi, math.pi)
+                    ang = -math.pi + (math.pi - -math.pi) * self._u()  # rng.uniform(-pi, pi)
                     tz = pos[j] + 1.5 * complex(math.cos(ang), math.sin(ang))
                     tz = complex(min(max(tz.real, a[0]), a[2]), min(max(tz.imag, a[1]), a[3]))
                 self.target[i] = tz
@@ -324,7 +335,8 @@ class People:
             # everyone walked (to ``prop``) out of sight, where every body stands too: no ray
             # can tell, the bodies may lag (|prop - robot| less its limit is the last column of
             # ``gap``; the margin covers the rounding of that difference)
-            behind.update(actl)
+            if len(behind) < n:  # (it only ever holds active people)
+                behind.update(actl)
             return
         reset = pybullet.resetBasePositionAndOrientation
         cid = self.cid

@@ -140,7 +140,7 @@ class RectGrid:
         pt[0, 0], pt[1, 0], pt[2, 0], pt[3, 0] = x, y, -x, -y
         d = signed - pt
         d = np.maximum(d[:2], d[2:])  # the gaps along x and y (negative inside)
-        np.maximum(d, _ZERO, d)
+        np.maximum(d, _ZERO, out=d)
         d *= d
         return math.sqrt(_amin(d[0] + d[1]))
 

@@ -100,11 +100,13 @@ def drive(sim, *, until: float) -> dict:
 
 def breakdown(m, seed=1) -> dict:
     """Where a tick's time goes: the run of ``seed`` once more, with the main steps of the tick
-    timed (each through a wrapper, about 0.2 µs); trimmed means per tick (calls taking more
-    than 3 times their median, preempted, left out), µs."""
+    timed (each through a wrapper, about 0.2 µs); µs per tick, means over the ticks kept (a tick
+    that took more than 3 times the median tick, preempted, is left out whole, so that a step's
+    rare expensive calls, such as a recomputed clearance, still count)."""
     sim = Simulation(m, "reception", seed=seed, events=EVENTS)
     clock = time.perf_counter
     spent: dict[str, list] = {}
+    tick = [0]  # the index of the tick under way
 
     def timed(owner, name, label):
         fn = getattr(owner, name)
@@ -113,7 +115,7 @@ def breakdown(m, seed=1) -> dict:
         def run(*a, **k):
             t0 = clock()
             out = fn(*a, **k)
-            times.append(clock() - t0)
+            times.append((tick[0], clock() - t0))
             return out
 
         setattr(owner, name, run)  # on the instance: this simulation only
@@ -128,23 +130,23 @@ def breakdown(m, seed=1) -> dict:
     timed(sim.controller, "command", "controller: free direction, speed")
     timed(sim, "_move", "robot: motion, contacts")
     timed(sim, "_shell", "shell: areas, progress")
-    timed(sim, "_tick", "the whole tick")
+    whole = "the whole tick"
+    timed(sim, "_tick", whole)
     sim.start_navigation(PATH)
-    ticks = 0
     sensors.pybullet = cast
     try:
         while sim.query_state() is NavState.NAVIGATING and sim.sim_time < 400.0 - 1e-9:
             sim._tick()
-            ticks += 1
+            tick[0] += 1
     finally:
         sensors.pybullet = pybullet
         sim.close()
-    out = {}
-    for label, times in spent.items():
-        md = statistics.median(times)
-        kept = [t for t in times if t <= 3 * md]
-        out[label] = sum(kept) / len(kept) * len(times) / ticks * 1e6
-    return out
+    ticks = dict(spent[whole])
+    md = statistics.median(ticks.values())
+    kept = {i for i, t in ticks.items() if t <= 3 * md}
+    return {
+        label: sum(t for i, t in times if i in kept) / len(kept) * 1e6 for label, times in spent.items()
+    }
 
 
 def main():

@@ -184,7 +184,7 @@ def main():
         "",
         f"Per tick: {nav_us:.0f} µs, the floor {floor_us:.0f} µs, so the navigation's own work is "
         f"{nav_us - floor_us:.0f} µs. Where a tick goes (seed 1 once more, each step timed; µs per tick, "
-        "trimmed means; the cast is most of the floor):",
+        "means over the ticks not preempted; the cast is most of the floor):",
         "",
         "| step of the tick | µs per tick |",
         "|---|---:|",
@@ -192,11 +192,16 @@ def main():
     lines += [f"| {label} | {us:.1f} |" for label, us in parts.items()]
     lines += [
         "",
-        "Each of those steps is a few to a few dozen numpy calls on arrays of 10 to 120 elements (about "
-        "0.3-1 µs a call whatever the size) and some plain Python; 0.8 would need all of them together "
-        f"under a quarter of the floor ({floor_us / 4:.0f} µs), less than the people's walking alone costs, "
-        "while keeping every trajectory bit for bit (tests/test_trajectories.py): not reached without "
-        "compiled code.",
+        f"0.8 needs the navigation's own work under a quarter of the floor ({floor_us / 4:.0f} µs a tick; it is "
+        f"{nav_us - floor_us:.0f} µs). That work is about 40 numpy calls a tick on arrays of 10 to 210 elements "
+        "(the sonar's rays and noise 15, the controller's test of the aim's direction 14, the people's walk 22 "
+        "every other tick), each 0.3-0.5 µs when warm and 0.5-2 µs in the tick, right after the cast has "
+        "left the caches cold (operands are 0-d arrays: a Python float costs numpy twice as much), reading "
+        "the cast's 80 results (2-3 µs), and some 150 lines of plain Python. The trajectories stay bit for "
+        "bit (tests/test_trajectories.py), which fixes the order of every floating-point operation of the "
+        "rays, the noise and the walks, so those calls cannot be merged further; 0.8 would take the per-ray "
+        "and per-person work out of numpy's per-call cost: a compiled kernel, or simulations stepped in "
+        "lockstep so that each call serves many runs.",
     ]
     body = "\n".join(lines)
     print(body)

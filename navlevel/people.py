@@ -110,6 +110,7 @@ class People:
         self.body: list[complex] = []
         self._body_z = np.zeros(0, dtype=complex)  # the same, as an array
         self._robot_z = np.zeros(1, dtype=complex)  # where the robot is, at an update
+        self._bodies_from = None  # (a point, the nearest body's distance from it) while no body moves
         self._behind: set[int] = set()  # the people whose body lags
 
     @property
@@ -175,6 +176,7 @@ class People:
             self.z = np.concatenate([self.z, [complex(x, y) for x, y in placed]])
             self.body.extend(self.z[-n:].tolist())
             self._body_z = np.array(self.body)
+            self._bodies_from = None
             tg = [self._random_point(area) for _ in range(n)]
             self.target = np.concatenate([self.target, tg])
             self.speed = np.concatenate([self.speed, [0.3 + (0.6 - 0.3) * self._u() for _ in range(n)]])
@@ -224,6 +226,7 @@ class People:
                     self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
                 )
                 self.body[i] = self._body_z[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
+                self._bodies_from = None
                 self._behind.discard(int(i))
             self._refresh()
             self._last = self.z[self._act].copy()
@@ -330,7 +333,7 @@ class People:
         if (
             free and sight is not None
             and _amin(gap[:, -1]) >= sight - self._limit_robot + 1e-6
-            and _amin(np.abs(self._body_z - robot_z)) >= sight
+            and self._bodies_beyond(rz, sight)
         ):
             # everyone walked (to ``prop``) out of sight, where every body stands too: no ray
             # can tell, the bodies may lag (|prop - robot| less its limit is the last column of
@@ -351,6 +354,20 @@ class People:
                 reset(ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=cid)
                 body[i] = body_z[i] = q
                 behind.discard(i)
+                self._bodies_from = None
+
+    def _bodies_beyond(self, rz: complex, sight: float) -> bool:
+        """Whether every body stands at least ``sight`` from ``rz``: known without looking while
+        the robot is nearer the point where the nearest body was last measured than that
+        body's distance less ``sight`` (no body has moved since: each move forgets it)."""
+        known = self._bodies_from
+        if known is not None and known[1] - abs(rz - known[0]) >= sight + 1e-9:
+            return True
+        nearest = float(_amin(np.abs(self._body_z - self._robot_z)))
+        if nearest < sight:
+            return False
+        self._bodies_from = (rz, nearest)
+        return True
 
     def _limits(self, n, rr):
         """The (n, 2n + 1) least distances from each person's proposed place to the others'
@@ -373,6 +390,7 @@ class People:
             pybullet.resetBasePositionAndOrientation(self.ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=self.cid)
             self.body[i] = self._body_z[i] = q
         self._behind.clear()
+        self._bodies_from = None
 
     def _walk(self, dt):
         """How far each person walks in ``dt`` at their milling speed (``speed * dt``, kept)."""

@@ -214,6 +214,25 @@ def test_the_grids_give_the_answers_of_the_whole_building():
     sim.close()
 
 
+
+def test_the_nearest_wall_is_exact_everywhere_in_a_cell_of_the_grid(irst):
+    """The nearest wall's distance comes from a few candidates kept per 1 m cell: every point of
+    a cell (many points per cell, round corners and door gaps) gets the whole building's answer."""
+    from navlevel.grid import RectGrid
+    from navlevel.world import World
+
+    world = World(irst)
+    walls = world.wall_array
+    world.close()
+    grid = RectGrid(walls, cell=4.0)
+    rng = np.random.default_rng(4)
+    corners = [(b[0], b[1]) for b in walls[::3].tolist()] + [(b[2], b[3]) for b in walls[1::3].tolist()]
+    for cx, cy in corners:
+        for x, y in zip(rng.uniform(cx - 1.5, cx + 1.5, 60).tolist(), rng.uniform(cy - 1.5, cy + 1.5, 60).tolist()):
+            dx = np.maximum(np.maximum(walls[:, 0] - x, x - walls[:, 2]), 0.0)
+            dy = np.maximum(np.maximum(walls[:, 1] - y, y - walls[:, 3]), 0.0)
+            assert grid.nearest_distance(x, y) == float(np.sqrt((dx * dx + dy * dy).min())), (x, y)
+
 # -- nominal navigation ----------------------------------------------------------------------
 
 

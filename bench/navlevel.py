@@ -13,7 +13,6 @@ from __future__ import annotations
 import statistics
 import sys
 import time
-import types
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -22,7 +21,7 @@ sys.path.insert(0, str(ROOT))
 from bench._record import record  # noqa: E402
 from planning.map import load_map  # noqa: E402
 
-from navlevel import Crowd, Simulation, sensors  # noqa: E402
+from navlevel import Crowd, Simulation  # noqa: E402
 from navlevel.people import PERSON_HEIGHT  # noqa: E402
 from planning.interface import NavState  # noqa: E402
 from navlevel.world import pybullet  # noqa: E402
@@ -78,7 +77,7 @@ def drive(sim, *, until: float) -> dict:
                 moved.append((ppl.ids[i], (p.real, p.imag, PERSON_HEIGHT / 2)))
                 before[i] = p
                 resets += 1
-        for i, p in zip(ppl._act.tolist(), ppl.z[ppl._act].tolist()):
+        for i, p in zip(ppl.active_ids, ppl.z[ppl.active_ids].tolist()):
             if walked.get(i) != p:
                 walked[i] = p
                 steps += 1
@@ -123,9 +122,8 @@ def breakdown(m, seed=1) -> dict:
     timed(sim.people, "update", "people: walking (every other tick)")
     timed(sim.people, "hold", "people: standing log (the other ticks)")
     timed(sim.sonar, "read", "sonar: reading (rays, cast, noise)")
-    # the cast itself, inside the reading: through a stand-in for the module the sonar calls
-    cast = types.SimpleNamespace(rayTestBatch=pybullet.rayTestBatch)
-    timed(cast, "rayTestBatch", "of which the ray cast (pybullet; its result is freed after, in the reading)")
+    # the cast itself, inside the reading: the sonar's bound call of the world's client
+    timed(sim.sonar, "_ray_test_batch", "of which the ray cast (pybullet; its result is freed after, in the reading)")
     timed(sim.controller, "aim", "controller: aim")
     timed(sim.controller, "command", "controller: free direction, speed")
     timed(sim, "_move", "robot: motion, contacts")
@@ -133,13 +131,11 @@ def breakdown(m, seed=1) -> dict:
     whole = "the whole tick"
     timed(sim, "_tick", whole)
     sim.start_navigation(PATH)
-    sensors.pybullet = cast
     try:
         while sim.query_state() is NavState.NAVIGATING and sim.sim_time < 400.0 - 1e-9:
             sim._tick()
             tick[0] += 1
     finally:
-        sensors.pybullet = pybullet
         sim.close()
     ticks = dict(spent[whole])
     md = statistics.median(ticks.values())

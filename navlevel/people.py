@@ -37,7 +37,7 @@ import numpy as np
 
 from planning.map import rect
 
-from .world import pybullet
+from .world import TICK
 
 __all__ = ["PERSON_RADIUS", "PERSON_HEIGHT", "MARGIN", "SIGNAL_RADIUS", "ASIDE_TIME", "UPDATE_PERIOD", "People"]
 
@@ -50,7 +50,6 @@ ASIDE_SPEED = 0.8
 MIN_WALK = 1.0
 RETRIES = 5
 _PARK = -1000.0
-_TICK = 0.1
 _UPRIGHT = (0.0, 0.0, 0.0, 1.0)
 _DRAWS = 256  # the people's random draws taken at once
 try:  # the C function itself (np.count_nonzero is a Python wrapper)
@@ -82,7 +81,7 @@ class People:
 
     def __init__(self, world, rng: np.random.Generator):
         self.world = world
-        self.cid = world.client._client
+        self._reset_pose = world.client.resetBasePositionAndOrientation  # through the world's client
         self.rng = rng
         self._u = _uniforms(rng).__next__  # every draw of ``rng`` goes through it, in order
         self.ids: list[int] = []  # body ids
@@ -115,7 +114,19 @@ class People:
 
     @property
     def count(self) -> int:
+        """How many people are about."""
         return int(self._act.size)
+
+    @property
+    def active_ids(self) -> list[int]:
+        """The indices of the people about (into ``ids``, ``z``, ...), in the order of :meth:`positions`."""
+        return list(self._act_list)
+
+    def clearance(self, x: float, y: float) -> float:
+        """The distance from the point to the nearest person's disc (``inf`` when nobody is about)."""
+        if not self._act.size:
+            return math.inf
+        return float(np.abs(self.z[self._act] - complex(x, y)).min()) - PERSON_RADIUS
 
     def positions(self) -> np.ndarray:
         """The active people's positions, (n, 2) (do not modify)."""
@@ -132,6 +143,10 @@ class People:
             for i, p in zip(act.tolist(), z.tolist()):
                 out.setdefault(i, []).append((t, p.real, p.imag))
         return out
+
+    def snapshots(self):
+        """``(t, positions)`` at 10 Hz while anyone is about, positions a complex array (do not modify)."""
+        return [(t, z) for t, _, z in self._log]
 
     def _refresh(self):
         self._act = np.flatnonzero(self.active)
@@ -207,7 +222,7 @@ class People:
     def hold(self, t: float) -> None:
         """A control tick without a people update: log them where they stand."""
         if self._act.size:
-            self._log.append((round(t + _TICK, 6), self._act, self._last))
+            self._log.append((round(t + TICK, 6), self._act, self._last))
 
     def update(
         self, t: float, robot, obstacle_array: np.ndarray, dt: float = UPDATE_PERIOD, *, sight: float | None = None
@@ -222,9 +237,7 @@ class People:
         if t + 1e-9 >= self._next_end:
             for i in np.flatnonzero(self.active & (self.ends <= t + 1e-9)):
                 self.active[i] = False
-                pybullet.resetBasePositionAndOrientation(
-                    self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
-                )
+                self._reset_pose(self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1))
                 self.body[i] = self._body_z[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
                 self._bodies_from = None
                 self._behind.discard(int(i))
@@ -328,7 +341,7 @@ class People:
             self.z = z
         self._pos = None
         self._last = new
-        self._log.append((round(t + _TICK, 6), act, new))
+        self._log.append((round(t + TICK, 6), act, new))
         behind = self._behind
         if (
             free and sight is not None
@@ -341,8 +354,7 @@ class People:
             if len(behind) < n:  # (it only ever holds active people)
                 behind.update(actl)
             return
-        reset = pybullet.resetBasePositionAndOrientation
-        cid = self.cid
+        reset = self._reset_pose
         ids, body, body_z = self.ids, self.body, self._body_z
         h = PERSON_HEIGHT / 2
         for i, q, p in zip(actl, new.tolist(), pos.tolist()):
@@ -351,7 +363,7 @@ class People:
                 if sight is not None and abs(q - rz) >= sight and abs(body[i] - rz) >= sight:
                     behind.add(i)
                     continue
-                reset(ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=cid)
+                reset(ids[i], (q.real, q.imag, h), _UPRIGHT)
                 body[i] = body_z[i] = q
                 behind.discard(i)
                 self._bodies_from = None
@@ -387,7 +399,7 @@ class People:
         h = PERSON_HEIGHT / 2
         for i in sorted(self._behind):
             q = complex(self.z[i])
-            pybullet.resetBasePositionAndOrientation(self.ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=self.cid)
+            self._reset_pose(self.ids[i], (q.real, q.imag, h), _UPRIGHT)
             self.body[i] = self._body_z[i] = q
         self._behind.clear()
         self._bodies_from = None

@@ -10,6 +10,7 @@ the people and the perception together cost under a quarter of what pybullet its
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
 import time
@@ -167,7 +168,8 @@ def main():
     lines += [
         "",
         f"Median ratio navigation / floor: **{ratio:.2f}** (goal >= 0.8: {'met' if ratio >= 0.8 else 'NOT met'}). Median speed: "
-        f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x).",
+        f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x). "
+        f"Load average over the last minute at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores.",
         "The floor is timed between the 0.1 s ticks of the navigation, on the same world: the previous "
         "tick's 80-ray cast again and the `resetBasePositionAndOrientation` of every person's body the tick "
         f"moved ({statistics.median(r['resets'] for r in runs):.0f} a run; people walk at 5 Hz, but the body "

@@ -22,6 +22,7 @@ the honest floor.
 from __future__ import annotations
 
 import math
+import os
 import statistics
 import sys
 import time
@@ -168,7 +169,8 @@ def main():
         f"Navigation / honest floor: {min(ratios):.2f} to {max(ratios):.2f} "
         f"(goal >= 0.8: {'met' if min(ratios) >= 0.8 else 'NOT met'}; see the navlevel section for why).",
         f"States at the end of the timed part: {', '.join(outcomes)}. Whole benchmark: "
-        f"{time.perf_counter() - t_start:.0f} s.",
+        f"{time.perf_counter() - t_start:.0f} s. Load average over the last minute at the end: "
+        f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores.",
     ]
     body = "\n".join(lines)
     print(body)

@@ -189,7 +189,7 @@ class Controller:
         ax, ay = aim[0] - x, aim[1] - y
         dist = math.hypot(ax, ay)
         goal_angle = math.atan2(ay, ax)
-        look = min(1.0, max(0.4, dist))
+        look = 0.4 if dist < 0.4 else (1.0 if dist > 1.0 else dist)  # min(1.0, max(0.4, dist))
         rr = self.rr
         step = _STEP
         # the candidate directions: within 90 degrees of the aim (a contiguous, wrapped index range)
@@ -204,7 +204,9 @@ class Controller:
             # the direction nearest the aim is taken whenever it is free: test it alone first,
             # over every ray (the same numbers as over the echoes within reach, masked by
             # ``dists < reach``, in fewer array operations than selecting them first)
-            r = min(rr, nearest - 0.005)
+            r = nearest - 0.005
+            if r > rr:
+                r = rr
             r2 = r * r
             self._r2[()] = r2
             self._reach[()] = reach
@@ -240,8 +242,9 @@ class Controller:
         self.blocked = False
         choice = self._angles[g if idx is None else int(idx[best])]
         self.prev_choice = choice
-        err = _wrap(choice - yaw)
-        w = max(-MAX_TURN, min(MAX_TURN, 2.0 * err))
+        err = (choice - yaw + math.pi) % _TWO_PI - math.pi  # _wrap
+        w = 2.0 * err
+        w = MAX_TURN if w > MAX_TURN else (-MAX_TURN if w < -MAX_TURN else w)
         if abs(err) > _STOP_ERROR:
             return 0.0, w
         v = MAX_SPEED * math.cos(err) ** 2

@@ -154,7 +154,12 @@ class Sonar:
         sigma = r * _PERCENT
         sigma += _PERCENT
         sigma *= hit  # no noise where nothing was hit: those rays read MAX_RANGE exactly
-        noise = self._noise(n)
+        i = self._used  # the next n draws of the pool (see _noise), inline: one call less a reading
+        if i + n > self._pool.size:
+            noise = self._noise(n)
+        else:
+            self._used = i + n
+            noise = self._pool[i : i + n]
         noise *= sigma
         r += noise
         _clip(r, _LEAST, _RANGE, r)

@@ -192,11 +192,11 @@ def main():
         "",
         f"0.8 needs the navigation's own work under a quarter of the floor ({floor_us / 4:.0f} µs a tick; it is "
         f"{nav_us - floor_us:.0f} µs). That work is about 40 numpy calls a tick on arrays of 10 to 210 elements "
-        "(the sonar's rays and noise 15, the controller's test of the aim's direction 14, the people's walk 22 "
-        "every other tick), each 0.3-0.5 µs when warm and 0.5-2 µs in the tick, right after the cast has "
-        "left the caches cold (operands are 0-d arrays: a Python float costs numpy twice as much), reading "
-        "the cast's 80 results (2-3 µs), and some 150 lines of plain Python. The trajectories stay bit for "
-        "bit (tests/test_trajectories.py), which fixes the order of every floating-point operation of the "
+        "(the sonar's rays and noise 14, the controller's test of the aim's direction 14, the people's walk "
+        "about 20 every other tick), each 0.3-0.5 µs when warm and 0.5-2.5 µs in the tick, right after the "
+        "cast has left the caches cold (operands are 0-d arrays: a Python float costs numpy up to twice as "
+        "much), reading the cast's 80 results (about 3 µs), and the plain Python around them. Keeping every "
+        "trajectory bit for bit, as this tick does, fixes the order of every floating-point operation of the "
         "rays, the noise and the walks, so those calls cannot be merged further; 0.8 would take the per-ray "
         "and per-person work out of numpy's per-call cost: a compiled kernel, or simulations stepped in "
         "lockstep so that each call serves many runs.",

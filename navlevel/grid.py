@@ -26,7 +26,6 @@ import numpy as np
 __all__ = ["RectGrid"]
 
 _MEMO = 4096  # cell ranges whose answers are kept
-_FINE = 1.0  # metres: the cells whose candidates for the nearest rectangle are kept
 _amin = np.minimum.reduce
 _ZERO = np.array(0.0)  # an array operand costs numpy about half what a Python float does
 
@@ -50,7 +49,6 @@ class RectGrid:
         self.cell = float(cell)
         self._cells: dict[tuple[int, int], list[int]] = {}
         self._point = np.zeros((4, 1))  # see _distance
-        self._nearest: dict[tuple[int, int], tuple] = {}  # fine cell -> see _nearest_candidates
         self._none = (np.zeros(0, dtype=int), self.rects[:0], _signed(self.rects[:0]))
         if not len(self.rects):
             self._lo = (0, 0)
@@ -117,42 +115,13 @@ class RectGrid:
     def nearest_distance(self, x: float, y: float, start: float | None = None) -> float:
         """The exact distance from the point to the nearest rectangle (``inf`` when there is none).
 
-        The rectangles that can be the nearest to a point of a 1 m cell are found once per cell;
-        the distance is then their minimum, in plain Python (the same operations as over the
-        arrays). Where no rectangle lies within a grid cell of it, the search goes the long way:
-        a square of half-side ``start`` (default: one grid cell) around the point, grown
-        fourfold until the nearest rectangle found lies within it: every rectangle nearer
+        Searches a square of half-side ``start`` (default: one cell) around the point, growing
+        it fourfold until the nearest rectangle found lies within it: every rectangle nearer
         than the half-side overlaps the square, so the minimum is then the global one.
         """
         n = len(self.rects)
         if n == 0:
             return math.inf
-        key = (math.floor(x / _FINE), math.floor(y / _FINE))
-        cands = self._nearest.get(key)
-        if cands is None:
-            cands = self._nearest_candidates(*key)
-        if cands:
-            # the few rectangles that can be the nearest to a point of this fine cell, in plain
-            # Python: the operations of _distance, one rectangle at a time (the same numbers)
-            nx, ny = -x, -y
-            best = math.inf
-            for a, b, c, d in cands:  # xmin, ymin, -xmax, -ymax
-                gx = a - x
-                t = c - nx
-                if t > gx:
-                    gx = t
-                if gx < 0.0:
-                    gx = 0.0
-                gy = b - y
-                t = d - ny
-                if t > gy:
-                    gy = t
-                if gy < 0.0:
-                    gy = 0.0
-                t = gx * gx + gy * gy
-                if t < best:
-                    best = t
-            return math.sqrt(best)
         reach = self.cell if start is None else start
         while True:
             ix, _, signed = self._near(x - reach, y - reach, x + reach, y + reach)
@@ -163,32 +132,6 @@ class RectGrid:
                 if d <= reach:
                     return d
             reach *= 4.0
-
-    def _nearest_candidates(self, i: int, j: int) -> tuple:
-        """The rectangles that may be the nearest to some point of the fine cell (i, j), as
-        (xmin, ymin, -xmax, -ymax) tuples; () when the search must go the long way (nothing
-        within a cell around it). A rectangle is kept unless its distance from the cell exceeds
-        the least, over the rectangles, of the farthest distance from a point of the cell (a
-        point's distance to a rectangle is convex: that farthest is at a corner)."""
-        if len(self._nearest) >= _MEMO:  # bounded: a long run over a big building
-            self._nearest.clear()
-        h, r0 = _FINE, self.cell
-        x0, y0, x1, y1 = i * h, j * h, (i + 1) * h, (j + 1) * h
-        ix, boxes, _ = self._near(x0 - r0, y0 - r0, x1 + r0, y1 + r0)
-        out: tuple = ()
-        if len(ix):
-            cx = np.array([x0, x0, x1, x1])[:, None]
-            cy = np.array([y0, y1, y0, y1])[:, None]
-            gx = np.maximum(np.maximum(boxes[:, 0] - cx, cx - boxes[:, 2]), 0.0)
-            gy = np.maximum(np.maximum(boxes[:, 1] - cy, cy - boxes[:, 3]), 0.0)
-            least_far = float(np.sqrt(gx * gx + gy * gy).max(axis=0).min())
-            if least_far <= r0:  # every rectangle that near overlaps the cell grown by r0: in ``boxes``
-                gx = np.maximum(np.maximum(boxes[:, 0] - x1, x0 - boxes[:, 2]), 0.0)
-                gy = np.maximum(np.maximum(boxes[:, 1] - y1, y0 - boxes[:, 3]), 0.0)
-                keep = boxes[np.sqrt(gx * gx + gy * gy) <= least_far + 1e-9]
-                out = tuple(zip(keep[:, 0].tolist(), keep[:, 1].tolist(), (-keep[:, 2]).tolist(), (-keep[:, 3]).tolist()))
-        self._nearest[(i, j)] = out
-        return out
 
     def _distance(self, signed: np.ndarray, x: float, y: float) -> float:
         """The distance from the point to the nearest rectangle given as :func:`_signed` rows."""

@@ -216,9 +216,9 @@ def test_the_grids_give_the_answers_of_the_whole_building():
 
 
 
-def test_the_nearest_wall_is_exact_everywhere_in_a_cell_of_the_grid(irst):
-    """The nearest wall's distance comes from a few candidates kept per 1 m cell: every point of
-    a cell (many points per cell, round corners and door gaps) gets the whole building's answer."""
+def test_the_nearest_wall_is_exact_round_corners_and_doors(irst):
+    """Many points close together round wall ends and door gaps (where the nearest wall changes)
+    get the whole building's answer."""
     from navlevel.grid import RectGrid
     from navlevel.world import World
 

@@ -10,10 +10,10 @@ the people and the perception together cost under a quarter of what pybullet its
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
 import time
-import types
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -22,7 +22,7 @@ sys.path.insert(0, str(ROOT))
 from bench._record import record  # noqa: E402
 from planning.map import load_map  # noqa: E402
 
-from navlevel import Crowd, Simulation, sensors  # noqa: E402
+from navlevel import Crowd, Simulation  # noqa: E402
 from navlevel.people import PERSON_HEIGHT  # noqa: E402
 from planning.interface import NavState  # noqa: E402
 from navlevel.world import pybullet  # noqa: E402
@@ -100,11 +100,13 @@ def drive(sim, *, until: float) -> dict:
 
 def breakdown(m, seed=1) -> dict:
     """Where a tick's time goes: the run of ``seed`` once more, with the main steps of the tick
-    timed (each through a wrapper, about 0.2 µs); trimmed means per tick (calls taking more
-    than 3 times their median, preempted, left out), µs."""
+    timed (each through a wrapper, about 0.2 µs); µs per tick, means over the ticks kept (a tick
+    that took more than 3 times the median tick, preempted, is left out whole, so that a step's
+    rare expensive calls, such as a recomputed clearance, still count)."""
     sim = Simulation(m, "reception", seed=seed, events=EVENTS)
     clock = time.perf_counter
     spent: dict[str, list] = {}
+    tick = [0]  # the index of the tick under way
 
     def timed(owner, name, label):
         fn = getattr(owner, name)
@@ -113,7 +115,7 @@ def breakdown(m, seed=1) -> dict:
         def run(*a, **k):
             t0 = clock()
             out = fn(*a, **k)
-            times.append(clock() - t0)
+            times.append((tick[0], clock() - t0))
             return out
 
         setattr(owner, name, run)  # on the instance: this simulation only
@@ -121,30 +123,27 @@ def breakdown(m, seed=1) -> dict:
     timed(sim.people, "update", "people: walking (every other tick)")
     timed(sim.people, "hold", "people: standing log (the other ticks)")
     timed(sim.sonar, "read", "sonar: reading (rays, cast, noise)")
-    # the cast itself, inside the reading: through a stand-in for the module the sonar calls
-    cast = types.SimpleNamespace(rayTestBatch=pybullet.rayTestBatch)
-    timed(cast, "rayTestBatch", "of which the ray cast (pybullet; its result is freed after, in the reading)")
+    # the cast itself, inside the reading: the sonar's bound call of the world's client
+    timed(sim.sonar, "_ray_test_batch", "of which the ray cast (pybullet; its result is freed after, in the reading)")
     timed(sim.controller, "aim", "controller: aim")
     timed(sim.controller, "command", "controller: free direction, speed")
     timed(sim, "_move", "robot: motion, contacts")
     timed(sim, "_shell", "shell: areas, progress")
-    timed(sim, "_tick", "the whole tick")
+    whole = "the whole tick"
+    timed(sim, "_tick", whole)
     sim.start_navigation(PATH)
-    ticks = 0
-    sensors.pybullet = cast
     try:
         while sim.query_state() is NavState.NAVIGATING and sim.sim_time < 400.0 - 1e-9:
             sim._tick()
-            ticks += 1
+            tick[0] += 1
     finally:
-        sensors.pybullet = pybullet
         sim.close()
-    out = {}
-    for label, times in spent.items():
-        md = statistics.median(times)
-        kept = [t for t in times if t <= 3 * md]
-        out[label] = sum(kept) / len(kept) * len(times) / ticks * 1e6
-    return out
+    ticks = dict(spent[whole])
+    md = statistics.median(ticks.values())
+    kept = {i for i, t in ticks.items() if t <= 3 * md}
+    return {
+        label: sum(t for i, t in times if i in kept) / len(kept) * 1e6 for label, times in spent.items()
+    }
 
 
 def main():
@@ -169,7 +168,8 @@ def main():
     lines += [
         "",
         f"Median ratio navigation / floor: **{ratio:.2f}** (goal >= 0.8: {'met' if ratio >= 0.8 else 'NOT met'}). Median speed: "
-        f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x).",
+        f"{statistics.median(nav_speed):.0f}x real time (floor {statistics.median(floor_speed):.0f}x). "
+        f"Load average over the last minute at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores.",
         "The floor is timed between the 0.1 s ticks of the navigation, on the same world: the previous "
         "tick's 80-ray cast again and the `resetBasePositionAndOrientation` of every person's body the tick "
         f"moved ({statistics.median(r['resets'] for r in runs):.0f} a run; people walk at 5 Hz, but the body "
@@ -182,7 +182,7 @@ def main():
         "",
         f"Per tick: {nav_us:.0f} µs, the floor {floor_us:.0f} µs, so the navigation's own work is "
         f"{nav_us - floor_us:.0f} µs. Where a tick goes (seed 1 once more, each step timed; µs per tick, "
-        "trimmed means; the cast is most of the floor):",
+        "means over the ticks not preempted; the cast is most of the floor):",
         "",
         "| step of the tick | µs per tick |",
         "|---|---:|",
@@ -190,11 +190,16 @@ def main():
     lines += [f"| {label} | {us:.1f} |" for label, us in parts.items()]
     lines += [
         "",
-        "Each of those steps is a few to a few dozen numpy calls on arrays of 10 to 120 elements (about "
-        "0.3-1 µs a call whatever the size) and some plain Python; 0.8 would need all of them together "
-        f"under a quarter of the floor ({floor_us / 4:.0f} µs), less than the people's walking alone costs, "
-        "while keeping every trajectory bit for bit (tests/test_trajectories.py): not reached without "
-        "compiled code.",
+        f"0.8 needs the navigation's own work under a quarter of the floor ({floor_us / 4:.0f} µs a tick; it is "
+        f"{nav_us - floor_us:.0f} µs). That work is about 40 numpy calls a tick on arrays of 10 to 210 elements "
+        "(the sonar's rays and noise 14, the controller's test of the aim's direction 14, the people's walk "
+        "about 20 every other tick), each 0.3-0.5 µs when warm and 0.5-2.5 µs in the tick, right after the "
+        "cast has left the caches cold (operands are 0-d arrays: a Python float costs numpy up to twice as "
+        "much), reading the cast's 80 results (about 3 µs), and the plain Python around them. Keeping every "
+        "trajectory bit for bit, as this tick does, fixes the order of every floating-point operation of the "
+        "rays, the noise and the walks, so those calls cannot be merged further; 0.8 would take the per-ray "
+        "and per-person work out of numpy's per-call cost: a compiled kernel, or simulations stepped in "
+        "lockstep so that each call serves many runs.",
     ]
     body = "\n".join(lines)
     print(body)

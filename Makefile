@@ -6,23 +6,27 @@ STAMP  := $(VENV)/.installed
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PLUNIT := $(wildcard tests/prolog/test_*.pl)
 
-.PHONY: setup demo test pytest plunit bench clean
+.PHONY: setup browser demo test pytest plunit bench clean
 
-setup: $(STAMP)
+# `make setup` is everything `make test` needs, the browser included; `make demo`
+# needs only the venv and SWI-Prolog, so it never installs chromium.
+setup: $(STAMP) browser
+
+browser:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  echo "chromium not found: installing Debian's chromium (the browser tests of run.html drive it headless)"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq chromium; }
 
 $(STAMP): pyproject.toml
 	@command -v swipl >/dev/null 2>&1 || { \
 	  echo "swipl not found: installing Debian's swi-prolog-nox"; \
 	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq swi-prolog-nox; }
-	@command -v chromium >/dev/null 2>&1 || { \
-	  echo "chromium not found: installing Debian's chromium (the browser tests of run.html drive it headless)"; \
-	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq chromium; }
 	@test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[test]'
 	@touch $(STAMP)
 
-demo: setup
+demo: $(STAMP)
 	$(VENV)/bin/tacnav run scenarios/irst_printer.yaml
 
 test: setup plunit pytest

@@ -41,6 +41,8 @@ import math
 
 import numpy as np
 
+from planning.interface import ARC_VIEWS
+
 __all__ = [
     "WALL_TOLERANCE",
     "STATIC_TOLERANCE",
@@ -59,6 +61,15 @@ __all__ = [
     "clusters",
     "fixed_obstacle",
     "crowding",
+    "ARC_VIEWS",
+    "LANE_DEPTH",
+    "LANE_STEP",
+    "SEEN_TOLERANCE",
+    "CLEAR_FRACTION",
+    "GAP_MARGIN",
+    "arc_lane",
+    "lane_samples",
+    "arc_view",
 ]
 
 WALL_TOLERANCE = 0.12
@@ -186,3 +197,166 @@ def crowding(scans, walls: np.ndarray) -> bool:
             extent = math.sqrt(float(((p[:, None, :] - p[None, :, :]) ** 2).sum(axis=2).max()))
             n += 2 if extent > TWO_PEOPLE_EXTENT else 1
     return n >= CROWD_CLUSTERS
+
+
+# -- perception along one arc ----------------------------------------------------------------------
+
+#: How far past the passage, into the next area, the lane of an arc reaches (metres).
+LANE_DEPTH = 3.0
+#: The step between the lane's sample points (metres), along and across it.
+LANE_STEP = 0.25
+#: A sample point is seen when the ray nearest it in bearing reaches it, less this (metres).
+SEEN_TOLERANCE = 0.1
+#: The share of the lane's sample points that must be seen for the lane to be ``clear``.
+CLEAR_FRACTION = 0.8
+#: Something fixed blocks the lane when it leaves no lateral gap this much wider than the robot.
+GAP_MARGIN = 0.1
+
+
+def arc_lane(passage, rect_a, rect_b, robot, *, in_a: bool, depth: float = LANE_DEPTH):
+    """The lane of the arc from area A to area B, as the robot would drive it: the passage's strip,
+    from the robot's own distance to it (when the robot is in A, else from the passage) to
+    ``depth`` into B (never beyond B's far side).
+
+    ``passage`` is ((x1, y1), (x2, y2)); ``rect_a``, ``rect_b`` are (xmin, ymin, xmax, ymax).
+    Returns a dict: ``mid`` (the passage's midpoint), ``u`` (unit vector along it), ``n`` (unit
+    normal into B), ``half`` (half its length), ``back`` (how far the lane reaches into A) and
+    ``fwd`` (into B); a point p of the plane has lane coordinates ``s = (p - mid) . u`` (across)
+    and ``t = (p - mid) . n`` (along), and is in the lane when ``|s| <= half`` and
+    ``-back <= t <= fwd``.
+
+    >>> L = arc_lane(((-1, 12), (1, 12)), (-1, 10, 1, 12), (-1, 12, 1, 18), (0, 11), in_a=True)
+    >>> L["n"], L["back"], L["fwd"], L["half"]
+    ((0.0, 1.0), 1.0, 3.0, 1.0)
+    """
+    (x1, y1), (x2, y2) = passage
+    mx, my = (x1 + x2) / 2, (y1 + y2) / 2
+    length = math.hypot(x2 - x1, y2 - y1)
+    ux, uy = (x2 - x1) / length, (y2 - y1) / length
+    nx, ny = -uy, ux
+    bx, by = (rect_b[0] + rect_b[2]) / 2, (rect_b[1] + rect_b[3]) / 2
+    if (bx - mx) * nx + (by - my) * ny < 0:
+        nx, ny = -nx, -ny
+
+    def reach(r, sign):  # how far the rectangle r extends from the passage line along sign * n
+        xs = (r[0], r[2]) if abs(nx) > 0.5 else (mx,)
+        ys = (r[1], r[3]) if abs(ny) > 0.5 else (my,)
+        return max(sign * ((x - mx) * nx + (y - my) * ny) for x in xs for y in ys)
+
+    fwd = max(0.0, min(depth, reach(rect_b, 1.0)))
+    back = 0.0
+    if in_a:
+        t = (robot[0] - mx) * nx + (robot[1] - my) * ny
+        back = max(0.0, min(-t, reach(rect_a, -1.0)))
+    clean = lambda v: float(round(v, 12)) + 0.0  # noqa: E731  (no -0.0)
+    return {"mid": (mx, my), "u": (clean(ux), clean(uy)), "n": (clean(nx), clean(ny)),
+            "half": length / 2, "back": back, "fwd": fwd}
+
+
+def _lane_coords(points: np.ndarray, lane) -> tuple[np.ndarray, np.ndarray]:
+    rel = points - lane["mid"]
+    return rel @ np.array(lane["u"]), rel @ np.array(lane["n"])
+
+
+def _in_lane(points: np.ndarray, lane, grow: float = 0.0) -> np.ndarray:
+    if len(points) == 0:
+        return np.zeros(0, dtype=bool)
+    s, t = _lane_coords(points, lane)
+    return (np.abs(s) <= lane["half"] + grow) & (t >= -lane["back"] - grow) & (t <= lane["fwd"] + grow)
+
+
+def lane_samples(lane, inset: float) -> np.ndarray:
+    """Sample points of the lane (every :data:`LANE_STEP` along and across it), ``inset`` from its
+    sides: where the robot's centre would pass."""
+    half = max(lane["half"] - inset, 0.0)
+    ns = max(1, int(math.ceil(2 * half / LANE_STEP)) + 1)
+    ss = np.linspace(-half, half, ns) if ns > 1 else np.zeros(1)
+    lo, hi = -lane["back"], lane["fwd"]
+    nt = max(1, int(math.ceil((hi - lo) / LANE_STEP)) + 1)
+    ts = np.linspace(lo, hi, nt) if nt > 1 else np.array([lo])
+    S, T = np.meshgrid(ss, ts)
+    u, n = np.array(lane["u"]), np.array(lane["n"])
+    return np.array(lane["mid"]) + S.reshape(-1, 1) * u + T.reshape(-1, 1) * n
+
+
+def arc_view(scans, walls: np.ndarray, lane, rays, *, rim: float, area_b=None) -> str:
+    """What the sonar shows of one arc's lane (see :func:`arc_lane`): ``fixed``, ``crowded``,
+    ``clear`` or ``unknown``.
+
+    ``scans`` as for :func:`fixed_obstacle`; ``rays`` is the last reading's rays: their
+    world-frame angles (k,), the distance of each ray's echo from the robot's centre (k,; a ray
+    with no echo reads the sonar's reach) and its reach (the range plus the rim, a float).
+    ``area_b`` is B's rectangle, where people are looked for too.
+
+    - ``fixed``: unexplained echoes of the last scan in the lane, steady over the window and
+      not stirred (as for :func:`fixed_obstacle`), leave no gap across the lane wider than the
+      robot (``2 * rim + GAP_MARGIN``): something that does not move blocks the way;
+    - ``crowded``: a stirred cluster (something in it moved during the window) has echoes in
+      the lane, within :data:`CROWD_RANGE` (the lane is the robot's way: one person walking in
+      it is in the way, and hides what is behind), or at least :data:`CROWD_CLUSTERS` stirred
+      clusters (counted as for :func:`crowding`) have echoes in the lane or in B's area;
+    - ``clear``: neither, and at least :data:`CLEAR_FRACTION` of the lane's sample points are
+      seen: the ray nearest each in bearing reaches it (no echo before it, but one of something
+      standing in the lane), and it is within the sonar's reach;
+    - ``unknown``: otherwise (too far, or hidden behind a corner).
+    """
+    x, y, _ = scans[-1][1]
+    reach_r = rays[2]
+    un, moving = _window(scans, walls, reach_r)
+    u1 = un[-1]
+    mv = np.vstack(moving) if moving else np.zeros((0, 2))
+    # fixed: steady, unstirred echoes in the lane that leave the robot no way across
+    inl = u1[_in_lane(u1, lane, grow=0.05)]
+    if len(inl) >= FIXED_POINTS:
+        steady = np.ones(len(inl), dtype=bool)
+        for k in range(0, len(un) - 1, STEADY_EVERY):
+            steady &= _near(inl, un[k], STATIC_TOLERANCE)
+        pts = inl[steady]
+        if len(pts) >= FIXED_POINTS:
+            stirred = _near(pts, mv, MOTION_NEIGHBOURHOOD)
+            keep = [c for c in clusters(pts) if len(c) >= FIXED_POINTS and stirred[c].mean() < 0.5]
+            if keep:
+                s, _ = _lane_coords(pts[np.concatenate(keep)], lane)
+                edges = np.concatenate(([-lane["half"]], np.sort(np.clip(s, -lane["half"], lane["half"])),
+                                        [lane["half"]]))
+                if float(np.diff(edges).max()) < 2 * rim + GAP_MARGIN:
+                    return "fixed"
+    # crowded: moving clusters in the lane or in B's area, near enough
+    if len(u1) and len(mv):
+        rel = u1 - (x, y)
+        near = rel[:, 0] ** 2 + rel[:, 1] ** 2 <= CROWD_RANGE * CROWD_RANGE
+        where = _in_lane(u1, lane, grow=MOTION_NEIGHBOURHOOD)
+        if area_b is not None:
+            g = MOTION_NEIGHBOURHOOD
+            where |= ((u1[:, 0] >= area_b[0] - g) & (u1[:, 0] <= area_b[2] + g)
+                      & (u1[:, 1] >= area_b[1] - g) & (u1[:, 1] <= area_b[3] + g))
+        inlane = _in_lane(u1, lane)
+        cand, cand_lane = u1[near & where], inlane[near & where]
+        if len(cand):
+            stirred = _near(cand, mv, MOTION_NEIGHBOURHOOD)
+            n, in_way = 0, False
+            for c in clusters(cand):
+                if len(c) >= 2 and stirred[c].any():
+                    p = cand[c]
+                    extent = math.sqrt(float(((p[:, None, :] - p[None, :, :]) ** 2).sum(axis=2).max()))
+                    n += 2 if extent > TWO_PEOPLE_EXTENT else 1
+                    in_way |= bool(cand_lane[c].any())
+            if n >= CROWD_CLUSTERS or in_way:
+                return "crowded"
+    # clear or unknown: how much of the lane the last reading sees
+    angles, dists, reach = rays
+    pts = lane_samples(lane, inset=min(rim, lane["half"] / 2))
+    rel = pts - (x, y)
+    d = np.hypot(rel[:, 0], rel[:, 1])
+    bearing = np.arctan2(rel[:, 1], rel[:, 0])
+    diff = np.abs((bearing[:, None] - angles[None, :] + math.pi) % (2 * math.pi) - math.pi)
+    nearest = diff.argmin(axis=1)
+    seen = (d <= rim) | ((d <= reach) & (dists[nearest] >= d - SEEN_TOLERANCE))
+    # a point behind something that stands in the lane is accounted for: the lane holds that thing
+    if len(inl):
+        hid = ~seen & (d <= reach)
+        if hid.any():
+            echo = np.array([x, y]) + np.column_stack((np.cos(angles[nearest[hid]]),
+                                                      np.sin(angles[nearest[hid]]))) * dists[nearest[hid]][:, None]
+            seen[np.flatnonzero(hid)] = _in_lane(echo, lane, grow=0.05) & _near(echo, inl, 0.2)
+    return "clear" if seen.mean() >= CLEAR_FRACTION else "unknown"

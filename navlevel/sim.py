@@ -81,8 +81,8 @@ robot is on the path, from there; after ``lost``, back through the arc it came
 by to the last path node it passed, then on along the path; otherwise
 ``restart_navigation`` raises ``ValueError``.
 
-Perception: :meth:`Simulation.perceive_fixed_obstacle` and
-:meth:`Simulation.perceive_crowding` observe for :data:`OBSERVATION_WINDOW`
+Perception: :meth:`Simulation.perceive_fixed_obstacle`,
+:meth:`Simulation.perceive_crowding` and :meth:`Simulation.perceive_arc` observe for :data:`OBSERVATION_WINDOW`
 (1 s of simulated time, during which everything goes on as usual) and then
 decide from the sonar echoes alone (see :mod:`navlevel.perception`).
 """
@@ -794,6 +794,21 @@ class Simulation:
         """Observe for 1 s; whether the echoes show several distinct moving obstacles near the robot."""
         scans = self._observe(OBSERVATION_WINDOW)
         return perception.crowding(scans, self._walls_near(scans))
+
+    def perceive_arc(self, a: str, b: str) -> str:
+        """Observe for 1 s; what the echoes show of the lane from area ``a`` through the passage
+        into ``b`` (:func:`navlevel.perception.arc_lane`): ``clear``, ``fixed``, ``crowded`` or
+        ``unknown`` (:func:`navlevel.perception.arc_view`). The robot may be anywhere; the lane
+        starts at its own distance from the passage when it is in ``a``."""
+        m = self.map
+        edge = m.check_arc(a, b)
+        ra, rb = rect(m.graph.nodes[a]), rect(m.graph.nodes[b])
+        scans = self._observe(OBSERVATION_WINDOW)
+        lane = perception.arc_lane(edge["passage"], ra, rb, (self._x, self._y), in_a=self._node == a)
+        sonar = self.sonar
+        d = sonar.unit_dirs
+        rays = (np.angle(d), sonar.centre_distances(), MAX_RANGE + ROBOT_RADIUS)
+        return perception.arc_view(scans, self._walls_near(scans), lane, rays, rim=ROBOT_RADIUS, area_b=rb)
 
     # -- queries ----------------------------------------------------------------
     def query_position(self) -> str:

@@ -37,6 +37,7 @@ __all__ = [
     "NavState",
     "FAILURE_KINDS",
     "FailureDescription",
+    "ARC_VIEWS",
     "AreaSpec",
     "NavigationInterface",
     "path_to_areas",
@@ -62,6 +63,12 @@ class NavState(str, enum.Enum):
 
 
 FAILURE_KINDS = ("obstacle", "bumper", "emergency_stop", "lost")
+
+
+#: What ``perceive_arc`` tells of the way through an arc: ``clear`` (seen, nothing in the way),
+#: ``fixed`` (blocked by something that does not move), ``crowded`` (people moving about in it)
+#: or ``unknown`` (too far, or out of the sensors' sight).
+ARC_VIEWS = ("clear", "fixed", "crowded", "unknown")
 
 
 @dataclass(frozen=True)
@@ -181,6 +188,10 @@ class NavigationInterface(Protocol):
 
     def perceive_crowding(self) -> bool:
         """Whether the sonar shows several distinct moving obstacles near the robot."""
+
+    def perceive_arc(self, a: str, b: str) -> str:
+        """What the range data show of the way from area ``a`` through the passage into ``b``:
+        one of :data:`ARC_VIEWS` (``clear``, ``fixed``, ``crowded``, ``unknown``)."""
 
     # -- queries --------------------------------------------------------------
     def query_position(self) -> str:

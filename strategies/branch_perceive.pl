@@ -3,10 +3,11 @@
     Rather than committing to one path, plan the paths to the target that are
     at most max_cost_ratio/1 times longer than the shortest (all_paths/4),
     extract their common initial subpath (common_subpath/2) and navigate to
-    its end.  There, perceive: a fixed obstacle ahead rules out the paths
-    that go on through the arc the robot faces; a crowd makes the strategy
-    prefer the least crowded of the remaining paths.  Then take the best
-    remaining path (they come cheapest first).
+    its end.  There, perceive the arc the cheapest path takes next
+    (perceive_arc/3): blocked by something fixed, it is cut and the paths
+    through it are ruled out, and the next cheapest is judged the same way;
+    crowded, the cheapest path avoiding it is preferred; clear, or too far
+    to tell, the path is taken.
 */
 
 :- strategy(navigate_to/1, "Navigate the subpath common to all paths, perceive, choose the best remaining path.").
@@ -69,37 +70,51 @@ arrived(_, _) :-
     handle_failure.
 
 %!  choose(+Paths, -Best) is semidet.
-%   At the branching point: the cheapest path that avoids what is perceived.
+%   At the branching point: the cheapest path whose next arc is not seen
+%   blocked, judged arc by arc with perceive_arc/3 (the arc each path
+%   actually takes next, wherever it lies around the robot: the sonar ring
+%   sees all round, as far as its range allows).
 choose(Paths, Best) :-
     query_position(Here),
     include(passes_through(Here), Paths, Here1),
-    (   perceive_fixed_obstacle
-    ->  ahead_arc(Here1, Here, Ahead),
-        arc_add_failure_description(Here, Ahead, fixed_obstacle(perceived)),
-        set_arc_inaccessible(Here, Ahead),
-        exclude(uses_arc(Here, Ahead), Here1, Open)
-    ;   Open = Here1
-    ),
-    (   Open == []
-    ->  tactic_fail(no_open_path(Here))
-    ;   perceive_crowding
-    ->  least_crowded_of(Open, Best)
-    ;   Open = [Best|_]
+    judge(Here1, Here, Best).
+
+%!  judge(+Paths, +Here, -Best) is semidet.
+%   Paths come cheapest first.  The arc the first one takes next is
+%   perceived: fixed cuts it (stored, believed inaccessible) and drops every
+%   path through it; crowded prefers the cheapest path that avoids it, if
+%   one is open; clear or unknown (too far to tell) takes the path.
+judge([], Here, _) :-
+    tactic_fail(no_open_path(Here)).
+judge([Path|Paths], Here, Best) :-
+    next_arc(Path, Here, Next),
+    perceive_arc(Here, Next, What),
+    judged(What, Here, Next, Path, Paths, Best).
+
+judged(fixed, Here, Next, _, Paths, Best) :-
+    !,
+    arc_add_failure_description(Here, Next, fixed_obstacle(perceived)),
+    set_arc_inaccessible(Here, Next),
+    exclude(uses_arc(Here, Next), Paths, Open),
+    judge(Open, Here, Best).
+judged(crowded, Here, Next, Path, Paths, Best) :-
+    exclude(uses_arc(Here, Next), Paths, Others),
+    Others \== [],
+    !,
+    (   judge(Others, Here, Best0)
+    ->  Best = Best0
+    ;   Best = Path
     ).
+judged(_, _, _, Path, _, Path).
 
 passes_through(Here, Path) :-
     memberchk(Here, Path).
 
-%   The arc the robot faces at the branching point: the one the cheapest
-%   path takes next.
-ahead_arc([Path|_], Here, Next) :-
+%   The arc a path takes next from the node the robot is in.
+next_arc(Path, Here, Next) :-
     nextto(Here, Next, Path).
 
 uses_arc(A, B, Path) :-
     (   nextto(A, B, Path)
     ;   nextto(B, A, Path)
     ), !.
-
-least_crowded_of(Paths, Best) :-
-    findall(C-P, (member(P, Paths), path_cost(P, crowding, C)), Pairs),
-    keysort(Pairs, [_-Best|_]).

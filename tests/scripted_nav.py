@@ -22,12 +22,13 @@ class ScriptedNav:
     queue is empty, every navigation ends as ``then`` (default ``"success"``). A
     navigation takes ``seconds`` of simulated time (10 by default) in
     ``wait_navigation`` and leaves the robot at the path's end (success) or at
-    the failing arc's first node. Every command is recorded in ``commands``;
+    the failing arc's first node. ``perceive_arc`` says ``arcs[(a, b)]`` (default
+    ``clear``). Every command is recorded in ``commands``;
     ``raise_on`` maps a command's name to the exception it raises.
     """
 
     def __init__(self, m, start="reception", outcomes=(), *, then="success", seconds=10.0, fixed=False,
-                 crowd=False, raise_on=None):
+                 crowd=False, raise_on=None, arcs=None):
         self.map = m
         self.position = start
         self.state = NavState.IDLE
@@ -41,6 +42,7 @@ class ScriptedNav:
         self.path = None
         self.fixed, self.crowd = fixed, crowd
         self.raise_on = raise_on or {}
+        self.arcs = dict(arcs or {})
 
     @property
     def started(self) -> list[list[str]]:
@@ -88,6 +90,10 @@ class ScriptedNav:
     def perceive_crowding(self):
         self._cmd("perceive_crowding")
         return self.crowd
+
+    def perceive_arc(self, a, b):
+        self._cmd("perceive_arc", a, b)
+        return self.arcs.get((a, b), "clear")
 
     def query_position(self):
         return self.position

@@ -145,6 +145,9 @@ CALLS = {
     "perceive_fixed_obstacle/0": (
         "( perceive_fixed_obstacle -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
     "perceive_crowding/0": ("( perceive_crowding -> R = yes ; R = no )", lambda b, m, n: b["R"] == "no"),
+    "perceive_arc/3": (
+        "perceive_arc(x_wc, west_n1, W)",
+        lambda b, m, n: b["W"] == "clear" and n.commands[-1] == ("perceive_arc", "x_wc", "west_n1")),
     "wait/1": ("wait(2.5), wait(1)", lambda b, m, n: n.sim_time == 3.5),
     "wait_navigation/1": (
         "start_navigation([reception, west_s]), wait_navigation(S), query_position(P)",
@@ -358,6 +361,8 @@ ERRORS = [
     ("start_navigation([x_wc, central])", r"error\(tacnav_error\(navigation,\"the path starts in x_wc",
      r"^start_navigation/1: the path starts in x_wc, but the robot is in reception$"),
     ("restart_navigation", r"error\(tacnav_error\(navigation,", r"^restart_navigation/0: nothing to restart"),
+    ("perceive_arc(x_wc, printer_room, _)", r"error\(existence_error\(arc,x_wc-printer_room\),",
+     r"^perceive_arc/3: no arc between 'x_wc' and 'printer_room'$"),
     ("wait(-1)", r"error\(domain_error\(not_less_than_zero,-1\),", r"cannot wait -1 s"),
     ("wait(soon)", r"error\(type_error\(number,soon\),", r"^wait/1: argument 1 \(Seconds\): expected number, got soon$"),
 ]

@@ -65,6 +65,19 @@ def perceive_crowding(ctx):
     return seen
 
 
+@primitive("perceive_arc", "+From:node, +To:node, -What:atom", "det", "command",
+           "Observe for 1 s; whether the way from area From through its passage into To is clear, fixed"
+           " (blocked by something that does not move), crowded (people moving about) or unknown (too far,"
+           " or out of the sonar's sight).")
+def perceive_arc(ctx, a, b):
+    nav = need_nav(ctx)
+    if ctx.map is not None:
+        ctx.map.check_arc(a, b)  # existence_error(arc, A-B) before any time passes
+    what = str(nav.perceive_arc(a, b))
+    ctx.emit(f"perceive arc {a}-{b}: {what}")
+    return what
+
+
 @primitive("wait", "+Seconds:number", "det", "command", "Let Seconds of simulated time pass.")
 def wait(ctx, seconds):
     try:

@@ -327,6 +327,13 @@ tacnav:sim_time(T) :- query_time(T).
 %   Category: command.
 %   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
 
+%!  perceive_arc(+From, +To, -What) is det.
+%
+%   Observe for 1 s; whether the way from area From through its passage into To is clear, fixed (blocked by something that does not move), crowded (people moving about) or unknown (too far, or out of the sonar's sight).
+%   Category: command.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
+
 %!  wait(+Seconds) is det.
 %
 %   Let Seconds of simulated time pass.
@@ -411,6 +418,7 @@ sandbox:safe_primitive(user:kill_navigation).
 sandbox:safe_primitive(user:signal_robot_presence).
 sandbox:safe_primitive(user:perceive_fixed_obstacle).
 sandbox:safe_primitive(user:perceive_crowding).
+sandbox:safe_primitive(user:perceive_arc(_,_,_)).
 sandbox:safe_primitive(user:wait(_)).
 sandbox:safe_primitive(user:wait_navigation(_)).
 sandbox:safe_primitive(user:query_position(_)).

@@ -39,7 +39,7 @@ branch(Target, Round) :-
     last(Common, Branching),
     go_along(Common)
     then if_then_else(( Branching \== Target, query_position(Branching) ),
-                      ( choose(Paths, Best) then go_along(Best) ),
+                      ( choose(Paths, Best, What) then descend(Paths, Best, What, Target) ),
                       true)
     then next_round(Target, Round).
 
@@ -69,15 +69,99 @@ arrived(_, End) :-
 arrived(_, _) :-
     handle_failure.
 
-%!  choose(+Paths, -Best) is semidet.
+%!  descend(+Paths, +Best, +What, +Target) is semidet.
+%   From a branching point, go along Best as far as the open paths that
+%   take Best's next arc agree (their common subpath), and branch again
+%   there: perceive, choose, descend.  So the robot looks at every point
+%   where its candidate paths part, not only the first.  When What, the
+%   view of Best's next arc, was unknown (too far for the sonar), the robot
+%   keeps looking at that arc as it drives towards it (watch_go/3).  A
+%   navigation that ends elsewhere stops the descent (the next round
+%   replans).
+descend(Paths, Best, What, Target) :-
+    query_position(Here),
+    nextto(Here, Next, Best),
+    include(takes_arc(Here, Next), Paths, Along0),
+    include(open_path, Along0, Along1),
+    maplist(rest_from(Here), Along1, Along),
+    common_subpath(Along, Common),
+    last(Common, Branching),
+    (   What == unknown
+    ->  watch_go(Common, Here, Next)
+    ;   go_along(Common)
+    )
+    then if_then_else(( Branching \== Target, query_position(Branching) ),
+                      ( choose(Along, Best1, What1) then descend(Along, Best1, What1, Target) ),
+                      true).
+
+%!  watch_go(+Path, +Here, +Next) is semidet.
+%   Navigate Path (it starts in Here, its next arc is Here-Next) and, while
+%   the robot is still in Here, perceive that arc again and again
+%   (perceive_arc/3 observes for 1 s as the robot drives on): once it is
+%   seen clear, or the robot has left Here, let the navigation end as
+%   go_along/1 does.  Seen fixed, the robot stops (suspend_navigation/0)
+%   and looks again at rest; confirmed, the navigation is killed and the
+%   arc cut, before the robot reaches the obstacle: the next round replans
+%   from Here.  Not confirmed, the navigation goes on.
+watch_go([Here, Next|Rest], Here, Next) :-
+    !,
+    last([Next|Rest], End),
+    start_navigation([Here, Next|Rest])
+    then watch(Here, Next, End).
+watch_go(Path, _, _) :-
+    go_along(Path).
+
+watch(Here, Next, End) :-
+    query_state(State),
+    (   State == navigating,
+        query_position(Here)
+    ->  perceive_arc(Here, Next, What),
+        watched(What, Here, Next, End)
+    ;   wait_navigation(Final)
+        then arrived(Final, End)
+    ).
+
+watched(fixed, Here, Next, End) :-
+    query_state(navigating),
+    !,
+    suspend_navigation,
+    perceive_arc(Here, Next, Again),
+    (   Again == fixed
+    ->  kill_navigation,
+        arc_add_failure_description(Here, Next, fixed_obstacle(perceived)),
+        set_arc_inaccessible(Here, Next)
+    ;   restart_navigation,
+        watch(Here, Next, End)
+    ).
+watched(clear, _, _, End) :-
+    !,
+    wait_navigation(Final)
+    then arrived(Final, End).
+watched(_, Here, Next, End) :-
+    watch(Here, Next, End).
+
+takes_arc(A, B, Path) :-
+    nextto(A, B, Path), !.
+
+rest_from(Here, Path, Rest) :-
+    path_to_end(Path, Here, Rest).
+
+%   A path none of whose arcs is believed inaccessible now.
+open_path([_]).
+open_path([A, B|Rest]) :-
+    arc_accessible(A, B),
+    open_path([B|Rest]).
+
+%!  choose(+Paths, -Best, -What) is semidet.
 %   At the branching point: the cheapest path whose next arc is not seen
 %   blocked, judged arc by arc with perceive_arc/3 (the arc each path
 %   actually takes next, wherever it lies around the robot: the sonar ring
-%   sees all round, as far as its range allows).
-choose(Paths, Best) :-
+%   sees all round, as far as its range allows); What is how its next arc
+%   looked.
+choose(Paths, Best, What) :-
     query_position(Here),
     include(passes_through(Here), Paths, Here1),
-    judge(Here1, Here, Best).
+    judge(Here1, Here, Best-What).
 
 %!  judge(+Paths, +Here, -Best) is semidet.
 %   Paths come cheapest first.  The arc the first one takes next is
@@ -91,6 +175,8 @@ judge([Path|Paths], Here, Best) :-
     perceive_arc(Here, Next, What),
     judged(What, Here, Next, Path, Paths, Best).
 
+%   judged(+What, +Here, +Next, +Path, +Paths, -Best-View)
+
 judged(fixed, Here, Next, _, Paths, Best) :-
     !,
     arc_add_failure_description(Here, Next, fixed_obstacle(perceived)),
@@ -103,9 +189,9 @@ judged(crowded, Here, Next, Path, Paths, Best) :-
     !,
     (   judge(Others, Here, Best0)
     ->  Best = Best0
-    ;   Best = Path
+    ;   Best = Path-crowded
     ).
-judged(_, _, _, Path, _, Path).
+judged(What, _, _, Path, _, Path-What).
 
 passes_through(Here, Path) :-
     memberchk(Here, Path).

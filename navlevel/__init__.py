@@ -44,6 +44,9 @@ Design, module by module:
   size, invisible to the sonar below 0.3 m), crowds, the emergency button,
   missed landmarks at crosses (straight on instead of turning; the wrong side's
   exit where there is no straight one).
+- :mod:`navlevel.faults`: the robot's own faults, each a probability: missed
+  landmarks at any cross it passes, wrong turns, odometry drift growing with
+  the distance driven between landmarks.
 - :mod:`navlevel.people`: people (r = 0.3 m) milling about in an area at 5 Hz,
   stepping aside for 20 s when the robot beeps (everyone within 5 m).
 - :mod:`navlevel.perception`: ``perceive_fixed_obstacle`` and ``perceive_crowding``
@@ -51,7 +54,7 @@ Design, module by module:
   window); accuracy measured by ``bench/perception.py``.
 
 Everything random comes from one seeded ``numpy`` generator family (separate
-streams for sonar, people, landmarks and odometry): one scenario and one seed
+streams for sonar, people, landmarks, odometry and faults): one scenario and one seed
 give a bit-identical trajectory, and several simulations in one process do not
 interfere.
 
@@ -60,6 +63,7 @@ reception to the printer room of the IRST map and prints what happened.
 """
 
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss
+from .faults import Faults
 from .sim import NAVLEVELS, Simulation
 
 __all__ = [
@@ -68,6 +72,7 @@ __all__ = [
     "Crowd",
     "EmergencyStop",
     "LandmarkMiss",
+    "Faults",
     "NAVLEVELS",
     "demo_main",
 ]

@@ -102,6 +102,7 @@ from planning.map import EPS, TopoMap, node_at, rect
 from . import perception
 from .controller import MAX_SPEED, Controller
 from .events import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, validate_events
+from .faults import Faults
 from .grid import RectGrid
 from .people import ASIDE_SPEED, PERSON_RADIUS, UPDATE_PERIOD, People
 from .sensors import MAX_RANGE, Sonar
@@ -184,6 +185,9 @@ class Simulation:
         Open a pybullet window (and run in real time) instead of DIRECT mode.
     events : sequence of events
         :mod:`navlevel.events` instances, validated against the map.
+    faults : Faults, optional
+        The robot's own faults (:mod:`navlevel.faults`), drawn from their own seeded stream;
+        None (the default) or no probability above 0: none, and nothing is drawn.
 
     Examples
     --------
@@ -205,6 +209,7 @@ class Simulation:
         gui: bool = False,
         events: Sequence = (),
         realtime: bool | None = None,
+        faults: Faults | None = None,
     ):
         if navlevel not in NAVLEVELS:
             raise ValueError(f"unknown navigation level {navlevel!r} (known: {', '.join(NAVLEVELS)})")
@@ -223,10 +228,16 @@ class Simulation:
             yaw = float(start[2]) if len(start) == 3 else math.pi / 2
             if node_at(m, x, y) is None:
                 raise ValueError(f"start point ({x:g}, {y:g}) is in no area of map {m.name}")
-        streams = np.random.SeedSequence(seed).spawn(4)
-        self._rng_sonar, self._rng_people, self._rng_landmark, self._rng_odo = (
+        streams = np.random.SeedSequence(seed).spawn(5)  # the first four as with spawn(4): same streams
+        self._rng_sonar, self._rng_people, self._rng_landmark, self._rng_odo, self._rng_fault = (
             np.random.default_rng(s) for s in streams
         )
+        if faults is not None and not isinstance(faults, Faults):
+            raise ValueError(f"faults must be a navlevel.faults.Faults, not {faults!r}")
+        #: the robot's own faults (None: none, and nothing is drawn for them)
+        self.faults = faults if faults is not None and faults.any else None
+        self._err = (0.0, 0.0)  # dead-reckoning error: the estimate less the true position
+        self._drift = None  # (dx, dy) of error per metre driven on a drifting leg, else None
         self.world = World(m, gui=gui)
         self.gui = gui
         self.realtime = gui if realtime is None else realtime
@@ -287,6 +298,8 @@ class Simulation:
         self._aim = (x, y + 1.0)
         self.trajectory: list[tuple[float, float, float, float]] = [(0.0, x, y, yaw)]
         self._place_robot()
+        if self.faults is not None:
+            self._fix()
         self._fire_events(0.0)
 
     # -- geometry -----------------------------------------------------------------
@@ -439,13 +452,20 @@ class Simulation:
         if self._state is NavState.NAVIGATING:
             final = nav.idx >= len(nav.areas)
             target = None if final else nav.areas[nav.idx]
-            self._aim = aim = self.controller.aim(self._x, self._y, target, nav.goal)
+            ex, ey = self._err  # the controller steers by the estimate (the truth without faults)
+            self._aim = aim = self.controller.aim(self._x + ex, self._y + ey, target, nav.goal)
             sonar = self.sonar
             v, w = self.controller.command(
-                self._x, self._y, self._yaw, aim, sonar.unit_dirs, sonar.centre_distances(),
+                self._x + ex, self._y + ey, self._yaw, aim, sonar.unit_dirs, sonar.centre_distances(),
                 final=final, bearings=sonar.angles,
             )
-        bumped = self._move(v, w) if (v or w) else False
+        if self._drift is not None:
+            x0, y0 = self._x, self._y
+            bumped = self._move(v, w) if (v or w) else False
+            moved = math.hypot(self._x - x0, self._y - y0)
+            self._err = (self._err[0] + moved * self._drift[0], self._err[1] + moved * self._drift[1])
+        else:
+            bumped = self._move(v, w) if (v or w) else False
         self._ticks += 1
         self.trajectory.append((self._ticks / 10, self._x, self._y, self._yaw))
         self._update_node()
@@ -597,15 +617,16 @@ class Simulation:
                         self._landmark(k)
             final = nav.idx >= len(nav.areas)
             nav.ref = nav.goal if final else nav.areas[nav.idx].entry_midpoint
+        ex, ey = self._err  # arrival and progress as the robot estimates them (the truth without faults)
         # success
         if nav.idx >= len(nav.areas):
-            if math.hypot(self._x - nav.goal[0], self._y - nav.goal[1]) <= GOAL_TOLERANCE:
+            if math.hypot(self._x + ex - nav.goal[0], self._y + ey - nav.goal[1]) <= GOAL_TOLERANCE:
                 self._state = NavState.SUCCESS
                 self.controller.reset()
                 return
         # progress
         ref = nav.ref
-        d = math.hypot(self._x - ref[0], self._y - ref[1])
+        d = math.hypot(self._x + ex - ref[0], self._y + ey - ref[1])
         bi, bd = nav.best
         t = self.sim_time
         if nav.idx > bi or (nav.idx == bi and d < bd - PROGRESS_STEP):
@@ -615,11 +636,16 @@ class Simulation:
             self._fail("obstacle", *self._arc())
 
     def _landmark(self, k):
-        """The robot has just entered areas[k]: at a turning cross, maybe miss its landmark."""
+        """The robot has just entered areas[k]: at a cross, maybe miss its landmark (the scenario's
+        faults, then its landmark_miss events, which only act where the path turns)."""
         nav = self._nav
         areas = nav.areas
         spec = areas[k]
-        if spec.node_type != "cross" or k == 0 or k + 1 >= len(areas):
+        if spec.node_type != "cross" or k == 0:
+            return
+        if self.faults is not None and self._fault_at(k):
+            return
+        if k + 1 >= len(areas):
             return
         rule = self._misses.get(spec.node)
         if rule is None:
@@ -627,7 +653,6 @@ class Simulation:
         ev, count = rule
         if ev.times is not None and count >= ev.times:
             return
-        m = self.map
         r = spec.rect
         entry_side = _side_of(r, areas[k].entry)
         exit_side = _side_of(r, areas[k + 1].entry)
@@ -635,26 +660,48 @@ class Simulation:
             return  # going straight: nothing to recognise
         if not (self._rng_landmark.random() < ev.probability):
             return
-        wrong = None
-        for side in (_OPPOSITE[entry_side], _OPPOSITE[exit_side]):
-            cands = sorted(
-                n for n in m.graph.adj[spec.node]
-                if n != areas[k - 1].node and _side_of(r, m.graph.edges[spec.node, n]["passage"]) == side
-            )
-            if cands:
-                wrong = cands[0]
-                wrong_side = side
-                break
-        if wrong is None:
+        found = self._exit_on(k, (_OPPOSITE[entry_side], _OPPOSITE[exit_side]))
+        if found is None:
             return
         rule[1] += 1
-        expected = areas[k + 1].node
+        self._divert(k, *found, expected=areas[k + 1].node)
+
+    def _exit_on(self, k, sides):
+        """The first exit of the cross areas[k] (not back where the robot came from) on one of
+        ``sides``, tried in order: (node, side), or None."""
+        m = self.map
+        areas = self._nav.areas
+        spec = areas[k]
+        r = spec.rect
+        back = areas[k - 1].node if k > 0 else None
+        for side in sides:
+            cands = sorted(
+                n for n in m.graph.adj[spec.node]
+                if n != back and _side_of(r, m.graph.edges[spec.node, n]["passage"]) == side
+            )
+            if cands:
+                return cands[0], side
+        return None
+
+    def _divert(self, k, wrong, wrong_side, *, expected, to_landmark=False):
+        """Leave the path at the cross areas[k] through ``wrong``: a smart level heads into it (and
+        finds itself lost there); a dumb one drives straight on through it until the way ends (or,
+        ``to_landmark``, to the next cross), where it believes it has arrived."""
+        m = self.map
+        nav = self._nav
+        areas = nav.areas
+        spec = areas[k]
         if self._monitors:
             nav.areas = areas[: k + 1] + path_to_areas(m, [spec.node, wrong])[1:]
             nav.goal = nav.areas[-1].centre
             nav.mode = "detour"
         else:
             run, goal = self._straight_run(spec, wrong, wrong_side)
+            if to_landmark:
+                crosses = [i for i, n in enumerate(run) if m.graph.nodes[n]["type"] == "cross"]
+                if crosses:
+                    run = run[: crosses[0] + 1]
+                    goal = (m.graph.nodes[run[-1]]["x"], m.graph.nodes[run[-1]]["y"])
             nav.areas = areas[: k + 1] + path_to_areas(m, [spec.node] + run)[1:]
             nav.goal = goal
             nav.mode = "straight"
@@ -662,6 +709,68 @@ class Simulation:
         nav.checked = ()
         nav.best = (nav.idx, math.inf)
         nav.progress_at = self.sim_time
+
+    def _fault_at(self, k) -> bool:
+        """The scenario's faults at the cross areas[k] the robot has just entered on its path (see
+        :mod:`navlevel.faults`); True when one took the robot off its path."""
+        f = self.faults
+        rng = self._rng_fault
+        areas = self._nav.areas
+        spec = areas[k]
+        last = k + 1 >= len(areas)
+        entry_side = _side_of(spec.rect, spec.entry)
+        exit_side = None if last else _side_of(spec.rect, areas[k + 1].entry)
+        missed = f.landmark_miss > 0 and rng.random() < f.landmark_miss
+        if not missed:
+            self._fix()
+        if last:
+            if not missed:
+                return False
+            # the end of the path: not recognised, the robot drives on to the next cross
+            found = self._exit_on(k, (_OPPOSITE[entry_side],))
+            if found is None:
+                return False
+            self._divert(k, *found, expected=spec.node, to_landmark=True)
+            return True
+        if exit_side == _OPPOSITE[entry_side]:
+            return False  # straight through: the route does not change
+        if missed:
+            sides = (_OPPOSITE[entry_side], _OPPOSITE[exit_side])
+        elif f.wrong_turn > 0 and rng.random() < f.wrong_turn:
+            sides = (_OPPOSITE[exit_side], _OPPOSITE[entry_side])
+        else:
+            return False
+        found = self._exit_on(k, sides)
+        if found is None:
+            return False
+        self._divert(k, *found, expected=areas[k + 1].node)
+        return True
+
+    def _start_turn(self):
+        """Starting in a cross, on a path that turns there (relative to the robot's heading): the
+        wrong turn of :mod:`navlevel.faults` may take the exit on the other side."""
+        nav = self._nav
+        spec, nxt = nav.areas[0], nav.areas[1]
+        exit_side = _side_of(spec.rect, nxt.entry)
+        c, s_ = math.cos(self._yaw), math.sin(self._yaw)
+        facing = ("E" if c > 0 else "W") if abs(c) >= abs(s_) else ("N" if s_ > 0 else "S")
+        if exit_side in (facing, _OPPOSITE[facing]):
+            return  # straight on (or back): no turn to get wrong
+        if not self._rng_fault.random() < self.faults.wrong_turn:
+            return
+        found = self._exit_on(0, (_OPPOSITE[exit_side], facing))
+        if found is not None:
+            self._divert(0, *found, expected=nxt.node)
+
+    def _fix(self):
+        """A landmark recognised (or the start): the dead reckoning is exact again, and whether
+        it drifts until the next landmark is drawn."""
+        f = self.faults
+        self._err = (0.0, 0.0)
+        self._drift = None
+        if f.drift > 0 and f.drift_rate > 0 and self._rng_fault.random() < f.drift:
+            a = float(self._rng_fault.uniform(0.0, 2 * math.pi))
+            self._drift = (f.drift_rate * math.cos(a), f.drift_rate * math.sin(a))
 
     def _straight_run(self, cross: AreaSpec, first: str, side: str):
         """The areas a robot passes going straight on from ``cross`` through ``first``, and where it stops."""
@@ -716,6 +825,14 @@ class Simulation:
 
     def _begin(self, path, areas):
         self._nav = _Nav(path=path, areas=areas, goal=areas[-1].centre, best=(1, math.inf), progress_at=self.sim_time)
+        here = self.map.graph.nodes[self._node]
+        if self.faults is not None and (here["type"] == "cross" or here.get("landmarks")):
+            # starting where a landmark is: the robot looks for it first (and may miss it)
+            f = self.faults
+            if not (f.landmark_miss > 0 and self._rng_fault.random() < f.landmark_miss):
+                self._fix()
+            if here["type"] == "cross" and len(areas) > 1 and f.wrong_turn > 0:
+                self._start_turn()
         self._nav.expected = path[min(1, len(path) - 1)]
         self._failure = None
         self.controller.reset()
@@ -839,6 +956,12 @@ class Simulation:
         self._odo_done = len(self._commands)
         self._odometry = (ox, oy, oth)
         return self._odometry
+
+    @property
+    def estimate(self) -> tuple[float, float]:
+        """Where the robot believes it is (x, y): its true position plus the dead-reckoning error of
+        a drifting leg (:mod:`navlevel.faults`); the true position without faults."""
+        return (self._x + self._err[0], self._y + self._err[1])
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -108,8 +108,8 @@ DISTURBANCES = {
     "landmark_miss": ("nodes", ("probability", "times")),
 }
 _TOP = {"name", "description", "map", "strategy", "entry", "time_limit", "navlevel", "start", "goal",
-        "reachable", "disturbances"}
-_PASS = ("strategy", "entry")
+        "reachable", "disturbances", "faults"}
+_PASS = ("strategy", "entry", "faults")  # faults: the scenario's mapping, as it is (validated with the scenario)
 _MAX_TRIES = 100
 #: The largest number a family may give (a bound of a distribution, a constant).
 MAX_VALUE = 1e9

@@ -16,6 +16,11 @@ A scenario is a YAML mapping (format in the README, section "Scenario files")::
       - {at: 40, crowd: {node: central, people: 6, duration: 90}}
       - {at: 25, emergency_stop: {duration: 5}}
       - {landmark_miss: {node: x_ec, probability: 1.0, times: 1}}
+    faults:                        # the robot's own faults, each a probability (navlevel.faults)
+      landmark_miss: 0.2           # at any cross it passes
+      wrong_turn: 0.1              # at a cross where its path turns
+      drift: 0.3                   # per leg between landmarks: the dead reckoning drifts ...
+      drift_rate: 0.05             # ... by this many metres per metre driven (default 0.05)
 
 Every mistake is a :class:`ScenarioError` whose one-line message names the file,
 the line when the scenario came from a file, and the key
@@ -56,7 +61,7 @@ SHIPPED_STRATEGIES = Path(__file__).resolve().parents[2] / "strategies"
 _IDENT = re.compile(r"^[a-z][a-zA-Z0-9_]*$")
 _KEYS = {
     "name", "description", "map", "start", "goal", "strategy", "entry",
-    "seed", "time_limit", "navlevel", "events",
+    "seed", "time_limit", "navlevel", "events", "faults",
 }
 #: event kind -> (required keys, optional keys)
 EVENT_KINDS = {
@@ -99,6 +104,7 @@ class Scenario:
     navlevel: str
     events: list = field(default_factory=list)
     description: str = ""
+    faults: Any = None  # a navlevel.faults.Faults, or None
     raw: dict = field(default_factory=dict)
 
     def fresh_map(self) -> TopoMap:
@@ -111,7 +117,8 @@ class Scenario:
         the robot in ``start``, the scenario's seed, navigation level and events."""
         from navlevel import Simulation
 
-        return Simulation(m, self.start, seed=self.seed, navlevel=self.navlevel, gui=gui, events=self.events)
+        return Simulation(m, self.start, seed=self.seed, navlevel=self.navlevel, gui=gui, events=self.events,
+                          faults=self.faults)
 
     def with_overrides(self, *, strategy=None, seed=None) -> "Scenario":
         """The same scenario with another strategy file or seed."""
@@ -234,6 +241,7 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
     if not isinstance(navlevel, str) or navlevel not in NAVLEVELS:
         raise ScenarioError(f"{at('navlevel')}: navlevel: {shown(navlevel)} is not one of {', '.join(NAVLEVELS)}")
     events = _events(src, m, data.get("events") or [], time_limit, at("events"))
+    faults = _faults(src, data["faults"], at("faults")) if "faults" in data else None
     return Scenario(
         name=name,
         path=Path(path) if path else None,
@@ -248,9 +256,28 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
         time_limit=time_limit,
         navlevel=navlevel,
         events=events,
+        faults=faults,
         description=str(data.get("description", "")),
         raw=data,
     )
+
+
+def _faults(src, spec, where):
+    """The ``faults:`` mapping: each key a probability (``drift_rate`` metres per metre), see
+    :mod:`navlevel.faults`."""
+    from navlevel.faults import FAULT_KEYS, MAX_DRIFT_RATE, Faults
+
+    if not isinstance(spec, dict):
+        raise ScenarioError(f"{where}: faults: must be a mapping like {{landmark_miss: 0.2, drift: 0.3}}, "
+                            f"not {shown(spec)}")
+    kw = {}
+    for k, v in spec.items():
+        here = _at(src, spec, k)
+        if k not in FAULT_KEYS:
+            raise ScenarioError(f"{here}: faults: unknown key {shown(k)} (known: {', '.join(FAULT_KEYS)})")
+        high = MAX_DRIFT_RATE if k == "drift_rate" else 1.0
+        kw[k] = _num(here, f"faults.{k}", v, nonneg=True, high=high, bound=f"between 0 and {high:g}")
+    return Faults(**kw)
 
 
 def _events(src, m: TopoMap, items, time_limit, where):

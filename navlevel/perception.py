@@ -216,7 +216,8 @@ GAP_MARGIN = 0.1
 def arc_lane(passage, rect_a, rect_b, robot, *, in_a: bool, depth: float = LANE_DEPTH):
     """The lane of the arc from area A to area B, as the robot would drive it: the passage's strip,
     from the robot's own distance to it (when the robot is in A, else from the passage) to
-    ``depth`` into B (never beyond B's far side).
+    ``depth`` into B, and never beyond the middle of B (what lies farther belongs to B's own
+    next arc: an obstacle on B's far side does not keep the robot from entering B).
 
     ``passage`` is ((x1, y1), (x2, y2)); ``rect_a``, ``rect_b`` are (xmin, ymin, xmax, ymax).
     Returns a dict: ``mid`` (the passage's midpoint), ``u`` (unit vector along it), ``n`` (unit
@@ -228,6 +229,8 @@ def arc_lane(passage, rect_a, rect_b, robot, *, in_a: bool, depth: float = LANE_
     >>> L = arc_lane(((-1, 12), (1, 12)), (-1, 10, 1, 12), (-1, 12, 1, 18), (0, 11), in_a=True)
     >>> L["n"], L["back"], L["fwd"], L["half"]
     ((0.0, 1.0), 1.0, 3.0, 1.0)
+    >>> arc_lane(((-1, 10), (1, 10)), (-1, 3, 1, 10), (-1, 10, 1, 12), (0, 7), in_a=True)["fwd"]
+    1.0
     """
     (x1, y1), (x2, y2) = passage
     mx, my = (x1 + x2) / 2, (y1 + y2) / 2
@@ -243,7 +246,7 @@ def arc_lane(passage, rect_a, rect_b, robot, *, in_a: bool, depth: float = LANE_
         ys = (r[1], r[3]) if abs(ny) > 0.5 else (my,)
         return max(sign * ((x - mx) * nx + (y - my) * ny) for x in xs for y in ys)
 
-    fwd = max(0.0, min(depth, reach(rect_b, 1.0)))
+    fwd = max(0.0, min(depth, reach(rect_b, 1.0) / 2))
     back = 0.0
     if in_a:
         t = (robot[0] - mx) * nx + (robot[1] - my) * ny
@@ -291,8 +294,9 @@ def arc_view(scans, walls: np.ndarray, lane, rays, *, rim: float, area_b=None) -
     - ``fixed``: unexplained echoes of the last scan in the lane, steady over the window and
       not stirred (as for :func:`fixed_obstacle`), leave no gap across the lane wider than the
       robot (``2 * rim + GAP_MARGIN``): something that does not move blocks the way;
-    - ``crowded``: a stirred cluster (something in it moved during the window) has echoes in
-      the lane, within :data:`CROWD_RANGE` (the lane is the robot's way: one person walking in
+    - ``crowded``: a stirred cluster (at least half of its echoes near one that moved during
+      the window: unlike :func:`crowding`, a wide steady thing flickering at its edges is not
+      people) has echoes in the lane, within :data:`CROWD_RANGE` (the lane is the robot's way: one person walking in
       it is in the way, and hides what is behind), or at least :data:`CROWD_CLUSTERS` stirred
       clusters (counted as for :func:`crowding`) have echoes in the lane or in B's area;
     - ``clear``: neither, and at least :data:`CLEAR_FRACTION` of the lane's sample points are
@@ -336,7 +340,7 @@ def arc_view(scans, walls: np.ndarray, lane, rays, *, rim: float, area_b=None) -
             stirred = _near(cand, mv, MOTION_NEIGHBOURHOOD)
             n, in_way = 0, False
             for c in clusters(cand):
-                if len(c) >= 2 and stirred[c].any():
+                if len(c) >= 2 and stirred[c].mean() >= 0.5:  # mostly moving: not something fixed
                     p = cand[c]
                     extent = math.sqrt(float(((p[:, None, :] - p[None, :, :]) ** 2).sum(axis=2).max()))
                     n += 2 if extent > TWO_PEOPLE_EXTENT else 1

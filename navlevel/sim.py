@@ -63,6 +63,15 @@ States and failure descriptions are those of :mod:`planning.interface`.
 - ``From, To`` is the arc being driven: the area the robot is in (on the
   path) and the next one; in the last area, the path's last arc.
 
+Faults (:mod:`navlevel.faults`, the ``faults`` argument): at the crosses a
+navigation passes (and at its start, standing in a cross) the robot may miss
+the landmark (where the path turns: straight on; where it ends: on to the
+next cross; straight through: no odometry fix) or turn the wrong way; between
+recognised landmarks its dead reckoning may drift. The controller, the success
+test and the progress test then use the estimate (:attr:`Simulation.estimate`);
+the position, the history, the bumper and the sonar the truth. Without faults
+the estimate is the truth and nothing is drawn.
+
 Smart and dumb levels (:data:`NAVLEVELS`): the dumb level does no
 self-monitoring. After a missed landmark it drives straight on, through every
 passage that lies on its line, until it runs out of way (a wall ahead), and
@@ -84,7 +93,10 @@ by to the last path node it passed, then on along the path; otherwise
 Perception: :meth:`Simulation.perceive_fixed_obstacle`,
 :meth:`Simulation.perceive_crowding` and :meth:`Simulation.perceive_arc` observe for :data:`OBSERVATION_WINDOW`
 (1 s of simulated time, during which everything goes on as usual) and then
-decide from the sonar echoes alone (see :mod:`navlevel.perception`).
+decide from the sonar echoes alone (see :mod:`navlevel.perception`);
+``perceive_arc(a, b)`` judges the lane of one arc (:func:`navlevel.perception.arc_lane`),
+with the ray geometry of the last reading for what the sonar can see (5 m
+from the rim; a point is seen when the ray nearest it in bearing reaches it).
 """
 
 from __future__ import annotations

@@ -12,6 +12,7 @@ from planning.interface import FailureDescription, NavigationInterface, NavState
 from planning.map import rect
 from navlevel import Crowd, EmergencyStop, FixedObstacle, LandmarkMiss, Simulation
 from navlevel.world import WALL_THICKNESS, pybullet, wall_boxes, wall_segments
+from navlevel.events import SONAR_HEIGHT
 
 PRINTER = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
 TO_C1 = ["reception", "west_s", "x_wc", "central", "office_c1"]
@@ -163,7 +164,7 @@ def test_no_physics_is_stepped_and_rays_see_the_people_where_they_walked(irst):
     assert sim.physics_steps == 0
     now = sim.people.positions()
     assert np.hypot(*(now - before).T).min() > 0.05  # everyone walked
-    for i, (x, y) in zip(sim.people._act.tolist(), now.tolist()):
+    for i, (x, y) in zip(sim.people.active_ids, now.tolist()):
         # straight down onto the person's head (1.7 m)
         hit = pybullet.rayTest((x, y, 2.0), (x, y, 1.0), physicsClientId=sim.client_id)[0]
         assert hit[0] == sim.people.ids[i] and hit[2] == pytest.approx(0.3)
@@ -414,7 +415,8 @@ def test_bad_arguments_are_named(irst):
 def test_record_and_frames(irst):
     sim = run(irst, ["reception", "west_s"], events=[Crowd(at=0.0, node="reception", people=2, duration=3.0)])
     rec = sim.record()
-    assert set(rec) == {"walls", "obstacles", "people", "person_radius", "robot_radius", "failures"}
+    assert set(rec) == {"walls", "obstacles", "people", "person_radius", "robot_radius", "sonar_height", "failures"}
+    assert rec["sonar_height"] == SONAR_HEIGHT  # the pictures hatch what is below it
     assert rec["walls"] == wall_boxes(irst) and rec["robot_radius"] == 0.25
     frames = sim.frames(every=0.5)
     assert frames[0]["t"] == 0.0 and len(frames) == int(sim.sim_time / 0.5) + 1

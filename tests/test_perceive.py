@@ -114,3 +114,20 @@ def test_branch_perceive_cuts_the_arc_it_sees_blocked(tmp_path):
     assert "perceive arc x_wc-west_n1: fixed" in steps
     assert r["failures"] == []  # seen from the branch point: no navigation met the obstacle
     assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
+
+
+def test_branch_perceive_watches_an_arc_too_far_to_see_and_stops_before_the_obstacle(tmp_path):
+    # lab -> coffee_machine, an obstacle in the central corridor 6 m past the lab's door: from the
+    # branch point (central, where the paths part east and west) the arc central-x_ec is 9 m off.
+    from reasoner.batch.family import load_family
+
+    sc = load_family(SC / "families" / "irst_one_obstacle.yaml").scenario(8)
+    assert sc.events[0].arc == ("central", "x_ec")
+    out = tmp_path / "one"
+    run_scenario(sc, out_dir=out, pictures=False)
+    r, steps = json.loads((out / "result.json").read_text()), (out / "steps.txt").read_text()
+    assert r["outcome"] == "success" and r["final_node"] == "office_n2"
+    assert "perceive arc central-x_ec: unknown" in steps and "navigation killed" in steps
+    assert r["failures"] == []  # stopped by the strategy, not by the obstacle
+    assert r["inaccessible_arcs"] == [["central", "x_ec"]]
+    assert r["history"][:3] == ["lab", "central", "x_wc"]

@@ -28,6 +28,13 @@ stirred (something in them moved during the window) number at least
 :data:`TWO_PEOPLE_EXTENT` (0.75 m, more than a person) counts as two (people
 walking close together make one cluster).
 
+:func:`arc_view` (``perceive_arc``): the same tests over one arc's *lane*
+(:func:`arc_lane`: the passage's strip from the robot to at most
+:data:`LANE_DEPTH` (3 m) into the next area, never beyond its middle), plus what
+the last reading's rays reach: ``fixed`` when steady echoes leave the robot no
+gap across the lane, ``crowded`` when moving echoes are in it, ``clear`` when at
+least :data:`CLEAR_FRACTION` of its points are seen, else ``unknown``.
+
 The thresholds were tuned with ``bench/perception.py`` (randomized placements
 against the simulator's ground truth; see BENCHMARKS.md).
 
@@ -294,19 +301,19 @@ def arc_view(scans, walls: np.ndarray, lane, rays, *, rim: float, area_b=None) -
     - ``fixed``: unexplained echoes of the last scan in the lane, steady over the window and
       not stirred (as for :func:`fixed_obstacle`), leave no gap across the lane wider than the
       robot (``2 * rim + GAP_MARGIN``): something that does not move blocks the way;
-    - ``crowded``: a stirred cluster (at least half of its echoes near one that moved during
-      the window: unlike :func:`crowding`, a wide steady thing flickering at its edges is not
-      people) has echoes in the lane, within :data:`CROWD_RANGE` (the lane is the robot's way: one person walking in
-      it is in the way, and hides what is behind), or at least :data:`CROWD_CLUSTERS` stirred
-      clusters (counted as for :func:`crowding`) have echoes in the lane or in B's area;
+    - ``crowded``: within :data:`CROWD_RANGE`, a stirred cluster (at least half of its echoes
+      near one that moved during the window: unlike :func:`crowding`, a wide steady thing
+      flickering at its edges is not people) has echoes in the lane (the lane is the robot's
+      way: one person walking in it is in the way, and hides what is behind), or at least
+      :data:`CROWD_CLUSTERS` stirred clusters have echoes in the lane or in B's area;
     - ``clear``: neither, and at least :data:`CLEAR_FRACTION` of the lane's sample points are
       seen: the ray nearest each in bearing reaches it (no echo before it, but one of something
       standing in the lane), and it is within the sonar's reach;
     - ``unknown``: otherwise (too far, or hidden behind a corner).
     """
     x, y, _ = scans[-1][1]
-    reach_r = rays[2]
-    un, moving = _window(scans, walls, reach_r)
+    angles, dists, reach = rays
+    un, moving = _window(scans, walls, reach)
     u1 = un[-1]
     mv = np.vstack(moving) if moving else np.zeros((0, 2))
     # fixed: steady, unstirred echoes in the lane that leave the robot no way across
@@ -348,7 +355,6 @@ def arc_view(scans, walls: np.ndarray, lane, rays, *, rim: float, area_b=None) -
             if n >= CROWD_CLUSTERS or in_way:
                 return "crowded"
     # clear or unknown: how much of the lane the last reading sees
-    angles, dists, reach = rays
     pts = lane_samples(lane, inset=min(rim, lane["half"] / 2))
     rel = pts - (x, y)
     d = np.hypot(rel[:, 0], rel[:, 1])
@@ -363,4 +369,4 @@ def arc_view(scans, walls: np.ndarray, lane, rays, *, rim: float, area_b=None) -
             echo = np.array([x, y]) + np.column_stack((np.cos(angles[nearest[hid]]),
                                                       np.sin(angles[nearest[hid]]))) * dists[nearest[hid]][:, None]
             seen[np.flatnonzero(hid)] = _in_lane(echo, lane, grow=0.05) & _near(echo, inl, 0.2)
-    return "clear" if seen.mean() >= CLEAR_FRACTION else "unknown"
+    return ARC_VIEWS[0] if seen.mean() >= CLEAR_FRACTION else ARC_VIEWS[3]  # clear, unknown

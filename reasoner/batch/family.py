@@ -40,6 +40,7 @@ Format (paths relative to the family file)::
         nodes: {types: [cross]}
         probability: {uniform: [0.5, 1.0]}
         times: 1
+    faults: {landmark_miss: 0.2, wrong_turn: 0.1}   # optional: given as it is to every drawn scenario
 
 Places: an explicit list; ``{types: [...]}`` (every node of these types) or
 ``{between: [...]}`` (every arc whose two ends have these types); or

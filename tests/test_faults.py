@@ -138,3 +138,16 @@ def test_monitoring_catches_the_missed_landmark_that_plan_execute_does_not(tmp_p
     p = run("plan_execute.pl")
     assert p["outcome"] == "failure" and p["final_node"] == "x_nw"
     assert "the strategy succeeded but the robot is in x_nw" in p["reason"]
+
+
+def test_a_familys_bad_faults_are_named_when_it_loads(tmp_path):
+    from reasoner.batch.family import FamilyError
+
+    text = (SC / "families" / "irst_faults.yaml").read_text().replace(
+        "map: ../maps/irst.yaml", f"map: {SC / 'maps' / 'irst.yaml'}").replace("wrong_turn: 0.2", "wrong_turn: 2")
+    f = tmp_path / "fam.yaml"
+    f.write_text(text)
+    with pytest.raises(FamilyError) as e:
+        load_family(f)
+    assert str(f) in str(e.value) and "faults.wrong_turn: must be between 0 and 1, not 2" in str(e.value)
+    assert len(str(e.value).splitlines()) == 1

@@ -53,15 +53,23 @@ Faults(landmark_miss=0.2, wrong_turn=0.0, drift=0.5, drift_rate=0.05)
 >>> Faults(wrong_turn=1.5)
 Traceback (most recent call last):
 ...
-ValueError: Faults.wrong_turn: must be between 0 and 1, not 1.5
+planning.errors.EventError: Faults.wrong_turn: must be between 0 and 1, not 1.5
+>>> faults_from_spec({"landmark_miss": 0.2, "drift": 2}, element="faults")
+Traceback (most recent call last):
+...
+planning.errors.EventError: faults.drift: must be between 0 and 1, not 2
 """
 
 from __future__ import annotations
 
-import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 
-__all__ = ["Faults", "FAULT_KEYS", "MAX_DRIFT_RATE"]
+from planning import validate
+from planning.errors import EventError
+from planning.yamlio import shown
+
+__all__ = ["Faults", "FAULT_KEYS", "MAX_DRIFT_RATE", "faults_from_spec"]
 
 #: The largest drift rate: one metre of error per metre driven.
 MAX_DRIFT_RATE = 1.0
@@ -78,13 +86,7 @@ class Faults:
 
     def __post_init__(self):
         for f in fields(self):
-            v = getattr(self, f.name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"Faults.{f.name}: must be a number, not {v!r}")
-            high = MAX_DRIFT_RATE if f.name == "drift_rate" else 1.0
-            if not 0.0 <= v <= high:
-                raise ValueError(f"Faults.{f.name}: must be between 0 and {high:g}, not {v!r}")
-            object.__setattr__(self, f.name, float(v))
+            object.__setattr__(self, f.name, _check(f.name, getattr(self, f.name), f"Faults.{f.name}"))
 
     @property
     def any(self) -> bool:
@@ -94,3 +96,21 @@ class Faults:
 
 #: The keys of a scenario's ``faults:`` mapping.
 FAULT_KEYS = tuple(f.name for f in fields(Faults))
+
+
+def _check(key: str, value, element: str) -> float:
+    high = MAX_DRIFT_RATE if key == "drift_rate" else 1.0
+    return validate.number(value, element, low=0, high=high, bound=f"between 0 and {high:g}",
+                           error=lambda msg: EventError(msg, key=key))
+
+
+def faults_from_spec(spec: Mapping, *, element: str = "faults") -> Faults:
+    """The :class:`Faults` a scenario file's ``faults:`` mapping describes. ``element`` names the
+    mapping in messages; an :class:`~planning.errors.EventError`'s ``key`` is the key at fault
+    (None: the mapping), for the caller to add the line."""
+    if not isinstance(spec, Mapping):
+        raise EventError(f"{element}: must be a mapping like {{landmark_miss: 0.2, drift: 0.3}}, not {shown(spec)}")
+    for k in spec:
+        if k not in FAULT_KEYS:
+            raise EventError(f"{element}: unknown key {shown(k)} (known: {', '.join(FAULT_KEYS)})", key=k)
+    return Faults(**{k: _check(k, v, f"{element}.{k}") for k, v in spec.items()})

@@ -101,7 +101,7 @@ BAD = [
     ("faults: {landmark_miss: 1.5}", "faults.landmark_miss: must be between 0 and 1, not 1.5"),
     ("faults: {landmark_mis: 0.5}", "faults: unknown key 'landmark_mis' (known: landmark_miss, wrong_turn, drift, drift_rate)"),
     ("faults: 3", "faults: must be a mapping like {landmark_miss: 0.2, drift: 0.3}, not 3"),
-    ("faults: {drift: 0.5, drift_rate: -1}", "faults.drift_rate: must not be negative, not -1"),
+    ("faults: {drift: 0.5, drift_rate: -1}", "faults.drift_rate: must be between 0 and 1, not -1"),
     ("faults: {wrong_turn: yes}", "faults.wrong_turn: must be a number, not True"),
 ]
 

@@ -7,7 +7,10 @@
     (perceive_arc/3): blocked by something fixed, it is cut and the paths
     through it are ruled out, and the next cheapest is judged the same way;
     crowded, the cheapest path avoiding it is preferred; clear, or too far
-    to tell, the path is taken.
+    to tell, the path is taken.  The robot then goes on as far as the paths
+    that take that arc agree, and branches again there (descend/4); an arc
+    that was too far to tell is watched while the robot drives towards it
+    (watch_go/3), and the navigation killed if it turns out blocked.
 */
 
 :- strategy(navigate_to/1, "Navigate the subpath common to all paths, perceive, choose the best remaining path.").

@@ -151,3 +151,15 @@ def test_a_familys_bad_faults_are_named_when_it_loads(tmp_path):
         load_family(f)
     assert str(f) in str(e.value) and "faults.wrong_turn: must be between 0 and 1, not 2" in str(e.value)
     assert len(str(e.value).splitlines()) == 1
+
+
+def test_tacnav_family_show_writes_the_faults_of_each_drawn_scenario(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "reasoner.cli", "family", "show",
+                        str(SC / "families" / "irst_faults.yaml"), "--seeds", "1-2", "-o", str(tmp_path)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    written = sorted(tmp_path.glob("*.yaml"))
+    assert [f.stem for f in written] == ["irst_faults_1", "irst_faults_2"]
+    fam = load_family(SC / "families" / "irst_faults.yaml")
+    assert load_scenario(written[0]).faults == fam.scenario(1).faults == Faults(
+        landmark_miss=0.3, wrong_turn=0.2, drift=0.5, drift_rate=0.02)

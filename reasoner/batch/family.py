@@ -262,7 +262,7 @@ class Family:
         }
         for k in _PASS:
             if k in d:
-                out[k] = d[k]
+                out[k] = dict(d[k]) if isinstance(d[k], dict) else d[k]  # faults: a plain mapping (YAML-dumpable)
         return out
 
     def _goal_node(self, goal) -> str:

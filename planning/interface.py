@@ -38,6 +38,7 @@ __all__ = [
     "FAILURE_KINDS",
     "NAVLEVELS",
     "FailureDescription",
+    "ARC_VIEWS",
     "AreaSpec",
     "NavigationInterface",
     "path_to_areas",
@@ -67,6 +68,12 @@ FAILURE_KINDS = ("obstacle", "bumper", "emergency_stop", "lost")
 #: The kinds of navigation level (the paper's two), by name: whether the level monitors that the
 #: robot stays on its path (``lost``). A scenario's ``navlevel`` is one of these names.
 NAVLEVELS = {"smart": {"monitors": True}, "dumb": {"monitors": False}}
+
+
+#: What ``perceive_arc`` tells of the way through an arc: ``clear`` (seen, nothing in the way),
+#: ``fixed`` (blocked by something that does not move), ``crowded`` (people moving about in it)
+#: or ``unknown`` (too far, or out of the sensors' sight).
+ARC_VIEWS = ("clear", "fixed", "crowded", "unknown")
 
 
 @dataclass(frozen=True)
@@ -186,6 +193,10 @@ class NavigationInterface(Protocol):
 
     def perceive_crowding(self) -> bool:
         """Whether the sonar shows several distinct moving obstacles near the robot."""
+
+    def perceive_arc(self, a: str, b: str) -> str:
+        """What the range data show of the way from area ``a`` through the passage into ``b``:
+        one of :data:`ARC_VIEWS` (``clear``, ``fixed``, ``crowded``, ``unknown``)."""
 
     # -- queries --------------------------------------------------------------
     def query_position(self) -> str:

@@ -43,6 +43,7 @@ Format (paths relative to the family file)::
         nodes: {types: [cross]}
         probability: {uniform: [0.5, 1.0]}
         times: 1
+    faults: {landmark_miss: 0.2, wrong_turn: 0.1}   # optional: given as it is to every drawn scenario
 
 Places: an explicit list; ``{types: [...]}`` (every node of these types) or
 ``{between: [...]}`` (every arc whose two ends have these types); or
@@ -120,8 +121,9 @@ DISTURBANCES = {
     "landmark_miss": ("nodes", ("probability", "times")),
 }
 _TOP = {"name", "description", "map", "strategy", "entry", "args", "time_limit", "navlevel", "start", "goal",
-        "reachable", "disturbances"}
-_PASS = ("strategy", "entry", "args")
+        "reachable", "disturbances", "faults"}
+#: passed on to each drawn scenario as they are (faults: the scenario's mapping, validated with the scenario)
+_PASS = ("strategy", "entry", "args", "faults")
 _MAX_TRIES = 100
 #: The largest number a family may give (a bound of a distribution, a constant).
 MAX_VALUE = 1e9
@@ -286,7 +288,7 @@ class Family:
         }
         for k in _PASS:
             if k in d:
-                out[k] = d[k]
+                out[k] = dict(d[k]) if isinstance(d[k], dict) else d[k]  # faults: a plain mapping (YAML-dumpable)
         return out
 
     def _goal_node(self, goal) -> str:

@@ -28,6 +28,15 @@ class WithinDeadline(TacnavError):
     kind = "within"
 
 
+def _navigation_failed(ctx) -> None:
+    """The navigation under way (or the last one) failed: the next planner call is a replan, once a
+    navigation however many times the strategy looks at its failure (:mod:`reasoner.primitives.planners`)."""
+    nav = (ctx.counters["navigations"], ctx.counters["restarts"])
+    if ctx.counters.get("failed_nav") != nav:
+        ctx.counters["failed_nav"] = nav
+        ctx.counters["failed_since_plan"] = True
+
+
 def _deadline(ctx):
     """The earliest deadline of the ``within/2`` applications under way, or None."""
     return min((d["end"] for d in ctx.within), default=None)
@@ -53,6 +62,7 @@ def start_navigation(ctx, path, end=None):
         nav.start_navigation(path, end=point)
         to = f" to {end} ({point[0]:.2f}, {point[1]:.2f})"
     ctx.counters["navigations"] += 1
+    ctx.counters["sent_to"] = path[-1]
     ctx.emit(f"navigation started along {fmt_path(path)}{to}")
 
 
@@ -99,6 +109,19 @@ def perceive_crowding(ctx):
     return seen
 
 
+@primitive("perceive_arc", "+From:node, +To:node, -What:atom", "det", "command",
+           "Observe for 1 s; whether the way from area From through its passage into To is clear, fixed"
+           " (blocked by something that does not move), crowded (people moving about) or unknown (too far,"
+           " or out of the sonar's sight).")
+def perceive_arc(ctx, a, b):
+    nav = need_nav(ctx)
+    if ctx.map is not None:
+        ctx.map.check_arc(a, b)  # existence_error(arc, A-B) before any time passes
+    what = str(nav.perceive_arc(a, b))
+    ctx.emit(f"perceive arc {a}-{b}: {what}")
+    return what
+
+
 @primitive("wait", "+Seconds:number", "det", "command", "Let Seconds of simulated time pass.")
 def wait(ctx, seconds):
     try:
@@ -129,7 +152,7 @@ def wait_navigation(ctx):
         if state == str(NavState.NAVIGATING):
             raise WithinDeadline(f"wait_navigation/1: the deadline of within/2 (at {end:.1f} s) came first")
     if state == str(NavState.FAILURE):
-        ctx.counters["failed_since_plan"] = True
+        _navigation_failed(ctx)
     ctx.emit(f"navigation ended: {state}")
     return state
 
@@ -139,7 +162,11 @@ def wait_navigation(ctx):
 
 @primitive("query_position", "-Node:node", "det", "query", "The node whose area contains the robot.")
 def query_position(ctx):
-    return ctx.query("query_position")
+    here = ctx.query("query_position")
+    end = ctx.counters.get("sent_to")
+    if end is not None and here != end and ctx.nav.query_state() not in (NavState.NAVIGATING, NavState.SUSPENDED):
+        _navigation_failed(ctx)  # the last navigation is over and did not get there
+    return here
 
 
 @primitive("query_state", "-State:atom", "det", "query",
@@ -147,7 +174,7 @@ def query_position(ctx):
 def query_state(ctx):
     state = ctx.query("query_state")
     if state == NavState.FAILURE:
-        ctx.counters["failed_since_plan"] = True
+        _navigation_failed(ctx)
     return str(state)
 
 
@@ -158,7 +185,7 @@ def query_failure_description(ctx):
     fd = ctx.query("query_failure_description")
     if fd is None:
         return FAIL
-    ctx.counters["failed_since_plan"] = True
+    _navigation_failed(ctx)
     key = (ctx.counters["navigations"], ctx.counters["restarts"], str(fd))
     if ctx.last_failure != key:
         ctx.last_failure = key

@@ -184,6 +184,8 @@ def test_rounds_skip_a_blocked_stop_and_report_it(tmp_path):
     assert {s["goal"]: s["reached"] for s in r["stops"]} == {
         "bed_101": True, "linen_shelf": True, "bed_102": True, "desk": False, "medicine_cabinet": True}
     assert r["final_node"] == "lobby"  # args: [lobby], the end of the rounds
+    # one failed navigation, one replan (the plans of the order and of the way back are plans)
+    assert (r["replans"], [f["kind"] for f in r["failures"]]) == (1, ["obstacle"])
     assert "say: skipping desk: no_path(corridor_s,office)" in steps
     # the order came from the Held-Karp planner, asked again before each leg
     assert steps.count("plan shortest_unord_constrained_path") == 5

@@ -49,7 +49,7 @@ from reasoner.run.scenario import ScenarioError, load_scenario, resolve_strategy
 
 from .caps import HARD_TIMEOUT_GRACE, MAX_CPU, MAX_MEMORY, MIN_MEMORY, CapError, format_size, parse_cpu, parse_size
 from .family import Family, load_family
-from .pool import ClusterError, Undone, close_client, connect_dask, run_dask, run_local
+from .pool import DEFAULT_RUN_START, RUN_STARTS, ClusterError, Undone, close_client, connect_dask, run_dask, run_local
 from .store import ResultStore, StoreError, natural_key, row_from_result
 from .summary import summary_markdown, write_summary
 from .worker import code_version
@@ -428,6 +428,7 @@ def run_batch(
     retry_errors: bool = False,
     progress: bool = True,
     echo: Callable[[str], None] = print,
+    run_start: str = DEFAULT_RUN_START,
 ) -> BatchReport:
     """Make the runs not yet in ``out_dir``'s store, record each as it ends, write the summary.
 
@@ -449,6 +450,11 @@ def run_batch(
         Make again the stored runs whose outcome is ``error``.
     progress : bool
         Show progress (a bar on a terminal, else a line per run through ``echo``).
+    run_start : str
+        How each local run's process starts (:data:`reasoner.batch.pool.RUN_STARTS`):
+        ``"warm"`` (the default), forked from a fork server that has the Prolog engine
+        started, or ``"cold"``, each run's process starting its own engine. The results
+        are the same; a warm start saves each run the engine's start-up.
 
     Ctrl-C or SIGTERM stops the batch: the running runs are killed, every finished
     run is already committed, and the same call later makes only the rest. A run
@@ -466,6 +472,8 @@ def run_batch(
         are killed, and every row committed before stays intact.
     """
     t0 = time.monotonic()
+    if run_start not in RUN_STARTS:
+        raise BatchError(f"run start {run_start!r} is not one of {', '.join(RUN_STARTS)}")
     specs = list(specs)
     out_dir = Path(out_dir)
     if hard_timeout is not None:
@@ -510,7 +518,8 @@ def run_batch(
             stream = run_dask(dicts, client=client, hard_timeout=hard)
             client = None  # the stream closes it
         else:
-            stream = run_local(dicts, workers=int(workers or os.cpu_count() or 1), hard_timeout=hard)
+            stream = run_local(dicts, workers=int(workers or os.cpu_count() or 1), hard_timeout=hard,
+                               start=run_start)
         prog = _Progress(len(todo), enabled=progress and bool(todo), echo=echo)
         made, interrupted, failure = 0, False, None
         undone: dict[str, int] = {}

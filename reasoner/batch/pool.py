@@ -53,6 +53,8 @@ __all__ = [
     "ClusterError",
     "fork_server",
     "fork_context",
+    "RUN_STARTS",
+    "DEFAULT_RUN_START",
     "run_isolated",
     "run_local",
     "check_scheduler_address",
@@ -367,48 +369,63 @@ def _worker_as_main():
 
 
 _server_version: str | None = None  # code_version() when this process's fork server started
+_server_start: str | None = None  # and its kind: "warm" or "cold"
+
+#: How a run's process can start (``tacnav batch --run-start``): forked from a fork server
+#: that has the Prolog engine started (:mod:`reasoner.batch.warm`), or one that has only the
+#: Python modules imported (:mod:`reasoner.batch.preload`), each run starting its own engine.
+RUN_STARTS = {"warm": "reasoner.batch.warm", "cold": "reasoner.batch.preload"}
+#: The default of ``--run-start`` (see docs/batch.md, "Start-up", for the measurement).
+DEFAULT_RUN_START = "warm"
 
 
-def fork_server():
+def fork_server(start: str = DEFAULT_RUN_START):
     """The ``multiprocessing`` fork-server context that run processes are forked from.
 
-    The server imports :mod:`reasoner.batch.preload` once (never pyswip: each run
-    process initialises its own Prolog engine) and lives as long as this process;
-    when tacnav's sources have changed since it started (a long session), it is
-    restarted, so that runs never use out-of-date modules. None where there is no
-    fork server (not POSIX) or it cannot be restarted: run processes are then
-    fresh interpreters.
+    With ``start="warm"`` the server imports :mod:`reasoner.batch.warm`: the heavy
+    modules and a started Prolog engine, which every run's process gets a copy of
+    (a fork per run: nothing a run does reaches the server or another run); with
+    ``"cold"`` it imports :mod:`reasoner.batch.preload` only (never pyswip: each run
+    process initialises its own Prolog engine). The server lives as long as this
+    process; when tacnav's sources have changed since it started (a long session),
+    or another kind of start is asked, it is restarted, so that runs never use
+    out-of-date modules. None where there is no fork server (not POSIX) or it
+    cannot be restarted: run processes are then fresh interpreters.
     """
-    global _server_version
+    global _server_version, _server_start
+    if start not in RUN_STARTS:
+        raise ValueError(f"unknown run start {start!r} (known: {', '.join(RUN_STARTS)})")
     try:
         ctx = multiprocessing.get_context("forkserver")
     except ValueError:
         return None
     now = code_version()
-    if _server_version is not None and _server_version != now:
+    if _server_version is not None and (_server_version != now or _server_start != start):
         stop = getattr(forkserver._forkserver, "_stop", None)
         if stop is None:
             return None
         stop()
     _server_version = now
-    ctx.set_forkserver_preload(["reasoner.batch.preload"])
+    _server_start = start
+    ctx.set_forkserver_preload([RUN_STARTS[start]])
     return ctx
 
 
 def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
-              preload: bool = True) -> Iterator[tuple[dict, dict]]:
+              preload: bool = True, start: str = DEFAULT_RUN_START) -> Iterator[tuple[dict, dict]]:
     """Run the specs with up to ``workers`` processes at once; yield (spec, result) as each ends.
 
-    With ``preload`` (the default), each run process is forked from a fork server that
-    has the heavy modules imported (:func:`fork_server`); otherwise each is a fresh
-    interpreter (``python -m reasoner.batch.worker``). Either way, one process per run.
+    With ``preload`` (the default), each run process is forked from a fork server
+    (:func:`fork_server`) that has the heavy modules imported, and with ``start="warm"``
+    (the default) a started Prolog engine too; otherwise each is a fresh interpreter
+    (``python -m reasoner.batch.worker``). Either way, one process per run.
     Closing the generator (or an exception in the consumer, e.g. KeyboardInterrupt)
     kills the processes still running. A run whose process cannot be started
     (OSError: no memory, no space for its folder) is yielded as :class:`Undone`.
     """
     if workers < 1:
         raise ValueError(f"workers must be at least 1, not {workers}")
-    server = fork_server() if preload else None
+    server = fork_server(start) if preload else None
     queue = list(specs)
     queue.reverse()
     share = max(1, min(workers, len(queue)))  # the runs at once: they share the machine's memory

@@ -36,7 +36,7 @@ from reasoner.run.scenario import scenario_from_dict
 
 from . import caps
 
-__all__ = ["main", "execute", "run_child", "error_result", "write_result", "code_version"]
+__all__ = ["main", "execute", "run_child", "error_result", "write_result", "code_version", "warm_engine"]
 
 _PR_SET_PDEATHSIG = 1
 
@@ -49,6 +49,22 @@ def _die_with_parent(parent_pid: int | None) -> None:
         return
     if parent_pid is not None and os.getppid() != parent_pid:
         os._exit(3)  # the parent died before prctl took effect
+
+
+def warm_engine() -> bool:
+    """Start this process's Prolog engine now, before any run: what the warm fork server does.
+
+    Each run's process forked from it then starts with a copy of that fresh engine
+    (:mod:`reasoner.batch.warm`). False, and no engine, when it cannot start here: the
+    run processes then start their own.
+    """
+    try:
+        from reasoner.bridge.engine import Engine  # pyswip: only in the warm server, never in the cold one
+
+        Engine.instance()
+    except Exception:  # noqa: BLE001 - each run's process then starts its own engine (a cold start)
+        return False
+    return True
 
 
 def code_version() -> str:

@@ -130,6 +130,12 @@ def add_arguments(p):
     add_cap_arguments(p, default_memory="the machine's memory less 1 GB, shared among the --workers; on a Dask "
                       "worker, its memory_limit shared among its threads",
                       default_cpu=f"the wall limit + {HARD_TIMEOUT_GRACE:g}")
+    p.add_argument("--run-start", choices=("warm", "cold"), default="warm",
+                   help="how each run's process starts on this machine: warm (the default) forks it from a "
+                   "server that has the Prolog engine started, so that a run pays no start-up; cold forks it "
+                   "from one with only the Python modules imported, each run starting its own engine (as "
+                   "before). Either way each run has a process, an engine state and caps of its own, and the "
+                   "results are the same")
     p.add_argument("--sandbox", action="store_true",
                    help="load the strategies with SWI-Prolog's library(sandbox)")
     p.add_argument("--pictures", action="store_true",
@@ -176,7 +182,7 @@ def main(args) -> int:
     try:
         report = run_batch(
             specs, out, workers=args.workers, scheduler=args.scheduler, hard_timeout=args.hard_timeout,
-            retry_errors=args.retry_errors, progress=not args.quiet,
+            retry_errors=args.retry_errors, progress=not args.quiet, run_start=args.run_start,
             echo=lambda line: print(line, file=sys.stderr, flush=True),
         )
     except (StoreError, TacnavError) as exc:

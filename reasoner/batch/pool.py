@@ -2,9 +2,10 @@
 
 :class:`RunProcess` starts one run in a process of its own (its own session,
 stdout and stderr in ``worker.log`` next to the run's files): forked from the
-batch's fork server, which has the heavy modules imported but never pyswip
-(:mod:`reasoner.batch.preload`: each run process initialises its own Prolog
-engine), or, for a Dask task and where there is no fork server, a fresh
+batch's fork server, which has the heavy modules imported and a Prolog engine
+started (:mod:`reasoner.batch.warm`: each run process gets a copy of that fresh
+engine), or only the modules (:mod:`reasoner.batch.preload`, ``--run-start cold``:
+each run process initialises its own engine), or, for a Dask task and where there is no fork server, a fresh
 ``python -m reasoner.batch.worker``. Then it watches the process:
 :meth:`RunProcess.poll` returns the result once the process has ended, and
 kills it once it passes its hard timeout, which is then the run's result
@@ -432,20 +433,22 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
     running: list[RunProcess] = []
     try:
         while queue or running:
+            ended = []
+            for rp in list(running):
+                result = rp.poll()
+                if result is not None:
+                    running.remove(rp)
+                    rp.close()
+                    ended.append((rp.original, result))
+            # the free slots get their next runs before the ended ones are handed over, so that
+            # the consumer's work (recording a row) overlaps the next runs, not delays them
             while queue and len(running) < workers:
                 spec = queue.pop()
                 try:
                     running.append(RunProcess(spec, hard_timeout, forkserver=server, workers=share).start())
                 except OSError as exc:  # no process, no run: not the run's result
-                    yield spec, Undone(f"process could not start: {exc.strerror or exc}")
-            ended = False
-            for rp in list(running):
-                result = rp.poll()
-                if result is not None:
-                    ended = True
-                    running.remove(rp)
-                    rp.close()
-                    yield rp.original, result
+                    ended.append((spec, Undone(f"process could not start: {exc.strerror or exc}")))
+            yield from ended
             if running and not ended:
                 _wait_any(running)
     finally:

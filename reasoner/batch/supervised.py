@@ -18,8 +18,7 @@ from planning.errors import TacnavError
 from reasoner.run.runner import DEFAULT_LIMITS
 from reasoner.run.scenario import Scenario
 
-from .caps import cap_kind
-from .plan import HARD_TIMEOUT_GRACE
+from .caps import HARD_TIMEOUT_GRACE, cap_kind
 from .pool import fork_context, run_isolated
 
 __all__ = ["run_supervised"]
@@ -38,7 +37,7 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
     and prints on this process's terminal; it runs :func:`~reasoner.run.runner.run_scenario`, whose
     wall-clock and inference limits abort the run inside the engine. If the child
     is still there ``hard_timeout`` seconds after it started (default: the wall
-    limit plus :data:`reasoner.batch.plan.HARD_TIMEOUT_GRACE`), for instance in a
+    limit plus :data:`reasoner.batch.caps.HARD_TIMEOUT_GRACE`), for instance in a
     strategy's cleanup handler that loops, or in a Python primitive busy for
     minutes, it is killed; then, or when it died without a result (a crash, a
     halt that escaped the engine's guard, a cap it reached where it could not

@@ -28,10 +28,14 @@ Safe to fork: SWI-Prolog runs no thread of its own here (pyswip starts it with
 ``gc_thread`` off; no alarm is scheduled before a run starts), and the server is
 single-threaded Python (OpenBLAS's threads are forked today already, with their
 ``pthread_atfork`` handlers). Should the engine fail to start here, the server
-goes on without it, and each run's process starts its own (a cold start).
+goes on without it, and each run's process starts its own (a cold start). The
+objects loaded here are frozen (``gc.freeze()``): a run's collections skip them,
+so the pages a run shares with the server stay shared.
 """
 
 from __future__ import annotations
+
+import gc
 
 from . import preload  # noqa: F401 - the heavy Python modules first, with pyswip kept out
 from .worker import warm_engine
@@ -40,3 +44,6 @@ __all__ = ["started"]
 
 #: Whether this process holds a started engine (False: each run's process starts its own).
 started = warm_engine()
+# What the server holds now is never freed: out of the collector's sight, a run's process
+# does not touch (and so copy) the pages of these objects each time it collects.
+gc.freeze()

@@ -11,7 +11,9 @@ crash, ``halt/0`` in a strategy, a kill) is recorded as such by the parent
 (:mod:`reasoner.batch.pool`).
 
 One process per run: pyswip holds one Prolog engine per process, and nothing a
-run does (asserted clauses, flags, pybullet clients) can reach the next run. The
+run does (asserted clauses, flags, pybullet clients) can reach the next run. A
+process forked from the warm fork server (:mod:`reasoner.batch.warm`) starts
+with a copy of that server's fresh engine; any other starts its own. The
 process first caps its own memory and CPU time (``spec["caps"]``, see
 :mod:`reasoner.batch.caps`), so that a run that explodes is that run's error.
 The process asks Linux to kill it when its parent dies, so killing a batch does
@@ -122,7 +124,7 @@ def _run(spec: dict) -> dict:
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
     )
     if spec.get("caps"):
-        from reasoner.bridge.engine import Engine  # pyswip: never in the fork server, which preloads this module
+        from reasoner.bridge.engine import Engine  # pyswip: never in the cold fork server, which preloads this module
 
         caps.arm_engine(Engine.instance(), spec["caps"])
     limits = Limits(
@@ -192,7 +194,8 @@ def main() -> int:
 
 
 def run_child(spec: dict) -> None:
-    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.preload`),
+    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.warm`
+    and :mod:`reasoner.batch.preload`),
     or by ``tacnav run``/``replay`` (:func:`reasoner.batch.supervised.run_supervised`).
 
     Like :func:`main`, but the process starts with the heavy modules already imported:

@@ -99,3 +99,20 @@ def test_an_unknown_run_start_is_refused_before_anything_runs(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and "--run-start" in err and "'hot'" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_matplotlib_is_imported_only_by_a_run_that_draws():
+    # a batch run without --pictures (and its warm fork server) never loads matplotlib or PIL
+    code = (
+        "import sys, tempfile\n"
+        "import reasoner.batch.warm\n"
+        "from reasoner.batch.plan import plan_runs\n"
+        "from reasoner.batch.worker import _run\n"
+        "heavy = lambda: sorted(m for m in ('matplotlib', 'PIL') if m in sys.modules)\n"
+        "print(heavy())\n"
+        "for pictures in (False, True):\n"
+        f"    spec = plan_runs([{str(DATA / 'short_west.yaml')!r}], pictures=pictures)[0].to_dict()\n"
+        "    print(_run(dict(spec, out_dir=tempfile.mkdtemp()))['outcome'], heavy())\n"
+    )
+    proc = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.stdout.splitlines() == ["[]", "success []", "success ['PIL', 'matplotlib']"], proc.stderr

@@ -134,6 +134,43 @@ def irst_run(out: Path) -> tuple[float, float, str]:
     return elapsed, result["wall_time"], result["outcome"]
 
 
+_PHASES = """
+import json, sys, time
+t = [time.perf_counter()]
+def mark():
+    t.append(time.perf_counter())
+from reasoner.cli import build_parser
+build_parser()
+import reasoner.batch.supervised, reasoner.run.runner
+mark()
+from reasoner.run.scenario import load_scenario
+sc = load_scenario(sys.argv[1])
+mark()
+from reasoner.bridge.engine import Engine
+Engine.instance()
+mark()
+from reasoner.run.runner import run_scenario
+r = run_scenario(sc, out_dir=sys.argv[2], pictures=False)
+mark()
+import reasoner.run.pictures
+mark()
+r = run_scenario(sc, out_dir=sys.argv[2], pictures=True)
+mark()
+d = [b - a for a, b in zip(t, t[1:])]
+print(json.dumps({"imports": d[0], "scenario": d[1], "engine": d[2], "run": d[3], "mpl": d[4],
+                  "draw": d[5] - r["wall_time"]}))
+"""
+
+
+def irst_phases(out: Path) -> dict:
+    """Where a fresh ``tacnav run`` of the IRST scenario spends its time, phase by phase, in one process."""
+    proc = subprocess.run([sys.executable, "-c", _PHASES, str(IRST), str(out)], cwd=ROOT, capture_output=True,
+                          text=True)
+    if proc.returncode != 0:
+        sys.exit(f"bench/batch.py: the phases of a run failed:\n{proc.stderr[-2000:]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
 def _each(bs: list[dict]) -> str:
     return ", ".join(f"{b['elapsed']:.1f}" for b in bs)
 
@@ -153,7 +190,10 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory(prefix="tacnav-bench-batch-") as tmp:
         tmp = Path(tmp)
         load0 = os.getloadavg()[0]
-        irst = [irst_run(tmp / f"irst{i}") for i in range(args.irst_repeat)]
+        irst, phases = [], []
+        for i in range(args.irst_repeat):
+            irst.append(irst_run(tmp / f"irst{i}"))
+            phases.append(irst_phases(tmp / f"phases{i}"))
         batches: dict[tuple[str, int], list[dict]] = {}
         floors = []
         ones = []
@@ -168,8 +208,8 @@ def main(argv=None) -> int:
     same = all(b["results"] == all_batches[0]["results"] for b in all_batches)
     outcomes = ", ".join(f"{k} {v}" for k, v in sorted(all_batches[0]["outcomes"].items()))
 
-    def med(key, start, w, f=lambda b, k: b[k]):
-        return statistics.median(f(b, key) for b in batches[(start, w)])
+    def ph(key):
+        return f"{statistics.median(p[key] for p in phases):.2f} s"
 
     lines = []
     for start, w in (("cold", 1), ("warm", 1), ("warm", 2)):
@@ -226,6 +266,12 @@ time (measured before each 2-worker batch): {floor:.2f}x ({", ".join(f"{a / b:.2
 One IRST run (`tacnav run scenarios/irst_printer.yaml`, outcome {irst[0][2]}), median of {len(irst)}:
 **{statistics.median(t for t, _, _ in irst):.2f} s** as a fresh process (start-up, engine, world and
 trajectory.png included), {statistics.median(w for _, w, _ in irst):.2f} s of it inside the run.
+Where such a process spends its time (the same steps in one process, median of {len(phases)}): the command's
+imports (the planning and navigation levels, numpy, networkx, pybullet) {ph("imports")}, the scenario
+{ph("scenario")}, the Prolog engine (pyswip, SWI-Prolog, the primitives, tacnav's Prolog files)
+{ph("engine")}, a first run without pictures {ph("run")}, importing matplotlib {ph("mpl")} (only a run
+that draws does), drawing trajectory.png {ph("draw")}; the rest is the interpreter's start and exit and
+the fork of the run's process.
 """
     record("batch", body)
     print(body)

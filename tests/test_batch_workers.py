@@ -116,3 +116,21 @@ def test_matplotlib_is_imported_only_by_a_run_that_draws():
     )
     proc = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.stdout.splitlines() == ["[]", "success []", "success ['PIL', 'matplotlib']"], proc.stderr
+
+
+def test_the_fork_server_restarts_when_another_run_start_is_asked():
+    code = (
+        "from multiprocessing import forkserver\n"
+        "from reasoner.batch import pool\n"
+        "from reasoner.batch.plan import plan_runs\n"
+        "if __name__ == '__main__':\n"
+        f"    spec = dict(plan_runs([{str(DATA / 'short_west.yaml')!r}])[0].to_dict(), out_dir='/tmp/tacnav-test-rs')\n"
+        "    seen = []\n"
+        "    for start in ('warm', 'warm', 'cold', 'warm'):\n"
+        "        [(_, r)] = pool.run_local([spec], workers=1, hard_timeout=60, start=start)\n"
+        "        seen.append((forkserver._forkserver._forkserver_pid, r['outcome']))\n"
+        "    pids = [p for p, _ in seen]\n"
+        "    print(pids[0] == pids[1] != pids[2] != pids[3], [o for _, o in seen])\n"
+    )
+    out = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=180)
+    assert out.stdout.strip() == "True ['success', 'success', 'success', 'success']", out.stderr

@@ -11,7 +11,9 @@ each run process initialises its own engine), or, for a Dask task and where ther
 kills it once it passes its hard timeout, which is then the run's result
 (outcome ``timeout``). A process that ends without a result
 file (a crash, ``halt/0``) gives outcome ``error`` with its exit status and the
-end of its log.
+end of its log. A forked process says when its result is written (a pipe); its
+result is then taken at once and the next run started while it exits (it is
+killed if it lingers :data:`EXIT_GRACE` seconds).
 
 :func:`run_local` keeps up to ``workers`` such processes going and yields each
 result as it comes; :func:`run_isolated` is one run from start to end, which is
@@ -67,6 +69,7 @@ __all__ = [
     "CPU_WATCH",
     "DASK_RETRIES",
     "CONNECT_TIMEOUT",
+    "EXIT_GRACE",
 ]
 
 #: How often the pool looks at its processes where it cannot wait on them (no pidfd), seconds.
@@ -79,6 +82,8 @@ CPU_WATCH = 1.0
 #: How many more times a Dask task that failed (its worker lost, the task raised) is
 #: submitted while the scheduler is still there, before its run is left undone.
 DASK_RETRIES = 2
+#: Seconds a run's process may take to exit once its result is taken, before it is killed.
+EXIT_GRACE = 10.0
 #: Seconds to wait for a Dask scheduler to answer.
 CONNECT_TIMEOUT = 10.0
 
@@ -139,6 +144,8 @@ class RunProcess:
         self.started = None
         self.pidfd: int | None = None  # readable once the process has ended (Linux >= 5.3)
         self.relay: int | None = None  # with log=False: the read end of the process's standard error
+        self.ready = None  # forked processes: told once the result file is written (worker.run_child)
+        self.exiting = False  # the result was taken before the process had ended (see poll)
         self._relayed = b""  # the end of what came through it
 
     @property
@@ -162,9 +169,13 @@ class RunProcess:
 
     def _start(self, err: int | None) -> "RunProcess":
         if self.forkserver is not None:
-            self.child = self.forkserver.Process(target=run_child, args=(self.spec,), name=self.run_id)
-            with _worker_as_main():
-                self.child.start()
+            self.ready, told = self.forkserver.Pipe(duplex=False)
+            self.child = self.forkserver.Process(target=run_child, args=(self.spec, told), name=self.run_id)
+            try:
+                with _worker_as_main():
+                    self.child.start()
+            finally:
+                told.close()  # the child has its own end
             self.started = time.monotonic()
             return self
         env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
@@ -192,6 +203,20 @@ class RunProcess:
         return self.child.sentinel if self.child is not None else self.pidfd
 
     @property
+    def ready_fd(self) -> int | None:
+        """A file descriptor that becomes readable once the result is written (None if there is none)."""
+        return self.ready.fileno() if self.ready is not None and not self.ready.closed else None
+
+    def _result_ready(self) -> bool:
+        if self.ready is None or self.ready.closed:
+            return False
+        try:
+            return self.ready.poll() and self.ready.recv_bytes() == b"done"
+        except (EOFError, OSError):  # the process ended (or died) without saying it: wait for its end
+            self.ready.close()
+            return False
+
+    @property
     def time_left(self) -> float:
         """Wall seconds until the hard timeout."""
         return self.hard_timeout - (time.monotonic() - self.started)
@@ -205,6 +230,8 @@ class RunProcess:
             self._pass_on()
             os.close(self.relay)
             self.relay = None
+        if self.ready is not None:
+            self.ready.close()
 
     def _pass_on(self) -> None:
         """Copy what the process wrote to its standard error so far to this process's."""
@@ -275,6 +302,15 @@ class RunProcess:
         self._watch_cpu()
         self._pass_on()
         code = self._exitcode()
+        if code is None and self._result_ready():  # written, flushed: the process has only its exit left
+            try:
+                result = json.loads(self.result_path.read_text())
+            except (OSError, ValueError):
+                result = None  # never half-written (worker.write_result): wait for the end and see
+            if result is not None:
+                self.exiting = True
+                self.result_path.unlink(missing_ok=True)
+                return result
         if code is None:
             if self.time_left >= 0:
                 return None
@@ -431,6 +467,7 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
     queue.reverse()
     share = max(1, min(workers, len(queue)))  # the runs at once: they share the machine's memory
     running: list[RunProcess] = []
+    exiting: list[tuple[RunProcess, float]] = []  # their results taken, their processes not yet gone
     try:
         while queue or running:
             ended = []
@@ -440,6 +477,12 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
                     running.remove(rp)
                     rp.close()
                     ended.append((rp.original, result))
+                    if rp.exiting:
+                        exiting.append((rp, time.monotonic() + EXIT_GRACE))
+            for rp, deadline in list(exiting):
+                if rp._exitcode() is not None or time.monotonic() > deadline:
+                    rp.kill()  # reaped, or killed: it lingered after its result
+                    exiting.remove((rp, deadline))
             # the free slots get their next runs before the ended ones are handed over, so that
             # the consumer's work (recording a row) overlaps the next runs, not delays them
             while queue and len(running) < workers:
@@ -455,6 +498,8 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
         for rp in running:
             rp.kill()
             rp.close()
+        for rp, _ in exiting:  # done but for their exit (the last runs): nothing of theirs is lost
+            rp.kill()
 
 
 def _wait_any(running: list[RunProcess]) -> None:
@@ -464,7 +509,8 @@ def _wait_any(running: list[RunProcess]) -> None:
         timeout = min(timeout, CPU_WATCH)  # look at their CPU time now and then (RunProcess._watch_cpu)
     fds = [rp.wait_fd for rp in running if rp.wait_fd is not None]
     if len(fds) == len(running):
-        select.select(fds + [rp.relay for rp in running if rp.relay is not None], [], [], min(timeout, 5.0))
+        more = [fd for rp in running for fd in (rp.relay, rp.ready_fd) if fd is not None]
+        select.select(fds + more, [], [], min(timeout, 5.0))
     else:  # no pidfd (not Linux): poll
         time.sleep(min(timeout, POLL_INTERVAL))
 

@@ -177,12 +177,15 @@ def execute(spec: dict) -> None:
         result = error_result(spec, "error", reason, traceback.format_exc())
         if spec.get("input_errors") and isinstance(exc, TacnavError):
             result["input_error"] = str(exc)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()  # before the result: once it is there, the process has nothing left to say
+        except (OSError, ValueError):
+            pass
     try:
         write_result(spec["result_path"], result)
     except MemoryError:  # the parent tells the memory cap from this status
         os._exit(caps.EXIT_MEMORY)
-    sys.stdout.flush()
-    sys.stderr.flush()
 
 
 def main() -> int:
@@ -193,7 +196,7 @@ def main() -> int:
     return 0
 
 
-def run_child(spec: dict) -> None:
+def run_child(spec: dict, ready=None) -> None:
     """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.warm`
     and :mod:`reasoner.batch.preload`),
     or by ``tacnav run``/``replay`` (:func:`reasoner.batch.supervised.run_supervised`).
@@ -201,7 +204,9 @@ def run_child(spec: dict) -> None:
     Like :func:`main`, but the process starts with the heavy modules already imported:
     it leaves the parent's session (so a Ctrl-C on the terminal reaches only the
     parent, which kills its runs), sends its output to the run's log (when the spec
-    names one), and dies with its parent.
+    names one), and dies with its parent. ``ready``, a ``multiprocessing`` connection,
+    is told once the result file is written, so that the parent can take the result
+    and start the next run while this process exits.
     """
     os.setsid()
     signal.signal(signal.SIGINT, signal.SIG_DFL)
@@ -216,6 +221,12 @@ def run_child(spec: dict) -> None:
         os.close(spec["stderr_fd"])
     _die_with_parent(None)
     execute(spec)
+    if ready is not None:
+        try:
+            ready.send_bytes(b"done")
+            ready.close()
+        except OSError:  # the parent is gone, or stopped listening: it waits for the exit instead
+            pass
 
 
 if __name__ == "__main__":

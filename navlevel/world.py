@@ -61,6 +61,8 @@ __all__ = [
     "pybullet",
     "bullet_client",
     "TIME_STEP",
+    "TICK",
+    "TICKS_PER_SECOND",
     "WALL_HEIGHT",
     "WALL_THICKNESS",
     "WALL_TILE",
@@ -115,6 +117,10 @@ pybullet, bullet_client = _quiet_import()
 
 #: The fixed physics time step (seconds).
 TIME_STEP = 1.0 / 240.0
+#: The simulation's control tick: sensors, controller, people and the clock advance in ticks of
+#: :data:`TICK` seconds. Simulated time is a count of ticks / :data:`TICKS_PER_SECOND` (exact).
+TICKS_PER_SECOND = 10
+TICK = 1 / TICKS_PER_SECOND
 #: Wall height and thickness (metres).
 WALL_HEIGHT = 2.5
 WALL_THICKNESS = 0.1
@@ -254,6 +260,11 @@ class World:
         #: the static triangle-mesh bodies holding the walls (see the module doc)
         self.wall_ids = [self._add_walls([self.walls[i] for i in ix]) for ix in wall_tiles(self.walls)]
         self.refresh()
+
+    @property
+    def client_id(self) -> int:
+        """The pybullet physics client id of this world (what its client passes to every call)."""
+        return self.client._client
 
     def refresh(self) -> None:
         """Give the bodies created since the last call their broadphase boxes (see the module doc)."""

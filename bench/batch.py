@@ -267,8 +267,8 @@ One IRST run (`tacnav run scenarios/irst_printer.yaml`, outcome {irst[0][2]}), m
 **{statistics.median(t for t, _, _ in irst):.2f} s** as a fresh process (start-up, engine, world and
 trajectory.png included), {statistics.median(w for _, w, _ in irst):.2f} s of it inside the run.
 Where such a process spends its time (the same steps in one process, median of {len(phases)}): the command's
-imports (the planning and navigation levels, numpy, networkx, pybullet) {ph("imports")}, the scenario
-{ph("scenario")}, the Prolog engine (pyswip, SWI-Prolog, the primitives, tacnav's Prolog files)
+imports (the planning level, numpy, networkx) {ph("imports")}, the scenario (with the navigation level it
+imports, pybullet) {ph("scenario")}, the Prolog engine (pyswip, SWI-Prolog, the primitives, tacnav's Prolog files)
 {ph("engine")}, a first run without pictures {ph("run")}, importing matplotlib {ph("mpl")} (only a run
 that draws does), drawing trajectory.png {ph("draw")}; the rest is the interpreter's start and exit and
 the fork of the run's process.

@@ -24,8 +24,9 @@ directory; resetting all of that, or even noticing it, takes longer than the
 fork. So the worker that lives long is the fork server, and every run still has
 a process, and an engine state, of its own.
 
-Safe to fork: SWI-Prolog runs no thread of its own here (pyswip starts it with
-``gc_thread`` off; no alarm is scheduled before a run starts), and the server is
+Safe to fork: SWI-Prolog runs no thread of its own here (9.0.4 as pyswip starts
+it has ``gc_thread`` off, and a collector thread that another version runs is
+stopped before the first fork; no alarm is scheduled before a run starts), and the server is
 single-threaded Python (OpenBLAS's threads are forked today already, with their
 ``pthread_atfork`` handlers). Should the engine fail to start here, the server
 goes on without it, and each run's process starts its own (a cold start). The

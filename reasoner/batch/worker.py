@@ -64,7 +64,10 @@ def warm_engine() -> bool:
     try:
         from reasoner.bridge.engine import Engine  # pyswip: only in the warm server, never in the cold one
 
-        Engine.instance()
+        # No thread of SWI-Prolog's own may be running when the server forks (its locks would be
+        # copied held): the collector's thread, if this SWI-Prolog has one going, is stopped; a run's
+        # engine starts it again when it needs it, as a fresh engine does.
+        Engine.instance().query_once("set_prolog_gc_thread(stop)")
     except Exception:  # noqa: BLE001 - each run's process then starts its own engine (a cold start)
         return False
     return True

@@ -134,3 +134,36 @@ def test_the_fork_server_restarts_when_another_run_start_is_asked():
     )
     out = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=180)
     assert out.stdout.strip() == "True ['success', 'success', 'success', 'success']", out.stderr
+
+
+def test_a_result_is_taken_before_its_process_exits_and_a_lingering_process_is_killed():
+    # a run process that stays on after writing its result (here: it sleeps) gives its result at once,
+    # the next run starts meanwhile, and the process is killed once it lingers past EXIT_GRACE
+    code = (
+        "import os, time\n"
+        "from reasoner.batch import pool\n"
+        "from reasoner.batch.plan import plan_runs\n"
+        "from reasoner.batch.worker import run_child\n"
+        "def lingering(spec, ready=None):\n"
+        "    open(spec['out_dir'] + '/worker.pid', 'w').write(str(os.getpid()))\n"
+        "    run_child(spec, ready)\n"
+        "    time.sleep(600)\n"
+        "pool.run_child = lingering\n"
+        "pool.fork_server = lambda start: pool.fork_context()  # forked from here: the patch is inherited\n"
+        "pool.EXIT_GRACE = 1.0\n"
+        "if __name__ == '__main__':\n"
+        f"    specs = [dict(s.to_dict(), out_dir='/tmp/tacnav-test-linger/' + s.run_id) for s in "
+        f"plan_runs([{str(DATA / 'short_west.yaml')!r}], seeds=[1, 2, 3])]\n"
+        "    made = []\n"
+        "    for spec, r in pool.run_local(specs, workers=1, hard_timeout=60):\n"
+        "        pid = int(open(spec['out_dir'] + '/worker.pid').read())\n"
+        "        alive = os.path.exists(f'/proc/{pid}') and open(f'/proc/{pid}/stat').read().split()[2] != 'Z'\n"
+        "        made.append((pid, r['outcome'], alive))\n"
+        "    time.sleep(0.5)\n"
+        "    gone = [not os.path.exists(f'/proc/{p}') or open(f'/proc/{p}/stat').read().split()[2] == 'Z'\n"
+        "            for p, _, _ in made]\n"
+        "    print([o for _, o, _ in made], [a for _, _, a in made], gone)\n"
+    )
+    proc = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert proc.stdout.strip() == ("['success', 'success', 'success'] [True, True, True] [True, True, True]"), \
+        proc.stderr

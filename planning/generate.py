@@ -43,6 +43,8 @@ from pathlib import Path
 
 import yaml
 
+from . import validate
+from .errors import MapValueError
 from .map import TopoMap, map_from_dict
 
 __all__ = ["MIN_NODES", "SPACING", "generate_building", "building_dict", "building_yaml"]
@@ -166,11 +168,12 @@ def building_dict(
     name: str | None = None,
 ) -> dict:
     """The map-file structure of a generated building (see :func:`generate_building`)."""
-    if isinstance(n_nodes, bool) or not isinstance(n_nodes, int) or n_nodes < MIN_NODES:
-        raise ValueError(f"n_nodes must be an integer of at least {MIN_NODES}, not {n_nodes!r}")
+    what = f"an integer of at least {MIN_NODES}"
+    n_nodes = validate.number(n_nodes, "n_nodes", integer=True, low=MIN_NODES, what=what, bound=what, sep=" ",
+                              error=MapValueError)
     for label, p in (("extra_corridors", extra_corridors), ("split_corridors", split_corridors), ("halls", halls)):
-        if not 0 <= p <= 1:
-            raise ValueError(f"{label} must be a probability in [0, 1], not {p!r}")
+        validate.number(p, label, low=0, high=1, what="a probability in [0, 1]", bound="a probability in [0, 1]",
+                        sep=" ", error=MapValueError)
     # Smallest grid (square or one column wider) whose capacity reaches n_nodes.
     side = max(2, int(math.sqrt(n_nodes / 7.5)))
     while True:

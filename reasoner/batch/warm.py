@@ -13,10 +13,11 @@ global variables, the trace store) reaches the server nor any other run, and a
 crash, a hang, a cap or a halt ends only that run's process, as with a cold start.
 
 Why a fork per run, not many runs in one process: measured on the IRST demo
-(2 cores, 5 runs each, interleaved), a run made in a process that made runs
-before costs about 8 ms more than its in-run time, a run forked from a warm
-engine about 30 ms more, and a run whose process starts its engine about 0.2 s
-more. The 20 ms a run saved by re-use would buy isolation that cannot be had:
+(2 cores at a quiet moment, 10 runs each way, interleaved), a run made in a
+process that made runs before took about 8 ms more than its in-run time, a run
+forked from a warm engine about 30 ms more, and a run whose process starts its
+engine about 0.2 s more (with the machine's load at 8, the batch's own figures:
+about 70 ms warm, 0.5-0.8 s cold; BENCHMARKS.md, ``batch``). The 20 ms a run saved by re-use would buy isolation that cannot be had:
 a trusted strategy is plain Prolog and can change any module (redefine a
 tactical, add ``user:prolog_exception_hook/4``, which keeps the next runs' limits
 away), set flags and operators, install signal handlers, change the working

@@ -31,6 +31,7 @@ import contextlib
 import importlib.machinery
 import json
 import logging
+import math
 import multiprocessing
 import os
 import re
@@ -127,7 +128,8 @@ class RunProcess:
         travel in ``spec["caps"]``, and the process sets them on itself).
     """
 
-    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None, log: bool = True, workers: int = 1):
+    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None, log: bool = True, workers: int = 1,
+                 ahead: bool = False):
         self.forkserver = forkserver
         self.original = spec  # as given: what run_local yields back
         self.spec = dict(spec)
@@ -147,6 +149,8 @@ class RunProcess:
         self.pidfd: int | None = None  # readable once the process has ended (Linux >= 5.3)
         self.relay: int | None = None  # with log=False: the read end of the process's standard error
         self.ready = None  # forked processes: told once the result file is written (worker.run_child)
+        self.ahead = bool(ahead and forkserver is not None)  # made ahead of its turn: waits for release()
+        self.go = None  # with ahead: tells the process that its turn has come
         self.exiting = False  # the result was taken before the process had ended (see poll)
         self._relayed = b""  # the end of what came through it
 
@@ -172,13 +176,19 @@ class RunProcess:
     def _start(self, err: int | None) -> "RunProcess":
         if self.forkserver is not None:
             self.ready, told = self.forkserver.Pipe(duplex=False)
-            self.child = self.forkserver.Process(target=run_child, args=(self.spec, told), name=self.run_id)
+            turn = None
+            if self.ahead:
+                turn, self.go = self.forkserver.Pipe(duplex=False)
+            self.child = self.forkserver.Process(target=run_child, args=(self.spec, told, turn), name=self.run_id)
             try:
                 with _worker_as_main():
                     self.child.start()
             finally:
-                told.close()  # the child has its own end
-            self.started = time.monotonic()
+                told.close()  # the child has its own ends
+                if turn is not None:
+                    turn.close()
+            if not self.ahead:
+                self.started = time.monotonic()
             return self
         env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
         with (self.log_path.open("wb") if self.log_path else contextlib.nullcontext()) as log:
@@ -204,6 +214,18 @@ class RunProcess:
         """A file descriptor that becomes readable when the process ends (None if there is none)."""
         return self.child.sentinel if self.child is not None else self.pidfd
 
+    def release(self) -> "RunProcess":
+        """Give a process made ahead its turn: it starts its run now (its hard timeout counts from now)."""
+        self.started = time.monotonic()
+        if self.go is not None:
+            try:
+                self.go.send_bytes(b"go")
+            except OSError:  # it died while it waited: poll() tells how
+                pass
+            self.go.close()
+            self.go = None
+        return self
+
     @property
     def ready_fd(self) -> int | None:
         """A file descriptor that becomes readable once the result is written (None if there is none)."""
@@ -220,7 +242,9 @@ class RunProcess:
 
     @property
     def time_left(self) -> float:
-        """Wall seconds until the hard timeout."""
+        """Wall seconds until the hard timeout (a process made ahead and not yet released has no clock)."""
+        if self.started is None:
+            return math.inf
         return self.hard_timeout - (time.monotonic() - self.started)
 
     def close(self) -> None:
@@ -234,6 +258,9 @@ class RunProcess:
             self.relay = None
         if self.ready is not None:
             self.ready.close()
+        if self.go is not None:
+            self.go.close()
+            self.go = None
 
     def _pass_on(self) -> None:
         """Copy what the process wrote to its standard error so far to this process's."""
@@ -457,7 +484,10 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
     With ``preload`` (the default), each run process is forked from a fork server
     (:func:`fork_server`) that has the heavy modules imported, and with ``start="warm"``
     (the default) a started Prolog engine too; otherwise each is a fresh interpreter
-    (``python -m reasoner.batch.worker``). Either way, one process per run.
+    (``python -m reasoner.batch.worker``). Either way, one process per run. With warm
+    starts, each slot's next run process is made ahead, while the slot's run goes on:
+    forked, its caps set, its scenario built, it waits for its turn
+    (:meth:`RunProcess.release`), so that a slot that frees starts its next run at once.
     Closing the generator (or an exception in the consumer, e.g. KeyboardInterrupt)
     kills the processes still running. A run whose process cannot be started
     (OSError: no memory, no space for its folder) is yielded as :class:`Undone`.
@@ -469,9 +499,11 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
     queue.reverse()
     share = max(1, min(workers, len(queue)))  # the runs at once: they share the machine's memory
     running: list[RunProcess] = []
+    ahead: list[RunProcess] = []  # made ahead of their turn, in queue order (warm starts only)
     exiting: list[tuple[RunProcess, float]] = []  # their results taken, their processes not yet gone
+    make_ahead = server is not None and start == "warm"
     try:
-        while queue or running:
+        while queue or running or ahead:
             ended = []
             for rp in list(running):
                 result = rp.poll()
@@ -487,17 +519,27 @@ def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
                     exiting.remove((rp, deadline))
             # the free slots get their next runs before the ended ones are handed over, so that
             # the consumer's work (recording a row) overlaps the next runs, not delays them
-            while queue and len(running) < workers:
+            while (ahead or queue) and len(running) < workers:
+                if ahead:
+                    running.append(ahead.pop(0).release())
+                    continue
                 spec = queue.pop()
                 try:
                     running.append(RunProcess(spec, hard_timeout, forkserver=server, workers=share).start())
                 except OSError as exc:  # no process, no run: not the run's result
                     ended.append((spec, Undone(f"process could not start: {exc.strerror or exc}")))
+            while make_ahead and queue and len(ahead) < workers:
+                spec = queue.pop()
+                try:
+                    ahead.append(RunProcess(spec, hard_timeout, forkserver=server, workers=share,
+                                            ahead=True).start())
+                except OSError as exc:
+                    ended.append((spec, Undone(f"process could not start: {exc.strerror or exc}")))
             yield from ended
             if running and not ended:
                 _wait_any(running)
     finally:
-        for rp in running:
+        for rp in running + ahead:
             rp.kill()
             rp.close()
         for rp, _ in exiting:  # done but for their exit (the last runs): nothing of theirs is lost

@@ -147,7 +147,8 @@ def arm_engine(engine, wanted: dict) -> None:
                           "on_signal(xcpu, _, tactic_runs:cpu_cap_reached)")
 
 
-def _run(spec: dict) -> dict:
+def _scenario(spec: dict):
+    """The run's scenario, and its engine armed with its caps: what a run does before its robot moves."""
     sc = scenario_from_dict(
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
     )
@@ -155,6 +156,23 @@ def _run(spec: dict) -> dict:
         from reasoner.bridge.engine import Engine  # pyswip: never in the cold fork server, which preloads this module
 
         arm_engine(Engine.instance(), spec["caps"])
+    return sc
+
+
+def prepare(spec: dict) -> tuple:
+    """The first part of a run: its caps set (:func:`reasoner.batch.caps.apply`), its scenario
+    built, its engine armed; ``(scenario, None)``, or ``(None, exception)`` for :func:`execute`
+    to record. A run process made ahead of its turn does this while it waits (:func:`run_child`)."""
+    try:
+        caps.apply(spec.get("caps") or {})
+        return _scenario(spec), None
+    except BaseException as exc:  # noqa: BLE001 - recorded as the run's result by execute
+        return None, exc
+
+
+def _run(spec: dict, sc=None) -> dict:
+    if sc is None:
+        sc = _scenario(spec)
     limits = Limits(
         inferences=int(spec.get("inference_limit") or DEFAULT_LIMITS.inferences),
         wall=float(spec.get("wall_limit") or DEFAULT_LIMITS.wall),
@@ -179,7 +197,7 @@ def _echo(line: str) -> None:
     print(line, flush=True)
 
 
-def execute(spec: dict) -> None:
+def execute(spec: dict, prepared: tuple | None = None) -> None:
     """Make the run of ``spec`` and write its result file (an error result if it raises).
 
     First the run's process sets its caps, ``spec["caps"]`` (:func:`reasoner.batch.caps.apply`,
@@ -190,11 +208,15 @@ def execute(spec: dict) -> None:
     before the robot moves (a :class:`~planning.errors.TacnavError` from
     :func:`~reasoner.run.runner.run_scenario`) also puts its message in the result's
     ``input_error``, for the command to report as bad input.
+
+    ``prepared`` is what :func:`prepare` gave, when the process did that first.
     """
     limits = spec.get("caps") or {}
+    sc, failed = prepare(spec) if prepared is None else prepared
     try:
-        caps.apply(limits)
-        result = _run(spec)
+        if failed is not None:
+            raise failed
+        result = _run(spec, sc)
     except caps.CapExceeded as exc:  # over its memory cap before it starts: no run
         result = error_result(spec, "error", exc.reason, f"(no trace: {exc.detail})")
     except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
@@ -224,7 +246,7 @@ def main() -> int:
     return 0
 
 
-def run_child(spec: dict, ready=None) -> None:
+def run_child(spec: dict, ready=None, go=None) -> None:
     """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.warm`
     and :mod:`reasoner.batch.preload`),
     or by ``tacnav run``/``replay`` (:func:`reasoner.batch.supervised.run_supervised`).
@@ -234,7 +256,9 @@ def run_child(spec: dict, ready=None) -> None:
     parent, which kills its runs), sends its output to the run's log (when the spec
     names one), and dies with its parent. ``ready``, a ``multiprocessing`` connection,
     is told once the result file is written, so that the parent can take the result
-    and start the next run while this process exits.
+    and start the next run while this process exits. With ``go``, another connection,
+    the process is made ahead of its run's turn: it does :func:`prepare` and waits
+    until ``go`` says that its turn has come (and exits if the parent goes away first).
     """
     os.setsid()
     signal.signal(signal.SIGINT, signal.SIG_DFL)
@@ -248,7 +272,16 @@ def run_child(spec: dict, ready=None) -> None:
         os.dup2(spec["stderr_fd"], 2)
         os.close(spec["stderr_fd"])
     _die_with_parent(None)
-    execute(spec)
+    if go is None:
+        execute(spec)
+    else:
+        prepared = prepare(spec)
+        try:
+            go.recv_bytes()
+        except (EOFError, OSError):  # the batch went away, or gave this run up, before its turn
+            os._exit(0)
+        go.close()
+        execute(spec, prepared)
     if ready is not None:
         try:
             ready.send_bytes(b"done")

@@ -256,7 +256,8 @@ Warm starts, 1 worker: **{warm1[6]:.2f}** of the steady time goes to the runs (g
 before); {warm1[4] / cold1[4]:.2f}x the steady runs per minute, {warm1[3] / cold1[3]:.2f}x over the whole
 command. The ceiling of re-use, the same runs one after the other in one process with no isolation
 (measured once, after the third batch): {one_share:.2f} of its time in the runs (median in-run time
-{one['median_run']:.2f} s); a warm start costs a run the difference, its fork.
+{one['median_run']:.2f} s). A warm batch can come close to it, or pass it: each run's fork and preparation
+(its caps, its scenario) happen while the run before it goes on, and a recorded row while the next one runs.
 Outcomes: {outcomes} ({'the same result, but for wall times, in every batch' if same else 'NOT the same in every batch'}).
 
 **Speed-up** with 2 workers (warm) over 1: **{speedup:.2f}x** (goal: at least {GOAL_SPEEDUP}x: {sverdict});

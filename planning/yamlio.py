@@ -456,14 +456,11 @@ def load_text(text: str, source: str = "<string>", *, error=MapFormatError, dupl
     return data
 
 
-def load_yaml(path, *, error=MapFormatError, what: str = "YAML", duplicates: str = "refuse"):
-    """Read and parse a YAML file within the limits of this module.
+def read_text(path, *, error=MapFormatError, what: str = "YAML") -> str:
+    """The text of ``path`` within this module's limits (size, UTF-8), for any file format.
 
-    ``what`` names the kind of file in messages (``map``, ``scenario``,
-    ``family``); see :func:`load_text` for the rest. Errors are one line:
-    ``FILE: cannot read map file (No such file or directory)``,
-    ``FILE:LINE: map file is not UTF-8 text: byte 0xe9 at offset 57 (invalid continuation byte)``,
-    ``FILE:LINE: description: aliases stand for more than 10000 nodes ...``.
+    Errors are one line: ``FILE: cannot read map file (No such file or directory)``,
+    ``FILE:LINE: map file is not UTF-8 text: byte 0xe9 at offset 57 (invalid continuation byte)``.
     """
     path = Path(path)
     try:
@@ -472,11 +469,21 @@ def load_yaml(path, *, error=MapFormatError, what: str = "YAML", duplicates: str
     except OSError as exc:
         raise error(f"{path}: cannot read {what} file ({exc.strerror or exc})") from None
     if len(raw) > MAX_BYTES:
-        raise error(f"{path}: {what} file is longer than {MAX_BYTES} bytes (the limit of a YAML file)")
+        raise error(f"{path}: {what} file is longer than {MAX_BYTES} bytes (the limit of a file tacnav reads)")
     try:
-        text = raw.decode("utf-8")
+        return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw.count(b"\n", 0, exc.start) + 1
         raise error(f"{path}:{line}: {what} file is not UTF-8 text: byte 0x{raw[exc.start]:02x} "
                     f"at offset {exc.start} ({exc.reason})") from None
+
+
+def load_yaml(path, *, error=MapFormatError, what: str = "YAML", duplicates: str = "refuse"):
+    """Read and parse a YAML file within the limits of this module.
+
+    ``what`` names the kind of file in messages (``map``, ``scenario``,
+    ``family``); see :func:`read_text` for the reading and :func:`load_text`
+    for the rest: ``FILE:LINE: description: aliases stand for more than 10000 nodes ...``.
+    """
+    text = read_text(path, error=error, what=what)
     return load_text(text, str(path), error=error, duplicates=duplicates)

@@ -499,6 +499,17 @@ def test_tacnav_primitives_command_lists_every_primitive():
         assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key
 
 
+def test_a_reader_that_goes_away_ends_the_listing_without_a_traceback():
+    # `tacnav primitives | head -c 10`: the pipe closes before the listing is written
+    proc = subprocess.Popen([sys.executable, "-m", "reasoner.cli", "primitives"], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout.read(10)
+    proc.stdout.close()
+    err_text = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 141
+    assert "Traceback" not in err_text and "BrokenPipeError" not in err_text, err_text
+
+
 def test_text_round_trips_unicode_and_odd_atoms(world):
     eng, *_ = world
     got = eng.query_once("common_subpath([['é', 'A b', c, '[]x'], ['é', 'A b', c, d]], S)")

@@ -32,7 +32,7 @@ from pathlib import Path
 
 from ..errors import MapFormatError
 from ..map import TopoMap, map_from_dict
-from ..yamlio import MAX_BYTES, _Located, load_text, load_yaml
+from ..yamlio import _Located, load_text, load_yaml, read_text
 from . import nav2_route, pyrobosim, tmap2
 from .common import Draft, dump_map_yaml, identifier, map_to_dict
 
@@ -81,18 +81,7 @@ def import_map(path, fmt: str) -> tuple[TopoMap, list[str]]:
     path = Path(path)
     mod = _format(fmt)
     if mod is nav2_route:
-        try:
-            with open(path, "rb") as f:
-                raw = f.read(MAX_BYTES + 1)
-        except OSError as exc:
-            raise MapFormatError(f"{path}: cannot read {fmt} file ({exc.strerror or exc})") from None
-        if len(raw) > MAX_BYTES:
-            raise MapFormatError(f"{path}: {fmt} file is longer than {MAX_BYTES} bytes")
-        try:
-            text = raw.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise MapFormatError(f"{path}: {fmt} file is not UTF-8 text: byte 0x{raw[exc.start]:02x} "
-                                 f"at offset {exc.start}") from None
+        text = read_text(path, error=MapFormatError, what=fmt)
         draft = nav2_route.import_text(text, str(path), name=_stem_name(path))
     else:
         data = load_yaml(path, error=MapFormatError, what=fmt)

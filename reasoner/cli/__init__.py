@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 
@@ -55,4 +56,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("tacnav: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader went away (`tacnav primitives | head`): stop quietly, as the shell tools do;
+        # stdout is pointed at /dev/null so that the interpreter's final flush raises nothing
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 

@@ -47,7 +47,7 @@ def add_arguments(p):
     e.add_argument("-o", "--out", metavar="FILE", default=None, help="the file to write (default: stdout)")
     i = sub.add_parser("import", help="read a Nav2 route graph, tmap2 or pyrobosim world as a tacnav map",
                        description="Read FILE of the given format, validate it as a tacnav map file is validated "
-                                   "(one-line errors naming the element and the line of FILE) and write it as a "
+                                   "(one-line errors naming the element, and for YAML formats the line of FILE) and write it as a "
                                    "tacnav map (YAML). What the reading leaves out is noted on stderr.")
     i.add_argument("file", metavar="FILE", help="the file to read")
     i.add_argument("--format", required=True, choices=FORMAT_NAMES, help="the format of FILE")

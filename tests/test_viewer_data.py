@@ -66,17 +66,27 @@ def _data_of(html: str) -> str:
 
 
 def test_a_ten_minute_run_page_stays_under_a_few_megabytes():
-    """At the recording rates (a pose per tick, a sample per 0.5 s) and the trace's bounds (about 5,000 nodes)."""
-    from planning import load_map
+    """At the recorder's rates (a pose per tick, a sample per SAMPLE_EVERY s) and the trace's bounds."""
+    import re
 
+    from navlevel.world import TICKS_PER_SECOND
+    from planning import load_map
+    from reasoner.prolog import DIR as PROLOG_DIR
+    from reasoner.run.recording import SAMPLE_EVERY
+
+    bounds = re.search(r"^trace_bounds_\((\d+), (\d+), (\d+)\)\.", (PROLOG_DIR / "trace.pl").read_text(), re.M)
+    max_nodes = sum(int(b) for b in bounds.groups())  # the first, the last and their ancestors
+    seconds = 600
     m = load_map(ROOT / "scenarios" / "maps" / "irst.yaml")
     static = {"title": "t", "map": viewer.map_data(m), "colours": {}, "sonar": {}}
-    traj = [(i / 10, 12.345678 + i * 1e-3, -3.456789, 1.234567) for i in range(6001)]
-    samples = [[i / 2, 12.345, -3.456, 1.234, [4.321] * 16, [10.123, -5.432] * 10] for i in range(1201)]
+    traj = [(i / TICKS_PER_SECOND, 12.345678 + i * 1e-3, -3.456789, 1.234567)
+            for i in range(seconds * TICKS_PER_SECOND + 1)]
+    samples = [[i * SAMPLE_EVERY, 12.345, -3.456, 1.234, [4.321] * 16, [10.123, -5.432] * 10]
+               for i in range(round(seconds / SAMPLE_EVERY) + 1)]
     trace = [TraceNode(i, max(0, i - 1) if i % 7 else 1, "wait_navigation", "success" + ", node_name" * 12,
                        "failure", "obstacle(x_wc, west_n1)", i * 0.12, i * 0.12 + 0.1, 0.0, 0.0)
-             for i in range(1, 5001)]
-    steps = [f"[{i:7.1f}s] navigation started along [x_wc, central, x_ec, east_n, x_ne, north]" for i in range(600)]
+             for i in range(1, max_nodes + 1)]
+    steps = [f"[{i:7.1f}s] navigation started along [x_wc, central, x_ec, east_n, x_ne, north]" for i in range(seconds)]
     data = viewer.run_data(static, trajectory=traj, samples=samples, trace=trace, steps=steps,
                            record={"failures": [{"kind": "obstacle", "at": 1.0, "x": 0, "y": 0}] * 50})
     size = len(viewer.run_html(data).encode("utf-8"))

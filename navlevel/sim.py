@@ -307,6 +307,8 @@ class Simulation:
         self._failure: FailureDescription | None = None
         self._nav: _Nav | None = None
         self._failures: list[dict] = []
+        #: every fault drawn (:mod:`navlevel.faults`), in order: {"kind", "node", "at"} (+ "rate" for drift)
+        self._fault_log: list[dict] = []
         self._node = node_at(m, x, y)
         self._node_box = None  # (node, its rectangle grown by the hysteresis)
         self._history = [self._node]
@@ -734,7 +736,9 @@ class Simulation:
         entry_side = _side_of(spec.rect, spec.entry)
         exit_side = None if last else _side_of(spec.rect, areas[k + 1].entry)
         missed = f.landmark_miss > 0 and rng.random() < f.landmark_miss
-        if not missed:
+        if missed:
+            self._log_fault("landmark_miss", spec.node)
+        else:
             self._fix()
         if last:
             if not missed:
@@ -750,6 +754,7 @@ class Simulation:
         if missed:
             sides = (_OPPOSITE[entry_side], _OPPOSITE[exit_side])
         elif f.wrong_turn > 0 and rng.random() < f.wrong_turn:
+            self._log_fault("wrong_turn", spec.node)
             sides = (_OPPOSITE[exit_side], _OPPOSITE[entry_side])
         else:
             return False
@@ -771,6 +776,7 @@ class Simulation:
             return  # straight on (or back): no turn to get wrong
         if not self._rng_fault.random() < self.faults.wrong_turn:
             return
+        self._log_fault("wrong_turn", spec.node)
         found = self._exit_on(0, (_OPPOSITE[exit_side], facing))
         if found is not None:
             self._divert(0, *found, expected=nxt.node)
@@ -784,6 +790,10 @@ class Simulation:
         if f.drift > 0 and f.drift_rate > 0 and self._rng_fault.random() < f.drift:
             a = float(self._rng_fault.uniform(0.0, 2 * math.pi))
             self._drift = (f.drift_rate * math.cos(a), f.drift_rate * math.sin(a))
+            self._log_fault("drift", self._node, rate=f.drift_rate)
+
+    def _log_fault(self, kind: str, node: str, **more) -> None:
+        self._fault_log.append({"kind": kind, "node": node, "at": round(self.sim_time, 3), **more})
 
     def _straight_run(self, cross: AreaSpec, first: str, side: str):
         """The areas a robot passes going straight on from ``cross`` through ``first``, and where it stops."""
@@ -853,6 +863,8 @@ class Simulation:
             f = self.faults
             if not (f.landmark_miss > 0 and self._rng_fault.random() < f.landmark_miss):
                 self._fix()
+            else:
+                self._log_fault("landmark_miss", self._node)
             if here["type"] == "cross" and len(areas) > 1 and f.wrong_turn > 0:
                 self._start_turn()
         self._nav.expected = path[min(1, len(path) - 1)]
@@ -1034,6 +1046,8 @@ class Simulation:
             "robot_radius": ROBOT_RADIUS,
             "sonar_height": SONAR_HEIGHT,
             "failures": [dict(f) for f in self._failures],
+            # only with faults (navlevel.faults): each one drawn, even one that changed nothing
+            **({"faults": [dict(f) for f in self._fault_log]} if self.faults is not None else {}),
         }
 
     def frames(self, every: float = 0.5) -> list[dict]:

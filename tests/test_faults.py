@@ -138,6 +138,24 @@ def test_monitoring_catches_the_missed_landmark_that_plan_execute_does_not(tmp_p
     p = run("plan_execute.pl")
     assert p["outcome"] == "failure" and p["final_node"] == "x_nw"
     assert "the strategy succeeded but the robot is in x_nw" in p["reason"]
+    # result.json says which faults were drawn, where and when: the miss that took the robot to x_nw
+    # is the landmark of x_wc, on the path planned first, before the robot was seen in x_nw
+    misses = [f for f in m["faults"] if f["kind"] == "landmark_miss"]
+    assert any(f["node"] == "x_wc" for f in misses), m["faults"]
+    assert all(f["kind"] in ("landmark_miss", "wrong_turn", "drift") and 0 <= f["at"] <= m["sim_time"]
+               for f in m["faults"])
+    # plan_execute, same seed: the same misses on the same first path (the times differ by the
+    # monitored strategy's queries), and nothing after, as it never looked
+    assert [(f["kind"], f["node"]) for f in p["faults"]] == [(f["kind"], f["node"]) for f in m["faults"]][:2]
+
+
+def test_a_run_without_faults_lists_none_and_a_simulation_logs_each_fault_drawn(irst, tmp_path):
+    run_scenario(SC / "irst_printer.yaml", out_dir=tmp_path, pictures=False)
+    assert "faults" not in json.loads((tmp_path / "result.json").read_text())
+    sim, state = drive(irst, ["west_s", "x_wc", "central"], faults=Faults(wrong_turn=1.0))
+    (fault,) = sim.record()["faults"]
+    assert (fault["kind"], fault["node"]) == ("wrong_turn", "x_wc") and 0 < fault["at"] < sim.sim_time
+    sim.close()
 
 
 def test_a_familys_bad_faults_are_named_when_it_loads(tmp_path):

@@ -64,6 +64,7 @@ RESULT_FIELDS = (
     "goal_distance", "stops", "entry", "args",
     "sim_time", "wall_time", "distance", "replans", "planner_calls", "navigations", "failures", "history",
     "navlevel", "planned_paths", "inaccessible_arcs",
+    "faults",  # only when the scenario has faults
 )
 
 #: How close (metres, the robot's centre) the robot must come to a goal object that has a position.
@@ -301,6 +302,8 @@ def run_scenario(
                 sorted((a, b)) for a, b, acc in m.graph.edges(data="accessible") if not acc
             ),
         }
+        if "faults" in record:  # the scenario has faults: every one drawn, where and when
+            result["faults"] = record["faults"]
         log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
             + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "
             f"{result['navigations']} navigations, {result['replans']} replans "

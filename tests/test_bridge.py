@@ -15,6 +15,7 @@ from pathlib import Path
 import networkx as nx
 import pytest
 
+from planning import load_map
 from planning.interface import FailureDescription
 from reasoner import primitives
 from reasoner.bridge.docs import doc_blocks
@@ -508,6 +509,66 @@ def test_a_reader_that_goes_away_ends_the_listing_without_a_traceback():
     err_text = proc.stderr.read().decode()
     assert proc.wait(timeout=60) == 141
     assert "Traceback" not in err_text and "BrokenPipeError" not in err_text, err_text
+
+
+# a plausible value per parameter type, for calling a primitive with one input made wrong
+_SAMPLE = {"node": "x_wc", "nodes": "[]", "atom": "printer_ux", "cost_kind": "geometric",
+           "path": "[x_wc, west_n1]", "number": "1", "pairs": "[geometric-1]", "kind_or_pairs": "geometric",
+           "options": "[]", "term": "foo", "moves": "[]", "value": "1"}
+
+
+def _call(prim, wrong=None, value=None):
+    args = []
+    for p in prim.params:
+        if p.mode != "+":
+            args.append("_")
+        elif p.name == wrong:
+            args.append(value)
+        elif p.name == "Planner":
+            args.append("shortest_path")
+        elif p.name == "To" and prim.params[0].name == "From":
+            args.append("west_n1")  # From-To: an arc of the map
+        else:
+            args.append(_SAMPLE[p.type])
+    return f"{prim.name}({', '.join(args)})" if args else prim.name
+
+
+@pytest.fixture(scope="module")
+def real_world(engine):
+    """The engine on the IRST map and a real simulation, the robot in reception."""
+    from navlevel.sim import Simulation
+
+    m = load_map(ROOT / "scenarios" / "maps" / "irst.yaml")
+    sim = Simulation(m, "reception", seed=1)
+    engine.set_context(map=m, nav=sim)
+    yield engine
+    engine.set_context()
+    sim.close()
+
+
+@pytest.mark.parametrize("prim", [p for p in primitives.PRIMITIVES if p.inputs], ids=lambda p: p.key)
+def test_every_existence_error_a_header_names_is_the_one_the_primitive_raises(real_world, prim):
+    from reasoner.bridge.docs import errors_of
+
+    eng = real_world
+    documented = " ".join(errors_of(prim))
+    first_node = next((p for p in prim.params if p.mode == "+" and p.type == "node"), None)
+    if first_node is not None and prim.errors is None:
+        assert "existence_error(node, N)" in documented
+        e = err(eng, _call(prim, first_node.name, "no_such_node"))
+        assert e.term.startswith("error(existence_error(node,no_such_node)"), e.term
+    if any(p.name == "Object" for p in prim.params):
+        e = err(eng, _call(prim, "Object", "no_such_object"))
+        assert e.term.startswith("error(existence_error(object,no_such_object)"), e.term
+    if "existence_error(arc, From-To)" in documented:
+        e = err(eng, _call(prim, "To", "north"))  # x_wc and north: two nodes no arc joins
+        assert e.term.startswith("error(existence_error(arc,"), e.term
+    if "existence_error(arc, A-B)" in documented:
+        path = next(p for p in prim.params if p.type == "path")
+        # a command's path starts where the (scripted) robot is, in reception; office_w1 holds desk_w1
+        bad = "[reception, office_w1]" if prim.category == "command" else "[x_wc, north]"
+        e = err(eng, _call(prim, path.name, bad).replace("printer_ux", "desk_w1"))
+        assert e.term.startswith("error(existence_error(arc,"), e.term
 
 
 def test_text_round_trips_unicode_and_odd_atoms(world):

@@ -39,18 +39,33 @@ _INPUT_ERRORS = (
     "@error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an "
     "input of the wrong type; domain_error(Domain, Culprit) for one outside its domain."
 )
-_ERRORS = {
-    "map": "@error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes "
-           "no arc joins; tacnav_error(no_map, _) when no map is loaded.",
-    "planner": "@error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map "
-               "is loaded.",
-    "transform": "@error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a "
-                 "list that is not a path; tacnav_error(move, _) for an impossible move; "
-                 "tacnav_error(no_map, _) when no map is loaded.",
-    "command": "@error tacnav_error(no_navigation, _) without a navigation level; "
-               "tacnav_error(navigation, _) when the command makes no sense in the current state.",
-    "query": "@error tacnav_error(no_navigation, _) without a navigation level.",
-}
+def errors_of(prim: Primitive) -> list[str]:
+    """What a primitive raises, from its parameters and its category (so each header names only
+    the errors the primitive can raise: ``node_get_type/2`` no arc error, ``object_get_position/2``
+    the unknown object's); ``tests/test_bridge.py`` checks every existence error named here
+    against the engine."""
+    ins = [p for p in prim.params if p.mode == "+"]
+    names = {p.name for p in ins}
+    out = list(prim.errors or ())  # what the entry says its inputs raise, when their types cannot
+    if prim.errors is None and any(p.type in ("node", "nodes") for p in ins):
+        out.append("existence_error(node, N) for an unknown node")
+    if any(p.name == "Object" for p in ins):
+        out.append("existence_error(object, O) for an unknown object")
+    if {"From", "To"} <= names and prim.category in ("map", "command"):
+        out.append("existence_error(arc, From-To) for two nodes no arc joins")
+    if prim.errors is None and any(p.type == "path" for p in ins) and prim.category in ("transform", "command"):
+        out.append("existence_error(arc, A-B) for a list that is not a path")
+    if any(p.type == "moves" for p in ins):
+        out.append("tacnav_error(move, _) for an impossible move")
+    if any(p.name == "Planner" for p in ins):
+        out.append("existence_error(planner, P) for an unknown planner")
+    if prim.category in ("map", "planner", "transform"):
+        out.append("tacnav_error(no_map, _) when no map is loaded")
+    else:
+        out.append("tacnav_error(no_navigation, _) without a navigation level")
+    if prim.category == "command":
+        out.append("tacnav_error(navigation, _) when the command makes no sense in the current state")
+    return out
 
 
 def _block(prim: Primitive) -> list[str]:
@@ -58,7 +73,8 @@ def _block(prim: Primitive) -> list[str]:
     lines = [f"{prim.head} is {prim.det}.", "", prim.doc, f"Category: {prim.category}."]
     if prim.inputs:
         lines.append(_INPUT_ERRORS)
-    lines.append(_ERRORS[prim.category])
+    errs = errors_of(prim)
+    lines.append("@error " + ", ".join(errs[:-1]) + ("; " if len(errs) > 1 else "") + errs[-1] + ".")
     return lines
 
 

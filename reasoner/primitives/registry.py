@@ -105,6 +105,8 @@ class Primitive:
     det: str  # "det" or "semidet"
     doc: str
     category: str
+    #: what its inputs' errors are when they cannot be told from their types (see reasoner.bridge.docs)
+    errors: tuple[str, ...] | None = None
 
     @property
     def arity(self) -> int:
@@ -151,13 +153,13 @@ PRIMITIVES: list[Primitive] = []
 BY_KEY: dict[str, Primitive] = {}
 
 
-def primitive(name: str, spec: str, det: str, category: str, doc: str):
+def primitive(name: str, spec: str, det: str, category: str, doc: str, *, errors: tuple[str, ...] | None = None):
     """Decorator: register the function as the primitive ``name`` with parameters ``spec``."""
     if det not in ("det", "semidet") or category not in CATEGORIES:
         raise ValueError(f"{name}: bad det {det!r} or category {category!r}")
 
     def deco(fn):
-        prim = Primitive(name, _params(spec), fn, det, doc, category)
+        prim = Primitive(name, _params(spec), fn, det, doc, category, errors)
         if prim.key in BY_KEY:
             raise ValueError(f"two primitives are registered as {prim.key}")
         PRIMITIVES.append(prim)

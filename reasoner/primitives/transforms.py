@@ -22,7 +22,9 @@ def rectify_path(ctx, path):
 
 
 @primitive("path_to_end", "+Path:path, +Node:node, -Rest:path", "det", "transform",
-           "The part of the path from Node (which must be on it) to its end.")
+           "The part of the path from Node (which must be on it) to its end.",
+           errors=("existence_error(node, N) for an unknown node in Path",
+                   "domain_error(oneof(Path), Node) for a Node not on the path"))
 def path_to_end(ctx, path, node):
     return list(transforms.path_to_end(path, node))
 

@@ -119,10 +119,20 @@ def goal_option(values: list[str] | None):
 
     >>> goal_option(["a"]), goal_option(["a,b", "c"]), goal_option(None)
     ('a', ['a', 'b', 'c'], None)
+    >>> goal_option(["printer_ux,,"])
+    Traceback (most recent call last):
+    planning.errors.ScenarioError: --goal 'printer_ux,,': stop 2 is empty
     """
+    from planning.errors import ScenarioError
+
     if not values:
         return None
-    stops = [g.strip() for v in values for g in v.split(",") if g.strip()]
+    stops = []
+    for v in values:
+        for i, g in enumerate(v.split(","), 1):
+            if not g.strip():
+                raise ScenarioError(f"--goal {v!r}: stop {i} is empty")
+            stops.append(g.strip())
     if len(values) == 1 and "," not in values[0]:
         return stops[0] if stops else values[0]
     return stops

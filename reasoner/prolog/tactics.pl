@@ -297,12 +297,30 @@ tactic(T) :-
 %   through.
 
 within(Seconds, T) :-
-    must_be(number, Seconds),
-    (   Seconds >= 0
-    ->  true
-    ;   domain_error(not_less_than_zero, Seconds)
-    ),
+    in_context(within/2,
+               (   must_be(number, Seconds),
+                   (   Seconds >= 0
+                   ->  true
+                   ;   domain_error(not_less_than_zero, Seconds)
+                   )
+               )),
     run_node(within, within(Seconds), within_body(Seconds, T), no_reason).
+
+%   in_context(+PI, :Check)
+%
+%   Run Check; an error it raises names PI in its context, as the
+%   primitives' errors do (one line in the shell, no backtrace).
+
+in_context(PI, Check) :-
+    catch(Check, error(E, _), in_context_throw(PI, E)).
+
+in_context_throw(PI, E) :-
+    (   catch(phrase('$messages':translate_message(error(E, _)), Lines), _, fail)
+    ->  with_output_to(string(Text), print_message_lines(current_output, '', Lines)),
+        split_string(Text, "", "\n ", [Msg])
+    ;   format(string(Msg), "~q", [E])
+    ),
+    throw(error(E, context(PI, Msg))).
 
 within_body(Seconds, T) :-
     sim_now(Start),
@@ -372,14 +390,14 @@ say(Text) :-
 say(Format, Args) :-
     (   catch(text_to_string(Format, F), _, fail),
         sub_string(F, _, _, _, "~@")
-    ->  domain_error(format_without_goals, Format)
+    ->  in_context(say/2, domain_error(format_without_goals, Format))
     ;   true
     ),
     (   is_list(Args)
     ->  As = Args
     ;   As = [Args]
     ),
-    format(atom(A), Format, As),
+    in_context(say/2, format(atom(A), Format, As)),
     say(A).
 
 say_line(A) :-

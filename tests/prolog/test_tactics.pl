@@ -353,6 +353,13 @@ test(any_term, [true(A == "'f(1)'")]) :-
     say(f(1)),
     trace_node(_, 0, say, A, success, _, _, _, _, _).
 
+test(bad_arguments_are_errors_in_context, [true(Cs == [within/2-"Domain error: `not_less_than_zero' expected, found `-1'", within/2-"Type error: `number' expected, found `a' (an atom)", say/2-"Arithmetic: `abc/0' is not a function"])]) :-
+    findall(PI-Msg,
+            ( member(G, [within(-1, true), within(a, true), say("~d", [abc])]),
+              catch(G, error(_, context(PI, Msg)), true)
+            ),
+            Cs).
+
 test(no_goals_in_formats, [throws(error(domain_error(format_without_goals, "~@"), _))]) :-
     say("~@", [true]).
 

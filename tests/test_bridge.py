@@ -7,6 +7,7 @@ real IRST map; planners are checked against networkx on the same graph.
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
@@ -23,6 +24,12 @@ from reasoner.bridge.engine import Engine, PrologError
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
+
+def _test_predicate(name, spec, fn):
+    """A foreign predicate made for one test (neither a registry entry nor a declared engine predicate)."""
+    reg = primitives.registry
+    return reg.Primitive(name, reg._params(spec), fn, "det", "", reg.ENGINE)
+
 
 
 @pytest.fixture
@@ -501,14 +508,14 @@ def test_tacnav_primitives_command_lists_every_primitive():
 
 
 def test_a_reader_that_goes_away_ends_the_listing_without_a_traceback():
-    # `tacnav primitives | head -c 10`: the pipe closes before the listing is written
-    proc = subprocess.Popen([sys.executable, "-m", "reasoner.cli", "primitives"], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    assert proc.stdout.read(10)
-    proc.stdout.close()
-    err_text = proc.stderr.read().decode()
-    assert proc.wait(timeout=60) == 141
-    assert "Traceback" not in err_text and "BrokenPipeError" not in err_text, err_text
+    # `tacnav primitives | head -c 10`: here the reader is gone before the first write
+    r, w = os.pipe()
+    os.close(r)
+    proc = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], cwd=ROOT, stdout=w,
+                          stderr=subprocess.PIPE, text=True, timeout=60)
+    os.close(w)
+    assert proc.returncode == 141
+    assert "Traceback" not in proc.stderr and "BrokenPipeError" not in proc.stderr, proc.stderr
 
 
 # a plausible value per parameter type, for calling a primitive with one input made wrong
@@ -621,10 +628,9 @@ def test_help_reaches_the_tacticals_docs(eng, capfd):
 
 
 def test_a_primitive_may_query_prolog_itself(eng):
-    eng.register(primitives.registry.foreign(
+    eng.register(_test_predicate(
         "bridge_test_nested", "+L:path, -N:number",
-        lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
-        doc="A foreign predicate that runs a nested query."))
+        lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"]))
     assert eng.query_all("member(X, [1, 2]), bridge_test_nested([a, b, c], N)") == [
         {"X": 1, "N": 3}, {"X": 2, "N": 3}]
 
@@ -654,22 +660,34 @@ def test_plan_runs_the_planners_whose_registry_entry_reads_from_to_path(world):
 
 
 def test_a_parameter_type_the_bridge_does_not_know_is_refused_when_registered(eng):
-    bad = primitives.registry.foreign("bridge_test_bad_type", "+X:nodez", lambda ctx, x: None)
+    bad = _test_predicate("bridge_test_bad_type", "+X:nodez", lambda ctx, x: None)
     with pytest.raises(ValueError, match=r"bridge_test_bad_type/1: parameter X has the unknown type 'nodez'"):
         eng.register(bad)
-    out = primitives.registry.foreign("bridge_test_bad_mode", "+X:timed_terms", lambda ctx, x: None)
+    out = _test_predicate("bridge_test_bad_mode", "+X:timed_terms", lambda ctx, x: None)
     with pytest.raises(ValueError, match=r"the type timed_terms cannot be an input"):
         eng.register(out)
     assert eng.query_once("catch(bridge_test_bad_type(a), error(existence_error(procedure, _), _), true)") == {}
 
 
 def test_the_engines_own_predicates_are_registered_the_same_way(eng):
-    eng.register(primitives.registry.foreign("bridge_test_raises", "+X:node, -Y:atom",
-                                             lambda ctx, x: 1 / 0))
+    eng.register(_test_predicate("bridge_test_raises", "+X:node, -Y:atom", lambda ctx, x: 1 / 0))
     got = eng.query_once("catch(bridge_test_raises(a, _), error(F, context(C, M)), true)")
     assert got == {"F": 'tacnav_error(internal,"ZeroDivisionError: division by zero")', "C": "bridge_test_raises/2",
                    "M": "ZeroDivisionError: division by zero"}
     assert "bridge_test_raises" not in {p.name for p in primitives.PRIMITIVES}
+
+
+def test_every_engine_predicate_is_declared_once_and_documented_in_prolog():
+    reg = primitives.registry
+    with pytest.raises(ValueError, match="not an engine predicate declared in ENGINE_PREDICATES"):
+        reg.foreign("$tacnav_undeclared", lambda ctx: None)
+    text = (ROOT / "reasoner" / "prolog" / "primitives.pl").read_text()
+    for prim in reg.engine_predicates():
+        assert f"%!  {prim.head.replace(prim.name, repr(prim.name), 1)} is {prim.det}." in text, prim.key
+    # and no module registers a foreign predicate of its own making
+    for path in (ROOT / "reasoner").rglob("*.py"):
+        for call in re.findall(r'\bforeign\("([^"]+)"', path.read_text()):
+            assert call in reg.ENGINE_PREDICATES, (path, call)
 
 
 def test_the_scripted_navigation_level_keeps_the_interfaces_contract(world):

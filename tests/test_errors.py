@@ -28,6 +28,12 @@ OUTSIDE = {
     ("reasoner.batch.plan", "_Stop"): "control flow of the batch loop, never raised to a caller",
 }
 
+def _test_predicate(name, spec, fn):
+    """A foreign predicate made for one test (not a registry entry, not an engine predicate)."""
+    reg = primitives.registry
+    return reg.Primitive(name, reg._params(spec), fn, "det", "", reg.ENGINE)
+
+
 
 def _exception_classes():
     """(module, class name) of every class of the code base whose name ends in Error or that derives
@@ -119,7 +125,7 @@ def test_a_bug_inside_a_planner_does_not_blame_the_users_argument(engine, script
     # the old mapping made a ValueError of a map, planner or transform primitive a
     # domain_error on its last input: domain_error(x, reception) for a bug of tacnav's
     scripted()
-    engine.register(primitives.registry.foreign("errors_test_bug", "+X:node, -Y:atom", lambda ctx, x: int("x")))
+    engine.register(_test_predicate("errors_test_bug", "+X:node, -Y:atom", lambda ctx, x: int("x")))
     got = _caught(engine, "errors_test_bug(reception, _)")
     assert got["T"] == "tacnav_error(internal,\"ValueError: invalid literal for int() with base 10: 'x'\")", got
     assert got["C"] == "errors_test_bug/2"
@@ -138,7 +144,7 @@ def test_a_bad_value_with_its_own_domain_and_culprit_keeps_them(engine, scripted
                                         domain="not_less_than_zero", culprit=-1)
 
     scripted()
-    engine.register(primitives.registry.foreign("errors_test_weight", "+X:node, -Y:atom", bad))
+    engine.register(_test_predicate("errors_test_weight", "+X:node, -Y:atom", bad))
     got = _caught(engine, "errors_test_weight(reception, _)")
     assert got["T"] == "domain_error(not_less_than_zero,-1)"
     assert got["M"] == "the weight of geometric must be >= 0, not -1"
@@ -156,6 +162,6 @@ def test_a_missing_thing_is_an_existence_error_by_its_fields(engine, scripted):
         raise NoSuchDesk(x)
 
     scripted()
-    engine.register(primitives.registry.foreign("errors_test_desk", "+X:atom, -Y:atom", find))
+    engine.register(_test_predicate("errors_test_desk", "+X:atom, -Y:atom", find))
     got = _caught(engine, "errors_test_desk(d9, _)")
     assert (got["T"], got["M"]) == ("existence_error(desk,d9)", "no desk 'd9'")

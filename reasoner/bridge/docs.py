@@ -21,7 +21,7 @@ from pathlib import Path
 
 from reasoner import prolog
 from reasoner.primitives import PRIMITIVES
-from reasoner.primitives.registry import CATEGORIES, Primitive
+from reasoner.primitives.registry import CATEGORIES, Primitive, engine_predicates
 
 __all__ = ["pldoc", "pldoc_section", "primitives_markdown", "listing", "help_text", "doc_blocks", "rewrite",
            "DOCS_PAGE"]
@@ -93,6 +93,11 @@ def pldoc_section() -> str:
         args = ",".join("_" * prim.arity)
         head = f"{prim.name}({args})" if prim.arity else prim.name
         out.append(f"sandbox:safe_primitive(user:{head}).\n")
+    out.append("\n% The engine's own foreign predicates (its plumbing: strategies do not call them, and\n"
+               "% a sandboxed strategy cannot), declared in reasoner.primitives.registry.ENGINE_PREDICATES.\n\n")
+    for prim in engine_predicates():
+        head = prim.head.replace(prim.name, "'" + prim.name + "'", 1)
+        out += [f"%!  {head} is {prim.det}.\n%\n%   {prim.doc}\n", "\n"]
     out.append(_PL_END)
     return "".join(out)
 

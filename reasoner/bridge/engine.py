@@ -161,8 +161,7 @@ class Engine:
             self.register(prim)
         for prim in navigation.PLUMBING:  # within/2 and say/1,2 (tactics.pl)
             self.register(prim)
-        self.register(foreign("$tacnav_doc", "+Name:atom, +Arity:value, -Text:string", _doc, det="semidet",
-                              doc="help/1: the PlDoc blocks of Name (of that Arity, or of every arity if unbound)."))
+        self.register(foreign("$tacnav_doc", _doc))
         self._query_pred = None
         self._consult_raw(prolog.PRIMITIVES_PL)
         self._query_pred = _PL_predicate(b"$tacnav_query", 3, b"user")

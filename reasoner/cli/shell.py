@@ -299,6 +299,6 @@ def _install_at_halt(engine) -> None:
         except BaseException:  # noqa: BLE001
             pass
 
-    engine.register(foreign("$tacnav_shell_cleanup", "", cleanup, doc="Close the simulation (an at_halt/1 hook)."))
+    engine.register(foreign("$tacnav_shell_cleanup", cleanup))
     engine.query_once("at_halt(user:'$tacnav_shell_cleanup')")
     _AT_HALT["done"] = True

@@ -243,9 +243,7 @@ def _say(ctx, text):
 
 #: the engine's own foreign predicates of this module (the engine registers them)
 PLUMBING = (
-    foreign("$tacnav_within_begin", "+End:number", _within_begin,
-            doc="within/2 starts: the navigation level's waits stop at End (simulated seconds)."),
-    foreign("$tacnav_within_end", "+TimedOut:atom", _within_end,
-            doc="The innermost within/2 ends; after a timeout, a navigation it started is killed."),
-    foreign("$tacnav_say", "+Text:atom", _say, doc="say/1: one line of the run's story."),
+    foreign("$tacnav_within_begin", _within_begin),
+    foreign("$tacnav_within_end", _within_end),
+    foreign("$tacnav_say", _say),
 )

@@ -169,15 +169,36 @@ def primitive(name: str, spec: str, det: str, category: str, doc: str, *, errors
     return deco
 
 
-def foreign(name: str, spec: str, fn: Callable, *, det: str = "det", doc: str = "") -> Primitive:
-    """A foreign predicate of the engine's own plumbing, not in the registry (strategies do not see it).
+#: The engine's own foreign predicates (its plumbing; strategies do not see them), declared here,
+#: in one place, with their modes and documentation: name -> (spec, det, doc). The module that owns
+#: each body registers it through :func:`foreign`; ``python -m reasoner.bridge.docs`` writes their
+#: PlDoc headers into ``reasoner/prolog/primitives.pl``.
+ENGINE_PREDICATES = {
+    "$tacnav_doc": ("+Name:atom, +Arity:value, -Text:string", "semidet",
+                    "help/1: the PlDoc blocks of Name (of that Arity, or of every arity if unbound)."),
+    "$tacnav_within_begin": ("+End:number", "det",
+                             "within/2 starts: the navigation level's waits stop at End (simulated seconds)."),
+    "$tacnav_within_end": ("+TimedOut:atom", "det",
+                           "The innermost within/2 ends; after a timeout, a navigation it started is killed."),
+    "$tacnav_say": ("+Text:atom", "det", "say/1: one line of the run's story."),
+    "$tacnav_trace_event": ("+Event:value", "det", "A trace node opened or closed (a live view of the run)."),
+    "$tacnav_shell_cleanup": ("", "det", "Close the shell's simulation (an at_halt/1 hook)."),
+}
 
-    The same shape as a registry entry; the engine registers it with
-    :meth:`reasoner.bridge.engine.Engine.register`.
-    """
-    if det not in ("det", "semidet"):
-        raise ValueError(f"{name}: bad det {det!r}")
+
+def foreign(name: str, fn: Callable) -> Primitive:
+    """The engine's own foreign predicate ``name`` (declared in :data:`ENGINE_PREDICATES`) with its
+    body ``fn``; the engine registers it with :meth:`reasoner.bridge.engine.Engine.register`."""
+    try:
+        spec, det, doc = ENGINE_PREDICATES[name]
+    except KeyError:
+        raise ValueError(f"{name}: not an engine predicate declared in ENGINE_PREDICATES") from None
     return Primitive(name, _params(spec), fn, det, doc, ENGINE)
+
+
+def engine_predicates() -> list[Primitive]:
+    """Every declared engine predicate, without a body (for their documentation)."""
+    return [foreign(name, None) for name in ENGINE_PREDICATES]
 
 
 class Raw(str):

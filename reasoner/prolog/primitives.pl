@@ -453,6 +453,34 @@ sandbox:safe_primitive(user:query_state(_)).
 sandbox:safe_primitive(user:query_failure_description(_)).
 sandbox:safe_primitive(user:query_time(_)).
 sandbox:safe_primitive(user:query_navigation_history(_)).
+
+% The engine's own foreign predicates (its plumbing: strategies do not call them, and
+% a sandboxed strategy cannot), declared in reasoner.primitives.registry.ENGINE_PREDICATES.
+
+%!  '$tacnav_doc'(+Name, +Arity, -Text) is semidet.
+%
+%   help/1: the PlDoc blocks of Name (of that Arity, or of every arity if unbound).
+
+%!  '$tacnav_within_begin'(+End) is det.
+%
+%   within/2 starts: the navigation level's waits stop at End (simulated seconds).
+
+%!  '$tacnav_within_end'(+TimedOut) is det.
+%
+%   The innermost within/2 ends; after a timeout, a navigation it started is killed.
+
+%!  '$tacnav_say'(+Text) is det.
+%
+%   say/1: one line of the run's story.
+
+%!  '$tacnav_trace_event'(+Event) is det.
+%
+%   A trace node opened or closed (a live view of the run).
+
+%!  '$tacnav_shell_cleanup' is det.
+%
+%   Close the shell's simulation (an at_halt/1 hook).
+
 % -- end of generated section --
 
                  /*******************************

@@ -217,8 +217,7 @@ def start_watch(engine, fn: Callable[[dict], None]) -> None:
     ``tacnav_trace_watch``.
     """
     if not _WATCH["registered"]:
-        engine.register(foreign("$tacnav_trace_event", "+Event:value", _trace_event,
-                                doc="A trace node opened or closed (a live view)."))
+        engine.register(foreign("$tacnav_trace_event", _trace_event))
         engine.query_once("assertz((tacnav:trace_watch(E) :- user:'$tacnav_trace_event'(E)))")
         _WATCH["registered"] = True
     _WATCH.update(fn=fn, told=0, last=0)

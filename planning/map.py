@@ -121,6 +121,15 @@ __all__ = [
     "object_location",
     "revise_arcs_accessibility",
     "node_at",
+    "Obstacle",
+    "TRANSIT_TOLERANCE",
+    "transits_crossing",
+    "block_transit",
+    "unblock_transit",
+    "transit_blocked",
+    "blocked_transits",
+    "located_obstacles",
+    "revise_transits",
 ]
 
 NODE_TYPES = ("corridor", "open_space", "room", "cross")
@@ -174,6 +183,36 @@ class Override:
 
 
 OVERRIDE_KINDS = ("set_inaccessible", "set_accessible")
+
+#: Two passages of an area whose midpoints lie within this distance (metres) of each other along
+#: the area's axis are on the same side of an obstacle between them (see :func:`transits_crossing`).
+TRANSIT_TOLERANCE = 0.05
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A located obstacle: inside ``area``, between its passage to ``entry`` and its passage to ``exit``.
+
+    The record of a navigation that, having entered ``area`` from ``entry``,
+    could not get through it to ``exit`` (or of a perception saying so).
+    ``kind`` is the functor of ``term``, the description (``fixed_obstacle``,
+    ``crowding(4)``, ``cleared``, ...), which decides how long the belief holds,
+    with the rules of an arc's records; ``time`` is on the map's clock; ``seq``
+    orders records of the same time (shared with the arcs' records).
+    """
+
+    area: str
+    entry: str
+    exit: str
+    kind: str
+    time: float
+    term: str
+    seq: int = field(default=-1, compare=False, repr=False)
+
+    @property
+    def transit(self) -> tuple[str, frozenset]:
+        """``(area, {entry, exit})``: which belief the record is about (either direction)."""
+        return (self.area, frozenset((self.entry, self.exit)))
 
 
 def description_kind(description: Any) -> str:
@@ -233,6 +272,11 @@ class TopoMap:
     record_count: int = field(default=0, repr=False, compare=False)
     #: experience stores this map was loaded from or saved to: key -> (offset, record mark)
     store_marks: dict = field(default_factory=dict, repr=False, compare=False)
+    #: the located obstacles recorded (:class:`Obstacle`), in the order they were added
+    obstacles: list = field(default_factory=list, repr=False, compare=False)
+    #: the current belief about transits: area -> the frozenset of the pairs {p, q} of its
+    #: neighbours between whose passages the area cannot be crossed; only areas with some
+    blocked: dict = field(default_factory=dict, repr=False, compare=False)
 
     def next_seq(self) -> int:
         """A fresh sequence number for a failure or override record."""
@@ -358,7 +402,8 @@ def copy_map(m: TopoMap) -> TopoMap:
         g.graph.update(m.graph.graph)
         g.add_nodes_from((n, attrs(d)) for n, d in m.graph._node.items())
         g.add_edges_from((u, v, attrs(d)) for u, v, d in m.graph.edges(data=True))
-        return replace(m, graph=g, objects=dict(m.objects), store_marks=dict(m.store_marks))
+        return replace(m, graph=g, objects=dict(m.objects), store_marks=dict(m.store_marks),
+                       obstacles=list(m.obstacles), blocked=dict(m.blocked))
 
 
 class _Where:
@@ -842,8 +887,13 @@ def arc_records(e: dict) -> list:
 
 
 def _fold_accessibility(e: dict, now: float, expiry: float) -> bool:
+    return _fold(arc_records(e), now, expiry)
+
+
+def _fold(records, now: float, expiry: float) -> bool:
+    """Whether the records (in time order) leave their arc or transit passable at ``now``."""
     blocked_until = -math.inf  # fixed/manual blocks are +inf
-    for rec in arc_records(e):
+    for rec in records:
         if rec.time > now:
             break
         if rec.kind in ("fixed_obstacle", "set_inaccessible"):
@@ -886,6 +936,7 @@ def revise_arcs_accessibility(m: TopoMap, now: float | None = None) -> list[tupl
         if acc != e["accessible"]:
             e["accessible"] = acc
             changed.append(tuple(sorted((a, b))))
+    revise_transits(m)
     return sorted(changed)
 
 
@@ -904,3 +955,212 @@ def node_at(m: TopoMap, x: float, y: float) -> str | None:
             if area < best_area or (area == best_area and nid < best):
                 best, best_area = nid, area
     return best
+
+
+# -- located obstacles: transits through an area ------------------------------------------
+#
+# A located obstacle stands inside an area, between two of its passages: the robot entered the
+# area by one and could not reach the other. It does not make an arc inaccessible (the passages
+# on either side of it stay usable); it blocks the *transits* through the area that cross it: a
+# pair {p, q} of the area's neighbours is blocked when a robot entering by the passage to p cannot
+# leave by the passage to q (nor the other way round). The planners search over (area, arrived-by)
+# states where an area has blocked transits (planning.planners.core.TransitStates).
+
+
+def _passage_midpoint(m: TopoMap, area: str, n: str) -> tuple[float, float]:
+    (x1, y1), (x2, y2) = m.graph.edges[area, n]["passage"]
+    return ((x1 + x2) / 2, (y1 + y2) / 2)
+
+
+def _transit_axis(m: TopoMap, area: str, entry: str, exit: str) -> int:
+    """0 (x) or 1 (y): the area's long axis, or for a square one the axis entry and exit lie along."""
+    dx, dy = m.graph.nodes[area]["size"]
+    if abs(dx - dy) > EPS:
+        return 0 if dx > dy else 1
+    pe, px = _passage_midpoint(m, area, entry), _passage_midpoint(m, area, exit)
+    return 0 if abs(pe[0] - px[0]) >= abs(pe[1] - px[1]) else 1
+
+
+def transits_crossing(m: TopoMap, area: str, entry: str, exit: str) -> frozenset:
+    """The transits through ``area`` that an obstacle between its passages to ``entry`` and ``exit`` blocks.
+
+    Along the area's long axis (for a square area, the axis along which the two
+    passages lie apart), the obstacle stands somewhere between the midpoint of
+    the passage to ``entry`` and that of the passage to ``exit``. It surely cuts
+    every transit from a passage at or beyond ``entry``'s (on ``entry``'s side)
+    to a passage at or beyond ``exit``'s: those pairs are returned, each as a
+    ``frozenset({p, q})``. Passages between the two may lie on either side of
+    the obstacle: their transits stay open (the map believes what it has not
+    seen fail). When the two passages face each other (their midpoints less
+    than :data:`TRANSIT_TOLERANCE` apart along the axis), only that transit.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> sorted(sorted(p) for p in transits_crossing(m, "central", "x_wc", "lab"))
+    [['lab', 'x_wc'], ['office_c1', 'x_wc'], ['x_ec', 'x_wc']]
+    """
+    m.check_arc(area, entry)
+    m.check_arc(area, exit)
+    if entry == exit:
+        raise ValueError(f"area {area}: a transit joins two different passages, not {entry} to itself")
+    axis = _transit_axis(m, area, entry, exit)
+    pos = {n: _passage_midpoint(m, area, n)[axis] for n in m.graph.adj[area]}
+    pe, px = pos[entry], pos[exit]
+    if abs(pe - px) < TRANSIT_TOLERANCE:
+        return frozenset((frozenset((entry, exit)),))
+    sign = 1.0 if px > pe else -1.0  # the direction from entry to exit along the axis
+    near = [n for n, p in pos.items() if sign * (p - pe) <= TRANSIT_TOLERANCE]
+    far = [n for n, p in pos.items() if sign * (p - px) >= -TRANSIT_TOLERANCE]
+    return frozenset(frozenset((p, q)) for p in near for q in far if p != q)
+
+
+def _check_transit(m: TopoMap, area: str, frm: str, to: str) -> None:
+    m.check_arc(area, frm)
+    m.check_arc(area, to)
+    if frm == to:
+        raise ValueError(f"area {area}: a transit joins two different passages, not {frm} to itself")
+
+
+def block_transit(m: TopoMap, area: str, frm: str, to: str, description="fixed_obstacle", *,
+                  time: float | None = None) -> Obstacle:
+    """Record a located obstacle inside ``area``, between its passages to ``frm`` and ``to``, and believe it.
+
+    The belief changes at once (the transits :func:`transits_crossing` gives
+    are blocked) and follows the revision rules of an arc's records: a
+    ``fixed_obstacle`` (or any blocking description) holds until
+    :func:`unblock_transit`; a ``crowding`` one expires after
+    ``m.crowding_expiry`` seconds (at the next :func:`revise_arcs_accessibility`);
+    ``cleared`` unblocks. No arc changes: the area's passages stay accessible.
+
+    Parameters
+    ----------
+    area, frm, to : str
+        The area, and two of its neighbours: the robot came from ``frm`` and
+        could not reach the passage to ``to``.
+    description : str or tuple
+        The description's text or a tuple whose first item is its kind
+        (``"fixed_obstacle(obstacle)"``, ``("crowding", 4)``).
+    time : float, optional
+        When; default ``m.now``.
+
+    Raises
+    ------
+    UnknownNode, UnknownArc
+        When ``frm`` or ``to`` is not a neighbour of ``area``.
+    ValueError
+        When ``frm == to``, or the time is not finite.
+
+    Examples
+    --------
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> m.now = 30.0
+    >>> block_transit(m, "north", "x_nw", "office_n1")
+    Obstacle(area='north', entry='x_nw', exit='office_n1', kind='fixed_obstacle', time=30.0, term='fixed_obstacle')
+    >>> transit_blocked(m, "north", "x_nw", "x_ne"), transit_blocked(m, "north", "x_ne", "office_n1")
+    (True, False)
+    """
+    _check_transit(m, area, frm, to)
+    if time is not None and (isinstance(time, bool) or not math.isfinite(float(time))):
+        raise ValueError(f"area {area}: an obstacle's time is a finite number of seconds, not {time!r}")
+    t = m.now if time is None else float(time)
+    kind = description_kind(description)
+    if isinstance(description, (tuple, list)):
+        args = tuple(description[1:])
+        term = f"{kind}({','.join(map(str, args))})" if args else kind
+    else:
+        term = str(description).strip()
+    rec = Obstacle(area, frm, to, kind, t, term, seq=m.next_seq())
+    m.obstacles.append(rec)
+    _revise_area(m, area, m.now)
+    return rec
+
+
+def unblock_transit(m: TopoMap, area: str, frm: str, to: str, *, time: float | None = None) -> Obstacle:
+    """Believe the transit through ``area`` between ``frm`` and ``to`` clear again (a ``cleared`` record).
+
+    It forgets the earlier records of the same transit (either direction), as
+    ``set_arc_accessible`` does for an arc.
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> _ = block_transit(m, "central", "x_wc", "lab")
+    >>> _ = unblock_transit(m, "central", "lab", "x_wc")
+    >>> transit_blocked(m, "central", "x_wc", "lab"), m.blocked
+    (False, {})
+    """
+    return block_transit(m, area, frm, to, "cleared", time=time)
+
+
+def transit_blocked(m: TopoMap, area: str, frm: str, to: str) -> bool:
+    """Whether the map believes ``area`` cannot be crossed from its passage to ``frm`` to its passage to ``to``."""
+    _check_transit(m, area, frm, to)
+    return frozenset((frm, to)) in m.blocked.get(area, ())
+
+
+def blocked_transits(m: TopoMap, area: str | None = None) -> list[tuple[str, str, str]]:
+    """The transits believed blocked, as sorted ``(area, p, q)`` triples with ``p < q`` (of one area if given).
+
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> _ = block_transit(m, "west_n1", "x_wc", "west_n2")
+    >>> blocked_transits(m)
+    [('west_n1', 'west_n2', 'x_wc')]
+    """
+    if area is not None:
+        m.check_node(area)
+    areas = [area] if area is not None else sorted(m.blocked)
+    return sorted((a, *sorted(pair)) for a in areas for pair in m.blocked.get(a, ()))
+
+
+def located_obstacles(m: TopoMap, area: str | None = None) -> list[Obstacle]:
+    """The located-obstacle records, in the order they were added (of one area if given)."""
+    if area is not None:
+        m.check_node(area)
+    return [r for r in m.obstacles if area is None or r.area == area]
+
+
+def _revise_area(m: TopoMap, area: str, now: float) -> None:
+    by_transit: dict = {}
+    for rec in sorted((r for r in m.obstacles if r.area == area), key=lambda r: (r.time, r.seq)):
+        by_transit.setdefault(rec.transit, []).append(rec)
+    pairs = set()
+    for recs in by_transit.values():
+        if _transit_blocked_at(recs, now, m.crowding_expiry):
+            first = recs[-1]
+            pairs |= transits_crossing(m, area, first.entry, first.exit)
+    if pairs:
+        m.blocked[area] = frozenset(pairs)
+    else:
+        m.blocked.pop(area, None)
+
+
+def _transit_blocked_at(records, now: float, expiry: float) -> bool:
+    """The fold of one transit's records (in time order): an arc's rules, every description but
+    ``crowding`` (temporary) and ``cleared`` blocking for good (recording one is believing it)."""
+    until = -math.inf
+    for rec in records:
+        if rec.time > now:
+            break
+        if rec.kind == "crowding":
+            until = max(until, rec.time + expiry)
+        elif rec.kind in ("cleared", "set_accessible"):
+            until = -math.inf
+        else:
+            until = math.inf
+    return now < until
+
+
+def revise_transits(m: TopoMap, now: float | None = None) -> list[tuple[str, str, str]]:
+    """Recompute the blocked transits from the located-obstacle records, at ``now`` (default ``m.now``).
+
+    Each transit's records (by area and pair of passages, either direction) are
+    folded with the rules of an arc's (the module docstring's table).
+
+    Returns
+    -------
+    list of (str, str, str)
+        The transits whose belief changed, as sorted ``(area, p, q)`` triples.
+    """
+    if now is not None:
+        m.now = float(now)
+    before = set(blocked_transits(m))
+    for area in {r.area for r in m.obstacles} | set(m.blocked):
+        _revise_area(m, area, m.now)
+    return sorted(before ^ set(blocked_transits(m)))

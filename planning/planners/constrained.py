@@ -21,9 +21,9 @@ import numpy as np
 
 from ..errors import NoPath
 from ..map import TopoMap
-from .core import adjacency, check_ends, walk_back, WeightedAdjacency
+from .core import adjacency, check_came_from, check_ends, walk_back, WeightedAdjacency
 from .paths import check_bounds, limit
-from .shortest import distances_from, least_cost_path, shortest_path
+from .shortest import distances_from, least_cost_path, shortest_path, transit_distances_from
 from .weights import cost_terms, cost_weight, path_cost
 
 __all__ = [
@@ -67,7 +67,7 @@ def _can_finish(wadj, u, on_path, targets):
     return False
 
 
-def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_paths):
+def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_paths, blocked=None, came_from=None):
     """Bounded enumeration of simple paths with a stage (progress through the waypoints).
 
     ``step(stage, u)`` returns the new stage after entering ``u`` or None when
@@ -77,7 +77,19 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_p
     bound, the best-first search also drops a partial path as soon as one of those
     can no longer be reached without passing through the path again (so that
     dead ends do not make it explore every partial path of the building).
+    With ``blocked`` (``TopoMap.blocked``), no step leaves an area by a passage
+    its arrival makes blocked (the first from the ``came_from`` side of ``a``).
     """
+    blocked = blocked or {}
+
+    def crosses(path, u):  # whether going on from path[-1] to u crosses a blocked transit
+        v = path[-1]
+        cut = blocked.get(v)
+        if not cut:
+            return False
+        p = path[-2] if len(path) > 1 else came_from
+        return bool(p) and frozenset((p, u)) in cut
+
     found = []
     if bound == math.inf and max_paths is not None:
         # best-first: complete paths come out cheapest first
@@ -88,7 +100,7 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_p
                 found.append((g, list(path)))
                 continue
             for u, w in wadj[path[-1]].items():
-                if u in path:
+                if u in path or (blocked and crosses(path, u)):
                     continue
                 su = step(st, u)
                 if su is None:
@@ -104,7 +116,7 @@ def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_p
     while stack:
         v, g, st, it = stack[-1]
         for u, w in it:
-            if u in on_path:
+            if u in on_path or (blocked and crosses(path, u)):
                 continue
             su = step(st, u)
             if su is None:
@@ -149,6 +161,7 @@ def ord_constrained_paths(
     max_cost_ratio: float | None = None,
     max_paths: int | None = None,
     cost="geometric",
+    came_from: str | None = None,
 ) -> list[list[str]]:
     """The simple paths from ``a`` to ``b`` through every node of ``via`` in the given order.
 
@@ -156,13 +169,17 @@ def ord_constrained_paths(
     cheapest *walk* through ``via`` in order (the concatenation of shortest legs,
     :func:`shortest_ord_constrained_path`), a lower bound on every such simple path;
     ``max_paths`` as in :func:`all_paths`. A waypoint equal to ``a`` (first) or
-    ``b`` (last) is met by the path's ends.
+    ``b`` (last) is met by the path's ends. With blocked transits (located
+    obstacles) the paths cross none, as :func:`~planning.planners.all_paths`'s
+    do (``came_from``: the side of ``a``); the bounds are then relative to the
+    walk that ignores them.
 
     Raises ``UnknownNode``, ``ValueError`` (a waypoint listed twice, bad bounds), and
     ``NoPath`` when no simple path meets the constraint within the bounds.
     """
     check_bounds(max_cost_ratio, max_paths)
     check_ends(m, a, b)
+    check_came_from(m, a, came_from)
     via = _check_via(m, via)
     if via and via[0] == a:
         via = via[1:]
@@ -199,7 +216,8 @@ def ord_constrained_paths(
         raise NoPath(a, b, f"through {', '.join(via)} in order")
     bound = math.inf if max_cost_ratio is None else limit(max_cost_ratio * h0)
     paths = _enumerate_constrained(
-        WeightedAdjacency(adjacency(m), cost_weight(cost)), a, b, h_fn, step, 0, lambda st: targets[st:], bound, max_paths
+        WeightedAdjacency(adjacency(m), cost_weight(cost)), a, b, h_fn, step, 0, lambda st: targets[st:], bound, max_paths,
+        m.blocked, came_from,
     )
     if not paths:
         raise NoPath(a, b, f"no simple path through {', '.join(via)} in order within the bounds")
@@ -215,6 +233,7 @@ def unord_constrained_paths(
     max_cost_ratio: float | None = None,
     max_paths: int | None = None,
     cost="geometric",
+    came_from: str | None = None,
 ) -> list[list[str]]:
     """The simple paths from ``a`` to ``b`` through every node of ``via``, in any order, cheapest first.
 
@@ -226,10 +245,11 @@ def unord_constrained_paths(
     waypoints not met yet, of the distance to the waypoint plus the waypoint's
     distance to ``b``.
 
-    Raises as :func:`ord_constrained_paths` does.
+    Blocked transits as in :func:`ord_constrained_paths`. Raises as it does.
     """
     check_bounds(max_cost_ratio, max_paths)
     check_ends(m, a, b)
+    check_came_from(m, a, came_from)
     via = [n for n in _check_via(m, via) if n not in (a, b)]
     if a == b:
         if via:
@@ -265,12 +285,13 @@ def unord_constrained_paths(
     if max_cost_ratio is None:
         bound = math.inf
     else:
-        walk = shortest_unord_constrained_path(m, a, b, via, cost=cost)
+        walk = _unord_walk_ignoring_transits(m, a, b, via, cost)
         bound = limit(max_cost_ratio * path_cost(m, walk, cost))
     def left_fn(mask):
         return [w for i, w in enumerate(via) if not mask >> i & 1] + [b]
 
-    paths = _enumerate_constrained(WeightedAdjacency(adjacency(m), cost_weight(cost)), a, b, h_fn, step, 0, left_fn, bound, max_paths)
+    paths = _enumerate_constrained(WeightedAdjacency(adjacency(m), cost_weight(cost)), a, b, h_fn, step, 0, left_fn,
+                                   bound, max_paths, m.blocked, came_from)
     if not paths:
         raise NoPath(a, b, f"no simple path through {', '.join(via)} within the bounds")
     return paths
@@ -279,35 +300,52 @@ def unord_constrained_paths(
 # -- constrained best paths ---------------------------------------------------------------
 
 
-def _leg(m, a, b, cost):
+def _leg(m, a, b, cost, came_from=None):
     terms = cost_terms(cost)
     if terms == [("geometric", 1.0)]:
-        return shortest_path(m, a, b)
-    return least_cost_path(m, a, b, terms)
+        return shortest_path(m, a, b, came_from=came_from)
+    return least_cost_path(m, a, b, terms, came_from=came_from)
 
 
-def shortest_ord_constrained_path(m: TopoMap, a: str, b: str, via: Sequence[str], *, cost="geometric") -> list[str]:
+def _legs(m, stops, cost, came_from):
+    """The walk through ``stops`` in order, leg by leg, each leg starting on the side the last one arrived by."""
+    path = [stops[0]]
+    for u, v in zip(stops, stops[1:]):
+        if u != v:
+            path.extend(_leg(m, u, v, cost, came_from if len(path) == 1 else path[-2])[1:])
+    return path
+
+
+def _unord_walk_ignoring_transits(m, a, b, via, cost):
+    saved, m.blocked = m.blocked, {}
+    try:
+        return shortest_unord_constrained_path(m, a, b, via, cost=cost)
+    finally:
+        m.blocked = saved
+
+
+def shortest_ord_constrained_path(m: TopoMap, a: str, b: str, via: Sequence[str], *, cost="geometric",
+                                  came_from: str | None = None) -> list[str]:
     """The shortest walk from ``a`` to ``b`` through the nodes of ``via`` in the given order.
 
     The concatenation of the shortest legs ``a -> via[0] -> ... -> b``. It is a
     walk, not always a simple path: reaching a room off a corridor and going on
-    passes the corridor twice, which is what the robot must do.
+    passes the corridor twice, which is what the robot must do. With blocked
+    transits each leg is the best walk that crosses none, starting on the side
+    the previous leg arrived by (the first on the ``came_from`` side of ``a``).
 
     Raises ``UnknownNode`` and ``NoPath`` (naming the leg that has no path).
     """
     check_ends(m, a, b)
+    check_came_from(m, a, came_from)
     stops = [a] + list(via) + [b]
     for n in stops:
         m.check_node(n)
-    path = [a]
-    for u, v in zip(stops, stops[1:]):
-        if u != v:
-            path.extend(_leg(m, u, v, cost)[1:])
-    return path
+    return _legs(m, stops, cost, came_from)
 
 
 def shortest_unord_constrained_path(
-    m: TopoMap, a: str, b: str, via: Sequence[str], *, cost="geometric"
+    m: TopoMap, a: str, b: str, via: Sequence[str], *, cost="geometric", came_from: str | None = None
 ) -> list[str]:
     """The shortest walk from ``a`` to ``b`` that passes through every node of ``via``, in any order.
 
@@ -319,24 +357,33 @@ def shortest_unord_constrained_path(
     broken by the waypoints' ids (the smaller first). The legs are shortest paths,
     so the result is a walk (see :func:`shortest_ord_constrained_path`).
 
+    With blocked transits the order is chosen on the least costs from each stop
+    that cross none (from ``a`` on its ``came_from`` side, from a waypoint on
+    any side), and the walk is made of the legs of
+    :func:`shortest_ord_constrained_path` in that order: it crosses none.
+
     Raises ``UnknownNode`` and ``NoPath`` (naming a waypoint that cannot be reached).
     """
     check_ends(m, a, b)
+    check_came_from(m, a, came_from)
     for n in via:
         m.check_node(n)
     pts = sorted(set(via) - {a, b})
     k = len(pts)
     if k == 0:
-        return _leg(m, a, b, cost) if a != b else [a]
+        return _leg(m, a, b, cost, came_from) if a != b else [a]
     sources = [a] + pts
-    trees = {s: distances_from(m, s, cost) for s in sources}
+    if m.blocked:
+        trees = {s: (transit_distances_from(m, s, cost, came_from if s == a else None), None) for s in sources}
+    else:
+        trees = {s: distances_from(m, s, cost) for s in sources}
     dist_a = trees[a][0]
     for p in pts + [b]:
         if p not in dist_a:
             raise NoPath(a, p, "a waypoint that cannot be reached")
-    D = np.array([[trees[p][0][q] for q in pts] for p in pts], dtype=float)
+    D = np.array([[trees[p][0].get(q, np.inf) for q in pts] for p in pts], dtype=float)
     start = np.array([dist_a[p] for p in pts], dtype=float)
-    end = np.array([trees[p][0][b] for p in pts], dtype=float)
+    end = np.array([trees[p][0].get(b, np.inf) for p in pts], dtype=float)
     if k <= EXACT_WAYPOINT_LIMIT:
         order = _held_karp(D, start, end)
     else:
@@ -348,6 +395,8 @@ def shortest_unord_constrained_path(
         log.warning(msg)
         order = _two_opt(D, start, end)
     stops = [a] + [pts[i] for i in order] + [b]
+    if m.blocked:
+        return _legs(m, stops, cost, came_from)
     path = [a]
     for u, v in zip(stops, stops[1:]):
         if u != v:

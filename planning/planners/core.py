@@ -27,6 +27,15 @@ and arcs: the weight of :func:`~planning.planners.shortest_path`) or
 without a call per arc; it gives what calling the weight would. This keeps ``shortest_path`` below the
 time of ``networkx.dijkstra_path`` (BENCHMARKS.md).
 
+**Blocked transits.** Where the map believes an area cannot be crossed between
+two of its passages (a located obstacle, ``TopoMap.blocked``), whether an arc
+may be taken depends on the arc one arrived by: :func:`best_walk` searches over
+(node, arrived-by) states (:class:`~planning.planners.weights.TransitStates`),
+splitting only the areas that have blocked transits. Its answer is a walk that
+may pass such an area twice (once on each side of the obstacle: out of a
+corridor and back into it by its other end). Without blocked transits the
+planners search the nodes, as before (the fast path).
+
 Examples
 --------
 >>> adj = {"a": {"b": {"len": 1.0}, "c": {"len": 5.0}}, "b": {"a": {"len": 1.0}, "c": {"len": 1.0}},
@@ -52,9 +61,10 @@ import math
 from heapq import heapify, heappop, heappush
 from typing import Callable, Collection, Hashable, Iterable, Iterator, Mapping
 
-from .weights import ArcCost, GivenCost, Weight
+from .weights import ArcCost, GivenCost, TransitStates, Weight, on_states
 
-__all__ = ["search", "dijkstra", "walk_back", "WeightedAdjacency", "adjacency", "check_ends"]
+__all__ = ["search", "dijkstra", "walk_back", "best_walk", "transit_distances", "WeightedAdjacency", "adjacency",
+           "check_ends", "check_came_from"]
 
 
 def search(
@@ -212,6 +222,51 @@ def dijkstra(adj: Mapping, sources: Iterable[Hashable], weight: Weight, *, targe
     return dist, pred
 
 
+def best_walk(adj: Mapping, blocked: Mapping, source, target, weight: Weight, *, came_from=None,
+              heuristic=None, budget=None) -> tuple[object, list] | None:
+    """``(cost, walk)``: the cheapest walk from ``source`` to ``target`` that crosses no blocked transit; None if none.
+
+    The search is :func:`search` over :class:`~planning.planners.weights.TransitStates`
+    (``blocked``: area -> blocked pairs of its neighbours), starting at ``source``
+    on the ``came_from`` side (the neighbour it was entered from; None: any side).
+    ``heuristic`` and ``budget`` as for :func:`search`, the heuristic a function
+    of a node.
+
+    A corridor ``c`` between ``a`` and ``e``, with a room ``r`` off it, and a
+    longer way round by ``d``; an obstacle in ``c`` between ``a`` and ``e``:
+
+    >>> adj = {"a": {"c": 1.0, "d": 3.0}, "c": {"a": 1.0, "e": 1.0, "r": 1.0}, "r": {"c": 1.0},
+    ...        "d": {"a": 3.0, "e": 3.0}, "e": {"c": 1.0, "d": 3.0}}
+    >>> w = lambda u, v, cost: cost
+    >>> best_walk(adj, {}, "a", "e", w)
+    (2.0, ['a', 'c', 'e'])
+    >>> best_walk(adj, {"c": frozenset({frozenset({"a", "e"})})}, "a", "e", w)
+    (6.0, ['a', 'd', 'e'])
+    >>> best_walk(adj, {"c": frozenset({frozenset({"a", "e"})})}, "c", "e", w, came_from="a")
+    (7.0, ['c', 'a', 'd', 'e'])
+    """
+    states = TransitStates(adj, blocked)
+    h = None if heuristic is None else (lambda s: heuristic(s[0]))
+    pred = {}
+    for state, cost in search(states, (states.start(source, came_from),), on_states(weight), heuristic=h,
+                              budget=budget, pred=pred):
+        if state[0] == target:
+            return cost, [v for v, _ in walk_back(pred, state)]
+    return None
+
+
+def transit_distances(adj: Mapping, blocked: Mapping, source, weight: Weight, *, came_from=None) -> dict:
+    """The least cost from ``source`` to every node it can reach without crossing a blocked transit.
+
+    The least over the node's states (:func:`best_walk`'s search, to every node).
+    """
+    states = TransitStates(adj, blocked)
+    dist = {}
+    for state, cost in search(states, (states.start(source, came_from),), on_states(weight)):
+        dist.setdefault(state[0], cost)
+    return dist
+
+
 def walk_back(pred: Mapping, target) -> list:
     """The path from a source to ``target`` along the predecessors ``pred`` (from :func:`search`)."""
     path = []
@@ -269,3 +324,9 @@ def check_ends(m, a, b) -> None:
     """Raise :class:`~planning.errors.UnknownNode` unless ``a`` and ``b`` are nodes of the map."""
     m.check_node(a)
     m.check_node(b)
+
+
+def check_came_from(m, a, came_from) -> None:
+    """Raise :class:`~planning.errors.UnknownArc` unless ``came_from`` is None or a neighbour of ``a``."""
+    if came_from is not None:
+        m.check_arc(a, came_from)

@@ -13,7 +13,7 @@ from heapq import heappop, heappush
 
 from ..errors import NoPath, TooManyPaths
 from ..map import TopoMap
-from .core import WeightedAdjacency, adjacency, check_ends, dijkstra, search, walk_back
+from .core import WeightedAdjacency, adjacency, best_walk, check_came_from, check_ends, dijkstra, search, walk_back
 from .weights import GivenCost, avoiding, cost_weight
 
 __all__ = ["MAX_PATHS", "all_paths"]
@@ -47,6 +47,7 @@ def all_paths(
     max_cost_ratio: float | None = None,
     max_paths: int | None = None,
     cost="geometric",
+    came_from: str | None = None,
 ) -> list[list[str]]:
     """The simple paths from ``a`` to ``b``, cheapest first (ties: lexicographic on node ids).
 
@@ -73,45 +74,73 @@ def all_paths(
     areas has over a million simple paths within 1.3 times the shortest between
     far corners).
 
+    With blocked transits (located obstacles, ``m.blocked``) the paths are the
+    simple paths that cross none, the first step starting on the ``came_from``
+    side of ``a`` (see :mod:`planning.planners.shortest`); a simple path then
+    never passes an area twice, so the way out of a corridor and back into it
+    by its other end is not among them (the best-path planners give that walk).
+    The ratio is then relative to the cheapest such path, and ``max_paths``
+    is met by the enumeration below with a bound widened until enough paths
+    qualify (:func:`_transit_k_cheapest`).
+
     Raises ``UnknownNode``, ``NoPath`` (no accessible path), ``TooManyPaths`` and
     ``ValueError`` (bad bounds).
     """
     check_bounds(max_cost_ratio, max_paths)
     check_ends(m, a, b)
+    check_came_from(m, a, came_from)
     weight = cost_weight(cost)
     if a == b:
         return [[a]]
     adj = adjacency(m)
-    h = _reverse_within(adj, b, a, weight, max_cost_ratio)
+    h = _reverse_within(adj, b, a, weight, None if m.blocked else max_cost_ratio)
     if a not in h:
         raise NoPath(a, b)
+    if m.blocked:
+        return _transit_k_cheapest(m, adj, weight, a, b, h, max_cost_ratio, max_paths, came_from)
     bound = math.inf if max_cost_ratio is None else limit(max_cost_ratio * h[a])
     if max_paths is not None:
         return _k_cheapest(adj, weight, a, b, h, max_paths, bound)
-    # the arcs a path within the bound can use: between nodes that have a distance to b
-    wadj = WeightedAdjacency(adj, weight, h)
+    return _within(WeightedAdjacency(adj, weight, h), a, b, h, bound, max_cost_ratio)
+
+
+def _within(wadj, a, b, h, bound, max_cost_ratio, *, blocked=None, came_from=None, cap=MAX_PATHS):
+    """Every simple path from ``a`` to ``b`` of cost within ``bound``, sorted by (cost, node ids).
+
+    A depth-first enumeration over the arcs of ``wadj``, a branch cut as soon as
+    its cost so far plus ``h`` (a lower bound of the cost left) exceeds the
+    bound; with ``blocked``, no step leaves an area by a passage its arrival
+    makes blocked (the first from the ``came_from`` side of ``a``). More than
+    ``cap`` paths raise :class:`~planning.errors.TooManyPaths`.
+    """
     found = []
     path = [a]
     on_path = {a}
+    prev = {a: came_from}  # the node each node of the path was entered from
 
     # Iterative DFS over (node, cost so far, neighbour iterator). The exploration
     # order does not matter: the result is sorted at the end.
     stack = [(a, 0.0, iter(wadj[a].items()))]
     while stack:
         v, g, it = stack[-1]
+        cut = blocked.get(v) if blocked else None
+        p = prev[v] if cut else None
         for u, w in it:
             if u in on_path:
+                continue
+            if p and frozenset((p, u)) in cut:
                 continue
             gu = g + w
             if gu + h[u] > bound:
                 continue
             if u == b:
                 found.append((gu, path + [b]))
-                if len(found) > MAX_PATHS:
-                    raise TooManyPaths(a, b, MAX_PATHS, max_cost_ratio)
+                if len(found) > cap:
+                    raise TooManyPaths(a, b, cap, max_cost_ratio)
                 continue
             path.append(u)
             on_path.add(u)
+            prev[u] = v
             stack.append((u, gu, iter(wadj[u].items())))
             break
         else:
@@ -119,6 +148,50 @@ def all_paths(
             on_path.discard(path.pop())
     found.sort(key=lambda t: (t[0], t[1]))
     return [p for _, p in found]
+
+
+def _transit_k_cheapest(m, adj, weight, a, b, h, ratio, k, came_from):
+    """:func:`all_paths` with blocked transits: the simple paths that cross none, within the bounds.
+
+    ``h`` (the distances to ``b``, blocked transits ignored) is a lower bound of
+    the cost left. The least cost is that of the cheapest simple path, found by
+    enumerating within a bound widened from the cheapest walk's cost; with
+    ``max_paths`` the bound is widened (by half each time) until ``k`` paths
+    lie within it, or it reaches the ratio's bound or the total cost of the arcs
+    (no simple path costs more): the ``k`` cheapest are then among those found.
+    """
+    wadj = WeightedAdjacency(adj, weight, h)
+    first = best_walk_cost(m, adj, weight, a, b, came_from)
+    if first is None:
+        raise NoPath(a, b, "every way crosses a blocked transit")
+    total = sum(c for v in h for c in wadj[v].values()) / 2 + 1.0
+    bound, least = limit(first), None
+    while True:
+        cap = bound >= total
+        paths = _within(wadj, a, b, h, min(bound, total), ratio, blocked=m.blocked, came_from=came_from)
+        if paths and least is None:
+            least = path_cost_of(wadj, paths[0])
+            if ratio is not None:  # every path within the ratio's bound, then stop
+                paths = _within(wadj, a, b, h, limit(ratio * least), ratio, blocked=m.blocked, came_from=came_from)
+                return paths if k is None else paths[:k]
+        if paths and (k is not None and len(paths) >= k):
+            return paths[:k]
+        if cap:
+            if not paths:
+                raise NoPath(a, b, "no simple path crosses no blocked transit")
+            return paths if k is None else paths[:k]
+        bound = limit(bound * 1.5)
+
+
+def best_walk_cost(m, adj, weight, a, b, came_from):
+    """The cost of the cheapest walk from ``a`` to ``b`` that crosses no blocked transit (None: none)."""
+    found = best_walk(adj, m.blocked, a, b, weight, came_from=came_from)
+    return None if found is None else found[0]
+
+
+def path_cost_of(wadj, path) -> float:
+    """The cost of a path over a :class:`~planning.planners.core.WeightedAdjacency`."""
+    return sum(wadj[u][v] for u, v in zip(path, path[1:]))
 
 
 def _reverse_within(adj, b, a, weight, ratio):

@@ -17,7 +17,10 @@ taken: weights wrapping weights, one search (:mod:`planning.planners.core`).
 * :func:`avoiding` -- a weight that also hides the arcs into some nodes and some
   directed arcs;
 * :class:`TurnStates` and :func:`turn_weight` -- the (node, previous node) state
-  space in which a turn's penalty is the cost of an arc.
+  space in which a turn's penalty is the cost of an arc;
+* :class:`TransitStates` and :func:`on_states` -- the (node, arrived-by) state
+  space in which the transits through an area that a located obstacle blocks
+  are missing (:func:`planning.map.block_transit`).
 
 Costs are floats, unless the weight says otherwise: a weight may carry
 ``zero`` (the distance of a source) and ``add(distance, cost)`` (how its cost
@@ -53,12 +56,15 @@ __all__ = [
     "ArcCost",
     "GivenCost",
     "TurnStates",
+    "TransitStates",
+    "on_states",
     "cost_terms",
     "arc_cost",
     "cost_weight",
     "lexicographic",
     "avoiding",
     "turn_weight",
+    "turn_start",
     "path_cost",
     "turn_cost",
 ]
@@ -290,6 +296,95 @@ class TurnStates:
         return row
 
 
+# -- transits: the (node, arrived-by) state space ---------------------------------------------
+
+
+class TransitStates:
+    """The map's adjacency seen as states ``(node, arrived-by)``, without the blocked transits.
+
+    ``blocked`` maps an area to the pairs ``frozenset({p, q})`` of its
+    neighbours between which it cannot be crossed (``TopoMap.blocked``). The
+    state ``(v, p)`` is "at ``v``, having come from ``p``" when ``v`` has
+    blocked transits, and ``(v, "")`` elsewhere (where one came from does not
+    matter): so only the areas with a located obstacle are split, and a search
+    over these states costs about what it costs over the nodes. The successors
+    of ``(v, p)`` are the neighbours ``u`` of ``v`` but those with ``{p, u}``
+    blocked, each as ``(u, v)`` or ``(u, "")``, with the arc's attribute dict
+    (or cost, over a :class:`~planning.planners.core.WeightedAdjacency`). Going
+    back through the passage one came by is always possible. ``p == ""`` at an
+    area with blocked transits (a start whose side is not known) leaves every
+    passage open. A dead end (a node with one neighbour: a room with one door)
+    entered from an area with blocked transits keeps the side one entered that
+    area by, ``(u, p)``: coming back out of it one is where one was, so a walk
+    never "crosses" an obstacle by popping in and out of a room whose door lies
+    between the passages the obstacle separates.
+
+    >>> adj = {"a": {"c": 1}, "b": {"c": 1, "d": 1}, "c": {"a": 1, "b": 1, "d": 1}, "d": {"b": 1, "c": 1}}
+    >>> states = TransitStates(adj, {"c": frozenset({frozenset({"a", "d"})})})
+    >>> sorted(states[("c", "a")]), sorted(states[("b", "")])
+    ([('a', 'a'), ('b', '')], [('c', 'b'), ('d', '')])
+    >>> sorted(states[("a", "a")])  # back from the dead end a: on a's side of c
+    [('c', 'a')]
+    """
+
+    __slots__ = ("_adj", "_blocked", "_rows")
+
+    def __init__(self, adj: Mapping, blocked: Mapping):
+        self._adj = adj
+        self._blocked = blocked
+        self._rows = {}
+
+    def start(self, node, came_from=None):
+        """The state a search from ``node`` starts in (``came_from``: the neighbour the robot entered it from)."""
+        return (node, came_from or "") if node in self._blocked else (node, "")
+
+    def __getitem__(self, state):
+        rows = self._rows
+        row = rows.get(state)
+        if row is None:
+            v, p = state
+            adj, blocked = self._adj, self._blocked
+            if v in blocked:
+                cut = blocked[v] if p else ()
+                row = {}
+                for u, e in adj[v].items():
+                    if cut and frozenset((p, u)) in cut:
+                        continue
+                    # a dead end (a room with one door) keeps the side: back from it, one is where one was
+                    row[(u, v) if u in blocked else (u, p) if p and len(adj[u]) == 1 else (u, "")] = e
+            elif p:  # a dead end entered from an area with blocked transits, on its side p
+                row = {((u, p) if u in blocked else (u, "")): e for u, e in adj[v].items()}
+            else:
+                row = {((u, v) if u in blocked else (u, "")): e for u, e in adj[v].items()}
+            rows[state] = row
+        return row
+
+
+def on_states(weight: Weight) -> Weight:
+    """``weight`` over :class:`TransitStates`: the weight of the arc between the states' nodes.
+
+    An :class:`ArcCost` or :class:`GivenCost` that hides nothing reads only the
+    arc's attributes, so it stays as it is (the core's fast path); otherwise a
+    wrapper passes the nodes on, with the weight's algebra.
+    """
+    if (type(weight) is ArcCost or type(weight) is GivenCost) and not (weight.nodes or weight.arcs):
+        return weight
+
+    def states(s, t, e):
+        return weight(s[0], t[0], e)
+
+    for name in ("zero", "add"):
+        if hasattr(weight, name):
+            setattr(states, name, getattr(weight, name))
+    return states
+
+
+class _Start(str):
+    """The previous node of a turn search's start state: where the robot came from, no turn to price."""
+
+    __slots__ = ()
+
+
 def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) -> Weight:
     """A weight over :class:`TurnStates`: ``weight`` of the arc plus the penalty of the turn before it.
 
@@ -299,9 +394,15 @@ def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) 
     back (``u == p``) is hidden, and the first step has no penalty. The weight
     is the pair (arc's cost, penalty); its ``add`` adds the arc's cost to the
     distance, then the penalty.
+
+    The transits the map believes blocked (``m.blocked``) are hidden too: from
+    ``(v, p)`` to ``u`` when ``{p, u}`` is blocked at ``v``. A start state
+    ``(a, turn_start(came_from))`` starts on the ``came_from`` side of ``a``
+    (going back there is allowed, and the first step has no penalty).
     """
     xy = {n: (d["x"], d["y"]) for n, d in m.graph.nodes(data=True)}
     k = turn_penalty / 90.0
+    blocked = m.blocked
 
     def penalty(p, v, u):
         (px, py), (vx, vy), (ux, uy) = xy[p], xy[v], xy[u]
@@ -310,7 +411,18 @@ def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) 
             return 0.0
         return k * abs(math.degrees(math.atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2)))
 
-    if type(weight) is ArcCost and not (weight.nodes or weight.arcs):
+    if blocked:
+        def turned(s, t, e):
+            v, p = s
+            u = t[0]
+            start = type(p) is _Start
+            if (u == p and not start) or (p and v in blocked and frozenset((p, u)) in blocked[v]):
+                return None
+            c = weight(v, u, e)
+            if c is None:
+                return None
+            return (c, penalty(p, v, u) if p and not start else 0.0)
+    elif type(weight) is ArcCost and not (weight.nodes or weight.arcs):
         kind = weight.kind
 
         def turned(s, t, e):  # one call per arc, and one per turn
@@ -332,6 +444,11 @@ def turn_weight(m: TopoMap, weight: Weight, turn_penalty: float = TURN_PENALTY) 
 
     turned.add = _add_turn
     return turned
+
+
+def turn_start(came_from) -> str:
+    """The previous node of a :func:`turn_weight` search's start state (``""`` when not known)."""
+    return _Start(came_from) if came_from else ""
 
 
 def _add_turn(d, w):

@@ -10,7 +10,7 @@ from __future__ import annotations
 from planning import map as pmap
 
 from .context import need_map
-from .registry import primitive
+from .registry import DomainError, Raw, primitive
 
 
 @primitive("node_get_type", "+Node:node, -Type:atom", "det", "map",
@@ -87,12 +87,62 @@ def arc_accessible(ctx, a, b):
 
 
 @primitive("revise_arcs_accessibility", "", "det", "map",
-           "Recompute every arc's accessibility from its time-stamped records (belief revision).")
+           "Recompute every arc's and transit's belief from its time-stamped records (belief revision).")
 def revise_arcs_accessibility(ctx):
-    changed = pmap.revise_arcs_accessibility(need_map(ctx))
+    m = need_map(ctx)
+    before = set(pmap.blocked_transits(m))
+    changed = pmap.revise_arcs_accessibility(m)
+    revisions = ctx.counters.setdefault("revisions", [])
     for a, b in changed:
-        state = "accessible" if ctx.map.graph.edges[a, b]["accessible"] else "inaccessible"
+        state = "accessible" if m.graph.edges[a, b]["accessible"] else "inaccessible"
+        revisions.append({"at": round(m.now, 3), "arc": [a, b], "belief": state})
         ctx.emit(f"map: revision made arc {a}-{b} {state}")
+    for area, p, q in sorted(before ^ set(pmap.blocked_transits(m))):
+        state = "blocked" if (area, p, q) not in before else "open"
+        revisions.append({"at": round(m.now, 3), "transit": [area, p, q], "belief": state})
+        ctx.emit(f"map: revision made transit {p} - {area} - {q} {state}")
+
+
+@primitive("block_transit", "+Area:node, +From:node, +To:node, +Description:term", "det", "map",
+           "Record a located obstacle in Area between its passages to From and To (e.g. crowding: it expires) and believe the transits it crosses blocked.")
+@primitive("block_transit", "+Area:node, +From:node, +To:node", "det", "map",
+           "Record a fixed obstacle inside Area between its passages to From and To: the transits through Area that cross it are believed blocked, its arcs stay accessible.")
+def block_transit(ctx, area, frm, to, description="fixed_obstacle"):
+    m = need_map(ctx)
+    try:
+        rec = pmap.block_transit(m, area, frm, to, description)
+    except ValueError as exc:
+        raise DomainError("transit", Raw(f"{area}-{frm}-{to}"), str(exc)) from None
+    shown = ", ".join(f"{p}-{q}" for _, p, q in pmap.blocked_transits(m, area)) or "none"
+    ctx.emit(f"map: obstacle {rec.term} in {area} between {frm} and {to} recorded at {rec.time:.1f}s "
+             f"(blocked transits of {area}: {shown})")
+
+
+@primitive("unblock_transit", "+Area:node, +From:node, +To:node", "det", "map",
+           "Believe the transit through Area between From and To clear again, forgetting its earlier records.")
+def unblock_transit(ctx, area, frm, to):
+    m = need_map(ctx)
+    try:
+        pmap.unblock_transit(m, area, frm, to)
+    except ValueError as exc:
+        raise DomainError("transit", Raw(f"{area}-{frm}-{to}"), str(exc)) from None
+    ctx.emit(f"map: transit {frm} - {area} - {to} cleared")
+
+
+@primitive("transit_blocked", "+Area:node, +From:node, +To:node", "semidet", "map",
+           "Succeeds if Area is believed blocked between its passages to From and To (a located obstacle).")
+def transit_blocked(ctx, area, frm, to):
+    try:
+        return pmap.transit_blocked(need_map(ctx), area, frm, to)
+    except ValueError as exc:
+        raise DomainError("transit", Raw(f"{area}-{frm}-{to}"), str(exc)) from None
+
+
+@primitive("area_get_blocked_transits", "+Area:node, -Pairs:term", "det", "map",
+           "The transits through Area believed blocked, as From-To pairs (From before To), sorted.")
+def area_get_blocked_transits(ctx, area):
+    pairs = pmap.blocked_transits(need_map(ctx), area)
+    return "[" + ",".join(f"{p}-{q}" for _, p, q in pairs) + "]"  # node ids are identifiers: plain atoms
 
 
 @primitive("object_location", "+Object:atom, -Node:node", "det", "map", "The node that holds the object.")

@@ -4,6 +4,12 @@ Each single-path planner is counted (``planner_calls``), logged as a step
 (``plan`` for a run's first call, ``replan`` after) and its path remembered
 (``planned_paths``); it fails (semidet) when the map has no accessible path.
 The path enumerators return a list, empty when nothing qualifies.
+
+Located obstacles: when the map believes some transits through the area a
+plan starts from blocked (``block_transit/3``) and that area is where the robot
+is, the plan starts on the robot's side of them: the planners' ``came_from``
+is the area the robot entered it from (its navigation history; see
+:func:`came_from`). A strategy plans from ``query_position/1`` as before.
 """
 
 from __future__ import annotations
@@ -24,15 +30,37 @@ def _verb(ctx) -> str:
     return "plan" if ctx.counters["planner_calls"] <= 1 else "replan"
 
 
+def came_from(ctx, m, a: str) -> str | None:
+    """The side of ``a`` a plan from it starts on: where the robot entered ``a`` from, if it is in ``a``.
+
+    None (any side) unless ``a`` has blocked transits, a navigation level is
+    set, the robot is in ``a`` and its history shows the area it came from (a
+    neighbour of ``a``). The history is read without the tick a strategy's
+    query takes (the run's navigation wrapper keeps the level as ``_nav``).
+    """
+    if a not in m.blocked or ctx.nav is None:
+        return None
+    nav = getattr(ctx.nav, "_nav", ctx.nav)
+    try:
+        history = list(nav.query_navigation_history())
+    except (AttributeError, ValueError):
+        return None
+    if len(history) < 2 or history[-1] != a:
+        return None
+    prev = history[-2]
+    return prev if m.graph.has_edge(a, prev) else None
+
+
 def _plan(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
     """Run a single-path planner: count it, log it, remember the path; FAIL (logged) on NoPath."""
     m = need_map(ctx)
     ctx.counters["planner_calls"] += 1
-    what = f"{_verb(ctx)} {planner}{detail} {a} -> {b}"
+    side = came_from(ctx, m, a)
+    what = f"{_verb(ctx)} {planner}{detail} {a}{f' (entered from {side})' if side else ''} -> {b}"
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            path = list(call(m))
+            path = list(call(m, side))
     except NoPath as exc:
         ctx.emit(f"{what}: no path ({exc})")
         return FAIL
@@ -47,8 +75,9 @@ def _plan_many(ctx, planner: str, a: str, b: str, call, *, detail: str = ""):
     """Run a multi-path planner: count and log it; an empty list when nothing qualifies."""
     m = need_map(ctx)
     ctx.counters["planner_calls"] += 1
+    side = came_from(ctx, m, a)
     try:
-        paths = [list(p) for p in call(m)]
+        paths = [list(p) for p in call(m, side)]
     except NoPath as exc:
         paths = []
         ctx.emit(f"{_verb(ctx)} {planner}{detail} {a} -> {b}: no path ({exc})")
@@ -85,32 +114,32 @@ def _options(opts: list) -> dict:
 @primitive("shortest_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
            "The geometrically shortest accessible path; fails if there is none.")
 def shortest_path(ctx, a, b):
-    return _plan(ctx, "shortest_path", a, b, lambda m: planners.shortest_path(m, a, b))
+    return _plan(ctx, "shortest_path", a, b, lambda m, cf: planners.shortest_path(m, a, b, came_from=cf))
 
 
 @primitive("shortest_path_avoiding", "+From:node, +To:node, +Avoid:nodes, -Path:path", "semidet", "planner",
            "The geometrically shortest accessible path through none of the nodes Avoid; fails if there is none.")
 def shortest_path_avoiding(ctx, a, b, avoid):
     return _plan(ctx, "shortest_path_avoiding", a, b,
-                 lambda m: planners.shortest_path_avoiding(m, a, b, avoid), detail=f"({fmt_path(avoid)})")
+                 lambda m, cf: planners.shortest_path_avoiding(m, a, b, avoid, came_from=cf), detail=f"({fmt_path(avoid)})")
 
 
 @primitive("least_crowded_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
            "The accessible path of least crowding cost (ties: geometric length); fails if there is none.")
 def least_crowded_path(ctx, a, b):
-    return _plan(ctx, "least_crowded_path", a, b, lambda m: planners.least_crowded_path(m, a, b))
+    return _plan(ctx, "least_crowded_path", a, b, lambda m, cf: planners.least_crowded_path(m, a, b, came_from=cf))
 
 
 @primitive("easiest_path", "+From:node, +To:node, -Path:path", "semidet", "planner",
            "The accessible path of least navigation cost, turns included; fails if there is none.")
 def easiest_path(ctx, a, b):
-    return _plan(ctx, "easiest_path", a, b, lambda m: planners.easiest_path(m, a, b))
+    return _plan(ctx, "easiest_path", a, b, lambda m, cf: planners.easiest_path(m, a, b, came_from=cf))
 
 
 @primitive("least_cost_path", "+From:node, +To:node, +Pairs:pairs, -Path:path", "semidet", "planner",
            "The accessible path of least combined cost, Weights like [geometric-1.0, crowding-4.0].")
 def least_cost_path(ctx, a, b, weights):
-    return _plan(ctx, "least_cost_path", a, b, lambda m: planners.least_cost_path(m, a, b, weights))
+    return _plan(ctx, "least_cost_path", a, b, lambda m, cf: planners.least_cost_path(m, a, b, weights, came_from=cf))
 
 
 @primitive("plan", "+Planner:atom, +From:node, +To:node, -Path:path", "semidet", "planner",
@@ -157,7 +186,7 @@ def _arity_hint(name: str) -> str:
            "Every simple accessible path, cheapest first ([] if none); more than 10,000 is an error (too_many_paths): prefer all_paths/4 with max_paths(N).")
 def all_paths(ctx, a, b, opts=()):
     kw = _options(opts)
-    return _plan_many(ctx, "all_paths", a, b, lambda m: planners.all_paths(m, a, b, **kw), detail=_kw(kw))
+    return _plan_many(ctx, "all_paths", a, b, lambda m, cf: planners.all_paths(m, a, b, **kw, came_from=cf), detail=_kw(kw))
 
 
 def _kw(kw):
@@ -171,7 +200,7 @@ def _kw(kw):
 def ord_constrained_paths(ctx, a, b, via, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "ord_constrained_paths", a, b,
-                      lambda m: planners.ord_constrained_paths(m, a, b, via, **kw),
+                      lambda m, cf: planners.ord_constrained_paths(m, a, b, via, **kw, came_from=cf),
                       detail=f" via {fmt_path(via)}{_kw(kw)}")
 
 
@@ -182,7 +211,7 @@ def ord_constrained_paths(ctx, a, b, via, opts=()):
 def unord_constrained_paths(ctx, a, b, via, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "unord_constrained_paths", a, b,
-                      lambda m: planners.unord_constrained_paths(m, a, b, via, **kw),
+                      lambda m, cf: planners.unord_constrained_paths(m, a, b, via, **kw, came_from=cf),
                       detail=f" via {fmt_path(via)}{_kw(kw)}")
 
 
@@ -190,14 +219,14 @@ def unord_constrained_paths(ctx, a, b, via, opts=()):
            "The shortest accessible path through every node of Via in order; fails if there is none.")
 def shortest_ord_constrained_path(ctx, a, b, via):
     return _plan(ctx, "shortest_ord_constrained_path", a, b,
-                 lambda m: planners.shortest_ord_constrained_path(m, a, b, via), detail=f" via {fmt_path(via)}")
+                 lambda m, cf: planners.shortest_ord_constrained_path(m, a, b, via, came_from=cf), detail=f" via {fmt_path(via)}")
 
 
 @primitive("shortest_unord_constrained_path", "+From:node, +To:node, +Via:nodes, -Path:path", "semidet", "planner",
            "The shortest accessible path through every node of Via in any order; fails if there is none.")
 def shortest_unord_constrained_path(ctx, a, b, via):
     return _plan(ctx, "shortest_unord_constrained_path", a, b,
-                 lambda m: planners.shortest_unord_constrained_path(m, a, b, via),
+                 lambda m, cf: planners.shortest_unord_constrained_path(m, a, b, via, came_from=cf),
                  detail=f" via {fmt_path(via)}")
 
 

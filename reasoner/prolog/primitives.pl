@@ -133,8 +133,43 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  revise_arcs_accessibility is det.
 %
-%   Recompute every arc's accessibility from its time-stamped records (belief revision).
+%   Recompute every arc's and transit's belief from its time-stamped records (belief revision).
 %   Category: map.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  block_transit(+Area, +From, +To) is det.
+%
+%   Record a fixed obstacle inside Area between its passages to From and To: the transits through Area that cross it are believed blocked, its arcs stay accessible.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  block_transit(+Area, +From, +To, +Description) is det.
+%
+%   Record a located obstacle in Area between its passages to From and To (e.g. crowding: it expires) and believe the transits it crosses blocked.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  unblock_transit(+Area, +From, +To) is det.
+%
+%   Believe the transit through Area between From and To clear again, forgetting its earlier records.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  transit_blocked(+Area, +From, +To) is semidet.
+%
+%   Succeeds if Area is believed blocked between its passages to From and To (a located obstacle).
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  area_get_blocked_transits(+Area, -Pairs) is det.
+%
+%   The transits through Area believed blocked, as From-To pairs (From before To), sorted.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  object_location(+Object, -Node) is det.
@@ -383,6 +418,11 @@ sandbox:safe_primitive(user:set_arc_inaccessible(_,_)).
 sandbox:safe_primitive(user:set_arc_accessible(_,_)).
 sandbox:safe_primitive(user:arc_accessible(_,_)).
 sandbox:safe_primitive(user:revise_arcs_accessibility).
+sandbox:safe_primitive(user:block_transit(_,_,_)).
+sandbox:safe_primitive(user:block_transit(_,_,_,_)).
+sandbox:safe_primitive(user:unblock_transit(_,_,_)).
+sandbox:safe_primitive(user:transit_blocked(_,_,_)).
+sandbox:safe_primitive(user:area_get_blocked_transits(_,_)).
 sandbox:safe_primitive(user:object_location(_,_)).
 sandbox:safe_primitive(user:shortest_path(_,_,_)).
 sandbox:safe_primitive(user:shortest_path_avoiding(_,_,_,_)).

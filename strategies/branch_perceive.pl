@@ -18,21 +18,19 @@ max_cost_ratio(3.0).
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
     resolve_goal(Goal, Target),
-    branch(Target, 0).
+    rounds(branch, Target).
 
-%!  branch(+Target, +Round) is semidet.
-branch(Target, _) :-
-    query_position(Target), !.
-branch(_, Round) :-
-    Round >= 6, !,
-    tactic_fail(gave_up(Round)).
-branch(Target, Round) :-
+%!  branch(+Target) is semidet.
+%   One round (rounds/2): plan, go as far as the paths agree, choose, go on;
+%   then another round checks where the robot is.
+branch(Target) :-
     query_position(Here),
     max_cost_ratio(R),
-    all_paths(Here, Target, [max_cost_ratio(R), max_paths(20)], Paths),
-    (   Paths == []
-    ->  tactic_fail(no_path(Here, Target))
-    ;   true
+    all_paths(Here, Target, [max_cost_ratio(R), max_paths(20)], Paths0),
+    (   Paths0 == []
+    ->  plan_or_fail(shortest_path, Here, Target, Walk),   % no simple path: the walk round an obstacle
+        Paths = [Walk]
+    ;   Paths = Paths0
     ),
     common_subpath(Paths, Common),
     last(Common, Branching),
@@ -40,17 +38,13 @@ branch(Target, Round) :-
     then if_then_else(( Branching \== Target, query_position(Branching) ),
                       ( choose(Paths, Best) then go_along(Best) ),
                       true)
-    then next_round(Target, Round).
-
-next_round(Target, Round) :-
-    Round1 is Round + 1,
-    branch(Target, Round1).
+    then tactic_fail(again).
 
 %!  go_along(+Path) is semidet.
 %   Navigate from where the robot is to the end of Path (nothing to do when
-%   it is already there).  When the navigation fails, cut the arc of a fixed
-%   obstacle and succeed all the same: the next round replans from where the
-%   robot is.
+%   it is already there).  When the navigation fails, record a fixed
+%   obstacle where it stands (handle_failure/0) and succeed all the same: the
+%   next round replans from where the robot is.
 go_along(Path) :-
     query_position(Here),
     last(Path, End),

@@ -14,20 +14,18 @@
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
     resolve_goal(Goal, Target),
-    route(Target, 0).
+    rounds(route, Target).
 
-%!  route(+Target, +Round) is semidet.
-route(Target, _) :-
-    query_position(Target), !.
-route(_, Round) :-
-    Round >= 6, !,
-    tactic_fail(gave_up(Round)).
-route(Target, Round) :-
+%!  route(+Target) is semidet.
+%   One round (rounds/2): describe the route from where the robot is, follow
+%   it; in the target, done; otherwise react (handle_failure/0: a fixed
+%   obstacle is recorded where it stands) and ask for another round.
+route(Target) :-
     query_position(Here)
     then plan_or_fail(shortest_path, Here, Target, Planned)
     then path_to_moves(Planned, Moves)
     then follow_moves(Here, Planned, Moves)
-    then after_moves(Target, Round).
+    then after_moves(Target).
 
 %!  follow_moves(+Start, +Planned, +Moves) is semidet.
 %   Translate the moves into a path from Start, facing the planned path's
@@ -37,9 +35,8 @@ follow_moves(Start, [_, Facing|_], Moves) :-
     then start_navigation(Path)
     then wait_navigation(_).
 
-after_moves(Target, _) :-
+after_moves(Target) :-
     query_position(Target), !.
-after_moves(Target, Round) :-
+after_moves(_) :-
     handle_failure,
-    Round1 is Round + 1,
-    route(Target, Round1).
+    tactic_fail(again).

@@ -110,7 +110,8 @@ def test_run_matches_the_recorded_reference(case):
     got = run_case(case)
     want = ref["result"]
     assert (got["result"]["outcome"], got["result"]["sim_time"]) == (want["outcome"], want["sim_time"])
-    assert {k: v for k, v in got["result"].items() if k != "distance"} == {
+    # the fields the reference has (a field added to result.json since is checked by its own tests)
+    assert {k: v for k, v in got["result"].items() if k != "distance" and k in want} == {
         k: v for k, v in want.items() if k != "distance"
     }
     assert got["result"]["distance"] == pytest.approx(want["distance"], abs=POSITION_TOLERANCE)

@@ -92,7 +92,7 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
         "reason": reason, "goal": sc.goal, "goal_node": sc.goal_node, "final_node": None, "sim_time": None,
         "wall_time": round(time.perf_counter() - wall0, 3), "distance": None, "replans": None,
         "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
-        "inaccessible_arcs": [],
+        "inaccessible_arcs": [], "blocked_transits": [], "revisions": [],
     }
     if cap_kind(reason) and result.get("trace_text", "").startswith("(no trace: "):
         trace_text = result["trace_text"]  # the cap's own account: its process could not start, or died

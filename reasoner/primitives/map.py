@@ -86,6 +86,8 @@ def arc_accessible(ctx, a, b):
     return pmap.arc_accessible(need_map(ctx), a, b)
 
 
+@primitive("revise_arcs_accessibility", "-Revised:term", "det", "map",
+           "Belief revision, as revise_arcs_accessibility/0; Revised lists what changed: arc(A, B, accessible|inaccessible), transit(Area, P, Q, blocked|open).")
 @primitive("revise_arcs_accessibility", "", "det", "map",
            "Recompute every arc's and transit's belief from its time-stamped records (belief revision).")
 def revise_arcs_accessibility(ctx):
@@ -97,10 +99,13 @@ def revise_arcs_accessibility(ctx):
         state = "accessible" if m.graph.edges[a, b]["accessible"] else "inaccessible"
         revisions.append({"at": round(m.now, 3), "arc": [a, b], "belief": state})
         ctx.emit(f"map: revision made arc {a}-{b} {state}")
+    terms = [f"arc({a},{b},{r['belief']})" for (a, b), r in zip(changed, revisions[len(revisions) - len(changed):])]
     for area, p, q in sorted(before ^ set(pmap.blocked_transits(m))):
         state = "blocked" if (area, p, q) not in before else "open"
         revisions.append({"at": round(m.now, 3), "transit": [area, p, q], "belief": state})
+        terms.append(f"transit({area},{p},{q},{state})")
         ctx.emit(f"map: revision made transit {p} - {area} - {q} {state}")
+    return "[" + ",".join(terms) + "]"  # node ids are identifiers: plain atoms
 
 
 @primitive("block_transit", "+Area:node, +From:node, +To:node, +Description:term", "det", "map",

@@ -1,9 +1,18 @@
 :- module(idioms,
           [ resolve_goal/2,                % +Goal, -Node
             plan_or_fail/4,             % +Planner, +From, +To, -Path
-            handle_failure/0
+            handle_failure/0,
+            arrived_by/2,               % +Area, -From
+            record_obstacle/3,          % +Area, +To, +Description
+            rounds/2,                   % :Round, +Target
+            rounds/3,                   % :Round, +Target, +Max
+            max_rounds/1                % -Max
           ]).
 :- use_module(tactics).
+
+:- meta_predicate
+    rounds(1, +),
+    rounds(1, +, +).
 
 /** <module> Navigation idioms shared by strategies
 
@@ -42,8 +51,9 @@ plan_or_fail(Planner, From, To, Path) :-
 %   After a failed navigation, the reactions that need no choice:
 %
 %     * obstacle(A, B) or bumper(A, B) where perceive_fixed_obstacle/0 sees
-%       a fixed obstacle: store fixed_obstacle(Kind) on the arc and believe
-%       it inaccessible;
+%       a fixed obstacle: record it where it stands, inside A between the
+%       passage the robot came in by and the passage to B
+%       (record_obstacle/3 with fixed_obstacle(Kind));
 %     * emergency_stop(_, _): wait emergency_wait/1 seconds, the time people
 %       usually take to release the button;
 %     * anything else (lost, a crowd, no failure at all): nothing; the
@@ -64,9 +74,82 @@ handle_failure(D) :-
     memberchk(Kind, [obstacle, bumper]),
     perceive_fixed_obstacle,
     !,
-    arc_add_failure_description(A, B, fixed_obstacle(Kind)),
-    set_arc_inaccessible(A, B).
+    record_obstacle(A, B, fixed_obstacle(Kind)).
 handle_failure(_).
+
+%!  arrived_by(+Area, -From) is semidet.
+%
+%   The robot is in Area and entered it from From (the node before Area
+%   in its navigation history); fails when the robot is elsewhere or
+%   started in Area.  Takes the tick of a query.
+
+arrived_by(Area, From) :-
+    query_navigation_history(History),
+    append(_, [From, Area], History),
+    !.
+
+%!  record_obstacle(+Area, +To, +Description) is det.
+%
+%   A navigation failed in Area on its way to the passage to To, and the
+%   cause is believed to be an obstacle (Description, e.g.
+%   fixed_obstacle(obstacle), crowding): record it where it stands.  When
+%   the robot entered Area from a neighbour From, the obstacle lies inside
+%   Area between the passages to From and To: block_transit/4 believes the
+%   transits through Area that cross it blocked, and every passage of Area
+%   stays usable from its own side (a room off a corridor is then reached
+%   from the corridor's other end).  When the robot started in Area (or
+%   came from To), where the obstacle stands is not known: the arc Area-To
+%   is cut as the paper does (arc_add_failure_description/3,
+%   set_arc_inaccessible/2).
+
+record_obstacle(Area, To, Description) :-
+    (   arrived_by(Area, From),
+        From \== To
+    ->  block_transit(Area, From, To, Description)
+    ;   arc_add_failure_description(Area, To, Description),
+        set_arc_inaccessible(Area, To)
+    ).
+
+%!  max_rounds(-Max) is det.
+%
+%   How many rounds rounds/2 allows before it gives up.
+
+max_rounds(6).
+
+%!  rounds(:Round, +Target) is semidet.
+%!  rounds(:Round, +Target, +Max) is semidet.
+%
+%   The round loop of a strategy: until the robot is in Target, run
+%   call(Round, Target), one attempt (plan, navigate, react to what went
+%   wrong), at most Max times (max_rounds/1 for rounds/2).  A round ends in
+%   one of three ways: it succeeds (the robot is in Target: done), it fails
+%   with the reason again (another round, from where the robot is), or it
+%   fails with any other reason (e.g. no_path(From, To)), which ends the
+%   loop with that reason.  After Max rounds it fails with gave_up(Max).
+%   Before each round the robot's position is checked against Target.
+
+rounds(Round, Target) :-
+    max_rounds(Max),
+    rounds(Round, Target, Max).
+
+rounds(Round, Target, Max) :-
+    round_loop(Round, Target, Max, 0).
+
+round_loop(_, Target, _, _) :-
+    query_position(Target),
+    !.
+round_loop(_, _, Max, Done) :-
+    Done >= Max,
+    !,
+    tactic_fail(gave_up(Done)).
+round_loop(Round, Target, Max, Done) :-
+    Done1 is Done + 1,
+    on_failure(call(Round, Target), again, round_loop(Round, Target, Max, Done1)).
+
+:- multifile sandbox:safe_meta_predicate/1.
+
+sandbox:safe_meta_predicate(idioms:rounds/2).
+sandbox:safe_meta_predicate(idioms:rounds/3).
 
 %!  emergency_wait(-Seconds) is det.
 %

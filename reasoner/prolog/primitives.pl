@@ -137,6 +137,12 @@ tacnav:sim_time(T) :- query_time(T).
 %   Category: map.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
+%!  revise_arcs_accessibility(-Revised) is det.
+%
+%   Belief revision, as revise_arcs_accessibility/0; Revised lists what changed: arc(A, B, accessible|inaccessible), transit(Area, P, Q, blocked|open).
+%   Category: map.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
 %!  block_transit(+Area, +From, +To) is det.
 %
 %   Record a fixed obstacle inside Area between its passages to From and To: the transits through Area that cross it are believed blocked, its arcs stay accessible.
@@ -418,6 +424,7 @@ sandbox:safe_primitive(user:set_arc_inaccessible(_,_)).
 sandbox:safe_primitive(user:set_arc_accessible(_,_)).
 sandbox:safe_primitive(user:arc_accessible(_,_)).
 sandbox:safe_primitive(user:revise_arcs_accessibility).
+sandbox:safe_primitive(user:revise_arcs_accessibility(_)).
 sandbox:safe_primitive(user:block_transit(_,_,_)).
 sandbox:safe_primitive(user:block_transit(_,_,_,_)).
 sandbox:safe_primitive(user:unblock_transit(_,_,_)).

@@ -30,6 +30,7 @@ from pathlib import Path
 
 from planning.errors import TacnavError
 from planning.interface import NavState
+from planning.map import blocked_transits
 
 from . import display
 from .scenario import Scenario, load_scenario
@@ -50,7 +51,7 @@ __all__ = [
 RESULT_FIELDS = (
     "scenario", "strategy", "seed", "outcome", "reason", "goal", "goal_node", "final_node",
     "sim_time", "wall_time", "distance", "replans", "navigations", "failures", "history",
-    "navlevel", "planned_paths", "inaccessible_arcs",
+    "navlevel", "planned_paths", "inaccessible_arcs", "blocked_transits", "revisions",
 )
 
 
@@ -253,6 +254,8 @@ def run_scenario(
             "inaccessible_arcs": sorted(
                 sorted((a, b)) for a, b, acc in m.graph.edges(data="accessible") if not acc
             ),
+            "blocked_transits": [list(t) for t in blocked_transits(m)],
+            "revisions": list(counters.get("revisions", [])),
         }
         log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
             + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "

@@ -15,9 +15,11 @@
             description on the arc (the map learns the arc's crowding cost
             from it), signal the robot's presence (the beeper), wait a little
             and go on along the same path (restart_navigation/0);
-          - bumper and emergency stop are handled like an obstacle; when
-            neither a fixed obstacle nor a crowd is seen, wait and retry, and
-            a second unexplained failure on the same arc records an obstacle.
+          - bumper is handled like an obstacle; when neither a fixed
+            obstacle nor a crowd is seen, wait and retry, and a second
+            unexplained failure on the same arc records an obstacle;
+          - emergency stop: someone pressed the button; wait for them to
+            release it (emergency_wait/1) and replan.
     Belief revision (the paper, section 3.1): every plan starts with
     revise_arcs_accessibility/1, so an arc with a crowding description is
     believed inaccessible for the map's crowding_expiry seconds and then
@@ -114,9 +116,14 @@ recover(lost(_Expected, _Actual), Target, Planner, Crowds, Attempt) :- !,
 recover(off_path(_, _), Target, Planner, Crowds, Attempt) :- !,
     next(Attempt, Next),
     reach(Target, Planner, Crowds, Next).
+recover(emergency_stop(_, _), Target, Planner, Crowds, Attempt) :- !,
+    next(Attempt, Next),
+    emergency_wait(Seconds)                         % someone pressed the button: let them release it
+    then wait(Seconds)
+    then reach(Target, Planner, Crowds, Next).
 recover(Failure, Target, Planner, Crowds, Attempt) :-
     Failure =.. [Kind, A, B],
-    memberchk(Kind, [obstacle, bumper, emergency_stop]), !,
+    memberchk(Kind, [obstacle, bumper]), !,
     react(Kind, A, B, Target, Planner, Crowds, Attempt).
 recover(Reason, _, _, _, _) :-
     tactic_fail(Reason).

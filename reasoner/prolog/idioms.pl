@@ -6,7 +6,8 @@
             record_obstacle/3,          % +Area, +To, +Description
             rounds/2,                   % :Round, +Target
             rounds/3,                   % :Round, +Target, +Max
-            max_rounds/1                % -Max
+            max_rounds/1,               % -Max
+            emergency_wait/1            % -Seconds
           ]).
 :- use_module(tactics).
 
@@ -97,13 +98,16 @@ arrived_by(Area, From) :-
 %   Area between the passages to From and To: block_transit/4 believes the
 %   transits through Area that cross it blocked, and every passage of Area
 %   stays usable from its own side (a room off a corridor is then reached
-%   from the corridor's other end).  When the robot started in Area (or
-%   came from To), where the obstacle stands is not known: the arc Area-To
-%   is cut as the paper does (arc_add_failure_description/3,
-%   set_arc_inaccessible/2).
+%   from the corridor's other end).  Otherwise the arc Area-To is cut, as
+%   the paper does (arc_add_failure_description/3, set_arc_inaccessible/2):
+%   when Area is a cross (a crossing is no place to stand inside: what stops
+%   the robot there stands in the passage it was heading for), and when
+%   where the obstacle stands is not known (the robot started in Area, or
+%   came from To).
 
 record_obstacle(Area, To, Description) :-
-    (   arrived_by(Area, From),
+    (   \+ node_get_type(Area, cross),
+        arrived_by(Area, From),
         From \== To
     ->  block_transit(Area, From, To, Description)
     ;   arc_add_failure_description(Area, To, Description),

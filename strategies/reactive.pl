@@ -24,8 +24,8 @@
     revise_arcs_accessibility/1, so an arc with a crowding description is
     believed inaccessible for the map's crowding_expiry seconds and then
     accessible again, while a fixed obstacle stays.  When the arcs believed
-    crowded leave no path, they are believed passable again (the crowd is
-    temporary) and the plan goes through them.
+    crowded leave no path, the strategy waits for the crowd to go (until a
+    revision changes a belief) and plans again.
     Global criterion for repeated failures: after crowding_switch/1 crowding
     failures the strategy switches to the least_crowded_path planner.
     The strategy gives up after max_attempts/1 navigations, and fails with
@@ -74,15 +74,27 @@ plan_from(Planner, Crowds, Here, Target, Path) :-
     orelse through_crowds(Crowds, Planner, Here, Target, Path).
 
 %!  through_crowds(+Crowds, +Planner, +Here, +Target, -Path) is semidet.
-%   No path avoids the arcs believed crowded: believe them passable (a crowd
-%   is temporary) and plan again; fails with no_path(Here, Target) when that
-%   does not help either.
+%   No path avoids the arcs believed crowded: a crowd is temporary, so wait
+%   (crowd_wait/1 seconds at a time, at most crowd_waits/1 times) until
+%   belief revision changes something (a crowding belief expires), then
+%   plan again; fails with no_path(Here, Target) without crowds, or when
+%   the plan after the wait finds no path either.
 through_crowds([], _, Here, Target, _) :-
     !,
     tactic_fail(no_path(Here, Target)).
-through_crowds(Crowds, Planner, Here, Target, Path) :-
-    forall(member(A-B, Crowds), set_arc_accessible(A, B))
+through_crowds(_, Planner, Here, Target, Path) :-
+    crowd_wait(Seconds),
+    crowd_waits(Max),
+    until(wait(Seconds), ( revise_arcs_accessibility(Revised), Revised \== [] ), Max)
     then plan_or_fail(Planner, Here, Target, Path).
+
+%!  crowd_wait(-Seconds) is det.
+%   How long the strategy waits between two revisions when crowds block every way.
+crowd_wait(10).
+
+%!  crowd_waits(-N) is det.
+%   How many such waits before it gives up.
+crowd_waits(20).
 
 %!  check(+State, +Target, +Path) is semidet.
 %   Succeeds in the target; otherwise fails with the reason of the failure.
@@ -146,7 +158,7 @@ react(Kind, A, B, Target, Planner, Crowds, Attempt) :-
 %   expire).
 crowded(A, B, Target, _Planner, Crowds, Attempt) :-
     Crowds1 = [A-B|Crowds],
-    length(Crowds1, Seen),
+    length(Crowds1, Seen),                  % crowds met, counted as they were met
     crowding_switch(Switch),
     Seen >= Switch, !,
     arc_add_failure_description(A, B, crowding)

@@ -46,7 +46,8 @@ def test_irst_printer_is_the_papers_section_6_session(tmp_path):
     assert r["history"][3:] == ROUND
     assert (r["navigations"], r["replans"]) == (2, 1)
     trace = (tmp_path / "irst_printer" / "trace.txt").read_text()
-    assert "set_arc_inaccessible(x_wc, west_n1): success" in trace
+    # the robot stood in the cross x_wc: record_obstacle/3 cuts the arc, as the paper's reasoner did
+    assert "record_obstacle(x_wc, west_n1, fixed_obstacle(obstacle)): success" in trace
     assert (tmp_path / "irst_printer" / "trajectory.png").stat().st_size > 20_000
     assert (tmp_path / "irst_printer" / "trace.dot").read_text().startswith("digraph")
 
@@ -94,7 +95,8 @@ def test_bumper_handled_like_an_obstacle(tmp_path):
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
     assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
     assert "perceive fixed obstacle: no" in steps  # the sonar cannot see a low box
-    assert r["inaccessible_arcs"] == [["west_n1", "west_n2"]]
+    # the second unexplained bump records the obstacle inside west_n1, between x_wc and west_n2
+    assert (r["inaccessible_arcs"], r["blocked_transits"]) == ([], [["west_n1", "west_n2", "x_wc"]])
     assert r["history"][-len(ROUND):] == ROUND
 
 
@@ -111,8 +113,10 @@ def test_unreachable_goal_is_a_failure_with_its_reason(tmp_path):
     r, _ = run("unreachable", tmp_path)
     assert r["outcome"] == "failure"
     assert "no_path" in r["reason"]
-    # the west corridor's arc, then the arc the robot was on in the central corridor
-    assert r["inaccessible_arcs"] == [["central", "x_ec"], ["west_n1", "x_wc"]]
+    # the west corridor's arc (the robot stood in the cross x_wc), then the obstacle inside the
+    # central corridor, between x_wc and x_ec: no way is left
+    assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
+    assert r["blocked_transits"] == [["central", "x_ec", "x_wc"]]
     assert r["sim_time"] < 200
 
 
@@ -194,12 +198,49 @@ def test_animate_writes_the_gif(tmp_path):
         assert gif.n_frames > 30  # a frame every 0.5 s of a 35 s run
 
 
-def test_obstacle_inside_a_corridor_is_passed_by_a_detour(tmp_path):
+def test_obstacle_inside_a_corridor_is_located_and_the_room_reached_from_the_other_end(tmp_path):
     r, steps = run("corridor_obstacle", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "lab"
     assert kinds(r) == [("obstacle", ("central", "lab"))]
-    assert "replan shortest_path central -> lab: no path" in steps  # cutting the door left no path
-    # out the way it came, round the ring, into the central corridor again from the east
+    # recorded where it stands: no arc is cut, the transits of central that cross it are blocked
+    assert r["inaccessible_arcs"] == []
+    assert r["blocked_transits"] == [["central", "lab", "x_wc"], ["central", "office_c1", "x_wc"],
+                                     ["central", "x_ec", "x_wc"]]
+    # one replan, from the robot's side: out the way it came, round the ring, in again from the east
+    assert r["planned_paths"][1] == ["central", "x_wc", "west_n1", "west_n2", "x_nw", "north", "x_ne", "east_n",
+                                     "x_ec", "central", "lab"]
+    assert "replan shortest_path central (entered from x_wc) -> lab" in steps
     assert r["history"] == ["office_w1", "west_s", "x_wc", "central", "x_wc", "west_n1", "west_n2", "x_nw",
                             "north", "x_ne", "east_n", "x_ec", "central", "lab"]
-    assert r["inaccessible_arcs"] == []  # the door, cut at first, is believed open again for the detour
+    assert (r["navigations"], r["replans"]) == (2, 1)
+
+
+def test_obstacle_in_the_north_corridor_monitored_reaches_the_room_from_the_west(tmp_path):
+    # seed 7 of the irst_disturbed family: before obstacles were located, monitored.pl cut the
+    # office's only door and ended with no_path(north, office_n1)
+    r, steps = run("north_obstacle", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "office_n1", r["reason"]
+    assert ("obstacle", ("north", "office_n1")) in kinds(r)
+    assert "no path" not in steps
+    assert r["inaccessible_arcs"] == []
+    assert ["north", "office_n1", "x_ne"] in r["blocked_transits"]
+    # in from the corridor's west end, the door's side of the obstacle
+    assert r["history"][-4:] == ["west_n2", "x_nw", "north", "office_n1"]
+
+
+def test_belief_revision_a_crowded_arc_comes_back_after_its_expiry_a_fixed_obstacle_stays(tmp_path):
+    r, steps = run("crowd_expiry", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "printer_room", r["reason"]
+    revisions = r["revisions"]
+    arc = ["west_n1", "west_n2"]
+    assert [(v["arc"], v["belief"]) for v in revisions] == [(arc, "inaccessible"), (arc, "accessible")]
+    cut, back = (v["at"] for v in revisions)
+    # the last crowding description was recorded when the arc was cut; it held crowding_expiry (120 s)
+    assert 120.0 <= back - cut <= 120.0 + 10.5  # revised every 10 s while waiting
+    # the fixed obstacle, recorded in between, is never revised and still holds at the end
+    assert r["blocked_transits"] == [["north", "x_ne", "x_nw"]]
+    assert not any("transit" in v for v in revisions)
+    assert r["inaccessible_arcs"] == []
+    # back through the west corridor once the crowding belief has expired
+    assert r["history"][-3:] == ["west_n1", "west_n2", "printer_room"]
+    assert cut < r["failures"][-1]["at"] < back

@@ -48,6 +48,9 @@ Schema (version :data:`SCHEMA_VERSION`)
     One row per :class:`~planning.map.Failure`; ``details`` is JSON.
 ``overrides(id, seq, session, a, b, kind, time)``
     One row per :class:`~planning.map.Override`.
+``obstacles(id, seq, session, area, entry, exit, kind, time, term)``
+    One row per located obstacle, :class:`~planning.map.Obstacle` (schema
+    version 2): its belief follows the arcs' time line and revision rules.
 ``learned_costs(a, b, kind, value)``
     The learned part of an arc's cost (today only ``crowding``).
 
@@ -92,6 +95,7 @@ from .errors import MapError
 from .map import (
     OVERRIDE_KINDS,
     Failure,
+    Obstacle,
     Override,
     TopoMap,
     arc_records,
@@ -101,8 +105,9 @@ from .map import (
 
 __all__ = ["SCHEMA_VERSION", "ExperienceError", "Session", "ExperienceStore"]
 
-#: The version of the store's schema that this module reads and writes.
-SCHEMA_VERSION = 1
+#: The version of the store's schema that this module reads and writes (2: located obstacles;
+#: a version-1 store is upgraded when opened, by adding the ``obstacles`` table).
+SCHEMA_VERSION = 2
 
 _SCHEMA = """
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -134,6 +139,17 @@ CREATE TABLE overrides (
     kind TEXT NOT NULL,
     time REAL NOT NULL
 );
+CREATE TABLE obstacles (
+    id INTEGER PRIMARY KEY,
+    seq INTEGER NOT NULL,
+    session INTEGER REFERENCES sessions(id),
+    area TEXT NOT NULL,
+    entry TEXT NOT NULL,
+    exit TEXT NOT NULL,
+    kind TEXT NOT NULL,
+    time REAL NOT NULL,
+    term TEXT NOT NULL
+);
 CREATE TABLE learned_costs (
     a TEXT NOT NULL,
     b TEXT NOT NULL,
@@ -143,7 +159,8 @@ CREATE TABLE learned_costs (
 );
 """
 
-_TABLES = {"meta", "sessions", "failures", "overrides", "learned_costs"}
+_TABLES = {"meta", "sessions", "failures", "overrides", "obstacles", "learned_costs"}
+_OBSTACLES_TABLE = _SCHEMA[_SCHEMA.index("CREATE TABLE obstacles"):_SCHEMA.index("CREATE TABLE learned_costs")]
 
 #: seconds a writer waits for another writer's transaction before giving up (SQLite's busy timeout)
 BUSY_TIMEOUT = 60.0
@@ -270,6 +287,8 @@ class ExperienceStore:
             raise ExperienceError(f"{self.path}: not a tacnav experience store (no meta table)")
         try:
             version = self._meta("schema_version")
+            if version == "1" and _TABLES - {"obstacles"} <= tables:  # before located obstacles: upgrade
+                version, tables = self._upgrade_from_1(), self._tables()
             if version != str(SCHEMA_VERSION) or not _TABLES <= tables:
                 raise ExperienceError(
                     f"{self.path}: experience store has schema version {version}, "
@@ -282,6 +301,18 @@ class ExperienceStore:
         except ExperienceError:
             self._conn.close()
             raise
+
+    def _upgrade_from_1(self) -> str:
+        """Add the ``obstacles`` table to a version-1 store; the new version."""
+        try:
+            with self._write():
+                if self._meta("schema_version") == "1":
+                    self._conn.execute(_OBSTACLES_TABLE)
+                    self._set_meta("schema_version", str(SCHEMA_VERSION))
+        except sqlite3.Error as exc:
+            raise ExperienceError(f"{self.path}: cannot upgrade the experience store to version "
+                                  f"{SCHEMA_VERSION} ({exc})") from None
+        return self._meta("schema_version")
 
     def _tables(self) -> set:
         return {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
@@ -421,6 +452,22 @@ class ExperienceStore:
                         Override(kind, r.finite("time", t), r.integer("seq", seq))))
         return out
 
+    def obstacles(self) -> list[Obstacle]:
+        """Every stored located obstacle, in record order (store time line)."""
+        rows = self._select(
+            "obstacles", "SELECT id, seq, session, area, entry, exit, kind, time, term FROM obstacles ORDER BY seq, id"
+        )
+        out = []
+        for rid, seq, session, area, entry, exit_, kind, t, term in rows:
+            r = _Row(self, "obstacles", rid)
+            r.integer("session", session, none=True)
+            out.append(Obstacle(
+                r.text("area", area, empty=False), r.text("entry", entry, empty=False),
+                r.text("exit", exit_, empty=False), r.text("kind", kind, empty=False), r.finite("time", t),
+                r.text("term", term, empty=False), r.integer("seq", seq),
+            ))
+        return out
+
     def learned_costs(self) -> dict[tuple[str, str, str], float]:
         """The learned costs, ``{(a, b, kind): value}`` with ``a < b``."""
         rows = self._select("learned_costs", "SELECT rowid, a, b, kind, value FROM learned_costs ORDER BY a, b, kind")
@@ -474,6 +521,9 @@ class ExperienceStore:
                     for rec in arc_records(e):
                         if rec.seq not in known:
                             new.append((rec.time, rec.seq, *_arc(a, b), rec))
+                for rec in m.obstacles:
+                    if rec.seq not in known:
+                        new.append((rec.time, rec.seq, rec.area, rec.area, rec))
                 new.sort(key=lambda r: (r[0], r[1]))
                 learned = self.learned_costs()
                 changed = set()
@@ -492,7 +542,13 @@ class ExperienceStore:
                     sid = cur.lastrowid
                 seq = self._next_seq()
                 for _, _, a, b, rec in new:
-                    if isinstance(rec, Failure):
+                    if isinstance(rec, Obstacle):
+                        self._conn.execute(
+                            "INSERT INTO obstacles (seq, session, area, entry, exit, kind, time, term)"
+                            " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                            (seq, sid, rec.area, rec.entry, rec.exit, rec.kind, rec.time - offset, rec.term),
+                        )
+                    elif isinstance(rec, Failure):
                         self._conn.execute(
                             "INSERT INTO failures (seq, session, a, b, kind, time, term, details)"
                             " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
@@ -525,7 +581,7 @@ class ExperienceStore:
 
     def _next_seq(self) -> int:
         top = 0
-        for table in ("failures", "overrides"):
+        for table in ("failures", "overrides", "obstacles"):
             bad = self._select(table, f"SELECT id, seq FROM {table} WHERE typeof(seq) != 'integer' LIMIT 1")
             if bad:
                 raise _Row(self, table, bad[0][0]).bad(f"seq {_show(bad[0][1])} is not an integer")
@@ -593,6 +649,7 @@ class ExperienceStore:
             raise ExperienceError(f"{self.path}: experience already loaded into (or saved from) map {m.name!r}")
         with self._read():  # one snapshot, even while other processes save
             failures, overrides, learned = self.failures(), self.overrides(), self.learned_costs()
+            obstacles = self.obstacles()
             clock = self.clock
         offset = 0.0 if clock is None else m.now - self._gap(m, elapsed) - clock
         for a, b, *_ in [*failures, *overrides, *learned]:
@@ -601,16 +658,26 @@ class ExperienceStore:
                     f"{self.path}: the experience refers to arc {a}-{b}, which map {m.name!r} "
                     f"(from {m.source}) does not have"
                 )
+        for rec in obstacles:
+            for n in (rec.entry, rec.exit):
+                if not m.graph.has_edge(rec.area, n):
+                    raise ExperienceError(
+                        f"{self.path}: the experience refers to arc {rec.area}-{n} (a located obstacle), which "
+                        f"map {m.name!r} (from {m.source}) does not have"
+                    )
         for (a, b, _), value in learned.items():
             e = m.graph.edges[a, b]
             e["learned_crowding"] = value
             e["crowding"] = e["prior_crowding"] + value
         known = set()
-        records = sorted([*failures, *overrides], key=lambda r: r[2].seq)
+        records = sorted([*failures, *overrides, *((o.area, o.area, o) for o in obstacles)], key=lambda r: r[2].seq)
         for a, b, rec in records:
-            e = m.graph.edges[a, b]
             seq = m.next_seq()
             known.add(seq)
+            if isinstance(rec, Obstacle):
+                m.obstacles.append(Obstacle(rec.area, rec.entry, rec.exit, rec.kind, rec.time + offset, rec.term, seq))
+                continue
+            e = m.graph.edges[a, b]
             if isinstance(rec, Failure):
                 e["failures"].append(Failure(rec.kind, rec.time + offset, rec.term, rec.details, seq))
             else:

@@ -407,3 +407,49 @@ def test_saving_into_a_tampered_store_is_refused_and_writes_nothing(tmp_path, sq
         assert conn.execute("SELECT COUNT(*) FROM failures").fetchone()[0] == 2
         assert conn.execute("SELECT COUNT(*) FROM sessions").fetchone()[0] == 1
     conn.close()
+
+
+# -- located obstacles ---------------------------------------------------------------------------
+
+
+def test_a_located_fixed_obstacle_persists_a_crowded_one_expires(tmp_path):
+    from planning.map import block_transit, located_obstacles, transit_blocked
+
+    path = tmp_path / "e.sqlite"
+    m = load_map(IRST)
+    m.now = 30.0
+    block_transit(m, "north", "x_ne", "office_n1")
+    block_transit(m, "central", "x_wc", "lab", "crowding(4)")
+    with ExperienceStore(path) as store:
+        store.save(m, session=Session(0.0, ("office_c1", "central"), "failure"))
+    later = load_map(IRST)
+    with ExperienceStore(path) as store:
+        assert [(o.area, o.entry, o.exit, o.kind) for o in store.obstacles()] == [
+            ("north", "x_ne", "office_n1", "fixed_obstacle"), ("central", "x_wc", "lab", "crowding")]
+        store.load_into(later)
+    assert transit_blocked(later, "north", "x_ne", "office_n1")
+    assert not transit_blocked(later, "central", "x_wc", "lab")  # the crowd has gone (expired)
+    assert len(located_obstacles(later)) == 2
+    # saved again from the loaded map: nothing twice
+    with ExperienceStore(path) as store:
+        store.save(later)
+        assert len(store.obstacles()) == 2
+
+
+def test_a_version_1_store_is_upgraded_with_the_obstacles_table(tmp_path):
+    import sqlite3
+
+    path = tmp_path / "old.sqlite"
+    with ExperienceStore(path) as store:
+        m = load_map(IRST)
+        set_arc_inaccessible(m, "x_wc", "west_n1")
+        store.save(m)
+    with sqlite3.connect(path) as conn:  # as version 1 left it
+        conn.execute("DROP TABLE obstacles")
+        conn.execute("UPDATE meta SET value = '1' WHERE key = 'schema_version'")
+    with ExperienceStore(path) as store:
+        assert store.obstacles() == []
+        later = load_map(IRST)
+        assert store.load_into(later) == [("west_n1", "x_wc")]
+    with sqlite3.connect(path) as conn:
+        assert conn.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone() == (str(SCHEMA_VERSION),)

@@ -113,22 +113,52 @@ def _within(wadj, a, b, h, bound, max_cost_ratio, *, blocked=None, came_from=Non
     makes blocked (the first from the ``came_from`` side of ``a``). More than
     ``cap`` paths raise :class:`~planning.errors.TooManyPaths`.
     """
+    if blocked:
+        return _within_transits(wadj, a, b, h, bound, max_cost_ratio, blocked, came_from, cap)
     found = []
     path = [a]
     on_path = {a}
-    prev = {a: came_from}  # the node each node of the path was entered from
 
     # Iterative DFS over (node, cost so far, neighbour iterator). The exploration
     # order does not matter: the result is sorted at the end.
     stack = [(a, 0.0, iter(wadj[a].items()))]
     while stack:
         v, g, it = stack[-1]
-        cut = blocked.get(v) if blocked else None
-        p = prev[v] if cut else None
         for u, w in it:
             if u in on_path:
                 continue
-            if p and frozenset((p, u)) in cut:
+            gu = g + w
+            if gu + h[u] > bound:
+                continue
+            if u == b:
+                found.append((gu, path + [b]))
+                if len(found) > cap:
+                    raise TooManyPaths(a, b, cap, max_cost_ratio)
+                continue
+            path.append(u)
+            on_path.add(u)
+            stack.append((u, gu, iter(wadj[u].items())))
+            break
+        else:
+            stack.pop()
+            on_path.discard(path.pop())
+    found.sort(key=lambda t: (t[0], t[1]))
+    return [p for _, p in found]
+
+
+def _within_transits(wadj, a, b, h, bound, max_cost_ratio, blocked, came_from, cap):
+    """:func:`_within` where some transits are blocked: the same enumeration, each step checked."""
+    found = []
+    path = [a]
+    on_path = {a}
+    prev = {a: came_from}  # the node each node of the path was entered from
+    stack = [(a, 0.0, iter(wadj[a].items()))]
+    while stack:
+        v, g, it = stack[-1]
+        cut = blocked.get(v)
+        p = prev[v] if cut else None
+        for u, w in it:
+            if u in on_path or (p and frozenset((p, u)) in cut):
                 continue
             gu = g + w
             if gu + h[u] > bound:
@@ -147,7 +177,7 @@ def _within(wadj, a, b, h, bound, max_cost_ratio, *, blocked=None, came_from=Non
             stack.pop()
             on_path.discard(path.pop())
     found.sort(key=lambda t: (t[0], t[1]))
-    return [p for _, p in found]
+    return [q for _, q in found]
 
 
 def _transit_k_cheapest(m, adj, weight, a, b, h, ratio, k, came_from):

@@ -219,3 +219,62 @@ def test_an_arc_cut_and_a_transit_blocked_together(blocked):
     with pytest.raises(NoPath):
         shortest_path(m, "w", "r")
     assert shortest_path(m, "r", "e") == ["r", "c", "e"]
+
+
+# -- the primitives and the idioms, on the scripted navigation level ---------------------------------
+
+
+def _failed_on(scripted, start, path, a, b):
+    from planning.interface import FailureDescription
+
+    nav = scripted(start=start, outcomes=[FailureDescription("obstacle", a, b)], fixed=True)
+    nav.start_navigation(path)
+    nav.wait_navigation()
+    assert (nav.position, nav.history[-2:]) == (a, [path[path.index(a) - 1], a])
+    return nav
+
+
+def test_handle_failure_records_the_obstacle_inside_the_corridor_and_plans_from_the_robots_side(engine, scripted):
+    nav = _failed_on(scripted, "x_wc", ["x_wc", "central", "lab"], "central", "lab")
+    engine.query_once("handle_failure")
+    m = nav.map
+    assert blocked_transits(m) == [("central", "lab", "x_wc"), ("central", "office_c1", "x_wc"),
+                                   ("central", "x_ec", "x_wc")]
+    assert all(e["accessible"] for *_, e in m.graph.edges(data=True))
+    # the robot is in central, entered from x_wc: the plan starts on that side
+    answer = engine.query_once("shortest_path(central, lab, P)")
+    assert answer["P"] == ["central", "x_wc", "west_n1", "west_n2", "x_nw", "north", "x_ne", "east_n", "x_ec",
+                           "central", "lab"]
+    assert engine.query_once("area_get_blocked_transits(central, T)")["T"] is not None
+    assert engine.query_once("transit_blocked(central, lab, x_wc)") is not None
+    assert engine.query_once("transit_blocked(central, lab, x_ec)") is None
+
+
+def test_record_obstacle_in_a_cross_cuts_the_arc(engine, scripted):
+    nav = _failed_on(scripted, "west_s", ["west_s", "x_wc", "west_n1"], "x_wc", "west_n1")
+    engine.query_once("handle_failure")
+    assert not nav.map.graph.edges["x_wc", "west_n1"]["accessible"]
+    assert nav.map.blocked == {}
+
+
+def test_revise_arcs_accessibility_1_says_what_changed(engine, scripted):
+    nav = scripted(start="central")
+    m = nav.map
+    engine.query_once("arc_add_failure_description(central, x_ec, crowding)")
+    engine.query_once("block_transit(north, x_nw, office_n1, crowding)")
+    assert engine.query_once("revise_arcs_accessibility(R)")["R"] == ["arc(central,x_ec,inaccessible)"]
+    nav.sim_time = 200.0
+    assert engine.query_once("revise_arcs_accessibility(R)")["R"] == [
+        "arc(central,x_ec,accessible)", "transit(north,office_n1,x_nw,open)", "transit(north,office_n2,x_nw,open)",
+        "transit(north,x_ne,x_nw,open)"]
+    assert m.blocked == {}
+
+
+def test_block_transit_with_a_bad_transit_is_a_domain_error(engine, scripted):
+    scripted(start="central")
+    from reasoner.bridge.engine import PrologError
+
+    with pytest.raises(PrologError, match="two different passages"):
+        engine.query_once("block_transit(central, lab, lab)")
+    with pytest.raises(PrologError, match="arc"):
+        engine.query_once("block_transit(central, north, lab)")

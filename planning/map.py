@@ -44,6 +44,15 @@ The kind of a description is its functor: ``fixed_obstacle``,
 ``fixed_obstacle(box)`` and ``('fixed_obstacle', 'box')`` all have kind
 ``fixed_obstacle``.
 
+Located obstacles (:func:`block_transit`): an obstacle recorded inside an
+area, between two of its passages, does not make an arc inaccessible; it
+blocks the *transits* through the area that cross it (pairs of the area's
+neighbours, :func:`transits_crossing`), which ``TopoMap.blocked`` holds and the
+planners respect. Its records (:class:`Obstacle`, in ``TopoMap.obstacles``)
+follow the rule table above, folded per transit (a ``crowding`` one expires,
+any other blocks until ``cleared``); :func:`revise_arcs_accessibility` revises
+them with the arcs (``docs/map-format.md``, "Located obstacles").
+
 Cost learning (the paper's "future developments"): every ``crowding`` failure
 on an arc updates its learned crowding cost with an exponential moving average
 (:func:`learn_crowding`), ``learned <- learned + alpha * (observed - learned)``

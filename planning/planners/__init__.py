@@ -25,6 +25,10 @@ the core already runs) and one entry in :data:`PLANNERS`. All of them
 
 * see only arcs believed accessible (``accessible`` is True on the arc): their
   weights hide the others;
+* cross no transit the map believes blocked (a located obstacle inside an area,
+  ``m.blocked``): the searches then run over (node, arrived-by) states, the
+  best paths may be walks that pass such an area twice, and ``came_from=`` says
+  which side of ``a`` a plan starts on (:mod:`planning.planners.core`);
 * check their nodes first, raising :class:`~planning.errors.UnknownNode`, and raise
   :class:`~planning.errors.NoPath`, naming both nodes, when nothing joins them;
 * are deterministic, with this tie-breaking rule:

@@ -128,6 +128,24 @@ CALLS = {
     "revise_arcs_accessibility/0": (
         "arc_add_failure_description(x_wc, west_n1, fixed_obstacle), revise_arcs_accessibility,"
         " node_get_accessible_nodes(x_wc, N)", lambda b, m, n: b["N"] == ["central", "west_s"]),
+    "revise_arcs_accessibility/1": (
+        "arc_add_failure_description(x_wc, west_n1, fixed_obstacle), revise_arcs_accessibility(R)",
+        lambda b, m, n: b["R"] == ["arc(west_n1,x_wc,inaccessible)"]),
+    "block_transit/3": (
+        "block_transit(central, x_wc, lab), shortest_path(x_wc, lab, P)",
+        lambda b, m, n: b["P"] == ["x_wc", "west_n1", "west_n2", "x_nw", "north", "x_ne", "east_n", "x_ec",
+                                   "central", "lab"] and m.graph.edges["central", "lab"]["accessible"]),
+    "block_transit/4": (
+        "block_transit(central, x_wc, lab, crowding(3))",
+        lambda b, m, n: [o.term for o in m.obstacles] == ["crowding(3)"] and "central" in m.blocked),
+    "unblock_transit/3": (
+        "block_transit(central, x_wc, lab), unblock_transit(central, lab, x_wc)", lambda b, m, n: m.blocked == {}),
+    "transit_blocked/3": (
+        "block_transit(central, x_wc, lab), transit_blocked(central, x_ec, x_wc), "
+        "( transit_blocked(central, lab, x_ec) -> Open = no ; Open = yes )", lambda b, m, n: b["Open"] == "yes"),
+    "area_get_blocked_transits/2": (
+        "block_transit(north, x_nw, office_n1), area_get_blocked_transits(north, T)",
+        lambda b, m, n: b["T"] is not None and len(b["T"]) == 3),
     "object_location/2": ("object_location(printer_ux, N)", lambda b, m, n: b["N"] == "printer_room"),
     "start_navigation/1": (
         "start_navigation([reception, west_s])",

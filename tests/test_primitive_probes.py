@@ -73,7 +73,8 @@ def world(eng):
 
 # -- valid inputs, by parameter name first, then by type --------------------------------------
 
-VALID_BY_NAME = {"Planner": "shortest_path", "Object": "printer_ux", "Facing": "north", "To": "west_s"}
+VALID_BY_NAME = {"Planner": "shortest_path", "Object": "printer_ux", "Facing": "north", "To": "west_s",
+                 "Area": "west_s", "Entry": "reception", "Exit": "x_wc"}
 VALID_BY_TYPE = {
     "node": "reception",
     "atom": "reception",

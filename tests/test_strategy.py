@@ -335,9 +335,12 @@ def test_worked_example_reacts_to_an_obstacle(engine, scripted, tmp_path, fixed)
     nav = scripted(outcomes=[(obstacle_on(1), 3.0)], fixed=fixed)
     load_strategy(engine, worked_example(tmp_path), exclusive=True)
     out = run_entry(engine, "navigate_to(printer_room)")
-    cut = engine.query_once("arc_accessible(west_s, x_wc)") is None
+    # a fixed obstacle is recorded where it stands: inside west_s, between reception and x_wc
+    # (record_obstacle/3); the arc itself stays accessible
+    cut = engine.query_once("transit_blocked(west_s, reception, x_wc)") is not None
     assert cut == fixed
-    if fixed:   # the only way on is cut: no path is left
+    assert engine.query_once("arc_accessible(west_s, x_wc)") is not None
+    if fixed:   # the only way on is blocked: no path is left from the robot's side
         assert (out.outcome, out.reason) == ("failure", "failed(shortest_path(west_s, printer_room, _))")
         assert len(nav.started) == 1
     else:       # a crowd: beep, wait 5 s, and go on along a new plan from west_s

@@ -108,10 +108,10 @@ def revise_arcs_accessibility(ctx):
     return "[" + ",".join(terms) + "]"  # node ids are identifiers: plain atoms
 
 
-@primitive("block_transit", "+Area:node, +From:node, +To:node, +Description:term", "det", "map",
-           "Record a located obstacle in Area between its passages to From and To (e.g. crowding: it expires) and believe the transits it crosses blocked.")
-@primitive("block_transit", "+Area:node, +From:node, +To:node", "det", "map",
-           "Record a fixed obstacle inside Area between its passages to From and To: the transits through Area that cross it are believed blocked, its arcs stay accessible.")
+@primitive("block_transit", "+Area:node, +Entry:node, +Exit:node, +Description:term", "det", "map",
+           "Record a located obstacle in Area between its passages to Entry and Exit (e.g. crowding: it expires) and believe the transits it crosses blocked.")
+@primitive("block_transit", "+Area:node, +Entry:node, +Exit:node", "det", "map",
+           "Record a fixed obstacle inside Area between its passages to Entry (where the robot came in) and Exit (where it was heading): the transits through Area that cross it are believed blocked, its arcs stay accessible.")
 def block_transit(ctx, area, frm, to, description="fixed_obstacle"):
     m = need_map(ctx)
     try:
@@ -123,8 +123,8 @@ def block_transit(ctx, area, frm, to, description="fixed_obstacle"):
              f"(blocked transits of {area}: {shown})")
 
 
-@primitive("unblock_transit", "+Area:node, +From:node, +To:node", "det", "map",
-           "Believe the transit through Area between From and To clear again, forgetting its earlier records.")
+@primitive("unblock_transit", "+Area:node, +Entry:node, +Exit:node", "det", "map",
+           "Believe the transit through Area between Entry and Exit clear again, forgetting its earlier records.")
 def unblock_transit(ctx, area, frm, to):
     m = need_map(ctx)
     try:
@@ -134,8 +134,8 @@ def unblock_transit(ctx, area, frm, to):
     ctx.emit(f"map: transit {frm} - {area} - {to} cleared")
 
 
-@primitive("transit_blocked", "+Area:node, +From:node, +To:node", "semidet", "map",
-           "Succeeds if Area is believed blocked between its passages to From and To (a located obstacle).")
+@primitive("transit_blocked", "+Area:node, +Entry:node, +Exit:node", "semidet", "map",
+           "Succeeds if Area is believed blocked between its passages to Entry and Exit (a located obstacle).")
 def transit_blocked(ctx, area, frm, to):
     try:
         return pmap.transit_blocked(need_map(ctx), area, frm, to)
@@ -144,7 +144,7 @@ def transit_blocked(ctx, area, frm, to):
 
 
 @primitive("area_get_blocked_transits", "+Area:node, -Pairs:term", "det", "map",
-           "The transits through Area believed blocked, as From-To pairs (From before To), sorted.")
+           "The transits through Area believed blocked, as P-Q pairs of its neighbours (P before Q), sorted.")
 def area_get_blocked_transits(ctx, area):
     pairs = pmap.blocked_transits(need_map(ctx), area)
     return "[" + ",".join(f"{p}-{q}" for _, p, q in pairs) + "]"  # node ids are identifiers: plain atoms

@@ -143,37 +143,37 @@ tacnav:sim_time(T) :- query_time(T).
 %   Category: map.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
-%!  block_transit(+Area, +From, +To) is det.
+%!  block_transit(+Area, +Entry, +Exit) is det.
 %
-%   Record a fixed obstacle inside Area between its passages to From and To: the transits through Area that cross it are believed blocked, its arcs stay accessible.
+%   Record a fixed obstacle inside Area between its passages to Entry (where the robot came in) and Exit (where it was heading): the transits through Area that cross it are believed blocked, its arcs stay accessible.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
-%!  block_transit(+Area, +From, +To, +Description) is det.
+%!  block_transit(+Area, +Entry, +Exit, +Description) is det.
 %
-%   Record a located obstacle in Area between its passages to From and To (e.g. crowding: it expires) and believe the transits it crosses blocked.
+%   Record a located obstacle in Area between its passages to Entry and Exit (e.g. crowding: it expires) and believe the transits it crosses blocked.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
-%!  unblock_transit(+Area, +From, +To) is det.
+%!  unblock_transit(+Area, +Entry, +Exit) is det.
 %
-%   Believe the transit through Area between From and To clear again, forgetting its earlier records.
+%   Believe the transit through Area between Entry and Exit clear again, forgetting its earlier records.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
-%!  transit_blocked(+Area, +From, +To) is semidet.
+%!  transit_blocked(+Area, +Entry, +Exit) is semidet.
 %
-%   Succeeds if Area is believed blocked between its passages to From and To (a located obstacle).
+%   Succeeds if Area is believed blocked between its passages to Entry and Exit (a located obstacle).
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  area_get_blocked_transits(+Area, -Pairs) is det.
 %
-%   The transits through Area believed blocked, as From-To pairs (From before To), sorted.
+%   The transits through Area believed blocked, as P-Q pairs of its neighbours (P before Q), sorted.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.

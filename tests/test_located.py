@@ -17,7 +17,7 @@ import math
 
 import pytest
 
-from planning.errors import NoPath, UnknownArc
+from planning.errors import NoPath, TooManyPaths, UnknownArc
 from planning.map import (
     block_transit,
     blocked_transits,
@@ -278,3 +278,53 @@ def test_block_transit_with_a_bad_transit_is_a_domain_error(engine, scripted):
         engine.query_once("block_transit(central, lab, lab)")
     with pytest.raises(PrologError, match="arc"):
         engine.query_once("block_transit(central, north, lab)")
+
+
+# -- on a generated building: what the planners give crosses nothing, and costs no more ----------------
+
+
+def _crosses(m, walk, came_from=None):
+    prev = [came_from] + walk[:-1]
+    return any(p and frozenset((p, u)) in m.blocked.get(v, ())
+               for p, v, u in zip(prev, walk, walk[1:]))
+
+
+def test_on_building300_with_random_obstacles_no_plan_crosses_one():
+    import random
+
+    from planning.map import load_map
+
+    m = load_map("scenarios/maps/building300.yaml")
+    rng = random.Random(11)
+    corridors = [n for n, t in m.graph.nodes(data="type") if t == "corridor" and m.graph.degree(n) >= 2]
+    for area in rng.sample(corridors, 25):
+        p, q = rng.sample(sorted(m.graph.adj[area]), 2)
+        block_transit(m, area, p, q)
+    nodes = sorted(m.graph.nodes)
+    checked, compared = 0, []
+    for _ in range(40):
+        a, b = rng.sample(nodes, 2)
+        try:
+            walk = shortest_path(m, a, b)
+        except NoPath:
+            continue
+        assert walk[0] == a and walk[-1] == b and not _crosses(m, walk)
+        try:
+            simple = all_paths(m, a, b, max_cost_ratio=1.5, max_paths=5)
+        except NoPath:
+            simple = []
+        for s in simple:  # simple paths that cross nothing, cheapest first, none cheaper than the walk
+            assert not _crosses(m, s) and len(set(s)) == len(s)
+            assert path_cost(m, s) >= path_cost(m, walk) - 1e-9
+        assert [path_cost(m, s) for s in simple] == sorted(path_cost(m, s) for s in simple)
+        try:  # Yen's over blocked transits against the plain enumeration within the same ratio
+            every = all_paths(m, a, b, max_cost_ratio=1.2)
+        except (NoPath, TooManyPaths):
+            every = None
+        if every is not None:
+            yen = all_paths(m, a, b, max_cost_ratio=1.2, max_paths=5)
+            assert [round(path_cost(m, s), 9) for s in yen] == [round(path_cost(m, s), 9) for s in every[:5]]
+            compared.append(len(every))
+        assert not _crosses(m, easiest_path(m, a, b))
+        checked += 1
+    assert checked >= 20 and len(compared) >= 10 and max(compared) > 1

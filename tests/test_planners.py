@@ -523,6 +523,7 @@ def test_no_module_of_planning_runs_a_search_loop_of_its_own():
     allowed = {
         ("planning/planners/core.py", "search"),
         ("planning/planners/paths.py", "_k_cheapest"),  # Yen's candidate paths
+        ("planning/planners/paths.py", "_transit_spur"),  # best-first over simple partial paths
         ("planning/planners/constrained.py", "_enumerate_constrained"),  # best-first over partial paths
     }
     root = Path(__file__).resolve().parent.parent

@@ -14,6 +14,7 @@ from __future__ import annotations
 import logging
 import math
 import warnings
+from dataclasses import replace
 from heapq import heappop, heappush
 from typing import Sequence
 
@@ -317,11 +318,8 @@ def _legs(m, stops, cost, came_from):
 
 
 def _unord_walk_ignoring_transits(m, a, b, via, cost):
-    saved, m.blocked = m.blocked, {}
-    try:
-        return shortest_unord_constrained_path(m, a, b, via, cost=cost)
-    finally:
-        m.blocked = saved
+    """The best walk through ``via`` over the arcs alone (a lower bound of the simple paths' costs)."""
+    return shortest_unord_constrained_path(replace(m, blocked={}), a, b, via, cost=cost)
 
 
 def shortest_ord_constrained_path(m: TopoMap, a: str, b: str, via: Sequence[str], *, cost="geometric",

@@ -80,8 +80,7 @@ def all_paths(
     never passes an area twice, so the way out of a corridor and back into it
     by its other end is not among them (the best-path planners give that walk).
     The ratio is then relative to the cheapest such path, and ``max_paths``
-    is met by the enumeration below with a bound widened until enough paths
-    qualify (:func:`_transit_k_cheapest`).
+    is met by Yen's algorithm over them (:func:`_transit_k_cheapest`).
 
     Raises ``UnknownNode``, ``NoPath`` (no accessible path), ``TooManyPaths`` and
     ``ValueError`` (bad bounds).
@@ -183,40 +182,26 @@ def _within_transits(wadj, a, b, h, bound, max_cost_ratio, blocked, came_from, c
 def _transit_k_cheapest(m, adj, weight, a, b, h, ratio, k, came_from):
     """:func:`all_paths` with blocked transits: the simple paths that cross none, within the bounds.
 
-    ``h`` (the distances to ``b``, blocked transits ignored) is a lower bound of
-    the cost left. The least cost is that of the cheapest simple path, found by
-    enumerating within a bound widened from the cheapest walk's cost; with
-    ``max_paths`` the bound is widened (by half each time) until ``k`` paths
-    lie within it, or it reaches the ratio's bound or the total cost of the arcs
-    (no simple path costs more): the ``k`` cheapest are then among those found.
+    ``h`` (the distances to ``b``, blocked transits ignored) is a lower bound of the cost left.
+    Yen's algorithm as without them (:func:`_k_cheapest`), each spur starting on the side its
+    root came in by (:func:`_transit_spur`); the least cost of the ratio is that of Yen's
+    first path, the cheapest simple path that crosses no blocked transit. Without
+    ``max_paths``, the depth-first enumeration within the ratio's bound, each step checked.
     """
     wadj = WeightedAdjacency(adj, weight, h)
-    first = best_walk_cost(m, adj, weight, a, b, came_from)
-    if first is None:
-        raise NoPath(a, b, "every way crosses a blocked transit")
-    total = sum(c for v in h for c in wadj[v].values()) / 2 + 1.0
-    bound, least = limit(first), None
-    while True:
-        cap = bound >= total
-        paths = _within(wadj, a, b, h, min(bound, total), ratio, blocked=m.blocked, came_from=came_from)
-        if paths and least is None:
-            least = path_cost_of(wadj, paths[0])
-            if ratio is not None:  # every path within the ratio's bound, then stop
-                paths = _within(wadj, a, b, h, limit(ratio * least), ratio, blocked=m.blocked, came_from=came_from)
-                return paths if k is None else paths[:k]
-        if paths and (k is not None and len(paths) >= k):
-            return paths[:k]
-        if cap:
-            if not paths:
-                raise NoPath(a, b, "no simple path crosses no blocked transit")
-            return paths if k is None else paths[:k]
-        bound = limit(bound * 1.5)
-
-
-def best_walk_cost(m, adj, weight, a, b, came_from):
-    """The cost of the cheapest walk from ``a`` to ``b`` that crosses no blocked transit (None: none)."""
-    found = best_walk(adj, m.blocked, a, b, weight, came_from=came_from)
-    return None if found is None else found[0]
+    bound = math.inf
+    if ratio is not None or k is not None:
+        first = _k_cheapest(adj, weight, a, b, h, 1, math.inf, m.blocked, came_from)
+        if not first:
+            raise NoPath(a, b, "no simple path crosses no blocked transit")
+        if ratio is not None:
+            bound = limit(ratio * path_cost_of(wadj, first[0]))
+        if k is not None:
+            return _k_cheapest(adj, weight, a, b, h, k, bound, m.blocked, came_from)
+    paths = _within(wadj, a, b, h, bound, ratio, blocked=m.blocked, came_from=came_from)
+    if not paths:
+        raise NoPath(a, b, "no simple path crosses no blocked transit")
+    return paths
 
 
 def path_cost_of(wadj, path) -> float:
@@ -249,7 +234,45 @@ def _spur(adj, weight, source, target, h, budget):
     return None
 
 
-def _k_cheapest(adj, weight, a, b, h, k, bound):
+def _transit_spur(wadj, blocked, source, side, target, h, budget, nodes, arcs, *, cap=200_000):
+    """:func:`_spur` where some transits are blocked: the cheapest *simple* path that crosses none.
+
+    ``side``: the node ``source`` was entered from; ``nodes`` and ``arcs``: hidden as by
+    :func:`~planning.planners.weights.avoiding`. First the state search
+    (:func:`~planning.planners.core.best_walk`): its walk is the answer when it is simple
+    (a simple path is a walk, so none is cheaper). When it passes an area twice, a best-first
+    search over simple partial paths, guided by ``h`` (admissible: the distances to ``target``
+    with no transit blocked), gives the cheapest simple one; it expands at most ``cap``
+    partial paths (then it gives up: None).
+    """
+    found = best_walk(wadj, blocked, source, target, GivenCost(nodes=nodes, arcs=arcs), came_from=side,
+                      heuristic=h.get, budget=budget)
+    if found is None:
+        return None
+    walk = found[1]
+    if len(set(walk)) == len(walk):
+        return walk
+    heap = [(h[source], 0.0, (source,))]
+    for _ in range(cap):
+        if not heap:
+            return None
+        _, g, path = heappop(heap)
+        x = path[-1]
+        if x == target:
+            return list(path)
+        cut = blocked.get(x)
+        p = path[-2] if len(path) > 1 else side
+        for u, w in wadj[x].items():
+            if u in path or u in nodes or (x, u) in arcs or (cut and p and frozenset((p, u)) in cut):
+                continue
+            hu = h.get(u)
+            if hu is None or g + w + hu > budget:
+                continue
+            heappush(heap, (g + w + hu, g + w, path + (u,)))
+    return None
+
+
+def _k_cheapest(adj, weight, a, b, h, k, bound, blocked=None, came_from=None):
     """The first ``k`` simple paths within ``bound`` in (cost, node ids) order: Yen's algorithm.
 
     Yen's paths come out in order of cost (each is the cheapest simple path not found yet);
@@ -265,8 +288,17 @@ def _k_cheapest(adj, weight, a, b, h, k, bound):
     def cost(p):
         return sum(wadj[u][v] for u, v in zip(p, p[1:]))
 
+    if blocked:  # the spur from the root's last node starts on the side its root came in by
+        def spur_from(root, nodes, arcs, budget):
+            side = root[-2] if len(root) > 1 else came_from
+            return _transit_spur(wadj, blocked, root[-1], side, b, h, budget, nodes, arcs)
+    else:
+        def spur_from(root, nodes, arcs, budget):
+            return _spur(wadj, avoiding(given, nodes=nodes, arcs=arcs) if nodes or arcs else given, root[-1], b, h,
+                         budget)
+
     slack = 1e-9 * bound if bound != math.inf else math.inf  # the spur budgets are rounded sums
-    first = _spur(wadj, given, a, b, h, bound + slack)
+    first = spur_from([a], frozenset(), frozenset(), bound + slack)
     if first is None or cost(first) > bound:
         return []
     found = []
@@ -288,9 +320,8 @@ def _k_cheapest(adj, weight, a, b, h, k, bound):
                 g += wadj[prev[i - 1]][prev[i]]
             root = prev[: i + 1]
             v = prev[i]
-            blocked_arcs = {(v, u) for u in nexts[tuple(root)]}
-            spur_weight = avoiding(given, nodes=set(root[:-1]), arcs=blocked_arcs)
-            spur = _spur(wadj, spur_weight, v, b, h, bound - g + slack)
+            taken = {(v, u) for u in nexts[tuple(root)]}
+            spur = spur_from(root, set(root[:-1]), taken, bound - g + slack)
             if spur is None:
                 continue
             cand = root[:-1] + spur

@@ -5,17 +5,24 @@
     than giving it the whole path at once, this strategy splits the path into
     straight pieces (rectify_path/2), navigates piece by piece and queries the
     position after each: when the robot is not where the piece ends, it
-    replans from where it is (at most max_rounds/1 plans).  Each piece starts
+    replans from where it is (at most max_plans/1 plans).  Each piece starts
     at a turn, so the robot is told where to turn instead of having to
     recognise the crossing itself.
 */
 
 :- strategy(navigate_to/1, "Navigate the shortest path in straight pieces, checking the position after each.").
 
+%!  max_plans(-N) is det.
+%   Plans (rounds) allowed before the strategy gives up: more than
+%   max_rounds/1, since a dumb level or missed landmarks send the robot
+%   off its path often, and each time it replans.
+max_plans(12).
+
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
     resolve_goal(Goal, Target),
-    rounds(monitor, Target).
+    max_plans(Max),
+    rounds(monitor, Target, Max).
 
 %!  monitor(+Target) is semidet.
 %   One round (rounds/2): plan from where the robot is, navigate the pieces

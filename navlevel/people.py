@@ -37,7 +37,7 @@ import numpy as np
 
 from planning.map import rect
 
-from .world import pybullet
+from .world import TICK
 
 __all__ = ["PERSON_RADIUS", "PERSON_HEIGHT", "MARGIN", "SIGNAL_RADIUS", "ASIDE_TIME", "UPDATE_PERIOD", "People"]
 
@@ -50,7 +50,6 @@ ASIDE_SPEED = 0.8
 MIN_WALK = 1.0
 RETRIES = 5
 _PARK = -1000.0
-_TICK = 0.1
 _UPRIGHT = (0.0, 0.0, 0.0, 1.0)
 try:  # the C function itself (np.count_nonzero is a Python wrapper)
     from numpy._core.multiarray import count_nonzero as _count
@@ -70,7 +69,7 @@ class People:
 
     def __init__(self, world, rng: np.random.Generator):
         self.world = world
-        self.cid = world.client._client
+        self._reset_pose = world.client.resetBasePositionAndOrientation  # through the world's client
         self.rng = rng
         self.ids: list[int] = []  # body ids
         self.z = np.zeros(0, dtype=complex)
@@ -99,7 +98,19 @@ class People:
 
     @property
     def count(self) -> int:
+        """How many people are about."""
         return int(self._act.size)
+
+    @property
+    def active_ids(self) -> list[int]:
+        """The indices of the people about (into ``ids``, ``z``, ...), in the order of :meth:`positions`."""
+        return list(self._act_list)
+
+    def clearance(self, x: float, y: float) -> float:
+        """The distance from the point to the nearest person's disc (``inf`` when nobody is about)."""
+        if not self._act.size:
+            return math.inf
+        return float(np.abs(self.z[self._act] - complex(x, y)).min()) - PERSON_RADIUS
 
     def positions(self) -> np.ndarray:
         """The active people's positions, (n, 2) (do not modify)."""
@@ -116,6 +127,10 @@ class People:
             for i, p in zip(act.tolist(), z.tolist()):
                 out.setdefault(i, []).append((t, p.real, p.imag))
         return out
+
+    def snapshots(self):
+        """``(t, positions)`` at 10 Hz while anyone is about, positions a complex array (do not modify)."""
+        return [(t, z) for t, _, z in self._log]
 
     def _refresh(self):
         self._act = np.flatnonzero(self.active)
@@ -187,7 +202,7 @@ class People:
     def hold(self, t: float) -> None:
         """A control tick without a people update: log them where they stand."""
         if self._act.size:
-            self._log.append((round(t + _TICK, 6), self._act, self._last))
+            self._log.append((round(t + TICK, 6), self._act, self._last))
 
     def update(
         self, t: float, robot, obstacle_array: np.ndarray, dt: float = UPDATE_PERIOD, *, sight: float | None = None
@@ -202,9 +217,7 @@ class People:
         if t + 1e-9 >= self._next_end:
             for i in np.flatnonzero(self.active & (self.ends <= t + 1e-9)):
                 self.active[i] = False
-                pybullet.resetBasePositionAndOrientation(
-                    self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1), physicsClientId=self.cid
-                )
+                self._reset_pose(self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1))
                 self.body[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
                 self._behind.discard(int(i))
             self._refresh()
@@ -302,8 +315,7 @@ class People:
             z = self.z.copy()
             z[act] = new
             self.z = z
-        reset = pybullet.resetBasePositionAndOrientation
-        cid = self.cid
+        reset = self._reset_pose
         ids, body, behind = self.ids, self.body, self._behind
         h = PERSON_HEIGHT / 2
         rz = complex(rx, ry)
@@ -313,12 +325,12 @@ class People:
                 if sight is not None and abs(q - rz) >= sight and abs(body[i] - rz) >= sight:
                     behind.add(i)
                     continue
-                reset(ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=cid)
+                reset(ids[i], (q.real, q.imag, h), _UPRIGHT)
                 body[i] = q
                 behind.discard(i)
         self._pos = None
         self._last = new
-        self._log.append((round(t + _TICK, 6), act, new))
+        self._log.append((round(t + TICK, 6), act, new))
 
     def sync(self) -> None:
         """Move every body that lags behind its person (see :meth:`update`) to where they are."""
@@ -327,7 +339,7 @@ class People:
         h = PERSON_HEIGHT / 2
         for i in sorted(self._behind):
             q = complex(self.z[i])
-            pybullet.resetBasePositionAndOrientation(self.ids[i], (q.real, q.imag, h), _UPRIGHT, physicsClientId=self.cid)
+            self._reset_pose(self.ids[i], (q.real, q.imag, h), _UPRIGHT)
             self.body[i] = q
         self._behind.clear()
 

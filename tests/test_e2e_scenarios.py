@@ -24,8 +24,8 @@ def run(name, tmp_path, **kw):
     result = run_scenario(SC / f"{name}.yaml", out_dir=out, **kw)
     on_disk = json.loads((out / "result.json").read_text())
     assert on_disk == {k: v for k, v in result.items() if k not in ("trace_text", "out_dir")}
-    steps = (out / "steps.txt").read_text()
-    return on_disk, steps
+    assert (out / "steps.txt").read_text().strip()  # the step log is written (its wording is not pinned)
+    return on_disk
 
 
 def kinds(result):
@@ -33,14 +33,13 @@ def kinds(result):
 
 
 def test_irst_printer_is_the_papers_section_6_session(tmp_path):
-    r, steps = run("irst_printer", tmp_path)
+    r = run("irst_printer", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
     # planned along the west corridor, failed at the obstacle just past x_wc ...
     assert r["planned_paths"][0] == WEST
     assert kinds(r) == [("obstacle", ("x_wc", "west_n1"))]
     assert r["history"][:3] == ["reception", "west_s", "x_wc"]
-    assert "perceive fixed obstacle: yes" in steps
-    # ... cut the arc, replanned from x_wc along the central, east, north and west corridors
+    # ... perceived it fixed, cut the arc, replanned from x_wc along the central, east, north and west corridors
     assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
     assert r["planned_paths"][1] == ["x_wc"] + ROUND
     assert r["history"][3:] == ROUND
@@ -60,30 +59,39 @@ def test_same_scenario_and_seed_give_the_same_result(tmp_path):
 
 
 def test_plain_plan_execute(tmp_path):
-    r, _ = run("plain", tmp_path)
+    r = run("plain", tmp_path)
     assert r["outcome"] == "success" and r["history"] == WEST
     assert (r["navigations"], r["replans"], r["failures"]) == (1, 0, [])
     assert 20 < r["distance"] < 30
 
 
 def test_crowd_cleared_by_signalling(tmp_path):
-    r, steps = run("crowd_signal", tmp_path)
+    r = run("crowd_signal", tmp_path)
     assert r["outcome"] == "success"
-    assert "perceive crowding: yes" in steps and "robot presence signalled" in steps
+    assert kinds(r) == [("obstacle", ("west_n1", "west_n2"))]      # the crowd stopped the robot once
+    # it beeped, waited and went on along the same path (restart_navigation/0): no new plan
+    assert r["planned_paths"] == [WEST] and r["navigations"] == 1
     assert r["history"] == WEST  # the way was cleared: no detour
-    assert r["inaccessible_arcs"] == []
+    assert r["inaccessible_arcs"] == [] and r["revisions"] == []
+    trace = (tmp_path / "crowd_signal" / "trace.txt").read_text()
+    assert "signal_robot_presence: success" in trace and "restart_navigation: success" in trace
 
 
 def test_crowd_persisting_until_least_crowded(tmp_path):
-    r, steps = run("crowd_persist", tmp_path)
+    r = run("crowd_persist", tmp_path)
     assert r["outcome"] == "success"
-    assert steps.count("perceive crowding: yes") >= 2
-    assert "replan least_crowded_path" in steps
+    assert kinds(r)[:2] == [("obstacle", ("west_n1", "west_n2"))] * 2   # the crowd stayed
+    # then a least crowded plan round the ring, not through the crowded arc
+    last = r["planned_paths"][-1]
+    assert ("west_n1", "west_n2") not in set(zip(last, last[1:])) and last[-1] == "printer_room"
+    assert r["replans"] >= 1
+    # belief revision, when it planned, made the crowded arc inaccessible (for crowding_expiry)
+    assert r["revisions"][0]["arc"] == ["west_n1", "west_n2"] and r["revisions"][0]["belief"] == "inaccessible"
     assert "central" in r["history"] and "west_n2" in r["history"]
 
 
 def test_emergency_stop_then_restart(tmp_path):
-    r, _ = run("emergency_stop", tmp_path)
+    r = run("emergency_stop", tmp_path)
     assert r["outcome"] == "success" and r["history"] == WEST
     assert [k for k, _ in kinds(r)] == ["emergency_stop"]
     assert r["failures"][0]["at"] == pytest.approx(12.0, abs=0.2)
@@ -91,17 +99,17 @@ def test_emergency_stop_then_restart(tmp_path):
 
 
 def test_bumper_handled_like_an_obstacle(tmp_path):
-    r, steps = run("bumper", tmp_path)
+    r = run("bumper", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
     assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
-    assert "perceive fixed obstacle: no" in steps  # the sonar cannot see a low box
-    # the second unexplained bump records the obstacle inside west_n1, between x_wc and west_n2
+    # the sonar cannot see a low box; the second unexplained bump records the obstacle inside
+    # west_n1, between x_wc and west_n2 (no arc is cut)
     assert (r["inaccessible_arcs"], r["blocked_transits"]) == ([], [["west_n1", "west_n2", "x_wc"]])
     assert r["history"][-len(ROUND):] == ROUND
 
 
 def test_missed_landmark_replans_from_the_actual_position(tmp_path):
-    r, _ = run("landmark_miss", tmp_path)
+    r = run("landmark_miss", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "office_c1"
     assert r["failures"][0]["kind"] == "lost"
     assert r["history"][:4] == ["reception", "west_s", "x_wc", "west_n1"]  # went straight on
@@ -110,7 +118,7 @@ def test_missed_landmark_replans_from_the_actual_position(tmp_path):
 
 
 def test_unreachable_goal_is_a_failure_with_its_reason(tmp_path):
-    r, _ = run("unreachable", tmp_path)
+    r = run("unreachable", tmp_path)
     assert r["outcome"] == "failure"
     assert "no_path" in r["reason"]
     # the west corridor's arc (the robot stood in the cross x_wc), then the obstacle inside the
@@ -121,26 +129,28 @@ def test_unreachable_goal_is_a_failure_with_its_reason(tmp_path):
 
 
 def test_monitoring_a_dumb_navigation_level(tmp_path):
-    r, _ = run("dumb_monitored", tmp_path)
+    r = run("dumb_monitored", tmp_path)
     assert r["outcome"] == "success" and r["navlevel"] == "dumb"
     assert r["navigations"] >= 2  # piece by piece
-    plain, _ = run("dumb_monitored", tmp_path / "pe", strategy="plan_execute.pl")
+    plain = run("dumb_monitored", tmp_path / "pe", strategy="plan_execute.pl")
     assert plain["outcome"] == "failure"
     assert "the strategy succeeded but the robot is in" in plain["reason"]
     assert plain["final_node"] != "office_c1"
 
 
 def test_branch_and_perceive(tmp_path):
-    r, steps = run("branch_perceive", tmp_path)
+    r = run("branch_perceive", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
-    assert "plan all_paths" in steps
+    # the paths agreed as far as x_wc: it went there, looked, and chose the other way without a failure
+    assert (r["navigations"], r["failures"]) == (2, [])
+    assert r["planned_paths"] == []  # every plan came from all_paths/4, none from a single-path planner
     assert r["history"][:3] == ["reception", "west_s", "x_wc"]
     assert r["history"][3:] == ROUND
     assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
 
 
 def test_moves(tmp_path):
-    r, steps = run("moves", tmp_path)
+    r = run("moves", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "office_n2"
     assert "moves_to_path" in (tmp_path / "moves" / "trace.txt").read_text()
 
@@ -199,7 +209,7 @@ def test_animate_writes_the_gif(tmp_path):
 
 
 def test_obstacle_inside_a_corridor_is_located_and_the_room_reached_from_the_other_end(tmp_path):
-    r, steps = run("corridor_obstacle", tmp_path)
+    r = run("corridor_obstacle", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "lab"
     assert kinds(r) == [("obstacle", ("central", "lab"))]
     # recorded where it stands: no arc is cut, the transits of central that cross it are blocked
@@ -209,7 +219,6 @@ def test_obstacle_inside_a_corridor_is_located_and_the_room_reached_from_the_oth
     # one replan, from the robot's side: out the way it came, round the ring, in again from the east
     assert r["planned_paths"][1] == ["central", "x_wc", "west_n1", "west_n2", "x_nw", "north", "x_ne", "east_n",
                                      "x_ec", "central", "lab"]
-    assert "replan shortest_path central (entered from x_wc) -> lab" in steps
     assert r["history"] == ["office_w1", "west_s", "x_wc", "central", "x_wc", "west_n1", "west_n2", "x_nw",
                             "north", "x_ne", "east_n", "x_ec", "central", "lab"]
     assert (r["navigations"], r["replans"]) == (2, 1)
@@ -218,10 +227,10 @@ def test_obstacle_inside_a_corridor_is_located_and_the_room_reached_from_the_oth
 def test_obstacle_in_the_north_corridor_monitored_reaches_the_room_from_the_west(tmp_path):
     # seed 7 of the irst_disturbed family: before obstacles were located, monitored.pl cut the
     # office's only door and ended with no_path(north, office_n1)
-    r, steps = run("north_obstacle", tmp_path)
+    r = run("north_obstacle", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "office_n1", r["reason"]
     assert ("obstacle", ("north", "office_n1")) in kinds(r)
-    assert "no path" not in steps
+    assert len(r["planned_paths"]) == r["replans"] + 1  # every planner call found a path
     assert r["inaccessible_arcs"] == []
     assert ["north", "office_n1", "x_ne"] in r["blocked_transits"]
     # in from the corridor's west end, the door's side of the obstacle
@@ -229,7 +238,7 @@ def test_obstacle_in_the_north_corridor_monitored_reaches_the_room_from_the_west
 
 
 def test_belief_revision_a_crowded_arc_comes_back_after_its_expiry_a_fixed_obstacle_stays(tmp_path):
-    r, steps = run("crowd_expiry", tmp_path)
+    r = run("crowd_expiry", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room", r["reason"]
     revisions = r["revisions"]
     arc = ["west_n1", "west_n2"]

@@ -82,6 +82,7 @@ def main(args) -> int:
     from planning.errors import TacnavError
 
     from reasoner.bridge.engine import Engine, PrologError
+    from reasoner.run.scenario import resolve_strategy
 
     if args.map and args.scenario:
         return _error("give --map or --scenario, not both (a scenario names its map)")
@@ -118,11 +119,11 @@ def main(args) -> int:
             stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
             print(f"% {stamp}{line}", flush=True)
 
-    engine.set_context(map=m, nav=_InterruptibleNav(sim) if sim is not None else None, log=log)
+    engine.set_context(map=m, nav=sim, log=log, limits=_Interruptible() if sim is not None else None)
     try:
         for f in dict.fromkeys(strategies):
             try:
-                entries = _load_strategy(engine, f)
+                entries = _load_strategy(engine, resolve_strategy(f, Path.cwd(), source="--strategy"))
             except (TacnavError, PrologError, OSError) as exc:
                 return _error(str(exc))
             banner.append(f"strategy {Path(f).name}: entries {', '.join(entries) or 'none'}")
@@ -157,37 +158,34 @@ class _PythonSigint:
         return False
 
 
-class _InterruptibleNav:
-    """The simulation, with Ctrl-C raising KeyboardInterrupt inside the long calls.
+class _Interruptible:
+    """The shell's bounds on the navigation level (the context's ``limits``): Ctrl-C stops a long call.
 
     ``wait_navigation`` and ``wait`` run the simulator in Python for as long as
     simulated time needs; there Prolog's signal handler could only act once they
     return. Inside them SIGINT goes to Python instead: the call stops, and the
     bridge turns the KeyboardInterrupt into ``tacnav_error(interrupted, ...)``,
-    which the toplevel prints before the next prompt.
+    which the toplevel prints before the next prompt. No time limit, and a
+    query takes no simulated time (see :mod:`reasoner.primitives.context`).
     """
 
-    def __init__(self, nav):
-        self._nav = nav
+    query_tick = 0.0
 
-    def __getattr__(self, name):
-        return getattr(self._nav, name)
+    def check(self) -> None:
+        pass
 
-    def wait_navigation(self, timeout=None):
+    def wait_navigation(self, nav, timeout=None):
         with _PythonSigint():
-            return self._nav.wait_navigation(timeout)
+            return nav.wait_navigation(timeout)
 
-    def wait(self, seconds):
+    def wait(self, nav, seconds):
         with _PythonSigint():
-            return self._nav.wait(seconds)
+            return nav.wait(seconds)
 
 
 def _load_strategy(engine, path) -> list[str]:
-    try:
-        from reasoner.run.strategy import load_strategy
-    except ImportError:  # the strategy loader not there: plain consult
-        engine.consult(path)
-        return []
+    from reasoner.run.strategy import load_strategy
+
     info = load_strategy(engine, path, exclusive=False)
     return sorted(info.entries)
 

@@ -35,14 +35,13 @@ def came_from(ctx, m, a: str) -> str | None:
 
     None (any side) unless ``a`` has blocked transits, a navigation level is
     set, the robot is in ``a`` and its history shows the area it came from (a
-    neighbour of ``a``). The history is read without the tick a strategy's
-    query takes (the run's navigation wrapper keeps the level as ``_nav``).
+    neighbour of ``a``). The history is read from the navigation level
+    itself, without the tick a strategy's query takes (``Context.query``).
     """
     if a not in m.blocked or ctx.nav is None:
         return None
-    nav = getattr(ctx.nav, "_nav", ctx.nav)
     try:
-        history = list(nav.query_navigation_history())
+        history = list(ctx.nav.query_navigation_history())
     except (AttributeError, ValueError):
         return None
     if len(history) < 2 or history[-1] != a:

@@ -328,3 +328,29 @@ def test_on_building300_with_random_obstacles_no_plan_crosses_one():
         assert not _crosses(m, easiest_path(m, a, b))
         checked += 1
     assert checked >= 20 and len(compared) >= 10 and max(compared) > 1
+
+
+def test_the_round_loop_gives_up_after_its_bound_and_passes_other_reasons_on(engine, scripted, tmp_path):
+    from reasoner.run.strategy import load_strategy, run_entry
+
+    p = tmp_path / "rounds.pl"
+    p.write_text(':- strategy(again/1, "Always again.").\n'
+                 ':- strategy(stuck/1, "No path.").\n'
+                 ':- strategy(there/1, "One navigation.").\n'
+
+                 'again(G) :- rounds(round, G, 3).\n'
+                 'round(_) :- tactic_fail(again).\n'
+                 'stuck(G) :- rounds(noway, G).\n'
+                 'noway(G) :- tactic_fail(no_path(here, G)).\n'
+                 'there(G) :- rounds(go, G).\n'
+                 'go(G) :- query_position(H) then shortest_path(H, G, P) then start_navigation(P) '
+                 'then wait_navigation(_) then tactic_fail(again).\n')
+    scripted(start="reception")
+    load_strategy(engine, p, exclusive=True)
+    out = run_entry(engine, "again(printer_room)")
+    assert (out.outcome, out.reason) == ("failure", "gave_up(3)")
+    out = run_entry(engine, "stuck(printer_room)")
+    assert (out.outcome, out.reason) == ("failure", "no_path(here, printer_room)")
+    nav = scripted(start="reception")
+    out = run_entry(engine, "there(printer_room)")  # the second round finds the robot there: done
+    assert out.outcome == "success" and len(nav.started) == 1

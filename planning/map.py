@@ -87,7 +87,8 @@ from typing import Any
 
 import networkx as nx
 
-from .errors import MapFormatError, UnknownArc, UnknownNode, UnknownObject
+from .errors import MapFormatError, MapValueError, UnknownArc, UnknownNode, UnknownObject
+from . import validate
 from .yamlio import _Located, load_text, load_yaml, shown
 
 __all__ = [
@@ -236,7 +237,7 @@ def description_kind(description: Any) -> str:
         return str(description[0])
     m = _FUNCTOR.match(str(description))
     if not m:
-        raise ValueError(f"failure description {description!r} has no functor")
+        raise MapValueError(f"failure description {description!r} has no functor")
     return m.group(1)
 
 
@@ -442,19 +443,8 @@ def _no_duplicates(w: _Where, mapping, what: str):
 
 def _number(w, where, value, line, *, positive=False, nonneg=False, high, bound=None):
     """A finite number with ``abs(value) <= high`` (and > 0 or >= 0 if asked), as a float."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or (
-        isinstance(value, float) and not math.isfinite(value)
-    ):
-        w.fail(f"{where} must be a number, not {shown(value)}", line)
-    if positive and value <= 0:
-        w.fail(f"{where} must be positive, not {shown(value)}", line)
-    if nonneg and value < 0:
-        w.fail(f"{where} must not be negative, not {shown(value)}", line)
-    if abs(value) > high:
-        if bound is None:
-            bound = f"at most {high:g}" if positive or nonneg else f"between {-high:g} and {high:g}"
-        w.fail(f"{where} must be {bound}, not {shown(value)}", line)
-    return float(value)
+    return validate.number(value, where, positive=positive, nonneg=nonneg, high=high, bound=bound, sep=" ",
+                           error=lambda msg: w.fail(msg, line))
 
 
 def _ident_list(w, where, value, line):
@@ -763,7 +753,7 @@ def arc_get_cost(m: TopoMap, a: str, b: str, kind: str) -> float:
     """
     e = m.check_arc(a, b)
     if kind not in COST_KINDS:
-        raise ValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
+        raise MapValueError(f"unknown cost kind {kind!r} (known: {', '.join(COST_KINDS)})")
     return e[kind]
 
 
@@ -805,7 +795,7 @@ def learn_crowding(m: TopoMap, a: str, b: str, observed: float) -> float:
     e = m.check_arc(a, b)
     observed = float(observed)
     if not observed >= 0 or math.isinf(observed):
-        raise ValueError(f"arc {a}-{b}: a crowding observation is a finite number >= 0, not {observed!r}")
+        raise MapValueError(f"arc {a}-{b}: a crowding observation is a finite number >= 0, not {observed!r}")
     e["learned_crowding"] += m.learning_rate * (observed - e["learned_crowding"])
     e["crowding"] = e["prior_crowding"] + e["learned_crowding"]
     return e["learned_crowding"]
@@ -838,7 +828,7 @@ def arc_add_failure_description(m: TopoMap, a: str, b: str, description, *, time
     if isinstance(description, Failure):
         rec = replace(description, seq=m.next_seq())
     elif time is not None and (isinstance(time, bool) or not math.isfinite(float(time))):
-        raise ValueError(f"arc {a}-{b}: a failure's time is a finite number of seconds, not {time!r}")
+        raise MapValueError(f"arc {a}-{b}: a failure's time is a finite number of seconds, not {time!r}")
     else:
         kind = description_kind(description)
         t = m.now if time is None else float(time)

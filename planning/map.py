@@ -1000,7 +1000,8 @@ def transits_crossing(m: TopoMap, area: str, entry: str, exit: str) -> frozenset
     m.check_arc(area, entry)
     m.check_arc(area, exit)
     if entry == exit:
-        raise ValueError(f"area {area}: a transit joins two different passages, not {entry} to itself")
+        raise MapValueError(f"area {area}: a transit joins two different passages, not {entry} to itself",
+                            domain="transit")
     axis = _transit_axis(m, area, entry, exit)
     pos = {n: _passage_midpoint(m, area, n)[axis] for n in m.graph.adj[area]}
     pe, px = pos[entry], pos[exit]
@@ -1016,7 +1017,8 @@ def _check_transit(m: TopoMap, area: str, frm: str, to: str) -> None:
     m.check_arc(area, frm)
     m.check_arc(area, to)
     if frm == to:
-        raise ValueError(f"area {area}: a transit joins two different passages, not {frm} to itself")
+        raise MapValueError(f"area {area}: a transit joins two different passages, not {frm} to itself",
+                            domain="transit")
 
 
 def block_transit(m: TopoMap, area: str, frm: str, to: str, description="fixed_obstacle", *,
@@ -1045,7 +1047,7 @@ def block_transit(m: TopoMap, area: str, frm: str, to: str, description="fixed_o
     ------
     UnknownNode, UnknownArc
         When ``frm`` or ``to`` is not a neighbour of ``area``.
-    ValueError
+    MapValueError
         When ``frm == to``, or the time is not finite.
 
     Examples
@@ -1059,7 +1061,7 @@ def block_transit(m: TopoMap, area: str, frm: str, to: str, description="fixed_o
     """
     _check_transit(m, area, frm, to)
     if time is not None and (isinstance(time, bool) or not math.isfinite(float(time))):
-        raise ValueError(f"area {area}: an obstacle's time is a finite number of seconds, not {time!r}")
+        raise MapValueError(f"area {area}: an obstacle's time is a finite number of seconds, not {time!r}")
     t = m.now if time is None else float(time)
     kind = description_kind(description)
     if isinstance(description, (tuple, list)):

@@ -40,6 +40,7 @@ Format (paths relative to the family file)::
         nodes: {types: [cross]}
         probability: {uniform: [0.5, 1.0]}
         times: 1
+    faults: {landmark_miss: 0.2, wrong_turn: 0.1}   # optional: given as it is to every drawn scenario
 
 Places: an explicit list; ``{types: [...]}`` (every node of these types) or
 ``{between: [...]}`` (every arc whose two ends have these types); or
@@ -109,8 +110,8 @@ DISTURBANCES = {
     "landmark_miss": ("nodes", ("probability", "times")),
 }
 _TOP = {"name", "description", "map", "strategy", "entry", "time_limit", "navlevel", "start", "goal",
-        "reachable", "disturbances"}
-_PASS = ("strategy", "entry")
+        "reachable", "disturbances", "faults"}
+_PASS = ("strategy", "entry", "faults")  # faults: the scenario's mapping, as it is (validated with the scenario)
 _MAX_TRIES = 100
 #: The largest number a family may give (a bound of a distribution, a constant).
 MAX_VALUE = 1e9
@@ -261,7 +262,7 @@ class Family:
         }
         for k in _PASS:
             if k in d:
-                out[k] = d[k]
+                out[k] = dict(d[k]) if isinstance(d[k], dict) else d[k]  # faults: a plain mapping (YAML-dumpable)
         return out
 
     def _goal_node(self, goal) -> str:

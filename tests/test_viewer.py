@@ -343,8 +343,7 @@ def test_run_view_streams_the_run_and_changes_nothing_in_it(browser, tmp_path):
         assert proc.returncode == 0
         result = json.loads((tmp_path / "result.json").read_text())
         ref = REF_RESULT
-        # the fields the reference has (as tests/test_trajectories.py compares them)
-        assert {k: v for k, v in result.items() if k not in ("wall_time", "distance") and k in ref} == \
+        assert {k: v for k, v in result.items() if k not in ("wall_time", "distance")} == \
             {k: v for k, v in ref.items() if k != "distance"}
         n = page.page.evaluate("tacnavView.run.traj.length")
         assert n == len(REF)

@@ -22,10 +22,10 @@ max_cost_ratio(3.0).
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
     resolve_goal(Goal, Target),
-    rounds(branch, Target).
+    rounds_to(branch, Target).
 
 %!  branch(+Target) is semidet.
-%   One round (rounds/2): plan, go as far as the paths agree, choose, go on;
+%   One round (rounds_to/2): plan, go as far as the paths agree, choose, go on;
 %   then another round checks where the robot is.
 branch(Target) :-
     query_position(Here),

@@ -22,10 +22,10 @@ max_plans(12).
 navigate_to(Goal) :-
     resolve_goal(Goal, Target),
     max_plans(Max),
-    rounds(monitor, Target, Max).
+    rounds_to(monitor, Target, Max).
 
 %!  monitor(+Target) is semidet.
-%   One round (rounds/2): plan from where the robot is, navigate the pieces
+%   One round (rounds_to/2): plan from where the robot is, navigate the pieces
 %   while each ends where it should; then another round checks where the
 %   robot is (and replans from there if it is not in the target).
 monitor(Target) :-

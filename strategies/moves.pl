@@ -14,10 +14,10 @@
 %!  navigate_to(+Goal) is semidet.
 navigate_to(Goal) :-
     resolve_goal(Goal, Target),
-    rounds(route, Target).
+    rounds_to(route, Target).
 
 %!  route(+Target) is semidet.
-%   One round (rounds/2): describe the route from where the robot is, follow
+%   One round (rounds_to/2): describe the route from where the robot is, follow
 %   it; in the target, done; otherwise react (handle_failure/0: a fixed
 %   obstacle is recorded where it stands) and ask for another round.
 route(Target) :-

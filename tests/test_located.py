@@ -338,11 +338,11 @@ def test_the_round_loop_gives_up_after_its_bound_and_passes_other_reasons_on(eng
                  ':- strategy(stuck/1, "No path.").\n'
                  ':- strategy(there/1, "One navigation.").\n'
 
-                 'again(G) :- rounds(round, G, 3).\n'
+                 'again(G) :- rounds_to(round, G, 3).\n'
                  'round(_) :- tactic_fail(again).\n'
-                 'stuck(G) :- rounds(noway, G).\n'
+                 'stuck(G) :- rounds_to(noway, G).\n'
                  'noway(G) :- tactic_fail(no_path(here, G)).\n'
-                 'there(G) :- rounds(go, G).\n'
+                 'there(G) :- rounds_to(go, G).\n'
                  'go(G) :- query_position(H) then shortest_path(H, G, P) then start_navigation(P) '
                  'then wait_navigation(_) then tactic_fail(again).\n')
     scripted(start="reception")

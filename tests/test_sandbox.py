@@ -226,15 +226,15 @@ def test_a_trusted_load_works_after_a_refused_sandboxed_one(engine):
 
 
 def test_a_round_given_to_the_round_loop_is_vetted_as_its_own_clauses(engine, tmp_path):
-    """rounds/2 calls its closure: the sandbox follows it (a safe round passes, one reaching shell/1 is refused)."""
+    """rounds_to/2 calls its closure: the sandbox follows it (a safe round passes, one reaching shell/1 is refused)."""
     ok = tmp_path / "rounds_ok.pl"
     ok.write_text(':- strategy(navigate_to/1, "Rounds.").\n'
-                  'navigate_to(G) :- rounds(round, G).\n'
+                  'navigate_to(G) :- rounds_to(round, G).\n'
                   'round(G) :- query_position(H) then plan_or_fail(shortest_path, H, G, _) then tactic_fail(again).\n')
     assert list(load_strategy(engine, ok, sandbox=True, exclusive=True).entries) == ["navigate_to/1"]
     bad = tmp_path / "rounds_bad.pl"
     bad.write_text(':- strategy(navigate_to/1, "Rounds.").\n'
-                   'navigate_to(G) :- rounds(round, G).\n'
+                   'navigate_to(G) :- rounds_to(round, G).\n'
                    'round(_) :- shell(ls).\n')
     with pytest.raises(StrategyError, match=r"shell"):
         load_strategy(engine, bad, sandbox=True, exclusive=True)

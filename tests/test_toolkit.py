@@ -169,7 +169,8 @@ def test_tour_visits_in_order_replans_after_the_obstacle_and_ends_at_each_object
     assert [f["kind"] for f in r["failures"]] == ["obstacle"]
     # five legs planned, one of them again after the failure: one replan, five planner calls
     assert (r["planner_calls"], r["replans"], r["navigations"]) == (5, 1, 5)
-    assert "plan shortest_path pharmacy -> ward_102" in steps and "replan shortest_path corridor_n -> ward_102" in steps
+    # the replan starts in corridor_n on the robot's side of the obstacle recorded there
+    assert "plan shortest_path pharmacy -> ward_102" in steps and "replan shortest_path corridor_n (entered from pharmacy) -> ward_102" in steps
     assert steps.count("replan ") == 1
     # say/2 lines, with the simulated time, in the story and in the trace
     said = [line for line in steps.splitlines() if "say: reached" in line]
@@ -185,7 +186,9 @@ def test_rounds_skip_a_blocked_stop_and_report_it(tmp_path):
         "bed_101": True, "linen_shelf": True, "bed_102": True, "desk": False, "medicine_cabinet": True}
     assert r["final_node"] == "lobby"  # args: [lobby], the end of the rounds
     # one failed navigation, one replan (the plans of the order and of the way back are plans)
-    assert (r["replans"], [f["kind"] for f in r["failures"]]) == (1, ["obstacle"])
+    # the obstacle by the office's door is recorded where it stands: the office is tried from the
+    # corridor's other side too, then skipped
+    assert (r["replans"], [f["kind"] for f in r["failures"]]) == (2, ["obstacle", "obstacle"])
     assert "say: skipping desk: no_path(corridor_s,office)" in steps
     # the order came from the Held-Karp planner, asked again before each leg
     assert steps.count("plan shortest_unord_constrained_path") == 5

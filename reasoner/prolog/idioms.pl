@@ -4,8 +4,8 @@
             handle_failure/0,
             arrived_by/2,               % +Area, -From
             record_obstacle/3,          % +Area, +To, +Description
-            rounds/2,                   % :Round, +Target
-            rounds/3,                   % :Round, +Target, +Max
+            rounds_to/2,                   % :Round, +Target
+            rounds_to/3,                   % :Round, +Target, +Max
             max_rounds/1,               % -Max
             emergency_wait/1,           % -Seconds
             reach_stop/1,               % +Stop
@@ -15,8 +15,8 @@
 :- use_module(library(lists)).
 
 :- meta_predicate
-    rounds(1, +),
-    rounds(1, +, +).
+    rounds_to(1, +),
+    rounds_to(1, +, +).
 
 /** <module> Navigation idioms shared by strategies
 
@@ -119,27 +119,27 @@ record_obstacle(Area, To, Description) :-
 
 %!  max_rounds(-Max) is det.
 %
-%   How many rounds rounds/2 allows before it gives up.
+%   How many rounds rounds_to/2 allows before it gives up.
 
 max_rounds(6).
 
-%!  rounds(:Round, +Target) is semidet.
-%!  rounds(:Round, +Target, +Max) is semidet.
+%!  rounds_to(:Round, +Target) is semidet.
+%!  rounds_to(:Round, +Target, +Max) is semidet.
 %
 %   The round loop of a strategy: until the robot is in Target, run
 %   call(Round, Target), one attempt (plan, navigate, react to what went
-%   wrong), at most Max times (max_rounds/1 for rounds/2).  A round ends in
+%   wrong), at most Max times (max_rounds/1 for rounds_to/2).  A round ends in
 %   one of three ways: it succeeds (the robot is in Target: done), it fails
 %   with the reason again (another round, from where the robot is), or it
 %   fails with any other reason (e.g. no_path(From, To)), which ends the
 %   loop with that reason.  After Max rounds it fails with gave_up(Max).
 %   Before each round the robot's position is checked against Target.
 
-rounds(Round, Target) :-
+rounds_to(Round, Target) :-
     max_rounds(Max),
-    rounds(Round, Target, Max).
+    rounds_to(Round, Target, Max).
 
-rounds(Round, Target, Max) :-
+rounds_to(Round, Target, Max) :-
     round_loop(Round, Target, Max, 0).
 
 round_loop(_, Target, _, _) :-
@@ -155,8 +155,8 @@ round_loop(Round, Target, Max, Done) :-
 
 :- multifile sandbox:safe_meta_predicate/1.
 
-sandbox:safe_meta_predicate(idioms:rounds/2).
-sandbox:safe_meta_predicate(idioms:rounds/3).
+sandbox:safe_meta_predicate(idioms:rounds_to/2).
+sandbox:safe_meta_predicate(idioms:rounds_to/3).
 
 %!  emergency_wait(-Seconds) is det.
 %

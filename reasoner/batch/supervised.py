@@ -92,7 +92,7 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
         "goal_distance": None, "stops": None, "entry": sc.entry, "args": list(sc.args), "sim_time": None,
         "wall_time": round(time.perf_counter() - wall0, 3), "distance": None, "replans": None,
         "planner_calls": None, "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
-        "inaccessible_arcs": [],
+        "inaccessible_arcs": [], "blocked_transits": [], "revisions": [],
     }
     if cap_kind(reason) and result.get("trace_text", "").startswith("(no trace: "):
         trace_text = result["trace_text"]  # the cap's own account: its process could not start, or died

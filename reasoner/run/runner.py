@@ -37,7 +37,7 @@ from pathlib import Path
 
 from planning.errors import RunError
 from planning.interface import NavState
-from planning.map import rect
+from planning.map import blocked_transits, rect
 
 from . import display, viewer
 from .recording import Recorder, sonar_geometry, start_watch, stop_watch
@@ -63,7 +63,7 @@ RESULT_FIELDS = (
     "scenario", "strategy", "seed", "outcome", "reason", "reason_term", "goal", "goal_node", "final_node",
     "goal_distance", "stops", "entry", "args",
     "sim_time", "wall_time", "distance", "replans", "planner_calls", "navigations", "failures", "history",
-    "navlevel", "planned_paths", "inaccessible_arcs",
+    "navlevel", "planned_paths", "inaccessible_arcs", "blocked_transits", "revisions",
     "faults",  # only when the scenario has faults
 )
 
@@ -301,6 +301,8 @@ def run_scenario(
             "inaccessible_arcs": sorted(
                 sorted((a, b)) for a, b, acc in m.graph.edges(data="accessible") if not acc
             ),
+            "blocked_transits": [list(t) for t in blocked_transits(m)],
+            "revisions": list(counters.get("revisions", [])),
         }
         if "faults" in record:  # the scenario has faults: every one drawn, where and when
             result["faults"] = record["faults"]

@@ -151,42 +151,42 @@ tacnav:sim_time(T) :- query_time(T).
 %
 %   Belief revision, as revise_arcs_accessibility/0; Revised lists what changed: arc(A, B, accessible|inaccessible), transit(Area, P, Q, blocked|open).
 %   Category: map.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error tacnav_error(no_map, _) when no map is loaded.
 
 %!  block_transit(+Area, +Entry, +Exit) is det.
 %
 %   Record a fixed obstacle inside Area between its passages to Entry (where the robot came in) and Exit (where it was heading): the transits through Area that cross it are believed blocked, its arcs stay accessible.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  block_transit(+Area, +Entry, +Exit, +Description) is det.
 %
 %   Record a located obstacle in Area between its passages to Entry and Exit (e.g. crowding: it expires) and believe the transits it crosses blocked.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  unblock_transit(+Area, +Entry, +Exit) is det.
 %
 %   Believe the transit through Area between Entry and Exit clear again, forgetting its earlier records.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  transit_blocked(+Area, +Entry, +Exit) is semidet.
 %
 %   Succeeds if Area is believed blocked between its passages to Entry and Exit (a located obstacle).
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  area_get_blocked_transits(+Area, -Pairs) is det.
 %
 %   The transits through Area believed blocked, as P-Q pairs of its neighbours (P before Q), sorted.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  object_location(+Object, -Node) is det.
 %

@@ -100,10 +100,20 @@ from .map import (
     revise_arcs_accessibility,
 )
 
-__all__ = ["SCHEMA_VERSION", "ExperienceError", "Session", "ExperienceStore"]
+__all__ = [
+    "SCHEMA_VERSION", "FIXED_EXPIRY", "ExperienceError", "Session", "ExperienceStore",
+    "open_experience", "passed_arcs", "record_passes", "arc_experience", "failure_probability",
+]
 
 #: The version of the store's schema that this module reads and writes.
 SCHEMA_VERSION = 1
+
+#: Simulated seconds (on the store's time line) after which a fixed-obstacle belief that nothing
+#: confirmed since is forgotten when the store is loaded (one hour: a dozen runs of a learning batch).
+FIXED_EXPIRY = 3600.0
+
+#: The records whose belief blocks an arc until something clears it.
+_BLOCKING = ("fixed_obstacle", "set_inaccessible")
 
 _SCHEMA = """
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -562,7 +572,7 @@ class ExperienceStore:
         return session
 
     # -- loading --------------------------------------------------------------
-    def load_into(self, m: TopoMap, *, elapsed=None) -> list[tuple[str, str]]:
+    def load_into(self, m: TopoMap, *, elapsed=None, fixed_expiry: float = FIXED_EXPIRY) -> list[tuple[str, str]]:
         """Apply the stored experience on top of a freshly loaded map, then revise its beliefs.
 
         In order: the learned costs, the failures and overrides (shifted onto
@@ -576,6 +586,18 @@ class ExperienceStore:
         elapsed : float, optional
             Simulated seconds between the last save and ``m.now``; default
             ``m.crowding_expiry``, so that temporary beliefs have expired.
+        fixed_expiry : float, default :data:`FIXED_EXPIRY`
+            A fixed-obstacle belief (a ``fixed_obstacle`` failure or a
+            ``set_arc_inaccessible``) whose last blocking record is older than
+            this (on the map's clock, at ``m.now``) is forgotten: a
+            ``cleared(expired)`` failure is added at its expiry (and saved
+            with the map's other new records).
+
+        What is never carried: a crowding belief. Crowding failures expire
+        with ``elapsed``; a ``set_arc_inaccessible`` that follows a
+        ``crowding`` failure on its arc (no ``fixed_obstacle`` in between) is
+        a cut made because of the crowd and is not loaded (the store keeps
+        it). The learned crowding cost is carried.
 
         Returns
         -------
@@ -590,10 +612,12 @@ class ExperienceStore:
             applied then.
         """
         self._check_map(m)
+        expiry = validate.number(fixed_expiry, "fixed_expiry", positive=True, sep=" ", error=MapValueError)
         if self.key in m.store_marks:
             raise ExperienceError(f"{self.path}: experience already loaded into (or saved from) map {m.name!r}")
         with self._read():  # one snapshot, even while other processes save
             failures, overrides, learned = self.failures(), self.overrides(), self.learned_costs()
+            sessions = self.sessions()
             clock = self.clock
         offset = 0.0 if clock is None else m.now - self._gap(m, elapsed) - clock
         for a, b, *_ in [*failures, *overrides, *learned]:
@@ -602,19 +626,207 @@ class ExperienceStore:
                     f"{self.path}: the experience refers to arc {a}-{b}, which map {m.name!r} "
                     f"(from {m.source}) does not have"
                 )
+        stats = _session_stats(m, sessions, offset)
         for (a, b, _), value in learned.items():
             e = m.graph.edges[a, b]
             e["learned_crowding"] = value
             e["crowding"] = e["prior_crowding"] + value
         known = set()
         records = sorted([*failures, *overrides], key=lambda r: r[2].seq)
+        last_failure: dict = {}  # arc -> kind of its last failure (crowding cuts are not carried)
+        last_block: dict = {}  # arc -> time of its last blocking record on the map's clock, None once cleared
         for a, b, rec in records:
             e = m.graph.edges[a, b]
-            seq = m.next_seq()
-            known.add(seq)
+            arc = _arc(a, b)
             if isinstance(rec, Failure):
+                seq = m.next_seq()
                 e["failures"].append(Failure(rec.kind, rec.time + offset, rec.term, rec.details, seq))
+                if rec.kind != "cleared":
+                    last_failure[arc] = rec.kind
+            elif rec.kind == "set_inaccessible" and last_failure.get(arc) == "crowding":
+                continue  # a cut because of a crowd: a temporary belief
             else:
+                seq = m.next_seq()
                 e["overrides"].append(Override(rec.kind, rec.time + offset, seq))
+            known.add(seq)
+            if rec.kind in _BLOCKING:
+                last_block[arc] = rec.time + offset
+            elif rec.kind in ("cleared", "set_accessible"):
+                last_block[arc] = None
+                last_failure.pop(arc, None)
+        for (a, b), t in sorted(last_block.items()):
+            if t is not None and t + expiry <= m.now:
+                m.graph.edges[a, b]["failures"].append(
+                    Failure("cleared", t + expiry, "cleared(expired)", ("expired",), m.next_seq()))
+        for (a, b), st in stats.items():
+            m.graph.edges[a, b]["experience"] = st
         m.store_marks[self.key] = (offset, known)
         return revise_arcs_accessibility(m)
+
+    @property
+    def records_known(self) -> int:
+        """How many failure and override records the store holds."""
+        return sum(self._select(t, f"SELECT COUNT(*) FROM {t}")[0][0] for t in ("failures", "overrides"))
+
+
+# -- a run's experience: what the runner and the shell call ------------------------------------------
+
+
+def _session_stats(m: TopoMap, sessions, offset: float) -> dict:
+    """Per arc (sorted pair) of the map: ``(passes, ((kind, count), ...), last_seen)`` over the sessions.
+
+    A pass is a step of a session's path between two nodes an arc joins; a
+    failure is one of the navigation failures its details list (``failures``:
+    ``kind``, ``at``, ``arc``); ``last_seen`` is the map-clock time of the
+    latest of the session ends and failures that concern the arc.
+    """
+    passes: dict = {}
+    kinds: dict = {}
+    seen: dict = {}
+    for sess in sessions:
+        end = sess.start + offset + _seconds(sess.details.get("sim_time"))
+        for arc in passed_arcs(m, sess.path):
+            passes[arc] = passes.get(arc, 0) + 1
+            seen[arc] = max(seen.get(arc, -math.inf), end)
+        for f in sess.details.get("failures") or ():
+            arc = f.get("arc") if isinstance(f, dict) else None
+            kind = f.get("kind") if isinstance(f, dict) else None
+            if not (isinstance(arc, list) and len(arc) == 2 and all(isinstance(n, str) for n in arc)
+                    and isinstance(kind, str) and kind and m.graph.has_edge(*arc)):
+                continue  # a failure that names no arc of the map (a lost robot, a node)
+            arc = _arc(*arc)
+            kinds.setdefault(arc, {})
+            kinds[arc][kind] = kinds[arc].get(kind, 0) + 1
+            seen[arc] = max(seen.get(arc, -math.inf), sess.start + offset + _seconds(f.get("at")))
+    return {arc: (passes.get(arc, 0), tuple(sorted(kinds.get(arc, {}).items())), seen[arc]) for arc in seen}
+
+
+def _seconds(v) -> float:
+    return float(v) if _is_finite(v) else 0.0
+
+
+def passed_arcs(m: TopoMap, path) -> list[tuple[str, str]]:
+    """The arcs (sorted pairs) a navigation history crossed, once per crossing, in order.
+
+    >>> from planning.map import load_map
+    >>> passed_arcs(load_map("scenarios/maps/irst.yaml"), ["reception", "west_s", "x_wc", "x_wc"])
+    [('reception', 'west_s'), ('west_s', 'x_wc')]
+    """
+    return [_arc(a, b) for a, b in zip(path, path[1:]) if a != b and m.graph.has_edge(a, b)]
+
+
+def record_passes(m: TopoMap, history, *, start: float = 0.0) -> list[tuple[str, str]]:
+    """A navigation that passed a place again clears the fixed-obstacle beliefs of earlier runs there.
+
+    For every arc of ``history`` (the run's navigation history) that a
+    blocking record older than ``start`` (the run's start, so loaded from a
+    store) blocks, add a ``cleared(passed)`` failure just before ``start``:
+    it forgets the earlier beliefs and none of this run's own. Returns the
+    arcs cleared.
+    """
+    out = []
+    t = math.nextafter(float(start), -math.inf)
+    for a, b in dict.fromkeys(passed_arcs(m, history)):
+        e = m.graph.edges[a, b]
+        blocked = False
+        for rec in arc_records(e):
+            if rec.time >= start:
+                break
+            if rec.kind in _BLOCKING:
+                blocked = True
+            elif rec.kind in ("cleared", "set_accessible"):
+                blocked = False
+        if blocked:
+            e["failures"].append(Failure("cleared", t, "cleared(passed)", ("passed",), m.next_seq()))
+            out.append((a, b))
+    return out
+
+
+def open_experience(path, m: TopoMap) -> tuple["ExperienceStore", int]:
+    """Open the store at ``path`` and load it into the freshly loaded map ``m``; ``(store, records loaded)``.
+
+    What ``--experience FILE`` does at a run's start. :class:`ExperienceError`
+    (one line naming the file) when the file is not a store, is damaged, or
+    holds another map's experience; nothing is applied to ``m`` then.
+    """
+    store = ExperienceStore(path)
+    try:
+        store.load_into(m)
+    except BaseException:
+        store.close()
+        raise
+    return store, len(m.store_marks[store.key][1])
+
+
+def save_run(store: "ExperienceStore", m: TopoMap, *, outcome: str, history, details: dict,
+             start: float = 0.0) -> int:
+    """Save a run's session and what its map learned into ``store``; the number of records saved.
+
+    ``history`` is the navigation history (the session's path; the arcs it
+    crossed clear the earlier runs' fixed-obstacle beliefs, see
+    :func:`record_passes`); ``details`` the session's details (``failures``,
+    ``sim_time``, ...).
+    """
+    record_passes(m, history, start=start)
+    before = len(m.store_marks.get(store.key, (0.0, set()))[1])
+    store.save(m, session=Session(start, tuple(history), outcome, details))
+    return len(m.store_marks[store.key][1]) - before
+
+
+def arc_experience(m: TopoMap, a: str, b: str, *, history=(), failures=()) -> dict:
+    """What the map knows from experience about the arc a-b.
+
+    ``passes``: the crossings of the arc by the stored sessions plus this
+    run's ``history``; ``failures``: the navigation failures reported on the
+    arc, by kind (stored sessions, plus this run's ``failures``, dicts with
+    ``kind`` and ``arc``); ``descriptions``: the failure descriptions the
+    map holds on the arc, by kind (loaded and this run's; ``cleared`` left
+    out); ``last_seen``: the map-clock time of the latest evidence (None if none).
+
+    >>> from planning.map import load_map
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> arc_experience(m, "x_wc", "west_n1", history=["x_wc", "west_n1"])["passes"]
+    1
+    """
+    e = m.check_arc(a, b)
+    arc = _arc(a, b)
+    passes, kinds, seen = e.get("experience", (0, (), None))
+    kinds = dict(kinds)
+    now_seen = False
+    n = passed_arcs(m, list(history)).count(arc)
+    if n:
+        passes += n
+        now_seen = True
+    for f in failures:
+        fa = f.get("arc") or ()
+        if len(fa) == 2 and _arc(*fa) == arc:
+            kinds[f["kind"]] = kinds.get(f["kind"], 0) + 1
+            now_seen = True
+    descriptions: dict = {}
+    for rec in e["failures"]:
+        if rec.kind != "cleared":
+            descriptions[rec.kind] = descriptions.get(rec.kind, 0) + 1
+            seen = rec.time if seen is None else max(seen, rec.time)
+    if now_seen:
+        seen = m.now
+    return {"passes": passes, "failures": dict(sorted(kinds.items())),
+            "descriptions": dict(sorted(descriptions.items())), "last_seen": seen}
+
+
+def failure_probability(m: TopoMap, a: str, b: str, **kw) -> float:
+    """The estimated probability that a navigation over a-b fails: Laplace-smoothed ``(F + 1) / (P + F + 2)``.
+
+    ``P`` the passes and ``F`` the navigation failures of :func:`arc_experience`
+    (the keyword arguments are its own): 0.5 for an arc never tried, falling
+    towards 0 as the arc keeps being passed, towards 1 as it keeps failing.
+
+    >>> from planning.map import load_map
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> failure_probability(m, "x_wc", "west_n1")
+    0.5
+    >>> failure_probability(m, "x_wc", "west_n1", history=["x_wc", "west_n1", "x_wc", "west_n1"])
+    0.2
+    """
+    st = arc_experience(m, a, b, **kw)
+    f = sum(st["failures"].values())
+    return (f + 1) / (st["passes"] + f + 2)

@@ -148,6 +148,7 @@ def _run(spec: dict) -> dict:
         gui=bool(spec.get("gui")),
         animate=bool(spec.get("animate")),
         echo=_echo if spec.get("echo") else None,
+        experience=spec.get("experience"),
     )
     result.pop("out_dir", None)
     return result

@@ -31,6 +31,28 @@ def positive_seconds(text: str) -> float:
     return v
 
 
+def add_experience_argument(p) -> None:
+    """``--experience FILE``, as ``tacnav run``, ``replay`` and ``shell`` take it."""
+    p.add_argument("--experience", metavar="FILE",
+                   help="an experience store (SQLite, created if missing): the run starts from the map plus "
+                   "the store's beliefs (crowding expired, fixed obstacles kept until passed again or an "
+                   "hour of simulated time) and saves its session and what it learned there at its end")
+
+
+def experience_path(value):
+    """The store's path as the run's process needs it (absolute), or None; ExperienceError if it cannot be one."""
+    if value is None:
+        return None
+    from planning.experience import ExperienceError
+
+    p = Path(value)
+    if p.is_dir():
+        raise ExperienceError(f"--experience {value}: is a directory, not an experience store file")
+    if not p.parent.is_dir():
+        raise ExperienceError(f"--experience {value}: no folder {p.parent}")
+    return str(p.resolve())
+
+
 def add_arguments(p):
     from .batch import _one_line_errors, add_cap_arguments
 
@@ -52,6 +74,7 @@ def add_arguments(p):
                    help="kill the run's process after S wall seconds and record the run as timeout "
                    "(default: the wall limit + 30)")
     add_cap_arguments(p, default_memory="the machine's memory less 1 GB", default_cpu="the wall limit + 30")
+    add_experience_argument(p)
     p.add_argument("--quiet", action="store_true", help="print only the summary")
 
 
@@ -73,6 +96,7 @@ def main(args) -> int:
             "wall_limit": args.wall_limit or DEFAULT_LIMITS.wall, "pictures": True, "out_dir": str(out),
             "gui": args.gui, "animate": args.animate, "echo": not args.quiet,
             "memory_limit": args.memory_limit, "cpu_limit": args.cpu_limit,
+            "experience": experience_path(args.experience),
         }
         result = run_supervised(spec, sc, hard_timeout=args.hard_timeout)
     except TacnavError as exc:
@@ -102,6 +126,9 @@ def summary(r: dict) -> str:
         lines.append(f"  failures: {fails}")
     if r["history"]:
         lines.append(f"  history: {' -> '.join(r['history'])}")
+    if r.get("experience"):
+        x = r["experience"]
+        lines.append(f"  experience {x['file']}: {x['records_loaded']} records loaded, {x['records_saved']} saved")
     if r.get("note"):
         lines.append(f"  note: {r['note']}")
     if r.get("sim_time") is None:

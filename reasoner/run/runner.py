@@ -29,6 +29,7 @@ import time
 from pathlib import Path
 
 from planning.errors import RunError
+from planning.experience import open_experience, save_run
 from planning.interface import NavState
 
 from . import display
@@ -51,7 +52,7 @@ __all__ = [
 RESULT_FIELDS = (
     "scenario", "strategy", "seed", "outcome", "reason", "goal", "goal_node", "final_node",
     "sim_time", "wall_time", "distance", "replans", "navigations", "failures", "history",
-    "navlevel", "planned_paths", "inaccessible_arcs",
+    "navlevel", "planned_paths", "inaccessible_arcs", "experience",
 )
 
 
@@ -157,12 +158,18 @@ def run_scenario(
     echo=None,
     limits: Limits = DEFAULT_LIMITS,
     pictures: bool = True,
+    experience=None,
 ) -> dict:
     """Run one scenario; return the result dict (also written to ``out_dir/result.json``).
 
     ``scenario`` is a :class:`~reasoner.run.scenario.Scenario` or a path to a scenario
     file; ``strategy`` and ``seed`` override the file's. ``echo`` receives each
-    step line as it happens. Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
+    step line as it happens. ``experience`` is an experience store's file
+    (:mod:`planning.experience`): the map starts from its beliefs (revised for
+    the time passed: crowding expired, fixed obstacles kept) and the run's
+    session and what the map learned are saved into it at the end; the
+    result's ``experience`` is then ``{file, records_loaded, records_saved}``
+    (else None). Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
     (or :class:`~reasoner.run.strategy.StrategyError`) before the robot moves.
     """
     from reasoner.bridge.engine import Engine  # pyswip: not in the batch's fork server (reasoner.batch.preload)
@@ -188,7 +195,13 @@ def run_scenario(
     if entry_key not in info.entries:
         declared = ", ".join(sorted(info.entries)) or "none"
         raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
-    sim = sc.simulation(m, gui=gui)
+    store, loaded = (None, 0) if experience is None else open_experience(experience, m)
+    try:
+        sim = sc.simulation(m, gui=gui)
+    except BaseException:
+        if store is not None:
+            store.close()
+        raise
     try:
         from navlevel.sim import TICK  # pybullet: where the simulation starts
 
@@ -196,6 +209,9 @@ def run_scenario(
             sc.time_limit, time.monotonic() + limits.wall, limits.wall, query_tick=TICK))
         log(f"scenario {sc.name}: {sc.start} -> {sc.goal} ({sc.goal_node}), strategy {sc.strategy.name}, "
             f"seed {sc.seed}, {sc.navlevel} navigation level")
+        if store is not None:
+            cut = sorted(f"{a}-{b}" for a, b, acc in m.graph.edges(data="accessible") if not acc)
+            log(f"experience {experience}: {loaded} records loaded; believed inaccessible: {', '.join(cut) or 'none'}")
         goal_text = f"{sc.entry}({sc.goal})"
         outcome = run_entry(
             engine,
@@ -235,7 +251,15 @@ def run_scenario(
             "inaccessible_arcs": sorted(
                 sorted((a, b)) for a, b, acc in m.graph.edges(data="accessible") if not acc
             ),
+            "experience": None,
         }
+        if store is not None:
+            saved = save_run(store, m, outcome=result_outcome, history=result["history"], details={
+                "scenario": sc.name, "strategy": sc.strategy.name, "seed": sc.seed, "reason": result["reason"],
+                "sim_time": result["sim_time"], "failures": result["failures"],
+                "planned_paths": result["planned_paths"],
+            })
+            result["experience"] = {"file": str(experience), "records_loaded": loaded, "records_saved": saved}
         log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
             + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "
             f"{result['navigations']} navigations, {result['replans']} replans")
@@ -260,6 +284,8 @@ def run_scenario(
     finally:
         engine.set_context(map=None, nav=None, log=None)
         sim.close()
+        if store is not None:
+            store.close()
 
 
 def prepare_out_dir(path, *, option: str = "--out") -> Path:

@@ -183,3 +183,46 @@ def test_a_corrupt_store_is_one_line_naming_the_file_and_exit_2(tmp_path, conten
 def test_an_experience_path_that_is_a_directory_is_refused(tmp_path):
     res = tacnav("run", SC / "irst_printer.yaml", "--experience", tmp_path, "--out", tmp_path / "r", "--quiet")
     assert res.returncode == 2 and "is a directory" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_a_shell_session_starts_from_the_store_and_saves_what_it_learned(tmp_path):
+    import pexpect
+
+    db = tmp_path / "e.sqlite"
+    run_scenario(SC / "irst_printer.yaml", out_dir=tmp_path / "r1", pictures=False, experience=db)
+    env = dict(os.environ, PYTHONUNBUFFERED="1", PYTHONPATH=str(ROOT))
+    child = pexpect.spawn(sys.executable, ["-m", "reasoner.cli", "shell", "--scenario", "scenarios/plain.yaml",
+                                           "--experience", str(db), "--quiet"],
+                          cwd=str(ROOT), encoding="utf-8", timeout=90, env=env, dimensions=(40, 200))
+    child.expect(r"\?- ")
+    child.sendline("arc_accessible(x_wc, west_n1) -> A = yes ; A = no.")
+    child.expect(r"\?- ")
+    assert "A = no." in child.before  # the cut learned by the run is believed in the session
+    child.sendline("arc_add_failure_description(central, x_ec, fixed_obstacle(cart)), set_arc_inaccessible(central, x_ec).")
+    child.expect(r"\?- ")
+    child.sendline("halt.")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    with ExperienceStore(db) as store:
+        assert len(store.sessions()) == 2
+        assert any(a == "central" and b == "x_ec" and f.kind == "fixed_obstacle" for a, b, f in store.failures())
+
+
+def test_shell_experience_needs_a_scenario():
+    res = tacnav("shell", "--map", IRST, "--experience", "x.sqlite")
+    assert res.returncode == 2 and "--experience needs --scenario" in res.stderr
+
+
+def test_replay_with_experience_starts_from_the_store(tmp_path):
+    batch = tmp_path / "b"
+    made = tacnav("batch", SC / "irst_printer.yaml", "--strategies", "plan_execute.pl", "--seeds", "7",
+                  "--out", batch, "--workers", "1")
+    assert made.returncode in (0, 1), made.stderr
+    db = tmp_path / "e.sqlite"
+    run_scenario(SC / "irst_printer.yaml", out_dir=tmp_path / "r1", pictures=False, experience=db)
+    res = tacnav("replay", batch, "irst_printer-plan_execute-7", "--experience", db, "--out", tmp_path / "re",
+                 "--quiet")
+    assert res.returncode == 0, res.stdout + res.stderr  # the stored run failed at the obstacle; with the store it goes round
+    r = result(tmp_path / "re")
+    assert r["planned_paths"][0] == AROUND and r["experience"]["file"] == str(db)

@@ -6,7 +6,7 @@ import difflib
 import sys
 from pathlib import Path
 
-from .run import positive_seconds
+from .run import add_experience_argument, experience_path, positive_seconds
 
 HELP = "re-run one run of a batch (same scenario, strategy, seed) and show its steps and trace"
 DESCRIPTION = (
@@ -38,6 +38,7 @@ def add_arguments(p):
                    "(default: the wall limit + 30)")
     add_cap_arguments(p, default_memory="the stored run's, else the machine's memory less 1 GB",
                       default_cpu="the stored run's, else the wall limit + 30")
+    add_experience_argument(p)
     p.add_argument("--quiet", action="store_true", help="do not print the steps as they happen")
 
 
@@ -77,6 +78,8 @@ def main(args) -> int:
         print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})", flush=True)
         run = dict(spec.to_dict(), out_dir=str(out.resolve()), gui=args.gui, animate=args.animate,
                    echo=not args.quiet, pictures=True, wall_limit=args.wall_limit or spec.wall_limit)
+        if args.experience is not None:  # else the stored run's own (a learning batch's run)
+            run["experience"] = experience_path(args.experience)
         for cap in ("memory_limit", "cpu_limit"):
             if getattr(args, cap) is not None:
                 run[cap] = getattr(args, cap)

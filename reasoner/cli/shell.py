@@ -70,6 +70,9 @@ def add_arguments(parser) -> None:
                         help="strategy files to load (and vet) before the prompt")
     parser.add_argument("--seed", type=int, default=None, help="the simulation's seed (default: the scenario's)")
     parser.add_argument("--gui", action="store_true", help="show the pybullet GUI (needs a display)")
+    parser.add_argument("--experience", metavar="FILE",
+                        help="with --scenario: an experience store (SQLite, created if missing); the session "
+                        "starts from its beliefs and saves what it learned there when it ends")
     parser.add_argument("--quiet", action="store_true", help="do not echo the steps as %% lines")
 
 
@@ -86,10 +89,13 @@ def main(args) -> int:
 
     if args.map and args.scenario:
         return _error("give --map or --scenario, not both (a scenario names its map)")
+    if args.experience and not args.scenario:
+        return _error("--experience needs --scenario (a session's experience is its robot's)")
     engine = Engine.instance()
     strategies = list(args.strategy)
     sim = None
     m = None
+    store = None
     banner = []
     try:
         if args.scenario:
@@ -99,6 +105,13 @@ def main(args) -> int:
             if args.seed is not None:
                 sc = sc.with_overrides(seed=args.seed)
             m = sc.fresh_map()
+            if args.experience:
+                from planning.experience import open_experience
+
+                from .run import experience_path
+
+                store, loaded = open_experience(experience_path(args.experience), m)
+                banner.append(f"experience {args.experience}: {loaded} records loaded")
             sim = sc.simulation(m, gui=args.gui)
             banner.append(f"scenario {sc.name}: robot in {sc.start}, goal {sc.goal} ({sc.goal_node}), "
                           f"seed {sc.seed}, {sc.navlevel} navigation level; try {sc.entry}({sc.goal}).")
@@ -112,6 +125,8 @@ def main(args) -> int:
     except (TacnavError, OSError, ValueError) as exc:
         if sim is not None:
             sim.close()
+        if store is not None:
+            store.close()
         return _error(str(exc))
 
     def log(line: str) -> None:
@@ -127,11 +142,34 @@ def main(args) -> int:
             except (TacnavError, PrologError, OSError) as exc:
                 return _error(str(exc))
             banner.append(f"strategy {Path(f).name}: entries {', '.join(entries) or 'none'}")
-        return run_shell(engine, banner)
+        status = run_shell(engine, banner)
+        if store is not None:
+            try:
+                _save_session(store, m, sim, sc)
+            except TacnavError as exc:
+                return _error(str(exc))
+        return status
     finally:
         engine.set_context()
         if sim is not None:
             sim.close()
+        if store is not None:
+            store.close()
+
+
+def _save_session(store, m, sim, sc) -> None:
+    """Save the session (outcome: whether the robot is in the goal's node) and what the map learned."""
+    from planning.experience import save_run
+
+    here = sim.query_position()
+    failures = [{"kind": f["kind"], "at": round(f["at"], 3), "arc": list(f.get("arc") or [])}
+                for f in sim.record().get("failures", [])]
+    m.now = sim.sim_time
+    saved = save_run(store, m, outcome="success" if here == sc.goal_node else "failure",
+                     history=list(sim.query_navigation_history()),
+                     details={"scenario": sc.name, "seed": sc.seed, "shell": True,
+                              "sim_time": round(sim.sim_time, 3), "failures": failures})
+    print(f"% experience {store.path}: {saved} records saved", flush=True)
 
 
 class _PythonSigint:

@@ -129,6 +129,10 @@ CALLS = {
         "arc_add_failure_description(x_wc, west_n1, fixed_obstacle), revise_arcs_accessibility,"
         " node_get_accessible_nodes(x_wc, N)", lambda b, m, n: b["N"] == ["central", "west_s"]),
     "object_location/2": ("object_location(printer_ux, N)", lambda b, m, n: b["N"] == "printer_room"),
+    "query_experience/3": (
+        "query_experience(x_wc, west_n1, S), memberchk(passes-P, S)", lambda b, m, n: b["P"] == 0),
+    "arc_get_failure_probability/3": (
+        "arc_get_failure_probability(x_wc, west_n1, P)", lambda b, m, n: b["P"] == 0.5),
     "start_navigation/1": (
         "start_navigation([reception, west_s])",
         lambda b, m, n: n.commands[-1] == ("start_navigation", ["reception", "west_s"])),

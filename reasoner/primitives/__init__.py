@@ -5,6 +5,7 @@ One module per group, each primitive declared next to its function with
 
 =====================  ============================================================
 :mod:`.map`            the map: node and arc queries, failure descriptions, beliefs
+:mod:`.experience`     what experience says about an arc (passes, failures, probability)
 :mod:`.planners`       the library of planners (:mod:`planning.planners`)
 :mod:`.transforms`     path transformations and move operations
 :mod:`.navigation`     the navigation-planning interface: commands and queries
@@ -18,7 +19,7 @@ the order of the documentation). Nothing here talks to SWI-Prolog: the bridge
 their answers.
 """
 
-from . import map, planners, transforms, navigation  # noqa: F401  (each fills the registry, in this order)
+from . import map, experience, planners, transforms, navigation  # noqa: F401  (each fills the registry, in this order)
 from .registry import BY_KEY, PRIMITIVES
 
 __all__ = ["PRIMITIVES", "BY_KEY"]

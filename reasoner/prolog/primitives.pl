@@ -147,6 +147,20 @@ tacnav:sim_time(T) :- query_time(T).
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
+%!  query_experience(+From, +To, -Stats) is det.
+%
+%   What experience says about the arc, [passes-P, failures-F, by_kind-[Kind-N, ...], descriptions-[Kind-N, ...], last_seen-T]: P crossings of the arc by the stored sessions and this run, F navigation failures reported on it (by kind in by_kind), the failure descriptions the map holds on it by kind, T the simulated time of the latest evidence (negative: an earlier run) or none.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  arc_get_failure_probability(+From, +To, -P) is det.
+%
+%   The estimated probability that a navigation over the arc fails, Laplace-smoothed: (F + 1) / (P + F + 2) with P and F the passes and failures of query_experience/3; 0.5 for an arc never tried.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
 %!  shortest_path(+From, +To, -Path) is semidet.
 %
 %   The geometrically shortest accessible path; fails if there is none.
@@ -387,6 +401,8 @@ sandbox:safe_primitive(user:set_arc_accessible(_,_)).
 sandbox:safe_primitive(user:arc_accessible(_,_)).
 sandbox:safe_primitive(user:revise_arcs_accessibility).
 sandbox:safe_primitive(user:object_location(_,_)).
+sandbox:safe_primitive(user:query_experience(_,_,_)).
+sandbox:safe_primitive(user:arc_get_failure_probability(_,_,_)).
 sandbox:safe_primitive(user:shortest_path(_,_,_)).
 sandbox:safe_primitive(user:shortest_path_avoiding(_,_,_,_)).
 sandbox:safe_primitive(user:least_crowded_path(_,_,_)).

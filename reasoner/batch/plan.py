@@ -34,6 +34,7 @@ import hashlib
 import json
 import math
 import os
+import shutil
 import signal
 import threading
 import time
@@ -110,6 +111,10 @@ class RunSpec:
     out_dir: str | None = None
     memory_limit: int | None = None
     cpu_limit: int | None = None
+    #: batch --learn: the run's place in its strategy's sequence (0 first), else None
+    learn_index: int | None = None
+    #: the experience store the run starts from and saves into (set by :func:`run_batch` in learn mode)
+    experience: str | None = None
     fingerprint: str = field(default="", compare=False)
 
     def to_dict(self) -> dict:
@@ -130,6 +135,8 @@ class RunSpec:
         inputs = [self.data, self.seed, self.sandbox, self.wall_limit]
         if self.memory_limit is not None or self.cpu_limit is not None:
             inputs.append({"memory_limit": self.memory_limit, "cpu_limit": self.cpu_limit})
+        if self.learn_index is not None:  # the previous run's fingerprint is mixed in by plan_runs
+            inputs.append({"learn_index": self.learn_index})
         h.update(json.dumps(inputs, sort_keys=True, default=str).encode())
         for p in (Path(self.strategy), Path(self.base_dir) / str(self.data.get("map", ""))):
             try:
@@ -202,8 +209,17 @@ def plan_runs(
     pictures: bool = False,
     memory_limit: int | None = None,
     cpu_limit: int | None = None,
+    learn: bool = False,
+    experience=None,
 ) -> list[RunSpec]:
     """The runs of a batch: each scenario (file or family draw) x strategy x seed.
+
+    With ``learn``, each strategy's runs form a sequence, in seed order (then
+    scenario): :attr:`RunSpec.learn_index` numbers them, and each run's
+    fingerprint includes the previous one's and, when ``experience`` (a store
+    file every sequence starts from) is given, that file's contents, so that a
+    change early in a sequence makes the runs after it again
+    (:func:`run_batch` makes each sequence whole).
 
     Without ``strategies``, each scenario's own strategy; without ``seeds``, a
     scenario file's own seed and a family's :data:`DEFAULT_FAMILY_SEEDS`.
@@ -268,7 +284,36 @@ def plan_runs(
             )
         seen[s.run_id] = s
     specs.sort(key=lambda s: natural_key(s.run_id))
+    if learn:
+        _sequence(specs, experience)
     return specs
+
+
+def _sequence(specs: list[RunSpec], experience) -> None:
+    """Number each strategy's runs in seed order and chain their fingerprints (see :func:`plan_runs`)."""
+    start = b""
+    if experience is not None:
+        try:
+            start = Path(experience).read_bytes()
+        except OSError as exc:
+            raise BatchError(f"--experience {experience}: cannot be read ({exc.strerror or exc})") from None
+    for seq in learning_sequences(specs, by_index=False).values():
+        previous = hashlib.sha256(start).hexdigest()[:16]
+        for i, s in enumerate(seq):
+            s.learn_index = i
+            s.fingerprint = hashlib.sha256((previous + s.compute_fingerprint()).encode()).hexdigest()[:16]
+            previous = s.fingerprint
+
+
+def learning_sequences(specs: Iterable[RunSpec], *, by_index: bool = True) -> dict[str, list[RunSpec]]:
+    """The runs of each strategy (by file), in the order a learning batch makes them: by
+    :attr:`RunSpec.learn_index` (``by_index``), else by seed, then run id."""
+    out: dict[str, list[RunSpec]] = {}
+    key = (lambda s: (s.learn_index, natural_key(s.run_id))) if by_index else (
+        lambda s: (s.seed, natural_key(s.run_id)))
+    for s in sorted(specs, key=key):
+        out.setdefault(s.strategy, []).append(s)
+    return out
 
 
 def _check_caps(memory_limit, cpu_limit) -> tuple[int | None, int | None]:
@@ -422,6 +467,8 @@ def run_batch(
     retry_errors: bool = False,
     progress: bool = True,
     echo: Callable[[str], None] = print,
+    learn: bool = False,
+    experience=None,
 ) -> BatchReport:
     """Make the runs not yet in ``out_dir``'s store, record each as it ends, write the summary.
 
@@ -443,6 +490,19 @@ def run_batch(
         Make again the stored runs whose outcome is ``error``.
     progress : bool
         Show progress (a bar on a terminal, else a line per run through ``echo``).
+    learn : bool
+        A learning batch (specs from ``plan_runs(..., learn=True)``): each
+        strategy's runs are made in their order, one after the other, each
+        starting from the experience of the ones before
+        (``DIR/experience/<strategy>.sqlite``, one store per strategy, never
+        shared); the strategies' sequences go on side by side, one run of each
+        at a time. A sequence with any run to make is made whole again, from a
+        fresh store. Each run's process gets a copy of the store as it was
+        before the run (``runs/<run_id>/experience.sqlite``, what ``tacnav
+        replay`` starts from). Not with ``scheduler``.
+    experience : path, optional
+        With ``learn``: the store every strategy's sequence starts from
+        (copied; never written).
 
     Ctrl-C or SIGTERM stops the batch: the running runs are killed, every finished
     run is already committed, and the same call later makes only the rest. A run
@@ -480,6 +540,19 @@ def run_batch(
                 continue
             stale += have is not None and (have[0] != s.fingerprint or s.run_id in damaged)
             todo.append(s)
+        sequences: list[list[RunSpec]] = []
+        if learn:
+            if scheduler is not None:
+                raise BatchError("--learn makes each strategy's runs one after the other on this machine; "
+                                 "it does not take --scheduler")
+            again = {s.run_id for s in todo}
+            todo = []
+            for seq in learning_sequences(specs).values():
+                if any(s.run_id in again for s in seq):
+                    sequences.append(seq)
+                    todo.extend(seq)
+            skipped = len(specs) - len(todo)
+            _fresh_stores(out_dir, sequences, experience)
         if todo and scheduler is not None:
             try:
                 client = connect_dask(scheduler)
@@ -499,8 +572,14 @@ def run_batch(
         for s in todo:
             d = s.to_dict()
             d["out_dir"] = str((out_dir / "runs" / s.run_id).resolve())
+            if learn:
+                d["experience"] = str(_store_path(out_dir, s))
             dicts.append(d)
-        if client is not None:
+        if learn:
+            by_run = {d["run_id"]: d for d in dicts}
+            stream = _learning_stream([[by_run[s.run_id] for s in seq] for seq in sequences],
+                                      workers=int(workers or os.cpu_count() or 1), hard_timeout=hard)
+        elif client is not None:
             stream = run_dask(dicts, client=client, hard_timeout=hard)
             client = None  # the stream closes it
         else:
@@ -523,6 +602,8 @@ def run_batch(
                     undone[result.reason] = undone.get(result.reason, 0) + 1
                     prog.undone(s.run_id, result.reason)
                     continue
+                if learn:
+                    result = dict(result, learn_index=s.learn_index)
                 row = row_from_result(result, run_id=s.run_id, family=s.family,
                                       spec=_public_spec(d), fingerprint=s.fingerprint, code_version=version)
                 store.put(row)
@@ -584,6 +665,55 @@ def run_batch(
             lock.close()
 
 
+def _store_path(out_dir: Path, spec: RunSpec) -> Path:
+    """The experience store of a strategy's learning sequence: ``DIR/experience/<strategy>.sqlite``."""
+    return (Path(out_dir) / "experience" / f"{Path(spec.strategy).stem}.sqlite").resolve()
+
+
+def _fresh_stores(out_dir: Path, sequences, experience) -> None:
+    """Start each sequence's store afresh: empty, or a copy of ``experience``."""
+    for seq in sequences:
+        path = _store_path(out_dir, seq[0])
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            for old in (path, path.with_name(path.name + "-journal"), path.with_name(path.name + "-wal")):
+                old.unlink(missing_ok=True)
+            if experience is not None:
+                shutil.copyfile(experience, path)
+        except OSError as exc:
+            raise BatchError(f"{path}: cannot start the learning sequence's experience store "
+                             f"({exc.strerror or exc})") from None
+
+
+def _learning_stream(sequences: list[list[dict]], *, workers: int, hard_timeout: float):
+    """Make the sequences side by side: round i makes the i-th run of each, then the next round starts.
+
+    Before each run its store is copied to ``runs/<run_id>/experience.sqlite`` (the run's
+    stored spec names that copy, for replay) while the run itself writes the strategy's store.
+    """
+    rounds = max((len(seq) for seq in sequences), default=0)
+    for i in range(rounds):
+        batch = []
+        for seq in sequences:
+            if i < len(seq):
+                d = dict(seq[i])
+                snapshot = Path(d["out_dir"]) / "experience.sqlite"
+                snapshot.parent.mkdir(parents=True, exist_ok=True)
+                store = Path(d["experience"])
+                if store.exists():
+                    shutil.copyfile(store, snapshot)
+                else:
+                    snapshot.unlink(missing_ok=True)
+                d["experience_start"] = str(snapshot)
+                batch.append(d)
+        sub = run_local(batch, workers=workers, hard_timeout=hard_timeout)
+        try:
+            for d, result in sub:
+                yield dict(d, experience=d["experience_start"]), result
+        finally:
+            sub.close()
+
+
 def _check_dask_memory(client, specs: Sequence[RunSpec], echo) -> None:
     """Say so when a memory cap asked for is above what a Dask worker gives each of its threads.
 
@@ -636,7 +766,8 @@ def _in_main_thread() -> bool:
 
 def _public_spec(d: dict) -> dict:
     """The spec as stored: what replay needs, without this batch's process details."""
-    return {k: v for k, v in d.items() if k not in ("result_path", "parent_pid", "log_path", "caps")}
+    return {k: v for k, v in d.items()
+            if k not in ("result_path", "parent_pid", "log_path", "caps", "experience_start")}
 
 
 def load_spec(row: dict) -> RunSpec:

@@ -82,7 +82,10 @@ _SCALARS = [
     ("distance", "REAL"),
     ("replans", "INTEGER"),
     ("navigations", "INTEGER"),
+    ("learn_index", "INTEGER"),  # the run's place in its strategy's sequence (batch --learn), else NULL
 ]
+#: Columns a store made by an older tacnav may lack: added when it is opened for writing, read as NULL.
+OPTIONAL_COLUMNS = ("learn_index",)
 #: Columns holding JSON text (decoded by :meth:`ResultStore.get` and :meth:`ResultStore.rows`).
 JSON_COLUMNS = ("failures", "history", "result", "spec")
 _OTHER = [
@@ -178,6 +181,10 @@ class ResultStore:
             cols = ", ".join(f"{n} {t}" for n, t in _SCALARS + _OTHER)
             db.execute(f"CREATE TABLE IF NOT EXISTS runs ({cols})")
             db.execute("CREATE TABLE IF NOT EXISTS plan (run_id TEXT PRIMARY KEY, fingerprint TEXT)")
+            have = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
+            for name, kind in _SCALARS:
+                if name in OPTIONAL_COLUMNS and have and name not in have:
+                    db.execute(f"ALTER TABLE runs ADD COLUMN {name} {kind}")
             db.commit()
             have = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
         except sqlite3.DatabaseError as exc:
@@ -193,7 +200,8 @@ class ResultStore:
         self._check_columns(have)
 
     def _check_columns(self, have) -> None:
-        missing = [c for c in COLUMNS if c not in have]
+        self._select = ", ".join(c if c in have else f"NULL AS {c}" for c in COLUMNS)
+        missing = [c for c in COLUMNS if c not in have and c not in OPTIONAL_COLUMNS]
         if missing:
             self.db.close()
             raise StoreError(f"{self.path}: results table lacks columns {', '.join(missing)}")
@@ -279,7 +287,7 @@ class ResultStore:
 
     def get(self, run_id: str) -> dict | None:
         """The row of ``run_id``, decoded, or None."""
-        recs = self._query(f"SELECT {', '.join(COLUMNS)} FROM runs WHERE run_id = ?", (run_id,))
+        recs = self._query(f"SELECT {self._select} FROM runs WHERE run_id = ?", (run_id,))
         if not recs:
             return None
         try:
@@ -295,7 +303,7 @@ class ResultStore:
         left out and counted in :attr:`unreadable` (:attr:`unreadable_reason` says why).
         """
         self.unreadable, self.unreadable_reason = 0, ""
-        select = f"SELECT {', '.join(COLUMNS)} FROM runs"
+        select = f"SELECT {self._select} FROM runs"
         try:
             recs = self.db.execute(select).fetchall()
         except sqlite3.DatabaseError as exc:

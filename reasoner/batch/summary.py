@@ -13,6 +13,13 @@ For each group:
 - the outcome counts (success, failure, timeout, error) and the navigation
   failures by kind, over every run (a run's ``failures`` list).
 
+A learning batch (``tacnav batch --learn``: rows with a ``learn_index``) adds
+a **learning curve** per strategy (:func:`learning_curves`): after each run of
+the strategy's sequence, over the last :data:`LEARNING_WINDOW` runs (fewer at
+the start), the success rate with its Wilson interval and the median simulated
+time of the successful runs with its distribution-free 95% interval
+(:func:`median_interval`).
+
 The runs that a cap of their process ended (:mod:`reasoner.batch.caps`: reason
 ``memory_limit(...)`` or ``cpu_limit(...)``, outcome ``error``) are counted apart
 among the errors: "killed by the memory cap", "killed by the CPU cap".
@@ -58,6 +65,10 @@ __all__ = [
     "summary_png",
     "reason_kind",
     "write_summary",
+    "LEARNING_WINDOW",
+    "CurvePoint",
+    "median_interval",
+    "learning_curves",
 ]
 
 #: The outcomes of a run, in display order.
@@ -160,6 +171,98 @@ class GroupStats:
     @property
     def ci(self) -> tuple[float, float]:
         return wilson_interval(self.successes, self.runs)
+
+
+#: The runs a point of a learning curve is computed over (the last ones of the sequence up to it).
+LEARNING_WINDOW = 10
+
+
+def median_interval(values: Sequence[float], z: float = Z95) -> tuple[float, float] | None:
+    """A distribution-free 95% interval for the median: order statistics ranked by the binomial(n, 1/2)
+    normal approximation, ``n/2 -+ z*sqrt(n)/2`` (clipped to the sample: wide for a few values).
+
+    >>> median_interval([5.0, 1.0, 3.0])
+    (1.0, 5.0)
+    >>> median_interval([float(v) for v in range(1, 101)])
+    (40.0, 61.0)
+    >>> median_interval([]) is None
+    True
+    """
+    vals = sorted(float(v) for v in values)
+    n = len(vals)
+    if not n:
+        return None
+    half = z * math.sqrt(n) / 2
+    lo = max(1, math.floor(n / 2 - half))
+    hi = min(n, math.ceil(n / 2 + half) + 1)
+    return vals[lo - 1], vals[hi - 1]
+
+
+@dataclass(frozen=True)
+class CurvePoint:
+    """One point of a learning curve: after run ``index`` (0 first), over the runs ``start``..``index``."""
+
+    index: int
+    start: int
+    runs: int
+    successes: int
+    ci: tuple
+    median_time: float | None
+    time_ci: tuple | None
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.runs if self.runs else 0.0
+
+
+def learning_curves(rows: Iterable[dict], window: int = LEARNING_WINDOW) -> dict[str, list[CurvePoint]]:
+    """Per strategy label, the learning curve of its sequence (rows with a ``learn_index``), in order.
+
+    >>> rows = [{"strategy": "a.pl", "learn_index": i, "outcome": o, "sim_time": t}
+    ...         for i, (o, t) in enumerate([("failure", 9.0), ("success", 8.0), ("success", 6.0)])]
+    >>> [(p.index, p.runs, p.successes, p.median_time) for p in learning_curves(rows, window=2)["a"]]
+    [(0, 1, 0, None), (1, 2, 1, 8.0), (2, 2, 2, 7.0)]
+    """
+    seqs: dict[str, list[dict]] = {}
+    for r in rows:
+        if r.get("learn_index") is not None:
+            seqs.setdefault(strategy_label(r.get("strategy")), []).append(r)
+    out = {}
+    for label, rs in sorted(seqs.items()):
+        rs.sort(key=lambda r: int(r["learn_index"]))
+        points = []
+        for i in range(len(rs)):
+            win = rs[max(0, i - window + 1): i + 1]
+            ok = sorted(float(r["sim_time"]) for r in win if r.get("outcome") == "success"
+                        and r.get("sim_time") is not None)
+            k = sum(1 for r in win if r.get("outcome") == "success")
+            points.append(CurvePoint(int(rs[i]["learn_index"]), int(win[0]["learn_index"]), len(win), k,
+                                     wilson_interval(k, len(win)), statistics.median(ok) if ok else None,
+                                     median_interval(ok)))
+        out[label] = points
+    return out
+
+
+def _curve_lines(rows) -> list[str]:
+    curves = learning_curves(rows)
+    if not curves:
+        return []
+    lines = ["", "## Learning curve", "",
+             f"Each strategy's runs in the order they were made, each starting from the experience of the ones "
+             f"before. After each run, over the last {LEARNING_WINDOW} runs (fewer at the start): the success "
+             "rate with its 95% Wilson interval, and the median simulated time of the successful runs with its "
+             "95% distribution-free interval.", ""]
+    for label, points in curves.items():
+        lines += [f"### {label}", "", "| after run | window | success | 95% CI | median sim time s | 95% CI |",
+                  "|---|---|---|---|---|---|"]
+        for p in points:
+            lo, hi = p.ci
+            t = "-" if p.median_time is None else f"{p.median_time:.1f}"
+            tci = "-" if p.time_ci is None else f"{p.time_ci[0]:.1f}-{p.time_ci[1]:.1f}"
+            lines.append(f"| {p.index} | {p.start}-{p.index} | {p.successes}/{p.runs} ({_pct(p.success_rate)}) "
+                         f"| {_pct(lo)}-{_pct(hi)} | {t} | {tci} |")
+        lines.append("")
+    return lines[:-1]
 
 
 def strategy_label(strategy) -> str:
@@ -333,6 +436,7 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary", undo
     ]
     if len(families) > 1:
         lines += ["", "## Per scenario family and strategy", "", *_table(summarize(rows, by_family=True), True)]
+    lines += _curve_lines(rows)
     lines += _reasons(rows)
     return "\n".join(lines) + "\n"
 
@@ -368,8 +472,13 @@ def summary_png(rows: Sequence[dict], path) -> Path:
     families = sorted({g.family for g in groups})
     labels = sorted({g.label for g in groups})
     width = 0.8 / max(1, len(families))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(min(16.0, max(8.0, 2.2 * len(labels))), 4.2),
-                                   constrained_layout=True)
+    curves = learning_curves(rows)
+    size = (min(16.0, max(8.0, 2.2 * len(labels))), 8.4 if curves else 4.2)
+    if curves:
+        fig, ((ax1, ax2), (ax3, ax4)) = plt.subplots(2, 2, figsize=size, constrained_layout=True)
+        _plot_curves(ax3, ax4, curves)
+    else:
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=size, constrained_layout=True)
     for i, fam in enumerate(families):
         xs, rate, err, tx, tmed, terr = [], [], [[], []], [], [], [[], []]
         for j, lab in enumerate(labels):
@@ -408,6 +517,31 @@ def summary_png(rows: Sequence[dict], path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _plot_curves(ax_rate, ax_time, curves: dict) -> None:
+    """The learning curves: success rate and median time after each run, with their 95% bands."""
+    for label, points in curves.items():
+        xs = [p.index for p in points]
+        line, = ax_rate.plot(xs, [p.success_rate for p in points], marker="o", ms=3, label=label)
+        ax_rate.fill_between(xs, [p.ci[0] for p in points], [p.ci[1] for p in points], alpha=0.2,
+                             color=line.get_color())
+        timed = [p for p in points if p.median_time is not None]
+        if timed:
+            tx = [p.index for p in timed]
+            ax_time.plot(tx, [p.median_time for p in timed], marker="o", ms=3, color=line.get_color(), label=label)
+            ax_time.fill_between(tx, [p.time_ci[0] for p in timed], [p.time_ci[1] for p in timed], alpha=0.2,
+                                 color=line.get_color())
+    ax_rate.set_ylim(0, 1.05)
+    ax_rate.set_xlabel("run in the strategy's sequence")
+    ax_rate.set_ylabel(f"success rate, last {LEARNING_WINDOW} runs (band: 95% CI)")
+    ax_rate.set_title("Learning curve: success rate")
+    ax_time.set_xlabel("run in the strategy's sequence")
+    ax_time.set_ylabel("median simulated time, s (band: 95% CI)")
+    ax_time.set_title("Learning curve: median time (successes)")
+    for ax in (ax_rate, ax_time):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize="small")
 
 
 def write_summary(directory, rows: Sequence[dict], *, undone: int = 0, unreadable: str = "") -> tuple[Path, Path]:

@@ -136,7 +136,24 @@ def add_arguments(p):
                    help="also draw each run's trajectory.png under DIR/runs/RUN_ID/ (slower)")
     p.add_argument("--retry-errors", action="store_true",
                    help="make again the recorded runs whose outcome is error")
+    p.add_argument("--learn", action="store_true",
+                   help="a learning batch: each strategy's seeds are run in order, each run starting from the "
+                   "experience of the ones before (one store per strategy, DIR/experience/<strategy>.sqlite, "
+                   "never shared); summary.md and summary.png add a learning curve per strategy")
+    p.add_argument("--experience", metavar="FILE",
+                   help="with --learn: an experience store every strategy's sequence starts from (copied, "
+                   "never written)")
     p.add_argument("--quiet", action="store_true", help="no progress display; print only the summary")
+
+
+def _check_experience(path) -> None:
+    """The --experience file is an experience store that can be read (ExperienceError, one line, if not)."""
+    from planning.experience import ExperienceError, ExperienceStore
+
+    if not Path(path).is_file():
+        raise ExperienceError(f"--experience {path}: no such file")
+    with ExperienceStore(path) as store:
+        store.map_name, store.records_known  # noqa: B018 - reading them checks the file
 
 
 def default_out(args) -> Path:
@@ -153,12 +170,23 @@ def main(args) -> int:
     if not args.scenarios and not args.family:
         print("tacnav batch: give scenario files and/or --family files", file=sys.stderr)
         return 2
+    if args.experience and not args.learn:
+        print("tacnav batch: --experience needs --learn (a batch's runs share experience only in a "
+              "learning batch)", file=sys.stderr)
+        return 2
+    if args.learn and args.scheduler:
+        print("tacnav batch: --learn makes each strategy's runs one after the other on this machine; "
+              "it does not take --scheduler", file=sys.stderr)
+        return 2
     try:
+        if args.experience:
+            _check_experience(args.experience)
         seeds = parse_seeds(args.seeds) if args.seeds else None
         specs = plan_runs(
             args.scenarios, families=args.family, strategies=args.strategies, seeds=seeds,
             sandbox=args.sandbox, wall_limit=args.wall_limit or DEFAULT_WALL_LIMIT, pictures=args.pictures,
             memory_limit=args.memory_limit, cpu_limit=args.cpu_limit,
+            learn=args.learn, experience=args.experience,
         )
         vet_strategies(specs, sandbox=args.sandbox)
     except TacnavError as exc:
@@ -178,6 +206,7 @@ def main(args) -> int:
             specs, out, workers=args.workers, scheduler=args.scheduler, hard_timeout=args.hard_timeout,
             retry_errors=args.retry_errors, progress=not args.quiet,
             echo=lambda line: print(line, file=sys.stderr, flush=True),
+            learn=args.learn, experience=args.experience,
         )
     except (StoreError, TacnavError) as exc:
         print(f"tacnav batch: {exc}", file=sys.stderr)

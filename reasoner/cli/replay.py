@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import shutil
 import sys
 from pathlib import Path
 
@@ -44,8 +45,15 @@ def add_arguments(p):
 
 def differences(stored: dict, new: dict) -> list[str]:
     """The result fields whose values differ (ignoring :data:`VOLATILE` ones)."""
-    keys = sorted((set(stored) | set(new)) - set(VOLATILE) - {"trace_text", "out_dir", "note"})
-    return [k for k in keys if stored.get(k) != new.get(k)]
+    keys = sorted((set(stored) | set(new)) - set(VOLATILE) - {"trace_text", "out_dir", "note", "learn_index"})
+
+    def same(k):
+        a, b = stored.get(k), new.get(k)
+        if k == "experience" and isinstance(a, dict) and isinstance(b, dict):  # the store's copy lives elsewhere
+            return {**a, "file": None} == {**b, "file": None}
+        return a == b
+
+    return [k for k in keys if not same(k)]
 
 
 def main(args) -> int:
@@ -78,8 +86,14 @@ def main(args) -> int:
         print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})", flush=True)
         run = dict(spec.to_dict(), out_dir=str(out.resolve()), gui=args.gui, animate=args.animate,
                    echo=not args.quiet, pictures=True, wall_limit=args.wall_limit or spec.wall_limit)
-        if args.experience is not None:  # else the stored run's own (a learning batch's run)
+        if args.experience is not None:
             run["experience"] = experience_path(args.experience)
+        elif spec.experience:  # a learning batch's run: from a copy of the store as it was before the run
+            copy = out / "experience.sqlite"
+            copy.unlink(missing_ok=True)
+            if Path(spec.experience).is_file():
+                shutil.copyfile(spec.experience, copy)
+            run["experience"] = str(copy.resolve())
         for cap in ("memory_limit", "cpu_limit"):
             if getattr(args, cap) is not None:
                 run[cap] = getattr(args, cap)

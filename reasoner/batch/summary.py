@@ -177,9 +177,10 @@ class GroupStats:
 LEARNING_WINDOW = 10
 
 
-def median_interval(values: Sequence[float], z: float = Z95) -> tuple[float, float] | None:
-    """A distribution-free 95% interval for the median: order statistics ranked by the binomial(n, 1/2)
-    normal approximation, ``n/2 -+ z*sqrt(n)/2`` (clipped to the sample: wide for a few values).
+def median_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float] | None:
+    """A distribution-free interval for the median: the order statistics ``x(j)`` and ``x(n+1-j)``, with
+    ``j`` the largest rank such that ``P(Bin(n, 1/2) < j) <= (1 - level) / 2`` (exact binomial); with
+    fewer than 6 values no such rank exists and the interval is the sample's range (less than 95%).
 
     >>> median_interval([5.0, 1.0, 3.0])
     (1.0, 5.0)
@@ -192,10 +193,15 @@ def median_interval(values: Sequence[float], z: float = Z95) -> tuple[float, flo
     n = len(vals)
     if not n:
         return None
-    half = z * math.sqrt(n) / 2
-    lo = max(1, math.floor(n / 2 - half))
-    hi = min(n, math.ceil(n / 2 + half) + 1)
-    return vals[lo - 1], vals[hi - 1]
+    tail = (1 - level) / 2
+    j, below = 0, 0.0  # below = P(X < j + 1) as j grows
+    while j < n // 2:
+        below += math.comb(n, j) / 2**n
+        if below > tail:
+            break
+        j += 1
+    j = max(1, j)
+    return vals[j - 1], vals[n - j]
 
 
 @dataclass(frozen=True)

@@ -50,6 +50,13 @@ Schema (version :data:`SCHEMA_VERSION`)
     One row per :class:`~planning.map.Override`.
 ``learned_costs(a, b, kind, value)``
     The learned part of an arc's cost (today only ``crowding``).
+``crowding_by_hour(a, b, hour, value, count)``
+    The crowding observed on an arc in each hour of the day (``hour`` 0-23,
+    :data:`CROWDING_BIN`): the mean of ``count`` observations. Saved only for
+    runs that know their time of day (a scenario's ``start_time``): each
+    crowding failure is an observation of its crowd, each crossing of an arc
+    without one an observation of 0 (at the hour the session started).
+    Created at the first such save (a store without it reads as empty).
 
 Arcs are stored with ``a < b``; ``seq`` orders failures and overrides
 together; ``session`` is the session saved with the record, if any.
@@ -103,6 +110,7 @@ from .map import (
 __all__ = [
     "SCHEMA_VERSION", "FIXED_EXPIRY", "ExperienceError", "Session", "ExperienceStore",
     "open_experience", "passed_arcs", "record_passes", "arc_experience", "failure_probability",
+    "CROWDING_BIN", "hour_of", "expected_crowding",
 ]
 
 #: The version of the store's schema that this module reads and writes.
@@ -111,6 +119,9 @@ SCHEMA_VERSION = 1
 #: Simulated seconds (on the store's time line) after which a fixed-obstacle belief that nothing
 #: confirmed since is forgotten when the store is loaded (one hour: a dozen runs of a learning batch).
 FIXED_EXPIRY = 3600.0
+
+#: Seconds of a time-of-day bin of the crowding learned by the hour (one hour: 24 bins a day).
+CROWDING_BIN = 3600.0
 
 #: The records whose belief blocks an arc until something clears it.
 _BLOCKING = ("fixed_obstacle", "set_inaccessible")
@@ -155,6 +166,24 @@ CREATE TABLE learned_costs (
 """
 
 _TABLES = {"meta", "sessions", "failures", "overrides", "learned_costs"}
+
+_BY_HOUR = """CREATE TABLE IF NOT EXISTS crowding_by_hour (
+    a TEXT NOT NULL,
+    b TEXT NOT NULL,
+    hour INTEGER NOT NULL,
+    value REAL NOT NULL,
+    count INTEGER NOT NULL,
+    PRIMARY KEY (a, b, hour)
+)"""
+
+
+def hour_of(seconds_of_day: float) -> int:
+    """The hour bin (0-23) of a time of day in seconds after midnight (past midnight wraps).
+
+    >>> hour_of(9.5 * 3600), hour_of(23.99 * 3600 + 60), hour_of(-1.0)
+    (9, 0, 23)
+    """
+    return int((float(seconds_of_day) % 86400.0) // CROWDING_BIN)
 
 #: seconds a writer waits for another writer's transaction before giving up (SQLite's busy timeout)
 BUSY_TIMEOUT = 60.0
@@ -443,8 +472,27 @@ class ExperienceStore:
             out[key] = r.finite("value", value, nonneg=True)
         return out
 
+    def crowding_by_hour(self) -> dict[tuple[str, str, int], tuple[float, int]]:
+        """The crowding learned by the hour, ``{(a, b, hour): (mean, count)}`` with ``a < b``."""
+        if "crowding_by_hour" not in self._tables():
+            return {}
+        rows = self._select("crowding_by_hour",
+                            "SELECT rowid, a, b, hour, value, count FROM crowding_by_hour ORDER BY a, b, hour")
+        out = {}
+        for rid, a, b, hour, value, count in rows:
+            r = _Row(self, "crowding_by_hour", rid)
+            h = r.integer("hour", hour)
+            if not 0 <= h < 24:
+                raise r.bad(f"hour {h} is not an hour of the day (0-23)")
+            n = r.integer("count", count)
+            if n < 1:
+                raise r.bad(f"count {n} is not a number of observations >= 1")
+            out[r.text("a", a, empty=False), r.text("b", b, empty=False), h] = (r.finite("value", value, nonneg=True), n)
+        return out
+
     # -- writing --------------------------------------------------------------
-    def save(self, m: TopoMap, *, session: Session | Mapping[str, Any] | None = None, elapsed=None) -> int | None:
+    def save(self, m: TopoMap, *, session: Session | Mapping[str, Any] | None = None, elapsed=None,
+             start_time: float | None = None) -> int | None:
         """Persist what the map learned since it was loaded from (or last saved to) this store.
 
         Parameters
@@ -459,6 +507,10 @@ class ExperienceStore:
             Only for a map not loaded from this store that is saved into a
             non-empty one: the simulated gap between the store's clock and the
             map's time 0 (default ``m.crowding_expiry``).
+        start_time : float, optional
+            The time of day (seconds after midnight) of the map's time 0: the
+            new crowding failures, and the session's crossings without one,
+            are folded into ``crowding_by_hour``.
 
         Returns
         -------
@@ -525,6 +577,8 @@ class ExperienceStore:
                     "INSERT OR REPLACE INTO learned_costs (a, b, kind, value) VALUES (?, ?, ?, ?)",
                     [(a, b, kind, learned[a, b, kind]) for a, b, kind in sorted(changed)],
                 )
+                if start_time is not None:
+                    self._save_by_hour(m, new, sess, float(start_time))
                 self._set_meta("map_name", m.name)
                 now = m.now - offset
                 self._set_meta("clock", repr(now if clock is None else max(clock, now)))
@@ -532,6 +586,31 @@ class ExperienceStore:
             raise ExperienceError(f"{self.path}: cannot save the experience of map {m.name!r} ({exc})") from None
         m.store_marks[self.key] = (offset, known | {r[1] for r in new})
         return sid
+
+    def _save_by_hour(self, m: TopoMap, new, sess, start_time: float) -> None:
+        """Fold this save's crowding observations into ``crowding_by_hour`` (inside save's transaction)."""
+        seen = []  # (a, b, hour, observed)
+        crowded = set()
+        for t, _, a, b, rec in new:
+            if isinstance(rec, Failure) and rec.kind == "crowding":
+                seen.append((a, b, hour_of(start_time + t), crowding_observation(m, rec.term)))
+                crowded.add((a, b))
+        if sess is not None:
+            hour = hour_of(start_time + sess.start)
+            for a, b in dict.fromkeys(passed_arcs(m, sess.path)):
+                if (a, b) not in crowded:
+                    seen.append((a, b, hour, 0.0))
+        if not seen:
+            return
+        self._conn.execute(_BY_HOUR)
+        table = self.crowding_by_hour()
+        for a, b, hour, observed in seen:
+            mean, n = table.get((a, b, hour), (0.0, 0))
+            table[a, b, hour] = (mean + (observed - mean) / (n + 1), n + 1)
+        touched = sorted({(a, b, hour) for a, b, hour, _ in seen})
+        self._conn.executemany(
+            "INSERT OR REPLACE INTO crowding_by_hour (a, b, hour, value, count) VALUES (?, ?, ?, ?, ?)",
+            [(a, b, h, *table[a, b, h]) for a, b, h in touched])
 
     def _next_seq(self) -> int:
         top = 0
@@ -572,7 +651,8 @@ class ExperienceStore:
         return session
 
     # -- loading --------------------------------------------------------------
-    def load_into(self, m: TopoMap, *, elapsed=None, fixed_expiry: float = FIXED_EXPIRY) -> list[tuple[str, str]]:
+    def load_into(self, m: TopoMap, *, elapsed=None, fixed_expiry: float = FIXED_EXPIRY,
+                  start_time: float | None = None) -> list[tuple[str, str]]:
         """Apply the stored experience on top of a freshly loaded map, then revise its beliefs.
 
         In order: the learned costs, the failures and overrides (shifted onto
@@ -592,6 +672,13 @@ class ExperienceStore:
             this (on the map's clock, at ``m.now``) is forgotten: a
             ``cleared(expired)`` failure is added at its expiry (and saved
             with the map's other new records).
+        start_time : float, optional
+            The time of day (seconds after midnight) of the map's time 0. The
+            crowding learned by the hour is kept on each arc
+            (``crowding_by_hour``: hour -> (mean, count)) and, for an arc
+            observed in the hour the run starts, its ``crowding`` cost is the
+            prior plus that hour's mean instead of the learned average: what
+            ``least_crowded_path`` plans with.
 
         What is never carried: a crowding belief. Crowding failures expire
         with ``elapsed``; a ``set_arc_inaccessible`` that follows a
@@ -618,9 +705,10 @@ class ExperienceStore:
         with self._read():  # one snapshot, even while other processes save
             failures, overrides, learned = self.failures(), self.overrides(), self.learned_costs()
             sessions = self.sessions()
+            by_hour = self.crowding_by_hour()
             clock = self.clock
         offset = 0.0 if clock is None else m.now - self._gap(m, elapsed) - clock
-        for a, b, *_ in [*failures, *overrides, *learned]:
+        for a, b, *_ in [*failures, *overrides, *learned, *by_hour]:
             if not m.graph.has_edge(a, b):
                 raise ExperienceError(
                     f"{self.path}: the experience refers to arc {a}-{b}, which map {m.name!r} "
@@ -631,6 +719,17 @@ class ExperienceStore:
             e = m.graph.edges[a, b]
             e["learned_crowding"] = value
             e["crowding"] = e["prior_crowding"] + value
+        hours: dict = {}
+        for (a, b, hour), value in by_hour.items():
+            hours.setdefault((a, b), {})[hour] = value
+        if start_time is not None:
+            m.graph.graph["start_time"] = float(start_time)
+            now_hour = hour_of(float(start_time) + m.now)
+        for (a, b), table in hours.items():
+            e = m.graph.edges[a, b]
+            e["crowding_by_hour"] = dict(sorted(table.items()))
+            if start_time is not None and now_hour in table:
+                e["crowding"] = e["prior_crowding"] + table[now_hour][0]
         known = set()
         records = sorted([*failures, *overrides], key=lambda r: r[2].seq)
         last_failure: dict = {}  # arc -> kind of its last failure (crowding cuts are not carried)
@@ -742,7 +841,7 @@ def record_passes(m: TopoMap, history, *, start: float = 0.0) -> list[tuple[str,
     return out
 
 
-def open_experience(path, m: TopoMap) -> tuple["ExperienceStore", int]:
+def open_experience(path, m: TopoMap, *, start_time: float | None = None) -> tuple["ExperienceStore", int]:
     """Open the store at ``path`` and load it into the freshly loaded map ``m``; ``(store, records loaded)``.
 
     What ``--experience FILE`` does at a run's start. :class:`ExperienceError`
@@ -751,7 +850,7 @@ def open_experience(path, m: TopoMap) -> tuple["ExperienceStore", int]:
     """
     store = ExperienceStore(path)
     try:
-        store.load_into(m)
+        store.load_into(m, start_time=start_time)
     except BaseException:
         store.close()
         raise
@@ -759,7 +858,7 @@ def open_experience(path, m: TopoMap) -> tuple["ExperienceStore", int]:
 
 
 def save_run(store: "ExperienceStore", m: TopoMap, *, outcome: str, history, details: dict,
-             start: float = 0.0) -> int:
+             start: float = 0.0, start_time: float | None = None) -> int:
     """Save a run's session and what its map learned into ``store``; the number of records saved.
 
     ``history`` is the navigation history (the session's path; the arcs it
@@ -769,7 +868,7 @@ def save_run(store: "ExperienceStore", m: TopoMap, *, outcome: str, history, det
     """
     record_passes(m, history, start=start)
     before = len(m.store_marks.get(store.key, (0.0, set()))[1])
-    store.save(m, session=Session(start, tuple(history), outcome, details))
+    store.save(m, session=Session(start, tuple(history), outcome, details), start_time=start_time)
     return len(m.store_marks[store.key][1]) - before
 
 
@@ -830,3 +929,28 @@ def failure_probability(m: TopoMap, a: str, b: str, **kw) -> float:
     st = arc_experience(m, a, b, **kw)
     f = sum(st["failures"].values())
     return (f + 1) / (st["passes"] + f + 2)
+
+
+def expected_crowding(m: TopoMap, a: str, b: str, hour: int | None = None) -> tuple[float, int]:
+    """The crowding expected on the arc at ``hour`` (hours after midnight, ``0 <= hour < 24``, in the bin of
+    its whole hour; default: the hour now, when the map knows its
+    time of day) and the number of observations behind it: ``(prior + that hour's mean, count)``, or the
+    arc's ``crowding`` cost and 0 when that hour was never observed.
+
+    >>> from planning.map import load_map
+    >>> expected_crowding(load_map("scenarios/maps/irst.yaml"), "central", "x_wc", 9)
+    (1.0, 0)
+    """
+    e = m.check_arc(a, b)
+    if hour is None:
+        start = m.graph.graph.get("start_time")
+        if start is None:
+            return e["crowding"], 0
+        hour = hour_of(start + m.now)
+    if isinstance(hour, bool) or not isinstance(hour, (int, float)) or not 0 <= hour < 24:
+        raise MapValueError(f"hour must be a number of hours after midnight, 0 =< hour < 24, not {hour!r}",
+                            domain="hour_of_day", culprit=hour)
+    found = e.get("crowding_by_hour", {}).get(int(hour))
+    if found is None:
+        return e["crowding"], 0
+    return e["prior_crowding"] + found[0], found[1]

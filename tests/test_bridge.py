@@ -133,6 +133,10 @@ CALLS = {
         "query_experience(x_wc, west_n1, S), memberchk(passes-P, S)", lambda b, m, n: b["P"] == 0),
     "arc_get_failure_probability/3": (
         "arc_get_failure_probability(x_wc, west_n1, P)", lambda b, m, n: b["P"] == 0.5),
+    "arc_get_expected_crowding/5": (
+        "arc_get_expected_crowding(x_wc, central, 9, C, N)", lambda b, m, n: (b["C"], b["N"]) == (1.0, 0)),
+    "arc_get_expected_crowding/4": (
+        "arc_get_expected_crowding(x_wc, central, C, N)", lambda b, m, n: (b["C"], b["N"]) == (1.0, 0)),
     "start_navigation/1": (
         "start_navigation([reception, west_s])",
         lambda b, m, n: n.commands[-1] == ("start_navigation", ["reception", "west_s"])),

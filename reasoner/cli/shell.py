@@ -105,12 +105,14 @@ def main(args) -> int:
             if args.seed is not None:
                 sc = sc.with_overrides(seed=args.seed)
             m = sc.fresh_map()
+            if sc.start_time is not None:
+                m.graph.graph["start_time"] = sc.start_time
             if args.experience:
                 from planning.experience import open_experience
 
                 from .run import experience_path
 
-                store, loaded = open_experience(experience_path(args.experience), m)
+                store, loaded = open_experience(experience_path(args.experience), m, start_time=sc.start_time)
                 banner.append(f"experience {args.experience}: {loaded} records loaded")
             sim = sc.simulation(m, gui=args.gui)
             banner.append(f"scenario {sc.name}: robot in {sc.start}, goal {sc.goal} ({sc.goal_node}), "
@@ -168,7 +170,8 @@ def _save_session(store, m, sim, sc) -> None:
     saved = save_run(store, m, outcome="success" if here == sc.goal_node else "failure",
                      history=list(sim.query_navigation_history()),
                      details={"scenario": sc.name, "seed": sc.seed, "shell": True,
-                              "sim_time": round(sim.sim_time, 3), "failures": failures})
+                              "sim_time": round(sim.sim_time, 3), "failures": failures,
+                              "start_time": sc.start_time}, start_time=sc.start_time)
     print(f"% experience {store.path}: {saved} records saved", flush=True)
 
 

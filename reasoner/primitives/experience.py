@@ -49,3 +49,15 @@ def query_experience(ctx, a, b):
            "0.5 for an arc never tried.")
 def arc_get_failure_probability(ctx, a, b):
     return pexp.failure_probability(need_map(ctx), a, b, **_now(ctx))
+
+
+@primitive("arc_get_expected_crowding", "+From:node, +To:node, +Hour:number, -Crowding:number, -Count:number",
+           "det", "map",
+           "The crowding expected on the arc at Hour (hours after midnight, 0 =< Hour < 24; 9.5 is 09:30, in "
+           "the bin of hour 9) and Count, the observations behind it (runs with a start_time and an "
+           "experience store); the arc's crowding cost and 0 when that hour was never observed.")
+@primitive("arc_get_expected_crowding", "+From:node, +To:node, -Crowding:number, -Count:number", "det", "map",
+           "The same at the run's time of day (the scenario's start_time plus the simulated time); the arc's "
+           "crowding cost and 0 when the run has no time of day.")
+def arc_get_expected_crowding(ctx, a, b, hour=None):
+    return pexp.expected_crowding(need_map(ctx), a, b, hour)

@@ -161,6 +161,20 @@ tacnav:sim_time(T) :- query_time(T).
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
+%!  arc_get_expected_crowding(+From, +To, -Crowding, -Count) is det.
+%
+%   The same at the run's time of day (the scenario's start_time plus the simulated time); the arc's crowding cost and 0 when the run has no time of day.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  arc_get_expected_crowding(+From, +To, +Hour, -Crowding, -Count) is det.
+%
+%   The crowding expected on the arc at Hour (hours after midnight, 0 =< Hour < 24; 9.5 is 09:30, in the bin of hour 9) and Count, the observations behind it (runs with a start_time and an experience store); the arc's crowding cost and 0 when that hour was never observed.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
 %!  shortest_path(+From, +To, -Path) is semidet.
 %
 %   The geometrically shortest accessible path; fails if there is none.
@@ -403,6 +417,8 @@ sandbox:safe_primitive(user:revise_arcs_accessibility).
 sandbox:safe_primitive(user:object_location(_,_)).
 sandbox:safe_primitive(user:query_experience(_,_,_)).
 sandbox:safe_primitive(user:arc_get_failure_probability(_,_,_)).
+sandbox:safe_primitive(user:arc_get_expected_crowding(_,_,_,_)).
+sandbox:safe_primitive(user:arc_get_expected_crowding(_,_,_,_,_)).
 sandbox:safe_primitive(user:shortest_path(_,_,_)).
 sandbox:safe_primitive(user:shortest_path_avoiding(_,_,_,_)).
 sandbox:safe_primitive(user:least_crowded_path(_,_,_)).

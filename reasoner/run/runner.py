@@ -195,7 +195,9 @@ def run_scenario(
     if entry_key not in info.entries:
         declared = ", ".join(sorted(info.entries)) or "none"
         raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared (declared: {declared})")
-    store, loaded = (None, 0) if experience is None else open_experience(experience, m)
+    if sc.start_time is not None:
+        m.graph.graph["start_time"] = sc.start_time  # the time of day of the run's time 0
+    store, loaded = (None, 0) if experience is None else open_experience(experience, m, start_time=sc.start_time)
     try:
         sim = sc.simulation(m, gui=gui)
     except BaseException:
@@ -257,8 +259,8 @@ def run_scenario(
             saved = save_run(store, m, outcome=result_outcome, history=result["history"], details={
                 "scenario": sc.name, "strategy": sc.strategy.name, "seed": sc.seed, "reason": result["reason"],
                 "sim_time": result["sim_time"], "failures": result["failures"],
-                "planned_paths": result["planned_paths"],
-            })
+                "planned_paths": result["planned_paths"], "start_time": sc.start_time,
+            }, start_time=sc.start_time)
             result["experience"] = {"file": str(experience), "records_loaded": loaded, "records_saved": saved}
         log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
             + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "

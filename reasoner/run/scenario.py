@@ -10,6 +10,7 @@ A scenario is a YAML mapping (format in the README, section "Scenario files")::
     entry: navigate_to             # called as navigate_to(Goal)
     seed: 7
     time_limit: 600                # simulated seconds
+    start_time: "09:30"            # optional: the time of day the run starts (quoted HH:MM or HH:MM:SS)
     navlevel: smart                # or dumb
     events:
       - {at: 0, fixed_obstacle: {arc: [x_wc, west_n1], where: 0.3}}
@@ -56,8 +57,9 @@ SHIPPED_STRATEGIES = Path(__file__).resolve().parents[2] / "strategies"
 _IDENT = re.compile(r"^[a-z][a-zA-Z0-9_]*$")
 _KEYS = {
     "name", "description", "map", "start", "goal", "strategy", "entry",
-    "seed", "time_limit", "navlevel", "events",
+    "seed", "time_limit", "navlevel", "events", "start_time",
 }
+_CLOCK = re.compile(r"^([01]?\d|2[0-3]):([0-5]\d)(?::([0-5]\d))?$")
 #: The largest seed: an unsigned 32-bit integer.
 MAX_SEED = 2**32 - 1
 
@@ -82,6 +84,8 @@ class Scenario:
     events: list = field(default_factory=list)
     description: str = ""
     raw: dict = field(default_factory=dict)
+    #: seconds after midnight at which the run starts (``start_time: "09:30"``), or None
+    start_time: float | None = None
 
     def fresh_map(self) -> TopoMap:
         """A new copy of the map as loaded from its file (runs change their map), made from the
@@ -221,6 +225,7 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
     if not isinstance(navlevel, str) or navlevel not in NAVLEVELS:
         raise ScenarioError(f"{at('navlevel')}: navlevel: {shown(navlevel)} is not one of {', '.join(NAVLEVELS)}")
     events = _events(src, m, data.get("events") or [], time_limit, at("events"))
+    start_time = _clock(at("start_time"), data["start_time"]) if data.get("start_time") is not None else None
     return Scenario(
         name=name,
         path=Path(path) if path else None,
@@ -237,7 +242,18 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
         events=events,
         description=str(data.get("description", "")),
         raw=data,
+        start_time=start_time,
     )
+
+
+def _clock(where: str, value) -> float:
+    """``"09:30"`` (or ``"09:30:15"``) as seconds after midnight; ScenarioError otherwise."""
+    found = _CLOCK.match(value) if isinstance(value, str) else None
+    if found is None:
+        hint = " (write it quoted: YAML reads 09:30 unquoted as a number)" if isinstance(value, int) else ""
+        raise ScenarioError(f"{where}: start_time: {shown(value)} is not a time of day HH:MM or HH:MM:SS{hint}")
+    h, mi, se = (int(g or 0) for g in found.groups())
+    return float(h * 3600 + mi * 60 + se)
 
 
 def _events(src, m: TopoMap, items, time_limit, where):

@@ -64,7 +64,7 @@ def test_a_fixed_obstacle_learned_in_one_run_is_avoided_from_the_first_plan_of_t
                   "--quiet")
     assert bare.returncode == 1
     r0 = result(tmp_path / "r0")
-    assert r0["planned_paths"][0] == WEST and r0["experience"] is None
+    assert r0["planned_paths"][0] == WEST and "experience" not in r0
     with ExperienceStore(db) as store:
         assert [s.outcome for s in store.sessions()] == ["success", "success"]
         assert store.sessions()[1].path == tuple(AROUND)

@@ -169,7 +169,7 @@ def run_scenario(
     the time passed: crowding expired, fixed obstacles kept) and the run's
     session and what the map learned are saved into it at the end; the
     result's ``experience`` is then ``{file, records_loaded, records_saved}``
-    (else None). Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
+    (the key is there only with ``experience``). Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
     (or :class:`~reasoner.run.strategy.StrategyError`) before the robot moves.
     """
     from reasoner.bridge.engine import Engine  # pyswip: not in the batch's fork server (reasoner.batch.preload)
@@ -253,7 +253,6 @@ def run_scenario(
             "inaccessible_arcs": sorted(
                 sorted((a, b)) for a, b, acc in m.graph.edges(data="accessible") if not acc
             ),
-            "experience": None,
         }
         if store is not None:
             saved = save_run(store, m, outcome=result_outcome, history=result["history"], details={

@@ -153,3 +153,14 @@ def test_learning_curve_points_and_median_interval():
     assert pts[-1].median_time == 8.0 and pts[-1].time_ci == (7.0, 9.0)
     lo, hi = median_interval([float(v) for v in range(1, 41)])
     assert (lo, hi) == (14.0, 27.0)  # the tables: ranks 14 and 27 for n = 40
+
+
+def test_the_recurring_family_parks_the_cart_at_the_same_place_every_time():
+    from reasoner.batch.family import load_family
+
+    fam = load_family(ROOT / "scenarios" / "families" / "irst_recurring.yaml")
+    for seed in range(1, 13):
+        data = fam.draw(seed)
+        fam.validate(data, seed)
+        carts = [e["fixed_obstacle"]["arc"] for e in data["events"] if "fixed_obstacle" in e]
+        assert carts == [["x_wc", "west_n1"]]

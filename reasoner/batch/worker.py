@@ -31,6 +31,7 @@ from pathlib import Path
 
 from planning.errors import TacnavError
 
+from reasoner.run.recording import file_sink
 from reasoner.run.runner import DEFAULT_LIMITS, Limits, run_scenario
 from reasoner.run.scenario import scenario_from_dict
 
@@ -149,6 +150,7 @@ def _run(spec: dict) -> dict:
         animate=bool(spec.get("animate")),
         echo=_echo if spec.get("echo") else None,
         experience=spec.get("experience"),
+        emit=file_sink(spec["live"]) if spec.get("live") else None,  # tacnav run --view
     )
     result.pop("out_dir", None)
     return result

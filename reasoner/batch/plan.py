@@ -49,7 +49,7 @@ from reasoner.run.vet import vet_files_apart
 
 from .caps import HARD_TIMEOUT_GRACE, MAX_CPU, MAX_MEMORY, MIN_MEMORY, CapError, format_size, parse_cpu, parse_size
 from .family import Family, load_family
-from .pool import ClusterError, Undone, close_client, connect_dask, run_dask, run_local
+from .pool import DEFAULT_RUN_START, RUN_STARTS, ClusterError, Undone, close_client, connect_dask, run_dask, run_local
 from .store import ResultStore, StoreError, natural_key, row_from_result
 from .summary import summary_markdown, write_summary
 from .worker import code_version
@@ -467,6 +467,7 @@ def run_batch(
     retry_errors: bool = False,
     progress: bool = True,
     echo: Callable[[str], None] = print,
+    run_start: str = DEFAULT_RUN_START,
     learn: bool = False,
     experience=None,
 ) -> BatchReport:
@@ -490,6 +491,11 @@ def run_batch(
         Make again the stored runs whose outcome is ``error``.
     progress : bool
         Show progress (a bar on a terminal, else a line per run through ``echo``).
+    run_start : str
+        How each local run's process starts (:data:`reasoner.batch.pool.RUN_STARTS`):
+        ``"warm"`` (the default), forked from a fork server that has the Prolog engine
+        started, or ``"cold"``, each run's process starting its own engine. The results
+        are the same; a warm start saves each run the engine's start-up.
     learn : bool
         A learning batch (specs from ``plan_runs(..., learn=True)``): each
         strategy's runs are made in their order, one after the other, each
@@ -520,6 +526,8 @@ def run_batch(
         are killed, and every row committed before stays intact.
     """
     t0 = time.monotonic()
+    if run_start not in RUN_STARTS:
+        raise BatchError(f"run start {run_start!r} is not one of {', '.join(RUN_STARTS)}")
     specs = list(specs)
     out_dir = Path(out_dir)
     if hard_timeout is not None:
@@ -578,12 +586,14 @@ def run_batch(
         if learn:
             by_run = {d["run_id"]: d for d in dicts}
             stream = _learning_stream([[by_run[s.run_id] for s in seq] for seq in sequences],
-                                      workers=int(workers or os.cpu_count() or 1), hard_timeout=hard)
+                                      workers=int(workers or os.cpu_count() or 1), hard_timeout=hard,
+                                      start=run_start)
         elif client is not None:
             stream = run_dask(dicts, client=client, hard_timeout=hard)
             client = None  # the stream closes it
         else:
-            stream = run_local(dicts, workers=int(workers or os.cpu_count() or 1), hard_timeout=hard)
+            stream = run_local(dicts, workers=int(workers or os.cpu_count() or 1), hard_timeout=hard,
+                               start=run_start)
         prog = _Progress(len(todo), enabled=progress and bool(todo), echo=echo)
         made, interrupted, failure = 0, False, None
         undone: dict[str, int] = {}
@@ -685,7 +695,7 @@ def _fresh_stores(out_dir: Path, sequences, experience) -> None:
                              f"({exc.strerror or exc})") from None
 
 
-def _learning_stream(sequences: list[list[dict]], *, workers: int, hard_timeout: float):
+def _learning_stream(sequences: list[list[dict]], *, workers: int, hard_timeout: float, start: str):
     """Make the sequences side by side: round i makes the i-th run of each, then the next round starts.
 
     Before each run its store is copied to ``runs/<run_id>/experience.sqlite`` (the run's
@@ -706,7 +716,7 @@ def _learning_stream(sequences: list[list[dict]], *, workers: int, hard_timeout:
                     snapshot.unlink(missing_ok=True)
                 d["experience_start"] = str(snapshot)
                 batch.append(d)
-        sub = run_local(batch, workers=workers, hard_timeout=hard_timeout)
+        sub = run_local(batch, workers=workers, hard_timeout=hard_timeout, start=start)
         try:
             for d, result in sub:
                 yield dict(d, experience=d["experience_start"]), result

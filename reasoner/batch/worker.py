@@ -11,7 +11,9 @@ crash, ``halt/0`` in a strategy, a kill) is recorded as such by the parent
 (:mod:`reasoner.batch.pool`).
 
 One process per run: pyswip holds one Prolog engine per process, and nothing a
-run does (asserted clauses, flags, pybullet clients) can reach the next run. The
+run does (asserted clauses, flags, pybullet clients) can reach the next run. A
+process forked from the warm fork server (:mod:`reasoner.batch.warm`) starts
+with a copy of that server's fresh engine; any other starts its own. The
 process first caps its own memory and CPU time (``spec["caps"]``, see
 :mod:`reasoner.batch.caps`), so that a run that explodes is that run's error.
 The process asks Linux to kill it when its parent dies, so killing a batch does
@@ -37,7 +39,8 @@ from reasoner.run.scenario import scenario_from_dict
 
 from . import caps
 
-__all__ = ["main", "execute", "arm_engine", "run_child", "error_result", "write_result", "code_version"]
+__all__ = ["main", "execute", "arm_engine", "run_child", "error_result", "write_result", "code_version",
+           "warm_engine"]
 
 _PR_SET_PDEATHSIG = 1
 
@@ -50,6 +53,25 @@ def _die_with_parent(parent_pid: int | None) -> None:
         return
     if parent_pid is not None and os.getppid() != parent_pid:
         os._exit(3)  # the parent died before prctl took effect
+
+
+def warm_engine() -> bool:
+    """Start this process's Prolog engine now, before any run: what the warm fork server does.
+
+    Each run's process forked from it then starts with a copy of that fresh engine
+    (:mod:`reasoner.batch.warm`). False, and no engine, when it cannot start here: the
+    run processes then start their own.
+    """
+    try:
+        from reasoner.bridge.engine import Engine  # pyswip: only in the warm server, never in the cold one
+
+        # No thread of SWI-Prolog's own may be running when the server forks (its locks would be
+        # copied held): the collector's thread, if this SWI-Prolog has one going, is stopped; a run's
+        # engine starts it again when it needs it, as a fresh engine does.
+        Engine.instance().query_once("set_prolog_gc_thread(stop)")
+    except Exception:  # noqa: BLE001 - each run's process then starts its own engine (a cold start)
+        return False
+    return True
 
 
 def code_version() -> str:
@@ -126,14 +148,32 @@ def arm_engine(engine, wanted: dict) -> None:
                           "on_signal(xcpu, _, tactic_runs:cpu_cap_reached)")
 
 
-def _run(spec: dict) -> dict:
+def _scenario(spec: dict):
+    """The run's scenario, and its engine armed with its caps: what a run does before its robot moves."""
     sc = scenario_from_dict(
         spec["data"], source=spec["source"], base_dir=spec["base_dir"], path=spec.get("path"),
     )
     if spec.get("caps"):
-        from reasoner.bridge.engine import Engine  # pyswip: never in the fork server, which preloads this module
+        from reasoner.bridge.engine import Engine  # pyswip: never in the cold fork server, which preloads this module
 
         arm_engine(Engine.instance(), spec["caps"])
+    return sc
+
+
+def prepare(spec: dict) -> tuple:
+    """The first part of a run: its caps set (:func:`reasoner.batch.caps.apply`), its scenario
+    built, its engine armed; ``(scenario, None)``, or ``(None, exception)`` for :func:`execute`
+    to record. A run process made ahead of its turn does this while it waits (:func:`run_child`)."""
+    try:
+        caps.apply(spec.get("caps") or {})
+        return _scenario(spec), None
+    except BaseException as exc:  # noqa: BLE001 - recorded as the run's result by execute
+        return None, exc
+
+
+def _run(spec: dict, sc=None) -> dict:
+    if sc is None:
+        sc = _scenario(spec)
     limits = Limits(
         inferences=int(spec.get("inference_limit") or DEFAULT_LIMITS.inferences),
         wall=float(spec.get("wall_limit") or DEFAULT_LIMITS.wall),
@@ -160,7 +200,7 @@ def _echo(line: str) -> None:
     print(line, flush=True)
 
 
-def execute(spec: dict) -> None:
+def execute(spec: dict, prepared: tuple | None = None) -> None:
     """Make the run of ``spec`` and write its result file (an error result if it raises).
 
     First the run's process sets its caps, ``spec["caps"]`` (:func:`reasoner.batch.caps.apply`,
@@ -171,11 +211,15 @@ def execute(spec: dict) -> None:
     before the robot moves (a :class:`~planning.errors.TacnavError` from
     :func:`~reasoner.run.runner.run_scenario`) also puts its message in the result's
     ``input_error``, for the command to report as bad input.
+
+    ``prepared`` is what :func:`prepare` gave, when the process did that first.
     """
     limits = spec.get("caps") or {}
+    sc, failed = prepare(spec) if prepared is None else prepared
     try:
-        caps.apply(limits)
-        result = _run(spec)
+        if failed is not None:
+            raise failed
+        result = _run(spec, sc)
     except caps.CapExceeded as exc:  # over its memory cap before it starts: no run
         result = error_result(spec, "error", exc.reason, f"(no trace: {exc.detail})")
     except BaseException as exc:  # noqa: BLE001 - every failure of a run is recorded, never lost
@@ -186,12 +230,15 @@ def execute(spec: dict) -> None:
         result = error_result(spec, "error", reason, traceback.format_exc())
         if spec.get("input_errors") and isinstance(exc, TacnavError):
             result["input_error"] = str(exc)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()  # before the result: once it is there, the process has nothing left to say
+        except (OSError, ValueError):
+            pass
     try:
         write_result(spec["result_path"], result)
     except MemoryError:  # the parent tells the memory cap from this status
         os._exit(caps.EXIT_MEMORY)
-    sys.stdout.flush()
-    sys.stderr.flush()
 
 
 def main() -> int:
@@ -202,14 +249,19 @@ def main() -> int:
     return 0
 
 
-def run_child(spec: dict) -> None:
-    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.preload`),
+def run_child(spec: dict, ready=None, go=None) -> None:
+    """The body of a run process forked by the batch's fork server (see :mod:`reasoner.batch.warm`
+    and :mod:`reasoner.batch.preload`),
     or by ``tacnav run``/``replay`` (:func:`reasoner.batch.supervised.run_supervised`).
 
     Like :func:`main`, but the process starts with the heavy modules already imported:
     it leaves the parent's session (so a Ctrl-C on the terminal reaches only the
     parent, which kills its runs), sends its output to the run's log (when the spec
-    names one), and dies with its parent.
+    names one), and dies with its parent. ``ready``, a ``multiprocessing`` connection,
+    is told once the result file is written, so that the parent can take the result
+    and start the next run while this process exits. With ``go``, another connection,
+    the process is made ahead of its run's turn: it does :func:`prepare` and waits
+    until ``go`` says that its turn has come (and exits if the parent goes away first).
     """
     os.setsid()
     signal.signal(signal.SIGINT, signal.SIG_DFL)
@@ -223,7 +275,22 @@ def run_child(spec: dict) -> None:
         os.dup2(spec["stderr_fd"], 2)
         os.close(spec["stderr_fd"])
     _die_with_parent(None)
-    execute(spec)
+    if go is None:
+        execute(spec)
+    else:
+        prepared = prepare(spec)
+        try:
+            go.recv_bytes()
+        except (EOFError, OSError):  # the batch went away, or gave this run up, before its turn
+            os._exit(0)
+        go.close()
+        execute(spec, prepared)
+    if ready is not None:
+        try:
+            ready.send_bytes(b"done")
+            ready.close()
+        except OSError:  # the parent is gone, or stopped listening: it waits for the exit instead
+            pass
 
 
 if __name__ == "__main__":

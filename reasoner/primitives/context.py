@@ -63,7 +63,8 @@ class NavLimits(Protocol):
 
 
 def _new_counters() -> dict:
-    return {"planner_calls": 0, "navigations": 0, "restarts": 0, "failures": [], "planned_paths": []}
+    return {"planner_calls": 0, "replans": 0, "failed_since_plan": False, "failed_nav": None, "sent_to": None,
+            "navigations": 0, "restarts": 0, "failures": [], "planned_paths": []}
 
 
 @dataclass
@@ -74,7 +75,10 @@ class Context:
     :class:`planning.interface.NavigationInterface`), ``log`` (a callable that
     receives one line per step that acts or decides: planner calls, navigation
     starts and ends, map updates, failures) and ``counters``:
-    ``planner_calls`` (int), ``navigations`` (``start_navigation`` calls),
+    ``planner_calls`` (int), ``replans`` (planner calls that came first after a navigation
+    failed, or ended with the robot elsewhere than the end of its path, ``sent_to``;
+    ``failed_since_plan`` says one did since the last planner call, ``failed_nav`` which
+    navigation that was, counted once), ``navigations`` (``start_navigation`` calls),
     ``restarts``, ``failures`` (one dict per distinct failure the strategy
     queried: ``kind``, ``at`` (sim s), ``arc`` [a, b] or ``node``/``expected``)
     and ``planned_paths`` (each path a single-path planner returned).
@@ -91,6 +95,8 @@ class Context:
     last_failure: object = None
     clock: Callable[[], float] | None = None
     limits: NavLimits | None = None
+    #: the within/2 applications under way, outermost first: their deadline and the navigations before them
+    within: list = field(default_factory=list)
     _log_broken: bool = False
 
     def sim_time(self) -> float | None:

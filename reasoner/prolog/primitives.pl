@@ -55,139 +55,139 @@ tacnav:sim_time(T) :- query_time(T).
 %   The node's type: corridor, open_space, room or cross.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  node_get_objects(+Node, -Objects) is det.
 %
 %   The objects the node holds.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  node_get_landmarks(+Node, -Landmarks) is det.
 %
 %   The landmarks of the node.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  node_get_geometry(+Node, -Area) is det.
 %
 %   The node's area as area(X, Y, DX, DY): its centre and its size in metres, as in the map file.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  node_get_accessible_nodes(+Node, -Nodes) is det.
 %
 %   The neighbours reached through arcs believed accessible, sorted by id.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_type(+From, +To, -Type) is det.
 %
 %   The arc's type: open or door.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_cost(+From, +To, +Kind, -Cost) is det.
 %
 %   One of the arc's costs: geometric, navigation or crowding (learned included).
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_crowding(+From, +To, -Cost) is det.
 %
 %   The arc's crowding cost: the map's prior plus what was learned.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_add_failure_description(+From, +To, +Description) is det.
 %
 %   Store a time-stamped failure description (any term) on the arc; crowding ones teach its cost.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_failure_descriptions(+From, +To, -Descriptions) is det.
 %
 %   The failure descriptions stored on the arc, oldest first, as Time-Description pairs.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  set_arc_inaccessible(+From, +To) is det.
 %
 %   Believe the arc inaccessible (recorded, so belief revision keeps it).
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  set_arc_accessible(+From, +To) is det.
 %
 %   Believe the arc accessible again, forgetting earlier blocking records.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_accessible(+From, +To) is semidet.
 %
 %   Succeeds if the arc is currently believed accessible, fails otherwise.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  revise_arcs_accessibility is det.
 %
 %   Recompute every arc's accessibility from its time-stamped records (belief revision).
 %   Category: map.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error tacnav_error(no_map, _) when no map is loaded.
 
 %!  object_location(+Object, -Node) is det.
 %
 %   The node that holds the object.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(object, O) for an unknown object; tacnav_error(no_map, _) when no map is loaded.
 
 %!  object_get_position(+Object, -Position) is semidet.
 %
 %   The object's position point(X, Y) in metres; fails when the map gives it none.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(object, O) for an unknown object; tacnav_error(no_map, _) when no map is loaded.
 
 %!  query_experience(+From, +To, -Stats) is det.
 %
 %   What experience says about the arc, [passes-P, failures-F, by_kind-[Kind-N, ...], descriptions-[Kind-N, ...], last_seen-T]: P crossings of the arc by the stored sessions and this run, F navigation failures reported on it (by kind in by_kind), the failure descriptions the map holds on it by kind, T the simulated time of the latest evidence (negative: an earlier run) or none.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_failure_probability(+From, +To, -P) is det.
 %
 %   The estimated probability that a navigation over the arc fails, Laplace-smoothed: (F + 1) / (P + F + 2) with P and F the passes and failures of query_experience/3; 0.5 for an arc never tried.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_expected_crowding(+From, +To, -Crowding, -Count) is det.
 %
 %   The same at the run's time of day (the scenario's start_time plus the simulated time); the arc's crowding cost and 0 when the run has no time of day.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  arc_get_expected_crowding(+From, +To, +Hour, -Crowding, -Count) is det.
 %
 %   The crowding expected on the arc at Hour (hours after midnight, 0 =< Hour < 24; 9.5 is 09:30, in the bin of hour 9) and Count, the observations behind it (runs with a start_time and an experience store); the arc's crowding cost and 0 when that hour was never observed.
 %   Category: map.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
 
 %!  shortest_path(+From, +To, -Path) is semidet.
 %
@@ -229,7 +229,7 @@ tacnav:sim_time(T) :- query_time(T).
 %   Run the single-path planner named Planner (e.g. shortest_path); domain_error for an unknown name.
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, existence_error(planner, P) for an unknown planner; tacnav_error(no_map, _) when no map is loaded.
 
 %!  all_paths(+From, +To, -Paths) is det.
 %
@@ -292,56 +292,56 @@ tacnav:sim_time(T) :- query_time(T).
 %   The cost of the path for a cost kind (geometric, ...) or a list of Kind-Weight pairs.
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
+%   @error tacnav_error(no_map, _) when no map is loaded.
 
 %!  common_subpath(+Paths, -Subpath) is det.
 %
 %   The longest initial subpath common to all the paths given.
 %   Category: transform.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error tacnav_error(no_map, _) when no map is loaded.
 
 %!  rectify_path(+Path, -Subpaths) is det.
 %
 %   Split the path into straight subpaths (no turns); consecutive ones share their end/start node.
 %   Category: transform.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(arc, A-B) for a list that is not a path; tacnav_error(no_map, _) when no map is loaded.
 
 %!  path_to_end(+Path, +Node, -Rest) is det.
 %
 %   The part of the path from Node (which must be on it) to its end.
 %   Category: transform.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node in Path, domain_error(oneof(Path), Node) for a Node not on the path; tacnav_error(no_map, _) when no map is loaded.
 
 %!  path_to_moves(+Path, -Moves) is det.
 %
 %   The shortest list of move operations (follow_to/3, turn_to/1) that describes the path.
 %   Category: transform.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(arc, A-B) for a list that is not a path; tacnav_error(no_map, _) when no map is loaded.
 
 %!  moves_to_path(+Start, +Facing, +Moves, -Path) is det.
 %
 %   Carry out the move operations from Start facing Facing (a neighbour or north/east/south/west).
 %   Category: transform.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+%   @error existence_error(node, N) for an unknown node, tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
 
 %!  start_navigation(+Path) is det.
 %
 %   Start navigating along Path (its first node is where the robot is); ends at the last area's centre.
 %   Category: command.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
+%   @error existence_error(arc, A-B) for a list that is not a path, tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
 
 %!  start_navigation(+Path, +End) is det.
 %
 %   Start navigating along Path to End, an object of its last node (ends within 0.5 m of a point inside the area near the object's position) or the last node itself (its centre).
 %   Category: command.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
+%   @error existence_error(arc, A-B) for a list that is not a path, tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
 
 %!  suspend_navigation is det.
 %
@@ -384,7 +384,7 @@ tacnav:sim_time(T) :- query_time(T).
 %   Observe for 1 s; whether the way from area From through its passage into To is clear, fixed (blocked by something that does not move), crowded (people moving about) or unknown (too far, or out of the sonar's sight).
 %   Category: command.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
-%   @error tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins, tacnav_error(no_navigation, _) without a navigation level; tacnav_error(navigation, _) when the command makes no sense in the current state.
 
 %!  wait(+Seconds) is det.
 %

@@ -64,7 +64,9 @@ RESULT_FIELDS = (
     "scenario", "strategy", "seed", "outcome", "reason", "reason_term", "goal", "goal_node", "final_node",
     "goal_distance", "stops", "entry", "args",
     "sim_time", "wall_time", "distance", "replans", "planner_calls", "navigations", "failures", "history",
-    "navlevel", "planned_paths", "inaccessible_arcs", "experience",
+    "navlevel", "planned_paths", "inaccessible_arcs",
+    "faults",  # only when the scenario has faults
+    "experience",  # only with an experience store
 )
 
 #: How close (metres, the robot's centre) the robot must come to a goal object that has a position.
@@ -318,6 +320,8 @@ def run_scenario(
                 sorted((a, b)) for a, b, acc in m.graph.edges(data="accessible") if not acc
             ),
         }
+        if "faults" in record:  # the scenario has faults: every one drawn, where and when
+            result["faults"] = record["faults"]
         if store is not None:
             saved = save_run(store, m, outcome=result_outcome, history=result["history"], details={
                 "scenario": sc.name, "strategy": sc.strategy.name, "seed": sc.seed, "reason": result["reason"],

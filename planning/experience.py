@@ -53,6 +53,13 @@ Schema (version :data:`SCHEMA_VERSION`)
     version 2): its belief follows the arcs' time line and revision rules.
 ``learned_costs(a, b, kind, value)``
     The learned part of an arc's cost (today only ``crowding``).
+``crowding_by_hour(a, b, hour, value, count)``
+    The crowding observed on an arc in each hour of the day (``hour`` 0-23,
+    :data:`CROWDING_BIN`): the mean of ``count`` observations. Saved only for
+    runs that know their time of day (a scenario's ``start_time``): each
+    crowding failure is an observation of its crowd, each crossing of an arc
+    without one an observation of 0 (at the hour the session started).
+    Created at the first such save (a store without it reads as empty).
 
 Arcs are stored with ``a < b``; ``seq`` orders failures and overrides
 together; ``session`` is the session saved with the record, if any.
@@ -104,11 +111,25 @@ from .map import (
     revise_arcs_accessibility,
 )
 
-__all__ = ["SCHEMA_VERSION", "ExperienceError", "Session", "ExperienceStore"]
+__all__ = [
+    "SCHEMA_VERSION", "FIXED_EXPIRY", "ExperienceError", "Session", "ExperienceStore",
+    "open_experience", "passed_arcs", "record_passes", "arc_experience", "failure_probability",
+    "CROWDING_BIN", "hour_of", "expected_crowding",
+]
 
 #: The version of the store's schema that this module reads and writes (2: located obstacles;
 #: a version-1 store is upgraded when opened, by adding the ``obstacles`` table).
 SCHEMA_VERSION = 2
+
+#: Simulated seconds (on the store's time line) after which a fixed-obstacle belief that nothing
+#: confirmed since is forgotten when the store is loaded (one hour: a dozen runs of a learning batch).
+FIXED_EXPIRY = 3600.0
+
+#: Seconds of a time-of-day bin of the crowding learned by the hour (one hour: 24 bins a day).
+CROWDING_BIN = 3600.0
+
+#: The records whose belief blocks an arc until something clears it.
+_BLOCKING = ("fixed_obstacle", "set_inaccessible")
 
 _SCHEMA = """
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -162,6 +183,24 @@ CREATE TABLE learned_costs (
 
 _TABLES = {"meta", "sessions", "failures", "overrides", "obstacles", "learned_costs"}
 _OBSTACLES_TABLE = _SCHEMA[_SCHEMA.index("CREATE TABLE obstacles"):_SCHEMA.index("CREATE TABLE learned_costs")]
+
+_BY_HOUR = """CREATE TABLE IF NOT EXISTS crowding_by_hour (
+    a TEXT NOT NULL,
+    b TEXT NOT NULL,
+    hour INTEGER NOT NULL,
+    value REAL NOT NULL,
+    count INTEGER NOT NULL,
+    PRIMARY KEY (a, b, hour)
+)"""
+
+
+def hour_of(seconds_of_day: float) -> int:
+    """The hour bin (0-23) of a time of day in seconds after midnight (past midnight wraps).
+
+    >>> hour_of(9.5 * 3600), hour_of(23.99 * 3600 + 60), hour_of(-1.0)
+    (9, 0, 23)
+    """
+    return int((float(seconds_of_day) % 86400.0) // CROWDING_BIN)
 
 #: seconds a writer waits for another writer's transaction before giving up (SQLite's busy timeout)
 BUSY_TIMEOUT = 60.0
@@ -480,8 +519,27 @@ class ExperienceStore:
             out[key] = r.finite("value", value, nonneg=True)
         return out
 
+    def crowding_by_hour(self) -> dict[tuple[str, str, int], tuple[float, int]]:
+        """The crowding learned by the hour, ``{(a, b, hour): (mean, count)}`` with ``a < b``."""
+        if "crowding_by_hour" not in self._tables():
+            return {}
+        rows = self._select("crowding_by_hour",
+                            "SELECT rowid, a, b, hour, value, count FROM crowding_by_hour ORDER BY a, b, hour")
+        out = {}
+        for rid, a, b, hour, value, count in rows:
+            r = _Row(self, "crowding_by_hour", rid)
+            h = r.integer("hour", hour)
+            if not 0 <= h < 24:
+                raise r.bad(f"hour {h} is not an hour of the day (0-23)")
+            n = r.integer("count", count)
+            if n < 1:
+                raise r.bad(f"count {n} is not a number of observations >= 1")
+            out[r.text("a", a, empty=False), r.text("b", b, empty=False), h] = (r.finite("value", value, nonneg=True), n)
+        return out
+
     # -- writing --------------------------------------------------------------
-    def save(self, m: TopoMap, *, session: Session | Mapping[str, Any] | None = None, elapsed=None) -> int | None:
+    def save(self, m: TopoMap, *, session: Session | Mapping[str, Any] | None = None, elapsed=None,
+             start_time: float | None = None) -> int | None:
         """Persist what the map learned since it was loaded from (or last saved to) this store.
 
         Parameters
@@ -496,6 +554,10 @@ class ExperienceStore:
             Only for a map not loaded from this store that is saved into a
             non-empty one: the simulated gap between the store's clock and the
             map's time 0 (default ``m.crowding_expiry``).
+        start_time : float, optional
+            The time of day (seconds after midnight) of the map's time 0: the
+            new crowding failures, and the session's crossings without one,
+            are folded into ``crowding_by_hour``.
 
         Returns
         -------
@@ -571,6 +633,8 @@ class ExperienceStore:
                     "INSERT OR REPLACE INTO learned_costs (a, b, kind, value) VALUES (?, ?, ?, ?)",
                     [(a, b, kind, learned[a, b, kind]) for a, b, kind in sorted(changed)],
                 )
+                if start_time is not None:
+                    self._save_by_hour(m, new, sess, float(start_time))
                 self._set_meta("map_name", m.name)
                 now = m.now - offset
                 self._set_meta("clock", repr(now if clock is None else max(clock, now)))
@@ -578,6 +642,31 @@ class ExperienceStore:
             raise ExperienceError(f"{self.path}: cannot save the experience of map {m.name!r} ({exc})") from None
         m.store_marks[self.key] = (offset, known | {r[1] for r in new})
         return sid
+
+    def _save_by_hour(self, m: TopoMap, new, sess, start_time: float) -> None:
+        """Fold this save's crowding observations into ``crowding_by_hour`` (inside save's transaction)."""
+        seen = []  # (a, b, hour, observed)
+        crowded = set()
+        for t, _, a, b, rec in new:
+            if isinstance(rec, Failure) and rec.kind == "crowding":
+                seen.append((a, b, hour_of(start_time + t), crowding_observation(m, rec.term)))
+                crowded.add((a, b))
+        if sess is not None:
+            hour = hour_of(start_time + sess.start)
+            for a, b in dict.fromkeys(passed_arcs(m, sess.path)):
+                if (a, b) not in crowded:
+                    seen.append((a, b, hour, 0.0))
+        if not seen:
+            return
+        self._conn.execute(_BY_HOUR)
+        table = self.crowding_by_hour()
+        for a, b, hour, observed in seen:
+            mean, n = table.get((a, b, hour), (0.0, 0))
+            table[a, b, hour] = (mean + (observed - mean) / (n + 1), n + 1)
+        touched = sorted({(a, b, hour) for a, b, hour, _ in seen})
+        self._conn.executemany(
+            "INSERT OR REPLACE INTO crowding_by_hour (a, b, hour, value, count) VALUES (?, ?, ?, ?, ?)",
+            [(a, b, h, *table[a, b, h]) for a, b, h in touched])
 
     def _next_seq(self) -> int:
         top = 0
@@ -618,7 +707,8 @@ class ExperienceStore:
         return session
 
     # -- loading --------------------------------------------------------------
-    def load_into(self, m: TopoMap, *, elapsed=None) -> list[tuple[str, str]]:
+    def load_into(self, m: TopoMap, *, elapsed=None, fixed_expiry: float = FIXED_EXPIRY,
+                  start_time: float | None = None) -> list[tuple[str, str]]:
         """Apply the stored experience on top of a freshly loaded map, then revise its beliefs.
 
         In order: the learned costs, the failures and overrides (shifted onto
@@ -632,6 +722,25 @@ class ExperienceStore:
         elapsed : float, optional
             Simulated seconds between the last save and ``m.now``; default
             ``m.crowding_expiry``, so that temporary beliefs have expired.
+        fixed_expiry : float, default :data:`FIXED_EXPIRY`
+            A fixed-obstacle belief (a ``fixed_obstacle`` failure or a
+            ``set_arc_inaccessible``) whose last blocking record is older than
+            this (on the map's clock, at ``m.now``) is forgotten: a
+            ``cleared(expired)`` failure is added at its expiry (and saved
+            with the map's other new records).
+        start_time : float, optional
+            The time of day (seconds after midnight) of the map's time 0. The
+            crowding learned by the hour is kept on each arc
+            (``crowding_by_hour``: hour -> (mean, count)) and, for an arc
+            observed in the hour the run starts, its ``crowding`` cost is the
+            prior plus that hour's mean instead of the learned average: what
+            ``least_crowded_path`` plans with.
+
+        What is never carried: a crowding belief. Crowding failures expire
+        with ``elapsed``; a ``set_arc_inaccessible`` that follows a
+        ``crowding`` failure on its arc (no ``fixed_obstacle`` in between) is
+        a cut made because of the crowd and is not loaded (the store keeps
+        it). The learned crowding cost is carried.
 
         Returns
         -------
@@ -646,14 +755,17 @@ class ExperienceStore:
             applied then.
         """
         self._check_map(m)
+        expiry = validate.number(fixed_expiry, "fixed_expiry", positive=True, sep=" ", error=MapValueError)
         if self.key in m.store_marks:
             raise ExperienceError(f"{self.path}: experience already loaded into (or saved from) map {m.name!r}")
         with self._read():  # one snapshot, even while other processes save
             failures, overrides, learned = self.failures(), self.overrides(), self.learned_costs()
             obstacles = self.obstacles()
+            sessions = self.sessions()
+            by_hour = self.crowding_by_hour()
             clock = self.clock
         offset = 0.0 if clock is None else m.now - self._gap(m, elapsed) - clock
-        for a, b, *_ in [*failures, *overrides, *learned]:
+        for a, b, *_ in [*failures, *overrides, *learned, *by_hour]:
             if not m.graph.has_edge(a, b):
                 raise ExperienceError(
                     f"{self.path}: the experience refers to arc {a}-{b}, which map {m.name!r} "
@@ -666,22 +778,248 @@ class ExperienceStore:
                         f"{self.path}: the experience refers to arc {rec.area}-{n} (a located obstacle), which "
                         f"map {m.name!r} (from {m.source}) does not have"
                     )
+        stats = _session_stats(m, sessions, offset)
         for (a, b, _), value in learned.items():
             e = m.graph.edges[a, b]
             e["learned_crowding"] = value
             e["crowding"] = e["prior_crowding"] + value
+        hours: dict = {}
+        for (a, b, hour), value in by_hour.items():
+            hours.setdefault((a, b), {})[hour] = value
+        if start_time is not None:
+            m.graph.graph["start_time"] = float(start_time)
+            now_hour = hour_of(float(start_time) + m.now)
+        for (a, b), table in hours.items():
+            e = m.graph.edges[a, b]
+            e["crowding_by_hour"] = dict(sorted(table.items()))
+            if start_time is not None and now_hour in table:
+                e["crowding"] = e["prior_crowding"] + table[now_hour][0]
         known = set()
         records = sorted([*failures, *overrides, *((o.area, o.area, o) for o in obstacles)], key=lambda r: r[2].seq)
+        last_failure: dict = {}  # arc -> kind of its last failure (crowding cuts are not carried)
+        last_block: dict = {}  # arc -> time of its last blocking record on the map's clock, None once cleared
         for a, b, rec in records:
-            seq = m.next_seq()
-            known.add(seq)
-            if isinstance(rec, Obstacle):
+            if isinstance(rec, Obstacle):  # a located obstacle: revised by the map's own rules
+                seq = m.next_seq()
+                known.add(seq)
                 m.obstacles.append(Obstacle(rec.area, rec.entry, rec.exit, rec.kind, rec.time + offset, rec.term, seq))
                 continue
             e = m.graph.edges[a, b]
+            arc = _arc(a, b)
             if isinstance(rec, Failure):
+                seq = m.next_seq()
                 e["failures"].append(Failure(rec.kind, rec.time + offset, rec.term, rec.details, seq))
+                if rec.kind != "cleared":
+                    last_failure[arc] = rec.kind
+            elif rec.kind == "set_inaccessible" and last_failure.get(arc) == "crowding":
+                continue  # a cut because of a crowd: a temporary belief
             else:
+                seq = m.next_seq()
                 e["overrides"].append(Override(rec.kind, rec.time + offset, seq))
+            known.add(seq)
+            if rec.kind in _BLOCKING:
+                last_block[arc] = rec.time + offset
+            elif rec.kind in ("cleared", "set_accessible"):
+                last_block[arc] = None
+                last_failure.pop(arc, None)
+        for (a, b), t in sorted(last_block.items()):
+            if t is not None and t + expiry <= m.now:
+                m.graph.edges[a, b]["failures"].append(
+                    Failure("cleared", t + expiry, "cleared(expired)", ("expired",), m.next_seq()))
+        for (a, b), st in stats.items():
+            m.graph.edges[a, b]["experience"] = st
         m.store_marks[self.key] = (offset, known)
         return revise_arcs_accessibility(m)
+
+    @property
+    def records_known(self) -> int:
+        """How many failure, override and located-obstacle records the store holds."""
+        return sum(self._select(t, f"SELECT COUNT(*) FROM {t}")[0][0] for t in ("failures", "overrides", "obstacles"))
+
+
+# -- a run's experience: what the runner and the shell call ------------------------------------------
+
+
+def _session_stats(m: TopoMap, sessions, offset: float) -> dict:
+    """Per arc (sorted pair) of the map: ``(passes, ((kind, count), ...), last_seen)`` over the sessions.
+
+    A pass is a step of a session's path between two nodes an arc joins; a
+    failure is one of the navigation failures its details list (``failures``:
+    ``kind``, ``at``, ``arc``); ``last_seen`` is the map-clock time of the
+    latest of the session ends and failures that concern the arc.
+    """
+    passes: dict = {}
+    kinds: dict = {}
+    seen: dict = {}
+    for sess in sessions:
+        end = sess.start + offset + _seconds(sess.details.get("sim_time"))
+        for arc in passed_arcs(m, sess.path):
+            passes[arc] = passes.get(arc, 0) + 1
+            seen[arc] = max(seen.get(arc, -math.inf), end)
+        for f in sess.details.get("failures") or ():
+            arc = f.get("arc") if isinstance(f, dict) else None
+            kind = f.get("kind") if isinstance(f, dict) else None
+            if not (isinstance(arc, list) and len(arc) == 2 and all(isinstance(n, str) for n in arc)
+                    and isinstance(kind, str) and kind and m.graph.has_edge(*arc)):
+                continue  # a failure that names no arc of the map (a lost robot, a node)
+            arc = _arc(*arc)
+            kinds.setdefault(arc, {})
+            kinds[arc][kind] = kinds[arc].get(kind, 0) + 1
+            seen[arc] = max(seen.get(arc, -math.inf), sess.start + offset + _seconds(f.get("at")))
+    return {arc: (passes.get(arc, 0), tuple(sorted(kinds.get(arc, {}).items())), seen[arc]) for arc in seen}
+
+
+def _seconds(v) -> float:
+    return float(v) if _is_finite(v) else 0.0
+
+
+def passed_arcs(m: TopoMap, path) -> list[tuple[str, str]]:
+    """The arcs (sorted pairs) a navigation history crossed, once per crossing, in order.
+
+    >>> from planning.map import load_map
+    >>> passed_arcs(load_map("scenarios/maps/irst.yaml"), ["reception", "west_s", "x_wc", "x_wc"])
+    [('reception', 'west_s'), ('west_s', 'x_wc')]
+    """
+    return [_arc(a, b) for a, b in zip(path, path[1:]) if a != b and m.graph.has_edge(a, b)]
+
+
+def record_passes(m: TopoMap, history, *, start: float = 0.0) -> list[tuple[str, str]]:
+    """A navigation that passed a place again clears the fixed-obstacle beliefs of earlier runs there.
+
+    For every arc of ``history`` (the run's navigation history) that a
+    blocking record older than ``start`` (the run's start, so loaded from a
+    store) blocks, add a ``cleared(passed)`` failure just before ``start``:
+    it forgets the earlier beliefs and none of this run's own. Returns the
+    arcs cleared.
+    """
+    out = []
+    t = math.nextafter(float(start), -math.inf)
+    for a, b in dict.fromkeys(passed_arcs(m, history)):
+        e = m.graph.edges[a, b]
+        blocked = False
+        for rec in arc_records(e):
+            if rec.time >= start:
+                break
+            if rec.kind in _BLOCKING:
+                blocked = True
+            elif rec.kind in ("cleared", "set_accessible"):
+                blocked = False
+        if blocked:
+            e["failures"].append(Failure("cleared", t, "cleared(passed)", ("passed",), m.next_seq()))
+            out.append((a, b))
+    return out
+
+
+def open_experience(path, m: TopoMap, *, start_time: float | None = None) -> tuple["ExperienceStore", int]:
+    """Open the store at ``path`` and load it into the freshly loaded map ``m``; ``(store, records loaded)``.
+
+    What ``--experience FILE`` does at a run's start. :class:`ExperienceError`
+    (one line naming the file) when the file is not a store, is damaged, or
+    holds another map's experience; nothing is applied to ``m`` then.
+    """
+    store = ExperienceStore(path)
+    try:
+        store.load_into(m, start_time=start_time)
+    except BaseException:
+        store.close()
+        raise
+    return store, len(m.store_marks[store.key][1])
+
+
+def save_run(store: "ExperienceStore", m: TopoMap, *, outcome: str, history, details: dict,
+             start: float = 0.0, start_time: float | None = None) -> int:
+    """Save a run's session and what its map learned into ``store``; the number of records saved.
+
+    ``history`` is the navigation history (the session's path; the arcs it
+    crossed clear the earlier runs' fixed-obstacle beliefs, see
+    :func:`record_passes`); ``details`` the session's details (``failures``,
+    ``sim_time``, ...).
+    """
+    record_passes(m, history, start=start)
+    before = len(m.store_marks.get(store.key, (0.0, set()))[1])
+    store.save(m, session=Session(start, tuple(history), outcome, details), start_time=start_time)
+    return len(m.store_marks[store.key][1]) - before
+
+
+def arc_experience(m: TopoMap, a: str, b: str, *, history=(), failures=()) -> dict:
+    """What the map knows from experience about the arc a-b.
+
+    ``passes``: the crossings of the arc by the stored sessions plus this
+    run's ``history``; ``failures``: the navigation failures reported on the
+    arc, by kind (stored sessions, plus this run's ``failures``, dicts with
+    ``kind`` and ``arc``); ``descriptions``: the failure descriptions the
+    map holds on the arc, by kind (loaded and this run's; ``cleared`` left
+    out); ``last_seen``: the map-clock time of the latest evidence (None if none).
+
+    >>> from planning.map import load_map
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> arc_experience(m, "x_wc", "west_n1", history=["x_wc", "west_n1"])["passes"]
+    1
+    """
+    e = m.check_arc(a, b)
+    arc = _arc(a, b)
+    passes, kinds, seen = e.get("experience", (0, (), None))
+    kinds = dict(kinds)
+    now_seen = False
+    n = passed_arcs(m, list(history)).count(arc)
+    if n:
+        passes += n
+        now_seen = True
+    for f in failures:
+        fa = f.get("arc") or ()
+        if len(fa) == 2 and _arc(*fa) == arc:
+            kinds[f["kind"]] = kinds.get(f["kind"], 0) + 1
+            now_seen = True
+    descriptions: dict = {}
+    for rec in e["failures"]:
+        if rec.kind != "cleared":
+            descriptions[rec.kind] = descriptions.get(rec.kind, 0) + 1
+            seen = rec.time if seen is None else max(seen, rec.time)
+    if now_seen:
+        seen = m.now
+    return {"passes": passes, "failures": dict(sorted(kinds.items())),
+            "descriptions": dict(sorted(descriptions.items())), "last_seen": seen}
+
+
+def failure_probability(m: TopoMap, a: str, b: str, **kw) -> float:
+    """The estimated probability that a navigation over a-b fails: Laplace-smoothed ``(F + 1) / (P + F + 2)``.
+
+    ``P`` the passes and ``F`` the navigation failures of :func:`arc_experience`
+    (the keyword arguments are its own): 0.5 for an arc never tried, falling
+    towards 0 as the arc keeps being passed, towards 1 as it keeps failing.
+
+    >>> from planning.map import load_map
+    >>> m = load_map("scenarios/maps/irst.yaml")
+    >>> failure_probability(m, "x_wc", "west_n1")
+    0.5
+    >>> failure_probability(m, "x_wc", "west_n1", history=["x_wc", "west_n1", "x_wc", "west_n1"])
+    0.2
+    """
+    st = arc_experience(m, a, b, **kw)
+    f = sum(st["failures"].values())
+    return (f + 1) / (st["passes"] + f + 2)
+
+
+def expected_crowding(m: TopoMap, a: str, b: str, hour: int | None = None) -> tuple[float, int]:
+    """The crowding expected on the arc at ``hour`` (hours after midnight, ``0 <= hour < 24``, in the bin of
+    its whole hour; default: the hour now, when the map knows its
+    time of day) and the number of observations behind it: ``(prior + that hour's mean, count)``, or the
+    arc's ``crowding`` cost and 0 when that hour was never observed.
+
+    >>> from planning.map import load_map
+    >>> expected_crowding(load_map("scenarios/maps/irst.yaml"), "central", "x_wc", 9)
+    (1.0, 0)
+    """
+    e = m.check_arc(a, b)
+    if hour is None:
+        start = m.graph.graph.get("start_time")
+        if start is None:
+            return e["crowding"], 0
+        hour = hour_of(start + m.now)
+    if isinstance(hour, bool) or not isinstance(hour, (int, float)) or not 0 <= hour < 24:
+        raise MapValueError(f"hour must be a number of hours after midnight, 0 =< hour < 24, not {hour!r}",
+                            domain="hour_of_day", culprit=hour)
+    found = e.get("crowding_by_hour", {}).get(int(hour))
+    if found is None:
+        return e["crowding"], 0
+    return e["prior_crowding"] + found[0], found[1]

@@ -189,6 +189,7 @@ def _run(spec: dict, sc=None) -> dict:
         gui=bool(spec.get("gui")),
         animate=bool(spec.get("animate")),
         echo=_echo if spec.get("echo") else None,
+        experience=spec.get("experience"),
         emit=file_sink(spec["live"]) if spec.get("live") else None,  # tacnav run --view
     )
     result.pop("out_dir", None)

@@ -114,11 +114,11 @@ class TooManyPaths(PlanningError):
 
     kind = "too_many_paths"
 
-    def __init__(self, a, b, limit, ratio=None):
+    def __init__(self, a, b, limit, ratio=None, what="simple paths"):
         self.source, self.target, self.limit = a, b, limit
         within = f" within {ratio:g} times the shortest" if ratio is not None else ""
         super().__init__(
-            f"more than {limit} simple paths from {a!r} to {b!r}{within}: give max_paths (or a smaller max_cost_ratio)"
+            f"more than {limit} {what} from {a!r} to {b!r}{within}: give max_paths (or a smaller max_cost_ratio)"
         )
 
 

@@ -205,6 +205,10 @@ PLANNER_CALLS = {
     "path_to_moves/2": (
         "shortest_path(reception, printer_room, P), path_to_moves(P, Ms), Ms = [_|_]",
         lambda b, m, n: isinstance(b["Ms"], list)),
+    "describe_moves/2": (
+        "describe_moves([follow_to(2, corridor, left), turn_to(left), follow_to(1, door, any)], T)",
+        lambda b, m, n: b["T"] == "Follow the corridor to the second corridor on the left, turn left, "
+                                  "follow it to the first door."),
     "moves_to_path/4": (
         "shortest_path(reception, printer_room, P), P = [S, F|_], path_to_moves(P, Ms), moves_to_path(S, F, Ms, P2)",
         lambda b, m, n: b["P2"] == b["P"]),

@@ -355,43 +355,94 @@ def test_all_paths_bounds_are_checked(irst):
         all_paths(irst, "reception", "lab", max_paths=0)
 
 
-def _in_order(p, via):
-    idx = [p.index(v) for v in via]
-    return idx == sorted(idx)
+def _walks_ref(m, stops):
+    """Every walk along ``stops`` made of one simple path per leg (networkx), each walk once."""
+    legs = [simple_paths(m, u, v) for u, v in zip(stops, stops[1:])]
+    return {tuple([stops[0]] + [n for leg in combo for n in leg[1:]]) for combo in itertools.product(*legs)}
+
+
+def _unord_ref(m, a, b, via):
+    return set().union(*(_walks_ref(m, [a, *order, b]) for order in itertools.permutations(via)))
 
 
 def test_ord_constrained_paths_brute_force(irst):
+    # the walks of simple legs, every one of them, cheapest first, the first the shortest walk
     a, b, via = "reception", "printer_room", ["central", "north"]
-    ref = [p for p in simple_paths(irst, a, b) if all(v in p for v in via) and _in_order(p, via)]
+    ref = _walks_ref(irst, [a, *via, b])
     got = ord_constrained_paths(irst, a, b, via)
-    assert sorted(map(tuple, got)) == sorted(map(tuple, ref)) and got
+    assert sorted(map(tuple, got)) == sorted(ref) and len(got) == len(ref)
     assert [path_cost(irst, p) for p in got] == sorted(path_cost(irst, p) for p in got)
+    assert got[0] == shortest_ord_constrained_path(irst, a, b, via)
     assert ord_constrained_paths(irst, a, b, via, max_paths=1) == got[:1]
+    assert ord_constrained_paths(irst, a, b, via, max_paths=7) == got[:7]
     walk = path_cost(irst, shortest_ord_constrained_path(irst, a, b, via))
     bounded = ord_constrained_paths(irst, a, b, via, max_cost_ratio=1.2)
     assert bounded == [p for p in got if path_cost(irst, p) <= 1.2 * walk + 1e-9]
-    with pytest.raises(NoPath, match="'reception'.*'printer_room'"):
-        ord_constrained_paths(irst, a, b, ["north", "central"][::-1] + ["lab"])
+    set_arc_inaccessible(irst, "central", "x_ec")
+    set_arc_inaccessible(irst, "central", "x_wc")
+    with pytest.raises(NoPath, match="'reception'.*'central'"):
+        ord_constrained_paths(irst, a, b, via)
+
+
+def test_constrained_paths_a_room_is_a_waypoint():
+    # figure 4: r1 and r2 are rooms with one door each; a simple path never goes through one
+    m = load_map("tests/data/maps/figure4.yaml")
+    got = ord_constrained_paths(m, "c1", "w1", ["r1"])
+    assert got[0] == ["c1", "x1", "c2", "x2", "c3", "r1", "c3", "x2", "c2", "x1", "w1"]
+    assert got == [list(w) for w in sorted(_walks_ref(m, ["c1", "r1", "w1"]))] == [got[0]]
+    both = unord_constrained_paths(m, "c1", "w1", ["r1", "r2"])
+    assert sorted(map(tuple, both)) == sorted(_unord_ref(m, "c1", "w1", ["r1", "r2"]))
+    assert both[0] == shortest_unord_constrained_path(m, "c1", "w1", ["r1", "r2"])
+    assert all("r1" in w and "r2" in w for w in both)
+    # from a room to itself through another room
+    assert ord_constrained_paths(m, "r1", "r1", ["r2"]) == [["r1", "c3", "r2", "c3", "r1"]]
 
 
 def test_unord_constrained_paths_brute_force(irst):
-    a, b, via = "office_w1", "office_e1", ["north", "west_n1"]
-    ref = [p for p in simple_paths(irst, a, b) if all(v in p for v in via)]
+    a, b, via = "office_w1", "office_e1", ["north", "lab"]  # the lab is a dead end: in and out
+    ref = _unord_ref(irst, a, b, via)
     got = unord_constrained_paths(irst, a, b, via)
-    assert sorted(map(tuple, got)) == sorted(map(tuple, ref)) and got
+    assert sorted(map(tuple, got)) == sorted(ref) and len(got) == len(ref)
     assert [path_cost(irst, p) for p in got] == sorted(path_cost(irst, p) for p in got)
-    # the lab is a dead end: no simple path goes through it, with or without bounds
-    for bounds in ({}, {"max_paths": 3}, {"max_cost_ratio": 2.0}):
-        with pytest.raises(NoPath, match="'office_w1'.*'office_e1'.*lab"):
-            unord_constrained_paths(irst, a, b, ["lab", "north"], **bounds)
+    assert got[0] == shortest_unord_constrained_path(irst, a, b, via)
+    for bounds in ({"max_paths": 3}, {"max_cost_ratio": 1.5}):
+        part = unord_constrained_paths(irst, a, b, via, **bounds)
+        assert part == got[: len(part)] and part
+
+
+@pytest.mark.parametrize("a, b, via", [
+    ("reception", "printer_room", ["lab"]),
+    ("printer_room", "lab", ["office_e1", "office_n2"]),
+    ("office_w1", "reception", ["printer_room", "lab", "x_ec"]),
+    ("lab", "lab", ["printer_room"]),
+    ("x_wc", "north", ["west_n1", "central"]),
+])
+def test_first_constrained_walk_is_the_shortest(irst, a, b, via):
+    assert ord_constrained_paths(irst, a, b, via, max_paths=5)[0] == shortest_ord_constrained_path(irst, a, b, via)
+    assert ord_constrained_paths(irst, a, b, via)[0] == shortest_ord_constrained_path(irst, a, b, via)
+    assert unord_constrained_paths(irst, a, b, via, max_paths=5)[0] == shortest_unord_constrained_path(
+        irst, a, b, via)
+
+
+def test_constrained_paths_are_bounded_on_a_large_building(b300):
+    # every walk of the building: more than MAX_PATHS of them, an error, not minutes of enumeration
+    rng = random.Random(3)
+    for _ in range(3):
+        a, b, *via = rng.sample(sorted(b300.graph), 4)
+        for planner, best in ((ord_constrained_paths, shortest_ord_constrained_path),
+                              (unord_constrained_paths, shortest_unord_constrained_path)):
+            with pytest.raises(TooManyPaths, match=f"more than {MAX_PATHS} walks"):
+                planner(b300, a, b, via)
+            got = planner(b300, a, b, via, max_paths=20)
+            assert len(got) == 20 and got[0] == best(b300, a, b, via)
+            costs = [path_cost(b300, p) for p in got]
+            assert costs == sorted(costs)
 
 
 def test_unord_constrained_paths_orders(irst):
     a, b, via = "reception", "x_ec", ["west_n2", "east_n"]
     got = unord_constrained_paths(irst, a, b, via, max_paths=10)
-    ref = sorted(
-        (path_cost(irst, p), p) for p in simple_paths(irst, a, b) if all(v in p for v in via)
-    )
+    ref = sorted((path_cost(irst, p), p) for p in _unord_ref(irst, a, b, via))
     assert [path_cost(irst, p) for p in got] == pytest.approx([c for c, _ in ref][:10])
 
 

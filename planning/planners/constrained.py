@@ -1,9 +1,11 @@
 """Constrained planners: paths from ``a`` to ``b`` through waypoints, in a given order or in any.
 
 * enumeration: :func:`ord_constrained_paths`, :func:`unord_constrained_paths`, the
-  simple paths that meet the waypoints, cheapest first, within bounds (a
-  best-first or depth-first search over partial paths, pruned by distances from
-  the one search core);
+  walks that meet the waypoints (one simple path per leg between stops, so a
+  walk may enter a waypoint and leave it the way it came), cheapest first,
+  within bounds: a best-first search over the legs' paths, each leg's found as
+  needed by :mod:`~planning.planners.paths` (Yen's algorithm), pruned by
+  distances from the one search core; the first walk is the ``shortest_*`` one;
 * best walks: :func:`shortest_ord_constrained_path` (the shortest legs end to
   end) and :func:`shortest_unord_constrained_path` (Held-Karp over the pairwise
   distances, one Dijkstra per waypoint).
@@ -19,10 +21,10 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import NoPath
+from ..errors import NoPath, TooManyPaths
 from ..map import TopoMap
 from .core import adjacency, check_ends, walk_back, WeightedAdjacency
-from .paths import check_bounds, limit
+from .paths import MAX_PATHS, _k_cheapest, check_bounds, limit
 from .shortest import distances_from, least_cost_path, shortest_path
 from .weights import cost_terms, cost_weight, path_cost
 
@@ -45,87 +47,129 @@ class HeuristicWarning(UserWarning):
     """A planner fell back to a heuristic: its answer may not be optimal."""
 
 
-def _can_finish(wadj, u, on_path, targets):
-    """Whether every node of ``targets`` is reachable from ``u`` without touching ``on_path``."""
-    need = set(targets)
-    need.discard(u)
-    if not need:
-        return True
-    seen = {u}
-    stack = [u]
-    while stack:
-        v = stack.pop()
-        for x in wadj[v]:
-            if x in seen or x in on_path:
-                continue
-            seen.add(x)
-            if x in need:
-                need.discard(x)
-                if not need:
-                    return True
-            stack.append(x)
-    return False
+class _Leg:
+    """The simple paths of one leg ``u -> v`` of cost at most ``budget``, cheapest first, found as needed.
 
-
-def _enumerate_constrained(wadj, a, b, h_fn, step, stage0, left_fn, bound, max_paths):
-    """Bounded enumeration of simple paths with a stage (progress through the waypoints).
-
-    ``step(stage, u)`` returns the new stage after entering ``u`` or None when
-    entering ``u`` breaks the constraint; ``h_fn(u, stage)`` is an admissible
-    estimate of the cost left (None: the target cannot be reached);
-    ``left_fn(stage)`` lists the waypoints still to meet, and ``b``. Without a cost
-    bound, the best-first search also drops a partial path as soon as one of those
-    can no longer be reached without passing through the path again (so that
-    dead ends do not make it explore every partial path of the building).
+    ``costs[r]``, ``paths[r]``: the ``r``-th cheapest (ties: node ids); a cost is
+    never below the one before it (so that the search over legs below stays
+    monotone whatever the rounding): Yen's algorithm (:func:`paths._k_cheapest`),
+    asked for twice as many paths each time more are needed. (Not a depth-first
+    enumeration within the budget: between far nodes of a large building that
+    does not end in reasonable time, while the walks asked for need few paths
+    of each leg.)
     """
-    found = []
-    if bound == math.inf and max_paths is not None:
-        # best-first: complete paths come out cheapest first
-        heap = [(h_fn(a, stage0), (a,), 0.0, stage0)]
-        while heap and len(found) < max_paths:
-            f, path, g, st = heappop(heap)
-            if path[-1] == b:
-                found.append((g, list(path)))
-                continue
-            for u, w in wadj[path[-1]].items():
-                if u in path:
-                    continue
-                su = step(st, u)
-                if su is None:
-                    continue
-                hu = h_fn(u, su)
-                if hu is None or (u != b and not _can_finish(wadj, u, path, left_fn(su))):
-                    continue
-                gu = g + w
-                heappush(heap, (gu + hu, path + (u,), gu, su))
-        return [p for _, p in found]
-    path, on_path = [a], {a}
-    stack = [(a, 0.0, stage0, iter(wadj[a].items()))]
-    while stack:
-        v, g, st, it = stack[-1]
-        for u, w in it:
-            if u in on_path:
-                continue
-            su = step(st, u)
-            if su is None:
-                continue
-            gu = g + w
-            hu = h_fn(u, su)
-            if hu is None or gu + hu > bound:
-                continue
-            if u == b:
-                found.append((gu, path + [b]))
-                continue
-            path.append(u)
-            on_path.add(u)
-            stack.append((u, gu, su, iter(wadj[u].items())))
+
+    __slots__ = ("adj", "weight", "u", "v", "h", "budget", "costs", "paths", "asked", "done")
+
+    def __init__(self, adj, weight, u, v, h, budget):
+        self.adj, self.weight, self.u, self.v, self.h, self.budget = adj, weight, u, v, h, budget
+        self.costs, self.paths, self.asked, self.done = [], [], 0, False
+
+    def _keep(self, pairs):
+        self.costs, self.paths = [], []
+        for c, p in pairs:
+            self.costs.append(max(c, self.costs[-1]) if self.costs else c)
+            self.paths.append(p)
+
+    def cost(self, r):
+        """The cost of the ``r``-th path, or None when the leg has fewer paths."""
+        while r >= len(self.paths) and not self.done:
+            self.asked = max(4, 2 * self.asked)
+            wadj = WeightedAdjacency(self.adj, self.weight)
+            got = _k_cheapest(self.adj, self.weight, self.u, self.v, self.h, self.asked, self.budget)
+            self.done = len(got) < self.asked
+            self._keep((sum(wadj[x][y] for x, y in zip(p, p[1:])), p) for p in got)
+        return self.costs[r] if r < len(self.paths) else None
+
+
+def _walks(a, stops_of, h_fn, legs, done, bound, cap):
+    """The walks from ``a`` made of one simple path per leg, cheapest first: a best-first search over legs.
+
+    A state is a sequence of stops ``(a, s1, ..., sj)`` and the rank of the path
+    chosen for each leg; its children are the same sequence with the last leg's
+    next path ("bump"), and, unless ``done(stops)``, the sequence with one more
+    stop among ``stops_of(stops)`` by that leg's cheapest path ("extend"), so that
+    every sequence of (stop, rank) is made once. The priority is the cost so far
+    plus ``h_fn(stops)``, a consistent estimate of the cost left (None: the end
+    cannot be reached), so finished walks come out in order of cost.
+
+    Returns the distinct walks found, as ``(cost, walk)``: at least ``cap`` of
+    them when there are (with every walk tied with the ``cap``-th), all of those
+    within ``bound`` otherwise; stops at ``cap`` walks exactly when ``cap`` is
+    MAX_PATHS + 1 (the caller raises TooManyPaths).
+    """
+    out, seen = [], set()
+    heap = []
+    tie = 0
+    h0 = h_fn((a,))
+    if h0 is None:
+        return out
+    heap.append((h0, 0, (a,), (), 0.0, 0.0))
+    last = math.inf
+    while heap:
+        f, _, stops, ranks, g, g_prev = heappop(heap)
+        if f > bound or f > last:
             break
-        else:
-            stack.pop()
-            on_path.discard(path.pop())
-    found.sort(key=lambda t: (t[0], t[1]))
-    paths = [p for _, p in found]
-    return paths[:max_paths] if max_paths is not None else paths
+        if ranks:  # bump: the last leg's next path
+            c = legs(stops[-2], stops[-1]).cost(ranks[-1] + 1)
+            if c is not None:
+                tie += 1
+                heappush(heap, (g_prev + c + (f - g), tie, stops, ranks[:-1] + (ranks[-1] + 1,), g_prev + c, g_prev))
+        if done(stops):
+            walk = [a]
+            for (u, v), r in zip(zip(stops, stops[1:]), ranks):
+                walk.extend(legs(u, v).paths[r][1:])
+            t = tuple(walk)
+            if t not in seen:
+                seen.add(t)
+                out.append((g, walk))
+                if len(out) == cap:
+                    if cap == MAX_PATHS + 1:
+                        return out
+                    last = limit(g)
+            continue
+        for t in stops_of(stops):
+            c = legs(stops[-1], t).cost(0)
+            if c is None:
+                continue
+            nxt = stops + (t,)
+            h = h_fn(nxt)
+            if h is None:
+                continue
+            tie += 1
+            heappush(heap, (g + c + h, tie, nxt, ranks + (0,), g + c, g))
+    return out
+
+
+def _leg_table(m, cost, budget_fn):
+    """The legs of one planner call, made when first asked for, keyed by their ends."""
+    adj, weight = adjacency(m), cost_weight(cost)
+    table, dists = {}, {}
+
+    def dist_to(v):
+        if v not in dists:
+            dists[v] = distances_from(m, v, cost)[0]
+        return dists[v]
+
+    def legs(u, v):
+        leg = table.get((u, v))
+        if leg is None:
+            leg = table[u, v] = _Leg(adj, weight, u, v, dist_to(v), budget_fn(u, v))
+        return leg
+
+    return legs, dist_to
+
+
+def _finish(m, a, b, found, best, max_paths, max_cost_ratio, cost, what):
+    """Sort the walks found (cost, then the ``shortest_*`` walk ``best``, then node ids) and cut them."""
+    if max_paths is None and len(found) > MAX_PATHS:
+        raise TooManyPaths(a, b, MAX_PATHS, max_cost_ratio, what="walks")
+    if not found:
+        raise NoPath(a, b, " ".join(["no walk", *([what] if what else []), "within the bounds"]))
+    c_best = path_cost(m, best, cost)
+    keyed = sorted((max(path_cost(m, w, cost), c_best), w != best, w) for _, w in found)
+    walks = [w for _, _, w in keyed]
+    return walks[:max_paths] if max_paths is not None else walks
 
 
 def _check_via(m, via):
@@ -150,16 +194,28 @@ def ord_constrained_paths(
     max_paths: int | None = None,
     cost="geometric",
 ) -> list[list[str]]:
-    """The simple paths from ``a`` to ``b`` through every node of ``via`` in the given order.
+    """The walks from ``a`` to ``b`` through every node of ``via`` in the given order, cheapest first.
 
-    Cheapest first (ties lexicographic). ``max_cost_ratio`` is relative to the
-    cheapest *walk* through ``via`` in order (the concatenation of shortest legs,
-    :func:`shortest_ord_constrained_path`), a lower bound on every such simple path;
-    ``max_paths`` as in :func:`all_paths`. A waypoint equal to ``a`` (first) or
-    ``b`` (last) is met by the path's ends.
+    A walk is one simple path per leg ``a -> via[0] -> ... -> b`` end to end, so
+    it may enter a waypoint and leave it the way it came (a room with one door
+    is a waypoint like any other) and pass a node more than once; the first one
+    is :func:`shortest_ord_constrained_path`'s walk. Order: cost, then
+    that walk first among equal costs, then node ids.
 
-    Raises ``UnknownNode``, ``ValueError`` (a waypoint listed twice, bad bounds), and
-    ``NoPath`` when no simple path meets the constraint within the bounds.
+    ``max_cost_ratio`` is relative to that shortest walk; ``max_paths`` as in
+    :func:`all_paths`. Without ``max_paths``, more than :data:`MAX_PATHS` walks
+    raise :class:`~planning.errors.TooManyPaths`. A waypoint equal to ``a``
+    (first) or ``b`` (last) is met by the walk's ends.
+
+    Raises ``UnknownNode``, ``ValueError`` (a waypoint listed twice, bad bounds),
+    ``TooManyPaths`` and ``NoPath`` when no walk meets the constraint within the bounds.
+
+    Examples
+    --------
+    >>> from planning.map import load_map
+    >>> irst = load_map("scenarios/maps/irst.yaml")
+    >>> ord_constrained_paths(irst, "west_n1", "x_wc", ["printer_room"], max_paths=2)[0]
+    ['west_n1', 'west_n2', 'printer_room', 'west_n2', 'west_n1', 'x_wc']
     """
     check_bounds(max_cost_ratio, max_paths)
     check_ends(m, a, b)
@@ -168,42 +224,39 @@ def ord_constrained_paths(
         via = via[1:]
     if via and via[-1] == b:
         via = via[:-1]
-    if a in via or b in via or (a == b and via):
-        raise NoPath(a, b, "a simple path meets its ends only at its ends")
-    targets = via + [b]
-    if a == b:
+    if a == b and not via:
         return [[a]]
-    dists = [distances_from(m, t, cost)[0] for t in targets]
-    rest = [0.0] * len(targets)
-    for k in range(len(targets) - 2, -1, -1):
-        d = dists[k + 1].get(targets[k])
-        rest[k] = math.inf if d is None else d + rest[k + 1]
-    index = {t: i for i, t in enumerate(targets)}
+    targets = via + [b]
+    what = f"through {', '.join(via)} in order" if via else ""
+    best = shortest_ord_constrained_path(m, a, b, via, cost=cost)  # NoPath when a leg has no path
+    stops = [a] + targets
+    dist = [distances_from(m, t, cost)[0] for t in targets]
+    leg_min = [dist[i][stops[i]] for i in range(len(targets))]
+    pre = [0.0]
+    for d in leg_min:
+        pre.append(pre[-1] + d)
+    total = pre[-1]
+    bound = math.inf if max_cost_ratio is None else limit(max_cost_ratio * path_cost(m, best, cost))
+    slack = 1e-9 * bound if bound != math.inf else 0.0
+    position = {}
 
-    def h_fn(u, st):
-        if st == len(targets):
-            return 0.0
-        d = dists[st].get(u)
-        if d is None or rest[st] == math.inf:
-            return None
-        return d + rest[st]
+    def budget(u, v):  # the leg is the i-th: the others cost at least their shortest legs
+        i = position[u, v]
+        return bound - (total - leg_min[i]) + slack
 
-    def step(st, u):
-        i = index.get(u)
-        if i is None:
-            return st
-        return st + 1 if i == st else None
-
-    h0 = h_fn(a, 0)
-    if h0 is None:
-        raise NoPath(a, b, f"through {', '.join(via)} in order")
-    bound = math.inf if max_cost_ratio is None else limit(max_cost_ratio * h0)
-    paths = _enumerate_constrained(
-        WeightedAdjacency(adjacency(m), cost_weight(cost)), a, b, h_fn, step, 0, lambda st: targets[st:], bound, max_paths
+    legs, _ = _leg_table(m, cost, budget)
+    for i in range(len(targets)):
+        position[stops[i], stops[i + 1]] = i
+    n = len(targets)
+    found = _walks(
+        a,
+        lambda st: [stops[len(st)]],
+        lambda st: total - pre[len(st) - 1],
+        legs,
+        lambda st: len(st) == n + 1,
+        bound, MAX_PATHS + 1 if max_paths is None else max_paths,
     )
-    if not paths:
-        raise NoPath(a, b, f"no simple path through {', '.join(via)} in order within the bounds")
-    return paths
+    return _finish(m, a, b, found, best, max_paths, max_cost_ratio, cost, what)
 
 
 def unord_constrained_paths(
@@ -216,64 +269,61 @@ def unord_constrained_paths(
     max_paths: int | None = None,
     cost="geometric",
 ) -> list[list[str]]:
-    """The simple paths from ``a`` to ``b`` through every node of ``via``, in any order, cheapest first.
+    """The walks from ``a`` to ``b`` through every node of ``via``, in any order, cheapest first.
 
-    All orders are considered together; the result is sorted by cost (ties
-    lexicographic), so the first path uses the most convenient order.
-    ``max_cost_ratio`` is relative to the cheapest walk through ``via`` in any
-    order (:func:`shortest_unord_constrained_path`); ``max_paths`` as in
-    :func:`all_paths`. The pruning estimate at a node is the largest, over the
+    The walks of :func:`ord_constrained_paths` for every order of ``via`` at
+    once, each walk once; the first is :func:`shortest_unord_constrained_path`'s
+    (exact up to :data:`EXACT_WAYPOINT_LIMIT` waypoints). Order, bounds and
+    errors as :func:`ord_constrained_paths`, ``max_cost_ratio`` relative to that
+    shortest walk. Waypoints equal to ``a`` or ``b`` are met by the ends. The
+    search's estimate of the cost left at a stop is the largest, over the
     waypoints not met yet, of the distance to the waypoint plus the waypoint's
-    distance to ``b``.
-
-    Raises as :func:`ord_constrained_paths` does.
+    distance to ``b`` (at least the distance to ``b``).
     """
     check_bounds(max_cost_ratio, max_paths)
     check_ends(m, a, b)
     via = [n for n in _check_via(m, via) if n not in (a, b)]
-    if a == b:
-        if via:
-            raise NoPath(a, b, "a simple path from a node to itself has no waypoints")
+    if a == b and not via:
         return [[a]]
-    k = len(via)
-    full = (1 << k) - 1
+    what = f"through {', '.join(via)}" if via else ""
+    best = shortest_unord_constrained_path(m, a, b, via, cost=cost)
+    bound = math.inf if max_cost_ratio is None else limit(max_cost_ratio * path_cost(m, best, cost))
+    slack = 1e-9 * bound if bound != math.inf else 0.0
     dist_b = distances_from(m, b, cost)[0]
-    dist_w = [distances_from(m, w, cost)[0] for w in via]
-    bit = {w: 1 << i for i, w in enumerate(via)}
 
-    def h_fn(u, mask):
-        hb = dist_b.get(u)
-        if hb is None:
+    def budget(u, v):  # a walk reaches u from a, and goes on from v to b
+        return bound - dist_to(u)[a] - dist_b[v] + slack
+
+    legs, dist_to = _leg_table(m, cost, budget)
+    k = len(via)
+    full = frozenset(via)
+
+    def left(stops):
+        return full.difference(stops[1:])
+
+    def h_fn(stops):
+        s = stops[-1]
+        if len(stops) == k + 2:
+            return 0.0
+        est = dist_b.get(s)
+        if est is None:
             return None
-        best = hb
-        for i in range(k):
-            if not mask >> i & 1:
-                d = dist_w[i].get(u)
-                wb = dist_b.get(via[i])
-                if d is None or wb is None:
-                    return None
-                best = max(best, d + wb)
-        return best
+        for w in left(stops):
+            d = dist_to(w).get(s)
+            if d is None:
+                return None
+            est = max(est, d + dist_b[w])
+        return est
 
-    def step(mask, u):
-        if u == b:
-            return mask if mask == full else None
-        return mask | bit.get(u, 0)
+    def stops_of(stops):
+        rest = left(stops)
+        return sorted(rest) if rest else [b]
 
-    if h_fn(a, 0) is None:
-        raise NoPath(a, b, f"through {', '.join(via)}")
-    if max_cost_ratio is None:
-        bound = math.inf
-    else:
-        walk = shortest_unord_constrained_path(m, a, b, via, cost=cost)
-        bound = limit(max_cost_ratio * path_cost(m, walk, cost))
-    def left_fn(mask):
-        return [w for i, w in enumerate(via) if not mask >> i & 1] + [b]
-
-    paths = _enumerate_constrained(WeightedAdjacency(adjacency(m), cost_weight(cost)), a, b, h_fn, step, 0, left_fn, bound, max_paths)
-    if not paths:
-        raise NoPath(a, b, f"no simple path through {', '.join(via)} within the bounds")
-    return paths
+    found = _walks(
+        a, stops_of, h_fn, legs, lambda st: len(st) == k + 2,
+        bound, MAX_PATHS + 1 if max_paths is None else max_paths,
+    )
+    return _finish(m, a, b, found, best, max_paths, max_cost_ratio, cost, what)
 
 
 # -- constrained best paths ---------------------------------------------------------------

@@ -167,7 +167,7 @@ def _kw(kw):
 @primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
            "planner", "ord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
 @primitive("ord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
-           "The simple accessible paths through every node of Via in order, cheapest first.")
+           "The accessible walks through every node of Via in list order (one simple path per leg, so a room can be a stop), cheapest first, the first the shortest; more than 10,000 is an error (too_many_paths).")
 def ord_constrained_paths(ctx, a, b, via, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "ord_constrained_paths", a, b,
@@ -178,7 +178,7 @@ def ord_constrained_paths(ctx, a, b, via, opts=()):
 @primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, +Options:options, -Paths:paths", "det",
            "planner", "unord_constrained_paths/4 within the bounds [max_cost_ratio(R), max_paths(N)].")
 @primitive("unord_constrained_paths", "+From:node, +To:node, +Via:nodes, -Paths:paths", "det", "planner",
-           "The accessible paths through every node of Via in any order, cheapest first.")
+           "The accessible walks through every node of Via in any order (one simple path per leg), cheapest first, the first the shortest; more than 10,000 is an error (too_many_paths).")
 def unord_constrained_paths(ctx, a, b, via, opts=()):
     kw = _options(opts)
     return _plan_many(ctx, "unord_constrained_paths", a, b,
@@ -187,14 +187,14 @@ def unord_constrained_paths(ctx, a, b, via, opts=()):
 
 
 @primitive("shortest_ord_constrained_path", "+From:node, +To:node, +Via:nodes, -Path:path", "semidet", "planner",
-           "The shortest accessible path through every node of Via in order; fails if there is none.")
+           "The shortest accessible walk through every node of Via in list order; fails if there is none.")
 def shortest_ord_constrained_path(ctx, a, b, via):
     return _plan(ctx, "shortest_ord_constrained_path", a, b,
                  lambda m: planners.shortest_ord_constrained_path(m, a, b, via), detail=f" via {fmt_path(via)}")
 
 
 @primitive("shortest_unord_constrained_path", "+From:node, +To:node, +Via:nodes, -Path:path", "semidet", "planner",
-           "The shortest accessible path through every node of Via in any order; fails if there is none.")
+           "The shortest accessible walk through every node of Via in any order; fails if there is none.")
 def shortest_unord_constrained_path(ctx, a, b, via):
     return _plan(ctx, "shortest_unord_constrained_path", a, b,
                  lambda m: planners.shortest_unord_constrained_path(m, a, b, via),

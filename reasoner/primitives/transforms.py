@@ -33,6 +33,12 @@ def path_to_moves(ctx, path):
     return pmoves.path_to_moves(need_map(ctx), path)
 
 
+@primitive("describe_moves", "+Moves:moves, -Text:string", "det", "transform",
+           "The moves as an English route description, e.g. \"Follow the corridor to the second corridor on the left, turn left, ...\".")
+def describe_moves(ctx, moves):
+    return pmoves.describe_moves(moves)
+
+
 @primitive("moves_to_path", "+Start:node, +Facing:atom, +Moves:moves, -Path:path", "det", "transform",
            "Carry out the move operations from Start facing Facing (a neighbour or north/east/south/west).")
 def moves_to_path(ctx, start, facing, moves):

@@ -205,7 +205,7 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  ord_constrained_paths(+From, +To, +Via, -Paths) is det.
 %
-%   The simple accessible paths through every node of Via in order, cheapest first.
+%   The accessible walks through every node of Via in list order (one simple path per leg, so a room can be a stop), cheapest first, the first the shortest; more than 10,000 is an error (too_many_paths).
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
@@ -219,7 +219,7 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  unord_constrained_paths(+From, +To, +Via, -Paths) is det.
 %
-%   The accessible paths through every node of Via in any order, cheapest first.
+%   The accessible walks through every node of Via in any order (one simple path per leg), cheapest first, the first the shortest; more than 10,000 is an error (too_many_paths).
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
@@ -233,14 +233,14 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  shortest_ord_constrained_path(+From, +To, +Via, -Path) is semidet.
 %
-%   The shortest accessible path through every node of Via in order; fails if there is none.
+%   The shortest accessible walk through every node of Via in list order; fails if there is none.
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  shortest_unord_constrained_path(+From, +To, +Via, -Path) is semidet.
 %
-%   The shortest accessible path through every node of Via in any order; fails if there is none.
+%   The shortest accessible walk through every node of Via in any order; fails if there is none.
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
@@ -276,6 +276,13 @@ tacnav:sim_time(T) :- query_time(T).
 %!  path_to_moves(+Path, -Moves) is det.
 %
 %   The shortest list of move operations (follow_to/3, turn_to/1) that describes the path.
+%   Category: transform.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
+
+%!  describe_moves(+Moves, -Text) is det.
+%
+%   The moves as an English route description, e.g. "Follow the corridor to the second corridor on the left, turn left, ...".
 %   Category: transform.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node, existence_error(arc, A-B) for a list that is not a path; tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
@@ -406,6 +413,7 @@ sandbox:safe_primitive(user:common_subpath(_,_)).
 sandbox:safe_primitive(user:rectify_path(_,_)).
 sandbox:safe_primitive(user:path_to_end(_,_,_)).
 sandbox:safe_primitive(user:path_to_moves(_,_)).
+sandbox:safe_primitive(user:describe_moves(_,_)).
 sandbox:safe_primitive(user:moves_to_path(_,_,_,_)).
 sandbox:safe_primitive(user:start_navigation(_)).
 sandbox:safe_primitive(user:suspend_navigation).

@@ -491,6 +491,25 @@ def test_tacnav_primitives_command_lists_every_primitive():
         assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key
 
 
+def test_tacnav_primitives_lists_the_idioms_from_their_pldoc():
+    from reasoner.bridge.docs import idioms
+
+    out = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], capture_output=True, text=True,
+                         cwd=ROOT, timeout=60)
+    assert out.returncode == 0, out.stderr
+    text = out.stdout.split("\nidiom ", 1)[1]
+    for head, det in [("resolve_goal(+Goal, -Node)", "det"), ("plan_or_fail(+Planner, +From, +To, -Path)", "semidet"),
+                      ("handle_failure", "det")]:
+        assert re.search(rf"^  {re.escape(head)}\s+{det}\s+\S", text, re.M), head
+    src = (ROOT / "reasoner" / "prolog" / "idioms.pl").read_text()
+    exported = re.findall(r"([a-z]\w*/\d+)", src[src.index(":- module("):src.index("])")])
+    assert [i.key for i in idioms()] == exported  # every exported idiom, from its PlDoc block
+    names = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives", "--category", "idiom", "--names"],
+                           capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert names.stdout.split() == exported
+    assert "handle_failure" in (ROOT / "docs" / "strategies.md").read_text().split("<!-- idioms:")[1]
+
+
 def test_text_round_trips_unicode_and_odd_atoms(world):
     eng, *_ = world
     got = eng.query_once("common_subpath([['é', 'A b', c, '[]x'], ['é', 'A b', c, d]], S)")

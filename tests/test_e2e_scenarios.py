@@ -102,6 +102,17 @@ def test_bumper_handled_like_an_obstacle(tmp_path):
     assert r["history"][-len(ROUND):] == ROUND
 
 
+@pytest.mark.parametrize("strategy", ["monitored.pl", "branch_perceive.pl", "moves.pl"])
+def test_handle_failure_cuts_the_arc_of_a_low_box(tmp_path, strategy):
+    # handle_failure/0: a bump the sonar cannot explain (no fixed obstacle seen, no crowd) cuts the arc,
+    # instead of retrying into the low box until the strategy gives up
+    r = run("bumper", tmp_path, strategy=strategy, pictures=False)
+    assert (r["outcome"], r["final_node"]) == ("success", "printer_room"), r["reason"]
+    assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
+    assert r["inaccessible_arcs"] == [["west_n1", "west_n2"]]
+    assert r["history"][-len(ROUND):] == ROUND
+
+
 def test_missed_landmark_replans_from_the_actual_position(tmp_path):
     r = run("landmark_miss", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "office_c1"

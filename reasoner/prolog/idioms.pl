@@ -39,11 +39,17 @@ plan_or_fail(Planner, From, To, Path) :-
 
 %!  handle_failure is det.
 %
-%   After a failed navigation, the reactions that need no choice:
+%   After a failed navigation, react to its failure description where no
+%   choice is needed: cut the arc of a fixed obstacle, wait out an
+%   emergency stop, else nothing (the caller replans).
 %
 %     * obstacle(A, B) or bumper(A, B) where perceive_fixed_obstacle/0 sees
 %       a fixed obstacle: store fixed_obstacle(Kind) on the arc and believe
 %       it inaccessible;
+%     * bumper(A, B) that the sonar cannot explain (no fixed obstacle, no
+%       crowd, perceive_crowding/0): something below the sonar ring, a low
+%       box; store fixed_obstacle(unseen) on the arc and believe it
+%       inaccessible (retrying would hit it again);
 %     * emergency_stop(_, _): wait emergency_wait/1 seconds, the time people
 %       usually take to release the button;
 %     * anything else (lost, a crowd, no failure at all): nothing; the
@@ -65,6 +71,11 @@ handle_failure(D) :-
     perceive_fixed_obstacle,
     !,
     arc_add_failure_description(A, B, fixed_obstacle(Kind)),
+    set_arc_inaccessible(A, B).
+handle_failure(bumper(A, B)) :-
+    \+ perceive_crowding,
+    !,
+    arc_add_failure_description(A, B, fixed_obstacle(unseen)),
     set_arc_inaccessible(A, B).
 handle_failure(_).
 

@@ -5,6 +5,7 @@ engine; a run takes one to three seconds of wall time.
 """
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -184,6 +185,28 @@ def _variant(name, **changes):
     data = yaml.safe_load((SC / f"{name}.yaml").read_text())
     data.update(changes)
     return scenario_from_dict(data, source=f"{name}.yaml", base_dir=SC)
+
+
+@pytest.mark.parametrize("command", ["run", "shell"])
+def test_gui_without_a_display_is_a_one_line_error(tmp_path, command):
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    out = tmp_path / "gui"
+    args = ([str(SC / "plain.yaml"), "--out", str(out)] if command == "run"
+            else ["--scenario", str(SC / "plain.yaml")])
+    res = subprocess.run([sys.executable, "-m", "reasoner.cli", command, *args, "--gui"], capture_output=True,
+                         text=True, cwd=ROOT, env=env, timeout=120, stdin=subprocess.DEVNULL)
+    assert res.returncode == 2
+    assert res.stderr.strip().splitlines() == [
+        f"tacnav {command}: --gui needs a display, and DISPLAY is not set (run without --gui; --animate writes run.gif)"]
+    assert not out.exists()  # nothing written, nothing started
+
+
+def test_the_summary_lists_the_files_written_run_gif_included(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "reasoner.cli", "run", str(SC / "plain.yaml"), "--animate", "--quiet",
+                          "--out", str(tmp_path / "a")], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert f"wrote {tmp_path / 'a'}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png, run.gif)" \
+        in res.stdout
 
 
 def test_simulated_time_limit_ends_as_timeout(tmp_path):

@@ -6,7 +6,7 @@ import difflib
 import sys
 from pathlib import Path
 
-from .run import positive_seconds
+from .run import gui_unavailable, positive_seconds
 
 HELP = "re-run one run of a batch (same scenario, strategy, seed) and show its steps and trace"
 DESCRIPTION = (
@@ -56,6 +56,9 @@ def main(args) -> int:
     from reasoner.run.runner import prepare_out_dir
     from reasoner.run.scenario import scenario_from_dict
 
+    if args.gui and (why := gui_unavailable()):
+        print(f"tacnav replay: {why}", file=sys.stderr)
+        return 2
     d = Path(args.directory)
     if not (d / "results.sqlite").is_file():
         print(f"tacnav replay: {d}: no results.sqlite here (not a batch directory)", file=sys.stderr)

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import ctypes
+import ctypes.util
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -29,6 +32,31 @@ def positive_seconds(text: str) -> float:
     if not math.isfinite(v) or v <= 0:
         raise argparse.ArgumentTypeError(f"{text!r} is not a positive, finite number of seconds")
     return v
+
+
+def gui_unavailable() -> str | None:
+    """Why ``--gui`` cannot open a window here (no X display on Linux), or None when it can try.
+
+    pybullet's GUI exits the process when it cannot reach the display; the commands ask this first
+    and give a one-line error instead.
+    """
+    if not sys.platform.startswith("linux"):
+        return None
+    display = os.environ.get("DISPLAY")
+    if not display:
+        return "--gui needs a display, and DISPLAY is not set (run without --gui; --animate writes run.gif)"
+    try:
+        x11 = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6")
+    except OSError:
+        return None  # no Xlib to ask: let pybullet try
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    handle = x11.XOpenDisplay(display.encode())
+    if not handle:
+        return f"--gui needs a display, and DISPLAY={display} cannot be opened (run without --gui)"
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    x11.XCloseDisplay(handle)
+    return None
 
 
 def add_arguments(p):
@@ -62,6 +90,9 @@ def main(args) -> int:
     from reasoner.run.runner import DEFAULT_LIMITS, prepare_out_dir
     from reasoner.run.scenario import load_scenario
 
+    if args.gui and (why := gui_unavailable()):
+        print(f"tacnav run: {why}", file=sys.stderr)
+        return 2
     try:
         sc = load_scenario(args.scenario).with_overrides(strategy=args.strategy, seed=args.seed)
         out = prepare_out_dir(Path(args.out) if args.out else Path("runs") / f"{sc.name}-{sc.seed}",
@@ -104,8 +135,11 @@ def summary(r: dict) -> str:
         lines.append(f"  history: {' -> '.join(r['history'])}")
     if r.get("note"):
         lines.append(f"  note: {r['note']}")
-    if r.get("sim_time") is None:
-        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt)")
-    else:
-        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png)")
+    out = Path(r["out_dir"])
+    wrote = [n for n in OUTPUT_FILES if (out / n).is_file()] or ["result.json"]
+    lines.append(f"  wrote {r['out_dir']}/ ({', '.join(wrote)})")
     return "\n".join(lines)
+
+
+#: the files a run may write, in the order the summary lists those it wrote
+OUTPUT_FILES = ("result.json", "trace.txt", "trace.dot", "steps.txt", "trajectory.png", "run.gif")

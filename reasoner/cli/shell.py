@@ -50,6 +50,8 @@ import signal
 import sys
 from pathlib import Path
 
+from .run import gui_unavailable
+
 __all__ = ["HELP", "DESCRIPTION", "add_arguments", "main", "run_shell"]
 
 HELP = "interactive Prolog session with every primitive (and a simulated robot with --scenario)"
@@ -86,6 +88,8 @@ def main(args) -> int:
 
     if args.map and args.scenario:
         return _error("give --map or --scenario, not both (a scenario names its map)")
+    if args.gui and (why := gui_unavailable()):
+        return _error(why)
     engine = Engine.instance()
     strategies = list(args.strategy)
     sim = None

@@ -153,6 +153,40 @@ def test_store_csv_has_one_line_per_run(tmp_path):
 # -- summary --------------------------------------------------------------------------
 
 
+def test_summary_png_one_colour_per_strategy_and_counts_apart():
+    from matplotlib.colors import to_hex
+
+    from reasoner.batch.summary import summary_figure
+
+    # b has no successful run: its colour stays its own in the time panel, and c keeps c's
+    rows = []
+    for fam in ("f1", "f2", "f3"):
+        rows += [dict(_result(i, "success", strategy="a.pl"), family=fam) for i in range(19)]
+        rows += [dict(_result(i, "failure", strategy="b.pl"), family=fam) for i in range(20)]
+        rows += [dict(_result(i, "success" if i % 2 else "failure", strategy="c.pl"), family=fam)
+                 for i in range(20)]
+    fig = summary_figure(rows)
+    ax1, ax2 = fig.axes[:2]
+
+    def colours_by_strategy(ax):
+        by = {}
+        for bar in ax.patches:
+            slot = round(bar.get_x() + bar.get_width() / 2)  # the strategy's tick: a=0, b=1, c=2
+            by.setdefault(slot, set()).add(to_hex(bar.get_facecolor()))
+        return by
+
+    rate, time = colours_by_strategy(ax1), colours_by_strategy(ax2)
+    assert all(len(c) == 1 for c in rate.values()) and len({next(iter(c)) for c in rate.values()}) == 3
+    assert 1 not in time and time[0] == rate[0] and time[2] == rate[2]
+    assert any(t.get_text() == "no success" for t in ax2.texts)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    counts = [t for t in ax1.texts if "/" in t.get_text()]
+    assert sorted(t.get_text() for t in counts) == ["0/20"] * 3 + ["10/20"] * 3 + ["19/19"] * 3
+    boxes = [t.get_window_extent(renderer) for t in counts]
+    assert not any(p.overlaps(q) for i, p in enumerate(boxes) for q in boxes[i + 1:])
+
+
 def test_summary_groups_and_counts():
     rows = [dict(_result(i, "success" if i < 3 else "timeout", strategy="x/a.pl"), family="f1") for i in range(5)]
     rows += [dict(_result(i, "failure", strategy="b.pl"), family="f2") for i in range(2)]

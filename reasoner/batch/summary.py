@@ -355,58 +355,85 @@ def _versions_note(rows) -> list[str]:
             "like with like.", ""]
 
 
-def summary_png(rows: Sequence[dict], path) -> Path:
-    """Plot the strategies side by side: success rate (Wilson 95% CI bars) and the median
-    simulated time of the successful runs (bars: interquartile range), one colour per family."""
-    import matplotlib
+#: hatches that tell families apart (the colour tells the strategy)
+_FAMILY_HATCHES = (None, "//", "..", "xx", "\\\\", "oo", "++", "--")
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def summary_figure(rows: Sequence[dict]):
+    """The figure of :func:`summary_png` (a matplotlib Figure, not yet saved). Plot the strategies side by side: success rate (Wilson 95% CI bars) and the median
+    simulated time of the successful runs (bars: interquartile range).
+
+    One colour per strategy, the same in both panels whatever runs succeeded (a
+    strategy with no successful run has no time bar but keeps its colour, and its
+    place says "no success"); several families are told apart by hatches. The
+    k/n counts stand at the foot of the bars, upright when a bar is too narrow for
+    them lying.
+    """
+    from matplotlib import colormaps
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
     rows = list(rows)
     groups = summarize(rows, by_family=True)
     families = sorted({g.family for g in groups})
     labels = sorted({g.label for g in groups})
+    palette = colormaps["tab10" if len(labels) <= 10 else "tab20"]
+    colour = {lab: palette(j % palette.N) for j, lab in enumerate(labels)}
+    hatch = {fam: _FAMILY_HATCHES[i % len(_FAMILY_HATCHES)] for i, fam in enumerate(families)}
     width = 0.8 / max(1, len(families))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(min(16.0, max(8.0, 2.2 * len(labels))), 4.2),
-                                   constrained_layout=True)
+    dpi = _DPI
+    fig_w = min(16.0, max(8.0, 2.2 * len(labels)))
+    fig = Figure(figsize=(fig_w, 4.2), dpi=_DPI, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax1, ax2 = fig.subplots(1, 2)
+    # a bar's width in pixels (an axes is a bit less than half the figure), against the k/n text's
+    bar_px = 0.42 * fig_w * dpi / max(1, len(labels)) * width
     for i, fam in enumerate(families):
-        xs, rate, err, tx, tmed, terr = [], [], [[], []], [], [], [[], []]
         for j, lab in enumerate(labels):
             g = next((g for g in groups if g.family == fam and g.label == lab), None)
             if g is None:
                 continue
             x = j + (i - (len(families) - 1) / 2) * width
             lo, hi = g.ci
-            xs.append(x)
-            rate.append(g.success_rate)
-            err[0].append(g.success_rate - lo)
-            err[1].append(hi - g.success_rate)
+            style = {"color": colour[lab], "hatch": hatch[fam], "edgecolor": "white" if hatch[fam] else None}
+            ax1.bar([x], [g.success_rate], width, yerr=[[g.success_rate - lo], [hi - g.success_rate]],
+                    capsize=3, **style)
+            text = f"{g.successes}/{g.runs}"
+            upright = bar_px < 0.62 * 8.3 * dpi / 72 * len(text) + 6
+            inside = g.success_rate > (0.3 if upright else 0.08)
+            ax1.text(x, 0.02, text, ha="center", va="bottom", fontsize="small", rotation=90 if upright else 0,
+                     color="white" if inside else "black", zorder=5,
+                     bbox={"boxstyle": "square,pad=0.1", "linewidth": 0,
+                           "facecolor": colour[lab] if inside else "white"})
             if g.sim_time.n:
-                tx.append(x)
-                tmed.append(g.sim_time.median)
-                terr[0].append(g.sim_time.median - g.sim_time.q1)
-                terr[1].append(g.sim_time.q3 - g.sim_time.median)
-        ax1.bar(xs, rate, width, yerr=err, capsize=3, label=fam)
-        counts = [f"{g.successes}/{g.runs}" for lab in labels
-                  for g in groups if g.family == fam and g.label == lab]
-        for x, r, text in zip(xs, rate, counts):  # k/n at the foot of each bar, clear of the error bars
-            ax1.text(x, 0.02, text, ha="center", va="bottom", fontsize="small", color="white" if r > 0.08 else "black")
-        if tx:
-            ax2.bar(tx, tmed, width, yerr=terr, capsize=3, label=fam)
+                t = g.sim_time
+                ax2.bar([x], [t.median], width, yerr=[[t.median - t.q1], [t.q3 - t.median]], capsize=3, **style)
+            else:
+                ax2.text(x, 0, "no success", ha="center", va="bottom", rotation=90, fontsize="small",
+                         color=colour[lab])
     for ax in (ax1, ax2):
         ax.set_xticks(range(len(labels)), labels, rotation=20, ha="right")
         ax.grid(axis="y", alpha=0.3)
+        ax.set_xlim(-0.6, len(labels) - 0.4)
     ax1.set_ylim(0, 1.05)
     ax1.set_ylabel("success rate (bars: 95% Wilson CI)")
     ax1.set_title("Success rate")
     ax2.set_ylabel("simulated time, s (bars: interquartile range)")
     ax2.set_title("Median time of successful runs")
     if len(families) > 1:
-        ax1.legend(fontsize="small", title="family")
+        ax1.legend(handles=[Patch(facecolor="#888888", edgecolor="white", hatch=hatch[f], label=f) for f in families],
+                   fontsize="small", title="family")
+    return fig
+
+
+_DPI = 110
+
+
+def summary_png(rows: Sequence[dict], path) -> Path:
+    """Write :func:`summary_figure` as ``path`` (PNG) and return the path."""
     path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    summary_figure(rows).savefig(path, dpi=_DPI)
     return path
 
 

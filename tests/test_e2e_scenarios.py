@@ -209,6 +209,19 @@ def test_the_summary_lists_the_files_written_run_gif_included(tmp_path):
         in res.stdout
 
 
+def test_tacnav_run_plans_chooses_the_plans_drawn(tmp_path):
+    tacnav = [sys.executable, "-m", "reasoner.cli", "run", str(SC / "irst_printer.yaml"), "--quiet"]
+    pngs = {}
+    for choice in ("all", "last", "none"):
+        res = subprocess.run(tacnav + ["--plans", choice, "--out", str(tmp_path / choice)], capture_output=True,
+                             text=True, cwd=ROOT, timeout=300)
+        assert res.returncode == 0, res.stderr
+        pngs[choice] = (tmp_path / choice / "trajectory.png").read_bytes()
+    assert len(set(pngs.values())) == 3  # two plans, the last one, none: three pictures
+    bad = subprocess.run(tacnav + ["--plans", "some"], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert bad.returncode == 2 and "--plans" in bad.stderr and "choose from" in bad.stderr
+
+
 def test_simulated_time_limit_ends_as_timeout(tmp_path):
     r = run_scenario(_variant("irst_printer", time_limit=30), out_dir=tmp_path / "t", pictures=False)
     assert r["outcome"] == "timeout"

@@ -292,7 +292,7 @@ def _robot_track_in_gif(gif, frames):
     b[0::2], b[1::2] = seen[:, 1], seen[:, 0]
     (s, c0, r0), *_ = np.linalg.lstsq(A, b, rcond=None)
     resid = np.abs(A @ np.array([s, c0, r0]) - b)
-    assert 3 < s < 20  # pixels per metre for a ~35 m map in 240 rows
+    assert 6 < s < 40  # pixels per metre for a ~35 m map in 480 rows
     assert resid.max() < 2.0
     assert np.ptp(seen, axis=0).max() > 10  # and it did move
     return np.asarray(people_px), np.asarray(obstacle_px)
@@ -302,13 +302,87 @@ def test_gif_has_one_frame_per_frame_and_shows_the_robot_moving(irst, tmp_path):
     frames = _frames(60)
     path = run_gif(tmp_path / "anim" / "run.gif", irst, RECORD, frames, fps=10)
     gif = Image.open(path)
-    assert gif.size == pictures.GIF_SIZE == (320, 240)
+    assert gif.size == pictures.GIF_SIZE == (640, 480)
     assert gif.info["duration"] == 100
     people_px, obstacle_px = _robot_track_in_gif(gif, frames)
     assert people_px.min() >= 4  # one person in every frame
     # the obstacle is there only from the frame it appears in
     half = len(frames) // 2
     assert obstacle_px[:half].max() + 8 < obstacle_px[half:].min()
+
+
+def test_gif_is_large_enough_to_read_and_time_stamped(irst, tmp_path):
+    frames = _frames(12)
+    gif = Image.open(run_gif(tmp_path / "run.gif", irst, RECORD, frames, fps=10))
+    corners = []
+    for k in (0, len(frames) - 1):
+        gif.seek(k)
+        img = np.asarray(gif.convert("RGB"), dtype=float)
+        corner = img[: img.shape[0] // 12, : img.shape[1] // 4]  # the time stamp's place, top left
+        corners.append(corner)
+        dark = np.all(corner < 90, axis=2)
+        rows = np.flatnonzero(dark.any(axis=1))
+        assert dark.sum() > 100 and np.ptp(rows) >= 10  # glyphs 10 pixels and more high, not a speck
+    assert not np.array_equal(*corners)  # the stamp changes with the time
+
+
+def test_many_plans_auto_draws_the_first_and_the_last_and_names_the_rest(irst):
+    plans = [PLAN1] * 12 + [PLAN2]
+    fig = trajectory_figure(irst, RECORD, TRAJ, plans)
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
+    drawn = [t for t in texts if t.startswith("plan ")]
+    assert drawn == ["plan 1: reception \u2192 printer_room"] + [
+        f"plan {n}: reception \u2192 printer_room" for n in range(9, 13)] + ["plan 13: x_wc \u2192 printer_room"]
+    assert "7 of 13 plans not drawn\n   (--plans all)" in texts
+    for choice, want in (("all", 13), ("last", 1), ("none", 0)):
+        fig = trajectory_figure(irst, RECORD, TRAJ, plans, plans=choice)
+        assert sum(t.get_text().startswith("plan ") for t in fig.legends[0].get_texts()) == want, choice
+    with pytest.raises(ValueError, match="plans: one of auto, all, last, none"):
+        trajectory_figure(irst, RECORD, TRAJ, plans, plans="some")
+
+
+def test_legend_and_labels_are_not_cut_and_cover_no_marker(irst):
+    long_plan = ["reception", "west_s", "x_wc", "west_n1", "west_n2", "printer_room"]
+    m = irst.copy() if hasattr(irst, "copy") else irst
+    # a failure label that, written where it used to be (up and right), covers the end marker
+    end = TRAJ[-1][1:3]
+    failures = [dict(FAILURE), {"kind": "bumper", "at": 60.0, "x": end[0] - 0.6, "y": end[1] - 0.4,
+                                "arc": ["west_n2", "printer_room"]},
+                {"kind": "emergency_stop", "at": 61.0, "x": end[0] - 0.9, "y": end[1] - 0.2,
+                 "arc": ["west_n2", "printer_room"]}]
+    record = dict(RECORD, failures=failures)
+    title_paths = [long_plan] * 3
+    fig = trajectory_figure(m, record, TRAJ, title_paths)
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    whole = fig.bbox
+    legend = fig.legends[0].get_window_extent(r)
+    assert whole.x0 <= legend.x0 and legend.x1 <= whole.x1 and whole.y0 <= legend.y0 and legend.y1 <= whole.y1
+    ax = fig.axes[0]
+    marks = [ax.transData.transform(p) for p in [(f["x"], f["y"]) for f in failures] + [TRAJ[0][1:3], end]]
+    labels = [t for t in ax.texts if " t=" in t.get_text()]
+    assert len(labels) == 3
+    boxes = [t.get_window_extent(r) for t in labels]
+    for box in boxes:
+        assert not any(box.x0 - 6 < X < box.x1 + 6 and box.y0 - 6 < Y < box.y1 + 6 for X, Y in marks)
+    assert not any(p.overlaps(q) for i, p in enumerate(boxes) for q in boxes[i + 1:])
+
+
+def test_a_long_map_uses_the_figures_width(tmp_path):
+    from planning.map import map_from_dict
+
+    hall = map_from_dict({"name": "hall", "nodes": {
+        f"h{i}": {"type": "open_space", "x": 8.0 * i, "y": 0.0, "size": [8.0, 10.0]} for i in range(10)},
+        "arcs": [{"from": f"h{i}", "to": f"h{i + 1}", "type": "open"} for i in range(9)]})
+    traj = _drive([(0, 0), (72, 0)])
+    fig = trajectory_figure(hall, {}, traj, [[f"h{i}" for i in range(10)]] * 3)
+    fig.canvas.draw()
+    box = fig.axes[0].get_window_extent(fig.canvas.get_renderer())
+    assert box.width > 0.85 * fig.bbox.width  # the map spans the figure, the legend below it
+    legend = fig.legends[0].get_window_extent(fig.canvas.get_renderer())
+    assert legend.y1 <= box.y0 and legend.y0 >= 0
+    path = trajectory_png(tmp_path / "t.png", hall, {}, traj, [])
+    assert Image.open(path).size[0] == pictures.PNG_SIZE[0]
 
 
 def test_pictures_of_a_real_simulation(irst, tmp_path):

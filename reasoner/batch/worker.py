@@ -147,6 +147,7 @@ def _run(spec: dict) -> dict:
         pictures=bool(spec.get("pictures")),
         gui=bool(spec.get("gui")),
         animate=bool(spec.get("animate")),
+        plans=spec.get("plans") or "auto",
         echo=_echo if spec.get("echo") else None,
     )
     result.pop("out_dir", None)

@@ -30,6 +30,9 @@ def add_arguments(p):
     p.add_argument("run_id", metavar="RUN_ID", help="a run id, as in DIR/results.csv, e.g. irst_printer-reactive-7")
     p.add_argument("--out", metavar="DIR", help="where to write the run's files (default DIR/replay/RUN_ID/)")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
+    p.add_argument("--plans", choices=("auto", "all", "last", "none"), default="auto",
+                   help="the planned paths trajectory.png draws: auto (default: every plan up to 6, else the "
+                   "first and the last 5), all, last, none")
     p.add_argument("--animate", action="store_true", help="also write run.gif")
     p.add_argument("--wall-limit", type=positive_seconds, metavar="S",
                    help="the run's wall-clock limit in seconds (default: the stored run's)")
@@ -79,6 +82,7 @@ def main(args) -> int:
                               option="--out" if args.out else "output folder")
         print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})", flush=True)
         run = dict(spec.to_dict(), out_dir=str(out.resolve()), gui=args.gui, animate=args.animate,
+                   plans=args.plans,
                    echo=not args.quiet, pictures=True, wall_limit=args.wall_limit or spec.wall_limit)
         for cap in ("memory_limit", "cpu_limit"):
             if getattr(args, cap) is not None:

@@ -68,6 +68,9 @@ def add_arguments(p):
                    "(a bare name means a shipped strategy, e.g. plan_execute.pl)")
     p.add_argument("--seed", type=int, metavar="N", help="seed instead of the scenario's")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
+    p.add_argument("--plans", choices=("auto", "all", "last", "none"), default="auto",
+                   help="the planned paths trajectory.png draws: auto (default: every plan up to 6, else the "
+                   "first and the last 5), all, last, none")
     p.add_argument("--animate", action="store_true", help="also write run.gif, the run seen from above")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/<scenario>-<seed>/); "
                    "checked before the run starts")
@@ -102,7 +105,7 @@ def main(args) -> int:
             "base_dir": str(Path(args.scenario).resolve().parent), "path": str(Path(args.scenario).resolve()),
             "strategy": str(sc.strategy), "seed": sc.seed, "sandbox": args.sandbox,
             "wall_limit": args.wall_limit or DEFAULT_LIMITS.wall, "pictures": True, "out_dir": str(out),
-            "gui": args.gui, "animate": args.animate, "echo": not args.quiet,
+            "gui": args.gui, "animate": args.animate, "plans": args.plans, "echo": not args.quiet,
             "memory_limit": args.memory_limit, "cpu_limit": args.cpu_limit,
         }
         result = run_supervised(spec, sc, hard_timeout=args.hard_timeout)
@@ -135,11 +138,10 @@ def summary(r: dict) -> str:
         lines.append(f"  history: {' -> '.join(r['history'])}")
     if r.get("note"):
         lines.append(f"  note: {r['note']}")
+    from reasoner.run.runner import RUN_FILES
+
     out = Path(r["out_dir"])
-    wrote = [n for n in OUTPUT_FILES if (out / n).is_file()] or ["result.json"]
+    wrote = [n for n in RUN_FILES if (out / n).is_file()] or ["result.json"]
     lines.append(f"  wrote {r['out_dir']}/ ({', '.join(wrote)})")
     return "\n".join(lines)
 
-
-#: the files a run may write, in the order the summary lists those it wrote
-OUTPUT_FILES = ("result.json", "trace.txt", "trace.dot", "steps.txt", "trajectory.png", "run.gif")

@@ -40,6 +40,7 @@ node labels are only written where they are legible (see :func:`draw_map`).
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
@@ -51,6 +52,7 @@ from matplotlib.colors import Normalize, to_rgb
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Rectangle
+from matplotlib.transforms import Bbox
 
 from planning.map import TopoMap, rect
 
@@ -65,6 +67,9 @@ __all__ = [
     "FAILURE_STYLES",
     "PNG_SIZE",
     "GIF_SIZE",
+    "PLAN_CHOICES",
+    "AUTO_PLANS",
+    "select_plans",
     "draw_map",
     "map_figure",
     "map_png",
@@ -98,9 +103,16 @@ FAILURE_STYLES = {
     "crowding": ("o", "#f781bf"),
     "other": ("*", "#e41a1c"),
 }
-#: Size in pixels of ``trajectory.png`` and of one ``run.gif`` frame.
+#: Size in pixels of ``trajectory.png`` (a map much wider than high keeps the width and gets the
+#: height it needs, its legend below it) and of one ``run.gif`` frame.
 PNG_SIZE = (1200, 900)
-GIF_SIZE = (320, 240)
+GIF_SIZE = (640, 480)
+#: Which planned paths ``trajectory.png`` draws (``--plans``): ``auto`` every one up to
+#: :data:`AUTO_PLANS`, else the first and the last ``AUTO_PLANS - 1``; ``all``; ``last``; ``none``.
+PLAN_CHOICES = ("auto", "all", "last", "none")
+AUTO_PLANS = 6
+#: A legend label longer than this many characters is wrapped.
+_LEGEND_CHARS = 36
 
 _PLAN_COLOURS = ("#d62728", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22")
 _PLAN_DASHES = ((0, (7, 3)), (0, (2, 2)), (0, (9, 3, 2, 3)), (0, (4, 4)), (0, (1, 3)), (0, (12, 4)))
@@ -378,14 +390,6 @@ def _new_figure(size_px: tuple[int, int]) -> Figure:
     return fig
 
 
-def _fit_left(ax) -> float:
-    """Shrink the axes box to the map's aspect, against the left edge; return its right edge (figure fraction)."""
-    ax.apply_aspect()
-    pos = ax.get_position()
-    ax.set_position((_MAP_BOX[0], pos.y0, pos.width, pos.height))
-    return _MAP_BOX[0] + pos.width
-
-
 def _save_png(fig: Figure, path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -452,12 +456,134 @@ def plan_polyline(m: TopoMap, path: Sequence[str]) -> np.ndarray:
     return np.asarray(pts, dtype=float).reshape(-1, 2)
 
 
+def select_plans(planned_paths: Sequence[Sequence[str]], plans: str = "auto") -> list[tuple[int, list]]:
+    """The plans to draw, as (number from 1, path), for a ``plans`` choice of :data:`PLAN_CHOICES`.
+
+    >>> [n for n, _ in select_plans([["a"]] * 9)]
+    [1, 5, 6, 7, 8, 9]
+    >>> [n for n, _ in select_plans([["a"]] * 9, "last")], select_plans([["a"]] * 9, "none")
+    ([9], [])
+    """
+    if plans not in PLAN_CHOICES:
+        raise ValueError(f"plans: one of {', '.join(PLAN_CHOICES)}, not {plans!r}")
+    numbered = [(i + 1, list(p)) for i, p in enumerate(planned_paths or ())]
+    if plans == "none":
+        return []
+    if plans == "last":
+        return numbered[-1:]
+    if plans == "auto" and len(numbered) > AUTO_PLANS:
+        return numbered[:1] + numbered[-(AUTO_PLANS - 1):]
+    return numbered
+
+
+def _wrapped(label: str) -> str:
+    return textwrap.fill(label, _LEGEND_CHARS, subsequent_indent="   ", break_on_hyphens=False,
+                         break_long_words=False)
+
+
+def _layout(fig, ax, mappable, handles) -> None:
+    """Place the map axes, the time colour bar and the legend, none cut (pixel arithmetic).
+
+    The figure is :data:`PNG_SIZE`: the map on the left as large as its aspect
+    allows beside the colour bar and the legend, measured. A map much wider than
+    high keeps the figure's width: the map spans it, the colour bar lies under
+    it and the legend below in columns, and the figure is as high as that needs.
+    """
+    W, H = PNG_SIZE
+    renderer = fig.canvas.get_renderer()
+    legend = fig.legend(handles=handles, loc="upper left", fontsize=9, framealpha=0.95)
+    lw = legend.get_window_extent(renderer).width
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    ratio = (x1 - x0) / (y1 - y0)
+    left, bottom, top, right_pad = 70, 55, 45, 12
+    avail_h = H - bottom - top
+    avail_w = W - left - 15 - 18 - 62 - lw - right_pad  # map, gap, colour bar and its labels, legend
+    map_w = min(avail_w, avail_h * ratio)
+    if map_w / ratio >= 0.55 * avail_h or avail_w <= 0:
+        map_h = map_w / ratio
+        ax.set_position((left / W, (H - top - map_h) / H, map_w / W, map_h / H))
+        cax = fig.add_axes(((left + map_w + 15) / W, (H - top - map_h) / H, 18 / W, map_h / H))
+        fig.colorbar(mappable, cax=cax).set_label("simulated time (s)")
+        legend.set_bbox_to_anchor(((left + map_w + 95) / W, (H - top) / H), transform=fig.transFigure)
+        return
+    # a wide map: the whole width, the legend below in as many columns as fit
+    legend.remove()
+    map_w = W - left - 30
+    map_h = map_w / ratio
+    ncol = max(1, min(len(handles), int((W - 2 * left) // (lw + 12))))
+    legend = fig.legend(handles=handles, loc="upper left", fontsize=9, framealpha=0.95, ncol=ncol)
+    lh = legend.get_window_extent(renderer).height
+    bar_gap, bar_h, bar_label = 50, 14, 42
+    H2 = int(math.ceil(top + map_h + bar_gap + bar_h + bar_label + lh + 15))
+    fig.set_size_inches(W / _DPI, H2 / _DPI)
+    ax.set_position((left / W, (H2 - top - map_h) / H2, map_w / W, map_h / H2))
+    bar_y = H2 - top - map_h - bar_gap - bar_h
+    cax = fig.add_axes((left / W, bar_y / H2, map_w / W, bar_h / H2))
+    fig.colorbar(mappable, cax=cax, orientation="horizontal").set_label("simulated time (s)")
+    legend.set_bbox_to_anchor((left / W, (bar_y - bar_label) / H2), transform=fig.transFigure)
+
+
+#: Where a failure's label may go, tried in order: offset (points) from the marker, alignment.
+_LABEL_SPOTS = ((9, 7, "left", "bottom"), (9, -7, "left", "top"), (-9, 7, "right", "bottom"),
+                (-9, -7, "right", "top"), (0, 13, "center", "bottom"), (0, -13, "center", "top"),
+                (16, 20, "left", "bottom"), (16, -20, "left", "top"), (-16, 20, "right", "bottom"),
+                (-16, -20, "right", "top"), (0, 30, "center", "bottom"), (0, -30, "center", "top"))
+
+
+def _label_failures(ax, failures, marks) -> list:
+    """Write each failure's label beside its marker where it covers no marker and no other label.
+
+    ``marks`` are the (x, y) of every marker (start, end, failures); the first
+    spot of :data:`_LABEL_SPOTS` inside the axes that overlaps none is taken (the
+    first spot when none is free).
+    """
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    ax.apply_aspect()
+    half = 10.0  # pixels: half a marker (12 points) and a margin
+    taken = [Bbox.from_bounds(X - half, Y - half, 2 * half, 2 * half) for X, Y in
+             (ax.transData.transform(p) for p in marks)]
+    frame = ax.get_window_extent(renderer)
+    out = []
+    for f in failures:
+        kind = f["kind"] if f["kind"] in FAILURE_STYLES else "other"
+        colour = FAILURE_STYLES[kind][1]
+        chosen = None
+        for dx, dy, ha, va in _LABEL_SPOTS:
+            ann = ax.annotate(
+                f"{f['kind']} t={f['at']:.0f}s", (f["x"], f["y"]), xytext=(dx, dy), textcoords="offset points",
+                ha=ha, va=va, fontsize=8, color="black", zorder=_Z_FAIL,
+                bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "edgecolor": colour, "alpha": 0.85},
+            )
+            box = ann.get_window_extent(renderer).expanded(1.0, 1.0).padded(3)
+            inside = frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1
+            if inside and not any(box.overlaps(t) for t in taken):
+                chosen = (ann, box)
+                break
+            if chosen is None and (dx, dy) == _LABEL_SPOTS[0][:2]:
+                first = (dict(xytext=(dx, dy), ha=ha, va=va), box)
+            ann.remove()
+        if chosen is None:
+            kw, box = first
+            ann = ax.annotate(
+                f"{f['kind']} t={f['at']:.0f}s", (f["x"], f["y"]), textcoords="offset points", fontsize=8,
+                color="black", zorder=_Z_FAIL,
+                bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "edgecolor": colour, "alpha": 0.85}, **kw,
+            )
+            chosen = (ann, box)
+        taken.append(chosen[1])
+        out.append(chosen[0])
+    return out
+
+
 def trajectory_figure(
     m: TopoMap,
     record: Mapping,
     trajectory: Sequence,
     planned_paths: Sequence[Sequence[str]] = (),
     title: str | None = None,
+    *,
+    plans: str = "auto",
 ) -> Figure:
     """The run seen from above, as a 1200x900 matplotlib figure (see :func:`trajectory_png`).
 
@@ -469,7 +595,8 @@ def trajectory_figure(
     people = _people(record)
     failures = _failures(record)
     traj = _trajectory(trajectory)
-    plans = [plan_polyline(m, p) for p in planned_paths or ()]
+    chosen = select_plans(planned_paths, plans)
+    polylines = [plan_polyline(m, p) for _, p in chosen]
 
     fig = _new_figure(PNG_SIZE)
     ax = fig.add_axes(_MAP_BOX)
@@ -507,16 +634,19 @@ def trajectory_figure(
                              label="low obstacle (under the sonar)"))
 
     # planned paths, each shifted a little and dashed in its own way
-    for i, pts in enumerate(plans):
+    for i, ((number, path), pts) in enumerate(zip(chosen, polylines)):
         s = _PLAN_SHIFTS[i % len(_PLAN_SHIFTS)]
-        path = planned_paths[i]
         (line,) = ax.plot(
             pts[:, 0] + s, pts[:, 1] + s, color=_PLAN_COLOURS[i % len(_PLAN_COLOURS)],
             linestyle=_PLAN_DASHES[i % len(_PLAN_DASHES)], linewidth=1.6, alpha=0.9, zorder=_Z_PLANS,
-            label=f"plan {i + 1}: {path[0]} \u2192 {path[-1]}",
+            label=_wrapped(f"plan {number}: {path[0]} \u2192 {path[-1]}"),
         )
         ax.plot(pts[-1, 0] + s, pts[-1, 1] + s, marker=">", color=line.get_color(), markersize=5, zorder=_Z_PLANS)
         handles.append(line)
+    left_out = len(planned_paths or ()) - len(chosen)
+    if left_out:
+        handles.append(Line2D([], [], linestyle="none",
+                              label=f"{left_out} of {len(planned_paths)} plans not drawn\n   (--plans all)"))
 
     # the actual trajectory, coloured by time
     cmap = colormaps[TIME_CMAP]
@@ -544,18 +674,13 @@ def trajectory_figure(
         handles.append(Line2D([], [], marker="s", markerfacecolor="black", markeredgecolor="white",
                               linestyle="none", markersize=8, label="end"))
 
-    # failures
+    # failures: the markers now, their labels once the layout is known
     seen_kinds = []
     for f in failures:
         kind = f["kind"] if f["kind"] in FAILURE_STYLES else "other"
         marker, colour = FAILURE_STYLES[kind]
         ax.plot(f["x"], f["y"], marker=marker, markersize=12, markerfacecolor=colour,
                 markeredgecolor="black", markeredgewidth=0.8, linestyle="none", zorder=_Z_FAIL)
-        ax.annotate(
-            f"{f['kind']} t={f['at']:.0f}s", (f["x"], f["y"]), xytext=(8, 6), textcoords="offset points",
-            fontsize=8, color="black", zorder=_Z_FAIL,
-            bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "edgecolor": colour, "alpha": 0.85},
-        )
         if f["kind"] not in seen_kinds:
             seen_kinds.append(f["kind"])
             handles.append(Line2D([], [], marker=marker, markerfacecolor=colour, markeredgecolor="black",
@@ -565,12 +690,11 @@ def trajectory_figure(
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title if title is not None else f"run on map {m.name}")
-    right = _fit_left(ax)
-    cax = fig.add_axes((right + 0.015, ax.get_position().y0, 0.015, ax.get_position().height))
-    cb = fig.colorbar(lc, cax=cax)
-    cb.set_label("simulated time (s)")
-    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(right + 0.085, ax.get_position().y1),
-               fontsize=9, framealpha=0.95)
+    _layout(fig, ax, lc, handles)
+    marks = [(f["x"], f["y"]) for f in failures]
+    if len(traj):
+        marks += [(traj[0, 1], traj[0, 2]), (traj[-1, 1], traj[-1, 2])]
+    _label_failures(ax, failures, marks)
     return fig
 
 
@@ -581,8 +705,10 @@ def trajectory_png(
     trajectory: Sequence,
     planned_paths: Sequence[Sequence[str]] = (),
     title: str | None = None,
+    *,
+    plans: str = "auto",
 ) -> Path:
-    """Write ``trajectory.png``: the run seen from above, 1200x900 pixels.
+    """Write ``trajectory.png``: the run seen from above, 1200x900 pixels (a wide map: higher).
 
     The map (:func:`draw_map`) with the record's walls; the robot's actual
     trajectory coloured by time (:data:`TIME_CMAP`, with a colour bar) from a
@@ -604,6 +730,8 @@ def trajectory_png(
     planned_paths : sequence of node-id lists
         The paths the strategy planned, in order.
     title : str, optional
+    plans : str
+        Which planned paths to draw, one of :data:`PLAN_CHOICES` (:func:`select_plans`).
 
     Returns
     -------
@@ -617,7 +745,7 @@ def trajectory_png(
     planning.errors.MapError
         A planned path through a node or an arc the map does not have.
     """
-    return _save_png(trajectory_figure(m, record, trajectory, planned_paths, title), path)
+    return _save_png(trajectory_figure(m, record, trajectory, planned_paths, title, plans=plans), path)
 
 
 # -- run.gif ------------------------------------------------------------------------
@@ -635,8 +763,14 @@ def frame_images(
     The map and the walls are drawn once; each frame restores that background
     and draws the robot's trail, the robot (a disc with a heading line), the
     people, the obstacles present, the failures that already happened and
-    the time.
+    the time stamp (simulated seconds, top left, in a type that reads at the
+    frame's size).
     """
+    return list(_frame_iter(m, record, frames, size=size))
+
+
+def _frame_iter(m: TopoMap, record: Mapping, frames: Sequence[Mapping], *, size: tuple[int, int] = GIF_SIZE):
+    """The frames of :func:`frame_images`, one at a time (a long run's frames need not all be in memory)."""
     from PIL import Image
 
     walls = _walls(record)
@@ -648,7 +782,8 @@ def frame_images(
     fig = _new_figure(size)
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     ax.set_axis_off()
-    draw_map(ax, m, walls, labels=False, door_width=1.5)
+    scale = size[1] / 240.0  # type and marks grow with the frame
+    draw_map(ax, m, walls, labels=False, door_width=1.5 * scale)
     every_pt = [fr["robot"][:2] for fr in frs] + [p for fr in frs for p in fr["people"]]
     _set_view(ax, _bounds(m, walls, [(x, y, x, y) for x, y in every_pt]), margin=0.5)
     canvas = fig.canvas
@@ -659,15 +794,16 @@ def frame_images(
     robot_r = max(robot_r, 3.5 / px_per_m)
     person_r = max(person_r, 2.0 / px_per_m)
 
-    trail = Line2D([], [], color=ROBOT_COLOUR, alpha=0.45, linewidth=1.0, animated=True)
+    trail = Line2D([], [], color=ROBOT_COLOUR, alpha=0.45, linewidth=1.0 * scale, animated=True)
     robot = Circle((0, 0), robot_r, facecolor=ROBOT_COLOUR, edgecolor="black", linewidth=0.5, animated=True)
     heading = Line2D([], [], color="black", linewidth=1.2, animated=True)
-    clock = ax.text(0.01, 0.99, "", transform=ax.transAxes, ha="left", va="top", fontsize=7,
-                    animated=True, bbox={"boxstyle": "square,pad=0.15", "facecolor": "white", "edgecolor": "none"})
+    clock = ax.text(0.01, 0.99, "", transform=ax.transAxes, ha="left", va="top", fontsize=6.5 * scale,
+                    fontweight="bold", animated=True,
+                    bbox={"boxstyle": "square,pad=0.2", "facecolor": "white", "edgecolor": "#606060",
+                          "linewidth": 0.5})
     for art in (trail, heading):
         ax.add_line(art)
     ax.add_patch(robot)
-    images = []
     xs, ys = [], []
     for fr in frs:
         canvas.restore_region(background)
@@ -683,7 +819,7 @@ def frame_images(
         for f in failures:
             if f["at"] <= fr["t"]:
                 marker, colour = FAILURE_STYLES.get(f["kind"], FAILURE_STYLES["other"])
-                (mk,) = ax.plot(f["x"], f["y"], marker=marker, markersize=5, markerfacecolor=colour,
+                (mk,) = ax.plot(f["x"], f["y"], marker=marker, markersize=4 * scale, markerfacecolor=colour,
                                 markeredgecolor="black", markeredgewidth=0.4, animated=True)
                 ax.draw_artist(mk)
                 mk.remove()
@@ -701,22 +837,25 @@ def frame_images(
         clock.set_text(f"t = {fr['t']:.1f} s")
         ax.draw_artist(clock)
         buf = np.asarray(canvas.buffer_rgba())
-        images.append(Image.fromarray(buf[:, :, :3].copy(), "RGB"))
-    return images
+        yield Image.fromarray(buf[:, :, :3].copy(), "RGB")
 
 
-def _palette_image(images):
-    """A palette for every frame: the first frame's colours and the animated artists' colours."""
+def _palette_image(first):
+    """A palette for every frame: the first frame's colours, the animated artists' colours, and the
+    trail's (the robot's colour at alpha 0.45 over each fill)."""
     from PIL import Image
 
-    swatch_colours = [ROBOT_COLOUR, PEOPLE_COLOUR, OBSTACLE_COLOUR, "black", "white"]
+    swatch_colours = [ROBOT_COLOUR, PEOPLE_COLOUR, OBSTACLE_COLOUR, "black", "white", "#606060"]
     swatch_colours += [c for _, c in FAILURE_STYLES.values()]
-    w, h = images[0].size
+    robot = np.asarray(to_rgb(ROBOT_COLOUR))
+    trail = [tuple(0.45 * robot + 0.55 * np.asarray(to_rgb(c))) for c in [*NODE_COLOURS.values(), "white"]]
+    w, h = first.size
     strip = np.zeros((8, w, 3), dtype=np.uint8)
-    band = max(1, w // len(swatch_colours))
-    for i, c in enumerate(swatch_colours):
-        strip[:, i * band : (i + 1) * band] = (np.asarray(to_rgb(c)) * 255).round().astype(np.uint8)
-    sample = np.concatenate([np.asarray(images[0]), strip, np.asarray(images[-1])], axis=0)
+    every = [np.asarray(to_rgb(c)) for c in swatch_colours] + [np.asarray(c) for c in trail]
+    band = max(1, w // len(every))
+    for i, c in enumerate(every):
+        strip[:, i * band : (i + 1) * band] = (c * 255).round().astype(np.uint8)
+    sample = np.concatenate([np.asarray(first), strip], axis=0)
     return Image.fromarray(sample, "RGB").quantize(colors=255, method=Image.Quantize.MEDIANCUT)
 
 
@@ -729,7 +868,11 @@ def run_gif(
     *,
     size: tuple[int, int] = GIF_SIZE,
 ) -> Path:
-    """Write ``run.gif``: the run seen from above, one GIF frame per animation frame.
+    """Write ``run.gif``: the run seen from above, one GIF frame per animation frame (640x480, time stamped).
+
+    The frames are quantised one by one to one palette (the first frame's
+    colours and those of the moving things), so a long run's frames are never
+    all held as RGB images.
 
     Parameters
     ----------
@@ -762,9 +905,10 @@ def run_gif(
         raise ValueError(f"run_gif: fps must be positive, not {fps!r}")
     from PIL import Image
 
-    images = frame_images(m, record, frames, size=size)
-    palette = _palette_image(images)
-    indexed = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    images = _frame_iter(m, record, frames, size=size)
+    first = next(images)
+    palette = _palette_image(first)
+    indexed = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in (first, *images)]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     indexed[0].save(

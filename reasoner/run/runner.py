@@ -157,12 +157,14 @@ def run_scenario(
     echo=None,
     limits: Limits = DEFAULT_LIMITS,
     pictures: bool = True,
+    plans: str = "auto",
 ) -> dict:
     """Run one scenario; return the result dict (also written to ``out_dir/result.json``).
 
     ``scenario`` is a :class:`~reasoner.run.scenario.Scenario` or a path to a scenario
     file; ``strategy`` and ``seed`` override the file's. ``echo`` receives each
-    step line as it happens. Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
+    step line as it happens; ``plans`` chooses the planned paths ``trajectory.png`` draws
+    (:data:`reasoner.run.pictures.PLAN_CHOICES`). Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
     (or :class:`~reasoner.run.strategy.StrategyError`) before the robot moves.
     """
     from reasoner.bridge.engine import Engine  # pyswip: not in the batch's fork server (reasoner.batch.preload)
@@ -250,7 +252,7 @@ def run_scenario(
 
             pics.trajectory_png(
                 out / "trajectory.png", m, record, sim.trajectory, result["planned_paths"],
-                title=f"{sc.name}, {sc.strategy.name}, seed {sc.seed}: {result_outcome}",
+                title=f"{sc.name}, {sc.strategy.name}, seed {sc.seed}: {result_outcome}", plans=plans,
             )
             if animate:
                 pics.run_gif(out / "run.gif", m, record, sim.frames(every=0.5))

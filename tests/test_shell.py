@@ -143,3 +143,56 @@ def test_bad_input_exits_2_with_one_line():
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == [out.stderr.strip()]
     assert "no/such/map.yaml" in out.stderr
+
+
+def test_a_failed_query_says_why_and_a_typo_is_one_error_line():
+    child = spawn("--map", "scenarios/maps/irst.yaml", "--quiet")
+    out = ask(child, "shortest_path(reception, lab, P) then tactic_fail(gave_up(P)).")
+    assert "false." in out
+    assert "% why: gave_up([reception,west_s,x_wc,central,lab])" in out
+    out = ask(child, "fail.")  # a query without a tactic's reason: no stale "why"
+    assert "false." in out and "why" not in out
+    # a mistyped predicate: one error line naming the likely one, no "Correct to:" question, no tracer
+    out = ask(child, "shortest_pth(reception, lab, P).")
+    errors = [ln for ln in out.splitlines() if "ERROR" in ln]
+    assert len(errors) == 1 and "unknown procedure shortest_pth/3 (did you mean shortest_path/3?)" in errors[0]
+    assert "Correct to" not in out and "Exception" not in out and "false." not in out
+    assert "X = fine." in ask(child, "X = fine.")
+    child.sendline("halt.")
+    assert finish(child) == 0
+
+
+def test_trace_show_and_trajectory_draw_the_run_so_far(tmp_path):
+    from PIL import Image
+
+    child = spawn("--scenario", "scenarios/plain.yaml", "--quiet", timeout=60)
+    banner = child.before
+    assert "trace_show." in banner and "trajectory('run.png')." in banner
+    assert "Ctrl-C stops wait/1 and wait_navigation/1 at once" in banner and "Action menu (a = abort" in banner
+    out = ask(child, "query_position(P) then shortest_path(P, lab, Path) then start_navigation(Path)"
+                     " then wait_navigation(S).")
+    assert "S = success." in out
+    out = ask(child, "trace_show.")
+    lines = [ln.strip() for ln in out.splitlines()]
+    assert any(ln.startswith("then: success") for ln in lines)
+    assert any("wait_navigation(success): success" in ln for ln in lines)
+    png = tmp_path / "so_far.png"
+    out = ask(child, f"trajectory('{png}').")
+    assert f"% wrote {png}" in out
+    assert Image.open(png).size == (1200, 900)
+    out = ask(child, f"trajectory('{tmp_path / 'run.txt'}').")
+    assert "ERROR" in out and "does not end in .png" in out
+    child.sendline("halt.")
+    assert finish(child) == 0
+
+
+def test_a_second_strategy_with_the_same_entry_warns_and_help_shows_entry_docs(tmp_path):
+    one, two = tmp_path / "one.pl", tmp_path / "two.pl"
+    one.write_text(':- strategy(go/1, "Go the first way.").\ngo(_).\n')
+    two.write_text(':- strategy(go/1, "Go the second way.").\ngo(_).\n')
+    child = spawn("--map", "scenarios/maps/irst.yaml", "--strategy", str(one), "--strategy", str(two))
+    assert "warning: two.pl defines go/1 again (one.pl did)" in child.before
+    out = ask(child, "help(go).")
+    assert "go/1: strategy entry point" in out and "Go the second way." in out
+    child.sendline("halt.")
+    assert finish(child) == 0

@@ -40,7 +40,17 @@ What it gives, and how:
   that acts or decides is echoed as a ``%`` comment line with the simulated
   time. The scenario's strategy file is loaded (and vetted), so its entry
   point can be called at the prompt (``navigate_to(printer_ux).``);
-  ``--strategy FILE`` loads more.
+  ``--strategy FILE`` loads more (a file that defines an entry point an
+  earlier one defined is warned about; ``help(navigate_to)`` shows the
+  entry points' declared docs).
+* **Saying what happened** (``reasoner/prolog/primitives.pl``, THE SHELL): a
+  failed query whose tactic gave a reason prints ``% why: Reason`` under
+  ``false.``; a query calling an unknown predicate is one error line naming
+  the similar ones (``did you mean shortest_path/3?``) instead of
+  SWI-Prolog's "Correct to:" question, and ``debug_on_error`` is off for the
+  session, so no error drops into the tracer; ``trace_show.`` prints the
+  trace tree of the last query, ``trajectory('run.png').`` draws the run so
+  far (as ``trajectory.png``).
 """
 
 from __future__ import annotations
@@ -57,8 +67,10 @@ __all__ = ["HELP", "DESCRIPTION", "add_arguments", "main", "run_shell"]
 HELP = "interactive Prolog session with every primitive (and a simulated robot with --scenario)"
 DESCRIPTION = (
     "Open SWI-Prolog's own toplevel inside the tacnav engine: every primitive is available, "
-    "help(Name) shows a primitive's documentation, halt. or Ctrl-D leaves, Ctrl-C interrupts a "
-    "running goal (SWI-Prolog's Action menu: a = abort). With --scenario, the scenario's pybullet "
+    "help(Name) shows a primitive's (or a loaded strategy entry point's) documentation, halt. or Ctrl-D "
+    "leaves; Ctrl-C stops wait/1 and wait_navigation/1 at once and opens SWI-Prolog's Action menu in any "
+    "other goal (a = abort). A failed query says why (% why: Reason); trace_show. prints the last query's "
+    "trace tree, trajectory('run.png'). draws the run so far. With --scenario, the scenario's pybullet "
     "simulation runs behind the navigation interface, e.g. "
     "?- query_position(P), shortest_path(P, printer_room, Path), start_navigation(Path), wait_navigation(S)."
 )
@@ -68,8 +80,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--map", metavar="MAP", help="a map file (YAML), e.g. scenarios/maps/irst.yaml")
     parser.add_argument("--scenario", metavar="SCENARIO",
                         help="a scenario file: its map, and its simulation behind the interface")
-    parser.add_argument("--strategy", metavar="FILE", nargs="+", default=[],
-                        help="strategy files to load (and vet) before the prompt")
+    parser.add_argument("--strategy", metavar="FILE", nargs="+", action="extend", default=[],
+                        help="strategy files to load (and vet) before the prompt (repeatable); a file "
+                        "defining an entry point another one defined is warned about: the last one loaded wins")
     parser.add_argument("--seed", type=int, default=None, help="the simulation's seed (default: the scenario's)")
     parser.add_argument("--gui", action="store_true", help="show the pybullet GUI (needs a display)")
     parser.add_argument("--quiet", action="store_true", help="do not echo the steps as %% lines")
@@ -125,12 +138,19 @@ def main(args) -> int:
 
     engine.set_context(map=m, nav=sim, log=log, limits=_Interruptible() if sim is not None else None)
     try:
+        defined_in: dict[str, str] = {}
         for f in dict.fromkeys(strategies):
             try:
                 entries = _load_strategy(engine, resolve_strategy(f, Path.cwd(), source="--strategy"))
             except (TacnavError, PrologError, OSError) as exc:
                 return _error(str(exc))
             banner.append(f"strategy {Path(f).name}: entries {', '.join(entries) or 'none'}")
+            for e in entries:
+                if e in defined_in and defined_in[e] != Path(f).name:
+                    banner.append(f"warning: {Path(f).name} defines {e} again ({defined_in[e]} did): "
+                                  f"{e} is {Path(f).name}'s now, the last file loaded wins")
+                defined_in[e] = Path(f).name
+        _register_shell_predicates(engine, m, sim)
         return run_shell(engine, banner)
     finally:
         engine.set_context()
@@ -187,6 +207,59 @@ class _Interruptible:
             return nav.wait(seconds)
 
 
+_SHELL_PREDICATES = {"done": False, "world": None}
+
+
+def _register_shell_predicates(engine, m, sim) -> None:
+    """``trace_show/0`` and ``trajectory/1``, the shell's own predicates (not primitives: no strategy sees them)."""
+    _SHELL_PREDICATES["world"] = (m, sim)
+    if _SHELL_PREDICATES["done"]:
+        return
+    from reasoner.primitives.registry import DomainError, foreign
+
+    def trace_show(ctx):
+        from reasoner.run.display import text_tree
+        from reasoner.run.strategy import read_trace
+
+        start = engine.query_once("( nb_current('$tacnav_query_trace_from', F) -> true ; F = 0 )")["F"]
+        nodes = read_trace(engine)
+        last = [n for n in nodes if n.id > start]
+        keep = {n.id for n in last}
+        tree = [n if n.parent in keep else _as_root(n) for n in last]
+        print(text_tree(tree) if tree else "% the last query applied no tactic (trace_reset/0 clears the trace)",
+              flush=True)
+
+    def trajectory(ctx, file):
+        from reasoner.run import pictures
+
+        m_, sim_ = _SHELL_PREDICATES["world"]
+        if sim_ is None:
+            raise DomainError("simulation", file, "trajectory/1 draws a simulated run: start the shell with "
+                                                   "--scenario")
+        if not str(file).endswith(".png"):
+            raise DomainError("png_file", file, f"trajectory/1 writes a PNG file: {file!r} does not end in .png")
+        try:
+            path = pictures.trajectory_png(
+                file, m_, sim_.record(), sim_.trajectory, ctx.counters["planned_paths"],
+                title=f"the shell's run so far, t = {sim_.sim_time:.1f} s")
+        except OSError as exc:
+            raise DomainError("png_file", file, f"cannot write {file}: {exc.strerror or exc}") from None
+        print(f"% wrote {path}", flush=True)
+
+    engine.register(foreign("trace_show", "", trace_show,
+                            doc="Print the trace tree of the last query (its tactic applications)."))
+    engine.register(foreign("trajectory", "+File:atom", trajectory,
+                            doc="Draw the simulated run so far as File (a .png): trajectory, plans, failures."))
+    _SHELL_PREDICATES["done"] = True
+
+
+def _as_root(node):
+    """A trace node whose parent is not shown, drawn as a root."""
+    from dataclasses import replace
+
+    return replace(node, parent=0)
+
+
 def _load_strategy(engine, path) -> list[str]:
     from reasoner.run.strategy import load_strategy
 
@@ -200,7 +273,10 @@ _HOOKS = (
     # a halt inside a goal is cancelled (tactic_runs:halt_guard/0)
     " nb_setval(tacnav_halt_guard, shell),"
     # paths are long lists: show answers whole (the default cuts lists after 10 elements)
-    " set_prolog_flag(answer_write_options, [quoted(true), portray(true), max_depth(0), spacing(next_argument)])"
+    " set_prolog_flag(answer_write_options, [quoted(true), portray(true), max_depth(0), spacing(next_argument)]),"
+    # an error is one line, never the tracer's "Exception: (10) ... ?" (e.g. a mistyped name refused at
+    # "Correct to:"); Ctrl-C's menu still traces on request
+    " current_prolog_flag(debug_on_error, DebugOnError), set_prolog_flag(debug_on_error, false)"
 )
 
 
@@ -210,9 +286,12 @@ def run_shell(engine, banner=()) -> int:
           "`tacnav primitives` lists them.")
     for line in banner:
         print(f"% {line}")
-    print("% halt. or Ctrl-D to leave; Ctrl-C interrupts a running goal (then a = abort).", flush=True)
+    print("% trace_show. prints the last query's trace tree; trajectory('run.png'). draws the run so far.")
+    print("% halt. or Ctrl-D to leave. Ctrl-C stops wait/1 and wait_navigation/1 at once (the robot stays where "
+          "it is); in any other goal it opens SWI-Prolog's Action menu (a = abort, c = continue).", flush=True)
     saved = engine.query_once("current_prolog_flag(answer_write_options, W)")["W"]
-    old = engine.query_once(_HOOKS)["Old"]
+    hooks = engine.query_once(_HOOKS)
+    old, debug_on_error = hooks["Old"], hooks["DebugOnError"]
     _install_at_halt(engine)
     try:
         engine.toplevel()
@@ -220,6 +299,7 @@ def run_shell(engine, banner=()) -> int:
     finally:
         engine.query_once(f"retractall(user:'$tacnav_shell_active'), on_signal(int, _, {old}),"
                           " nb_setval(tacnav_halt_guard, none),"
+                          f" set_prolog_flag(debug_on_error, {debug_on_error}),"
                           f" set_prolog_flag(answer_write_options, {saved})")
         signal.signal(signal.SIGINT, signal.default_int_handler)
     print()

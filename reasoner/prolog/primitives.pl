@@ -479,8 +479,9 @@ prolog:message(tacnav_error(_Kind, Message)) -->
 
 %!  help(+What) is det.
 %
-%   Print the documentation of a tacnav primitive or tactical (What is
-%   Name or Name/Arity); anything else goes to SWI-Prolog's own help/1.
+%   Print the documentation of a tacnav primitive, tactical, idiom or
+%   loaded strategy entry point (its strategy/2 declaration; What is Name
+%   or Name/Arity); anything else goes to SWI-Prolog's own help/1.
 %   tacnav_help/1 does the same without falling back.
 
 help(What) :-
@@ -508,8 +509,21 @@ tacnav_help_lines(What, Text) :-
     (   What = Name/Arity -> true ; What = Name ),
     atom(Name),
     (   var(Arity) -> true ; integer(Arity) ),
-    '$tacnav_doc'(Name, Arity, Text),
-    Text \== "".
+    (   '$tacnav_doc'(Name, Arity, Text),
+        Text \== ""
+    ->  true
+    ;   '$tacnav_entry_doc'(Name, Arity, Text)
+    ).
+
+%   A strategy's entry point: its declaration (strategy/2), file and line.
+
+'$tacnav_entry_doc'(Name, Arity, Text) :-
+    findall(Line, ( strategy_loader:strategy_entry(File, At, _, Name/Arity, Doc),
+                    format(string(Line), '~w/~w: strategy entry point (~w:~w)~n~n~s~n', [Name, Arity, File, At, Doc])
+                  ), Lines),
+    Lines \== [],
+    atomic_list_concat(Lines, '\n', Atom),
+    atom_string(Atom, Text).
 
 
 
@@ -526,6 +540,28 @@ tacnav_help_lines(What, Text) :-
 :- multifile user:expand_query/4.
 :- dynamic user:expand_query/4.
 
+%   Every query typed starts without a failure reason (so that false.
+%   can say why this query failed, below) and, unless it only looks at
+%   the last one (trace_show/0, trajectory/1), marks where its trace
+%   begins: trace_show/0 prints the tactic applications of the last such
+%   query.
+
+user:expand_query(Query, _, _, _) :-
+    '$tacnav_shell_active',
+    nb_setval(tacnav_failure, none),
+    nb_setval('$tacnav_quiet_no', false),
+    (   nonvar(Query),
+        ( Query == trace_show ; Query = trajectory(_) )
+    ->  true
+    ;   ( nb_current(tacnav_trace_id, Id) -> true ; Id = 0 ),
+        nb_setval('$tacnav_query_trace_from', Id)
+    ),
+    fail.
+user:expand_query(Query, '$tacnav_unknown'(PI, Near), Bindings, Bindings) :-
+    '$tacnav_shell_active',
+    Query \== end_of_file,
+    '$tacnav_unknown_goal'(Query, PI, Near),
+    !.
 user:expand_query(halt, end_of_file, Bindings, Bindings) :-
     '$tacnav_shell_active',
     nb_setval('$tacnav_shell_status', 0).
@@ -534,6 +570,78 @@ user:expand_query(halt(Status), end_of_file, Bindings, Bindings) :-
     integer(Status),
     nb_setval('$tacnav_shell_status', Status).
 
+
+%   A query that calls an unknown predicate is one error line, naming the
+%   predicates of a similar name, instead of SWI-Prolog's "Correct to:"
+%   question, whose "no" leads to the tracer.
+
+%   '$tacnav_unknown_goal'(+Goal, -PI, -Near): a goal of the query (through the
+%   control constructs) that no visible predicate defines, and the
+%   predicates of similar names.
+
+'$tacnav_unknown_goal'(Goal, PI, Near) :-
+    '$tacnav_unknown_goal'(Goal, user, PI, Near).
+
+'$tacnav_unknown_goal'(Goal, _, _, _) :-
+    var(Goal),
+    !,
+    fail.
+'$tacnav_unknown_goal'(M:Goal, _, PI, Near) :-
+    !,
+    atom(M),
+    '$tacnav_unknown_goal'(Goal, M, PI, Near).
+'$tacnav_unknown_goal'(Goal, M, PI, Near) :-
+    '$tacnav_control'(Goal, Subgoals),
+    !,
+    member(G, Subgoals),
+    '$tacnav_unknown_goal'(G, M, PI, Near),
+    !.
+'$tacnav_unknown_goal'(Goal, M, Name/Arity, Near) :-
+    callable(Goal),
+    \+ predicate_property(M:Goal, visible),
+    functor(Goal, Name, Arity),
+    findall(N/A, ( '$dwim_predicate'(M:Goal, Dwim), functor(Dwim, N, A) ), Near0),
+    sort(Near0, Near).
+
+'$tacnav_control'((A, B), [A, B]).
+'$tacnav_control'((A ; B), [A, B]).
+'$tacnav_control'((A -> B), [A, B]).
+'$tacnav_control'((A *-> B), [A, B]).
+'$tacnav_control'(\+ A, [A]).
+'$tacnav_control'(then(A, B), [A, B]).
+'$tacnav_control'(orelse(A, B), [A, B]).
+'$tacnav_control'(findall(_, A, _), [A]).
+'$tacnav_control'(forall(A, B), [A, B]).
+'$tacnav_control'(once(A), [A]).
+'$tacnav_control'(ignore(A), [A]).
+
+'$tacnav_unknown'(PI, Near) :-
+    (   Near == []
+    ->  print_message(error, format("unknown procedure ~q", [PI]))
+    ;   findall(T, ( member(P, Near), format(atom(T), '~q', [P]) ), Names),
+        atomic_list_concat(Names, ', ', Shown),
+        print_message(error, format("unknown procedure ~q (did you mean ~w?)", [PI, Shown]))
+    ),
+    nb_setval('$tacnav_quiet_no', true),   % the error says it all: no false. after it
+    fail.
+
+%   A query that failed says why, when a tactic gave a reason: the
+%   toplevel's false. and, on the next line, % why: Reason.
+
+:- multifile prolog:message//1.
+
+prolog:message(query(no)) -->
+    { '$tacnav_shell_active',
+      nb_current('$tacnav_quiet_no', true)
+    },
+    !.
+prolog:message(query(no)) -->
+    { '$tacnav_shell_active',
+      nb_current(tacnav_failure, failure(_, Reason))
+    },
+    [ ansi(truth(false), 'false.', []), nl,
+      ansi(comment, '% why: ~W', [Reason, [quoted(true), portray(true), max_depth(30)]]) ],
+    '$messages':extra_line.
 
                  /*******************************
                  *        ENGINE HELPERS        *

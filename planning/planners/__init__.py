@@ -35,7 +35,9 @@ the core already runs) and one entry in :data:`PLANNERS`. All of them
   i.e. the one with the least cost so far, then the smallest id. The result does
   not depend on the order of nodes or arcs in the map file. The enumerators
   (:func:`all_paths` and the constrained ones) return paths sorted by (cost, list of
-  node ids), so equal-cost paths come in lexicographic order.
+  node ids), so equal-cost paths come in lexicographic order; the constrained
+  enumerators put the walk of their ``shortest_*`` planner first among equal costs,
+  so that their first walk is that planner's.
 
 Cost specifications (``cost=``): a cost kind ``"geometric"``, ``"navigation"`` or
 ``"crowding"`` (the learned crowding included), or a combination

@@ -51,13 +51,25 @@ MIN_WALK = 1.0
 RETRIES = 5
 _PARK = -1000.0
 _UPRIGHT = (0.0, 0.0, 0.0, 1.0)
+_DRAWS = 256  # the people's random draws taken at once
 try:  # the C function itself (np.count_nonzero is a Python wrapper)
     from numpy._core.multiarray import count_nonzero as _count
 except ImportError:  # numpy < 2
     _count = np.count_nonzero
 _amin = np.minimum.reduce
+# constants as 0-d arrays: an array operand costs numpy less than a Python float (the same values)
+_TINY = np.array(1e-12)
+_ZERO = np.array(0.0)
+_ARRIVED = np.array(1e-9)
 #: People are moved every other control tick (5 Hz): at 0.6 m/s a person moves 12 cm an update.
 UPDATE_PERIOD = 0.2
+
+
+def _uniforms(rng: np.random.Generator):
+    """The draws of ``rng.random()``, taken :data:`_DRAWS` at a time: the same numbers in the same
+    order as one call per draw (numpy's ``uniform(a, b)`` is ``a + (b - a) * random()``)."""
+    while True:
+        yield from rng.random(_DRAWS).tolist()
 
 
 class People:
@@ -71,6 +83,7 @@ class People:
         self.world = world
         self._reset_pose = world.client.resetBasePositionAndOrientation  # through the world's client
         self.rng = rng
+        self._u = _uniforms(rng).__next__  # every draw of ``rng`` goes through it, in order
         self.ids: list[int] = []  # body ids
         self.z = np.zeros(0, dtype=complex)
         self.target = np.zeros(0, dtype=complex)
@@ -88,12 +101,15 @@ class People:
         self._pos = np.zeros((0, 2))
         self._log: list = []  # (t, active indices, positions) per tick, for the tracks
         self._last = np.zeros(0, dtype=complex)
-        self._others_n, self._others_mask = -1, None
+        self._limits_for, self._limits_arr, self._limit_robot = None, None, math.inf
         self._walk_for, self._walk_len = None, None
         self._act_list: list[int] = []
         #: where each person's pybullet body stands (x + 1j * y); it lags behind ``z`` while the
         #: person is out of the sonar's sight (see :meth:`update`), :meth:`sync` catches up
         self.body: list[complex] = []
+        self._body_z = np.zeros(0, dtype=complex)  # the same, as an array
+        self._robot_z = np.zeros(1, dtype=complex)  # where the robot is, at an update
+        self._bodies_from = None  # (a point, the nearest body's distance from it) while no body moves
         self._behind: set[int] = set()  # the people whose body lags
 
     @property
@@ -163,7 +179,8 @@ class People:
         others = [tuple(p) for p in self.positions()]
         for _ in range(crowd.people):
             for _try in range(200):
-                p = (self.rng.uniform(area[0], area[2]), self.rng.uniform(area[1], area[3]))
+                # rng.uniform(a, b) is a + (b - a) * (a draw in [0, 1)), the same numbers
+                p = (area[0] + (area[2] - area[0]) * self._u(), area[1] + (area[3] - area[1]) * self._u())
                 if self._free(p, robot, obstacles, others + placed):
                     placed.append(p)
                     break
@@ -173,9 +190,11 @@ class People:
         if n:
             self.z = np.concatenate([self.z, [complex(x, y) for x, y in placed]])
             self.body.extend(self.z[-n:].tolist())
+            self._body_z = np.array(self.body)
+            self._bodies_from = None
             tg = [self._random_point(area) for _ in range(n)]
             self.target = np.concatenate([self.target, tg])
-            self.speed = np.concatenate([self.speed, self.rng.uniform(0.3, 0.6, n)])
+            self.speed = np.concatenate([self.speed, [0.3 + (0.6 - 0.3) * self._u() for _ in range(n)]])
             self.active = np.concatenate([self.active, np.ones(n, dtype=bool)])
             self.area = np.vstack([self.area, np.tile(area, (n, 1))])
             self.aside_until = np.concatenate([self.aside_until, np.full(n, -1.0)])
@@ -191,9 +210,10 @@ class People:
 
     def _random_point(self, a, near: complex | None = None) -> complex:
         """A random point of the area; at least MIN_WALK from ``near`` if that takes few draws."""
-        u = self.rng.random((4, 2))
+        u = self._u
+        draws = [(u(), u()) for _ in range(4)]  # always four: the stream stays the same
         x0, y0, x1, y1 = a
-        for ux, uy in u.tolist():
+        for ux, uy in draws:
             z = complex(x0 + (x1 - x0) * ux, y0 + (y1 - y0) * uy)
             if near is None or abs(z - near) >= MIN_WALK:
                 break
@@ -218,7 +238,8 @@ class People:
             for i in np.flatnonzero(self.active & (self.ends <= t + 1e-9)):
                 self.active[i] = False
                 self._reset_pose(self.ids[i], (_PARK - 10 * i, _PARK, -5.0), (0, 0, 0, 1))
-                self.body[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
+                self.body[i] = self._body_z[i] = complex(_PARK - 10 * i, _PARK)  # parked: out of every ray's way
+                self._bodies_from = None
                 self._behind.discard(int(i))
             self._refresh()
             self._last = self.z[self._act].copy()
@@ -241,16 +262,18 @@ class People:
         d = tgt - pos
         dist = np.abs(d)
         step = np.minimum(reach, dist)
-        prop = pos + d * (step / np.maximum(dist, 1e-12))
-        # collisions: others (current and proposed places), robot, obstacles
-        lim = 2 * PERSON_RADIUS + 0.02
-        if n > 1:
-            dd = np.abs(prop[:, None] - np.concatenate((pos, prop))[None, :])  # (n, 2n)
-            ok = _amin(dd, axis=1, where=self._others(n), initial=math.inf) >= lim  # not oneself, before or after
-        else:
-            ok = np.ones(1, dtype=bool)
+        prop = pos + d * (step / np.maximum(dist, _TINY))
+        # collisions with the others (their current and proposed places) and the robot, in one
+        # (n, 2n + 1) matrix of distances less the least allowed (a - b >= 0 exactly when a >= b;
+        # a person's own places are allowed at any distance: their limit is -inf)
         rx, ry, rr = robot
-        ok &= np.abs(prop - complex(rx, ry)) >= PERSON_RADIUS + rr + 0.05
+        rz = complex(rx, ry)
+        robot_z = self._robot_z
+        robot_z[0] = rz
+        others = np.concatenate((pos, prop, robot_z))
+        gap = np.abs(prop[:, None] - others)
+        gap -= self._limits(n, rr)
+        ok = _amin(gap, axis=1) >= _ZERO
         if len(obstacle_array):
             b = obstacle_array
             px, py = prop.real[:, None], prop.imag[:, None]
@@ -259,12 +282,13 @@ class People:
             ok &= (dx * dx + dy * dy).min(axis=1) >= (PERSON_RADIUS + 0.02) ** 2
         # new targets for the millers who arrived; the blocked ones try up to three other
         # directions at once (so that a crowd keeps milling instead of jamming)
-        if _count(ok) == n:
+        free = _count(ok) == n
+        if free:
             new = prop
-            redo = dist <= step + 1e-9
+            redo = dist <= step + _ARRIVED
         else:
             new = np.where(ok, prop, pos)
-            redo = ~ok | (dist <= step + 1e-9)
+            redo = ~ok | (dist <= step + _ARRIVED)
         if any_aside:
             redo &= ~aside
         actl = self._act_list
@@ -275,7 +299,7 @@ class People:
                 if ok[j]:
                     tz = self._random_point(a, pos[j])
                 else:  # blocked: a random direction, walked up to 1.5 m (inside the area)
-                    ang = self.rng.uniform(-math.pi, math.pi)
+                    ang = -math.pi + (math.pi - -math.pi) * self._u()  # rng.uniform(-pi, pi)
                     tz = pos[j] + 1.5 * complex(math.cos(ang), math.sin(ang))
                     tz = complex(min(max(tz.real, a[0]), a[2]), min(max(tz.imag, a[1]), a[3]))
                 self.target[i] = tz
@@ -315,10 +339,24 @@ class People:
             z = self.z.copy()
             z[act] = new
             self.z = z
+        self._pos = None
+        self._last = new
+        self._log.append((round(t + TICK, 6), act, new))
+        behind = self._behind
+        if (
+            free and sight is not None
+            and _amin(gap[:, -1]) >= sight - self._limit_robot + 1e-6
+            and self._bodies_beyond(rz, sight)
+        ):
+            # everyone walked (to ``prop``) out of sight, where every body stands too: no ray
+            # can tell, the bodies may lag (|prop - robot| less its limit is the last column of
+            # ``gap``; the margin covers the rounding of that difference)
+            if len(behind) < n:  # (it only ever holds active people)
+                behind.update(actl)
+            return
         reset = self._reset_pose
-        ids, body, behind = self.ids, self.body, self._behind
+        ids, body, body_z = self.ids, self.body, self._body_z
         h = PERSON_HEIGHT / 2
-        rz = complex(rx, ry)
         for i, q, p in zip(actl, new.tolist(), pos.tolist()):
             if q != p:
                 # out of sight, where the body stands too: no ray can tell, the body may lag
@@ -326,11 +364,33 @@ class People:
                     behind.add(i)
                     continue
                 reset(ids[i], (q.real, q.imag, h), _UPRIGHT)
-                body[i] = q
+                body[i] = body_z[i] = q
                 behind.discard(i)
-        self._pos = None
-        self._last = new
-        self._log.append((round(t + TICK, 6), act, new))
+                self._bodies_from = None
+
+    def _bodies_beyond(self, rz: complex, sight: float) -> bool:
+        """Whether every body stands at least ``sight`` from ``rz``: known without looking while
+        the robot is nearer the point where the nearest body was last measured than that
+        body's distance less ``sight`` (no body has moved since: each move forgets it)."""
+        known = self._bodies_from
+        if known is not None and known[1] - abs(rz - known[0]) >= sight + 1e-9:
+            return True
+        nearest = float(_amin(np.abs(self._body_z - self._robot_z)))
+        if nearest < sight:
+            return False
+        self._bodies_from = (rz, nearest)
+        return True
+
+    def _limits(self, n, rr):
+        """The (n, 2n + 1) least distances from each person's proposed place to the others'
+        places, current and proposed, and to the robot (radius ``rr``): -inf to their own."""
+        if self._limits_for != (n, rr):
+            lim = np.full((n, 2 * n + 1), 2 * PERSON_RADIUS + 0.02)
+            r = np.arange(n)
+            lim[r, r] = lim[r, r + n] = -math.inf
+            self._limit_robot = lim[:, -1] = PERSON_RADIUS + rr + 0.05
+            self._limits_for, self._limits_arr = (n, rr), lim
+        return self._limits_arr
 
     def sync(self) -> None:
         """Move every body that lags behind its person (see :meth:`update`) to where they are."""
@@ -340,17 +400,9 @@ class People:
         for i in sorted(self._behind):
             q = complex(self.z[i])
             self._reset_pose(self.ids[i], (q.real, q.imag, h), _UPRIGHT)
-            self.body[i] = q
+            self.body[i] = self._body_z[i] = q
         self._behind.clear()
-
-    def _others(self, n):
-        """The (n, 2n) mask of the pairs (person, place) that are not a person's own places."""
-        if self._others_n != n:
-            mask = np.ones((n, 2 * n), dtype=bool)
-            r = np.arange(n)
-            mask[r, r] = mask[r, r + n] = False
-            self._others_n, self._others_mask = n, mask
-        return self._others_mask
+        self._bodies_from = None
 
     def _walk(self, dt):
         """How far each person walks in ``dt`` at their milling speed (``speed * dt``, kept)."""

@@ -21,7 +21,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import NoPath, TooManyPaths
+from ..errors import NoPath, PlanningValueError, TooManyPaths
 from ..map import TopoMap
 from .core import adjacency, check_ends, walk_back, WeightedAdjacency
 from .paths import MAX_PATHS, _k_cheapest, check_bounds, limit
@@ -179,7 +179,7 @@ def _check_via(m, via):
     seen = set()
     for n in via:
         if n in seen:
-            raise ValueError(f"waypoint {n!r} is listed twice in {via}")
+            raise PlanningValueError(f"waypoint {n!r} is listed twice in {via}")
         seen.add(n)
     return via
 

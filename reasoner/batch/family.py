@@ -82,7 +82,6 @@ True
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -90,9 +89,10 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from planning.errors import MapError
+from planning.errors import BatchError, MapError, suggestion, unknown_text
 from planning.interface import NAVLEVELS
 from planning.map import MAX_SECONDS, NODE_TYPES, TopoMap, load_map
+from planning import validate
 from planning.yamlio import load_yaml, shown
 
 from reasoner.run.scenario import ScenarioError, scenario_from_dict
@@ -118,7 +118,7 @@ MAX_VALUE = 1e9
 MAX_COUNT = 1000
 
 
-class FamilyError(ScenarioError):
+class FamilyError(BatchError):
     """A family file is malformed, or a seed cannot be drawn; the message names the file and key."""
 
     kind = "family"
@@ -332,17 +332,15 @@ def _check_value(path, key, v, *, numeric=False, integer=False, choices=None, no
         _fail(path, f"{key}: must be an integer, not {shown(v)}")
     if nonneg and _isnum(v) and v < 0:
         _fail(path, f"{key}: must not be negative, not {shown(v)}")
-    if choices is not None and (not isinstance(v, (str, int, float)) or v not in choices):
-        _fail(path, f"{key}: {shown(v)} is not one of {', '.join(map(str, choices))}")
+    if choices is not None:
+        validate.one_of(v, choices, key, error=lambda msg: _fail(path, msg))
 
 
-def _isnum(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v))
+_isnum = validate.is_number
 
 
 def _in_range(path, key, v, high):
-    if abs(v) > high:
-        _fail(path, f"{key}: must be at most {high:g} in magnitude, not {shown(v)}")
+    validate.number(v, key, high=high, bound=f"at most {high:g} in magnitude", error=lambda msg: _fail(path, msg))
 
 
 def _check_types(path, key, spec):
@@ -357,7 +355,8 @@ def _check_nodes(path, key, m: TopoMap, spec):
     if isinstance(spec, list):
         for n in spec:
             if n not in m.graph:
-                _fail(path, f"{key}: unknown node {shown(n)}")
+                _fail(path, f"{key}: " + (unknown_text("node", n, m.graph.nodes, objects=m.objects)
+                                          if isinstance(n, str) else f"unknown node {shown(n)}"))
         if not spec:
             _fail(path, f"{key}: an empty list")
     elif isinstance(spec, dict) and len(spec) == 1 and set(spec) <= {"types", "on_route"} \
@@ -391,7 +390,9 @@ def _check_place(path, key, m: TopoMap, v, *, goal=False):
         if isinstance(n, str) and (n in m.graph or (goal and n in m.objects)):
             continue
         what = "neither a node nor an object" if goal else "not a node"
-        _fail(path, f"{key}: {shown(n)} is {what} of map {m.name}")
+        hint = suggestion(n, [*m.graph.nodes, *m.objects] if goal else m.graph.nodes,
+                          objects=None if goal else m.objects)
+        _fail(path, f"{key}: {shown(n)} is {what} of map {m.name}" + (f" ({hint})" if hint else ""))
 
 
 def load_family(path) -> Family:

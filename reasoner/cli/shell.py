@@ -56,6 +56,7 @@ What it gives, and how:
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 import signal
 import sys
 from pathlib import Path
@@ -255,9 +256,7 @@ def _register_shell_predicates(engine, m, sim) -> None:
 
 def _as_root(node):
     """A trace node whose parent is not shown, drawn as a root."""
-    from dataclasses import replace
-
-    return replace(node, parent=0)
+    return dataclasses.replace(node, parent=0)
 
 
 def _load_strategy(engine, path) -> list[str]:

@@ -574,7 +574,7 @@ def test_no_module_of_planning_runs_a_search_loop_of_its_own():
     allowed = {
         ("planning/planners/core.py", "search"),
         ("planning/planners/paths.py", "_k_cheapest"),  # Yen's candidate paths
-        ("planning/planners/constrained.py", "_enumerate_constrained"),  # best-first over partial paths
+        ("planning/planners/constrained.py", "_walks"),  # best-first over sequences of legs (whole walks)
     }
     root = Path(__file__).resolve().parent.parent
     popping = set()

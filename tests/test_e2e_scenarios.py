@@ -205,7 +205,7 @@ def test_the_summary_lists_the_files_written_run_gif_included(tmp_path):
     res = subprocess.run([sys.executable, "-m", "reasoner.cli", "run", str(SC / "plain.yaml"), "--animate", "--quiet",
                           "--out", str(tmp_path / "a")], capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert res.returncode == 0, res.stderr
-    assert f"wrote {tmp_path / 'a'}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png, run.gif)" \
+    assert f"wrote {tmp_path / 'a'}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png, run.gif, run.html)" \
         in res.stdout
 
 

@@ -51,6 +51,11 @@ What it gives, and how:
   session, so no error drops into the tracer; ``trace_show.`` prints the
   trace tree of the last query, ``trajectory('run.png').`` draws the run so
   far (as ``trajectory.png``).
+* **The live view**: with ``--scenario`` and ``--view``, the run's page
+  (:mod:`reasoner.run.viewer`) is served on ``127.0.0.1`` (a free port,
+  printed) and follows the session (:mod:`reasoner.run.live`): the robot
+  moving, the trace growing, the steps, as the queries typed at the prompt
+  make them. The page only reads; the server stops when the session ends.
 """
 
 from __future__ import annotations
@@ -87,6 +92,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--seed", type=int, default=None, help="the simulation's seed (default: the scenario's)")
     parser.add_argument("--gui", action="store_true", help="show the pybullet GUI (needs a display)")
     parser.add_argument("--quiet", action="store_true", help="do not echo the steps as %% lines")
+    parser.add_argument("--view", action="store_true",
+                        help="with --scenario: serve the run's page on http://127.0.0.1:PORT/ (a free port, printed) "
+                        "and stream the session to it live (loopback only; the page changes nothing)")
 
 
 def _error(msg: str) -> int:
@@ -104,6 +112,8 @@ def main(args) -> int:
         return _error("give --map or --scenario, not both (a scenario names its map)")
     if args.gui and (why := gui_unavailable()):
         return _error(why)
+    if args.view and not args.scenario:
+        return _error("--view needs --scenario (it shows the simulated robot)")
     engine = Engine.instance()
     strategies = list(args.strategy)
     sim = None
@@ -132,12 +142,20 @@ def main(args) -> int:
             sim.close()
         return _error(str(exc))
 
+    view = None
+    if args.view:
+        view = _LiveView(engine, sim, m, f"{sc.name}, shell session, seed {sc.seed} (live)")
+        banner.append(f"live view: {view.server.url} (loopback only)")
+
     def log(line: str) -> None:
         if not args.quiet:
             stamp = f"[{sim.sim_time:7.1f}s] " if sim is not None else ""
             print(f"% {stamp}{line}", flush=True)
+        if view is not None:
+            view.recorder.step(sim.sim_time, line)
 
-    engine.set_context(map=m, nav=sim, log=log, limits=_Interruptible() if sim is not None else None)
+    limits = _Interruptible(on_tick=view.recorder.poll if view else None) if sim is not None else None
+    engine.set_context(map=m, nav=sim, log=log, limits=limits)
     try:
         defined_in: dict[str, str] = {}
         for f in dict.fromkeys(strategies):
@@ -152,11 +170,44 @@ def main(args) -> int:
                                   f"{e} is {Path(f).name}'s now, the last file loaded wins")
                 defined_in[e] = Path(f).name
         _register_shell_predicates(engine, m, sim)
-        return run_shell(engine, banner)
+        if view is None:
+            return run_shell(engine, banner)
+        with view.watching():
+            return run_shell(engine, banner)
     finally:
         engine.set_context()
+        if view is not None:
+            view.close()
         if sim is not None:
             sim.close()
+
+
+class _LiveView:
+    """The session's live view: a recorder of the simulation that feeds the page's server."""
+
+    def __init__(self, engine, sim, m, title: str):
+        from reasoner.run import viewer
+        from reasoner.run.live import Feed, LiveServer
+        from reasoner.run.recording import Recorder, sonar_geometry
+
+        self.engine = engine
+        self.feed = Feed()
+        self.feed.publish({"k": "init", "data": viewer.static_data(m, sim.record(), title=title,
+                                                                   sonar=sonar_geometry(sim))})
+        self.recorder = Recorder(sim, lambda: engine.context.counters.get("planned_paths", []),
+                                 emit=self.feed.publish)
+        self.recorder.poll(flush=True)  # the robot where it starts
+        self.server = LiveServer(self.feed, title=title)
+
+    def watching(self):
+        from reasoner.run.recording import watch_trace
+
+        return watch_trace(self.engine, self.feed.publish)
+
+    def close(self) -> None:
+        self.recorder.finish()
+        self.feed.publish({"k": "end", "result": {}})
+        self.server.close()
 
 
 class _PythonSigint:
@@ -196,16 +247,25 @@ class _Interruptible:
 
     query_tick = 0.0
 
+    def __init__(self, on_tick=None):
+        self._on_tick = on_tick  # before every tick (the live view's recorder): it only reads
+
     def check(self) -> None:
         pass
 
+    def _stop(self) -> bool:
+        self._on_tick()
+        return False
+
     def wait_navigation(self, nav, timeout=None):
+        stop = self._stop if self._on_tick is not None else None
         with _PythonSigint():
-            return nav.wait_navigation(timeout)
+            return nav.wait_navigation(timeout, stop=stop)
 
     def wait(self, nav, seconds):
+        stop = self._stop if self._on_tick is not None else None
         with _PythonSigint():
-            return nav.wait(seconds)
+            return nav.wait(seconds, stop=stop)
 
 
 _SHELL_PREDICATES = {"done": False, "world": None}

@@ -18,8 +18,7 @@ from planning.errors import TacnavError
 from reasoner.run.runner import DEFAULT_LIMITS
 from reasoner.run.scenario import Scenario
 
-from .caps import cap_kind
-from .plan import HARD_TIMEOUT_GRACE
+from .caps import HARD_TIMEOUT_GRACE, cap_kind
 from .pool import fork_context, run_isolated
 
 __all__ = ["run_supervised"]
@@ -38,7 +37,7 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
     and prints on this process's terminal; it runs :func:`~reasoner.run.runner.run_scenario`, whose
     wall-clock and inference limits abort the run inside the engine. If the child
     is still there ``hard_timeout`` seconds after it started (default: the wall
-    limit plus :data:`reasoner.batch.plan.HARD_TIMEOUT_GRACE`), for instance in a
+    limit plus :data:`reasoner.batch.caps.HARD_TIMEOUT_GRACE`), for instance in a
     strategy's cleanup handler that loops, or in a Python primitive busy for
     minutes, it is killed; then, or when it died without a result (a crash, a
     halt that escaped the engine's guard, a cap it reached where it could not
@@ -89,9 +88,10 @@ def run_supervised(spec: dict, sc: Scenario, *, hard_timeout: float | None = Non
         return kept
     data = {
         "scenario": sc.name, "strategy": sc.strategy.name, "seed": sc.seed, "outcome": result["outcome"],
-        "reason": reason, "goal": sc.goal, "goal_node": sc.goal_node, "final_node": None, "sim_time": None,
+        "reason": reason, "reason_term": None, "goal": sc.goal, "goal_node": sc.goal_node, "final_node": None,
+        "goal_distance": None, "stops": None, "entry": sc.entry, "args": list(sc.args), "sim_time": None,
         "wall_time": round(time.perf_counter() - wall0, 3), "distance": None, "replans": None,
-        "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
+        "planner_calls": None, "navigations": None, "failures": [], "history": [], "navlevel": sc.navlevel, "planned_paths": [],
         "inaccessible_arcs": [],
     }
     if cap_kind(reason) and result.get("trace_text", "").startswith("(no trace: "):

@@ -188,6 +188,7 @@ def _run(spec: dict, sc=None) -> dict:
         pictures=bool(spec.get("pictures")),
         gui=bool(spec.get("gui")),
         animate=bool(spec.get("animate")),
+        plans=spec.get("plans") or "auto",
         echo=_echo if spec.get("echo") else None,
         experience=spec.get("experience"),
         emit=file_sink(spec["live"]) if spec.get("live") else None,  # tacnav run --view

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import ctypes
+import ctypes.util
 import math
+import os
 import sys
 import tempfile
 import threading
@@ -57,6 +60,31 @@ def experience_path(value):
     return str(p.resolve())
 
 
+def gui_unavailable() -> str | None:
+    """Why ``--gui`` cannot open a window here (no X display on Linux), or None when it can try.
+
+    pybullet's GUI exits the process when it cannot reach the display; the commands ask this first
+    and give a one-line error instead.
+    """
+    if not sys.platform.startswith("linux"):
+        return None
+    display = os.environ.get("DISPLAY")
+    if not display:
+        return "--gui needs a display, and DISPLAY is not set (run without --gui; --animate writes run.gif)"
+    try:
+        x11 = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6")
+    except OSError:
+        return None  # no Xlib to ask: let pybullet try
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    handle = x11.XOpenDisplay(display.encode())
+    if not handle:
+        return f"--gui needs a display, and DISPLAY={display} cannot be opened (run without --gui)"
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    x11.XCloseDisplay(handle)
+    return None
+
+
 def non_negative_seconds(text: str) -> float:
     """An argparse type: a finite number of seconds, zero or more."""
     try:
@@ -83,6 +111,9 @@ def add_arguments(p):
                    "(--goal a,b,c), a list of stops: the entry point is called with the list")
     p.add_argument("--start", metavar="NODE", help="the start node instead of the scenario's")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
+    p.add_argument("--plans", choices=("auto", "all", "last", "none"), default="auto",
+                   help="the planned paths trajectory.png draws: auto (default: every plan up to 6, else the "
+                   "first and the last 5), all, last, none")
     p.add_argument("--animate", action="store_true", help="also write run.gif, the run seen from above")
     p.add_argument("--view", action="store_true",
                    help="serve the run's page on http://127.0.0.1:PORT/ (a free port, printed) and stream the run "
@@ -112,6 +143,9 @@ def main(args) -> int:
     from reasoner.run.runner import DEFAULT_LIMITS, prepare_out_dir
     from reasoner.run.scenario import load_scenario
 
+    if args.gui and (why := gui_unavailable()):
+        print(f"tacnav run: {why}", file=sys.stderr)
+        return 2
     try:
         sc = load_scenario(args.scenario).with_overrides(
             strategy=args.strategy, seed=args.seed, entry=args.entry, goal=goal_option(args.goal), start=args.start)
@@ -122,7 +156,7 @@ def main(args) -> int:
             "base_dir": str(Path(args.scenario).resolve().parent), "path": str(Path(args.scenario).resolve()),
             "strategy": str(sc.strategy), "seed": sc.seed, "sandbox": args.sandbox,
             "wall_limit": args.wall_limit or DEFAULT_LIMITS.wall, "pictures": True, "out_dir": str(out),
-            "gui": args.gui, "animate": args.animate, "echo": not args.quiet,
+            "gui": args.gui, "animate": args.animate, "plans": args.plans, "echo": not args.quiet,
             "memory_limit": args.memory_limit, "cpu_limit": args.cpu_limit,
             "experience": experience_path(args.experience),
         }
@@ -226,9 +260,10 @@ def summary(r: dict) -> str:
         lines.append(f"  experience {x['file']}: {x['records_loaded']} records loaded, {x['records_saved']} saved")
     if r.get("note"):
         lines.append(f"  note: {r['note']}")
-    if r.get("sim_time") is None:
-        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt)")
-    else:
-        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png, "
-                     "run.html)")
+    from reasoner.run.runner import RUN_FILES
+
+    out = Path(r["out_dir"])
+    wrote = [n for n in RUN_FILES if (out / n).is_file()] or ["result.json"]
+    lines.append(f"  wrote {r['out_dir']}/ ({', '.join(wrote)})")
     return "\n".join(lines)
+

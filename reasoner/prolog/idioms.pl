@@ -52,12 +52,18 @@ plan_or_fail(Planner, From, To, Path) :-
 
 %!  handle_failure is det.
 %
-%   After a failed navigation, the reactions that need no choice:
+%   After a failed navigation, react to its failure description where no
+%   choice is needed: record a fixed obstacle where it stands, wait out an
+%   emergency stop, else nothing (the caller replans).
 %
 %     * obstacle(A, B) or bumper(A, B) where perceive_fixed_obstacle/0 sees
 %       a fixed obstacle: record it where it stands, inside A between the
 %       passage the robot came in by and the passage to B
 %       (record_obstacle/3 with fixed_obstacle(Kind));
+%     * bumper(A, B) that the sonar cannot explain (no fixed obstacle, no
+%       crowd, perceive_crowding/0): something below the sonar ring, a low
+%       box; record it the same way, with fixed_obstacle(unseen) (retrying
+%       would hit it again);
 %     * emergency_stop(_, _): wait emergency_wait/1 seconds, the time people
 %       usually take to release the button;
 %     * anything else (lost, a crowd, no failure at all): nothing; the
@@ -79,6 +85,10 @@ handle_failure(D) :-
     perceive_fixed_obstacle,
     !,
     record_obstacle(A, B, fixed_obstacle(Kind)).
+handle_failure(bumper(A, B)) :-
+    \+ perceive_crowding,
+    !,
+    record_obstacle(A, B, fixed_obstacle(unseen)).
 handle_failure(_).
 
 %!  arrived_by(+Area, -From) is semidet.

@@ -184,6 +184,7 @@ def run_scenario(
     limits: Limits = DEFAULT_LIMITS,
     pictures: bool = True,
     experience=None,
+    plans: str = "auto",
     emit=None,
 ) -> dict:
     """Run one scenario; return the result dict (also written to ``out_dir/result.json``).
@@ -195,7 +196,9 @@ def run_scenario(
     experience store's file (:mod:`planning.experience`): the map starts from its beliefs (revised for
     the time passed: crowding expired, fixed obstacles kept) and the run's session and what the map
     learned are saved into it at the end; the result's ``experience`` is then ``{file,
-    records_loaded, records_saved}`` (the key is there only with ``experience``). Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
+    records_loaded, records_saved}`` (the key is there only with ``experience``). ``plans`` chooses the
+    planned paths ``trajectory.png`` draws (:data:`reasoner.run.pictures.PLAN_CHOICES`). Bad input raises
+    :class:`~reasoner.run.scenario.ScenarioError`
     (or :class:`~reasoner.run.strategy.StrategyError`) before the robot moves.
     """
     from reasoner.bridge.engine import Engine  # pyswip: not in the batch's fork server (reasoner.batch.preload)
@@ -353,7 +356,7 @@ def run_scenario(
 
             pics.trajectory_png(
                 out / "trajectory.png", m, record, sim.trajectory, result["planned_paths"],
-                title=f"{sc.name}, {sc.strategy.name}, seed {sc.seed}: {result_outcome}",
+                title=f"{sc.name}, {sc.strategy.name}, seed {sc.seed}: {result_outcome}", plans=plans,
             )
             if animate:
                 pics.run_gif(out / "run.gif", m, record, sim.frames(every=0.5))

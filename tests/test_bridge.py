@@ -732,7 +732,8 @@ def test_every_engine_predicate_is_declared_once_and_documented_in_prolog():
         reg.foreign("$tacnav_undeclared", lambda ctx: None)
     text = (ROOT / "reasoner" / "prolog" / "primitives.pl").read_text()
     for prim in reg.engine_predicates():
-        assert f"%!  {prim.head.replace(prim.name, repr(prim.name), 1)} is {prim.det}." in text, prim.key
+        head = prim.head.replace(prim.name, repr(prim.name), 1) if prim.name.startswith("$") else prim.head
+        assert f"%!  {head} is {prim.det}." in text, prim.key
     # and no module registers a foreign predicate of its own making
     for path in (ROOT / "reasoner").rglob("*.py"):
         for call in re.findall(r'\bforeign\("([^"]+)"', path.read_text()):

@@ -110,13 +110,14 @@ def test_bumper_handled_like_an_obstacle(tmp_path):
 
 
 @pytest.mark.parametrize("strategy", ["monitored.pl", "branch_perceive.pl", "moves.pl"])
-def test_handle_failure_cuts_the_arc_of_a_low_box(tmp_path, strategy):
-    # handle_failure/0: a bump the sonar cannot explain (no fixed obstacle seen, no crowd) cuts the arc,
-    # instead of retrying into the low box until the strategy gives up
+def test_handle_failure_records_a_low_box_where_it_stands(tmp_path, strategy):
+    # handle_failure/0: a bump the sonar cannot explain (no fixed obstacle seen, no crowd) is recorded
+    # as an obstacle inside west_n1 (entered from x_wc, towards west_n2: record_obstacle/3), instead
+    # of retrying into the low box until the strategy gives up
     r = run("bumper", tmp_path, strategy=strategy, pictures=False)
     assert (r["outcome"], r["final_node"]) == ("success", "printer_room"), r["reason"]
     assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
-    assert r["inaccessible_arcs"] == [["west_n1", "west_n2"]]
+    assert (r["inaccessible_arcs"], r["blocked_transits"]) == ([], [["west_n1", "west_n2", "x_wc"]])
     assert r["history"][-len(ROUND):] == ROUND
 
 

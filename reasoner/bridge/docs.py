@@ -102,7 +102,7 @@ def pldoc_section() -> str:
     out.append("\n% The engine's own foreign predicates (its plumbing: strategies do not call them, and\n"
                "% a sandboxed strategy cannot), declared in reasoner.primitives.registry.ENGINE_PREDICATES.\n\n")
     for prim in engine_predicates():
-        head = prim.head.replace(prim.name, "'" + prim.name + "'", 1)
+        head = prim.head.replace(prim.name, "'" + prim.name + "'", 1) if prim.name.startswith("$") else prim.head
         out += [f"%!  {head} is {prim.det}.\n%\n%   {prim.doc}\n", "\n"]
     out.append(_PL_END)
     return "".join(out)

@@ -349,10 +349,8 @@ def _register_shell_predicates(engine, m, sim) -> None:
             raise DomainError("png_file", file, f"cannot write {file}: {exc.strerror or exc}") from None
         print(f"% wrote {path}", flush=True)
 
-    engine.register(foreign("trace_show", "", trace_show,
-                            doc="Print the trace tree of the last query (its tactic applications)."))
-    engine.register(foreign("trajectory", "+File:atom", trajectory,
-                            doc="Draw the simulated run so far as File (a .png): trajectory, plans, failures."))
+    engine.register(foreign("trace_show", trace_show))
+    engine.register(foreign("trajectory", trajectory))
     _SHELL_PREDICATES["done"] = True
 
 

@@ -183,6 +183,9 @@ ENGINE_PREDICATES = {
     "$tacnav_say": ("+Text:atom", "det", "say/1: one line of the run's story."),
     "$tacnav_trace_event": ("+Event:value", "det", "A trace node opened or closed (a live view of the run)."),
     "$tacnav_shell_cleanup": ("", "det", "Close the shell's simulation (an at_halt/1 hook)."),
+    "trace_show": ("", "det", "In the shell: print the trace tree of the last query (its tactic applications)."),
+    "trajectory": ("+File:atom", "det",
+                   "In the shell: draw the simulated run so far as File (a .png): trajectory, plans, failures."),
 }
 
 

@@ -568,6 +568,14 @@ sandbox:safe_primitive(user:query_navigation_history(_)).
 %
 %   Close the shell's simulation (an at_halt/1 hook).
 
+%!  trace_show is det.
+%
+%   In the shell: print the trace tree of the last query (its tactic applications).
+
+%!  trajectory(+File) is det.
+%
+%   In the shell: draw the simulated run so far as File (a .png): trajectory, plans, failures.
+
 % -- end of generated section --
 
                  /*******************************

@@ -59,7 +59,8 @@ def test_a_strategy_that_catches_everything_ends_at_the_wall_clock_limit(tmp_pat
 
 @pytest.mark.parametrize("limits, reason, node_reason", [
     ("inferences=2_000_000, wall=120", "inference limit of 2,000,000 exceeded", "inferences(2000000)"),
-    ("wall=2", "wall-clock limit of 2.0 s exceeded", "wall_time(2.0)"),
+    # no inference limit in reach: which limit comes first must not depend on the machine's speed
+    ("inferences=10**15, wall=2", "wall-clock limit of 2.0 s exceeded", "wall_time(2.0)"),
 ], ids=["inferences", "wall"])
 def test_run_scenario_in_process_ends_a_strategy_that_catches_everything(tmp_path, limits, reason, node_reason):
     script = textwrap.dedent(f"""

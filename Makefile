@@ -34,7 +34,12 @@ pytest: setup
 	$(PY) -m pytest -q
 
 bench: setup
-	@for b in bench/[a-z]*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+	@for b in $(filter-out bench/experiments.py,$(wildcard bench/[a-z]*.py)); do echo "== $$b"; $(PY) $$b || exit 1; done
+
+# the batches of docs/experiments.md, and its tables rewritten (a few minutes on 2 cores)
+.PHONY: experiments
+experiments: setup
+	$(PY) bench/experiments.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info runs

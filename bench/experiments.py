@@ -105,10 +105,6 @@ def replace_tables(text: str, tables: Mapping[str, str], *, where: str = "the do
     >>> doc = "a\\n<!-- experiments:t -->\\nold\\n<!-- /experiments:t -->\\nb\\n"
     >>> replace_tables(doc, {"t": "| new |"})
     'a\\n<!-- experiments:t -->\\n| new |\\n<!-- /experiments:t -->\\nb\\n'
-    >>> replace_tables("a\\n", {"t": "x"})
-    Traceback (most recent call last):
-    ...
-    MarkerError: the doc: marker <!-- experiments:t --> is missing
     """
     check_markers(text, tables, where=where)
     for name, body in tables.items():

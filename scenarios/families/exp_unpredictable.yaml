@@ -12,7 +12,7 @@ entry: navigate_to
 time_limit: 400
 navlevel: smart
 start: {choice: [reception, office_w1, lab, office_c1]}
-goal: {choice: [printer_ux, coffee_machine, desk_e1, desk_n1, robot_bench]}
+goal: {choice: [printer_ux, coffee_machine, desk_e1, desk_n1]}   # not robot_bench: office_c1 to the lab has no arc for an obstacle
 reachable: true
 disturbances:
   fixed_obstacle:

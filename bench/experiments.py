@@ -128,7 +128,9 @@ def read_rows(directory: Path) -> list[dict]:
     for r in rows:
         r["label"] = strategy_label(r["strategy"])
         steps = directory / "runs" / r["run_id"] / "steps.txt"
-        r["commands"] = commands(steps.read_text() if steps.exists() else "")
+        text = steps.read_text() if steps.exists() else ""
+        r["commands"] = commands(text)
+        r["saw_fixed"] = bool(SAW_FIXED.search(text))
     return sorted(rows, key=lambda r: (r["family"] or "", r["label"], r["seed"]))
 
 
@@ -141,6 +143,10 @@ COMMANDS = {
     "perceive": "perceive ",
     "signal": "robot presence signalled",
 }
+
+
+#: A step-log line saying that a perception call saw a fixed obstacle.
+SAW_FIXED = re.compile(r"\] perceive (?:fixed obstacle: yes|arc \S+: fixed)$", re.M)
 
 
 def commands(steps: str) -> Counter:
@@ -297,14 +303,17 @@ def place_table(batch: Batch, rows: Sequence[dict]) -> str:
     place = obstacle_place(FAMILIES / batch.families[0], sorted({r["seed"] for r in rows}))
     n = Counter(place.values())
     lines = [_caption(batch, rows),
-             "| strategy | " + " | ".join(f"obstacle {text} ({n[k]} seeds)" for k, text in PLACES.items()) + " |",
-             "|---|" + "---|" * len(PLACES)]
+             "| strategy | " + " | ".join(f"obstacle {text} ({n[k]} seeds)" for k, text in PLACES.items())
+             + " | runs where a look saw a fixed obstacle |",
+             "|---|" + "---|" * (len(PLACES) + 1)]
     for label, srows in sorted(_by(rows, "label").items()):
         cells = []
         for where in PLACES:
             wrows = [r for r in srows if place[r["seed"]] == where]
             k = sum(r["outcome"] == "success" for r in wrows)
             cells.append(f"{_pct(k, len(wrows))}, {_ci(k, len(wrows))}" if wrows else "-")
+        looked = [r for r in srows if r["commands"]["perceive"]]
+        cells.append(f"{sum(r['saw_fixed'] for r in looked)} of the {len(looked)} that looked" if looked else "-")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -18,6 +18,7 @@ Usage::
 
     .venv/bin/python bench/experiments.py                  # every batch (make experiments)
     .venv/bin/python bench/experiments.py --only quiet --seeds 2
+    .venv/bin/python bench/experiments.py --only quiet --seeds 1 --strategies plan_execute.pl reactive.pl
     .venv/bin/python bench/experiments.py --doc /tmp/experiments.md --out /tmp/exp
 
 Exit code 0 when the tables were written, 1 when a batch had runs in error or
@@ -36,7 +37,7 @@ import subprocess
 import sys
 import time
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
 
@@ -60,20 +61,20 @@ class Batch:
     strategies: tuple[str, ...]
     seeds: int
 
-    def runs(self, seeds: int | None = None) -> int:
-        return len(self.families) * len(self.strategies) * (seeds or self.seeds)
-
 
 #: The batches, by name (what ``--only`` takes).
 BATCHES: dict[str, Batch] = {
     b.name: b
     for b in (
         Batch("unpredictable", ("exp_unpredictable.yaml",),
-              ("plan_execute.pl", "branch_perceive_paper.pl", "branch_perceive.pl", "reactive.pl"), 30),
+              ("plan_execute.pl", "branch_perceive_paper.pl", "branch_perceive_paper_arc.pl", "branch_perceive.pl",
+               "reactive.pl"), 30),
         Batch("quiet", ("exp_quiet.yaml",),
-              ("plan_execute.pl", "branch_perceive_paper.pl", "branch_perceive.pl"), 15),
+              ("plan_execute.pl", "branch_perceive_paper.pl", "branch_perceive_paper_arc.pl", "branch_perceive.pl"), 15),
         Batch("navlevel", ("exp_faults_smart.yaml", "exp_faults_dumb.yaml"),
               ("plan_execute.pl", "monitored.pl", "reactive.pl", "branch_perceive.pl"), 20),
+        Batch("building", ("exp_faults_b300_smart.yaml", "exp_faults_b300_dumb.yaml"),
+              ("plan_execute.pl", "monitored.pl"), 25),
     )
 }
 
@@ -131,6 +132,7 @@ def read_rows(directory: Path) -> list[dict]:
         text = steps.read_text() if steps.exists() else ""
         r["commands"] = commands(text)
         r["saw_fixed"] = bool(SAW_FIXED.search(text))
+        r["answers"] = Counter(f"{m.group(1) or m.group(2) or 'arc'} {m.group(3)}" for m in ANSWER.finditer(text))
     return sorted(rows, key=lambda r: (r["family"] or "", r["label"], r["seed"]))
 
 
@@ -147,6 +149,10 @@ COMMANDS = {
 
 #: A step-log line saying that a perception call saw a fixed obstacle.
 SAW_FIXED = re.compile(r"\] perceive (?:fixed obstacle: yes|arc \S+: fixed)$", re.M)
+
+
+#: A step-log line with a perception call's answer: (fixed obstacle|crowding|arc A-B): answer.
+ANSWER = re.compile(r"\] perceive (?:(fixed obstacle)|(crowding)|arc \S+): (\w+)$", re.M)
 
 
 def commands(steps: str) -> Counter:
@@ -304,8 +310,8 @@ def place_table(batch: Batch, rows: Sequence[dict]) -> str:
     n = Counter(place.values())
     lines = [_caption(batch, rows),
              "| strategy | " + " | ".join(f"obstacle {text} ({n[k]} seeds)" for k, text in PLACES.items())
-             + " | runs where a look saw a fixed obstacle |",
-             "|---|" + "---|" * (len(PLACES) + 1)]
+             + " | runs where a look saw a fixed obstacle | what its perception calls answered |",
+             "|---|" + "---|" * (len(PLACES) + 2)]
     for label, srows in sorted(_by(rows, "label").items()):
         cells = []
         for where in PLACES:
@@ -314,6 +320,8 @@ def place_table(batch: Batch, rows: Sequence[dict]) -> str:
             cells.append(f"{_pct(k, len(wrows))}, {_ci(k, len(wrows))}" if wrows else "-")
         looked = [r for r in srows if r["commands"]["perceive"]]
         cells.append(f"{sum(r['saw_fixed'] for r in looked)} of the {len(looked)} that looked" if looked else "-")
+        answers = sum((r["answers"] for r in srows), Counter())
+        cells.append(", ".join(f"{k} {n}" for k, n in sorted(answers.items())) or "-")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -328,7 +336,8 @@ def _only(strategies: Sequence[str], make: Callable) -> Callable:
 TABLES: dict[str, tuple[str, Callable[[Batch, Sequence[dict]], str]]] = {
     "claim1": ("unpredictable", success_table),
     "claim1_place": ("unpredictable", place_table),
-    "claim2": ("navlevel", _only(("plan_execute", "monitored"), success_table)),
+    "claim2": ("building", success_table),
+    "claim2_irst": ("navlevel", _only(("plan_execute", "monitored"), success_table)),
     "claim3": ("navlevel", level_table),
     "claim4": ("unpredictable", interaction_table),
     "claim4_quiet": ("quiet", interaction_table),
@@ -359,6 +368,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--only", nargs="+", metavar="BATCH", choices=sorted(BATCHES),
                     help=f"make only these batches and rewrite only their tables ({', '.join(BATCHES)})")
     ap.add_argument("--seeds", type=int, metavar="N", help="seeds 1-N for every batch (default: each batch's own)")
+    ap.add_argument("--strategies", nargs="+", metavar="FILE",
+                    help="only these of each batch's strategies (e.g. plan_execute.pl), for a quick look")
     ap.add_argument("--workers", type=int, default=2, help="runs at once (default 2)")
     ap.add_argument("--doc", type=Path, default=DOC, help="the doc whose tables are rewritten (default docs/experiments.md)")
     ap.add_argument("--out", type=Path, default=OUT, help="where the batches are made (default runs/experiments)")
@@ -366,6 +377,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.seeds is not None and args.seeds < 1:
         ap.error("--seeds: must be at least 1")
     names = args.only or list(BATCHES)
+    if args.strategies:
+        unknown = sorted(set(args.strategies) - {s for n in names for s in BATCHES[n].strategies})
+        if unknown:
+            ap.error(f"--strategies: {', '.join(unknown)} is in none of the batches {', '.join(names)}")
     tables = {t: spec for t, spec in TABLES.items() if spec[0] in names}
     try:
         text = args.doc.read_text()
@@ -374,14 +389,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"bench/experiments.py: {exc if isinstance(exc, MarkerError) else f'{args.doc}: {exc.strerror}'}",
               file=sys.stderr)
         return 2
-    code = 0
+    code = total = 0
     bodies = {}
     t0 = time.perf_counter()
     for name in names:
         batch = BATCHES[name]
+        if args.strategies:
+            batch = replace(batch, strategies=tuple(s for s in batch.strategies if s in args.strategies))
         t1 = time.perf_counter()
         rows, rc = run_batch(batch, args.out / name, seeds=args.seeds, workers=args.workers)
         code = max(code, rc)
+        total += len(rows)
         print(f"batch {name}: {len(rows)} runs in {time.perf_counter() - t1:.0f} s", file=sys.stderr)
         for table, (bname, make) in tables.items():
             if bname == name:
@@ -390,7 +408,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     tmp = args.doc.with_name(args.doc.name + ".tmp")
     tmp.write_text(new)
     tmp.replace(args.doc)
-    total = sum(BATCHES[n].runs(args.seeds) for n in names)
     print(f"wrote {len(bodies)} tables of {args.doc} from {total} runs in {time.perf_counter() - t0:.0f} s",
           file=sys.stderr)
     return code

@@ -78,7 +78,8 @@ def test_a_tiny_batch_rewrites_only_its_table(tmp_path):
     doc = tmp_path / "experiments.md"
     doc.write_text(DOC.read_text())
     before = doc.read_text()
-    proc = _script("--only", "quiet", "--seeds", 1, "--doc", doc, "--out", tmp_path / "runs")
+    proc = _script("--only", "quiet", "--seeds", 1, "--strategies", "plan_execute.pl", "branch_perceive_paper.pl",
+                   "--doc", doc, "--out", tmp_path / "runs")
     assert proc.returncode == 0, proc.stderr
     after = doc.read_text()
     start, end = exp.markers("claim4_quiet")
@@ -86,11 +87,11 @@ def test_a_tiny_batch_rewrites_only_its_table(tmp_path):
     assert after[:after.index(start)] == before[:before.index(start)]
     assert after[after.index(end):] == before[before.index(end):]
     region = after[after.index(start):after.index(end)]
-    assert "*3 runs: `exp_quiet` x 3 strategies x seeds 1-1.*" in region
-    rows = [line for line in region.splitlines() if line.startswith("| ") and "---" not in line][1:]
-    assert [r.split(" | ")[0] for r in rows] == ["| branch_perceive", "| branch_perceive_paper", "| plan_execute"]
-    plan_execute = rows[-1].split(" | ")
-    assert plan_execute[1:5] == ["1/1 (100%)", "1.0 / 1.0", "0.0 / 0.0", "1.0 / 1.0"]  # one navigation, no look
+    assert "*2 runs: `exp_quiet` x 2 strategies x seeds 1-1.*" in region
+    rows = [line.split(" | ") for line in region.splitlines() if line.startswith("| ") and "---" not in line][1:]
+    assert [r[0] for r in rows] == ["| branch_perceive_paper", "| plan_execute"]
+    assert rows[1][1:5] == ["1/1 (100%)", "1.0 / 1.0", "0.0 / 0.0", "1.0 / 1.0"]  # one navigation, no look
+    assert rows[0][1:5] == ["1/1 (100%)", "2.0 / 2.0", "2.0 / 2.0", "4.0 / 4.0"]  # to the branching point, 2 looks
     assert (tmp_path / "runs" / "quiet" / "results.sqlite").exists()
 
 
@@ -137,3 +138,14 @@ def test_branch_perceive_paper_does_not_recover_from_a_failed_navigation(tmp_pat
     assert r["navigations"] == 2 and r["replans"] == 0  # the common subpath, the chosen path; no replan
     assert r["inaccessible_arcs"] == []
     assert r["final_node"] != "office_e1"
+
+
+def test_branch_perceive_paper_arc_looks_along_each_arc_at_the_branching_point(tmp_path):
+    r = run_scenario(ROOT / "scenarios" / "branch_perceive.yaml",
+                     strategy=str(ROOT / "strategies" / "branch_perceive_paper_arc.pl"), out_dir=tmp_path / "arc",
+                     pictures=False)
+    assert r["outcome"] == "success" and r["history"][:4] == ["reception", "west_s", "x_wc", "central"]
+    assert (r["navigations"], r["replans"], r["failures"], r["inaccessible_arcs"]) == (2, 0, [], [])
+    steps = (tmp_path / "arc" / "steps.txt").read_text()
+    # the cheapest path's next arc judged first, seen blocked; then the next path's, clear
+    assert steps.index("perceive arc x_wc-west_n1: fixed") < steps.index("perceive arc x_wc-central: clear")

@@ -396,6 +396,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         batch = BATCHES[name]
         if args.strategies:
             batch = replace(batch, strategies=tuple(s for s in batch.strategies if s in args.strategies))
+            if not batch.strategies:
+                continue
         t1 = time.perf_counter()
         rows, rc = run_batch(batch, args.out / name, seeds=args.seeds, workers=args.workers)
         code = max(code, rc)

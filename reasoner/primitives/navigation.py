@@ -13,17 +13,57 @@ from __future__ import annotations
 
 import math
 
-from .context import fmt_path, need_nav
-from .registry import FAIL, DomainError, primitive
+from planning import map as pmap
+from planning.errors import TacnavError
+from planning.interface import NavState
+
+from .context import fmt_path, need_map, need_nav
+from .registry import FAIL, DomainError, foreign, primitive
 
 
+class WithinDeadline(TacnavError):
+    """A wait reached the deadline of a ``within/2`` under way: ``tacnav_error(within, Msg)``, which
+    that ``within/2`` turns into its failure ``within_timeout(Seconds)``."""
+
+    kind = "within"
+
+
+def _navigation_failed(ctx) -> None:
+    """The navigation under way (or the last one) failed: the next planner call is a replan, once a
+    navigation however many times the strategy looks at its failure (:mod:`reasoner.primitives.planners`)."""
+    nav = (ctx.counters["navigations"], ctx.counters["restarts"])
+    if ctx.counters.get("failed_nav") != nav:
+        ctx.counters["failed_nav"] = nav
+        ctx.counters["failed_since_plan"] = True
+
+
+def _deadline(ctx):
+    """The earliest deadline of the ``within/2`` applications under way, or None."""
+    return min((d["end"] for d in ctx.within), default=None)
+
+
+@primitive("start_navigation", "+Path:path, +End:atom", "det", "command",
+           "Start navigating along Path to End, an object of its last node (ends within 0.5 m of a point "
+           "inside the area near the object's position) or the last node itself (its centre).")
 @primitive("start_navigation", "+Path:path", "det", "command",
-           "Start navigating along Path (its first node is where the robot is); returns at once.")
-def start_navigation(ctx, path):
+           "Start navigating along Path (its first node is where the robot is); ends at the last area's centre.")
+def start_navigation(ctx, path, end=None):
     nav = need_nav(ctx)
-    nav.start_navigation(path)
+    if end is None or end == path[-1]:
+        nav.start_navigation(path)
+        to = ""
+    else:
+        m = need_map(ctx)
+        holder = pmap.object_location(m, end)
+        if holder != path[-1]:
+            raise DomainError("object_of_last_node", end,
+                              f"start_navigation/2: {end} is in {holder}, not in the path's last node {path[-1]}")
+        point = pmap.object_target(m, end)
+        nav.start_navigation(path, end=point)
+        to = f" to {end} ({point[0]:.2f}, {point[1]:.2f})"
     ctx.counters["navigations"] += 1
-    ctx.emit(f"navigation started along {fmt_path(path)}")
+    ctx.counters["sent_to"] = path[-1]
+    ctx.emit(f"navigation started along {fmt_path(path)}{to}")
 
 
 @primitive("suspend_navigation", "", "det", "command", "Stop the robot where it is; the navigation can be restarted.")
@@ -92,13 +132,27 @@ def wait(ctx, seconds):
         raise DomainError("finite_number", seconds, f"wait/1: cannot wait {seconds} s (not a finite number)")
     if secs < 0:
         raise DomainError("not_less_than_zero", seconds, f"wait/1: cannot wait {seconds} s (negative)")
+    end = _deadline(ctx)
+    now = ctx.sim_time()
+    if end is not None and now is not None and now + secs > end:
+        ctx.wait(max(0.0, end - now))
+        raise WithinDeadline(f"wait/1: the deadline of within/2 (at {end:.1f} s) came first")
     ctx.wait(secs)
 
 
 @primitive("wait_navigation", "-State:atom", "det", "command",
            "Block (in simulated time) until the navigation is no longer navigating; State is its final state.")
 def wait_navigation(ctx):
-    state = str(ctx.wait_navigation())
+    end = _deadline(ctx)
+    now = ctx.sim_time()
+    if end is None or now is None:
+        state = str(ctx.wait_navigation())
+    else:
+        state = str(ctx.wait_navigation(max(0.0, end - now)))
+        if state == str(NavState.NAVIGATING):
+            raise WithinDeadline(f"wait_navigation/1: the deadline of within/2 (at {end:.1f} s) came first")
+    if state == str(NavState.FAILURE):
+        _navigation_failed(ctx)
     ctx.emit(f"navigation ended: {state}")
     return state
 
@@ -108,13 +162,20 @@ def wait_navigation(ctx):
 
 @primitive("query_position", "-Node:node", "det", "query", "The node whose area contains the robot.")
 def query_position(ctx):
-    return ctx.query("query_position")
+    here = ctx.query("query_position")
+    end = ctx.counters.get("sent_to")
+    if end is not None and here != end and ctx.nav.query_state() not in (NavState.NAVIGATING, NavState.SUSPENDED):
+        _navigation_failed(ctx)  # the last navigation is over and did not get there
+    return here
 
 
 @primitive("query_state", "-State:atom", "det", "query",
            "The navigation's state: idle, navigating, suspended, success or failure.")
 def query_state(ctx):
-    return str(ctx.query("query_state"))
+    state = ctx.query("query_state")
+    if state == NavState.FAILURE:
+        _navigation_failed(ctx)
+    return str(state)
 
 
 @primitive("query_failure_description", "-Description:term", "semidet", "query",
@@ -124,6 +185,7 @@ def query_failure_description(ctx):
     fd = ctx.query("query_failure_description")
     if fd is None:
         return FAIL
+    _navigation_failed(ctx)
     key = (ctx.counters["navigations"], ctx.counters["restarts"], str(fd))
     if ctx.last_failure != key:
         ctx.last_failure = key
@@ -148,3 +210,42 @@ def query_time(ctx):
            "The nodes the robot actually passed through, in order, since the start.")
 def query_navigation_history(ctx):
     return list(ctx.query("query_navigation_history"))
+
+
+# -- the engine's own predicates behind within/2 and say/1,2 (tactics.pl); strategies do not call them
+
+
+def _within_begin(ctx, end):
+    """``'$tacnav_within_begin'(+End)``: a within/2 starts; the navigation level's waits stop at End."""
+    ctx.within.append({"end": float(end), "navigations": ctx.counters["navigations"] + ctx.counters["restarts"]})
+
+
+def _within_end(ctx, timed_out):
+    """``'$tacnav_within_end'(+TimedOut)``: the innermost within/2 ends; after a timeout, a navigation it
+    started (or restarted) that is still under way or suspended is killed."""
+    if not ctx.within:
+        return
+    d = ctx.within.pop()
+    if timed_out != "true" or ctx.nav is None:
+        return
+    started = ctx.counters["navigations"] + ctx.counters["restarts"] > d["navigations"]
+    nav = ctx.nav
+    state = nav.query_state()  # the navigation level's own: no query tick
+    if started and state in (NavState.NAVIGATING, NavState.SUSPENDED):
+        nav.kill_navigation()
+        ctx.emit("navigation killed: the time of within/2 is up")
+
+
+def _say(ctx, text):
+    """``'$tacnav_say'(+Text)``: one line of the run's story."""
+    ctx.emit(f"say: {text}")
+
+
+#: the engine's own foreign predicates of this module (the engine registers them)
+PLUMBING = (
+    foreign("$tacnav_within_begin", "+End:number", _within_begin,
+            doc="within/2 starts: the navigation level's waits stop at End (simulated seconds)."),
+    foreign("$tacnav_within_end", "+TimedOut:atom", _within_end,
+            doc="The innermost within/2 ends; after a timeout, a navigation it started is killed."),
+    foreign("$tacnav_say", "+Text:atom", _say, doc="say/1: one line of the run's story."),
+)

@@ -7,6 +7,7 @@ real IRST map; planners are checked against networkx on the same graph.
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
@@ -15,6 +16,7 @@ from pathlib import Path
 import networkx as nx
 import pytest
 
+from planning import load_map
 from planning.interface import FailureDescription
 from reasoner import primitives
 from reasoner.bridge.docs import doc_blocks
@@ -22,6 +24,12 @@ from reasoner.bridge.engine import Engine, PrologError
 
 ROOT = Path(__file__).resolve().parent.parent
 IRST = ROOT / "scenarios" / "maps" / "irst.yaml"
+
+def _test_predicate(name, spec, fn):
+    """A foreign predicate made for one test (neither a registry entry nor a declared engine predicate)."""
+    reg = primitives.registry
+    return reg.Primitive(name, reg._params(spec), fn, "det", "", reg.ENGINE)
+
 
 
 @pytest.fixture
@@ -499,6 +507,77 @@ def test_tacnav_primitives_command_lists_every_primitive():
         assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key
 
 
+def test_a_reader_that_goes_away_ends_the_listing_without_a_traceback():
+    # `tacnav primitives | head -c 10`: here the reader is gone before the first write
+    r, w = os.pipe()
+    os.close(r)
+    proc = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], cwd=ROOT, stdout=w,
+                          stderr=subprocess.PIPE, text=True, timeout=60)
+    os.close(w)
+    assert proc.returncode == 141
+    assert "Traceback" not in proc.stderr and "BrokenPipeError" not in proc.stderr, proc.stderr
+
+
+# a plausible value per parameter type, for calling a primitive with one input made wrong
+_SAMPLE = {"node": "x_wc", "nodes": "[]", "atom": "printer_ux", "cost_kind": "geometric",
+           "path": "[x_wc, west_n1]", "number": "1", "pairs": "[geometric-1]", "kind_or_pairs": "geometric",
+           "options": "[]", "term": "foo", "moves": "[]", "value": "1"}
+
+
+def _call(prim, wrong=None, value=None):
+    args = []
+    for p in prim.params:
+        if p.mode != "+":
+            args.append("_")
+        elif p.name == wrong:
+            args.append(value)
+        elif p.name == "Planner":
+            args.append("shortest_path")
+        elif p.name == "To" and prim.params[0].name == "From":
+            args.append("west_n1")  # From-To: an arc of the map
+        else:
+            args.append(_SAMPLE[p.type])
+    return f"{prim.name}({', '.join(args)})" if args else prim.name
+
+
+@pytest.fixture(scope="module")
+def real_world(engine):
+    """The engine on the IRST map and a real simulation, the robot in reception."""
+    from navlevel.sim import Simulation
+
+    m = load_map(ROOT / "scenarios" / "maps" / "irst.yaml")
+    sim = Simulation(m, "reception", seed=1)
+    engine.set_context(map=m, nav=sim)
+    yield engine
+    engine.set_context()
+    sim.close()
+
+
+@pytest.mark.parametrize("prim", [p for p in primitives.PRIMITIVES if p.inputs], ids=lambda p: p.key)
+def test_every_existence_error_a_header_names_is_the_one_the_primitive_raises(real_world, prim):
+    from reasoner.bridge.docs import errors_of
+
+    eng = real_world
+    documented = " ".join(errors_of(prim))
+    first_node = next((p for p in prim.params if p.mode == "+" and p.type == "node"), None)
+    if first_node is not None and prim.errors is None:
+        assert "existence_error(node, N)" in documented
+        e = err(eng, _call(prim, first_node.name, "no_such_node"))
+        assert e.term.startswith("error(existence_error(node,no_such_node)"), e.term
+    if any(p.name == "Object" for p in prim.params):
+        e = err(eng, _call(prim, "Object", "no_such_object"))
+        assert e.term.startswith("error(existence_error(object,no_such_object)"), e.term
+    if "existence_error(arc, From-To)" in documented:
+        e = err(eng, _call(prim, "To", "north"))  # x_wc and north: two nodes no arc joins
+        assert e.term.startswith("error(existence_error(arc,"), e.term
+    if "existence_error(arc, A-B)" in documented:
+        path = next(p for p in prim.params if p.type == "path")
+        # a command's path starts where the (scripted) robot is, in reception; office_w1 holds desk_w1
+        bad = "[reception, office_w1]" if prim.category == "command" else "[x_wc, north]"
+        e = err(eng, _call(prim, path.name, bad).replace("printer_ux", "desk_w1"))
+        assert e.term.startswith("error(existence_error(arc,"), e.term
+
+
 def test_text_round_trips_unicode_and_odd_atoms(world):
     eng, *_ = world
     got = eng.query_once("common_subpath([['é', 'A b', c, '[]x'], ['é', 'A b', c, d]], S)")
@@ -549,10 +628,9 @@ def test_help_reaches_the_tacticals_docs(eng, capfd):
 
 
 def test_a_primitive_may_query_prolog_itself(eng):
-    eng.register(primitives.registry.foreign(
+    eng.register(_test_predicate(
         "bridge_test_nested", "+L:path, -N:number",
-        lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"],
-        doc="A foreign predicate that runs a nested query."))
+        lambda ctx, items: eng.query_once(f"length([{','.join(items)}], N)")["N"]))
     assert eng.query_all("member(X, [1, 2]), bridge_test_nested([a, b, c], N)") == [
         {"X": 1, "N": 3}, {"X": 2, "N": 3}]
 
@@ -582,22 +660,34 @@ def test_plan_runs_the_planners_whose_registry_entry_reads_from_to_path(world):
 
 
 def test_a_parameter_type_the_bridge_does_not_know_is_refused_when_registered(eng):
-    bad = primitives.registry.foreign("bridge_test_bad_type", "+X:nodez", lambda ctx, x: None)
+    bad = _test_predicate("bridge_test_bad_type", "+X:nodez", lambda ctx, x: None)
     with pytest.raises(ValueError, match=r"bridge_test_bad_type/1: parameter X has the unknown type 'nodez'"):
         eng.register(bad)
-    out = primitives.registry.foreign("bridge_test_bad_mode", "+X:timed_terms", lambda ctx, x: None)
+    out = _test_predicate("bridge_test_bad_mode", "+X:timed_terms", lambda ctx, x: None)
     with pytest.raises(ValueError, match=r"the type timed_terms cannot be an input"):
         eng.register(out)
     assert eng.query_once("catch(bridge_test_bad_type(a), error(existence_error(procedure, _), _), true)") == {}
 
 
 def test_the_engines_own_predicates_are_registered_the_same_way(eng):
-    eng.register(primitives.registry.foreign("bridge_test_raises", "+X:node, -Y:atom",
-                                             lambda ctx, x: 1 / 0))
+    eng.register(_test_predicate("bridge_test_raises", "+X:node, -Y:atom", lambda ctx, x: 1 / 0))
     got = eng.query_once("catch(bridge_test_raises(a, _), error(F, context(C, M)), true)")
     assert got == {"F": 'tacnav_error(internal,"ZeroDivisionError: division by zero")', "C": "bridge_test_raises/2",
                    "M": "ZeroDivisionError: division by zero"}
     assert "bridge_test_raises" not in {p.name for p in primitives.PRIMITIVES}
+
+
+def test_every_engine_predicate_is_declared_once_and_documented_in_prolog():
+    reg = primitives.registry
+    with pytest.raises(ValueError, match="not an engine predicate declared in ENGINE_PREDICATES"):
+        reg.foreign("$tacnav_undeclared", lambda ctx: None)
+    text = (ROOT / "reasoner" / "prolog" / "primitives.pl").read_text()
+    for prim in reg.engine_predicates():
+        assert f"%!  {prim.head.replace(prim.name, repr(prim.name), 1)} is {prim.det}." in text, prim.key
+    # and no module registers a foreign predicate of its own making
+    for path in (ROOT / "reasoner").rglob("*.py"):
+        for call in re.findall(r'\bforeign\("([^"]+)"', path.read_text()):
+            assert call in reg.ENGINE_PREDICATES, (path, call)
 
 
 def test_the_scripted_navigation_level_keeps_the_interfaces_contract(world):

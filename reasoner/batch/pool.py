@@ -2,15 +2,18 @@
 
 :class:`RunProcess` starts one run in a process of its own (its own session,
 stdout and stderr in ``worker.log`` next to the run's files): forked from the
-batch's fork server, which has the heavy modules imported but never pyswip
-(:mod:`reasoner.batch.preload`: each run process initialises its own Prolog
-engine), or, for a Dask task and where there is no fork server, a fresh
+batch's fork server, which has the heavy modules imported and a Prolog engine
+started (:mod:`reasoner.batch.warm`: each run process gets a copy of that fresh
+engine), or only the modules (:mod:`reasoner.batch.preload`, ``--run-start cold``:
+each run process initialises its own engine), or, for a Dask task and where there is no fork server, a fresh
 ``python -m reasoner.batch.worker``. Then it watches the process:
 :meth:`RunProcess.poll` returns the result once the process has ended, and
 kills it once it passes its hard timeout, which is then the run's result
 (outcome ``timeout``). A process that ends without a result
 file (a crash, ``halt/0``) gives outcome ``error`` with its exit status and the
-end of its log.
+end of its log. A forked process says when its result is written (a pipe); its
+result is then taken at once and the next run started while it exits (it is
+killed if it lingers :data:`EXIT_GRACE` seconds).
 
 :func:`run_local` keeps up to ``workers`` such processes going and yields each
 result as it comes; :func:`run_isolated` is one run from start to end, which is
@@ -28,6 +31,7 @@ import contextlib
 import importlib.machinery
 import json
 import logging
+import math
 import multiprocessing
 import os
 import re
@@ -55,6 +59,8 @@ __all__ = [
     "ClusterError",
     "fork_server",
     "fork_context",
+    "RUN_STARTS",
+    "DEFAULT_RUN_START",
     "run_isolated",
     "run_local",
     "check_scheduler_address",
@@ -66,6 +72,7 @@ __all__ = [
     "CPU_WATCH",
     "DASK_RETRIES",
     "CONNECT_TIMEOUT",
+    "EXIT_GRACE",
 ]
 
 #: How often the pool looks at its processes where it cannot wait on them (no pidfd), seconds.
@@ -78,6 +85,8 @@ CPU_WATCH = 1.0
 #: How many more times a Dask task that failed (its worker lost, the task raised) is
 #: submitted while the scheduler is still there, before its run is left undone.
 DASK_RETRIES = 2
+#: Seconds a run's process may take to exit once its result is taken, before it is killed.
+EXIT_GRACE = 10.0
 #: Seconds to wait for a Dask scheduler to answer.
 CONNECT_TIMEOUT = 10.0
 
@@ -119,7 +128,8 @@ class RunProcess:
         travel in ``spec["caps"]``, and the process sets them on itself).
     """
 
-    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None, log: bool = True, workers: int = 1):
+    def __init__(self, spec: dict, hard_timeout: float, *, forkserver=None, log: bool = True, workers: int = 1,
+                 ahead: bool = False):
         self.forkserver = forkserver
         self.original = spec  # as given: what run_local yields back
         self.spec = dict(spec)
@@ -138,6 +148,10 @@ class RunProcess:
         self.started = None
         self.pidfd: int | None = None  # readable once the process has ended (Linux >= 5.3)
         self.relay: int | None = None  # with log=False: the read end of the process's standard error
+        self.ready = None  # forked processes: told once the result file is written (worker.run_child)
+        self.ahead = bool(ahead and forkserver is not None)  # made ahead of its turn: waits for release()
+        self.go = None  # with ahead: tells the process that its turn has come
+        self.exiting = False  # the result was taken before the process had ended (see poll)
         self._relayed = b""  # the end of what came through it
 
     @property
@@ -161,10 +175,20 @@ class RunProcess:
 
     def _start(self, err: int | None) -> "RunProcess":
         if self.forkserver is not None:
-            self.child = self.forkserver.Process(target=run_child, args=(self.spec,), name=self.run_id)
-            with _worker_as_main():
-                self.child.start()
-            self.started = time.monotonic()
+            self.ready, told = self.forkserver.Pipe(duplex=False)
+            turn = None
+            if self.ahead:
+                turn, self.go = self.forkserver.Pipe(duplex=False)
+            self.child = self.forkserver.Process(target=run_child, args=(self.spec, told, turn), name=self.run_id)
+            try:
+                with _worker_as_main():
+                    self.child.start()
+            finally:
+                told.close()  # the child has its own ends
+                if turn is not None:
+                    turn.close()
+            if not self.ahead:
+                self.started = time.monotonic()
             return self
         env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
         with (self.log_path.open("wb") if self.log_path else contextlib.nullcontext()) as log:
@@ -190,9 +214,37 @@ class RunProcess:
         """A file descriptor that becomes readable when the process ends (None if there is none)."""
         return self.child.sentinel if self.child is not None else self.pidfd
 
+    def release(self) -> "RunProcess":
+        """Give a process made ahead its turn: it starts its run now (its hard timeout counts from now)."""
+        self.started = time.monotonic()
+        if self.go is not None:
+            try:
+                self.go.send_bytes(b"go")
+            except OSError:  # it died while it waited: poll() tells how
+                pass
+            self.go.close()
+            self.go = None
+        return self
+
+    @property
+    def ready_fd(self) -> int | None:
+        """A file descriptor that becomes readable once the result is written (None if there is none)."""
+        return self.ready.fileno() if self.ready is not None and not self.ready.closed else None
+
+    def _result_ready(self) -> bool:
+        if self.ready is None or self.ready.closed:
+            return False
+        try:
+            return self.ready.poll() and self.ready.recv_bytes() == b"done"
+        except (EOFError, OSError):  # the process ended (or died) without saying it: wait for its end
+            self.ready.close()
+            return False
+
     @property
     def time_left(self) -> float:
-        """Wall seconds until the hard timeout."""
+        """Wall seconds until the hard timeout (a process made ahead and not yet released has no clock)."""
+        if self.started is None:
+            return math.inf
         return self.hard_timeout - (time.monotonic() - self.started)
 
     def close(self) -> None:
@@ -204,6 +256,11 @@ class RunProcess:
             self._pass_on()
             os.close(self.relay)
             self.relay = None
+        if self.ready is not None:
+            self.ready.close()
+        if self.go is not None:
+            self.go.close()
+            self.go = None
 
     def _pass_on(self) -> None:
         """Copy what the process wrote to its standard error so far to this process's."""
@@ -274,6 +331,15 @@ class RunProcess:
         self._watch_cpu()
         self._pass_on()
         code = self._exitcode()
+        if code is None and self._result_ready():  # written, flushed: the process has only its exit left
+            try:
+                result = json.loads(self.result_path.read_text())
+            except (OSError, ValueError):
+                result = None  # never half-written (worker.write_result): wait for the end and see
+            if result is not None:
+                self.exiting = True
+                self.result_path.unlink(missing_ok=True)
+                return result
         if code is None:
             if self.time_left >= 0:
                 return None
@@ -369,74 +435,115 @@ def _worker_as_main():
 
 
 _server_version: str | None = None  # code_version() when this process's fork server started
+_server_start: str | None = None  # and its kind: "warm" or "cold"
+
+#: How a run's process can start (``tacnav batch --run-start``): forked from a fork server
+#: that has the Prolog engine started (:mod:`reasoner.batch.warm`), or one that has only the
+#: Python modules imported (:mod:`reasoner.batch.preload`), each run starting its own engine.
+RUN_STARTS = {"warm": "reasoner.batch.warm", "cold": "reasoner.batch.preload"}
+#: The default of ``--run-start`` (see docs/batch.md, "Start-up", for the measurement).
+DEFAULT_RUN_START = "warm"
 
 
-def fork_server():
+def fork_server(start: str = DEFAULT_RUN_START):
     """The ``multiprocessing`` fork-server context that run processes are forked from.
 
-    The server imports :mod:`reasoner.batch.preload` once (never pyswip: each run
-    process initialises its own Prolog engine) and lives as long as this process;
-    when tacnav's sources have changed since it started (a long session), it is
-    restarted, so that runs never use out-of-date modules. None where there is no
-    fork server (not POSIX) or it cannot be restarted: run processes are then
-    fresh interpreters.
+    With ``start="warm"`` the server imports :mod:`reasoner.batch.warm`: the heavy
+    modules and a started Prolog engine, which every run's process gets a copy of
+    (a fork per run: nothing a run does reaches the server or another run); with
+    ``"cold"`` it imports :mod:`reasoner.batch.preload` only (never pyswip: each run
+    process initialises its own Prolog engine). The server lives as long as this
+    process; when tacnav's sources have changed since it started (a long session),
+    or another kind of start is asked, it is restarted, so that runs never use
+    out-of-date modules. None where there is no fork server (not POSIX) or it
+    cannot be restarted: run processes are then fresh interpreters.
     """
-    global _server_version
+    global _server_version, _server_start
+    if start not in RUN_STARTS:
+        raise ValueError(f"unknown run start {start!r} (known: {', '.join(RUN_STARTS)})")
     try:
         ctx = multiprocessing.get_context("forkserver")
     except ValueError:
         return None
     now = code_version()
-    if _server_version is not None and _server_version != now:
+    if _server_version is not None and (_server_version != now or _server_start != start):
         stop = getattr(forkserver._forkserver, "_stop", None)
         if stop is None:
             return None
         stop()
     _server_version = now
-    ctx.set_forkserver_preload(["reasoner.batch.preload"])
+    _server_start = start
+    ctx.set_forkserver_preload([RUN_STARTS[start]])
     return ctx
 
 
 def run_local(specs: Iterable[dict], *, workers: int, hard_timeout: float,
-              preload: bool = True) -> Iterator[tuple[dict, dict]]:
+              preload: bool = True, start: str = DEFAULT_RUN_START) -> Iterator[tuple[dict, dict]]:
     """Run the specs with up to ``workers`` processes at once; yield (spec, result) as each ends.
 
-    With ``preload`` (the default), each run process is forked from a fork server that
-    has the heavy modules imported (:func:`fork_server`); otherwise each is a fresh
-    interpreter (``python -m reasoner.batch.worker``). Either way, one process per run.
+    With ``preload`` (the default), each run process is forked from a fork server
+    (:func:`fork_server`) that has the heavy modules imported, and with ``start="warm"``
+    (the default) a started Prolog engine too; otherwise each is a fresh interpreter
+    (``python -m reasoner.batch.worker``). Either way, one process per run. With warm
+    starts, each slot's next run process is made ahead, while the slot's run goes on:
+    forked, its caps set, its scenario built, it waits for its turn
+    (:meth:`RunProcess.release`), so that a slot that frees starts its next run at once.
     Closing the generator (or an exception in the consumer, e.g. KeyboardInterrupt)
     kills the processes still running. A run whose process cannot be started
     (OSError: no memory, no space for its folder) is yielded as :class:`Undone`.
     """
     if workers < 1:
         raise ValueError(f"workers must be at least 1, not {workers}")
-    server = fork_server() if preload else None
+    server = fork_server(start) if preload else None
     queue = list(specs)
     queue.reverse()
     share = max(1, min(workers, len(queue)))  # the runs at once: they share the machine's memory
     running: list[RunProcess] = []
+    ahead: list[RunProcess] = []  # made ahead of their turn, in queue order (warm starts only)
+    exiting: list[tuple[RunProcess, float]] = []  # their results taken, their processes not yet gone
+    make_ahead = server is not None and start == "warm"
     try:
-        while queue or running:
-            while queue and len(running) < workers:
+        while queue or running or ahead:
+            ended = []
+            for rp in list(running):
+                result = rp.poll()
+                if result is not None:
+                    running.remove(rp)
+                    rp.close()
+                    ended.append((rp.original, result))
+                    if rp.exiting:
+                        exiting.append((rp, time.monotonic() + EXIT_GRACE))
+            for rp, deadline in list(exiting):
+                if rp._exitcode() is not None or time.monotonic() > deadline:
+                    rp.kill()  # reaped, or killed: it lingered after its result
+                    exiting.remove((rp, deadline))
+            # the free slots get their next runs before the ended ones are handed over, so that
+            # the consumer's work (recording a row) overlaps the next runs, not delays them
+            while (ahead or queue) and len(running) < workers:
+                if ahead:
+                    running.append(ahead.pop(0).release())
+                    continue
                 spec = queue.pop()
                 try:
                     running.append(RunProcess(spec, hard_timeout, forkserver=server, workers=share).start())
                 except OSError as exc:  # no process, no run: not the run's result
-                    yield spec, Undone(f"process could not start: {exc.strerror or exc}")
-            ended = False
-            for rp in list(running):
-                result = rp.poll()
-                if result is not None:
-                    ended = True
-                    running.remove(rp)
-                    rp.close()
-                    yield rp.original, result
+                    ended.append((spec, Undone(f"process could not start: {exc.strerror or exc}")))
+            while make_ahead and queue and len(ahead) < workers:
+                spec = queue.pop()
+                try:
+                    ahead.append(RunProcess(spec, hard_timeout, forkserver=server, workers=share,
+                                            ahead=True).start())
+                except OSError as exc:
+                    ended.append((spec, Undone(f"process could not start: {exc.strerror or exc}")))
+            yield from ended
             if running and not ended:
                 _wait_any(running)
     finally:
-        for rp in running:
+        for rp in running + ahead:
             rp.kill()
             rp.close()
+        for rp, _ in exiting:  # done but for their exit (the last runs): nothing of theirs is lost
+            rp.kill()
 
 
 def _wait_any(running: list[RunProcess]) -> None:
@@ -446,7 +553,8 @@ def _wait_any(running: list[RunProcess]) -> None:
         timeout = min(timeout, CPU_WATCH)  # look at their CPU time now and then (RunProcess._watch_cpu)
     fds = [rp.wait_fd for rp in running if rp.wait_fd is not None]
     if len(fds) == len(running):
-        select.select(fds + [rp.relay for rp in running if rp.relay is not None], [], [], min(timeout, 5.0))
+        more = [fd for rp in running for fd in (rp.relay, rp.ready_fd) if fd is not None]
+        select.select(fds + more, [], [], min(timeout, 5.0))
     else:  # no pidfd (not Linux): poll
         time.sleep(min(timeout, POLL_INTERVAL))
 

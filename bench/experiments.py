@@ -29,6 +29,7 @@ input (an unknown batch, a doc without its markers).
 from __future__ import annotations
 
 import argparse
+import json
 import re
 import shutil
 import sqlite3
@@ -38,6 +39,7 @@ import sys
 import time
 from collections import Counter
 from dataclasses import dataclass, replace
+from functools import partial
 from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
 
@@ -124,10 +126,16 @@ def read_rows(directory: Path) -> list[dict]:
     with sqlite3.connect(f"file:{directory / 'results.sqlite'}?mode=ro", uri=True) as db:
         db.row_factory = sqlite3.Row
         rows = [dict(r) for r in db.execute(
-            "SELECT run_id, scenario, family, strategy, seed, outcome, reason, sim_time, navigations, replans "
-            "FROM runs")]
+            "SELECT run_id, scenario, family, strategy, seed, outcome, reason, sim_time, navigations, replans, "
+            "result FROM runs")]
     for r in rows:
         r["label"] = strategy_label(r["strategy"])
+        try:
+            result = json.loads(r.pop("result") or "{}")
+        except ValueError:
+            result = {}
+        #: the robot's own faults drawn in the run (navlevel/faults.py), by kind
+        r["faults"] = Counter(f.get("kind", "?") for f in result.get("faults") or [] if isinstance(f, dict))
         steps = directory / "runs" / r["run_id"] / "steps.txt"
         text = steps.read_text() if steps.exists() else ""
         r["commands"] = commands(text)
@@ -217,12 +225,14 @@ def _caption(batch: Batch, rows: Sequence[dict]) -> str:
     return (f"*{len(rows)} runs: {fams} x {len(batch.strategies)} strategies x seeds {span}.*\n")
 
 
-def success_table(batch: Batch, rows: Sequence[dict]) -> str:
-    """Per family and strategy: success with its 95% interval, simulated time, why the others failed."""
+def success_table(batch: Batch, rows: Sequence[dict], *, faults: bool = False) -> str:
+    """Per family and strategy: success with its 95% interval, simulated time, why the others failed;
+    with ``faults``, also the runs in which the robot missed a landmark or turned wrong."""
     lines = [_caption(batch, rows),
              "| family | strategy | success | 95% CI | sim time s (successful: median / mean) "
-             "| failure / timeout / error | why the others did not succeed |",
-             "|---|---|---|---|---|---|---|"]
+             + ("| runs with a missed landmark or a wrong turn | navigations (median / mean) " if faults else "")
+             + "| failure / timeout / error | why the others did not succeed |",
+             "|---|---|---|---|---|---|---|" + ("---|---|" if faults else "")]
     for fam, frows in sorted(_by(rows, "family").items()):
         for label, srows in sorted(_by(frows, "label").items()):
             ok = [r for r in srows if r["outcome"] == "success"]
@@ -230,7 +240,9 @@ def success_table(batch: Batch, rows: Sequence[dict]) -> str:
             lines.append(
                 f"| {fam} | {label} | {_pct(len(ok), len(srows))} | {_ci(len(ok), len(srows))} "
                 f"| {_med_mean([r['sim_time'] for r in ok])} "
-                f"| {o['failure']} / {o['timeout']} / {o['error']} | {_reasons(srows)} |")
+                + (f"| {sum(bool(r['faults']['landmark_miss'] + r['faults']['wrong_turn']) for r in srows)} "
+                   f"| {_med_mean([r['navigations'] for r in srows])} " if faults else "")
+                + f"| {o['failure']} / {o['timeout']} / {o['error']} | {_reasons(srows)} |")
     return "\n".join(lines)
 
 
@@ -336,8 +348,8 @@ def _only(strategies: Sequence[str], make: Callable) -> Callable:
 TABLES: dict[str, tuple[str, Callable[[Batch, Sequence[dict]], str]]] = {
     "claim1": ("unpredictable", success_table),
     "claim1_place": ("unpredictable", place_table),
-    "claim2": ("building", success_table),
-    "claim2_irst": ("navlevel", _only(("plan_execute", "monitored"), success_table)),
+    "claim2": ("building", partial(success_table, faults=True)),
+    "claim2_irst": ("navlevel", _only(("plan_execute", "monitored"), partial(success_table, faults=True))),
     "claim3": ("navlevel", level_table),
     "claim4": ("unpredictable", interaction_table),
     "claim4_quiet": ("quiet", interaction_table),

@@ -45,7 +45,8 @@ def test_irst_printer_is_the_papers_section_6_session(tmp_path):
     assert r["history"][3:] == ROUND
     assert (r["navigations"], r["replans"]) == (2, 1)
     trace = (tmp_path / "irst_printer" / "trace.txt").read_text()
-    assert "set_arc_inaccessible(x_wc, west_n1): success" in trace
+    # the robot stood in the cross x_wc: record_obstacle/3 cuts the arc, as the paper's reasoner did
+    assert "record_obstacle(x_wc, west_n1, fixed_obstacle(obstacle)): success" in trace
     assert (tmp_path / "irst_printer" / "trajectory.png").stat().st_size > 20_000
     assert (tmp_path / "irst_printer" / "trace.dot").read_text().startswith("digraph")
 
@@ -68,10 +69,12 @@ def test_crowd_cleared_by_signalling(tmp_path):
     r = run("crowd_signal", tmp_path)
     assert r["outcome"] == "success"
     assert kinds(r) == [("obstacle", ("west_n1", "west_n2"))]      # the crowd stopped the robot once
-    assert r["planned_paths"][1] == WEST[3:] and r["navigations"] == 2  # it beeped and went on the same way
+    # it beeped, waited and went on along the same path (restart_navigation/0): no new plan
+    assert r["planned_paths"] == [WEST] and r["navigations"] == 1
     assert r["history"] == WEST  # the way was cleared: no detour
-    assert r["inaccessible_arcs"] == []
-    assert "signal_robot_presence: success" in (tmp_path / "crowd_signal" / "trace.txt").read_text()
+    assert r["inaccessible_arcs"] == [] and r["revisions"] == []
+    trace = (tmp_path / "crowd_signal" / "trace.txt").read_text()
+    assert "signal_robot_presence: success" in trace and "restart_navigation: success" in trace
 
 
 def test_crowd_persisting_until_least_crowded(tmp_path):
@@ -81,7 +84,9 @@ def test_crowd_persisting_until_least_crowded(tmp_path):
     # then a least crowded plan round the ring, not through the crowded arc
     last = r["planned_paths"][-1]
     assert ("west_n1", "west_n2") not in set(zip(last, last[1:])) and last[-1] == "printer_room"
-    assert r["replans"] >= 2
+    assert r["replans"] >= 1
+    # belief revision, when it planned, made the crowded arc inaccessible (for crowding_expiry)
+    assert r["revisions"][0]["arc"] == ["west_n1", "west_n2"] and r["revisions"][0]["belief"] == "inaccessible"
     assert "central" in r["history"] and "west_n2" in r["history"]
 
 
@@ -97,8 +102,9 @@ def test_bumper_handled_like_an_obstacle(tmp_path):
     r = run("bumper", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "printer_room"
     assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
-    # the sonar cannot see a low box: a bump is reason enough to cut the arc
-    assert r["inaccessible_arcs"] == [["west_n1", "west_n2"]]
+    # the sonar cannot see a low box; the second unexplained bump records the obstacle inside
+    # west_n1, between x_wc and west_n2 (no arc is cut)
+    assert (r["inaccessible_arcs"], r["blocked_transits"]) == ([], [["west_n1", "west_n2", "x_wc"]])
     assert r["history"][-len(ROUND):] == ROUND
 
 
@@ -115,8 +121,10 @@ def test_unreachable_goal_is_a_failure_with_its_reason(tmp_path):
     r = run("unreachable", tmp_path)
     assert r["outcome"] == "failure"
     assert "no_path" in r["reason"]
-    # the west corridor's arc, then the arc the robot was on in the central corridor
-    assert r["inaccessible_arcs"] == [["central", "x_ec"], ["west_n1", "x_wc"]]
+    # the west corridor's arc (the robot stood in the cross x_wc), then the obstacle inside the
+    # central corridor, between x_wc and x_ec: no way is left
+    assert r["inaccessible_arcs"] == [["west_n1", "x_wc"]]
+    assert r["blocked_transits"] == [["central", "x_ec", "x_wc"]]
     assert r["sim_time"] < 200
 
 
@@ -200,13 +208,48 @@ def test_animate_writes_the_gif(tmp_path):
         assert gif.n_frames > 30  # a frame every 0.5 s of a 35 s run
 
 
-def test_obstacle_inside_a_corridor_is_passed_by_a_detour(tmp_path):
+def test_obstacle_inside_a_corridor_is_located_and_the_room_reached_from_the_other_end(tmp_path):
     r = run("corridor_obstacle", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "lab"
     assert kinds(r) == [("obstacle", ("central", "lab"))]
-    # cutting the door left no path: some of the planner calls found none
-    assert len(r["planned_paths"]) < r["planner_calls"]  # planner_calls: every call (replans: after a failure)
-    # out the way it came, round the ring, into the central corridor again from the east
+    # recorded where it stands: no arc is cut, the transits of central that cross it are blocked
+    assert r["inaccessible_arcs"] == []
+    assert r["blocked_transits"] == [["central", "lab", "x_wc"], ["central", "office_c1", "x_wc"],
+                                     ["central", "x_ec", "x_wc"]]
+    # one replan, from the robot's side: out the way it came, round the ring, in again from the east
+    assert r["planned_paths"][1] == ["central", "x_wc", "west_n1", "west_n2", "x_nw", "north", "x_ne", "east_n",
+                                     "x_ec", "central", "lab"]
     assert r["history"] == ["office_w1", "west_s", "x_wc", "central", "x_wc", "west_n1", "west_n2", "x_nw",
                             "north", "x_ne", "east_n", "x_ec", "central", "lab"]
-    assert r["inaccessible_arcs"] == []  # the door, cut at first, is believed open again for the detour
+    assert (r["navigations"], r["replans"]) == (2, 1)
+
+
+def test_obstacle_in_the_north_corridor_monitored_reaches_the_room_from_the_west(tmp_path):
+    # seed 7 of the irst_disturbed family: before obstacles were located, monitored.pl cut the
+    # office's only door and ended with no_path(north, office_n1)
+    r = run("north_obstacle", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "office_n1", r["reason"]
+    assert ("obstacle", ("north", "office_n1")) in kinds(r)
+    assert len(r["planned_paths"]) == r["replans"] + 1  # every planner call found a path
+    assert r["inaccessible_arcs"] == []
+    assert ["north", "office_n1", "x_ne"] in r["blocked_transits"]
+    # in from the corridor's west end, the door's side of the obstacle
+    assert r["history"][-4:] == ["west_n2", "x_nw", "north", "office_n1"]
+
+
+def test_belief_revision_a_crowded_arc_comes_back_after_its_expiry_a_fixed_obstacle_stays(tmp_path):
+    r = run("crowd_expiry", tmp_path)
+    assert r["outcome"] == "success" and r["final_node"] == "printer_room", r["reason"]
+    revisions = r["revisions"]
+    arc = ["west_n1", "west_n2"]
+    assert [(v["arc"], v["belief"]) for v in revisions] == [(arc, "inaccessible"), (arc, "accessible")]
+    cut, back = (v["at"] for v in revisions)
+    # the last crowding description was recorded when the arc was cut; it held crowding_expiry (120 s)
+    assert 120.0 <= back - cut <= 120.0 + 10.5  # revised every 10 s while waiting
+    # the fixed obstacle, recorded in between, is never revised and still holds at the end
+    assert r["blocked_transits"] == [["north", "x_ne", "x_nw"]]
+    assert not any("transit" in v for v in revisions)
+    assert r["inaccessible_arcs"] == []
+    # back through the west corridor once the crowding belief has expired
+    assert r["history"][-3:] == ["west_n1", "west_n2", "printer_room"]
+    assert cut < r["failures"][-1]["at"] < back

@@ -74,7 +74,8 @@ def world(eng):
 # -- valid inputs, by parameter name first, then by type --------------------------------------
 
 VALID_BY_NAME = {"Planner": "shortest_path", "Object": "printer_ux", "Facing": "north", "To": "west_s",
-                 "End": "west_s"}  # start_navigation/2: the last node of the valid path
+                 "End": "west_s",  # start_navigation/2: the last node of the valid path
+                 "Area": "west_s", "Entry": "reception", "Exit": "x_wc"}
 VALID_BY_TYPE = {
     "node": "reception",
     "atom": "reception",

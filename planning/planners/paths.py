@@ -13,7 +13,7 @@ from heapq import heappop, heappush
 
 from ..errors import NoPath, PlanningValueError, TooManyPaths
 from ..map import TopoMap
-from .core import WeightedAdjacency, adjacency, check_ends, dijkstra, search, walk_back
+from .core import WeightedAdjacency, adjacency, best_walk, check_came_from, check_ends, dijkstra, search, walk_back
 from .weights import GivenCost, avoiding, cost_weight
 
 __all__ = ["MAX_PATHS", "all_paths"]
@@ -47,6 +47,7 @@ def all_paths(
     max_cost_ratio: float | None = None,
     max_paths: int | None = None,
     cost="geometric",
+    came_from: str | None = None,
 ) -> list[list[str]]:
     """The simple paths from ``a`` to ``b``, cheapest first (ties: lexicographic on node ids).
 
@@ -73,23 +74,46 @@ def all_paths(
     areas has over a million simple paths within 1.3 times the shortest between
     far corners).
 
+    With blocked transits (located obstacles, ``m.blocked``) the paths are the
+    simple paths that cross none, the first step starting on the ``came_from``
+    side of ``a`` (see :mod:`planning.planners.shortest`); a simple path then
+    never passes an area twice, so the way out of a corridor and back into it
+    by its other end is not among them (the best-path planners give that walk).
+    The ratio is then relative to the cheapest such path, and ``max_paths``
+    is met by Yen's algorithm over them (:func:`_transit_k_cheapest`).
+
     Raises ``UnknownNode``, ``NoPath`` (no accessible path), ``TooManyPaths`` and
     ``ValueError`` (bad bounds).
     """
     check_bounds(max_cost_ratio, max_paths)
     check_ends(m, a, b)
+    check_came_from(m, a, came_from)
     weight = cost_weight(cost)
     if a == b:
         return [[a]]
     adj = adjacency(m)
-    h = _reverse_within(adj, b, a, weight, max_cost_ratio)
+    h = _reverse_within(adj, b, a, weight, None if m.blocked else max_cost_ratio)
     if a not in h:
         raise NoPath(a, b)
+    if m.blocked:
+        return _transit_k_cheapest(m, adj, weight, a, b, h, max_cost_ratio, max_paths, came_from)
     bound = math.inf if max_cost_ratio is None else limit(max_cost_ratio * h[a])
     if max_paths is not None:
         return _k_cheapest(adj, weight, a, b, h, max_paths, bound)
-    # the arcs a path within the bound can use: between nodes that have a distance to b
-    wadj = WeightedAdjacency(adj, weight, h)
+    return _within(WeightedAdjacency(adj, weight, h), a, b, h, bound, max_cost_ratio)
+
+
+def _within(wadj, a, b, h, bound, max_cost_ratio, *, blocked=None, came_from=None, cap=MAX_PATHS):
+    """Every simple path from ``a`` to ``b`` of cost within ``bound``, sorted by (cost, node ids).
+
+    A depth-first enumeration over the arcs of ``wadj``, a branch cut as soon as
+    its cost so far plus ``h`` (a lower bound of the cost left) exceeds the
+    bound; with ``blocked``, no step leaves an area by a passage its arrival
+    makes blocked (the first from the ``came_from`` side of ``a``). More than
+    ``cap`` paths raise :class:`~planning.errors.TooManyPaths`.
+    """
+    if blocked:
+        return _within_transits(wadj, a, b, h, bound, max_cost_ratio, blocked, came_from, cap)
     found = []
     path = [a]
     on_path = {a}
@@ -107,8 +131,8 @@ def all_paths(
                 continue
             if u == b:
                 found.append((gu, path + [b]))
-                if len(found) > MAX_PATHS:
-                    raise TooManyPaths(a, b, MAX_PATHS, max_cost_ratio)
+                if len(found) > cap:
+                    raise TooManyPaths(a, b, cap, max_cost_ratio)
                 continue
             path.append(u)
             on_path.add(u)
@@ -119,6 +143,70 @@ def all_paths(
             on_path.discard(path.pop())
     found.sort(key=lambda t: (t[0], t[1]))
     return [p for _, p in found]
+
+
+def _within_transits(wadj, a, b, h, bound, max_cost_ratio, blocked, came_from, cap):
+    """:func:`_within` where some transits are blocked: the same enumeration, each step checked."""
+    found = []
+    path = [a]
+    on_path = {a}
+    prev = {a: came_from}  # the node each node of the path was entered from
+    stack = [(a, 0.0, iter(wadj[a].items()))]
+    while stack:
+        v, g, it = stack[-1]
+        cut = blocked.get(v)
+        p = prev[v] if cut else None
+        for u, w in it:
+            if u in on_path or (p and frozenset((p, u)) in cut):
+                continue
+            gu = g + w
+            if gu + h[u] > bound:
+                continue
+            if u == b:
+                found.append((gu, path + [b]))
+                if len(found) > cap:
+                    raise TooManyPaths(a, b, cap, max_cost_ratio)
+                continue
+            path.append(u)
+            on_path.add(u)
+            prev[u] = v
+            stack.append((u, gu, iter(wadj[u].items())))
+            break
+        else:
+            stack.pop()
+            on_path.discard(path.pop())
+    found.sort(key=lambda t: (t[0], t[1]))
+    return [q for _, q in found]
+
+
+def _transit_k_cheapest(m, adj, weight, a, b, h, ratio, k, came_from):
+    """:func:`all_paths` with blocked transits: the simple paths that cross none, within the bounds.
+
+    ``h`` (the distances to ``b``, blocked transits ignored) is a lower bound of the cost left.
+    Yen's algorithm as without them (:func:`_k_cheapest`), each spur starting on the side its
+    root came in by (:func:`_transit_spur`); the least cost of the ratio is that of Yen's
+    first path, the cheapest simple path that crosses no blocked transit. Without
+    ``max_paths``, the depth-first enumeration within the ratio's bound, each step checked.
+    """
+    wadj = WeightedAdjacency(adj, weight, h)
+    bound = math.inf
+    if ratio is not None or k is not None:
+        first = _k_cheapest(adj, weight, a, b, h, 1, math.inf, m.blocked, came_from)
+        if not first:
+            raise NoPath(a, b, "no simple path crosses no blocked transit")
+        if ratio is not None:
+            bound = limit(ratio * path_cost_of(wadj, first[0]))
+        if k is not None:
+            return _k_cheapest(adj, weight, a, b, h, k, bound, m.blocked, came_from)
+    paths = _within(wadj, a, b, h, bound, ratio, blocked=m.blocked, came_from=came_from)
+    if not paths:
+        raise NoPath(a, b, "no simple path crosses no blocked transit")
+    return paths
+
+
+def path_cost_of(wadj, path) -> float:
+    """The cost of a path over a :class:`~planning.planners.core.WeightedAdjacency`."""
+    return sum(wadj[u][v] for u, v in zip(path, path[1:]))
 
 
 def _reverse_within(adj, b, a, weight, ratio):
@@ -146,7 +234,45 @@ def _spur(adj, weight, source, target, h, budget):
     return None
 
 
-def _k_cheapest(adj, weight, a, b, h, k, bound):
+def _transit_spur(wadj, blocked, source, side, target, h, budget, nodes, arcs, *, cap=200_000):
+    """:func:`_spur` where some transits are blocked: the cheapest *simple* path that crosses none.
+
+    ``side``: the node ``source`` was entered from; ``nodes`` and ``arcs``: hidden as by
+    :func:`~planning.planners.weights.avoiding`. First the state search
+    (:func:`~planning.planners.core.best_walk`): its walk is the answer when it is simple
+    (a simple path is a walk, so none is cheaper). When it passes an area twice, a best-first
+    search over simple partial paths, guided by ``h`` (admissible: the distances to ``target``
+    with no transit blocked), gives the cheapest simple one; it expands at most ``cap``
+    partial paths (then it gives up: None).
+    """
+    found = best_walk(wadj, blocked, source, target, GivenCost(nodes=nodes, arcs=arcs), came_from=side,
+                      heuristic=h.get, budget=budget)
+    if found is None:
+        return None
+    walk = found[1]
+    if len(set(walk)) == len(walk):
+        return walk
+    heap = [(h[source], 0.0, (source,))]
+    for _ in range(cap):
+        if not heap:
+            return None
+        _, g, path = heappop(heap)
+        x = path[-1]
+        if x == target:
+            return list(path)
+        cut = blocked.get(x)
+        p = path[-2] if len(path) > 1 else side
+        for u, w in wadj[x].items():
+            if u in path or u in nodes or (x, u) in arcs or (cut and p and frozenset((p, u)) in cut):
+                continue
+            hu = h.get(u)
+            if hu is None or g + w + hu > budget:
+                continue
+            heappush(heap, (g + w + hu, g + w, path + (u,)))
+    return None
+
+
+def _k_cheapest(adj, weight, a, b, h, k, bound, blocked=None, came_from=None):
     """The first ``k`` simple paths within ``bound`` in (cost, node ids) order: Yen's algorithm.
 
     Yen's paths come out in order of cost (each is the cheapest simple path not found yet);
@@ -162,8 +288,17 @@ def _k_cheapest(adj, weight, a, b, h, k, bound):
     def cost(p):
         return sum(wadj[u][v] for u, v in zip(p, p[1:]))
 
+    if blocked:  # the spur from the root's last node starts on the side its root came in by
+        def spur_from(root, nodes, arcs, budget):
+            side = root[-2] if len(root) > 1 else came_from
+            return _transit_spur(wadj, blocked, root[-1], side, b, h, budget, nodes, arcs)
+    else:
+        def spur_from(root, nodes, arcs, budget):
+            return _spur(wadj, avoiding(given, nodes=nodes, arcs=arcs) if nodes or arcs else given, root[-1], b, h,
+                         budget)
+
     slack = 1e-9 * bound if bound != math.inf else math.inf  # the spur budgets are rounded sums
-    first = _spur(wadj, given, a, b, h, bound + slack)
+    first = spur_from([a], frozenset(), frozenset(), bound + slack)
     if first is None or cost(first) > bound:
         return []
     found = []
@@ -185,9 +320,8 @@ def _k_cheapest(adj, weight, a, b, h, k, bound):
                 g += wadj[prev[i - 1]][prev[i]]
             root = prev[: i + 1]
             v = prev[i]
-            blocked_arcs = {(v, u) for u in nexts[tuple(root)]}
-            spur_weight = avoiding(given, nodes=set(root[:-1]), arcs=blocked_arcs)
-            spur = _spur(wadj, spur_weight, v, b, h, bound - g + slack)
+            taken = {(v, u) for u in nexts[tuple(root)]}
+            spur = spur_from(root, set(root[:-1]), taken, bound - g + slack)
             if spur is None:
                 continue
             cand = root[:-1] + spur

@@ -161,6 +161,14 @@ CALLS = {
     "start_navigation/2": (
         "start_navigation([reception], reception_desk)",
         lambda b, m, n: n.commands[-1] == ("start_navigation", ["reception"], (0.0, 0.0))),
+    "query_experience/3": (
+        "query_experience(x_wc, west_n1, S), memberchk(passes-P, S)", lambda b, m, n: b["P"] == 0),
+    "arc_get_failure_probability/3": (
+        "arc_get_failure_probability(x_wc, west_n1, P)", lambda b, m, n: b["P"] == 0.5),
+    "arc_get_expected_crowding/5": (
+        "arc_get_expected_crowding(x_wc, central, 9, C, N)", lambda b, m, n: (b["C"], b["N"]) == (1.0, 0)),
+    "arc_get_expected_crowding/4": (
+        "arc_get_expected_crowding(x_wc, central, C, N)", lambda b, m, n: (b["C"], b["N"]) == (1.0, 0)),
     "start_navigation/1": (
         "start_navigation([reception, west_s])",
         lambda b, m, n: n.commands[-1] == ("start_navigation", ["reception", "west_s"])),
@@ -240,6 +248,10 @@ PLANNER_CALLS = {
     "path_to_moves/2": (
         "shortest_path(reception, printer_room, P), path_to_moves(P, Ms), Ms = [_|_]",
         lambda b, m, n: isinstance(b["Ms"], list)),
+    "describe_moves/2": (
+        "describe_moves([follow_to(2, corridor, left), turn_to(left), follow_to(1, door, any)], T)",
+        lambda b, m, n: b["T"] == "Follow the corridor to the second corridor on the left, turn left, "
+                                  "follow it to the first door."),
     "moves_to_path/4": (
         "shortest_path(reception, printer_room, P), P = [S, F|_], path_to_moves(P, Ms), moves_to_path(S, F, Ms, P2)",
         lambda b, m, n: b["P2"] == b["P"]),
@@ -523,6 +535,25 @@ def test_tacnav_primitives_command_lists_every_primitive():
     assert out.returncode == 0, out.stderr
     for p in primitives.PRIMITIVES:
         assert re.search(rf"^  {re.escape(p.head)}\s+{p.det}\s+{re.escape(p.doc)}$", out.stdout, re.M), p.key
+
+
+def test_tacnav_primitives_lists_the_idioms_from_their_pldoc():
+    from reasoner.bridge.docs import idioms
+
+    out = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives"], capture_output=True, text=True,
+                         cwd=ROOT, timeout=60)
+    assert out.returncode == 0, out.stderr
+    text = out.stdout.split("\nidiom ", 1)[1]
+    for head, det in [("resolve_goal(+Goal, -Node)", "det"), ("plan_or_fail(+Planner, +From, +To, -Path)", "semidet"),
+                      ("handle_failure", "det")]:
+        assert re.search(rf"^  {re.escape(head)}\s+{det}\s+\S", text, re.M), head
+    src = (ROOT / "reasoner" / "prolog" / "idioms.pl").read_text()
+    exported = re.findall(r"([a-z]\w*/\d+)", src[src.index(":- module("):src.index("])")])
+    assert [i.key for i in idioms()] == exported  # every exported idiom, from its PlDoc block
+    names = subprocess.run([sys.executable, "-m", "reasoner.cli", "primitives", "--category", "idiom", "--names"],
+                           capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert names.stdout.split() == exported
+    assert "handle_failure" in (ROOT / "docs" / "strategies.md").read_text().split("<!-- idioms:")[1]
 
 
 def test_a_reader_that_goes_away_ends_the_listing_without_a_traceback():

@@ -5,6 +5,7 @@ engine; a run takes one to three seconds of wall time.
 """
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -108,6 +109,17 @@ def test_bumper_handled_like_an_obstacle(tmp_path):
     assert r["history"][-len(ROUND):] == ROUND
 
 
+@pytest.mark.parametrize("strategy", ["monitored.pl", "branch_perceive.pl", "moves.pl"])
+def test_handle_failure_cuts_the_arc_of_a_low_box(tmp_path, strategy):
+    # handle_failure/0: a bump the sonar cannot explain (no fixed obstacle seen, no crowd) cuts the arc,
+    # instead of retrying into the low box until the strategy gives up
+    r = run("bumper", tmp_path, strategy=strategy, pictures=False)
+    assert (r["outcome"], r["final_node"]) == ("success", "printer_room"), r["reason"]
+    assert kinds(r)[0] == ("bumper", ("west_n1", "west_n2"))
+    assert r["inaccessible_arcs"] == [["west_n1", "west_n2"]]
+    assert r["history"][-len(ROUND):] == ROUND
+
+
 def test_missed_landmark_replans_from_the_actual_position(tmp_path):
     r = run("landmark_miss", tmp_path)
     assert r["outcome"] == "success" and r["final_node"] == "office_c1"
@@ -181,6 +193,41 @@ def _variant(name, **changes):
     data = yaml.safe_load((SC / f"{name}.yaml").read_text())
     data.update(changes)
     return scenario_from_dict(data, source=f"{name}.yaml", base_dir=SC)
+
+
+@pytest.mark.parametrize("command", ["run", "shell"])
+def test_gui_without_a_display_is_a_one_line_error(tmp_path, command):
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    out = tmp_path / "gui"
+    args = ([str(SC / "plain.yaml"), "--out", str(out)] if command == "run"
+            else ["--scenario", str(SC / "plain.yaml")])
+    res = subprocess.run([sys.executable, "-m", "reasoner.cli", command, *args, "--gui"], capture_output=True,
+                         text=True, cwd=ROOT, env=env, timeout=120, stdin=subprocess.DEVNULL)
+    assert res.returncode == 2
+    assert res.stderr.strip().splitlines() == [
+        f"tacnav {command}: --gui needs a display, and DISPLAY is not set (run without --gui; --animate writes run.gif)"]
+    assert not out.exists()  # nothing written, nothing started
+
+
+def test_the_summary_lists_the_files_written_run_gif_included(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "reasoner.cli", "run", str(SC / "plain.yaml"), "--animate", "--quiet",
+                          "--out", str(tmp_path / "a")], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert f"wrote {tmp_path / 'a'}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png, run.gif, run.html)" \
+        in res.stdout
+
+
+def test_tacnav_run_plans_chooses_the_plans_drawn(tmp_path):
+    tacnav = [sys.executable, "-m", "reasoner.cli", "run", str(SC / "irst_printer.yaml"), "--quiet"]
+    pngs = {}
+    for choice in ("all", "last", "none"):
+        res = subprocess.run(tacnav + ["--plans", choice, "--out", str(tmp_path / choice)], capture_output=True,
+                             text=True, cwd=ROOT, timeout=300)
+        assert res.returncode == 0, res.stderr
+        pngs[choice] = (tmp_path / choice / "trajectory.png").read_bytes()
+    assert len(set(pngs.values())) == 3  # two plans, the last one, none: three pictures
+    bad = subprocess.run(tacnav + ["--plans", "some"], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert bad.returncode == 2 and "--plans" in bad.stderr and "choose from" in bad.stderr
 
 
 def test_simulated_time_limit_ends_as_timeout(tmp_path):

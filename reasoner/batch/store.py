@@ -89,6 +89,7 @@ _SCALARS = [
     ("replans", "INTEGER"),
     ("planner_calls", "INTEGER"),
     ("navigations", "INTEGER"),
+    ("learn_index", "INTEGER"),  # the run's place in its strategy's sequence (batch --learn), else NULL
 ]
 #: Columns holding JSON text (decoded by :meth:`ResultStore.get` and :meth:`ResultStore.rows`).
 JSON_COLUMNS = ("failures", "history", "result", "spec", "reason_term")
@@ -106,7 +107,7 @@ _OTHER = [
 COLUMNS = tuple(name for name, _ in _SCALARS + _OTHER)
 #: Columns that stores written by earlier versions lack: added when such a store is written to,
 #: read as NULL from a read-only one.
-ADDED_COLUMNS = {"planner_calls": "INTEGER", "reason_term": "TEXT"}
+ADDED_COLUMNS = {"planner_calls": "INTEGER", "reason_term": "TEXT", "learn_index": "INTEGER"}
 #: The columns of results.csv: everything but the trace, the spec and the full result.
 CSV_COLUMNS = tuple(c for c in COLUMNS if c not in ("trace", "spec", "result"))
 

@@ -18,6 +18,13 @@ The runs that did not succeed are counted by their reason's functor and arity
 that runs whose reasons differ only in their arguments, a time stamp or a
 node, count together), with the whole text of one of them as an example.
 
+A learning batch (``tacnav batch --learn``: rows with a ``learn_index``) adds
+a **learning curve** per strategy (:func:`learning_curves`): after each run of
+the strategy's sequence, over the last :data:`LEARNING_WINDOW` runs (fewer at
+the start), the success rate with its Wilson interval and the median simulated
+time of the successful runs with its distribution-free 95% interval
+(:func:`median_interval`).
+
 The runs that a cap of their process ended (:mod:`reasoner.batch.caps`: reason
 ``memory_limit(...)`` or ``cpu_limit(...)``, outcome ``error``) are counted apart
 among the errors: "killed by the memory cap", "killed by the CPU cap".
@@ -72,6 +79,10 @@ __all__ = [
     "reason_kind",
     "reason_group",
     "write_summary",
+    "LEARNING_WINDOW",
+    "CurvePoint",
+    "median_interval",
+    "learning_curves",
     "index_runs",
     "write_index",
     "RUN_PAGE_DIRS",
@@ -180,6 +191,104 @@ class GroupStats:
     @property
     def ci(self) -> tuple[float, float]:
         return wilson_interval(self.successes, self.runs)
+
+
+#: The runs a point of a learning curve is computed over (the last ones of the sequence up to it).
+LEARNING_WINDOW = 10
+
+
+def median_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float] | None:
+    """A distribution-free interval for the median: the order statistics ``x(j)`` and ``x(n+1-j)``, with
+    ``j`` the largest rank such that ``P(Bin(n, 1/2) < j) <= (1 - level) / 2`` (exact binomial); with
+    fewer than 6 values no such rank exists and the interval is the sample's range (less than 95%).
+
+    >>> median_interval([5.0, 1.0, 3.0])
+    (1.0, 5.0)
+    >>> median_interval([float(v) for v in range(1, 101)])
+    (40.0, 61.0)
+    >>> median_interval([]) is None
+    True
+    """
+    vals = sorted(float(v) for v in values)
+    n = len(vals)
+    if not n:
+        return None
+    tail = (1 - level) / 2
+    j, below = 0, 0.0  # below = P(X < j + 1) as j grows
+    while j < n // 2:
+        below += math.comb(n, j) / 2**n
+        if below > tail:
+            break
+        j += 1
+    j = max(1, j)
+    return vals[j - 1], vals[n - j]
+
+
+@dataclass(frozen=True)
+class CurvePoint:
+    """One point of a learning curve: after run ``index`` (0 first), over the runs ``start``..``index``."""
+
+    index: int
+    start: int
+    runs: int
+    successes: int
+    ci: tuple
+    median_time: float | None
+    time_ci: tuple | None
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.runs if self.runs else 0.0
+
+
+def learning_curves(rows: Iterable[dict], window: int = LEARNING_WINDOW) -> dict[str, list[CurvePoint]]:
+    """Per strategy label, the learning curve of its sequence (rows with a ``learn_index``), in order.
+
+    >>> rows = [{"strategy": "a.pl", "learn_index": i, "outcome": o, "sim_time": t}
+    ...         for i, (o, t) in enumerate([("failure", 9.0), ("success", 8.0), ("success", 6.0)])]
+    >>> [(p.index, p.runs, p.successes, p.median_time) for p in learning_curves(rows, window=2)["a"]]
+    [(0, 1, 0, None), (1, 2, 1, 8.0), (2, 2, 2, 7.0)]
+    """
+    seqs: dict[str, list[dict]] = {}
+    for r in rows:
+        if r.get("learn_index") is not None:
+            seqs.setdefault(strategy_label(r.get("strategy")), []).append(r)
+    out = {}
+    for label, rs in sorted(seqs.items()):
+        rs.sort(key=lambda r: int(r["learn_index"]))
+        points = []
+        for i in range(len(rs)):
+            win = rs[max(0, i - window + 1): i + 1]
+            ok = sorted(float(r["sim_time"]) for r in win if r.get("outcome") == "success"
+                        and r.get("sim_time") is not None)
+            k = sum(1 for r in win if r.get("outcome") == "success")
+            points.append(CurvePoint(int(rs[i]["learn_index"]), int(win[0]["learn_index"]), len(win), k,
+                                     wilson_interval(k, len(win)), statistics.median(ok) if ok else None,
+                                     median_interval(ok)))
+        out[label] = points
+    return out
+
+
+def _curve_lines(rows) -> list[str]:
+    curves = learning_curves(rows)
+    if not curves:
+        return []
+    lines = ["", "## Learning curve", "",
+             f"Each strategy's runs in the order they were made, each starting from the experience of the ones "
+             f"before. After each run, over the last {LEARNING_WINDOW} runs (fewer at the start): the success "
+             "rate with its 95% Wilson interval, and the median simulated time of the successful runs with its "
+             "95% distribution-free interval.", ""]
+    for label, points in curves.items():
+        lines += [f"### {label}", "", "| after run | window | success | 95% CI | median sim time s | 95% CI |",
+                  "|---|---|---|---|---|---|"]
+        for p in points:
+            lo, hi = p.ci
+            t = "-" if p.median_time is None else f"{p.median_time:.1f}"
+            tci = "-" if p.time_ci is None else f"{p.time_ci[0]:.1f}-{p.time_ci[1]:.1f}"
+            lines.append(f"| {p.index} | {p.start}-{p.index} | {p.successes}/{p.runs} ({_pct(p.success_rate)}) "
+                         f"| {_pct(lo)}-{_pct(hi)} | {t} | {tci} |")
+        lines.append("")
+    return lines[:-1]
 
 
 def strategy_label(strategy) -> str:
@@ -395,6 +504,7 @@ def summary_markdown(rows: Sequence[dict], *, title: str = "Batch summary", undo
     ]
     if len(families) > 1:
         lines += ["", "## Per scenario family and strategy", "", *_table(summarize(rows, by_family=True), True)]
+    lines += _curve_lines(rows)
     lines += _reasons(rows)
     return "\n".join(lines) + "\n"
 
@@ -417,59 +527,118 @@ def _versions_note(rows) -> list[str]:
             "like with like.", ""]
 
 
-def summary_png(rows: Sequence[dict], path) -> Path:
-    """Plot the strategies side by side: success rate (Wilson 95% CI bars) and the median
-    simulated time of the successful runs (bars: interquartile range), one colour per family."""
-    import matplotlib
+#: hatches that tell families apart (the colour tells the strategy)
+_FAMILY_HATCHES = (None, "//", "..", "xx", "\\\\", "oo", "++", "--")
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def summary_figure(rows: Sequence[dict]):
+    """The figure of :func:`summary_png` (a matplotlib Figure, not yet saved). Plot the strategies side by side: success rate (Wilson 95% CI bars) and the median
+    simulated time of the successful runs (bars: interquartile range).
+
+    One colour per strategy, the same in both panels whatever runs succeeded (a
+    strategy with no successful run has no time bar but keeps its colour, and its
+    place says "no success"); several families are told apart by hatches. The
+    k/n counts stand at the foot of the bars, upright when a bar is too narrow for
+    them lying.
+    """
+    from matplotlib import colormaps
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
     rows = list(rows)
     groups = summarize(rows, by_family=True)
     families = sorted({g.family for g in groups})
     labels = sorted({g.label for g in groups})
+    palette = colormaps["tab10" if len(labels) <= 10 else "tab20"]
+    colour = {lab: palette(j % palette.N) for j, lab in enumerate(labels)}
+    hatch = {fam: _FAMILY_HATCHES[i % len(_FAMILY_HATCHES)] for i, fam in enumerate(families)}
     width = 0.8 / max(1, len(families))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(min(16.0, max(8.0, 2.2 * len(labels))), 4.2),
-                                   constrained_layout=True)
+    dpi = _DPI
+    fig_w = min(16.0, max(8.0, 2.2 * len(labels)))
+    curves = learning_curves(rows)
+    fig = Figure(figsize=(fig_w, 8.4 if curves else 4.2), dpi=_DPI, layout="constrained")
+    FigureCanvasAgg(fig)
+    if curves:
+        (ax1, ax2), (ax3, ax4) = fig.subplots(2, 2)
+        _plot_curves(ax3, ax4, curves, colour)
+    else:
+        ax1, ax2 = fig.subplots(1, 2)
+    # a bar's width in pixels (an axes is a bit less than half the figure), against the k/n text's
+    bar_px = 0.42 * fig_w * dpi / max(1, len(labels)) * width
     for i, fam in enumerate(families):
-        xs, rate, err, tx, tmed, terr = [], [], [[], []], [], [], [[], []]
         for j, lab in enumerate(labels):
             g = next((g for g in groups if g.family == fam and g.label == lab), None)
             if g is None:
                 continue
             x = j + (i - (len(families) - 1) / 2) * width
             lo, hi = g.ci
-            xs.append(x)
-            rate.append(g.success_rate)
-            err[0].append(g.success_rate - lo)
-            err[1].append(hi - g.success_rate)
+            style = {"color": colour[lab], "hatch": hatch[fam], "edgecolor": "white" if hatch[fam] else None}
+            ax1.bar([x], [g.success_rate], width, yerr=[[g.success_rate - lo], [hi - g.success_rate]],
+                    capsize=3, **style)
+            text = f"{g.successes}/{g.runs}"
+            upright = bar_px < 0.62 * 8.3 * dpi / 72 * len(text) + 6
+            inside = g.success_rate > (0.3 if upright else 0.08)
+            ax1.text(x, 0.02, text, ha="center", va="bottom", fontsize="small", rotation=90 if upright else 0,
+                     color="white" if inside else "black", zorder=5,
+                     bbox={"boxstyle": "square,pad=0.1", "linewidth": 0,
+                           "facecolor": colour[lab] if inside else "white"})
             if g.sim_time.n:
-                tx.append(x)
-                tmed.append(g.sim_time.median)
-                terr[0].append(g.sim_time.median - g.sim_time.q1)
-                terr[1].append(g.sim_time.q3 - g.sim_time.median)
-        ax1.bar(xs, rate, width, yerr=err, capsize=3, label=fam)
-        counts = [f"{g.successes}/{g.runs}" for lab in labels
-                  for g in groups if g.family == fam and g.label == lab]
-        for x, r, text in zip(xs, rate, counts):  # k/n at the foot of each bar, clear of the error bars
-            ax1.text(x, 0.02, text, ha="center", va="bottom", fontsize="small", color="white" if r > 0.08 else "black")
-        if tx:
-            ax2.bar(tx, tmed, width, yerr=terr, capsize=3, label=fam)
+                t = g.sim_time
+                ax2.bar([x], [t.median], width, yerr=[[t.median - t.q1], [t.q3 - t.median]], capsize=3, **style)
+            else:
+                ax2.text(x, 0, "no success", ha="center", va="bottom", rotation=90, fontsize="small",
+                         color=colour[lab])
     for ax in (ax1, ax2):
         ax.set_xticks(range(len(labels)), labels, rotation=20, ha="right")
         ax.grid(axis="y", alpha=0.3)
+        ax.set_xlim(-0.6, len(labels) - 0.4)
     ax1.set_ylim(0, 1.05)
     ax1.set_ylabel("success rate (bars: 95% Wilson CI)")
     ax1.set_title("Success rate")
     ax2.set_ylabel("simulated time, s (bars: interquartile range)")
     ax2.set_title("Median time of successful runs")
     if len(families) > 1:
-        ax1.legend(fontsize="small", title="family")
+        ax1.legend(handles=[Patch(facecolor="#888888", edgecolor="white", hatch=hatch[f], label=f) for f in families],
+                   fontsize="small", title="family")
+    return fig
+
+
+_DPI = 110
+
+
+def summary_png(rows: Sequence[dict], path) -> Path:
+    """Write :func:`summary_figure` as ``path`` (PNG) and return the path."""
     path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    summary_figure(rows).savefig(path, dpi=_DPI)
     return path
+
+
+def _plot_curves(ax_rate, ax_time, curves: dict, colour: dict) -> None:
+    """The learning curves: success rate and median time after each run, with their 95% bands, each
+    strategy in its colour of the bars above."""
+    for label, points in curves.items():
+        xs = [p.index for p in points]
+        line, = ax_rate.plot(xs, [p.success_rate for p in points], marker="o", ms=3, label=label,
+                             color=colour.get(label))
+        ax_rate.fill_between(xs, [p.ci[0] for p in points], [p.ci[1] for p in points], alpha=0.2,
+                             color=line.get_color())
+        timed = [p for p in points if p.median_time is not None]
+        if timed:
+            tx = [p.index for p in timed]
+            ax_time.plot(tx, [p.median_time for p in timed], marker="o", ms=3, color=line.get_color(), label=label)
+            ax_time.fill_between(tx, [p.time_ci[0] for p in timed], [p.time_ci[1] for p in timed], alpha=0.2,
+                                 color=line.get_color())
+    ax_rate.set_ylim(0, 1.05)
+    ax_rate.set_xlabel("run in the strategy's sequence")
+    ax_rate.set_ylabel(f"success rate, last {LEARNING_WINDOW} runs (band: 95% CI)")
+    ax_rate.set_title("Learning curve: success rate")
+    ax_time.set_xlabel("run in the strategy's sequence")
+    ax_time.set_ylabel("median simulated time, s (band: 95% CI)")
+    ax_time.set_title("Learning curve: median time (successes)")
+    for ax in (ax_rate, ax_time):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize="small")
 
 
 def write_summary(directory, rows: Sequence[dict], *, undone: int = 0, unreadable: str = "") -> tuple[Path, Path]:

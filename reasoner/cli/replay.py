@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import difflib
+import shutil
 import sys
 from pathlib import Path
 
-from .run import positive_seconds
+from .run import add_experience_argument, experience_path, gui_unavailable, positive_seconds
 
 HELP = "re-run one run of a batch (same scenario, strategy, seed) and show its steps and trace"
 DESCRIPTION = (
@@ -30,6 +31,9 @@ def add_arguments(p):
     p.add_argument("run_id", metavar="RUN_ID", help="a run id, as in DIR/results.csv, e.g. irst_printer-reactive-7")
     p.add_argument("--out", metavar="DIR", help="where to write the run's files (default DIR/replay/RUN_ID/)")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
+    p.add_argument("--plans", choices=("auto", "all", "last", "none"), default="auto",
+                   help="the planned paths trajectory.png draws: auto (default: every plan up to 6, else the "
+                   "first and the last 5), all, last, none")
     p.add_argument("--animate", action="store_true", help="also write run.gif")
     p.add_argument("--wall-limit", type=positive_seconds, metavar="S",
                    help="the run's wall-clock limit in seconds (default: the stored run's)")
@@ -38,13 +42,21 @@ def add_arguments(p):
                    "(default: the wall limit + 30)")
     add_cap_arguments(p, default_memory="the stored run's, else the machine's memory less 1 GB",
                       default_cpu="the stored run's, else the wall limit + 30")
+    add_experience_argument(p)
     p.add_argument("--quiet", action="store_true", help="do not print the steps as they happen")
 
 
 def differences(stored: dict, new: dict) -> list[str]:
     """The result fields whose values differ (ignoring :data:`VOLATILE` ones)."""
-    keys = sorted((set(stored) | set(new)) - set(VOLATILE) - {"trace_text", "out_dir", "note"})
-    return [k for k in keys if stored.get(k) != new.get(k)]
+    keys = sorted((set(stored) | set(new)) - set(VOLATILE) - {"trace_text", "out_dir", "note", "learn_index"})
+
+    def same(k):
+        a, b = stored.get(k), new.get(k)
+        if k == "experience" and isinstance(a, dict) and isinstance(b, dict):  # the store's copy lives elsewhere
+            return {**a, "file": None} == {**b, "file": None}
+        return a == b
+
+    return [k for k in keys if not same(k)]
 
 
 def main(args) -> int:
@@ -56,6 +68,9 @@ def main(args) -> int:
     from reasoner.run.runner import prepare_out_dir
     from reasoner.run.scenario import scenario_from_dict
 
+    if args.gui and (why := gui_unavailable()):
+        print(f"tacnav replay: {why}", file=sys.stderr)
+        return 2
     d = Path(args.directory)
     if not (d / "results.sqlite").is_file():
         print(f"tacnav replay: {d}: no results.sqlite here (not a batch directory)", file=sys.stderr)
@@ -76,7 +91,16 @@ def main(args) -> int:
                               option="--out" if args.out else "output folder")
         print(f"replaying {spec.run_id} (stored outcome: {row['outcome']})", flush=True)
         run = dict(spec.to_dict(), out_dir=str(out.resolve()), gui=args.gui, animate=args.animate,
+                   plans=args.plans,
                    echo=not args.quiet, pictures=True, wall_limit=args.wall_limit or spec.wall_limit)
+        if args.experience is not None:
+            run["experience"] = experience_path(args.experience)
+        elif spec.experience:  # a learning batch's run: from a copy of the store as it was before the run
+            copy = out / "experience.sqlite"
+            copy.unlink(missing_ok=True)
+            if Path(spec.experience).is_file():
+                shutil.copyfile(spec.experience, copy)
+            run["experience"] = str(copy.resolve())
         for cap in ("memory_limit", "cpu_limit"):
             if getattr(args, cap) is not None:
                 run[cap] = getattr(args, cap)

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import ctypes
+import ctypes.util
 import math
+import os
 import sys
 import tempfile
 import threading
@@ -35,6 +38,53 @@ def positive_seconds(text: str) -> float:
     return v
 
 
+def add_experience_argument(p) -> None:
+    """``--experience FILE``, as ``tacnav run``, ``replay`` and ``shell`` take it."""
+    p.add_argument("--experience", metavar="FILE",
+                   help="an experience store (SQLite, created if missing): the run starts from the map plus "
+                   "the store's beliefs (crowding expired, fixed obstacles kept until passed again or an "
+                   "hour of simulated time) and saves its session and what it learned there at its end")
+
+
+def experience_path(value):
+    """The store's path as the run's process needs it (absolute), or None; ExperienceError if it cannot be one."""
+    if value is None:
+        return None
+    from planning.experience import ExperienceError
+
+    p = Path(value)
+    if p.is_dir():
+        raise ExperienceError(f"--experience {value}: is a directory, not an experience store file")
+    if not p.parent.is_dir():
+        raise ExperienceError(f"--experience {value}: no folder {p.parent}")
+    return str(p.resolve())
+
+
+def gui_unavailable() -> str | None:
+    """Why ``--gui`` cannot open a window here (no X display on Linux), or None when it can try.
+
+    pybullet's GUI exits the process when it cannot reach the display; the commands ask this first
+    and give a one-line error instead.
+    """
+    if not sys.platform.startswith("linux"):
+        return None
+    display = os.environ.get("DISPLAY")
+    if not display:
+        return "--gui needs a display, and DISPLAY is not set (run without --gui; --animate writes run.gif)"
+    try:
+        x11 = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6")
+    except OSError:
+        return None  # no Xlib to ask: let pybullet try
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    handle = x11.XOpenDisplay(display.encode())
+    if not handle:
+        return f"--gui needs a display, and DISPLAY={display} cannot be opened (run without --gui)"
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    x11.XCloseDisplay(handle)
+    return None
+
+
 def non_negative_seconds(text: str) -> float:
     """An argparse type: a finite number of seconds, zero or more."""
     try:
@@ -61,6 +111,9 @@ def add_arguments(p):
                    "(--goal a,b,c), a list of stops: the entry point is called with the list")
     p.add_argument("--start", metavar="NODE", help="the start node instead of the scenario's")
     p.add_argument("--gui", action="store_true", help="open a pybullet window (needs a display)")
+    p.add_argument("--plans", choices=("auto", "all", "last", "none"), default="auto",
+                   help="the planned paths trajectory.png draws: auto (default: every plan up to 6, else the "
+                   "first and the last 5), all, last, none")
     p.add_argument("--animate", action="store_true", help="also write run.gif, the run seen from above")
     p.add_argument("--view", action="store_true",
                    help="serve the run's page on http://127.0.0.1:PORT/ (a free port, printed) and stream the run "
@@ -79,6 +132,7 @@ def add_arguments(p):
                    help="kill the run's process after S wall seconds and record the run as timeout "
                    "(default: the wall limit + 30)")
     add_cap_arguments(p, default_memory="the machine's memory less 1 GB", default_cpu="the wall limit + 30")
+    add_experience_argument(p)
     p.add_argument("--quiet", action="store_true", help="print only the summary")
 
 
@@ -89,6 +143,9 @@ def main(args) -> int:
     from reasoner.run.runner import DEFAULT_LIMITS, prepare_out_dir
     from reasoner.run.scenario import load_scenario
 
+    if args.gui and (why := gui_unavailable()):
+        print(f"tacnav run: {why}", file=sys.stderr)
+        return 2
     try:
         sc = load_scenario(args.scenario).with_overrides(
             strategy=args.strategy, seed=args.seed, entry=args.entry, goal=goal_option(args.goal), start=args.start)
@@ -99,8 +156,9 @@ def main(args) -> int:
             "base_dir": str(Path(args.scenario).resolve().parent), "path": str(Path(args.scenario).resolve()),
             "strategy": str(sc.strategy), "seed": sc.seed, "sandbox": args.sandbox,
             "wall_limit": args.wall_limit or DEFAULT_LIMITS.wall, "pictures": True, "out_dir": str(out),
-            "gui": args.gui, "animate": args.animate, "echo": not args.quiet,
+            "gui": args.gui, "animate": args.animate, "plans": args.plans, "echo": not args.quiet,
             "memory_limit": args.memory_limit, "cpu_limit": args.cpu_limit,
+            "experience": experience_path(args.experience),
         }
         with _live_view(spec, f"{sc.name}, {sc.strategy.name}, seed {sc.seed} (live)", args.view_wait) if args.view \
                 else contextlib.nullcontext():
@@ -197,11 +255,15 @@ def summary(r: dict) -> str:
         lines.append(f"  failures: {fails}")
     if r["history"]:
         lines.append(f"  history: {' -> '.join(r['history'])}")
+    if r.get("experience"):
+        x = r["experience"]
+        lines.append(f"  experience {x['file']}: {x['records_loaded']} records loaded, {x['records_saved']} saved")
     if r.get("note"):
         lines.append(f"  note: {r['note']}")
-    if r.get("sim_time") is None:
-        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt)")
-    else:
-        lines.append(f"  wrote {r['out_dir']}/ (result.json, trace.txt, trace.dot, steps.txt, trajectory.png, "
-                     "run.html)")
+    from reasoner.run.runner import RUN_FILES
+
+    out = Path(r["out_dir"])
+    wrote = [n for n in RUN_FILES if (out / n).is_file()] or ["result.json"]
+    lines.append(f"  wrote {r['out_dir']}/ ({', '.join(wrote)})")
     return "\n".join(lines)
+

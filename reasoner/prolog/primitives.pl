@@ -202,6 +202,34 @@ tacnav:sim_time(T) :- query_time(T).
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(object, O) for an unknown object; tacnav_error(no_map, _) when no map is loaded.
 
+%!  query_experience(+From, +To, -Stats) is det.
+%
+%   What experience says about the arc, [passes-P, failures-F, by_kind-[Kind-N, ...], descriptions-[Kind-N, ...], last_seen-T]: P crossings of the arc by the stored sessions and this run, F navigation failures reported on it (by kind in by_kind), the failure descriptions the map holds on it by kind, T the simulated time of the latest evidence (negative: an earlier run) or none.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  arc_get_failure_probability(+From, +To, -P) is det.
+%
+%   The estimated probability that a navigation over the arc fails, Laplace-smoothed: (F + 1) / (P + F + 2) with P and F the passes and failures of query_experience/3; 0.5 for an arc never tried.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  arc_get_expected_crowding(+From, +To, -Crowding, -Count) is det.
+%
+%   The same at the run's time of day (the scenario's start_time plus the simulated time); the arc's crowding cost and 0 when the run has no time of day.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
+%!  arc_get_expected_crowding(+From, +To, +Hour, -Crowding, -Count) is det.
+%
+%   The crowding expected on the arc at Hour (hours after midnight, 0 =< Hour < 24; 9.5 is 09:30, in the bin of hour 9) and Count, the observations behind it (runs with a start_time and an experience store); the arc's crowding cost and 0 when that hour was never observed.
+%   Category: map.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error existence_error(node, N) for an unknown node, existence_error(arc, From-To) for two nodes no arc joins; tacnav_error(no_map, _) when no map is loaded.
+
 %!  shortest_path(+From, +To, -Path) is semidet.
 %
 %   The geometrically shortest accessible path; fails if there is none.
@@ -260,7 +288,7 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  ord_constrained_paths(+From, +To, +Via, -Paths) is det.
 %
-%   The simple accessible paths through every node of Via in order, cheapest first.
+%   The accessible walks through every node of Via in list order (one simple path per leg, so a room can be a stop), cheapest first, the first the shortest; more than 10,000 is an error (too_many_paths).
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
@@ -274,7 +302,7 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  unord_constrained_paths(+From, +To, +Via, -Paths) is det.
 %
-%   The accessible paths through every node of Via in any order, cheapest first.
+%   The accessible walks through every node of Via in any order (one simple path per leg), cheapest first, the first the shortest; more than 10,000 is an error (too_many_paths).
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
@@ -288,14 +316,14 @@ tacnav:sim_time(T) :- query_time(T).
 
 %!  shortest_ord_constrained_path(+From, +To, +Via, -Path) is semidet.
 %
-%   The shortest accessible path through every node of Via in order; fails if there is none.
+%   The shortest accessible walk through every node of Via in list order; fails if there is none.
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
 
 %!  shortest_unord_constrained_path(+From, +To, +Via, -Path) is semidet.
 %
-%   The shortest accessible path through every node of Via in any order; fails if there is none.
+%   The shortest accessible walk through every node of Via in any order; fails if there is none.
 %   Category: planner.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(node, N) for an unknown node; tacnav_error(no_map, _) when no map is loaded.
@@ -334,6 +362,13 @@ tacnav:sim_time(T) :- query_time(T).
 %   Category: transform.
 %   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
 %   @error existence_error(arc, A-B) for a list that is not a path; tacnav_error(no_map, _) when no map is loaded.
+
+%!  describe_moves(+Moves, -Text) is det.
+%
+%   The moves as an English route description, e.g. "Follow the corridor to the second corridor on the left, turn left, ...".
+%   Category: transform.
+%   @error instantiation_error for an unbound input (or part of one); type_error(Type, Culprit) for an input of the wrong type; domain_error(Domain, Culprit) for one outside its domain.
+%   @error tacnav_error(move, _) for an impossible move; tacnav_error(no_map, _) when no map is loaded.
 
 %!  moves_to_path(+Start, +Facing, +Moves, -Path) is det.
 %
@@ -464,6 +499,10 @@ sandbox:safe_primitive(user:transit_blocked(_,_,_)).
 sandbox:safe_primitive(user:area_get_blocked_transits(_,_)).
 sandbox:safe_primitive(user:object_location(_,_)).
 sandbox:safe_primitive(user:object_get_position(_,_)).
+sandbox:safe_primitive(user:query_experience(_,_,_)).
+sandbox:safe_primitive(user:arc_get_failure_probability(_,_,_)).
+sandbox:safe_primitive(user:arc_get_expected_crowding(_,_,_,_)).
+sandbox:safe_primitive(user:arc_get_expected_crowding(_,_,_,_,_)).
 sandbox:safe_primitive(user:shortest_path(_,_,_)).
 sandbox:safe_primitive(user:shortest_path_avoiding(_,_,_,_)).
 sandbox:safe_primitive(user:least_crowded_path(_,_,_)).
@@ -483,6 +522,7 @@ sandbox:safe_primitive(user:common_subpath(_,_)).
 sandbox:safe_primitive(user:rectify_path(_,_)).
 sandbox:safe_primitive(user:path_to_end(_,_,_)).
 sandbox:safe_primitive(user:path_to_moves(_,_)).
+sandbox:safe_primitive(user:describe_moves(_,_)).
 sandbox:safe_primitive(user:moves_to_path(_,_,_,_)).
 sandbox:safe_primitive(user:start_navigation(_)).
 sandbox:safe_primitive(user:start_navigation(_,_)).
@@ -578,8 +618,9 @@ prolog:message(tacnav_error(_Kind, Message)) -->
 
 %!  help(+What) is det.
 %
-%   Print the documentation of a tacnav primitive or tactical (What is
-%   Name or Name/Arity); anything else goes to SWI-Prolog's own help/1.
+%   Print the documentation of a tacnav primitive, tactical, idiom or
+%   loaded strategy entry point (its strategy/2 declaration; What is Name
+%   or Name/Arity); anything else goes to SWI-Prolog's own help/1.
 %   tacnav_help/1 does the same without falling back.
 
 help(What) :-
@@ -607,8 +648,21 @@ tacnav_help_lines(What, Text) :-
     (   What = Name/Arity -> true ; What = Name ),
     atom(Name),
     (   var(Arity) -> true ; integer(Arity) ),
-    '$tacnav_doc'(Name, Arity, Text),
-    Text \== "".
+    (   '$tacnav_doc'(Name, Arity, Text),
+        Text \== ""
+    ->  true
+    ;   '$tacnav_entry_doc'(Name, Arity, Text)
+    ).
+
+%   A strategy's entry point: its declaration (strategy/2), file and line.
+
+'$tacnav_entry_doc'(Name, Arity, Text) :-
+    findall(Line, ( strategy_loader:strategy_entry(File, At, _, Name/Arity, Doc),
+                    format(string(Line), '~w/~w: strategy entry point (~w:~w)~n~n~s~n', [Name, Arity, File, At, Doc])
+                  ), Lines),
+    Lines \== [],
+    atomic_list_concat(Lines, '\n', Atom),
+    atom_string(Atom, Text).
 
 
 
@@ -625,6 +679,28 @@ tacnav_help_lines(What, Text) :-
 :- multifile user:expand_query/4.
 :- dynamic user:expand_query/4.
 
+%   Every query typed starts without a failure reason (so that false.
+%   can say why this query failed, below) and, unless it only looks at
+%   the last one (trace_show/0, trajectory/1), marks where its trace
+%   begins: trace_show/0 prints the tactic applications of the last such
+%   query.
+
+user:expand_query(Query, _, _, _) :-
+    '$tacnav_shell_active',
+    nb_setval(tacnav_failure, none),
+    nb_setval('$tacnav_quiet_no', false),
+    (   nonvar(Query),
+        ( Query == trace_show ; Query = trajectory(_) )
+    ->  true
+    ;   ( nb_current(tacnav_trace_id, Id) -> true ; Id = 0 ),
+        nb_setval('$tacnav_query_trace_from', Id)
+    ),
+    fail.
+user:expand_query(Query, '$tacnav_unknown'(PI, Near), Bindings, Bindings) :-
+    '$tacnav_shell_active',
+    Query \== end_of_file,
+    '$tacnav_unknown_goal'(Query, PI, Near),
+    !.
 user:expand_query(halt, end_of_file, Bindings, Bindings) :-
     '$tacnav_shell_active',
     nb_setval('$tacnav_shell_status', 0).
@@ -633,6 +709,78 @@ user:expand_query(halt(Status), end_of_file, Bindings, Bindings) :-
     integer(Status),
     nb_setval('$tacnav_shell_status', Status).
 
+
+%   A query that calls an unknown predicate is one error line, naming the
+%   predicates of a similar name, instead of SWI-Prolog's "Correct to:"
+%   question, whose "no" leads to the tracer.
+
+%   '$tacnav_unknown_goal'(+Goal, -PI, -Near): a goal of the query (through the
+%   control constructs) that no visible predicate defines, and the
+%   predicates of similar names.
+
+'$tacnav_unknown_goal'(Goal, PI, Near) :-
+    '$tacnav_unknown_goal'(Goal, user, PI, Near).
+
+'$tacnav_unknown_goal'(Goal, _, _, _) :-
+    var(Goal),
+    !,
+    fail.
+'$tacnav_unknown_goal'(M:Goal, _, PI, Near) :-
+    !,
+    atom(M),
+    '$tacnav_unknown_goal'(Goal, M, PI, Near).
+'$tacnav_unknown_goal'(Goal, M, PI, Near) :-
+    '$tacnav_control'(Goal, Subgoals),
+    !,
+    member(G, Subgoals),
+    '$tacnav_unknown_goal'(G, M, PI, Near),
+    !.
+'$tacnav_unknown_goal'(Goal, M, Name/Arity, Near) :-
+    callable(Goal),
+    \+ predicate_property(M:Goal, visible),
+    functor(Goal, Name, Arity),
+    findall(N/A, ( '$dwim_predicate'(M:Goal, Dwim), functor(Dwim, N, A) ), Near0),
+    sort(Near0, Near).
+
+'$tacnav_control'((A, B), [A, B]).
+'$tacnav_control'((A ; B), [A, B]).
+'$tacnav_control'((A -> B), [A, B]).
+'$tacnav_control'((A *-> B), [A, B]).
+'$tacnav_control'(\+ A, [A]).
+'$tacnav_control'(then(A, B), [A, B]).
+'$tacnav_control'(orelse(A, B), [A, B]).
+'$tacnav_control'(findall(_, A, _), [A]).
+'$tacnav_control'(forall(A, B), [A, B]).
+'$tacnav_control'(once(A), [A]).
+'$tacnav_control'(ignore(A), [A]).
+
+'$tacnav_unknown'(PI, Near) :-
+    (   Near == []
+    ->  print_message(error, format("unknown procedure ~q", [PI]))
+    ;   findall(T, ( member(P, Near), format(atom(T), '~q', [P]) ), Names),
+        atomic_list_concat(Names, ', ', Shown),
+        print_message(error, format("unknown procedure ~q (did you mean ~w?)", [PI, Shown]))
+    ),
+    nb_setval('$tacnav_quiet_no', true),   % the error says it all: no false. after it
+    fail.
+
+%   A query that failed says why, when a tactic gave a reason: the
+%   toplevel's false. and, on the next line, % why: Reason.
+
+:- multifile prolog:message//1.
+
+prolog:message(query(no)) -->
+    { '$tacnav_shell_active',
+      nb_current('$tacnav_quiet_no', true)
+    },
+    !.
+prolog:message(query(no)) -->
+    { '$tacnav_shell_active',
+      nb_current(tacnav_failure, failure(_, Reason))
+    },
+    [ ansi(truth(false), 'false.', []), nl,
+      ansi(comment, '% why: ~W', [Reason, [quoted(true), portray(true), max_depth(30)]]) ],
+    '$messages':extra_line.
 
                  /*******************************
                  *        ENGINE HELPERS        *

@@ -36,6 +36,7 @@ import time
 from pathlib import Path
 
 from planning.errors import RunError
+from planning.experience import open_experience, save_run
 from planning.interface import NavState
 from planning.map import blocked_transits, rect
 
@@ -65,6 +66,7 @@ RESULT_FIELDS = (
     "sim_time", "wall_time", "distance", "replans", "planner_calls", "navigations", "failures", "history",
     "navlevel", "planned_paths", "inaccessible_arcs", "blocked_transits", "revisions",
     "faults",  # only when the scenario has faults
+    "experience",  # only with an experience store
 )
 
 #: How close (metres, the robot's centre) the robot must come to a goal object that has a position.
@@ -181,6 +183,8 @@ def run_scenario(
     echo=None,
     limits: Limits = DEFAULT_LIMITS,
     pictures: bool = True,
+    experience=None,
+    plans: str = "auto",
     emit=None,
 ) -> dict:
     """Run one scenario; return the result dict (also written to ``out_dir/result.json``).
@@ -188,7 +192,13 @@ def run_scenario(
     ``scenario`` is a :class:`~reasoner.run.scenario.Scenario` or a path to a scenario
     file; ``strategy`` and ``seed`` override the file's. ``echo`` receives each
     step line as it happens; ``emit`` each event of the run as it happens
-    (:mod:`reasoner.run.recording`), ending with ``{"k": "end", "result": ...}``. Bad input raises :class:`~reasoner.run.scenario.ScenarioError`
+    (:mod:`reasoner.run.recording`), ending with ``{"k": "end", "result": ...}``. ``experience`` is an
+    experience store's file (:mod:`planning.experience`): the map starts from its beliefs (revised for
+    the time passed: crowding expired, fixed obstacles kept) and the run's session and what the map
+    learned are saved into it at the end; the result's ``experience`` is then ``{file,
+    records_loaded, records_saved}`` (the key is there only with ``experience``). ``plans`` chooses the
+    planned paths ``trajectory.png`` draws (:data:`reasoner.run.pictures.PLAN_CHOICES`). Bad input raises
+    :class:`~reasoner.run.scenario.ScenarioError`
     (or :class:`~reasoner.run.strategy.StrategyError`) before the robot moves.
     """
     from reasoner.bridge.engine import Engine  # pyswip: not in the batch's fork server (reasoner.batch.preload)
@@ -219,7 +229,15 @@ def run_scenario(
         called = (f" (called as {sc.entry}(Goal{''.join(f', Arg{i + 1}' for i in range(len(sc.args)))}): "
                   f"the goal and the {len(sc.args)} argument{'s' * (len(sc.args) != 1)} of args)") if sc.args else ""
         raise StrategyError(f"{sc.strategy}: entry point {entry_key} is not declared{called} (declared: {declared})")
-    sim = sc.simulation(m, gui=gui)
+    if sc.start_time is not None:
+        m.graph.graph["start_time"] = sc.start_time  # the time of day of the run's time 0
+    store, loaded = (None, 0) if experience is None else open_experience(experience, m, start_time=sc.start_time)
+    try:
+        sim = sc.simulation(m, gui=gui)
+    except BaseException:
+        if store is not None:
+            store.close()
+        raise
     try:
         from navlevel.sim import TICK  # pybullet: where the simulation starts
 
@@ -237,6 +255,9 @@ def run_scenario(
                       else "[" + ", ".join(f"{g} ({n})" for g, n in zip(sc.goal, sc.goal_node)) + "]")
         log(f"scenario {sc.name}: {sc.start} -> {shown_goal}, strategy {sc.strategy.name}, "
             f"seed {sc.seed}, {sc.navlevel} navigation level")
+        if store is not None:
+            cut = sorted(f"{a}-{b}" for a, b, acc in m.graph.edges(data="accessible") if not acc)
+            log(f"experience {experience}: {loaded} records loaded; believed inaccessible: {', '.join(cut) or 'none'}")
         goal_text = sc.entry_goal()
         outcome = run_entry(
             engine,
@@ -306,6 +327,13 @@ def run_scenario(
         }
         if "faults" in record:  # the scenario has faults: every one drawn, where and when
             result["faults"] = record["faults"]
+        if store is not None:
+            saved = save_run(store, m, outcome=result_outcome, history=result["history"], details={
+                "scenario": sc.name, "strategy": sc.strategy.name, "seed": sc.seed, "reason": result["reason"],
+                "sim_time": result["sim_time"], "failures": result["failures"],
+                "planned_paths": result["planned_paths"], "start_time": sc.start_time,
+            }, start_time=sc.start_time)
+            result["experience"] = {"file": str(experience), "records_loaded": loaded, "records_saved": saved}
         log(f"outcome {result_outcome}" + (f": {reason}" if reason else "")
             + f"; in {final_node} after {sim.sim_time:.1f} s, {sim.distance:.1f} m, "
             f"{result['navigations']} navigations, {result['replans']} replans "
@@ -328,7 +356,7 @@ def run_scenario(
 
             pics.trajectory_png(
                 out / "trajectory.png", m, record, sim.trajectory, result["planned_paths"],
-                title=f"{sc.name}, {sc.strategy.name}, seed {sc.seed}: {result_outcome}",
+                title=f"{sc.name}, {sc.strategy.name}, seed {sc.seed}: {result_outcome}", plans=plans,
             )
             if animate:
                 pics.run_gif(out / "run.gif", m, record, sim.frames(every=0.5))
@@ -342,6 +370,8 @@ def run_scenario(
             stop_watch(engine)
         engine.set_context(map=None, nav=None, log=None)
         sim.close()
+        if store is not None:
+            store.close()
 
 
 def stop_reports(m, sc: Scenario, trajectory) -> list[dict]:

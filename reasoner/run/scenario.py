@@ -11,6 +11,7 @@ A scenario is a YAML mapping (format in the README, section "Scenario files")::
     args: []                       # further arguments: navigate_to(Goal, Arg1, ...)
     seed: 7
     time_limit: 600                # simulated seconds
+    start_time: "09:30"            # optional: the time of day the run starts (quoted HH:MM or HH:MM:SS)
     navlevel: smart                # or dumb
     events:
       - {at: 0, fixed_obstacle: {arc: [x_wc, west_n1], where: 0.3}}
@@ -64,11 +65,12 @@ SHIPPED_STRATEGIES = Path(__file__).resolve().parents[2] / "strategies"
 _IDENT = re.compile(r"^[a-z][a-zA-Z0-9_]*$")
 _KEYS = {
     "name", "description", "map", "start", "goal", "strategy", "entry", "args",
-    "seed", "time_limit", "navlevel", "events", "faults",
+    "seed", "time_limit", "navlevel", "events", "faults", "start_time",
 }
 #: The most stops a goal list may have, and the most further arguments (``args``).
 MAX_STOPS = 1000
 MAX_ARGS = 16
+_CLOCK = re.compile(r"^([01]?\d|2[0-3]):([0-5]\d)(?::([0-5]\d))?$")
 #: The largest seed: an unsigned 32-bit integer.
 MAX_SEED = 2**32 - 1
 
@@ -94,6 +96,8 @@ class Scenario:
     description: str = ""
     faults: Any = None  # a navlevel.faults.Faults, or None
     raw: dict = field(default_factory=dict)
+    #: seconds after midnight at which the run starts (``start_time: "09:30"``), or None
+    start_time: float | None = None
     args: list = field(default_factory=list)
 
     @property
@@ -320,6 +324,7 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
         raise ScenarioError(f"{at('navlevel')}: navlevel: {shown(navlevel)} is not one of {', '.join(NAVLEVELS)}")
     events = _events(src, m, data.get("events") or [], time_limit, at("events"))
     faults = _faults(src, data["faults"], at("faults")) if "faults" in data else None
+    start_time = _clock(at("start_time"), data["start_time"]) if data.get("start_time") is not None else None
     return Scenario(
         name=name,
         path=Path(path) if path else None,
@@ -338,7 +343,18 @@ def scenario_from_dict(data: Any, *, source: str = "<scenario>", base_dir=".", p
         description=str(data.get("description", "")),
         raw=data,
         args=args,
+        start_time=start_time,
     )
+
+
+def _clock(where: str, value) -> float:
+    """``"09:30"`` (or ``"09:30:15"``) as seconds after midnight; ScenarioError otherwise."""
+    found = _CLOCK.match(value) if isinstance(value, str) else None
+    if found is None:
+        hint = " (write it quoted: YAML reads 09:30 unquoted as a number)" if isinstance(value, int) else ""
+        raise ScenarioError(f"{where}: start_time: {shown(value)} is not a time of day HH:MM or HH:MM:SS{hint}")
+    h, mi, se = (int(g or 0) for g in found.groups())
+    return float(h * 3600 + mi * 60 + se)
 
 
 def _faults(src, spec, where):

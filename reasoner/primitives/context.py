@@ -102,13 +102,11 @@ class Context:
     def sim_time(self) -> float | None:
         """The simulated time: the run's ``clock``, else the navigation level's; None without either.
 
-        A ``clock`` that raises counts as none (the navigation level's is used).
+        A ``clock`` that raises is a bug: its error reaches the caller (a primitive's becomes a
+        Prolog error), never a silent switch to another clock.
         """
         if self.clock is not None:
-            try:
-                return float(self.clock())
-            except Exception:  # noqa: BLE001 - a broken clock counts as no clock
-                pass
+            return float(self.clock())
         if self.nav is None:
             return None
         try:
